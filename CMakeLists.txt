@@ -1,0 +1,52 @@
+## shatter: hybrid mesh/meshfree fracture and debris-cloud simulation.
+cmake_minimum_required(VERSION 3.13.4)
+
+find_package(deal.II 9.4 REQUIRED HINTS ${DEAL_II_DIR} $ENV{DEAL_II_DIR})
+
+# Release by default: the hot loops are what this code is about.
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE "Release" CACHE STRING "Debug or Release" FORCE)
+endif()
+deal_ii_initialize_cached_variables()
+
+project(shatter CXX)
+
+option(SHATTER_WITH_RENDER
+  "Build the off-screen renderer (needs CGAL, VTK, OSMesa); OFF for headless clusters" ON)
+option(SHATTER_NATIVE "Compile the hot kernels for the build machine's CPU (-march=native)" ON)
+
+file(GLOB_RECURSE SHATTER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/source/*.cc)
+list(REMOVE_ITEM SHATTER_SOURCES ${CMAKE_SOURCE_DIR}/source/main.cc)
+
+add_library(shatter SHARED ${SHATTER_SOURCES})
+target_include_directories(shatter PUBLIC ${CMAKE_SOURCE_DIR}/include)
+deal_ii_setup_target(shatter)
+# deal.II's flags carry -g; debug info for a Release build only slows compilation.
+target_compile_options(shatter PRIVATE $<$<CONFIG:Release>:-g0 -O3>)
+if(SHATTER_NATIVE)
+  target_compile_options(shatter PRIVATE -march=native)
+endif()
+# Precompiled deal.II headers: most of the compile time of every translation unit.
+target_precompile_headers(shatter PRIVATE ${CMAKE_SOURCE_DIR}/include/shatter/base/pch.h)
+
+add_executable(shatter_exe ${CMAKE_SOURCE_DIR}/source/main.cc)
+set_target_properties(shatter_exe PROPERTIES OUTPUT_NAME shatter)
+deal_ii_setup_target(shatter_exe)
+target_link_libraries(shatter_exe shatter)
+target_compile_options(shatter_exe PRIVATE $<$<CONFIG:Release>:-g0>)
+
+if(SHATTER_WITH_RENDER)
+  if(EXISTS ${CMAKE_SOURCE_DIR}/render/CMakeLists.txt)
+    add_subdirectory(render)
+  endif()
+endif()
+
+enable_testing()
+add_subdirectory(tests)
+
+# Benchmarks: figures, not pass/fail (see doc/benchmarks.md).
+add_custom_target(benchmarks
+  COMMAND ${CMAKE_SOURCE_DIR}/scripts/run_benchmarks.sh $<TARGET_FILE:shatter_exe> ${CMAKE_SOURCE_DIR}
+  DEPENDS shatter_exe
+  WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
+  USES_TERMINAL)

@@ -1,0 +1,67 @@
+/**
+ * @file
+ * Tetrahedral meshes of a body: deal.II GridGenerator shapes converted to
+ * simplices, gmsh files read by GridIn, and implicit shapes meshed by CGAL
+ * (through GridGenerator::implicit_function).
+ */
+#ifndef shatter_mesh_mesh_generator_h
+#define shatter_mesh_mesh_generator_h
+
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/point.h>
+#include <deal.II/grid/tria.h>
+
+#include <shatter/base/parameters.h>
+
+#include <string>
+
+namespace shatter
+{
+  namespace Mesh
+  {
+    /**
+     * Parameters of subsection "Mesh" of a body.  All lengths in metres.
+     */
+    struct MeshParameters
+    {
+      /** box, plate, cylinder, sphere, gmsh or implicit. */
+      std::string shape;
+      /** Target edge length of the tetrahedra [m]. */
+      double element_size;
+      /** Box and plate corners [m]. */
+      Point<3> lower_corner, upper_corner;
+      /** Optional explicit subdivisions of a box (overrides element size). */
+      std::vector<unsigned int> subdivisions;
+      /** Cylinder and sphere radius [m]; cylinder length along z [m]. */
+      double radius, length;
+      /** gmsh file (resolved relative to the parameter file) and scale. */
+      std::string file_name;
+      double      scale;
+      /** Implicit shape: expression negative inside, its constants. */
+      std::string expression, constants;
+      Point<3>    interior_point;
+      double      bounding_radius;
+
+      static void
+      declare_parameters(ParameterHandler &prm);
+      void
+      parse_parameters(ParameterHandler &              prm,
+                       const Parameters::InputFile &   input,
+                       const std::string &             path);
+    };
+
+    /**
+     * Create the tetrahedral mesh described by @p p.  Boundary ids: box and
+     * plate 0..5 for x-, x+, y-, y+, z-, z+; cylinder 0 hull, 1 bottom (z-),
+     * 2 top (z+); sphere and implicit 0; gmsh: the file's physical tags.
+     * Throws ExcInput (naming @p where) when the mesh cannot be made or
+     * contains cells that are not tetrahedra.
+     */
+    void
+    create_mesh(const MeshParameters &p,
+                Triangulation<3> &    tria,
+                const std::string &   where);
+  } // namespace Mesh
+} // namespace shatter
+
+#endif

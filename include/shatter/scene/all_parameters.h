@@ -1,0 +1,43 @@
+/**
+ * @file
+ * All parameters of a run, read from a parameter file in two passes.
+ */
+#ifndef shatter_scene_all_parameters_h
+#define shatter_scene_all_parameters_h
+
+#include <shatter/base/parameters.h>
+#include <shatter/output/output_parameters.h>
+#include <shatter/scene/scene_parameters.h>
+#include <shatter/time/simulation_parameters.h>
+
+namespace shatter
+{
+  struct AllParameters
+  {
+    Time::SimulationParameters simulation;
+    Output::OutputParameters   output;
+    Scene::SceneParameters     scene;
+    /** The file they came from (for messages). */
+    std::string file_name;
+
+    /** Declare every entry for a scene with the given named lists. */
+    static void
+    declare_parameters(ParameterHandler &prm, const Scene::SceneNames &names);
+
+    /**
+     * Read @p input: first the named lists, then everything, strictly
+     * (unknown entries and bad values are errors naming file and line).
+     */
+    static AllParameters
+    read(const Parameters::InputFile &input);
+
+    /**
+     * Print every entry with documentation; @p input (may be null) supplies
+     * the named lists, otherwise one example of each is shown.
+     */
+    static void
+    print(std::ostream &out, const Parameters::InputFile *input);
+  };
+} // namespace shatter
+
+#endif

@@ -1,0 +1,98 @@
+/**
+ * @file
+ * The flat arrays the time step runs on (structure of arrays).  Only this
+ * module owns them; the kernels get them by reference.  Built once from the
+ * deal.II meshes (see state/setup.h).
+ */
+#ifndef shatter_state_state_h
+#define shatter_state_state_h
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace shatter
+{
+  namespace State
+  {
+    /**
+     * Node arrays, 3 doubles per node for vectors (x0, y0, z0, x1, ...).
+     */
+    struct Nodes
+    {
+      unsigned int n = 0;
+      /** Reference (placed, t = 0) positions [m]. */
+      std::vector<double> x0;
+      /** Current positions x_n [m]. */
+      std::vector<double> x;
+      /** Velocities v_{n-1/2} before, v_{n+1/2} after the node pass [m/s]. */
+      std::vector<double> v;
+      /** Lumped (row-sum) mass [kg]. */
+      std::vector<double> mass;
+      /** Index into the boundary-condition records, -1: free. */
+      std::vector<int> constraint;
+      /** Body of each node. */
+      std::vector<unsigned int> body;
+      /**
+       * Element slots of each node (CSR): slots[slot_offset[i] ..
+       * slot_offset[i+1]) are 4 * element + local vertex, so that the
+       * element's internal force on this node is element_force[3 * slot].
+       */
+      std::vector<unsigned int> slot_offset;
+      std::vector<unsigned int> slots;
+    };
+
+    /**
+     * Element arrays of the linear tetrahedra.
+     */
+    struct Elements
+    {
+      unsigned int n = 0;
+      /** The four node indices. */
+      std::vector<std::array<unsigned int, 4>> nodes;
+      /** Reference shape gradients dN_a/dX, 12 per element [1/m]. */
+      std::vector<double> grad0;
+      /** Reference volume V_0 [m^3]. */
+      std::vector<double> volume0;
+      /**
+       * Cauchy stress, 6 per element in deal.II's unrolled order of a
+       * SymmetricTensor<2,3>: xx, yy, zz, xy, xz, yz [Pa].
+       */
+      std::vector<double> stress;
+      /** Volume ratio J = det F = V / V_0 at the current step [-]. */
+      std::vector<double> jacobian;
+      /** Internal nodal forces of the element, 12 per element [N]. */
+      std::vector<double> force;
+      /** Body of each element. */
+      std::vector<unsigned int> body;
+    };
+
+    /**
+     * A kinematic constraint record shared by the nodes it selects.
+     */
+    struct Constraint
+    {
+      enum class Type : std::uint8_t
+      {
+        fixed,
+        velocity,
+        roller
+      } type;
+      /** Roller direction (unit). */
+      std::array<double, 3> normal;
+      /** Index of the velocity function (Type::velocity). */
+      unsigned int function;
+    };
+
+    /** Everything the step loop works on. */
+    struct State
+    {
+      Nodes                   nodes;
+      Elements                elements;
+      std::vector<Constraint> constraints;
+    };
+  } // namespace State
+} // namespace shatter
+
+#endif

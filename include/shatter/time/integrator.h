@@ -1,0 +1,116 @@
+/**
+ * @file
+ * The explicit central-difference (leapfrog) integrator over the flat state:
+ * the element pass (stress, internal forces, stable time step) and the node
+ * pass (accelerations, constraints, velocities, positions, energies).
+ */
+#ifndef shatter_time_integrator_h
+#define shatter_time_integrator_h
+
+#include <deal.II/base/function_parser.h>
+#include <deal.II/base/tensor.h>
+
+#include <shatter/state/setup.h>
+#include <shatter/state/state.h>
+#include <shatter/time/element_kernel.h>
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace shatter
+{
+  namespace Time
+  {
+    /** Sums of the node pass over the nodes. */
+    struct NodeResult
+    {
+      /** Kinetic energy at t_n [J]. */
+      double kinetic = 0;
+      /** Gravitational potential energy -sum m g.(x_n - x_0) [J]. */
+      double gravitational = 0;
+      /** Work done by the kinematic constraints over the step [J]. */
+      double constraint_work = 0;
+      /** Linear momentum at t_n [kg m/s]. */
+      double momentum[3] = {0, 0, 0};
+      /** Total mass [kg]. */
+      double mass = 0;
+
+      void
+      merge(const NodeResult &o)
+      {
+        kinetic += o.kinetic;
+        gravitational += o.gravitational;
+        constraint_work += o.constraint_work;
+        for (unsigned int d = 0; d < 3; ++d)
+          momentum[d] += o.momentum[d];
+        mass += o.mass;
+      }
+    };
+
+    /**
+     * One element-pass variant over a contiguous element range: made once
+     * by the kernel factory from the material model of the range.
+     */
+    struct ElementRange
+    {
+      unsigned int begin, end;
+      std::string  description;
+      std::function<void(unsigned int, unsigned int, double, const double *,
+                         const double *, State::Elements &, ElementResult &)>
+        kernel;
+    };
+
+    /**
+     * Make the kernel variants for the bodies of @p setup
+     * (time/kernel_factory.cc: the one place where run-time material choices
+     * become compile-time kernels).
+     */
+    std::vector<ElementRange>
+    make_element_ranges(const State::Setup &                              setup,
+                        const std::vector<Material::MaterialParameters> &materials);
+
+    class Integrator
+    {
+    public:
+      Integrator(State::State &                   state,
+                 const State::Setup &             setup,
+                 std::vector<ElementRange>        ranges,
+                 const Tensor<1, 3> &             gravity);
+
+      /**
+       * Element pass at x_{n+1} with v_{n+1/2} over a step of length @p dt:
+       * updates stress, J and element forces.
+       */
+      ElementResult
+      element_pass(const double dt);
+
+      /**
+       * Node pass at t_n: a_n from the element forces and gravity,
+       * v_{n+1/2} = v_{n-1/2} + (dt_old + dt_new)/2 a_n with the constraints
+       * evaluated at @p t_half = t_n + dt_new/2, x_{n+1} = x_n + dt_new
+       * v_{n+1/2}.  With dt_new = 0 only the half kick to v_n is made (the
+       * synchronous velocity at the end of a run).
+       */
+      NodeResult
+      node_pass(const double dt_old, const double dt_new, const double t_half);
+
+      const std::vector<ElementRange> &
+      element_ranges() const
+      {
+        return ranges;
+      }
+
+    private:
+      State::State &                   state;
+      const State::Setup &             setup;
+      std::vector<ElementRange>        ranges;
+      Tensor<1, 3>                     gravity;
+      std::vector<ElementResult>       element_partials;
+      std::vector<NodeResult>          node_partials;
+    };
+  } // namespace Time
+} // namespace shatter
+
+#endif

@@ -1,0 +1,40 @@
+/**
+ * @file
+ * Subsection "Simulation": end time, time step control, output directory.
+ */
+#ifndef shatter_time_simulation_parameters_h
+#define shatter_time_simulation_parameters_h
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <shatter/base/parameters.h>
+
+namespace shatter
+{
+  namespace Time
+  {
+    struct SimulationParameters
+    {
+      /** End time [s]. */
+      double end_time;
+      /** Safety factor on the stable time step (LS-DYNA's TSSFAC). */
+      double time_step_factor;
+      /** Upper bound on the time step [s]; 0: none. */
+      double maximum_time_step;
+      /** Stop after this many steps; 0: no limit. */
+      unsigned int maximum_steps;
+      /** Output directory, relative to the working directory. */
+      std::string output_directory;
+      /** Largest relative energy error before the run is stopped. */
+      double maximum_energy_error;
+
+      static void
+      declare_parameters(ParameterHandler &prm);
+      void
+      parse_parameters(ParameterHandler &           prm,
+                       const Parameters::InputFile &input);
+    };
+  } // namespace Time
+} // namespace shatter
+
+#endif

@@ -1,0 +1,130 @@
+/**
+ * @file
+ * The driver of a run: set-up from the parameters, the time loop, the
+ * monitors (energy balance, blow-up detection, progress), and the outputs.
+ */
+#ifndef shatter_time_simulator_h
+#define shatter_time_simulator_h
+
+#include <deal.II/base/conditional_ostream.h>
+#include <deal.II/base/timer.h>
+
+#include <shatter/output/writer.h>
+#include <shatter/scene/all_parameters.h>
+#include <shatter/state/setup.h>
+#include <shatter/state/state.h>
+#include <shatter/time/energy.h>
+#include <shatter/time/integrator.h>
+
+#include <memory>
+#include <ostream>
+#include <string>
+
+namespace shatter
+{
+  namespace Time
+  {
+    /** Run-time options that do not belong to the scene. */
+    struct RunOptions
+    {
+      /** Replace the contents of an existing output directory. */
+      bool overwrite = false;
+      /** Print the log to standard output. */
+      bool verbose = true;
+    };
+
+    class Simulator
+    {
+    public:
+      Simulator(const AllParameters &params, const RunOptions &options);
+      ~Simulator();
+
+      /** Meshes, state, kernels, outputs, the first element pass. */
+      void
+      setup();
+
+      /** Run from the current time to the end time. */
+      void
+      run();
+
+      /** One explicit step. */
+      void
+      step();
+
+      State::State &
+      state()
+      {
+        return state_;
+      }
+      const State::Setup &
+      setup_data() const
+      {
+        return setup_;
+      }
+      const EnergyBalance &
+      energy() const
+      {
+        return energy_;
+      }
+      double
+      time() const
+      {
+        return t;
+      }
+      unsigned int
+      n_steps() const
+      {
+        return n_step;
+      }
+      /** Smallest and largest time step so far [s]. */
+      double
+      min_time_step() const
+      {
+        return dt_min_seen;
+      }
+      const Output::Writer &
+      writer() const
+      {
+        return *writer_;
+      }
+
+    private:
+      void
+      log(const std::string &line);
+      void
+      check_element_result(const ElementResult &r);
+      void
+      record_energy(const NodeResult &n, const bool final_half_kick);
+      void
+      write_summary(const double wall_loop);
+      std::string
+      describe_element(const unsigned int e) const;
+
+      const AllParameters &params;
+      RunOptions           options;
+      State::State         state_;
+      State::Setup         setup_;
+      std::unique_ptr<Integrator>     integrator;
+      std::unique_ptr<Output::Writer> writer_;
+      ConditionalOStream              pcout;
+      TimerOutput                     timer;
+
+      double        t           = 0;
+      unsigned int  n_step      = 0;
+      double        dt_old      = 0;
+      double        dt_critical = 0;
+      unsigned int  dt_element  = 0;
+      double        dt_min_seen = std::numeric_limits<double>::max();
+      double        dt_max_seen = 0;
+      double        internal    = 0;
+      double        external    = 0;
+      bool          have_initial = false;
+      EnergyBalance energy_;
+      double        next_frame = 0;
+      double        max_energy_error = 0;
+      double        wall_elements = 0, wall_nodes = 0;
+    };
+  } // namespace Time
+} // namespace shatter
+
+#endif

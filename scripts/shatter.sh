@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# One entry point for a fresh Debian 12 machine:
+#   bash scripts/shatter.sh run  [scene.prm] : install what is missing, build, run a scene
+#   bash scripts/shatter.sh test             : install what is missing, build, run ctest
+#   bash scripts/shatter.sh build            : install what is missing and build only
+# Environment: BUILD_DIR (default build), JOBS (default: all cores),
+#              SHATTER_WITH_RENDER (default ON).
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$here"
+mode="${1:-test}"
+build="${BUILD_DIR:-build}"
+jobs="${JOBS:-$(nproc)}"
+render="${SHATTER_WITH_RENDER:-ON}"
+
+packages=(cmake g++ make perl numdiff libdeal.ii-dev libeigen3-dev)
+if [ "$render" = "ON" ]; then
+  packages+=(libcgal-dev libosmesa6-dev libvtk9-dev)
+fi
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "shatter: installing ${missing[*]}"
+  sudo=""
+  [ "$(id -u)" -ne 0 ] && sudo="sudo"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DSHATTER_WITH_RENDER="$render" >/dev/null
+cmake --build "$build" -j "$jobs" --target shatter_exe
+
+case "$mode" in
+  build) ;;
+  test)
+    cmake --build "$build" -j "$jobs"
+    cd "$build" && ctest -j "$jobs" --output-on-failure --timeout 900
+    ;;
+  run)
+    scene="${2:-prm/examples/default.prm}"
+    "$build/shatter" "$scene" "${@:3}"
+    ;;
+  *) echo "usage: $0 run [scene.prm] | test | build" >&2; exit 2 ;;
+esac

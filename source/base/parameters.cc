@@ -1,0 +1,241 @@
+#include <deal.II/base/utilities.h>
+
+#include <shatter/base/exceptions.h>
+#include <shatter/base/parameters.h>
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+
+namespace shatter
+{
+  std::string
+  message_of(const std::exception &e)
+  {
+    if (const auto *d = dynamic_cast<const dealii::ExceptionBase *>(&e))
+      {
+        std::ostringstream out;
+        d->print_info(out);
+        std::string s = out.str();
+        while (!s.empty() && (s.back() == '\n' || s.back() == ' '))
+          s.pop_back();
+        while (!s.empty() && (s.front() == '\n' || s.front() == ' '))
+          s.erase(s.begin());
+        return s;
+      }
+    return e.what();
+  }
+
+  namespace Parameters
+  {
+    InputFile::InputFile(const std::string &             filename,
+                         const std::vector<std::string> &overrides)
+      : filename(filename)
+      , overrides(overrides)
+    {
+      std::ifstream in(filename);
+      AssertThrow(in, ExcInput("cannot open parameter file '" + filename + "'"));
+      std::ostringstream s;
+      s << in.rdbuf();
+      text = s.str();
+    }
+
+    InputFile
+    InputFile::from_string(const std::string &text, const std::string &name)
+    {
+      InputFile f;
+      f.filename = name;
+      f.text     = text;
+      return f;
+    }
+
+    std::string
+    InputFile::directory() const
+    {
+      const auto p = filename.find_last_of('/');
+      return p == std::string::npos ? std::string(".") :
+                                      filename.substr(0, p);
+    }
+
+    void
+    InputFile::parse(ParameterHandler &prm, const bool skip_undefined) const
+    {
+      try
+        {
+          std::istringstream in(text);
+          prm.parse_input(in, filename, "", skip_undefined);
+        }
+      catch (const std::exception &e)
+        {
+          throw ExcInput("error in parameter file: " + message_of(e));
+        }
+
+      for (const auto &o : overrides)
+        {
+          const auto eq = o.find('=');
+          AssertThrow(eq != std::string::npos,
+                      ExcInput("--set '" + o +
+                               "': expected \"Subsection/Entry=value\""));
+          const auto path =
+            Utilities::split_string_list(o.substr(0, eq), '/');
+          const std::string value = Utilities::trim(o.substr(eq + 1));
+          AssertThrow(!path.empty(),
+                      ExcInput("--set '" + o + "': no entry named"));
+          unsigned int depth = 0;
+          try
+            {
+              for (unsigned int i = 0; i + 1 < path.size(); ++i, ++depth)
+                prm.enter_subsection(path[i]);
+              prm.set(path.back(), value);
+            }
+          catch (const std::exception &e)
+            {
+              for (unsigned int i = 0; i < depth; ++i)
+                prm.leave_subsection();
+              if (skip_undefined)
+                continue;
+              throw ExcInput("--set '" + o + "': " + message_of(e));
+            }
+          for (unsigned int i = 0; i < depth; ++i)
+            prm.leave_subsection();
+        }
+    }
+
+    std::string
+    InputFile::where(const std::string &path, const std::string &entry) const
+    {
+      const auto want = path.empty() ?
+                          std::vector<std::string>() :
+                          Utilities::split_string_list(path, '/');
+      std::vector<std::string> current;
+      std::istringstream       in(text);
+      std::string              line;
+      unsigned int             number = 0;
+      auto                     squeeze = [](std::string s) {
+        std::string r;
+        bool        space = false;
+        for (char c : s)
+          if (c == ' ' || c == '\t')
+            space = true;
+          else
+            {
+              if (space && !r.empty())
+                r += ' ';
+              r += c;
+              space = false;
+            }
+        return r;
+      };
+      while (std::getline(in, line))
+        {
+          ++number;
+          const auto hash = line.find('#');
+          if (hash != std::string::npos)
+            line.erase(hash);
+          line = squeeze(Utilities::trim(line));
+          if (line.rfind("subsection ", 0) == 0)
+            current.push_back(squeeze(line.substr(11)));
+          else if (line == "end" && !current.empty())
+            current.pop_back();
+          else if (line.rfind("set ", 0) == 0 && current == want)
+            {
+              const auto eq = line.find('=');
+              if (eq != std::string::npos &&
+                  Utilities::trim(line.substr(4, eq - 4)) == entry)
+                return filename + ":" + std::to_string(number);
+            }
+        }
+      return filename;
+    }
+
+    Point<3>
+    parse_point(const std::string &s, const std::string &what)
+    {
+      const auto parts = Utilities::split_string_list(s, ',');
+      AssertThrow(parts.size() == 3,
+                  ExcInput(what + ": expected three numbers \"x, y, z\", got '" +
+                           s + "'"));
+      Point<3> p;
+      for (unsigned int d = 0; d < 3; ++d)
+        {
+          try
+            {
+              p[d] = Utilities::string_to_double(parts[d]);
+            }
+          catch (...)
+            {
+              throw ExcInput(what + ": '" + parts[d] + "' is not a number");
+            }
+        }
+      return p;
+    }
+
+    std::vector<Point<3>>
+    parse_point_list(const std::string &s, const std::string &what)
+    {
+      std::vector<Point<3>> points;
+      for (const auto &p : Utilities::split_string_list(s, ';'))
+        if (!p.empty())
+          points.push_back(parse_point(p, what));
+      return points;
+    }
+
+    std::vector<std::string>
+    parse_names(const std::string &s)
+    {
+      std::vector<std::string> names;
+      for (const auto &n : Utilities::split_string_list(s, ','))
+        if (!n.empty())
+          names.push_back(n);
+      return names;
+    }
+
+    Patterns::List
+    vector_pattern()
+    {
+      return Patterns::List(Patterns::Double(), 3, 3, ",");
+    }
+
+    std::string
+    resolve_path(const std::string &path, const std::string &directory)
+    {
+      if (path.empty() || path[0] == '/')
+        return path;
+      return directory + "/" + path;
+    }
+
+    std::string
+    get_required_selection(ParameterHandler & prm,
+                           const InputFile &  input,
+                           const std::string &path,
+                           const std::string &entry,
+                           const std::string &options)
+    {
+      const std::string value = Utilities::trim(prm.get(entry));
+      const auto        list  = Utilities::split_string_list(options, '|');
+      std::string       accepted;
+      for (const auto &o : list)
+        accepted += (accepted.empty() ? "" : ", ") + o;
+      if (value.empty())
+        throw_entry_error(input, path, entry, "required; accepted: " + accepted);
+      if (std::find(list.begin(), list.end(), value) == list.end())
+        throw_entry_error(input,
+                          path,
+                          entry,
+                          "'" + value + "' is not accepted; accepted: " +
+                            accepted);
+      return value;
+    }
+
+    void
+    throw_entry_error(const InputFile &  input,
+                      const std::string &path,
+                      const std::string &entry,
+                      const std::string &message)
+    {
+      throw ExcInput(input.where(path, entry) + ": entry '" +
+                     (path.empty() ? entry : path + "/" + entry) +
+                     "': " + message);
+    }
+  } // namespace Parameters
+} // namespace shatter

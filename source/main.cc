@@ -1,0 +1,142 @@
+// shatter: run a scene described by a parameter file.
+#include <deal.II/base/multithread_info.h>
+
+#include <shatter/base/exceptions.h>
+#include <shatter/scene/all_parameters.h>
+#include <shatter/time/simulator.h>
+
+#include <cstring>
+#include <iostream>
+
+namespace
+{
+  const char *usage = R"(usage: shatter [options] SCENE.prm
+
+Runs the scene described by the parameter file SCENE.prm and writes its
+outputs (frames.pvd + frames/*.vtu, history.csv, probes.csv, summary.json,
+log.txt) to the directory named by 'Simulation/Output directory'.
+
+options:
+  --help                   this text
+  --print-parameters       print every entry with its documentation, unit and
+                           default (with SCENE.prm: for that scene's bodies,
+                           materials and boundary conditions) and exit
+  --set "Sub/Entry=value"  override an entry of the file (repeatable), e.g.
+                           --set "Simulation/End time=1e-4"
+                           --set "Body bar/Mesh/Element size=0.002"
+  --threads N              number of threads (default: all cores)
+  --overwrite              replace the contents of an existing output directory
+  --quiet                  print nothing but errors
+
+exit status: 0 done, 1 bad input (the message names file, line and entry),
+             2 bad command line, 3 the solution blew up (diagnostic.txt in the
+             output directory names element, time and cause)
+
+See doc/user-guide.md for how to write a scene and what each output means.
+)";
+}
+
+int
+main(int argc, char **argv)
+{
+  using namespace shatter;
+  std::string              scene;
+  std::vector<std::string> overrides;
+  bool                     print = false;
+  unsigned int             threads = 0;
+  Time::RunOptions         options;
+  for (int i = 1; i < argc; ++i)
+    {
+      const std::string a = argv[i];
+      auto              need = [&](const char *what) -> std::string {
+        if (i + 1 >= argc)
+          {
+            std::cerr << "shatter: " << a << " needs " << what << "\n";
+            std::exit(2);
+          }
+        return argv[++i];
+      };
+      if (a == "--help" || a == "-h")
+        {
+          std::cout << usage;
+          return 0;
+        }
+      else if (a == "--print-parameters")
+        print = true;
+      else if (a == "--set")
+        overrides.push_back(need("\"Subsection/Entry=value\""));
+      else if (a == "--threads")
+        {
+          const std::string n = need("a number");
+          char *            end = nullptr;
+          const long        k   = std::strtol(n.c_str(), &end, 10);
+          if (*end != '\0' || k < 1)
+            {
+              std::cerr << "shatter: --threads needs a positive integer, got '"
+                        << n << "'\n";
+              return 2;
+            }
+          threads = k;
+        }
+      else if (a == "--overwrite")
+        options.overwrite = true;
+      else if (a == "--quiet")
+        options.verbose = false;
+      else if (!a.empty() && a[0] == '-')
+        {
+          std::cerr << "shatter: unknown option '" << a << "'\n" << usage;
+          return 2;
+        }
+      else if (scene.empty())
+        scene = a;
+      else
+        {
+          std::cerr << "shatter: more than one scene file given ('" << scene
+                    << "', '" << a << "')\n";
+          return 2;
+        }
+    }
+
+  try
+    {
+      if (threads > 0)
+        dealii::MultithreadInfo::set_thread_limit(threads);
+      if (print)
+        {
+          if (scene.empty())
+            AllParameters::print(std::cout, nullptr);
+          else
+            {
+              const Parameters::InputFile input(scene, overrides);
+              AllParameters::print(std::cout, &input);
+            }
+          return 0;
+        }
+      if (scene.empty())
+        {
+          std::cerr << usage;
+          return 2;
+        }
+      const Parameters::InputFile input(scene, overrides);
+      const AllParameters         params = AllParameters::read(input);
+      Time::Simulator             simulator(params, options);
+      simulator.setup();
+      simulator.run();
+    }
+  catch (const ExcInput &e)
+    {
+      std::cerr << "shatter: " << message_of(e) << std::endl;
+      return 1;
+    }
+  catch (const ExcBlowUp &e)
+    {
+      std::cerr << "shatter: " << message_of(e) << std::endl;
+      return 3;
+    }
+  catch (const std::exception &e)
+    {
+      std::cerr << "shatter: internal error: " << message_of(e) << std::endl;
+      return 4;
+    }
+  return 0;
+}

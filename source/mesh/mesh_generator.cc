@@ -1,0 +1,331 @@
+#include <deal.II/base/function_parser.h>
+#include <deal.II/cgal/additional_data.h>
+#include <deal.II/grid/grid_generator.h>
+#include <deal.II/grid/grid_in.h>
+#include <deal.II/grid/grid_tools.h>
+#include <deal.II/grid/manifold_lib.h>
+
+#include <shatter/base/exceptions.h>
+#include <shatter/mesh/mesh_generator.h>
+
+#include <cmath>
+#include <fstream>
+
+namespace shatter
+{
+  namespace Mesh
+  {
+    void
+    MeshParameters::declare_parameters(ParameterHandler &prm)
+    {
+      prm.enter_subsection("Mesh");
+      prm.declare_entry(
+        "Shape",
+        "",
+        Patterns::Anything(),
+        "Shape of the body. box and plate: a rectangular block between "
+        "'Lower corner' and 'Upper corner' (plate: at least two layers of "
+        "cells through its thinnest side). cylinder: axis along z, centred "
+        "at the origin, 'Radius' and 'Length'. sphere: centred at the "
+        "origin, 'Radius'. gmsh: tetrahedra read from 'File name' (gmsh "
+        "2.2 format). implicit: the region where 'Function expression' is "
+        "negative, meshed by CGAL. Required, no default.");
+      prm.declare_entry("Element size",
+                        "0.001",
+                        Patterns::Double(0),
+                        "Target edge length of the tetrahedra [m]. Not used "
+                        "for gmsh meshes.");
+      prm.declare_entry("Lower corner",
+                        "0, 0, 0",
+                        Parameters::vector_pattern(),
+                        "box/plate: lower corner [m].");
+      prm.declare_entry("Upper corner",
+                        "0.01, 0.01, 0.01",
+                        Parameters::vector_pattern(),
+                        "box/plate: upper corner [m].");
+      prm.declare_entry("Subdivisions",
+                        "",
+                        Patterns::List(Patterns::Integer(1), 0, 3, ","),
+                        "box/plate: number of brick cells along x, y, z "
+                        "(each split into tetrahedra); empty: from 'Element "
+                        "size'.");
+      prm.declare_entry("Radius",
+                        "0.005",
+                        Patterns::Double(0),
+                        "cylinder/sphere radius [m].");
+      prm.declare_entry("Length",
+                        "0.02",
+                        Patterns::Double(0),
+                        "cylinder length along z [m].");
+      prm.declare_entry("File name",
+                        "",
+                        Patterns::FileName(),
+                        "gmsh: mesh file, relative to the parameter file.");
+      prm.declare_entry("Scale",
+                        "1",
+                        Patterns::Double(0),
+                        "gmsh: factor from file coordinates to metres (1e-3 "
+                        "for a file in millimetres).");
+      prm.declare_entry("Function expression",
+                        "",
+                        Patterns::Anything(),
+                        "implicit: function of x, y, z [m], negative inside "
+                        "the body (muparser syntax).");
+      prm.declare_entry("Function constants",
+                        "",
+                        Patterns::Anything(),
+                        "implicit: constants of the expression, \"a=1, b=2\".");
+      prm.declare_entry("Interior point",
+                        "0, 0, 0",
+                        Parameters::vector_pattern(),
+                        "implicit: a point inside the body [m].");
+      prm.declare_entry("Bounding radius",
+                        "1",
+                        Patterns::Double(0),
+                        "implicit: radius of a ball around 'Interior point' "
+                        "that contains the body [m].");
+      prm.leave_subsection();
+    }
+
+    void
+    MeshParameters::parse_parameters(ParameterHandler &           prm,
+                                     const Parameters::InputFile &input,
+                                     const std::string &          path)
+    {
+      prm.enter_subsection("Mesh");
+      const std::string mpath = path + "/Mesh";
+      shape = Parameters::get_required_selection(
+        prm, input, mpath, "Shape", "box|plate|cylinder|sphere|gmsh|implicit");
+      element_size = prm.get_double("Element size");
+      lower_corner = Parameters::parse_point(prm.get("Lower corner"),
+                                             mpath + "/Lower corner");
+      upper_corner = Parameters::parse_point(prm.get("Upper corner"),
+                                             mpath + "/Upper corner");
+      subdivisions.clear();
+      for (const auto &s :
+           Utilities::split_string_list(prm.get("Subdivisions"), ','))
+        subdivisions.push_back(Utilities::string_to_int(s));
+      radius    = prm.get_double("Radius");
+      length    = prm.get_double("Length");
+      file_name = prm.get("File name");
+      if (!file_name.empty())
+        file_name = Parameters::resolve_path(file_name, input.directory());
+      scale           = prm.get_double("Scale");
+      expression      = prm.get("Function expression");
+      constants       = prm.get("Function constants");
+      interior_point  = Parameters::parse_point(prm.get("Interior point"),
+                                               mpath + "/Interior point");
+      bounding_radius = prm.get_double("Bounding radius");
+      prm.leave_subsection();
+
+      if (element_size <= 0 && shape != "gmsh" &&
+          !(shape == "box" && subdivisions.size() == 3))
+        Parameters::throw_entry_error(input,
+                                      mpath,
+                                      "Element size",
+                                      "must be positive [m]");
+      if (shape == "box" || shape == "plate")
+        {
+          for (unsigned int d = 0; d < 3; ++d)
+            if (!(upper_corner[d] > lower_corner[d]))
+              Parameters::throw_entry_error(
+                input,
+                mpath,
+                "Upper corner",
+                "must exceed 'Lower corner' in every coordinate");
+          if (!subdivisions.empty() && subdivisions.size() != 3)
+            Parameters::throw_entry_error(input,
+                                          mpath,
+                                          "Subdivisions",
+                                          "give three integers or none");
+        }
+      if ((shape == "cylinder" || shape == "sphere") && !(radius > 0))
+        Parameters::throw_entry_error(input, mpath, "Radius", "must be > 0");
+      if (shape == "cylinder" && !(length > 0))
+        Parameters::throw_entry_error(input, mpath, "Length", "must be > 0");
+      if (shape == "gmsh")
+        {
+          if (file_name.empty())
+            Parameters::throw_entry_error(input,
+                                          mpath,
+                                          "File name",
+                                          "required for Shape = gmsh");
+          std::ifstream f(file_name);
+          if (!f)
+            Parameters::throw_entry_error(input,
+                                          mpath,
+                                          "File name",
+                                          "cannot open mesh file '" +
+                                            file_name + "'");
+        }
+      if (shape == "implicit" && expression.empty())
+        Parameters::throw_entry_error(input,
+                                      mpath,
+                                      "Function expression",
+                                      "required for Shape = implicit");
+    }
+
+    namespace
+    {
+      /** Number of cells of size about @p h along @p l. */
+      unsigned int
+      cells_along(const double l, const double h)
+      {
+        return std::max(1u, static_cast<unsigned int>(std::round(l / h)));
+      }
+
+      /** Convert a (possibly refined) hex mesh with manifolds to tets. */
+      void
+      to_simplices(Triangulation<3> &hex, Triangulation<3> &tria)
+      {
+        // Only coarse meshes can be converted: flatten the refined one,
+        // keeping its manifolds so that new face and cell centres lie on
+        // the curved boundary.
+        Triangulation<3> flat;
+        GridGenerator::flatten_triangulation(hex, flat);
+        for (const auto i : hex.get_manifold_ids())
+          if (i != numbers::flat_manifold_id)
+            flat.set_manifold(i, hex.get_manifold(i));
+        GridGenerator::convert_hypercube_to_simplex_mesh(flat, tria);
+      }
+    } // namespace
+
+    void
+    create_mesh(const MeshParameters &p,
+                Triangulation<3> &    tria,
+                const std::string &   where)
+    {
+      tria.clear();
+      const double h = p.element_size;
+      try
+        {
+          if (p.shape == "box" || p.shape == "plate")
+            {
+              std::vector<unsigned int> n(3);
+              const Tensor<1, 3>        size = p.upper_corner - p.lower_corner;
+              for (unsigned int d = 0; d < 3; ++d)
+                n[d] = p.subdivisions.size() == 3 ?
+                         p.subdivisions[d] :
+                         cells_along(size[d], h);
+              if (p.shape == "plate")
+                {
+                  unsigned int thin = 0;
+                  for (unsigned int d = 1; d < 3; ++d)
+                    if (size[d] < size[thin])
+                      thin = d;
+                  n[thin] = std::max(n[thin], 2u);
+                }
+              GridGenerator::subdivided_hyper_rectangle_with_simplices(
+                tria, n, p.lower_corner, p.upper_corner);
+              // deal.II 9.4 cannot colorize simplex boxes: set the ids
+              // 2d (lower) and 2d+1 (upper) from the face centres.
+              for (const auto &cell : tria.active_cell_iterators())
+                for (const auto f : cell->face_indices())
+                  if (cell->face(f)->at_boundary())
+                    {
+                      const Point<3> c = cell->face(f)->center();
+                      for (unsigned int d = 0; d < 3; ++d)
+                        {
+                          const double tol = 1e-8 * size[d];
+                          if (std::abs(c[d] - p.lower_corner[d]) < tol)
+                            cell->face(f)->set_boundary_id(2 * d);
+                          else if (std::abs(c[d] - p.upper_corner[d]) < tol)
+                            cell->face(f)->set_boundary_id(2 * d + 1);
+                        }
+                    }
+            }
+          else if (p.shape == "cylinder")
+            {
+              // deal.II's cylinder lies along x; 24 tets per hex give edges
+              // of about half the hex size, so aim the hexes at 1.5 h.
+              const double hex_size = 1.5 * h;
+              unsigned int refinements = 0;
+              while (p.radius / std::pow(2.0, refinements) > hex_size &&
+                     refinements < 6)
+                ++refinements;
+              const double   cell_length = p.radius / std::pow(2.0, refinements);
+              Triangulation<3> hex;
+              GridGenerator::subdivided_cylinder(
+                hex,
+                std::max(1u,
+                         static_cast<unsigned int>(std::round(
+                           p.length / cell_length / std::pow(2.0, refinements)))),
+                p.radius,
+                p.length / 2);
+              hex.refine_global(refinements);
+              to_simplices(hex, tria);
+              GridTools::rotate(Tensor<1, 3>({0., 1., 0.}), -M_PI / 2, tria);
+            }
+          else if (p.shape == "sphere")
+            {
+              const double hex_size = 1.5 * h;
+              unsigned int refinements = 0;
+              while (p.radius / std::pow(2.0, refinements) > hex_size &&
+                     refinements < 6)
+                ++refinements;
+              Triangulation<3> hex;
+              GridGenerator::hyper_ball(hex, Point<3>(), p.radius);
+              hex.refine_global(refinements);
+              to_simplices(hex, tria);
+            }
+          else if (p.shape == "gmsh")
+            {
+              GridIn<3> in(tria);
+              std::ifstream f(p.file_name);
+              AssertThrow(f, ExcInput("cannot open mesh file '" + p.file_name + "'"));
+              in.read_msh(f);
+              if (p.scale != 1.0)
+                GridTools::scale(p.scale, tria);
+            }
+          else if (p.shape == "implicit")
+            {
+              FunctionParser<3>             f(1);
+              std::map<std::string, double> constants;
+              for (const auto &c : Utilities::split_string_list(p.constants, ','))
+                {
+                  const auto kv = Utilities::split_string_list(c, '=');
+                  AssertThrow(kv.size() == 2,
+                              ExcInput(where + ": 'Function constants': expected "
+                                               "\"name=value\", got '" + c + "'"));
+                  constants[kv[0]] = Utilities::string_to_double(kv[1]);
+                }
+              f.initialize("x,y,z", p.expression, constants);
+              CGALWrappers::AdditionalData<3> data;
+              data.cell_size              = h;
+              data.facet_size             = h;
+              data.facet_distance         = 0.05 * h;
+              data.facet_angle            = 25;
+              data.cell_radius_edge_ratio = 2;
+              GridGenerator::implicit_function(tria,
+                                               f,
+                                               data,
+                                               p.interior_point,
+                                               p.bounding_radius);
+            }
+          else
+            throw ExcInput(where + ": unknown mesh shape '" + p.shape + "'");
+        }
+      catch (const ExcInput &)
+        {
+          throw;
+        }
+      catch (const std::exception &e)
+        {
+          throw ExcInput(where + ": could not create the " + p.shape +
+                         " mesh" +
+                         (p.shape == "gmsh" ? " from '" + p.file_name + "'" :
+                                              std::string()) +
+                         ": " + message_of(e));
+        }
+
+      AssertThrow(tria.n_active_cells() > 0,
+                  ExcInput(where + ": the " + p.shape + " mesh has no cells"));
+      for (const auto &cell : tria.active_cell_iterators())
+        AssertThrow(cell->reference_cell() == ReferenceCells::Tetrahedron,
+                    ExcInput(where + ": the mesh contains a cell that is not a "
+                                     "tetrahedron (cell " +
+                             std::to_string(cell->active_cell_index()) +
+                             "); shatter needs linear tetrahedra"));
+    }
+  } // namespace Mesh
+} // namespace shatter

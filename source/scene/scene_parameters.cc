@@ -1,0 +1,415 @@
+#include <deal.II/base/utilities.h>
+
+#include <shatter/base/exceptions.h>
+#include <shatter/scene/all_parameters.h>
+
+#include <cmath>
+#include <set>
+
+namespace shatter
+{
+  namespace Scene
+  {
+    namespace
+    {
+      std::string
+      join(const std::vector<std::string> &names)
+      {
+        std::string s;
+        for (const auto &n : names)
+          s += (s.empty() ? "" : ", ") + n;
+        return s;
+      }
+
+      Tensor<1, 3>
+      vec(const std::string &s, const std::string &what)
+      {
+        return Parameters::parse_point(s, what);
+      }
+    } // namespace
+
+    // ------------------------------------------------------------- bodies
+    void
+    BodyParameters::declare_parameters(ParameterHandler &prm)
+    {
+      prm.declare_entry("Material",
+                        "",
+                        Patterns::Anything(),
+                        "Name of the material of this body (one of "
+                        "Scene/Materials). Required.");
+      prm.declare_entry("Translation",
+                        "0, 0, 0",
+                        Parameters::vector_pattern(),
+                        "Translation applied to the mesh after rotation [m].");
+      prm.declare_entry("Rotation axis",
+                        "0, 0, 1",
+                        Parameters::vector_pattern(),
+                        "Axis of the rotation applied to the mesh, through "
+                        "the origin of the mesh coordinates.");
+      prm.declare_entry("Rotation angle",
+                        "0",
+                        Patterns::Double(),
+                        "Rotation angle about 'Rotation axis' [degrees].");
+      prm.declare_entry("Initial velocity",
+                        "0, 0, 0",
+                        Parameters::vector_pattern(),
+                        "Initial translational velocity [m/s].");
+      prm.declare_entry("Initial angular velocity",
+                        "0, 0, 0",
+                        Parameters::vector_pattern(),
+                        "Initial angular velocity about the body's centre "
+                        "of mass [rad/s].");
+      Mesh::MeshParameters::declare_parameters(prm);
+    }
+
+    void
+    BodyParameters::parse_parameters(ParameterHandler &           prm,
+                                     const Parameters::InputFile &input,
+                                     const std::string &          path)
+    {
+      material = prm.get("Material");
+      if (material.empty())
+        Parameters::throw_entry_error(input,
+                                      path,
+                                      "Material",
+                                      "required: the name of a material "
+                                      "listed in Scene/Materials");
+      translation = vec(prm.get("Translation"), path + "/Translation");
+      rotation_axis = vec(prm.get("Rotation axis"), path + "/Rotation axis");
+      rotation_angle = prm.get_double("Rotation angle") * M_PI / 180;
+      if (rotation_angle != 0 && rotation_axis.norm() == 0)
+        Parameters::throw_entry_error(input,
+                                      path,
+                                      "Rotation axis",
+                                      "must be a non-zero vector");
+      velocity = vec(prm.get("Initial velocity"), path + "/Initial velocity");
+      angular_velocity = vec(prm.get("Initial angular velocity"),
+                             path + "/Initial angular velocity");
+      mesh.parse_parameters(prm, input, path);
+    }
+
+    // ------------------------------------------------ boundary conditions
+    void
+    BoundaryConditionParameters::declare_parameters(ParameterHandler &prm)
+    {
+      prm.declare_entry("Body",
+                        "",
+                        Patterns::Anything(),
+                        "Name of the body whose nodes are constrained. "
+                        "Required.");
+      prm.declare_entry("Type",
+                        "",
+                        Patterns::Anything(),
+                        "fixed: v = 0. velocity: v = 'Velocity'. roller: the "
+                        "velocity component along 'Normal' is zero. "
+                        "Required.");
+      prm.declare_entry("Selector",
+                        "boundary id",
+                        Patterns::Selection("all|boundary id|box|plane"),
+                        "Which nodes: all nodes of the body; the nodes on "
+                        "faces with one of 'Boundary ids'; the nodes inside "
+                        "the box 'Box lower corner'..'Box upper corner'; the "
+                        "nodes within 'Tolerance' of the plane through "
+                        "'Plane point' with normal 'Normal'. Coordinates are "
+                        "placed coordinates at t = 0.");
+      prm.declare_entry("Boundary ids",
+                        "",
+                        Patterns::List(Patterns::Integer(0), 0, 255, ","),
+                        "Boundary ids for Selector = boundary id (see "
+                        "Mesh/Shape for the ids of each shape).");
+      prm.declare_entry("Box lower corner",
+                        "0, 0, 0",
+                        Parameters::vector_pattern(),
+                        "Selector = box: lower corner [m].");
+      prm.declare_entry("Box upper corner",
+                        "0, 0, 0",
+                        Parameters::vector_pattern(),
+                        "Selector = box: upper corner [m].");
+      prm.declare_entry("Plane point",
+                        "0, 0, 0",
+                        Parameters::vector_pattern(),
+                        "Selector = plane: a point of the plane [m].");
+      prm.declare_entry("Normal",
+                        "0, 0, 1",
+                        Parameters::vector_pattern(),
+                        "Plane normal (Selector = plane) and the constrained "
+                        "direction (Type = roller).");
+      prm.declare_entry("Tolerance",
+                        "1e-9",
+                        Patterns::Double(0),
+                        "Selector = plane: distance from the plane within "
+                        "which nodes are selected [m].");
+      prm.declare_entry("Velocity",
+                        "0; 0; 0",
+                        Patterns::Anything(),
+                        "Type = velocity: three expressions separated by ';' "
+                        "for vx, vy, vz [m/s], functions of the reference "
+                        "position x, y, z [m] and time t [s].");
+    }
+
+    void
+    BoundaryConditionParameters::parse_parameters(
+      ParameterHandler &           prm,
+      const Parameters::InputFile &input,
+      const std::string &          path)
+    {
+      body = prm.get("Body");
+      if (body.empty())
+        Parameters::throw_entry_error(input,
+                                      path,
+                                      "Body",
+                                      "required: a name from Scene/Bodies");
+      const std::string t = Parameters::get_required_selection(
+        prm, input, path, "Type", "fixed|velocity|roller");
+      type = t == "fixed"    ? Type::fixed :
+             t == "velocity" ? Type::velocity :
+                               Type::roller;
+      const std::string s = prm.get("Selector");
+      selector            = s == "all"         ? Selector::all :
+                            s == "boundary id" ? Selector::boundary_id :
+                            s == "box"         ? Selector::box :
+                                                 Selector::plane;
+      boundary_ids.clear();
+      for (const auto &id :
+           Utilities::split_string_list(prm.get("Boundary ids"), ','))
+        boundary_ids.push_back(Utilities::string_to_int(id));
+      if (selector == Selector::boundary_id && boundary_ids.empty())
+        Parameters::throw_entry_error(input,
+                                      path,
+                                      "Boundary ids",
+                                      "required for Selector = boundary id");
+      box_lower = Parameters::parse_point(prm.get("Box lower corner"), path);
+      box_upper = Parameters::parse_point(prm.get("Box upper corner"), path);
+      plane_point = Parameters::parse_point(prm.get("Plane point"), path);
+      normal      = vec(prm.get("Normal"), path + "/Normal");
+      if (normal.norm() == 0)
+        Parameters::throw_entry_error(input,
+                                      path,
+                                      "Normal",
+                                      "must be a non-zero vector");
+      normal /= normal.norm();
+      tolerance = prm.get_double("Tolerance");
+      velocity  = prm.get("Velocity");
+      if (Utilities::split_string_list(velocity, ';').size() != 3)
+        Parameters::throw_entry_error(input,
+                                      path,
+                                      "Velocity",
+                                      "expected three expressions "
+                                      "\"vx; vy; vz\"");
+    }
+
+    // ------------------------------------------------------------ scene
+    void
+    SceneParameters::declare_lists(ParameterHandler &prm)
+    {
+      prm.enter_subsection("Scene");
+      prm.declare_entry("Bodies",
+                        "",
+                        Patterns::List(Patterns::Anything()),
+                        "Names of the bodies; each has a subsection "
+                        "'Body NAME'. At least one.");
+      prm.declare_entry("Materials",
+                        "",
+                        Patterns::List(Patterns::Anything()),
+                        "Names of the materials; each has a subsection "
+                        "'Material NAME'.");
+      prm.declare_entry("Boundary conditions",
+                        "",
+                        Patterns::List(Patterns::Anything()),
+                        "Names of the boundary conditions; each has a "
+                        "subsection 'Boundary condition NAME'. Empty: none.");
+      prm.leave_subsection();
+    }
+
+    SceneNames
+    SceneParameters::parse_lists(ParameterHandler &prm)
+    {
+      SceneNames n;
+      prm.enter_subsection("Scene");
+      n.bodies              = Parameters::parse_names(prm.get("Bodies"));
+      n.materials           = Parameters::parse_names(prm.get("Materials"));
+      n.boundary_conditions =
+        Parameters::parse_names(prm.get("Boundary conditions"));
+      prm.leave_subsection();
+      return n;
+    }
+
+    void
+    SceneParameters::declare_parameters(ParameterHandler &prm,
+                                        const SceneNames &names)
+    {
+      declare_lists(prm);
+      prm.enter_subsection("Scene");
+      prm.declare_entry("Gravity",
+                        "0, 0, 0",
+                        Parameters::vector_pattern(),
+                        "Gravitational acceleration [m/s^2], e.g. 0, 0, -9.81.");
+      prm.leave_subsection();
+      for (const auto &b : names.bodies)
+        {
+          prm.enter_subsection("Body " + b);
+          BodyParameters::declare_parameters(prm);
+          prm.leave_subsection();
+        }
+      for (const auto &m : names.materials)
+        {
+          prm.enter_subsection("Material " + m);
+          Material::MaterialParameters::declare_parameters(prm);
+          prm.leave_subsection();
+        }
+      for (const auto &c : names.boundary_conditions)
+        {
+          prm.enter_subsection("Boundary condition " + c);
+          BoundaryConditionParameters::declare_parameters(prm);
+          prm.leave_subsection();
+        }
+    }
+
+    void
+    SceneParameters::parse_parameters(ParameterHandler &           prm,
+                                      const Parameters::InputFile &input)
+    {
+      names = parse_lists(prm);
+      auto check_unique = [&](const std::vector<std::string> &list,
+                              const std::string &             entry) {
+        std::set<std::string> seen;
+        for (const auto &n : list)
+          if (!seen.insert(n).second)
+            Parameters::throw_entry_error(input,
+                                          "Scene",
+                                          entry,
+                                          "the name '" + n +
+                                            "' appears twice");
+      };
+      check_unique(names.bodies, "Bodies");
+      check_unique(names.materials, "Materials");
+      check_unique(names.boundary_conditions, "Boundary conditions");
+      if (names.bodies.empty())
+        Parameters::throw_entry_error(input,
+                                      "Scene",
+                                      "Bodies",
+                                      "a scene needs at least one body");
+      if (names.materials.empty())
+        Parameters::throw_entry_error(input,
+                                      "Scene",
+                                      "Materials",
+                                      "a scene needs at least one material");
+
+      prm.enter_subsection("Scene");
+      gravity = vec(prm.get("Gravity"), "Scene/Gravity");
+      prm.leave_subsection();
+
+      materials.clear();
+      for (const auto &m : names.materials)
+        {
+          const std::string path = "Material " + m;
+          prm.enter_subsection(path);
+          Material::MaterialParameters mp;
+          mp.name = m;
+          mp.parse_parameters(prm, input, path);
+          materials.push_back(mp);
+          prm.leave_subsection();
+        }
+      bodies.clear();
+      for (const auto &b : names.bodies)
+        {
+          const std::string path = "Body " + b;
+          prm.enter_subsection(path);
+          BodyParameters bp;
+          bp.name = b;
+          bp.parse_parameters(prm, input, path);
+          prm.leave_subsection();
+          if (std::find(names.materials.begin(),
+                        names.materials.end(),
+                        bp.material) == names.materials.end())
+            Parameters::throw_entry_error(
+              input,
+              path,
+              "Material",
+              "unknown material '" + bp.material + "'; accepted: " +
+                join(names.materials));
+          bodies.push_back(bp);
+        }
+      boundary_conditions.clear();
+      for (const auto &c : names.boundary_conditions)
+        {
+          const std::string path = "Boundary condition " + c;
+          prm.enter_subsection(path);
+          BoundaryConditionParameters bc;
+          bc.name = c;
+          bc.parse_parameters(prm, input, path);
+          prm.leave_subsection();
+          if (std::find(names.bodies.begin(), names.bodies.end(), bc.body) ==
+              names.bodies.end())
+            Parameters::throw_entry_error(
+              input,
+              path,
+              "Body",
+              "unknown body '" + bc.body + "'; accepted: " +
+                join(names.bodies));
+          boundary_conditions.push_back(bc);
+        }
+    }
+
+    unsigned int
+    SceneParameters::material_index(const std::string &name) const
+    {
+      for (unsigned int i = 0; i < materials.size(); ++i)
+        if (materials[i].name == name)
+          return i;
+      throw ExcInput("unknown material '" + name + "'");
+    }
+  } // namespace Scene
+
+  // ------------------------------------------------------------- all
+  void
+  AllParameters::declare_parameters(ParameterHandler &       prm,
+                                    const Scene::SceneNames &names)
+  {
+    Time::SimulationParameters::declare_parameters(prm);
+    Output::OutputParameters::declare_parameters(prm);
+    Scene::SceneParameters::declare_parameters(prm, names);
+  }
+
+  AllParameters
+  AllParameters::read(const Parameters::InputFile &input)
+  {
+    Scene::SceneNames names;
+    {
+      ParameterHandler lists;
+      Scene::SceneParameters::declare_lists(lists);
+      input.parse(lists, true);
+      names = Scene::SceneParameters::parse_lists(lists);
+    }
+    ParameterHandler prm;
+    declare_parameters(prm, names);
+    input.parse(prm, false);
+
+    AllParameters p;
+    p.file_name = input.name();
+    p.simulation.parse_parameters(prm, input);
+    p.output.parse_parameters(prm, input);
+    p.scene.parse_parameters(prm, input);
+    return p;
+  }
+
+  void
+  AllParameters::print(std::ostream &out, const Parameters::InputFile *input)
+  {
+    Scene::SceneNames names;
+    if (input)
+      {
+        ParameterHandler lists;
+        Scene::SceneParameters::declare_lists(lists);
+        input->parse(lists, true);
+        names = Scene::SceneParameters::parse_lists(lists);
+      }
+    else
+      names = {{"NAME"}, {"NAME"}, {"NAME"}};
+    ParameterHandler prm;
+    declare_parameters(prm, names);
+    if (input)
+      input->parse(prm, true);
+    prm.print_parameters(out, ParameterHandler::PRM);
+  }
+} // namespace shatter

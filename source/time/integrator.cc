@@ -1,0 +1,126 @@
+#include <shatter/base/parallel.h>
+#include <shatter/time/integrator.h>
+
+namespace shatter
+{
+  namespace Time
+  {
+    Integrator::Integrator(State::State &            state,
+                           const State::Setup &      setup,
+                           std::vector<ElementRange> ranges,
+                           const Tensor<1, 3> &      gravity)
+      : state(state)
+      , setup(setup)
+      , ranges(std::move(ranges))
+      , gravity(gravity)
+    {}
+
+    ElementResult
+    Integrator::element_pass(const double dt)
+    {
+      ElementResult result;
+      const double *x = state.nodes.x.data();
+      const double *v = state.nodes.v.data();
+      for (const auto &r : ranges)
+        result.merge(Parallel::chunked_reduce(
+          r.begin,
+          r.end,
+          [&](const unsigned int b, const unsigned int e, ElementResult &p) {
+            r.kernel(b, e, dt, x, v, state.elements, p);
+          },
+          element_partials));
+      return result;
+    }
+
+    NodeResult
+    Integrator::node_pass(const double dt_old,
+                          const double dt_new,
+                          const double t_half)
+    {
+      State::Nodes &      nodes       = state.nodes;
+      const auto &        constraints = state.constraints;
+      const double *      force       = state.elements.force.data();
+      const double        dt_avg      = 0.5 * (dt_old + dt_new);
+      // Weight of v_{n+1/2} in the synchronous velocity v_n.
+      const double w = dt_avg > 0 ? 0.5 * dt_old / dt_avg : 0;
+      const double g[3] = {gravity[0], gravity[1], gravity[2]};
+      // The velocity functions keep their time: set it once, outside the
+      // threaded loop.
+      for (const auto &fn : setup.velocity_functions)
+        fn->set_time(t_half);
+
+      return Parallel::chunked_reduce(
+        0u,
+        nodes.n,
+        [&](const unsigned int b, const unsigned int e, NodeResult &r) {
+          for (unsigned int i = b; i < e; ++i)
+            {
+              const double m = nodes.mass[i];
+              double       f[3] = {m * g[0], m * g[1], m * g[2]};
+              for (unsigned int s = nodes.slot_offset[i];
+                   s < nodes.slot_offset[i + 1];
+                   ++s)
+                {
+                  const double *fe = force + 3 * nodes.slots[s];
+                  f[0] -= fe[0];
+                  f[1] -= fe[1];
+                  f[2] -= fe[2];
+                }
+              double *     v = &nodes.v[3 * i];
+              const double v_old[3] = {v[0], v[1], v[2]};
+              double       v_new[3];
+              for (unsigned int d = 0; d < 3; ++d)
+                v_new[d] = v_old[d] + dt_avg * f[d] / m;
+
+              const int c = nodes.constraint[i];
+              double    v_free[3] = {v_new[0], v_new[1], v_new[2]};
+              if (c >= 0)
+                {
+                  const auto &k = constraints[c];
+                  if (k.type == State::Constraint::Type::fixed)
+                    v_new[0] = v_new[1] = v_new[2] = 0;
+                  else if (k.type == State::Constraint::Type::roller)
+                    {
+                      const double vn = v_new[0] * k.normal[0] +
+                                        v_new[1] * k.normal[1] +
+                                        v_new[2] * k.normal[2];
+                      for (unsigned int d = 0; d < 3; ++d)
+                        v_new[d] -= vn * k.normal[d];
+                    }
+                  else
+                    {
+                      const Point<3> x0(nodes.x0[3 * i],
+                                        nodes.x0[3 * i + 1],
+                                        nodes.x0[3 * i + 2]);
+                      const auto &fn = *setup.velocity_functions[k.function];
+                      for (unsigned int d = 0; d < 3; ++d)
+                        v_new[d] = fn.value(x0, d);
+                    }
+                }
+
+              double vn[3];
+              for (unsigned int d = 0; d < 3; ++d)
+                vn[d] = v_old[d] + w * (v_new[d] - v_old[d]);
+              if (c >= 0)
+                // Reaction R = m (v_new - v_free) / dt_avg acting over dt_avg
+                // on a node moving at the mean velocity of the kick.
+                for (unsigned int d = 0; d < 3; ++d)
+                  r.constraint_work +=
+                    0.5 * m * (v_new[d] - v_free[d]) * (v_old[d] + v_new[d]);
+
+              double *x = &nodes.x[3 * i];
+              for (unsigned int d = 0; d < 3; ++d)
+                {
+                  r.kinetic += 0.5 * m * vn[d] * vn[d];
+                  r.gravitational -= m * g[d] * (x[d] - nodes.x0[3 * i + d]);
+                  r.momentum[d] += m * vn[d];
+                  v[d] = v_new[d];
+                  x[d] += dt_new * v_new[d];
+                }
+              r.mass += m;
+            }
+        },
+        node_partials);
+    }
+  } // namespace Time
+} // namespace shatter

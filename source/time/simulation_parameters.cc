@@ -1,0 +1,73 @@
+#include <shatter/time/simulation_parameters.h>
+
+namespace shatter
+{
+  namespace Time
+  {
+    void
+    SimulationParameters::declare_parameters(ParameterHandler &prm)
+    {
+      prm.enter_subsection("Simulation");
+      prm.declare_entry("End time",
+                        "",
+                        Patterns::Anything(),
+                        "Simulated end time [s], > 0. Required.");
+      prm.declare_entry("Time step safety factor",
+                        "0.9",
+                        Patterns::Double(),
+                        "Factor on the stable (critical) time step, "
+                        "0 < factor <= 1 for a stable run (LS-DYNA TSSFAC).");
+      prm.declare_entry("Maximum time step",
+                        "0",
+                        Patterns::Double(0),
+                        "Upper bound on the time step [s]; 0: none.");
+      prm.declare_entry("Maximum number of steps",
+                        "0",
+                        Patterns::Integer(0),
+                        "Stop after this many steps; 0: no limit.");
+      prm.declare_entry("Output directory",
+                        "output",
+                        Patterns::FileName(),
+                        "Directory for frames, history, probes and summary.");
+      prm.declare_entry("Maximum energy error",
+                        "0.5",
+                        Patterns::Double(0),
+                        "Stop with a diagnostic when the relative energy "
+                        "error (see doc/user-guide.md) exceeds this [-].");
+      prm.leave_subsection();
+    }
+
+    void
+    SimulationParameters::parse_parameters(ParameterHandler &           prm,
+                                           const Parameters::InputFile &input)
+    {
+      prm.enter_subsection("Simulation");
+      const std::string e = prm.get("End time");
+      try
+        {
+          end_time = e.empty() ? -1 : Utilities::string_to_double(e);
+        }
+      catch (...)
+        {
+          end_time = -1;
+        }
+      if (!(end_time > 0))
+        Parameters::throw_entry_error(input,
+                                      "Simulation",
+                                      "End time",
+                                      "required; accepted: a time > 0 [s]");
+      time_step_factor = prm.get_double("Time step safety factor");
+      if (!(time_step_factor > 0))
+        Parameters::throw_entry_error(input,
+                                      "Simulation",
+                                      "Time step safety factor",
+                                      "must be > 0 (accepted: 0 < factor <= "
+                                      "1; above 1 the run is unstable)");
+      maximum_time_step    = prm.get_double("Maximum time step");
+      maximum_steps        = prm.get_integer("Maximum number of steps");
+      output_directory     = prm.get("Output directory");
+      maximum_energy_error = prm.get_double("Maximum energy error");
+      prm.leave_subsection();
+    }
+  } // namespace Time
+} // namespace shatter

@@ -1,0 +1,383 @@
+#include <deal.II/base/multithread_info.h>
+#include <deal.II/base/utilities.h>
+
+#include <shatter/base/exceptions.h>
+#include <shatter/time/simulator.h>
+
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+namespace shatter
+{
+  namespace Time
+  {
+    namespace
+    {
+      std::string
+      fmt(const double x, const int precision = 4)
+      {
+        std::ostringstream s;
+        s << std::setprecision(precision) << x;
+        return s.str();
+      }
+
+      double
+      now()
+      {
+        return std::chrono::duration<double>(
+                 std::chrono::steady_clock::now().time_since_epoch())
+          .count();
+      }
+    } // namespace
+
+    Simulator::Simulator(const AllParameters &params, const RunOptions &options)
+      : params(params)
+      , options(options)
+      , pcout(std::cout, options.verbose)
+      , timer(pcout, TimerOutput::never, TimerOutput::wall_times)
+    {}
+
+    Simulator::~Simulator() = default;
+
+    void
+    Simulator::log(const std::string &line)
+    {
+      pcout << line << std::endl;
+      if (writer_)
+        writer_->log(line);
+    }
+
+    std::string
+    Simulator::describe_element(const unsigned int e) const
+    {
+      const auto &el   = state_.elements;
+      const auto &body = setup_.bodies[el.body[e]];
+      double      c[3] = {0, 0, 0};
+      for (const auto n : el.nodes[e])
+        for (unsigned int d = 0; d < 3; ++d)
+          c[d] += 0.25 * state_.nodes.x[3 * n + d];
+      return "element " + std::to_string(e) + " (body " + body.name +
+             ", cell " + std::to_string(e - body.element_begin) + ", at " +
+             fmt(c[0]) + ", " + fmt(c[1]) + ", " + fmt(c[2]) + " m)";
+    }
+
+    void
+    Simulator::setup()
+    {
+      TimerOutput::Scope scope(timer, "setup");
+      State::build(params.scene, params.file_name, state_, setup_);
+      writer_ = std::make_unique<Output::Writer>(params.output,
+                                                 params.simulation.output_directory,
+                                                 options.overwrite,
+                                                 setup_,
+                                                 state_);
+      integrator = std::make_unique<Integrator>(
+        state_,
+        setup_,
+        make_element_ranges(setup_, params.scene.materials),
+        params.scene.gravity);
+
+      log("shatter: scene " + params.file_name + ", " +
+          std::to_string(MultithreadInfo::n_threads()) + " thread(s)");
+      const auto &q = setup_.quality;
+      log("mesh: " + std::to_string(q.cells) + " tetrahedra, " +
+          std::to_string(q.vertices) + " vertices, edges " + fmt(q.min_edge) +
+          " .. " + fmt(q.max_edge) + " m, min dihedral angle " +
+          fmt(q.min_dihedral_angle) + " deg at " +
+          describe_element(q.min_dihedral_element));
+      for (const auto &r : integrator->element_ranges())
+        log("active: " + r.description + ", elements " +
+            std::to_string(r.begin) + ".." + std::to_string(r.end));
+      log("active: leapfrog time integration, time step factor " +
+          fmt(params.simulation.time_step_factor));
+      if (params.scene.gravity.norm() > 0)
+        log("active: gravity");
+      if (!state_.constraints.empty())
+        log("active: " + std::to_string(state_.constraints.size()) +
+            " kinematic boundary condition(s)");
+      log("inactive: plasticity, EOS, damage, contact, particles (not in this "
+          "scene)");
+
+      // First element pass at t = 0 (dt = 0): forces of the initial stress
+      // and the first stable time step.
+      const ElementResult r = integrator->element_pass(0);
+      check_element_result(r);
+      dt_critical = r.dt_min;
+      dt_element  = r.dt_element;
+      log("stable time step " + fmt(dt_critical) + " s limited by " +
+          describe_element(dt_element));
+      writer_->write_frame(state_, 0, 0);
+      next_frame = params.output.frame_interval;
+    }
+
+    void
+    Simulator::check_element_result(const ElementResult &r)
+    {
+      const bool nan_work = !std::isfinite(r.internal_work);
+      if (r.bad_element == numbers::invalid_unsigned_int && !nan_work &&
+          std::isfinite(r.dt_min))
+        return;
+      std::ostringstream m;
+      m << "the solution blew up at t = " << t << " s (step " << n_step
+        << "): ";
+      if (r.bad_element != numbers::invalid_unsigned_int)
+        m << describe_element(r.bad_element)
+          << (std::isfinite(r.bad_jacobian) ?
+                " inverted (volume ratio J = " + fmt(r.bad_jacobian) + ")" :
+                " has a non-finite volume ratio (NaN/Inf)");
+      else
+        m << "non-finite internal energy or time step (NaN/Inf)";
+      m << ". The last good frame is " << writer_->n_frames() - 1 << " (t = "
+        << writer_->last_frame_time() << " s) in "
+        << writer_->directory()
+        << ". Look at 'Simulation/Time step safety factor' (now "
+        << params.simulation.time_step_factor
+        << (params.simulation.time_step_factor > 1 ? ", above 1: unstable" :
+                                                      "")
+        << ") and at the mesh quality.";
+      writer_->log("error: " + m.str());
+      Output::write_atomically(writer_->directory() + "/diagnostic.txt",
+                               m.str() + "\n");
+      throw ExcBlowUp(m.str());
+    }
+
+    void
+    Simulator::record_energy(const NodeResult &n, const bool final_half_kick)
+    {
+      // The constraint work of the kick at t_n spans [t_n - dt/2, t_n +
+      // dt/2]; it is booked after the energies of t_n (so that an impulsive
+      // constraint at t = 0 shows at t_1, where its effect is), except for
+      // the final half kick, which ends at t_n.
+      if (final_half_kick)
+        external += n.constraint_work;
+      energy_.time          = t;
+      energy_.step          = n_step;
+      energy_.kinetic       = n.kinetic;
+      energy_.internal      = internal;
+      energy_.gravitational = n.gravitational;
+      energy_.external_work = external;
+      energy_.mass          = n.mass;
+      for (unsigned int d = 0; d < 3; ++d)
+        energy_.momentum[d] = n.momentum[d];
+      if (!have_initial)
+        {
+          energy_.initial_total = energy_.total();
+          have_initial          = true;
+        }
+      energy_.scale =
+        std::max(energy_.scale, std::abs(energy_.kinetic) + std::abs(energy_.internal));
+      const double err = energy_.error();
+      if (!std::isfinite(err) || !std::isfinite(n.kinetic))
+        check_element_result(ElementResult{0, 0, std::nan(""), 0, 0});
+      max_energy_error = std::max(max_energy_error, std::abs(err));
+      if (!final_half_kick)
+        external += n.constraint_work;
+      if (std::abs(err) > params.simulation.maximum_energy_error)
+        {
+          std::ostringstream m;
+          m << "the relative energy error " << err << " at t = " << t
+            << " s (step " << n_step << ") exceeds 'Simulation/Maximum energy "
+            << "error' = " << params.simulation.maximum_energy_error
+            << "; the run is unstable or badly resolved. The last good frame "
+            << "is " << writer_->n_frames() - 1 << " (t = "
+            << writer_->last_frame_time() << " s). Look at 'Simulation/Time "
+            << "step safety factor' (now " << params.simulation.time_step_factor
+            << (params.simulation.time_step_factor > 1 ? ", above 1: unstable" :
+                                                          "")
+            << "); the time step was limited by " << describe_element(dt_element)
+            << ".";
+          writer_->log("error: " + m.str());
+          Output::write_atomically(writer_->directory() + "/diagnostic.txt",
+                                   m.str() + "\n");
+          throw ExcBlowUp(m.str());
+        }
+    }
+
+    void
+    Simulator::step()
+    {
+      const auto & sim    = params.simulation;
+      double       dt_new = sim.time_step_factor * dt_critical;
+      if (sim.maximum_time_step > 0)
+        dt_new = std::min(dt_new, sim.maximum_time_step);
+      if (t + dt_new > sim.end_time)
+        dt_new = std::max(sim.end_time - t, 1e-3 * dt_new);
+      energy_.dt = dt_new;
+
+      NodeResult n;
+      {
+        const double start = now();
+        n                  = integrator->node_pass(dt_old, dt_new, t + 0.5 * dt_new);
+        wall_nodes += now() - start;
+      }
+      record_energy(n, false);
+      if (n_step % params.output.history_interval == 0)
+        {
+          writer_->write_history(energy_);
+          writer_->write_probes(state_, t, n_step);
+        }
+
+      t += dt_new;
+      ++n_step;
+      dt_old      = dt_new;
+      dt_min_seen = std::min(dt_min_seen, dt_new);
+      dt_max_seen = std::max(dt_max_seen, dt_new);
+
+      {
+        const double        start = now();
+        const ElementResult r     = integrator->element_pass(dt_new);
+        wall_elements += now() - start;
+        check_element_result(r);
+        internal += r.internal_work;
+        dt_critical = r.dt_min;
+        dt_element  = r.dt_element;
+      }
+    }
+
+    void
+    Simulator::run()
+    {
+      const auto & sim        = params.simulation;
+      const double wall_start = now();
+      double       last_print = wall_start;
+      {
+        TimerOutput::Scope scope(timer, "time steps");
+        while (t < sim.end_time * (1 - 1e-12) &&
+               (sim.maximum_steps == 0 || n_step < sim.maximum_steps))
+          {
+            step();
+            if (params.output.frame_interval > 0 && t >= next_frame)
+              {
+                TimerOutput::Scope out(timer, "output");
+                writer_->write_frame(state_, t, n_step);
+                while (next_frame <= t)
+                  next_frame += params.output.frame_interval;
+              }
+            const double w = now();
+            if (w - last_print > params.output.progress_interval)
+              {
+                last_print        = w;
+                const double rate = t / (w - wall_start);
+                std::ostringstream s;
+                s << "step " << n_step << "  t = " << std::setprecision(4) << t
+                  << " s  dt = " << energy_.dt << " s  energy error "
+                  << std::setprecision(2) << energy_.error() << "  ETA "
+                  << std::setprecision(3) << (sim.end_time - t) / rate << " s";
+                log(s.str());
+              }
+          }
+      }
+      const double wall_loop = now() - wall_start;
+
+      // Synchronous velocities and the final energies at t_end.
+      const NodeResult n = integrator->node_pass(dt_old, 0, t);
+      energy_.dt         = 0;
+      record_energy(n, true);
+      writer_->write_history(energy_);
+      writer_->write_probes(state_, t, n_step);
+      if (writer_->last_frame_time() < t)
+        writer_->write_frame(state_, t, n_step);
+
+      log("done: " + std::to_string(n_step) + " steps to t = " + fmt(t) +
+          " s in " + fmt(wall_loop) + " s wall, " +
+          fmt(double(state_.elements.n) * n_step / std::max(wall_loop, 1e-9)) +
+          " element-cycles/s, energy error " + fmt(energy_.error(), 3) +
+          " (max " + fmt(max_energy_error, 3) + ")");
+      write_summary(wall_loop);
+      if (options.verbose)
+        timer.print_summary();
+    }
+
+    void
+    Simulator::write_summary(const double wall_loop)
+    {
+      const auto &       nodes = state_.nodes;
+      const auto &       el    = state_.elements;
+      std::ostringstream j;
+      j << std::setprecision(10);
+      j << "{\n";
+      j << "  \"scene\": \"" << params.file_name << "\",\n";
+      j << "  \"threads\": " << MultithreadInfo::n_threads() << ",\n";
+      j << "  \"steps\": " << n_step << ",\n";
+      j << "  \"end_time\": " << t << ",\n";
+      j << "  \"wall_seconds\": " << wall_loop << ",\n";
+      j << "  \"cells\": " << el.n << ",\n";
+      j << "  \"vertices\": " << nodes.n << ",\n";
+      j << "  \"element_cycles_per_second\": "
+        << double(el.n) * n_step / std::max(wall_loop, 1e-9) << ",\n";
+      j << "  \"element_pass_seconds\": " << wall_elements << ",\n";
+      j << "  \"node_pass_seconds\": " << wall_nodes << ",\n";
+      j << "  \"time_step\": {\"min\": " << dt_min_seen
+        << ", \"max\": " << dt_max_seen << "},\n";
+      j << "  \"mesh\": {\"min_edge\": " << setup_.quality.min_edge
+        << ", \"max_edge\": " << setup_.quality.max_edge
+        << ", \"min_dihedral_angle\": " << setup_.quality.min_dihedral_angle
+        << "},\n";
+      j << "  \"energy\": {\"kinetic\": " << energy_.kinetic
+        << ", \"internal\": " << energy_.internal
+        << ", \"gravitational\": " << energy_.gravitational
+        << ", \"external_work\": " << energy_.external_work
+        << ", \"total\": " << energy_.total()
+        << ", \"initial_total\": " << energy_.initial_total
+        << ", \"relative_error\": " << energy_.error()
+        << ", \"max_relative_error\": " << max_energy_error << "},\n";
+      double m0 = 0;
+      for (const auto m : nodes.mass)
+        m0 += m;
+      j << "  \"mass\": {\"initial\": " << m0 << ", \"final\": " << energy_.mass
+        << "},\n";
+      j << "  \"frames\": " << writer_->n_frames() << ",\n";
+      j << "  \"bodies\": [\n";
+      for (unsigned int b = 0; b < setup_.bodies.size(); ++b)
+        {
+          const auto &body = setup_.bodies[b];
+          double      lo[3], hi[3];
+          for (unsigned int d = 0; d < 3; ++d)
+            {
+              lo[d] = std::numeric_limits<double>::max();
+              hi[d] = -lo[d];
+            }
+          double vmax = 0;
+          for (unsigned int i = body.node_begin; i < body.node_end; ++i)
+            {
+              double v2 = 0;
+              for (unsigned int d = 0; d < 3; ++d)
+                {
+                  lo[d] = std::min(lo[d], nodes.x[3 * i + d]);
+                  hi[d] = std::max(hi[d], nodes.x[3 * i + d]);
+                  v2 += nodes.v[3 * i + d] * nodes.v[3 * i + d];
+                }
+              vmax = std::max(vmax, std::sqrt(v2));
+            }
+          double vm = 0, pmax = -std::numeric_limits<double>::max(),
+                 pmin = -pmax;
+          for (unsigned int e = body.element_begin; e < body.element_end; ++e)
+            {
+              vm   = std::max(vm, Output::von_mises(&el.stress[6 * e]));
+              pmax = std::max(pmax, Output::pressure(&el.stress[6 * e]));
+              pmin = std::min(pmin, Output::pressure(&el.stress[6 * e]));
+            }
+          j << "    {\"name\": \"" << body.name << "\", \"bounding_box\": {"
+            << "\"min\": [" << lo[0] << ", " << lo[1] << ", " << lo[2]
+            << "], \"max\": [" << hi[0] << ", " << hi[1] << ", " << hi[2]
+            << "]}, \"max\": {\"speed\": " << vmax << ", \"von_mises\": " << vm
+            << ", \"pressure\": " << pmax << "}, \"min\": {\"pressure\": "
+            << pmin << "}}" << (b + 1 < setup_.bodies.size() ? "," : "")
+            << "\n";
+        }
+      j << "  ],\n";
+      j << "  \"timers\": {";
+      const auto sections = timer.get_summary_data(TimerOutput::total_wall_time);
+      bool       first    = true;
+      for (const auto &[name, seconds] : sections)
+        {
+          j << (first ? "" : ", ") << "\"" << name << "\": " << seconds;
+          first = false;
+        }
+      j << "}\n}\n";
+      Output::write_atomically(writer_->directory() + "/summary.json", j.str());
+    }
+  } // namespace Time
+} // namespace shatter

@@ -1,0 +1,6 @@
+# deal.II-style tests: NAME.cc (or NAME.prm run by TEST_TARGET) + NAME.output,
+# compared by numdiff.  Each test asserts its own tolerance with AssertThrow.
+set(TEST_LIBRARIES shatter)
+set(TEST_TARGET shatter_exe)
+include_directories(${CMAKE_CURRENT_SOURCE_DIR})
+add_subdirectory(core)
