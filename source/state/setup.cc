@@ -1,3 +1,4 @@
+#include <deal.II/base/bounding_box.h>
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/fe/fe_simplex_p.h>
 #include <deal.II/fe/fe_values.h>
@@ -16,6 +17,96 @@ namespace shatter
   {
     namespace
     {
+      /** Interleave the bits of the position in @p box (21 bits a axis). */
+      std::uint64_t
+      morton_key(const Point<3> &p, const BoundingBox<3> &box)
+      {
+        std::uint64_t key = 0;
+        std::uint64_t q[3];
+        for (unsigned int d = 0; d < 3; ++d)
+          {
+            const double l = box.upper_bound(d) - box.lower_bound(d);
+            const double u = l > 0 ? (p[d] - box.lower_bound(d)) / l : 0;
+            q[d]           = static_cast<std::uint64_t>(
+              std::clamp(u, 0.0, 1.0) * ((1u << 21) - 1));
+          }
+        for (unsigned int b = 0; b < 21; ++b)
+          for (unsigned int d = 0; d < 3; ++d)
+            key |= ((q[d] >> b) & 1u) << (3 * b + d);
+        return key;
+      }
+
+      /**
+       * Cut the (Morton-ordered) cells into blocks of block_size, colour the
+       * blocks so that blocks of one colour share no node, and reorder the
+       * cells by colour (blocks keep their inner order).  Fills the body's
+       * block and colour offsets, counted from @p first_element.
+       */
+      void
+      colour_blocks(
+        std::vector<typename Triangulation<3>::active_cell_iterator> &cells,
+        Body &                                                       body,
+        const unsigned int first_element)
+      {
+        constexpr unsigned int block_size = 512;
+        const unsigned int     n_blocks =
+          (cells.size() + block_size - 1) / block_size;
+        const unsigned int n_nodes = body.node_end - body.node_begin;
+
+        // Blocks touching each node (CSR).
+        std::vector<std::vector<unsigned int>> node_blocks(n_nodes);
+        for (unsigned int c = 0; c < cells.size(); ++c)
+          for (unsigned int a = 0; a < 4; ++a)
+            {
+              auto &list =
+                node_blocks[body.vertex_to_node[cells[c]->vertex_index(a)] -
+                            body.node_begin];
+              if (list.empty() || list.back() != c / block_size)
+                list.push_back(c / block_size);
+            }
+        // Greedy colouring of the block graph, in Morton order.
+        std::vector<int> colour(n_blocks, -1);
+        int              n_colours = 0;
+        for (unsigned int b = 0; b < n_blocks; ++b)
+          {
+            std::vector<bool> taken(n_colours + 1, false);
+            for (unsigned int c = b * block_size;
+                 c < std::min<std::size_t>(cells.size(), (b + 1) * block_size);
+                 ++c)
+              for (unsigned int a = 0; a < 4; ++a)
+                for (const auto other :
+                     node_blocks[body.vertex_to_node[cells[c]->vertex_index(a)] -
+                                 body.node_begin])
+                  if (other != b && colour[other] >= 0)
+                    taken[colour[other]] = true;
+            int k = 0;
+            while (taken[k])
+              ++k;
+            colour[b]  = k;
+            n_colours = std::max(n_colours, k + 1);
+          }
+        // Reorder the cells by colour.
+        std::vector<typename Triangulation<3>::active_cell_iterator> sorted;
+        sorted.reserve(cells.size());
+        body.block_offsets  = {first_element};
+        body.colour_offsets = {0};
+        for (int k = 0; k < n_colours; ++k)
+          {
+            for (unsigned int b = 0; b < n_blocks; ++b)
+              if (colour[b] == k)
+                {
+                  for (unsigned int c = b * block_size;
+                       c < std::min<std::size_t>(cells.size(),
+                                                 (b + 1) * block_size);
+                       ++c)
+                    sorted.push_back(cells[c]);
+                  body.block_offsets.push_back(first_element + sorted.size());
+                }
+            body.colour_offsets.push_back(body.block_offsets.size() - 1);
+          }
+        cells.swap(sorted);
+      }
+
       /** Reference data of one body from FEValues. */
       void
       add_body(const Scene::BodyParameters &p,
@@ -40,23 +131,57 @@ namespace shatter
         Nodes &   nodes    = state.nodes;
         Elements &elements = state.elements;
 
-        // Nodes: the used vertices, in vertex order.
+        // Nodes: the used vertices, in Morton (Z-curve) order of their
+        // positions, so that the nodes of neighbouring elements are close in
+        // memory (the element pass gathers them, the node pass gathers the
+        // element forces).
+        const auto &used = tria.get_used_vertices();
+        const auto &vert = tria.get_vertices();
+        std::vector<unsigned int> vertices;
+        for (unsigned int i = 0; i < tria.n_vertices(); ++i)
+          if (used[i])
+            vertices.push_back(i);
+        const BoundingBox<3> box(
+          std::vector<Point<3>>(vert.begin(), vert.end()));
+        std::vector<std::uint64_t> key(tria.n_vertices());
+        for (const auto i : vertices)
+          key[i] = morton_key(vert[i], box);
+        std::stable_sort(vertices.begin(),
+                         vertices.end(),
+                         [&](const unsigned int a, const unsigned int b) {
+                           return key[a] < key[b];
+                         });
         body.node_begin = nodes.n;
         body.vertex_to_node.assign(tria.n_vertices(),
                                    numbers::invalid_unsigned_int);
-        const auto &used = tria.get_used_vertices();
-        const auto &vert = tria.get_vertices();
-        for (unsigned int i = 0; i < tria.n_vertices(); ++i)
-          if (used[i])
-            {
-              body.vertex_to_node[i] = nodes.n++;
-              for (unsigned int d = 0; d < 3; ++d)
-                nodes.x0.push_back(vert[i][d]);
-            }
+        for (const auto i : vertices)
+          {
+            body.vertex_to_node[i] = nodes.n++;
+            for (unsigned int d = 0; d < 3; ++d)
+              nodes.x0.push_back(vert[i][d]);
+          }
         body.node_end = nodes.n;
         nodes.mass.resize(nodes.n, 0.);
 
-        // Elements: reference gradients, volume, lumped mass, by FEValues.
+        // Elements in Morton order of their centres as well.
+        std::vector<typename Triangulation<3>::active_cell_iterator> cells;
+        std::vector<std::uint64_t> cell_key(tria.n_active_cells());
+        for (const auto &cell : tria.active_cell_iterators())
+          {
+            cells.push_back(cell);
+            cell_key[cell->active_cell_index()] =
+              morton_key(cell->center(), box);
+          }
+        std::stable_sort(cells.begin(),
+                         cells.end(),
+                         [&](const auto &a, const auto &b) {
+                           return cell_key[a->active_cell_index()] <
+                                  cell_key[b->active_cell_index()];
+                         });
+        body.cell_to_element.assign(tria.n_active_cells(), 0);
+        colour_blocks(cells, body, elements.n);
+
+        // Reference gradients, volume, lumped mass, by FEValues.
         const FE_SimplexP<3>   fe(1);
         const MappingFE<3>     mapping(fe);
         const QGaussSimplex<3> quadrature(1);
@@ -67,7 +192,7 @@ namespace shatter
                                 update_JxW_values);
         body.element_begin = elements.n;
         const double rho   = material.density;
-        for (const auto &cell : tria.active_cell_iterators())
+        for (const auto &cell : cells)
           {
             fe_values.reinit(cell);
             std::array<unsigned int, 4> n;
@@ -100,6 +225,14 @@ namespace shatter
             double volume = 0;
             for (unsigned int q = 0; q < quadrature.size(); ++q)
               volume += fe_values.JxW(q);
+            // The element kernel computes gradients from the vertex
+            // positions (cross products of edges); check that it agrees
+            // with deal.II's FE_SimplexP numbering and FEValues.
+            const Tensor<1, 3> c1 = cross_product_3d(e2, e3) / (6 * signed_volume);
+            AssertThrow((fe_values.shape_grad(1, 0) - c1).norm() <=
+                            1e-8 * c1.norm() &&
+                          std::abs(volume - signed_volume) <= 1e-8 * volume,
+                        ExcInternalError());
             for (unsigned int a = 0; a < 4; ++a)
               {
                 double m = 0;
@@ -110,8 +243,10 @@ namespace shatter
                 for (unsigned int d = 0; d < 3; ++d)
                   elements.grad0.push_back(g[d]);
               }
+            body.cell_to_element[c] = elements.n;
             elements.nodes.push_back(n);
             elements.volume0.push_back(volume);
+            elements.inverse_six_volume0.push_back(1 / (6 * volume));
             ++elements.n;
           }
         body.element_end = elements.n;
@@ -195,7 +330,7 @@ namespace shatter
       nodes.constraint.assign(nodes.n, -1);
       elements.stress.assign(6 * elements.n, 0.);
       elements.jacobian.assign(elements.n, 1.);
-      elements.force.assign(12 * elements.n, 0.);
+      nodes.force.assign(3 * nodes.n, 0.);
 
       for (unsigned int i = 0; i < nodes.n; ++i)
         AssertThrow(nodes.mass[i] > 0,

@@ -21,14 +21,34 @@ namespace shatter
       ElementResult result;
       const double *x = state.nodes.x.data();
       const double *v = state.nodes.v.data();
+      double *      f = state.nodes.force.data();
+      // Colour by colour; the blocks of one colour share no node and run in
+      // parallel, each accumulating into the nodal forces.  Partials are
+      // merged in block order: the result does not depend on the threads.
       for (const auto &r : ranges)
-        result.merge(Parallel::chunked_reduce(
-          r.begin,
-          r.end,
-          [&](const unsigned int b, const unsigned int e, ElementResult &p) {
-            r.kernel(b, e, dt, x, v, state.elements, p);
-          },
-          element_partials));
+        for (unsigned int c = 0; c + 1 < r.colour_offsets.size(); ++c)
+          {
+            const unsigned int b0 = r.colour_offsets[c];
+            const unsigned int b1 = r.colour_offsets[c + 1];
+            element_partials.assign(b1 - b0, ElementResult());
+            dealii::parallel::apply_to_subranges(
+              b0,
+              b1,
+              [&](const unsigned int begin, const unsigned int end) {
+                for (unsigned int b = begin; b < end; ++b)
+                  r.kernel(r.block_offsets[b],
+                           r.block_offsets[b + 1],
+                           dt,
+                           x,
+                           v,
+                           f,
+                           state.elements,
+                           element_partials[b - b0]);
+              },
+              1);
+            for (const auto &p : element_partials)
+              result.merge(p);
+          }
       return result;
     }
 
@@ -39,7 +59,7 @@ namespace shatter
     {
       State::Nodes &      nodes       = state.nodes;
       const auto &        constraints = state.constraints;
-      const double *      force       = state.elements.force.data();
+      double *            force       = nodes.force.data();
       const double        dt_avg      = 0.5 * (dt_old + dt_new);
       // Weight of v_{n+1/2} in the synchronous velocity v_n.
       const double w = dt_avg > 0 ? 0.5 * dt_old / dt_avg : 0;
@@ -56,16 +76,12 @@ namespace shatter
           for (unsigned int i = b; i < e; ++i)
             {
               const double m = nodes.mass[i];
-              double       f[3] = {m * g[0], m * g[1], m * g[2]};
-              for (unsigned int s = nodes.slot_offset[i];
-                   s < nodes.slot_offset[i + 1];
-                   ++s)
-                {
-                  const double *fe = force + 3 * nodes.slots[s];
-                  f[0] -= fe[0];
-                  f[1] -= fe[1];
-                  f[2] -= fe[2];
-                }
+              double *     fi   = force + 3 * i;
+              const double f[3] = {m * g[0] - fi[0],
+                                   m * g[1] - fi[1],
+                                   m * g[2] - fi[2]};
+              // Consumed: the next element pass accumulates afresh.
+              fi[0] = fi[1] = fi[2] = 0;
               double *     v = &nodes.v[3 * i];
               const double v_old[3] = {v[0], v[1], v[2]};
               double       v_new[3];

@@ -20,6 +20,8 @@ namespace shatter
           ElementRange r;
           r.begin = body.element_begin;
           r.end   = body.element_end;
+          r.block_offsets  = body.block_offsets;
+          r.colour_offsets = body.colour_offsets;
           if (m.model == "hypoelastic")
             {
               const Material::Hypoelastic law(m);
@@ -29,9 +31,10 @@ namespace shatter
                                const double       dt,
                                const double *     x,
                                const double *     v,
+                               double *           f,
                                State::Elements &  el,
                                ElementResult &    res) {
-                element_kernel(b, e, dt, law, x, v, el, res);
+                element_kernel(b, e, dt, law, x, v, f, el, res);
               };
             }
           else

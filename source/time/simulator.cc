@@ -58,8 +58,12 @@ namespace shatter
       for (const auto n : el.nodes[e])
         for (unsigned int d = 0; d < 3; ++d)
           c[d] += 0.25 * state_.nodes.x[3 * n + d];
+      const auto cell = std::find(body.cell_to_element.begin(),
+                               body.cell_to_element.end(),
+                               e) -
+                     body.cell_to_element.begin();
       return "element " + std::to_string(e) + " (body " + body.name +
-             ", cell " + std::to_string(e - body.element_begin) + ", at " +
+             ", cell " + std::to_string(cell) + ", at " +
              fmt(c[0]) + ", " + fmt(c[1]) + ", " + fmt(c[2]) + " m)";
     }
 
@@ -89,7 +93,9 @@ namespace shatter
           describe_element(q.min_dihedral_element));
       for (const auto &r : integrator->element_ranges())
         log("active: " + r.description + ", elements " +
-            std::to_string(r.begin) + ".." + std::to_string(r.end));
+            std::to_string(r.begin) + ".." + std::to_string(r.end) + " in " +
+            std::to_string(r.block_offsets.size() - 1) + " blocks of " +
+            std::to_string(r.colour_offsets.size() - 1) + " colours");
       log("active: leapfrog time integration, time step factor " +
           fmt(params.simulation.time_step_factor));
       if (params.scene.gravity.norm() > 0)

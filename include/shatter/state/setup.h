@@ -23,8 +23,8 @@ namespace shatter
   {
     /**
      * A body of the scene: its deal.II mesh (placed at t = 0) and where its
-     * nodes and elements are in the flat arrays.  Element
-     * element_begin + c is the cell with active_cell_index() == c.
+     * nodes and elements are in the flat arrays (both in Morton order of
+     * their positions for locality).
      */
     struct Body
     {
@@ -33,8 +33,17 @@ namespace shatter
       std::unique_ptr<Triangulation<3>> tria;
       /** Node index of each vertex of tria (invalid for unused vertices). */
       std::vector<unsigned int> vertex_to_node;
+      /** Element index of each cell, by active_cell_index(). */
+      std::vector<unsigned int> cell_to_element;
       unsigned int              node_begin, node_end;
       unsigned int              element_begin, element_end;
+      /**
+       * Element blocks (global element indices, n_blocks + 1 offsets) and
+       * their colours: blocks colour_offsets[c] .. colour_offsets[c+1] have
+       * colour c, and no two blocks of one colour share a node.
+       */
+      std::vector<unsigned int> block_offsets;
+      std::vector<unsigned int> colour_offsets;
     };
 
     /**

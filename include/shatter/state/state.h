@@ -35,9 +35,14 @@ namespace shatter
       /** Body of each node. */
       std::vector<unsigned int> body;
       /**
+       * Internal nodal forces, accumulated by the element pass (element
+       * blocks of one colour share no node, so the accumulation is free of
+       * races and its order is fixed) and consumed by the node pass [N].
+       */
+      std::vector<double> force;
+      /**
        * Element slots of each node (CSR): slots[slot_offset[i] ..
-       * slot_offset[i+1]) are 4 * element + local vertex, so that the
-       * element's internal force on this node is element_force[3 * slot].
+       * slot_offset[i+1]) are 4 * element + local vertex.
        */
       std::vector<unsigned int> slot_offset;
       std::vector<unsigned int> slots;
@@ -55,6 +60,8 @@ namespace shatter
       std::vector<double> grad0;
       /** Reference volume V_0 [m^3]. */
       std::vector<double> volume0;
+      /** 1 / (6 V_0), for the volume ratio in the element kernel [1/m^3]. */
+      std::vector<double> inverse_six_volume0;
       /**
        * Cauchy stress, 6 per element in deal.II's unrolled order of a
        * SymmetricTensor<2,3>: xx, yy, zz, xy, xz, yz [Pa].
@@ -62,8 +69,6 @@ namespace shatter
       std::vector<double> stress;
       /** Volume ratio J = det F = V / V_0 at the current step [-]. */
       std::vector<double> jacobian;
-      /** Internal nodal forces of the element, 12 per element [N]. */
-      std::vector<double> force;
       /** Body of each element. */
       std::vector<unsigned int> body;
     };

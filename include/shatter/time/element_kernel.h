@@ -66,9 +66,96 @@ namespace shatter
       }
     };
 
+    namespace Kernel
+    {
+      /** Small fixed-size helpers on raw arrays (row-major 3x3). */
+      DEAL_II_ALWAYS_INLINE inline void
+      cross(const double *a, const double *b, double *c)
+      {
+        c[0] = a[1] * b[2] - a[2] * b[1];
+        c[1] = a[2] * b[0] - a[0] * b[2];
+        c[2] = a[0] * b[1] - a[1] * b[0];
+      }
+
+      /**
+       * Gradients of the shape functions of a tetrahedron with edge vectors
+       * e_k = x_k - x_0 (k = 1..3), scaled by six times the signed volume:
+       * c_k = 6 V grad N_k (k = 1..3) are e_2 x e_3, e_3 x e_1, e_1 x e_2,
+       * and 6 V = e_1 . (e_2 x e_3).  Returns 6 V.
+       */
+      DEAL_II_ALWAYS_INLINE inline double
+      scaled_gradients(const double (&e)[3][3], double (&c)[3][3])
+      {
+        cross(e[1], e[2], c[0]);
+        cross(e[2], e[0], c[1]);
+        cross(e[0], e[1], c[2]);
+        return e[0][0] * c[0][0] + e[0][1] * c[0][1] + e[0][2] * c[0][2];
+      }
+
+      /** Symmetric stress in deal.II's unrolled order xx yy zz xy xz yz. */
+      DEAL_II_ALWAYS_INLINE inline double
+      sym(const double *s, const unsigned int i, const unsigned int j)
+      {
+        constexpr unsigned int index[3][3] = {{0, 3, 4}, {3, 1, 5}, {4, 5, 2}};
+        return s[index[i][j]];
+      }
+
+      /**
+       * Piola push-forward s <- A s A^T / det A of a symmetric s, given
+       * r = 1 / det A.
+       */
+      DEAL_II_ALWAYS_INLINE inline void
+      push_forward(const double (&A)[3][3], const double r, double *s)
+      {
+        double T[3][3];
+        for (unsigned int i = 0; i < 3; ++i)
+          for (unsigned int j = 0; j < 3; ++j)
+            T[i][j] = A[i][0] * sym(s, 0, j) + A[i][1] * sym(s, 1, j) +
+                      A[i][2] * sym(s, 2, j);
+        auto t = [&](const unsigned int i, const unsigned int j) {
+          return r * (T[i][0] * A[j][0] + T[i][1] * A[j][1] + T[i][2] * A[j][2]);
+        };
+        const double s0 = t(0, 0), s1 = t(1, 1), s2 = t(2, 2), s3 = t(0, 1),
+                     s4 = t(0, 2), s5 = t(1, 2);
+        s[0] = s0;
+        s[1] = s1;
+        s[2] = s2;
+        s[3] = s3;
+        s[4] = s4;
+        s[5] = s5;
+      }
+
+      /** Inverse of a 3x3 matrix by cofactors; returns the determinant. */
+      DEAL_II_ALWAYS_INLINE inline double
+      invert(const double (&B)[3][3], double (&Binv)[3][3])
+      {
+        const double c00 = B[1][1] * B[2][2] - B[1][2] * B[2][1];
+        const double c01 = B[1][2] * B[2][0] - B[1][0] * B[2][2];
+        const double c02 = B[1][0] * B[2][1] - B[1][1] * B[2][0];
+        const double det = B[0][0] * c00 + B[0][1] * c01 + B[0][2] * c02;
+        const double r   = 1.0 / det;
+        Binv[0][0]       = r * c00;
+        Binv[1][0]       = r * c01;
+        Binv[2][0]       = r * c02;
+        Binv[0][1]       = r * (B[0][2] * B[2][1] - B[0][1] * B[2][2]);
+        Binv[1][1]       = r * (B[0][0] * B[2][2] - B[0][2] * B[2][0]);
+        Binv[2][1]       = r * (B[0][1] * B[2][0] - B[0][0] * B[2][1]);
+        Binv[0][2]       = r * (B[0][1] * B[1][2] - B[0][2] * B[1][1]);
+        Binv[1][2]       = r * (B[0][2] * B[1][0] - B[0][0] * B[1][2]);
+        Binv[2][2]       = r * (B[0][0] * B[1][1] - B[0][1] * B[1][0]);
+        return det;
+      }
+    } // namespace Kernel
+
     /**
      * Run the element pass over [begin, end) with the constitutive law
      * @p law (inlined: one instantiation per law is one kernel variant).
+     *
+     * The gradients are computed from the current vertex positions (edge
+     * vectors and their cross products), which is cheaper than going through
+     * F and the stored reference gradients and gives the same F: the
+     * reference gradients from FEValues are checked against the same formula
+     * at set-up (state/setup.cc).
      */
     template <class Law>
     void
@@ -78,30 +165,43 @@ namespace shatter
                    const Law &        law,
                    const double *DEAL_II_RESTRICT x,
                    const double *DEAL_II_RESTRICT v,
+                   double *DEAL_II_RESTRICT       force,
                    State::Elements &              elements,
                    ElementResult &                result)
     {
-      const Tensor<2, 3> I = unit_symmetric_tensor<3>();
+      using namespace Kernel;
+      const double hdt = 0.5 * dt;
+      // Largest (c |grad N|)^2 = 1 / dt_e^2: no square root per element.
+      double       rate2_max     = 0;
+      unsigned int rate2_element = numbers::invalid_unsigned_int;
       for (unsigned int e = begin; e < end; ++e)
         {
-          const auto &  n = elements.nodes[e];
-          const double *g = &elements.grad0[12 * e];
+          const auto &n  = elements.nodes[e];
+          const double *x0 = x + 3 * n[0];
+          const double *v0 = v + 3 * n[0];
 
-          Tensor<2, 3> F, Fdot;
-          for (unsigned int a = 0; a < 4; ++a)
+          // Edge vectors at t_{n+1} and t_{n+1/2}, relative velocities.
+          double ex[3][3], em[3][3], dv[3][3];
+          for (unsigned int k = 0; k < 3; ++k)
             {
-              const double *xa = x + 3 * n[a];
-              const double *va = v + 3 * n[a];
+              const double *xk = x + 3 * n[k + 1];
+              const double *vk = v + 3 * n[k + 1];
               for (unsigned int i = 0; i < 3; ++i)
-                for (unsigned int j = 0; j < 3; ++j)
-                  {
-                    F[i][j] += xa[i] * g[3 * a + j];
-                    Fdot[i][j] += va[i] * g[3 * a + j];
-                  }
+                {
+                  dv[k][i] = vk[i] - v0[i];
+                  ex[k][i] = xk[i] - x0[i];
+                  em[k][i] = ex[k][i] - hdt * dv[k][i];
+                }
             }
-          const Tensor<2, 3> F_mid = F - (0.5 * dt) * Fdot;
-          const double       J     = determinant(F);
-          const double       J_mid = determinant(F_mid);
+
+          // Mid-step gradients and L = sum_a v_a (x) grad N_a.
+          double       cm[3][3];
+          const double six_V_mid = scaled_gradients(em, cm);
+          double       cx[3][3];
+          const double six_V     = scaled_gradients(ex, cx);
+          const double r6V0      = elements.inverse_six_volume0[e];
+          const double J         = six_V * r6V0;
+          const double J_mid     = six_V_mid * r6V0;
           if (!(J > 0 && J_mid > 0))
             {
               if (result.bad_element == numbers::invalid_unsigned_int)
@@ -111,55 +211,91 @@ namespace shatter
                 }
               continue;
             }
+          const double r_mid = 1.0 / six_V_mid;
+          double       L[3][3];
+          for (unsigned int i = 0; i < 3; ++i)
+            for (unsigned int j = 0; j < 3; ++j)
+              L[i][j] = r_mid * (dv[0][i] * cm[0][j] + dv[1][i] * cm[1][j] +
+                                 dv[2][i] * cm[2][j]);
 
-          const Tensor<2, 3> L  = Fdot * invert(F_mid);
-          const Tensor<2, 3> h  = (0.5 * dt) * L;
-          const Tensor<2, 3> A1 = invert(I - h);
-          const Tensor<2, 3> A2 = I + h;
-          const SymmetricTensor<2, 3> D = symmetrize(L);
+          // Incremental deformation gradients A_1 = (I - dt/2 L)^{-1},
+          // A_2 = I + dt/2 L, see the file documentation.
+          double B[3][3], A1[3][3], A2[3][3];
+          for (unsigned int i = 0; i < 3; ++i)
+            for (unsigned int j = 0; j < 3; ++j)
+              {
+                const double h = hdt * L[i][j];
+                B[i][j]        = (i == j ? 1.0 : 0.0) - h;
+                A2[i][j]       = (i == j ? 1.0 : 0.0) + h;
+              }
+          const double det_B  = invert(B, A1);
+          const double det_A2 = A2[0][0] * (A2[1][1] * A2[2][2] - A2[1][2] * A2[2][1]) +
+                                A2[0][1] * (A2[1][2] * A2[2][0] - A2[1][0] * A2[2][2]) +
+                                A2[0][2] * (A2[1][0] * A2[2][1] - A2[1][1] * A2[2][0]);
 
-          double *              s = &elements.stress[6 * e];
-          SymmetricTensor<2, 3> sigma;
+          double *s = &elements.stress[6 * e];
+          push_forward(A1, det_B, s);
+
+          SymmetricTensor<2, 3> D, sigma;
+          D[0][0] = L[0][0];
+          D[1][1] = L[1][1];
+          D[2][2] = L[2][2];
+          D[0][1] = 0.5 * (L[0][1] + L[1][0]);
+          D[0][2] = 0.5 * (L[0][2] + L[2][0]);
+          D[1][2] = 0.5 * (L[1][2] + L[2][1]);
           for (unsigned int k = 0; k < 6; ++k)
             sigma.access_raw_entry(k) = s[k];
-
-          sigma = Physics::Transformations::Piola::push_forward(sigma, A1);
           const SymmetricTensor<2, 3> sigma_before = sigma;
           law.update(e, sigma, D, dt, J_mid);
-          const double V0 = elements.volume0[e];
           result.internal_work +=
-            0.5 * dt * J_mid * V0 * ((sigma_before + sigma) * D);
-          sigma = Physics::Transformations::Piola::push_forward(sigma, A2);
-
+            (dt / 12) * six_V_mid * ((sigma_before + sigma) * D);
           for (unsigned int k = 0; k < 6; ++k)
             s[k] = sigma.access_raw_entry(k);
+
+          push_forward(A2, 1.0 / det_A2, s);
           elements.jacobian[e] = J;
 
-          // Internal forces f_a = V sigma grad_x N_a, grad_x N_a = F^{-T} g_a.
-          const Tensor<2, 3> Finv  = invert(F);
-          const double       V     = J * V0;
-          double *           f     = &elements.force[12 * e];
-          double             g2max = 0;
-          for (unsigned int a = 0; a < 4; ++a)
+          // Internal forces f_a = V sigma grad N_a = sigma c_a / 6 at t_{n+1},
+          // added to the nodes (no other element of this block colour
+          // touches them).
+          double g2max = 0;
+          double c0[3] = {0, 0, 0};
+          double f0[3] = {0, 0, 0};
+          for (unsigned int k = 0; k < 3; ++k)
             {
-              Tensor<1, 3> gx;
+              double *fk = force + 3 * n[k + 1];
               for (unsigned int i = 0; i < 3; ++i)
-                for (unsigned int k = 0; k < 3; ++k)
-                  gx[i] += Finv[k][i] * g[3 * a + k];
-              g2max = std::max(g2max, gx.norm_square());
-              const Tensor<1, 3> fa = V * (sigma * gx);
-              for (unsigned int i = 0; i < 3; ++i)
-                f[3 * a + i] = fa[i];
+                {
+                  const double fi = (1.0 / 6) * (sym(s, i, 0) * cx[k][0] +
+                                                 sym(s, i, 1) * cx[k][1] +
+                                                 sym(s, i, 2) * cx[k][2]);
+                  fk[i] += fi;
+                  f0[i] -= fi;
+                  c0[i] -= cx[k][i];
+                }
+              g2max = std::max(g2max,
+                               cx[k][0] * cx[k][0] + cx[k][1] * cx[k][1] +
+                                 cx[k][2] * cx[k][2]);
             }
-          // |grad N_a| = 1 / (altitude from vertex a): the smallest altitude
-          // is the characteristic length of the tetrahedron.
-          const double dt_e =
-            1.0 / std::sqrt(g2max * law.wave_speed_squared(e, J));
-          if (dt_e < result.dt_min)
+          double *fn0 = force + 3 * n[0];
+          for (unsigned int i = 0; i < 3; ++i)
+            fn0[i] += f0[i];
+          g2max = std::max(g2max, c0[0] * c0[0] + c0[1] * c0[1] + c0[2] * c0[2]);
+
+          // |grad N_a| = |c_a| / (6 V) = 1 / (altitude from vertex a): the
+          // smallest altitude is the characteristic length of the element.
+          const double rate2 =
+            g2max * law.wave_speed_squared(e, J) / (six_V * six_V);
+          if (rate2 > rate2_max)
             {
-              result.dt_min     = dt_e;
-              result.dt_element = e;
+              rate2_max     = rate2;
+              rate2_element = e;
             }
+        }
+      if (rate2_max > 0 && 1 / std::sqrt(rate2_max) < result.dt_min)
+        {
+          result.dt_min     = 1 / std::sqrt(rate2_max);
+          result.dt_element = rate2_element;
         }
     }
   } // namespace Time

@@ -56,9 +56,12 @@ namespace shatter
     struct ElementRange
     {
       unsigned int begin, end;
-      std::string  description;
+      /** Element blocks and their colours (see State::Body). */
+      std::vector<unsigned int> block_offsets, colour_offsets;
+      std::string               description;
       std::function<void(unsigned int, unsigned int, double, const double *,
-                         const double *, State::Elements &, ElementResult &)>
+                         const double *, double *, State::Elements &,
+                         ElementResult &)>
         kernel;
     };
 
