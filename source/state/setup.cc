@@ -9,6 +9,7 @@
 #include <shatter/state/setup.h>
 
 #include <cmath>
+#include <map>
 #include <set>
 
 namespace shatter
@@ -381,11 +382,17 @@ namespace shatter
             }
         }
 
-      // Constraints.
+      // Constraints: each node gets the combination of all boundary
+      // conditions that select it (a node on the edge of two roller faces
+      // slides along the edge; fixed wins over rollers).
       using Type = Scene::BoundaryConditionParameters::Type;
-      for (const auto &bc : scene.boundary_conditions)
+      std::vector<std::vector<unsigned int>> node_bcs(nodes.n);
+      std::vector<unsigned int>              bc_function(
+        scene.boundary_conditions.size(), numbers::invalid_unsigned_int);
+      for (unsigned int k = 0; k < scene.boundary_conditions.size(); ++k)
         {
-          unsigned int b = 0;
+          const auto & bc = scene.boundary_conditions[k];
+          unsigned int b  = 0;
           while (setup.bodies[b].name != bc.body)
             ++b;
           const auto selected = select_nodes(bc, setup.bodies[b], nodes);
@@ -393,12 +400,8 @@ namespace shatter
                       ExcInput(input_name + ": Boundary condition " +
                                bc.name + " selects no node of body " +
                                bc.body + "; check its Selector entries"));
-          Constraint c;
-          c.type     = bc.type == Type::fixed    ? Constraint::Type::fixed :
-                       bc.type == Type::velocity ? Constraint::Type::velocity :
-                                                   Constraint::Type::roller;
-          c.normal   = {{bc.normal[0], bc.normal[1], bc.normal[2]}};
-          c.function = numbers::invalid_unsigned_int;
+          for (const auto i : selected)
+            node_bcs[i].push_back(k);
           if (bc.type == Type::velocity)
             {
               auto f = std::make_unique<FunctionParser<3>>(3);
@@ -414,13 +417,77 @@ namespace shatter
                   throw ExcInput(input_name + ": Boundary condition " +
                                  bc.name + "/Velocity: " + message_of(e));
                 }
-              c.function = setup.velocity_functions.size();
+              bc_function[k] = setup.velocity_functions.size();
               setup.velocity_functions.push_back(std::move(f));
             }
-          const int index = state.constraints.size();
+        }
+      std::map<std::vector<unsigned int>, int> records;
+      for (unsigned int i = 0; i < nodes.n; ++i)
+        {
+          if (node_bcs[i].empty())
+            continue;
+          const auto it = records.find(node_bcs[i]);
+          if (it != records.end())
+            {
+              nodes.constraint[i] = it->second;
+              continue;
+            }
+          Constraint   c;
+          c.type = Constraint::Type::slide;
+          std::string  owner; // the boundary condition that prescribes v
+          std::vector<Tensor<1, 3>> normals;
+          for (const auto k : node_bcs[i])
+            {
+              const auto &bc = scene.boundary_conditions[k];
+              if (bc.type == Type::velocity || bc.type == Type::fixed)
+                {
+                  AssertThrow(owner.empty() ||
+                                (bc.type == Type::fixed &&
+                                 c.type == Constraint::Type::fixed),
+                              ExcInput(input_name + ": node at " +
+                                       Utilities::to_string(nodes.x0[3 * i]) + ", " +
+                                       Utilities::to_string(nodes.x0[3 * i + 1]) + ", " +
+                                       Utilities::to_string(nodes.x0[3 * i + 2]) +
+                                       " is selected by the boundary conditions " +
+                                       owner + " and " + bc.name +
+                                       ", which prescribe different velocities; "
+                                       "make their selections disjoint"));
+                  owner  = bc.name;
+                  c.type = bc.type == Type::fixed ? Constraint::Type::fixed :
+                                                    Constraint::Type::velocity;
+                  c.function = bc_function[k];
+                }
+              else
+                {
+                  // Gram-Schmidt against the normals so far.
+                  Tensor<1, 3> n = bc.normal;
+                  for (const auto &m : normals)
+                    n -= (n * m) * m;
+                  if (n.norm() > 1e-6)
+                    normals.push_back(n / n.norm());
+                }
+            }
+          if (c.type == Constraint::Type::slide)
+            {
+              if (normals.size() == 3)
+                c.type = Constraint::Type::fixed;
+              else
+                {
+                  c.n_normals = normals.size();
+                  for (unsigned int k = 0; k < normals.size(); ++k)
+                    for (unsigned int d = 0; d < 3; ++d)
+                      c.normals[k][d] = normals[k][d];
+                }
+            }
+          else if (c.type == Constraint::Type::velocity && !normals.empty())
+            throw ExcInput(input_name + ": boundary condition " + owner +
+                           " prescribes the velocity of nodes that a roller "
+                           "condition also constrains; make their selections "
+                           "disjoint");
+          const int index     = state.constraints.size();
+          records[node_bcs[i]] = index;
           state.constraints.push_back(c);
-          for (const auto i : selected)
-            nodes.constraint[i] = index;
+          nodes.constraint[i] = index;
         }
 
       setup.quality = mesh_quality(state);

@@ -95,14 +95,15 @@ namespace shatter
                   const auto &k = constraints[c];
                   if (k.type == State::Constraint::Type::fixed)
                     v_new[0] = v_new[1] = v_new[2] = 0;
-                  else if (k.type == State::Constraint::Type::roller)
-                    {
-                      const double vn = v_new[0] * k.normal[0] +
-                                        v_new[1] * k.normal[1] +
-                                        v_new[2] * k.normal[2];
-                      for (unsigned int d = 0; d < 3; ++d)
-                        v_new[d] -= vn * k.normal[d];
-                    }
+                  else if (k.type == State::Constraint::Type::slide)
+                    for (unsigned int j = 0; j < k.n_normals; ++j)
+                      {
+                        const auto & nj = k.normals[j];
+                        const double vn =
+                          v_new[0] * nj[0] + v_new[1] * nj[1] + v_new[2] * nj[2];
+                        for (unsigned int d = 0; d < 3; ++d)
+                          v_new[d] -= vn * nj[d];
+                      }
                   else
                     {
                       const Point<3> x0(nodes.x0[3 * i],

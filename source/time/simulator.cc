@@ -101,7 +101,7 @@ namespace shatter
       if (params.scene.gravity.norm() > 0)
         log("active: gravity");
       if (!state_.constraints.empty())
-        log("active: " + std::to_string(state_.constraints.size()) +
+        log("active: " + std::to_string(params.scene.boundary_conditions.size()) +
             " kinematic boundary condition(s)");
       log("inactive: plasticity, EOS, damage, contact, particles (not in this "
           "scene)");

@@ -74,20 +74,22 @@ namespace shatter
     };
 
     /**
-     * A kinematic constraint record shared by the nodes it selects.
+     * A kinematic constraint record shared by the nodes it applies to: the
+     * combination of all boundary conditions that select a node.
      */
     struct Constraint
     {
       enum class Type : std::uint8_t
       {
-        fixed,
-        velocity,
-        roller
+        fixed,    ///< v = 0
+        velocity, ///< v prescribed by a function
+        slide     ///< the components along up to two normals removed
       } type;
-      /** Roller direction (unit). */
-      std::array<double, 3> normal;
+      /** Slide: number of orthonormal directions with zero velocity. */
+      unsigned int n_normals = 0;
+      std::array<std::array<double, 3>, 2> normals;
       /** Index of the velocity function (Type::velocity). */
-      unsigned int function;
+      unsigned int function = 0;
     };
 
     /** Everything the step loop works on. */

@@ -82,6 +82,12 @@ namespace shatter
       {
         return dt_min_seen;
       }
+      /** The integrator, for tests that drive the kinematics by hand. */
+      Integrator &
+      integrator_data()
+      {
+        return *integrator;
+      }
       const Output::Writer &
       writer() const
       {
