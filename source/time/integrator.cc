@@ -125,10 +125,14 @@ namespace shatter
                   r.constraint_work +=
                     0.5 * m * (v_new[d] - v_free[d]) * (v_old[d] + v_new[d]);
 
+              // Kinetic energy at t_n: 1/2 m v_{n-1/2} . v_{n+1/2}, the form
+              // that leapfrog conserves exactly together with the
+              // (trapezoidal) strain energy of a linear system; at the end of
+              // a run (dt_new = 0) v_new is the synchronous v_n.
               double *x = &nodes.x[3 * i];
               for (unsigned int d = 0; d < 3; ++d)
                 {
-                  r.kinetic += 0.5 * m * vn[d] * vn[d];
+                  r.kinetic += 0.5 * m * (dt_new > 0 ? v_old[d] : v_new[d]) * v_new[d];
                   r.gravitational -= m * g[d] * (x[d] - nodes.x0[3 * i + d]);
                   r.momentum[d] += m * vn[d];
                   v[d] = v_new[d];

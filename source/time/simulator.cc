@@ -152,12 +152,10 @@ namespace shatter
     void
     Simulator::record_energy(const NodeResult &n, const bool final_half_kick)
     {
-      // The constraint work of the kick at t_n spans [t_n - dt/2, t_n +
-      // dt/2]; it is booked after the energies of t_n (so that an impulsive
-      // constraint at t = 0 shows at t_1, where its effect is), except for
-      // the final half kick, which ends at t_n.
-      if (final_half_kick)
-        external += n.constraint_work;
+      // The kinetic energy of t_n, 1/2 m v_{n-1/2} . v_{n+1/2}, already
+      // holds the kick at t_n: so does the work of the constraints in it.
+      (void)final_half_kick;
+      external += n.constraint_work;
       energy_.time          = t;
       energy_.step          = n_step;
       energy_.kinetic       = n.kinetic;
@@ -169,8 +167,19 @@ namespace shatter
         energy_.momentum[d] = n.momentum[d];
       if (!have_initial)
         {
-          energy_.initial_total = energy_.total();
+          // The energy before the first kick: 1/2 m v_0^2 (the kinetic
+          // energy of step 0 already holds the first kick and its
+          // constraint work).
+          double kinetic0 = 0;
+          const auto &nodes = state_.nodes;
+          for (unsigned int i = 0; i < nodes.n; ++i)
+            for (unsigned int d = 0; d < 3; ++d)
+              kinetic0 += 0.5 * nodes.mass[i] * initial_velocity[3 * i + d] *
+                          initial_velocity[3 * i + d];
+          energy_.initial_total = kinetic0 + internal;
+          energy_.scale         = kinetic0 + internal;
           have_initial          = true;
+          initial_velocity.clear();
         }
       energy_.scale =
         std::max(energy_.scale, std::abs(energy_.kinetic) + std::abs(energy_.internal));
@@ -178,8 +187,6 @@ namespace shatter
       if (!std::isfinite(err) || !std::isfinite(n.kinetic))
         check_element_result(ElementResult{0, 0, std::nan(""), 0, 0});
       max_energy_error = std::max(max_energy_error, std::abs(err));
-      if (!final_half_kick)
-        external += n.constraint_work;
       if (std::abs(err) > params.simulation.maximum_energy_error)
         {
           std::ostringstream m;
@@ -213,6 +220,8 @@ namespace shatter
       energy_.dt = dt_new;
 
       NodeResult n;
+      if (!have_initial)
+        initial_velocity = state_.nodes.v;
       {
         const double start = now();
         n                  = integrator->node_pass(dt_old, dt_new, t + 0.5 * dt_new);

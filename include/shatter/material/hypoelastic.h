@@ -18,8 +18,8 @@ namespace shatter
 
     /**
      * The law as the element kernel calls it: the stress increment in the
-     * mid-step configuration, and the squared dilatational wave speed for
-     * the stable time step.  Small, inline, no state of its own.
+     * mid-step configuration, and the moduli over density for the stable
+     * time step.  Small, inline, no state of its own.
      */
     class Hypoelastic
     {
@@ -27,7 +27,8 @@ namespace shatter
       explicit Hypoelastic(const MaterialParameters &p)
         : lambda(p.lambda())
         , two_mu(2 * p.shear_modulus())
-        , m_over_rho0((p.lambda() + 2 * p.shear_modulus()) / p.density)
+        , lambda_plus_over_rho0(std::max(p.lambda(), 0.) / p.density)
+        , two_mu_over_rho0(2 * p.shear_modulus() / p.density)
       {}
 
       /**
@@ -46,15 +47,22 @@ namespace shatter
           sigma[i][i] += dt * lambda * trD;
       }
 
-      /** c^2 = (lambda + 2 G) / rho with rho = rho_0 / J. */
-      DEAL_II_ALWAYS_INLINE double
-      wave_speed_squared(const unsigned int, const double J) const
+      /**
+       * lambda+/rho and 2G/rho with rho = rho_0 / J [m^2/s^2], for the
+       * stable time step of the element kernel.
+       */
+      DEAL_II_ALWAYS_INLINE auto
+      moduli_over_density(const unsigned int, const double J) const
       {
-        return m_over_rho0 * J;
+        struct
+        {
+          double lambda, two_mu;
+        } m{lambda_plus_over_rho0 * J, two_mu_over_rho0 * J};
+        return m;
       }
 
     private:
-      double lambda, two_mu, m_over_rho0;
+      double lambda, two_mu, lambda_plus_over_rho0, two_mu_over_rho0;
     };
   } // namespace Material
 } // namespace shatter

@@ -37,6 +37,17 @@ namespace shatter
   {
     using namespace dealii;
 
+    /**
+     * What a law tells the time step control: lambda / rho (only its
+     * positive part enters the bound) and 2 mu / rho, in m^2/s^2, for the
+     * current density (and, for laws with an EOS, the current bulk modulus).
+     */
+    struct ModuliOverDensity
+    {
+      double lambda;
+      double two_mu;
+    };
+
     /** What an element pass over a chunk reports. */
     struct ElementResult
     {
@@ -171,7 +182,7 @@ namespace shatter
     {
       using namespace Kernel;
       const double hdt = 0.5 * dt;
-      // Largest (c |grad N|)^2 = 1 / dt_e^2: no square root per element.
+      // Largest (omega_e / 2)^2 = 1 / dt_e^2: no square root per element.
       double       rate2_max     = 0;
       unsigned int rate2_element = numbers::invalid_unsigned_int;
       for (unsigned int e = begin; e < end; ++e)
@@ -258,7 +269,6 @@ namespace shatter
           // Internal forces f_a = V sigma grad N_a = sigma c_a / 6 at t_{n+1},
           // added to the nodes (no other element of this block colour
           // touches them).
-          double g2max = 0;
           double c0[3] = {0, 0, 0};
           double f0[3] = {0, 0, 0};
           for (unsigned int k = 0; k < 3; ++k)
@@ -273,19 +283,38 @@ namespace shatter
                   f0[i] -= fi;
                   c0[i] -= cx[k][i];
                 }
-              g2max = std::max(g2max,
-                               cx[k][0] * cx[k][0] + cx[k][1] * cx[k][1] +
-                                 cx[k][2] * cx[k][2]);
             }
           double *fn0 = force + 3 * n[0];
           for (unsigned int i = 0; i < 3; ++i)
             fn0[i] += f0[i];
-          g2max = std::max(g2max, c0[0] * c0[0] + c0[1] * c0[1] + c0[2] * c0[2]);
 
-          // |grad N_a| = |c_a| / (6 V) = 1 / (altitude from vertex a): the
-          // smallest altitude is the characteristic length of the element.
+          // Stable time step: the largest eigenfrequency of the element with
+          // lumped mass is bounded by
+          //   omega^2 <= 4/rho (lambda+ tr G + 2 mu gmax(G)),
+          //   G = sum_a grad N_a (x) grad N_a,
+          // with gmax(G) <= tr G / 3 + sqrt(2/3) |dev G|; by Irons' theorem
+          // dt <= 2 / omega_max of every element is stable for the mesh
+          // (doc/theory.md).  Here in terms of Gs = (6V)^2 G.
+          double Gs[6] = {c0[0] * c0[0], c0[1] * c0[1], c0[2] * c0[2],
+                          c0[0] * c0[1], c0[0] * c0[2], c0[1] * c0[2]};
+          for (unsigned int k = 0; k < 3; ++k)
+            {
+              Gs[0] += cx[k][0] * cx[k][0];
+              Gs[1] += cx[k][1] * cx[k][1];
+              Gs[2] += cx[k][2] * cx[k][2];
+              Gs[3] += cx[k][0] * cx[k][1];
+              Gs[4] += cx[k][0] * cx[k][2];
+              Gs[5] += cx[k][1] * cx[k][2];
+            }
+          const double tr   = Gs[0] + Gs[1] + Gs[2];
+          const double m    = tr / 3;
+          const double dev2 = (Gs[0] - m) * (Gs[0] - m) + (Gs[1] - m) * (Gs[1] - m) +
+                              (Gs[2] - m) * (Gs[2] - m) +
+                              2 * (Gs[3] * Gs[3] + Gs[4] * Gs[4] + Gs[5] * Gs[5]);
+          const double gmax = m + std::sqrt((2.0 / 3) * dev2);
+          const auto   mod  = law.moduli_over_density(e, J);
           const double rate2 =
-            g2max * law.wave_speed_squared(e, J) / (six_V * six_V);
+            (mod.lambda * tr + mod.two_mu * gmax) / (six_V * six_V);
           if (rate2 > rate2_max)
             {
               rate2_max     = rate2;

@@ -125,6 +125,7 @@ namespace shatter
       double        internal    = 0;
       double        external    = 0;
       bool          have_initial = false;
+      std::vector<double> initial_velocity;
       EnergyBalance energy_;
       double        next_frame = 0;
       double        max_energy_error = 0;
