@@ -120,10 +120,15 @@ namespace shatter
                 vn[d] = v_old[d] + w * (v_new[d] - v_old[d]);
               if (c >= 0)
                 // Reaction R = m (v_new - v_free) / dt_avg acting over dt_avg
-                // on a node moving at the mean velocity of the kick.
+                // on a node moving at v_{n-1/2} for the first half of the
+                // kick and at v_{n+1/2} for the second.
                 for (unsigned int d = 0; d < 3; ++d)
-                  r.constraint_work +=
-                    0.5 * m * (v_new[d] - v_free[d]) * (v_old[d] + v_new[d]);
+                  {
+                    r.constraint_work_first +=
+                      0.5 * m * (v_new[d] - v_free[d]) * v_old[d];
+                    r.constraint_work_second +=
+                      0.5 * m * (v_new[d] - v_free[d]) * v_new[d];
+                  }
 
               // Kinetic energy at t_n: 1/2 m v_{n-1/2} . v_{n+1/2}, the form
               // that leapfrog conserves exactly together with the

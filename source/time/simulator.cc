@@ -152,10 +152,15 @@ namespace shatter
     void
     Simulator::record_energy(const NodeResult &n, const bool final_half_kick)
     {
-      // The kinetic energy of t_n, 1/2 m v_{n-1/2} . v_{n+1/2}, already
-      // holds the kick at t_n: so does the work of the constraints in it.
-      (void)final_half_kick;
-      external += n.constraint_work;
+      // See NodeResult: the constraint work of a kick is split between the
+      // balances at t_n and t_{n+1}; the final half kick is booked whole.
+      external += pending_constraint_work + n.constraint_work_first;
+      pending_constraint_work = n.constraint_work_second;
+      if (final_half_kick)
+        {
+          external += pending_constraint_work;
+          pending_constraint_work = 0;
+        }
       energy_.time          = t;
       energy_.step          = n_step;
       energy_.kinetic       = n.kinetic;

@@ -30,8 +30,15 @@ namespace shatter
       double kinetic = 0;
       /** Gravitational potential energy -sum m g.(x_n - x_0) [J]. */
       double gravitational = 0;
-      /** Work done by the kinematic constraints over the step [J]. */
-      double constraint_work = 0;
+      /**
+       * Work done by the kinematic constraints in the kick at t_n [J]: the
+       * part done at v_{n-1/2} (first half) and at v_{n+1/2} (second
+       * half).  With the kinetic energy 1/2 m v_{n-1/2} . v_{n+1/2}, the
+       * first half belongs to the energy balance at t_n and the second to
+       * that at t_{n+1}.
+       */
+      double constraint_work_first  = 0;
+      double constraint_work_second = 0;
       /** Linear momentum at t_n [kg m/s]. */
       double momentum[3] = {0, 0, 0};
       /** Total mass [kg]. */
@@ -42,7 +49,8 @@ namespace shatter
       {
         kinetic += o.kinetic;
         gravitational += o.gravitational;
-        constraint_work += o.constraint_work;
+        constraint_work_first += o.constraint_work_first;
+        constraint_work_second += o.constraint_work_second;
         for (unsigned int d = 0; d < 3; ++d)
           momentum[d] += o.momentum[d];
         mass += o.mass;

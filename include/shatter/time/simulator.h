@@ -124,6 +124,7 @@ namespace shatter
       double        dt_max_seen = 0;
       double        internal    = 0;
       double        external    = 0;
+      double        pending_constraint_work = 0;
       bool          have_initial = false;
       std::vector<double> initial_velocity;
       EnergyBalance energy_;
