@@ -3,4 +3,6 @@
 set(TEST_LIBRARIES shatter)
 set(TEST_TARGET shatter_exe)
 include_directories(${CMAKE_CURRENT_SOURCE_DIR})
+# Tests that check the command line run the real executable.
+add_compile_definitions(SHATTER_EXECUTABLE="$<TARGET_FILE:shatter_exe>")
 add_subdirectory(core)

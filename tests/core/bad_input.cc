@@ -1,0 +1,176 @@
+// Bad input stops the run before it starts, with a message that names the
+// file, the line and what is accepted, and a non-zero exit status: unknown
+// entry, wrong type, out-of-range value, missing mesh file, unknown names,
+// a missing required entry, a missing parameter file, a bad command line.
+#include <shatter/time/simulator.h>
+
+#include <cstdlib>
+
+#include "../tests.h"
+
+using namespace shatter;
+using namespace shatter_tests;
+
+namespace
+{
+  const std::string good = R"(subsection Simulation
+  set End time = 1e-5
+  set Output directory = out_bad
+end
+subsection Scene
+  set Bodies = bar
+  set Materials = steel
+end
+subsection Material steel
+  set Model = hypoelastic
+  set Density = 7850
+  set Young's modulus = 210e9
+  set Poisson's ratio = 0.3
+end
+subsection Body bar
+  set Material = steel
+  subsection Mesh
+    set Shape = box
+    set Upper corner = 0.01, 0.01, 0.01
+    set Element size = 0.005
+  end
+end
+)";
+
+  /** @p good with line @p line (1-based) replaced by @p text. */
+  std::string
+  with_line(const unsigned int line, const std::string &text)
+  {
+    std::istringstream in(good);
+    std::ostringstream out;
+    std::string        l;
+    for (unsigned int k = 1; std::getline(in, l); ++k)
+      out << (k == line ? text : l) << '\n';
+    return out.str();
+  }
+
+  /** Write @p text to @p file, read and set up; return the message. */
+  std::string
+  error_of(const std::string &file, const std::string &text)
+  {
+    std::ofstream(file) << text;
+    try
+      {
+        const Parameters::InputFile input(file);
+        const AllParameters         params = AllParameters::read(input);
+        Time::RunOptions            options;
+        options.overwrite = true;
+        options.verbose   = false;
+        Time::Simulator sim(params, options);
+        sim.setup();
+      }
+    catch (const ExcInput &e)
+      {
+        return message_of(e);
+      }
+    return "";
+  }
+
+  void
+  expect(const std::string &what,
+         const std::string &file,
+         const std::string &text,
+         const std::vector<std::string> &pieces)
+  {
+    const std::string m = error_of(file, text);
+    bool              ok = !m.empty();
+    for (const auto &p : pieces)
+      ok = ok && m.find(p) != std::string::npos;
+    deallog << what << ": error names";
+    for (const auto &p : pieces)
+      deallog << " [" << p << "]";
+    deallog << ": " << (ok ? "yes" : "NO") << std::endl;
+    AssertThrow(ok, ExcMessage(what + ": got message '" + m + "'"));
+  }
+
+  void
+  expect_exit(const std::string &what, const std::string &arguments, const int code,
+              const std::string &piece)
+  {
+    const std::string cmd = std::string(SHATTER_EXECUTABLE) + " " + arguments +
+                            " > exit.log 2>&1";
+    const int         status = std::system(cmd.c_str());
+    const int         rc     = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    std::ifstream     in("exit.log");
+    std::stringstream log;
+    log << in.rdbuf();
+    const bool ok = rc == code && log.str().find(piece) != std::string::npos;
+    deallog << what << ": exit status " << rc << ", message names [" << piece
+            << "]: " << (ok ? "yes" : "NO") << std::endl;
+    AssertThrow(ok, ExcMessage(what + ": " + log.str()));
+  }
+} // namespace
+
+int
+main()
+{
+  initlog();
+  AssertThrow(error_of("good.prm", good).empty(), ExcInternalError());
+
+  expect("unknown entry",
+         "unknown.prm",
+         with_line(2, "  set End tme = 1e-5"),
+         {"unknown.prm", "2", "End tme"});
+  expect("wrong type",
+         "type.prm",
+         with_line(20, "    set Element size = five"),
+         {"type.prm", "20", "Element size", "five"});
+  expect("Poisson's ratio 0.5",
+         "nu.prm",
+         with_line(13, "  set Poisson's ratio = 0.5"),
+         {"nu.prm:13", "Poisson's ratio", "-1 < nu < 0.5"});
+  expect("negative density",
+         "rho.prm",
+         with_line(11, "  set Density = -7850"),
+         {"rho.prm:11", "Density", "> 0"});
+  expect("zero time step factor",
+         "factor.prm",
+         with_line(2, "  set End time = 1e-5\n  set Time step safety factor = 0"),
+         {"factor.prm:3", "Time step safety factor", "> 0"});
+  expect("unknown model",
+         "model.prm",
+         with_line(10, "  set Model = elastic"),
+         {"model.prm:10", "Model", "hypoelastic"});
+  expect("unknown material of a body",
+         "material.prm",
+         with_line(16, "  set Material = copper"),
+         {"material.prm:16", "copper", "steel"});
+  expect("missing mesh file",
+         "mesh.prm",
+         with_line(18, "    set Shape = gmsh\n    set File name = no_such.msh"),
+         {"mesh.prm:19", "File name", "no_such.msh"});
+  expect("missing required shape",
+         "shape.prm",
+         with_line(18, ""),
+         {"shape.prm", "Shape", "required", "box"});
+  {
+    std::string m;
+    try
+      {
+        Parameters::InputFile input("does_not_exist.prm");
+      }
+    catch (const ExcInput &e)
+      {
+        m = message_of(e);
+      }
+    const bool ok = m.find("does_not_exist.prm") != std::string::npos;
+    deallog << "missing parameter file: error names the file: "
+            << (ok ? "yes" : "NO") << std::endl;
+    AssertThrow(ok, ExcInternalError());
+  }
+
+  // The executable: exit status 1 for bad input, 2 for a bad command line.
+  std::ofstream("typo.prm") << with_line(2, "  set End tme = 1e-5");
+  expect_exit("shatter typo.prm", "typo.prm", 1, "End tme");
+  expect_exit("shatter --threads x", "--threads x good.prm", 2, "--threads");
+  expect_exit("shatter --set with an unknown entry",
+              "--set \"Simulation/Nope=1\" good.prm",
+              1,
+              "Nope");
+  deallog << "OK" << std::endl;
+}
