@@ -5,6 +5,7 @@
 #include <shatter/time/simulator.h>
 
 #include <chrono>
+#include <fstream>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -21,6 +22,18 @@ namespace shatter
         std::ostringstream s;
         s << std::setprecision(precision) << x;
         return s.str();
+      }
+
+      /** Peak resident memory of the process [MB] (VmHWM), 0 if unknown. */
+      double
+      peak_memory_mb()
+      {
+        std::ifstream in("/proc/self/status");
+        std::string   line;
+        while (std::getline(in, line))
+          if (line.rfind("VmHWM:", 0) == 0)
+            return std::stod(line.substr(6)) / 1024;
+        return 0;
       }
 
       double
@@ -349,6 +362,7 @@ namespace shatter
       j << "  \"mass\": {\"initial\": " << m0 << ", \"final\": " << energy_.mass
         << "},\n";
       j << "  \"frames\": " << writer_->n_frames() << ",\n";
+      j << "  \"peak_memory_mb\": " << peak_memory_mb() << ",\n";
       j << "  \"bodies\": [\n";
       for (unsigned int b = 0; b < setup_.bodies.size(); ++b)
         {

@@ -1,0 +1,41 @@
+/**
+ * @file
+ * Subsection "Output": frames, history, probes.
+ */
+#ifndef shatter_output_output_parameters_h
+#define shatter_output_output_parameters_h
+
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/point.h>
+
+#include <shatter/base/parameters.h>
+
+#include <vector>
+
+namespace shatter
+{
+  namespace Output
+  {
+    struct OutputParameters
+    {
+      /** Simulated time between frames [s]; 0: only first and last. */
+      double frame_interval;
+      /** Write .vtu/.pvd frames at all. */
+      bool write_frames;
+      /** Steps between rows of history.csv and probes.csv. */
+      unsigned int history_interval;
+      /** Probe points in placed coordinates at t = 0 [m]. */
+      std::vector<Point<3>> probe_points;
+      /** Wall seconds between progress lines. */
+      double progress_interval;
+
+      static void
+      declare_parameters(ParameterHandler &prm);
+      void
+      parse_parameters(ParameterHandler &           prm,
+                       const Parameters::InputFile &input);
+    };
+  } // namespace Output
+} // namespace shatter
+
+#endif

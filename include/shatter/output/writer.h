@@ -1,0 +1,115 @@
+/**
+ * @file
+ * Everything a run writes to its output directory: ParaView frames
+ * (frames.pvd + one .vtu per body and frame, deal.II DataOut, current
+ * configuration), history.csv, probes.csv, summary.json and log.txt.
+ * Files are written to a temporary name and renamed, so that an interrupted
+ * run never leaves a half-written file.
+ */
+#ifndef shatter_output_writer_h
+#define shatter_output_writer_h
+
+#include <shatter/output/output_parameters.h>
+#include <shatter/state/setup.h>
+#include <shatter/state/state.h>
+#include <shatter/time/energy.h>
+
+#include <fstream>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace shatter
+{
+  namespace Output
+  {
+    /** Write @p text to @p file atomically (temporary file, then rename). */
+    void
+    write_atomically(const std::string &file, const std::string &text);
+
+    /** A probe: the element holding a point at t = 0, followed in time. */
+    struct Probe
+    {
+      Point<3>              point;
+      unsigned int          element;
+      std::array<double, 4> barycentric;
+    };
+
+    class Writer
+    {
+    public:
+      /**
+       * Create the output directory @p directory (refuse an existing
+       * non-empty one unless @p overwrite) and open history and probes.
+       */
+      Writer(const OutputParameters &params,
+             const std::string &     directory,
+             const bool              overwrite,
+             State::Setup &          setup,
+             const State::State &    state);
+      ~Writer();
+
+      /** Write one frame of all bodies at time @p t. */
+      void
+      write_frame(const State::State &state, const double t, const unsigned int step);
+
+      /** Append a row to history.csv. */
+      void
+      write_history(const Time::EnergyBalance &e);
+
+      /** Append the probe rows to probes.csv. */
+      void
+      write_probes(const State::State &state, const double t, const unsigned int step);
+
+      /** Append to log.txt (the driver also prints it). */
+      void
+      log(const std::string &line);
+
+      const std::string &
+      directory() const
+      {
+        return dir;
+      }
+
+      unsigned int
+      n_frames() const
+      {
+        return frame_times.size();
+      }
+
+      double
+      last_frame_time() const
+      {
+        return frame_times.empty() ? -1 : frame_times.back();
+      }
+
+      const std::vector<Probe> &
+      probes() const
+      {
+        return probe_list;
+      }
+
+    private:
+      const OutputParameters &params;
+      std::string             dir;
+      State::Setup &          setup;
+      std::ofstream           history, probes_file, log_file;
+      std::vector<double>     frame_times;
+      std::vector<Probe>      probe_list;
+      struct FrameData;
+      std::unique_ptr<FrameData> frame_data;
+    };
+
+    /**
+     * Von Mises stress sqrt(3/2 s:s) and pressure -tr(sigma)/3 of a stress
+     * in unrolled order (xx, yy, zz, xy, xz, yz).
+     */
+    double
+    von_mises(const double *s);
+    double
+    pressure(const double *s);
+  } // namespace Output
+} // namespace shatter
+
+#endif

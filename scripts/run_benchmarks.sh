@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Run the benchmark scenes of prm/benchmarks/ with 1 and 2 threads and write
+# doc/benchmarks.md.  Figures are measured on this machine, never copied.
+#   scripts/run_benchmarks.sh [path/to/shatter] [source dir]
+set -euo pipefail
+exe="${1:-build/shatter}"
+src="${2:-.}"
+out="$src/doc/benchmarks.md"
+work="$(mktemp -d)"
+json() { # json FILE KEY: a top-level number of summary.json
+  grep -o "\"$2\": [0-9.eE+-]*" "$1" | head -1 | awk '{print $2}'
+}
+{
+  echo "# Benchmarks"
+  echo
+  echo "Measured by \`scripts/run_benchmarks.sh\` on $(date -u +%Y-%m-%d):"
+  echo "$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), $(nproc) cores,"
+  echo "$(free -g | awk '/Mem:/{print $2}') GiB memory; build: Release, -O3 -march=native."
+  echo
+  echo "| scene | elements | threads | steps | wall s | element-cycles/s | element pass s | node pass s | peak MB |"
+  echo "|---|---|---|---|---|---|---|---|---|"
+} > "$out.tmp"
+for scene in "$src"/prm/benchmarks/*.prm; do
+  name=$(basename "$scene" .prm)
+  for threads in 1 2; do
+    dir="$work/$name-$threads"
+    "$exe" "$scene" --quiet --overwrite --threads "$threads" \
+      --set "Simulation/Output directory=$dir"
+    s="$dir/summary.json"
+    printf "| %s | %s | %s | %s | %.3f | %.3g | %.3f | %.3f | %.0f |\n" \
+      "$name" "$(json "$s" cells)" "$threads" "$(json "$s" steps)" \
+      "$(json "$s" wall_seconds)" "$(json "$s" element_cycles_per_second)" \
+      "$(json "$s" element_pass_seconds)" "$(json "$s" node_pass_seconds)" \
+      "$(json "$s" peak_memory_mb)" | tee -a "$out.tmp"
+  done
+done
+{
+  echo
+  echo "Targets (issue tracker): hypoelastic Truesdell kernel with time-step control"
+  echo "at least 1.4e7 element-cycles/s on 1 thread and 2.5e7 on 2 threads."
+} >> "$out.tmp"
+mv "$out.tmp" "$out"
+rm -rf "$work"
+echo "wrote $out"

@@ -1,0 +1,52 @@
+#include <shatter/output/output_parameters.h>
+
+namespace shatter
+{
+  namespace Output
+  {
+    void
+    OutputParameters::declare_parameters(ParameterHandler &prm)
+    {
+      prm.enter_subsection("Output");
+      prm.declare_entry("Frame interval",
+                        "0",
+                        Patterns::Double(0),
+                        "Simulated time between .vtu frames [s]; 0: only the "
+                        "first and the last frame.");
+      prm.declare_entry("Write frames",
+                        "true",
+                        Patterns::Bool(),
+                        "Write ParaView frames (frames.pvd + .vtu files).");
+      prm.declare_entry("History interval",
+                        "10",
+                        Patterns::Integer(1),
+                        "Steps between rows of history.csv and probes.csv.");
+      prm.declare_entry("Probe points",
+                        "",
+                        Patterns::Anything(),
+                        "Points \"x,y,z; x,y,z\" in placed coordinates at "
+                        "t = 0 [m]; the element holding each point is "
+                        "followed and its fields written to probes.csv.");
+      prm.declare_entry("Progress interval",
+                        "2",
+                        Patterns::Double(0),
+                        "Wall seconds between progress lines on the "
+                        "terminal.");
+      prm.leave_subsection();
+    }
+
+    void
+    OutputParameters::parse_parameters(ParameterHandler &prm,
+                                       const Parameters::InputFile &)
+    {
+      prm.enter_subsection("Output");
+      frame_interval    = prm.get_double("Frame interval");
+      write_frames      = prm.get_bool("Write frames");
+      history_interval  = prm.get_integer("History interval");
+      probe_points      = Parameters::parse_point_list(prm.get("Probe points"),
+                                                  "Output/Probe points");
+      progress_interval = prm.get_double("Progress interval");
+      prm.leave_subsection();
+    }
+  } // namespace Output
+} // namespace shatter

@@ -1,0 +1,308 @@
+#include <deal.II/base/data_out_base.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/fe/fe_simplex_p.h>
+#include <deal.II/fe/fe_system.h>
+#include <deal.II/fe/mapping_fe.h>
+#include <deal.II/lac/vector.h>
+#include <deal.II/numerics/data_out.h>
+
+#include <shatter/base/exceptions.h>
+#include <shatter/output/writer.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iomanip>
+#include <sstream>
+
+namespace shatter
+{
+  namespace Output
+  {
+    void
+    write_atomically(const std::string &file, const std::string &text)
+    {
+      const std::string tmp = file + ".tmp";
+      {
+        std::ofstream out(tmp, std::ios::binary);
+        AssertThrow(out, ExcInput("cannot write '" + tmp + "'"));
+        out << text;
+        out.close();
+        AssertThrow(out, ExcInput("error writing '" + tmp + "' (disk full?)"));
+      }
+      AssertThrow(std::rename(tmp.c_str(), file.c_str()) == 0,
+                  ExcInput("cannot rename '" + tmp + "' to '" + file + "'"));
+    }
+
+    double
+    von_mises(const double *s)
+    {
+      const double p = (s[0] + s[1] + s[2]) / 3;
+      const double d0 = s[0] - p, d1 = s[1] - p, d2 = s[2] - p;
+      return std::sqrt(1.5 * (d0 * d0 + d1 * d1 + d2 * d2 +
+                              2 * (s[3] * s[3] + s[4] * s[4] + s[5] * s[5])));
+    }
+
+    double
+    pressure(const double *s)
+    {
+      return -(s[0] + s[1] + s[2]) / 3;
+    }
+
+    struct Writer::FrameData
+    {
+      FE_SimplexP<3>                              fe_scalar{1};
+      FESystem<3>                                 fe{FE_SimplexP<3>(1), 3};
+      MappingFE<3>                                mapping{FE_SimplexP<3>(1)};
+      std::vector<std::unique_ptr<DoFHandler<3>>> dof_handlers;
+      /** Per body: the node of each dof (dof = 3 * k + component order). */
+      std::vector<std::vector<std::pair<unsigned int, unsigned int>>> dof_node;
+    };
+
+    Writer::Writer(const OutputParameters &params,
+                   const std::string &     directory,
+                   const bool              overwrite,
+                   State::Setup &          setup,
+                   const State::State &    state)
+      : params(params)
+      , dir(directory)
+      , setup(setup)
+      , frame_data(std::make_unique<FrameData>())
+    {
+      namespace fs = std::filesystem;
+      if (fs::exists(dir) && !fs::is_empty(dir) && !overwrite)
+        throw ExcInput("output directory '" + dir +
+                       "' exists and is not empty; use --overwrite to "
+                       "replace its contents, or set Simulation/Output "
+                       "directory");
+      if (overwrite && fs::exists(dir))
+        for (const auto &f : {"frames", "history.csv", "probes.csv",
+                              "summary.json", "frames.pvd", "log.txt"})
+          fs::remove_all(fs::path(dir) / f);
+      fs::create_directories(fs::path(dir) / "frames");
+
+      history.open(dir + "/history.csv");
+      AssertThrow(history, ExcInput("cannot write in '" + dir + "'"));
+      history << "time,step,dt,kinetic,internal,gravitational,external_work,"
+                 "total,energy_error,mass,momentum_x,momentum_y,momentum_z\n";
+      log_file.open(dir + "/log.txt");
+
+      // Probes: find the element holding each point (barycentric
+      // coordinates in the reference configuration).
+      const auto &nodes = state.nodes;
+      const auto &el    = state.elements;
+      for (const auto &p : params.probe_points)
+        {
+          Probe  probe{p, numbers::invalid_unsigned_int, {{0, 0, 0, 0}}};
+          double best = -std::numeric_limits<double>::max();
+          for (unsigned int e = 0; e < el.n; ++e)
+            {
+              // lambda_a = N_a(p) = 1/4 + g_a . (p - centroid) for a P1 tet.
+              Point<3> c;
+              for (unsigned int a = 0; a < 4; ++a)
+                for (unsigned int d = 0; d < 3; ++d)
+                  c[d] += 0.25 * nodes.x0[3 * el.nodes[e][a] + d];
+              std::array<double, 4> l;
+              double                lmin = 1;
+              for (unsigned int a = 0; a < 4; ++a)
+                {
+                  l[a] = 0.25;
+                  for (unsigned int d = 0; d < 3; ++d)
+                    l[a] += el.grad0[12 * e + 3 * a + d] * (p[d] - c[d]);
+                  lmin = std::min(lmin, l[a]);
+                }
+              if (lmin > best)
+                {
+                  best              = lmin;
+                  probe.element     = e;
+                  probe.barycentric = l;
+                }
+              if (lmin >= 0)
+                break;
+            }
+          AssertThrow(best > -1e-6,
+                      ExcInput("Output/Probe points: the point " +
+                               Utilities::to_string(p[0]) + ", " +
+                               Utilities::to_string(p[1]) + ", " +
+                               Utilities::to_string(p[2]) +
+                               " is not inside any body"));
+          probe_list.push_back(probe);
+        }
+      if (!probe_list.empty())
+        {
+          probes_file.open(dir + "/probes.csv");
+          probes_file << "time,step,probe,element,x,y,z,vx,vy,vz,sxx,syy,szz,"
+                         "sxy,sxz,syz,von_mises,pressure,J\n";
+        }
+
+      if (params.write_frames)
+        for (const auto &body : setup.bodies)
+          {
+            auto dh = std::make_unique<DoFHandler<3>>(*body.tria);
+            dh->distribute_dofs(frame_data->fe);
+            std::vector<std::pair<unsigned int, unsigned int>> map(
+              dh->n_dofs());
+            for (const auto &cell : dh->active_cell_iterators())
+              for (const auto v : cell->vertex_indices())
+                for (unsigned int c = 0; c < 3; ++c)
+                  map[cell->vertex_dof_index(v, c)] = {
+                    body.vertex_to_node[cell->vertex_index(v)], c};
+            frame_data->dof_handlers.push_back(std::move(dh));
+            frame_data->dof_node.push_back(std::move(map));
+          }
+    }
+
+    Writer::~Writer() = default;
+
+    void
+    Writer::log(const std::string &line)
+    {
+      if (log_file)
+        log_file << line << '\n' << std::flush;
+    }
+
+    void
+    Writer::write_frame(const State::State &state,
+                        const double        t,
+                        const unsigned int  step)
+    {
+      frame_times.push_back(t);
+      if (!params.write_frames)
+        return;
+      const unsigned int frame = frame_times.size() - 1;
+      const auto &       nodes = state.nodes;
+      const auto &       el    = state.elements;
+
+      std::ostringstream pvd;
+      for (unsigned int b = 0; b < setup.bodies.size(); ++b)
+        {
+          auto &body = setup.bodies[b];
+          // Frames show the current configuration: move the vertices.
+          for (const auto &cell : body.tria->active_cell_iterators())
+            for (const auto v : cell->vertex_indices())
+              {
+                const unsigned int k = body.vertex_to_node[cell->vertex_index(v)];
+                for (unsigned int d = 0; d < 3; ++d)
+                  cell->vertex(v)[d] = nodes.x[3 * k + d];
+              }
+
+          const auto &   dh  = *frame_data->dof_handlers[b];
+          const auto &   map = frame_data->dof_node[b];
+          Vector<double> displacement(dh.n_dofs()), velocity(dh.n_dofs());
+          for (unsigned int i = 0; i < dh.n_dofs(); ++i)
+            {
+              const auto [k, c] = map[i];
+              displacement[i]   = nodes.x[3 * k + c] - nodes.x0[3 * k + c];
+              velocity[i]       = nodes.v[3 * k + c];
+            }
+          const unsigned int n_cells = body.element_end - body.element_begin;
+          static const char *names[6] = {
+            "stress_xx", "stress_yy", "stress_zz",
+            "stress_xy", "stress_xz", "stress_yz"};
+          std::vector<Vector<double>> stress(6, Vector<double>(n_cells));
+          Vector<double> vm(n_cells), p(n_cells), J(n_cells);
+          for (unsigned int c = 0; c < n_cells; ++c)
+            {
+              const unsigned int e = body.cell_to_element[c];
+              const double *s = &el.stress[6 * e];
+              for (unsigned int k = 0; k < 6; ++k)
+                stress[k][c] = s[k];
+              vm[c] = von_mises(s);
+              p[c]  = pressure(s);
+              J[c]  = el.jacobian[e];
+            }
+
+          DataOut<3> data_out;
+          data_out.attach_dof_handler(dh);
+          const std::vector<DataComponentInterpretation::DataComponentInterpretation>
+            vector_kind(3, DataComponentInterpretation::component_is_part_of_vector);
+          data_out.add_data_vector(displacement,
+                                   std::vector<std::string>(3, "displacement"),
+                                   DataOut<3>::type_dof_data,
+                                   vector_kind);
+          data_out.add_data_vector(velocity,
+                                   std::vector<std::string>(3, "velocity"),
+                                   DataOut<3>::type_dof_data,
+                                   vector_kind);
+          for (unsigned int k = 0; k < 6; ++k)
+            data_out.add_data_vector(stress[k], names[k], DataOut<3>::type_cell_data);
+          data_out.add_data_vector(vm, "von_mises", DataOut<3>::type_cell_data);
+          data_out.add_data_vector(p, "pressure", DataOut<3>::type_cell_data);
+          data_out.add_data_vector(J, "volume_ratio", DataOut<3>::type_cell_data);
+          data_out.build_patches(frame_data->mapping);
+          DataOutBase::VtkFlags flags(t, frame);
+          flags.compression_level = DataOutBase::VtkFlags::best_speed;
+          data_out.set_flags(flags);
+
+          std::ostringstream name;
+          name << "frames/" << body.name << "_" << std::setw(5)
+               << std::setfill('0') << frame << ".vtu";
+          std::ostringstream text;
+          data_out.write_vtu(text);
+          write_atomically(dir + "/" + name.str(), text.str());
+          (void)step;
+        }
+
+      // The collection of all frames so far, one part per body.
+      pvd << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" "
+             "version=\"0.1\">\n<Collection>\n";
+      for (unsigned int f = 0; f < frame_times.size(); ++f)
+        for (unsigned int b = 0; b < setup.bodies.size(); ++b)
+          {
+            std::ostringstream name;
+            name << "frames/" << setup.bodies[b].name << "_" << std::setw(5)
+                 << std::setfill('0') << f << ".vtu";
+            pvd << "  <DataSet timestep=\"" << std::setprecision(12)
+                << frame_times[f] << "\" part=\"" << b << "\" file=\""
+                << name.str() << "\"/>\n";
+          }
+      pvd << "</Collection>\n</VTKFile>\n";
+      write_atomically(dir + "/frames.pvd", pvd.str());
+    }
+
+    void
+    Writer::write_history(const Time::EnergyBalance &e)
+    {
+      history << std::setprecision(10) << e.time << ',' << e.step << ','
+              << e.dt << ',' << e.kinetic << ',' << e.internal << ','
+              << e.gravitational << ',' << e.external_work << ','
+              << e.total() << ',' << e.error() << ',' << e.mass << ','
+              << e.momentum[0] << ',' << e.momentum[1] << ','
+              << e.momentum[2] << '\n';
+    }
+
+    void
+    Writer::write_probes(const State::State &state,
+                         const double        t,
+                         const unsigned int  step)
+    {
+      if (probe_list.empty())
+        return;
+      const auto &nodes = state.nodes;
+      const auto &el    = state.elements;
+      for (unsigned int k = 0; k < probe_list.size(); ++k)
+        {
+          const auto &pr = probe_list[k];
+          const auto &n  = el.nodes[pr.element];
+          double      x[3] = {0, 0, 0}, v[3] = {0, 0, 0};
+          for (unsigned int a = 0; a < 4; ++a)
+            for (unsigned int d = 0; d < 3; ++d)
+              {
+                x[d] += pr.barycentric[a] * nodes.x[3 * n[a] + d];
+                v[d] += pr.barycentric[a] * nodes.v[3 * n[a] + d];
+              }
+          const double *s = &el.stress[6 * pr.element];
+          probes_file << std::setprecision(10) << t << ',' << step << ',' << k
+                      << ',' << pr.element;
+          for (unsigned int d = 0; d < 3; ++d)
+            probes_file << ',' << x[d];
+          for (unsigned int d = 0; d < 3; ++d)
+            probes_file << ',' << v[d];
+          for (unsigned int c = 0; c < 6; ++c)
+            probes_file << ',' << s[c];
+          probes_file << ',' << von_mises(s) << ',' << pressure(s) << ','
+                      << el.jacobian[pr.element] << '\n';
+        }
+    }
+  } // namespace Output
+} // namespace shatter
