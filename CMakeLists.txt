@@ -35,7 +35,16 @@ deal_ii_setup_target(shatter_exe)
 target_link_libraries(shatter_exe shatter)
 target_compile_options(shatter_exe PRIVATE $<$<CONFIG:Release>:-g0>)
 
+# The renderer's stack (CGAL, Eigen, VTK, OSMesa): the simulator itself needs
+# none of it beyond deal.II, so a headless cluster builds with
+# -DSHATTER_WITH_RENDER=OFF.
 if(SHATTER_WITH_RENDER)
+  find_package(CGAL REQUIRED)
+  find_package(Eigen3 REQUIRED)
+  find_package(VTK REQUIRED COMPONENTS CommonCore IOImage IOXML)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+  message(STATUS "shatter: renderer stack found (CGAL ${CGAL_VERSION}, VTK ${VTK_VERSION}, OSMesa ${OSMESA_VERSION})")
   if(EXISTS ${CMAKE_SOURCE_DIR}/render/CMakeLists.txt)
     add_subdirectory(render)
   endif()

@@ -13,9 +13,9 @@ build="${BUILD_DIR:-build}"
 jobs="${JOBS:-$(nproc)}"
 render="${SHATTER_WITH_RENDER:-ON}"
 
-packages=(cmake g++ make perl numdiff libdeal.ii-dev libeigen3-dev)
+packages=(cmake g++ make perl pkg-config numdiff libdeal.ii-dev)
 if [ "$render" = "ON" ]; then
-  packages+=(libcgal-dev libosmesa6-dev libvtk9-dev)
+  packages+=(libcgal-dev libeigen3-dev libosmesa6-dev libvtk9-dev)
 fi
 
 missing=()

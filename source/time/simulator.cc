@@ -116,8 +116,6 @@ namespace shatter
       if (!state_.constraints.empty())
         log("active: " + std::to_string(params.scene.boundary_conditions.size()) +
             " kinematic boundary condition(s)");
-      log("inactive: plasticity, EOS, damage, contact, particles (not in this "
-          "scene)");
 
       // First element pass at t = 0 (dt = 0): forces of the initial stress
       // and the first stable time step.

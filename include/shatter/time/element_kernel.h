@@ -79,9 +79,20 @@ namespace shatter
 
     namespace Kernel
     {
-      /** Small fixed-size helpers on raw arrays (row-major 3x3). */
+      /** Elements per batch: one SIMD lane each. */
+      constexpr unsigned int width = 8;
+
+      /**
+       * A batch of doubles, one per element (GCC/Clang vector extension:
+       * arithmetic is element-wise, scalars broadcast).  With
+       * -march=native this is one AVX-512 register or two AVX2 ones.
+       */
+      using Batch = double __attribute__((vector_size(8 * width)));
+
+      /** Small fixed-size helpers, for doubles and batches alike. */
+      template <typename T>
       DEAL_II_ALWAYS_INLINE inline void
-      cross(const double *a, const double *b, double *c)
+      cross(const T *a, const T *b, T *c)
       {
         c[0] = a[1] * b[2] - a[2] * b[1];
         c[1] = a[2] * b[0] - a[0] * b[2];
@@ -94,8 +105,9 @@ namespace shatter
        * c_k = 6 V grad N_k (k = 1..3) are e_2 x e_3, e_3 x e_1, e_1 x e_2,
        * and 6 V = e_1 . (e_2 x e_3).  Returns 6 V.
        */
-      DEAL_II_ALWAYS_INLINE inline double
-      scaled_gradients(const double (&e)[3][3], double (&c)[3][3])
+      template <typename T>
+      DEAL_II_ALWAYS_INLINE inline T
+      scaled_gradients(const T (&e)[3][3], T (&c)[3][3])
       {
         cross(e[1], e[2], c[0]);
         cross(e[2], e[0], c[1]);
@@ -103,9 +115,10 @@ namespace shatter
         return e[0][0] * c[0][0] + e[0][1] * c[0][1] + e[0][2] * c[0][2];
       }
 
-      /** Symmetric stress in deal.II's unrolled order xx yy zz xy xz yz. */
-      DEAL_II_ALWAYS_INLINE inline double
-      sym(const double *s, const unsigned int i, const unsigned int j)
+      /** Entry (i, j) of a symmetric tensor in deal.II's unrolled order. */
+      template <typename T>
+      DEAL_II_ALWAYS_INLINE inline const T &
+      sym(const T *s, const unsigned int i, const unsigned int j)
       {
         constexpr unsigned int index[3][3] = {{0, 3, 4}, {3, 1, 5}, {4, 5, 2}};
         return s[index[i][j]];
@@ -115,19 +128,20 @@ namespace shatter
        * Piola push-forward s <- A s A^T / det A of a symmetric s, given
        * r = 1 / det A.
        */
+      template <typename T>
       DEAL_II_ALWAYS_INLINE inline void
-      push_forward(const double (&A)[3][3], const double r, double *s)
+      push_forward(const T (&A)[3][3], const T r, T *s)
       {
-        double T[3][3];
+        T As[3][3];
         for (unsigned int i = 0; i < 3; ++i)
           for (unsigned int j = 0; j < 3; ++j)
-            T[i][j] = A[i][0] * sym(s, 0, j) + A[i][1] * sym(s, 1, j) +
-                      A[i][2] * sym(s, 2, j);
+            As[i][j] = A[i][0] * sym(s, 0, j) + A[i][1] * sym(s, 1, j) +
+                       A[i][2] * sym(s, 2, j);
         auto t = [&](const unsigned int i, const unsigned int j) {
-          return r * (T[i][0] * A[j][0] + T[i][1] * A[j][1] + T[i][2] * A[j][2]);
+          return r * (As[i][0] * A[j][0] + As[i][1] * A[j][1] + As[i][2] * A[j][2]);
         };
-        const double s0 = t(0, 0), s1 = t(1, 1), s2 = t(2, 2), s3 = t(0, 1),
-                     s4 = t(0, 2), s5 = t(1, 2);
+        const T s0 = t(0, 0), s1 = t(1, 1), s2 = t(2, 2), s3 = t(0, 1),
+                s4 = t(0, 2), s5 = t(1, 2);
         s[0] = s0;
         s[1] = s1;
         s[2] = s2;
@@ -137,24 +151,35 @@ namespace shatter
       }
 
       /** Inverse of a 3x3 matrix by cofactors; returns the determinant. */
-      DEAL_II_ALWAYS_INLINE inline double
-      invert(const double (&B)[3][3], double (&Binv)[3][3])
+      template <typename T>
+      DEAL_II_ALWAYS_INLINE inline T
+      invert(const T (&B)[3][3], T (&Binv)[3][3])
       {
-        const double c00 = B[1][1] * B[2][2] - B[1][2] * B[2][1];
-        const double c01 = B[1][2] * B[2][0] - B[1][0] * B[2][2];
-        const double c02 = B[1][0] * B[2][1] - B[1][1] * B[2][0];
-        const double det = B[0][0] * c00 + B[0][1] * c01 + B[0][2] * c02;
-        const double r   = 1.0 / det;
-        Binv[0][0]       = r * c00;
-        Binv[1][0]       = r * c01;
-        Binv[2][0]       = r * c02;
-        Binv[0][1]       = r * (B[0][2] * B[2][1] - B[0][1] * B[2][2]);
-        Binv[1][1]       = r * (B[0][0] * B[2][2] - B[0][2] * B[2][0]);
-        Binv[2][1]       = r * (B[0][1] * B[2][0] - B[0][0] * B[2][1]);
-        Binv[0][2]       = r * (B[0][1] * B[1][2] - B[0][2] * B[1][1]);
-        Binv[1][2]       = r * (B[0][2] * B[1][0] - B[0][0] * B[1][2]);
-        Binv[2][2]       = r * (B[0][0] * B[1][1] - B[0][1] * B[1][0]);
+        const T c00 = B[1][1] * B[2][2] - B[1][2] * B[2][1];
+        const T c01 = B[1][2] * B[2][0] - B[1][0] * B[2][2];
+        const T c02 = B[1][0] * B[2][1] - B[1][1] * B[2][0];
+        const T det = B[0][0] * c00 + B[0][1] * c01 + B[0][2] * c02;
+        const T r   = 1.0 / det;
+        Binv[0][0]  = r * c00;
+        Binv[1][0]  = r * c01;
+        Binv[2][0]  = r * c02;
+        Binv[0][1]  = r * (B[0][2] * B[2][1] - B[0][1] * B[2][2]);
+        Binv[1][1]  = r * (B[0][0] * B[2][2] - B[0][2] * B[2][0]);
+        Binv[2][1]  = r * (B[0][1] * B[2][0] - B[0][0] * B[2][1]);
+        Binv[0][2]  = r * (B[0][1] * B[1][2] - B[0][2] * B[1][1]);
+        Binv[1][2]  = r * (B[0][2] * B[1][0] - B[0][0] * B[1][2]);
+        Binv[2][2]  = r * (B[0][0] * B[1][1] - B[0][1] * B[1][0]);
         return det;
+      }
+
+      /** Determinant of a 3x3 matrix. */
+      template <typename T>
+      DEAL_II_ALWAYS_INLINE inline T
+      determinant(const T (&A)[3][3])
+      {
+        return A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) +
+               A[0][1] * (A[1][2] * A[2][0] - A[1][0] * A[2][2]) +
+               A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0]);
       }
     } // namespace Kernel
 
@@ -162,6 +187,8 @@ namespace shatter
      * Run the element pass over [begin, end) with the constitutive law
      * @p law (inlined: one instantiation per law is one kernel variant).
      *
+     * The elements are processed in batches of Kernel::width, the
+     * kinematics of a batch in SIMD lanes; the law is called per element.
      * The gradients are computed from the current vertex positions (edge
      * vectors and their cross products), which is cheaper than going through
      * F and the stored reference gradients and gives the same F: the
@@ -181,49 +208,63 @@ namespace shatter
                    ElementResult &                result)
     {
       using namespace Kernel;
-      const double hdt = 0.5 * dt;
+      using B            = Batch;
+      constexpr auto W   = width;
+      const double   hdt = 0.5 * dt;
       // Largest (omega_e / 2)^2 = 1 / dt_e^2: no square root per element.
       double       rate2_max     = 0;
       unsigned int rate2_element = numbers::invalid_unsigned_int;
-      for (unsigned int e = begin; e < end; ++e)
+
+      for (unsigned int e0 = begin; e0 < end; e0 += W)
         {
-          const auto &n  = elements.nodes[e];
-          const double *x0 = x + 3 * n[0];
-          const double *v0 = v + 3 * n[0];
+          // Lanes past the end repeat the last element; nothing of them is
+          // written back.
+          const unsigned int n_lanes = std::min(W, end - e0);
+          unsigned int       node[4][W];
+          for (unsigned int l = 0; l < W; ++l)
+            {
+              const auto &n = elements.nodes[e0 + std::min(l, n_lanes - 1)];
+              for (unsigned int a = 0; a < 4; ++a)
+                node[a][l] = 3 * n[a];
+            }
 
           // Edge vectors at t_{n+1} and t_{n+1/2}, relative velocities.
-          double ex[3][3], em[3][3], dv[3][3];
+          B ex[3][3], em[3][3], dv[3][3];
           for (unsigned int k = 0; k < 3; ++k)
-            {
-              const double *xk = x + 3 * n[k + 1];
-              const double *vk = v + 3 * n[k + 1];
-              for (unsigned int i = 0; i < 3; ++i)
+            for (unsigned int i = 0; i < 3; ++i)
+              for (unsigned int l = 0; l < W; ++l)
                 {
-                  dv[k][i] = vk[i] - v0[i];
-                  ex[k][i] = xk[i] - x0[i];
-                  em[k][i] = ex[k][i] - hdt * dv[k][i];
+                  dv[k][i][l] = v[node[k + 1][l] + i] - v[node[0][l] + i];
+                  ex[k][i][l] = x[node[k + 1][l] + i] - x[node[0][l] + i];
+                }
+          for (unsigned int k = 0; k < 3; ++k)
+            for (unsigned int i = 0; i < 3; ++i)
+              em[k][i] = ex[k][i] - hdt * dv[k][i];
+
+          // Mid-step gradients and L = sum_a v_a (x) grad N_a.
+          B       cm[3][3], cx[3][3];
+          const B six_V_mid = scaled_gradients(em, cm);
+          const B six_V     = scaled_gradients(ex, cx);
+          B       r6V0;
+          for (unsigned int l = 0; l < W; ++l)
+            r6V0[l] = elements.inverse_six_volume0[e0 + std::min(l, n_lanes - 1)];
+          const B J     = six_V * r6V0;
+          const B J_mid = six_V_mid * r6V0;
+
+          bool good[W];
+          for (unsigned int l = 0; l < W; ++l)
+            {
+              good[l] = l < n_lanes && J[l] > 0 && J_mid[l] > 0;
+              if (l < n_lanes && !good[l] &&
+                  result.bad_element == numbers::invalid_unsigned_int)
+                {
+                  result.bad_element  = e0 + l;
+                  result.bad_jacobian = J[l];
                 }
             }
 
-          // Mid-step gradients and L = sum_a v_a (x) grad N_a.
-          double       cm[3][3];
-          const double six_V_mid = scaled_gradients(em, cm);
-          double       cx[3][3];
-          const double six_V     = scaled_gradients(ex, cx);
-          const double r6V0      = elements.inverse_six_volume0[e];
-          const double J         = six_V * r6V0;
-          const double J_mid     = six_V_mid * r6V0;
-          if (!(J > 0 && J_mid > 0))
-            {
-              if (result.bad_element == numbers::invalid_unsigned_int)
-                {
-                  result.bad_element  = e;
-                  result.bad_jacobian = J;
-                }
-              continue;
-            }
-          const double r_mid = 1.0 / six_V_mid;
-          double       L[3][3];
+          const B r_mid = 1.0 / six_V_mid;
+          B       L[3][3];
           for (unsigned int i = 0; i < 3; ++i)
             for (unsigned int j = 0; j < 3; ++j)
               L[i][j] = r_mid * (dv[0][i] * cm[0][j] + dv[1][i] * cm[1][j] +
@@ -231,62 +272,66 @@ namespace shatter
 
           // Incremental deformation gradients A_1 = (I - dt/2 L)^{-1},
           // A_2 = I + dt/2 L, see the file documentation.
-          double B[3][3], A1[3][3], A2[3][3];
+          B I_minus_h[3][3], A1[3][3], A2[3][3];
           for (unsigned int i = 0; i < 3; ++i)
             for (unsigned int j = 0; j < 3; ++j)
               {
-                const double h = hdt * L[i][j];
-                B[i][j]        = (i == j ? 1.0 : 0.0) - h;
-                A2[i][j]       = (i == j ? 1.0 : 0.0) + h;
+                const B h       = hdt * L[i][j];
+                I_minus_h[i][j] = (i == j ? 1.0 : 0.0) - h;
+                A2[i][j]        = (i == j ? 1.0 : 0.0) + h;
               }
-          const double det_B  = invert(B, A1);
-          const double det_A2 = A2[0][0] * (A2[1][1] * A2[2][2] - A2[1][2] * A2[2][1]) +
-                                A2[0][1] * (A2[1][2] * A2[2][0] - A2[1][0] * A2[2][2]) +
-                                A2[0][2] * (A2[1][0] * A2[2][1] - A2[1][1] * A2[2][0]);
+          const B det_I_minus_h = invert(I_minus_h, A1);
+          const B det_A2        = determinant(A2);
 
-          double *s = &elements.stress[6 * e];
-          push_forward(A1, det_B, s);
+          B s[6];
+          for (unsigned int k = 0; k < 6; ++k)
+            for (unsigned int l = 0; l < W; ++l)
+              s[k][l] =
+                elements.stress[6 * (e0 + std::min(l, n_lanes - 1)) + k];
+          push_forward(A1, det_I_minus_h, s);
 
-          SymmetricTensor<2, 3> D, sigma;
-          D[0][0] = L[0][0];
-          D[1][1] = L[1][1];
-          D[2][2] = L[2][2];
-          D[0][1] = 0.5 * (L[0][1] + L[1][0]);
-          D[0][2] = 0.5 * (L[0][2] + L[2][0]);
-          D[1][2] = 0.5 * (L[1][2] + L[2][1]);
-          for (unsigned int k = 0; k < 6; ++k)
-            sigma.access_raw_entry(k) = s[k];
-          const SymmetricTensor<2, 3> sigma_before = sigma;
-          law.update(e, sigma, D, dt, J_mid);
-          result.internal_work +=
-            (dt / 12) * six_V_mid * ((sigma_before + sigma) * D);
-          for (unsigned int k = 0; k < 6; ++k)
-            s[k] = sigma.access_raw_entry(k);
+          const B D[6] = {L[0][0],
+                          L[1][1],
+                          L[2][2],
+                          0.5 * (L[0][1] + L[1][0]),
+                          0.5 * (L[0][2] + L[2][0]),
+                          0.5 * (L[1][2] + L[2][1])};
+          // The constitutive increment in the mid-step configuration, and
+          // the strain energy by the trapezoidal rule there.
+          for (unsigned int l = 0; l < n_lanes; ++l)
+            if (good[l])
+              {
+                SymmetricTensor<2, 3> Dl, sigma;
+                for (unsigned int k = 0; k < 6; ++k)
+                  {
+                    Dl.access_raw_entry(k)    = D[k][l];
+                    sigma.access_raw_entry(k) = s[k][l];
+                  }
+                const SymmetricTensor<2, 3> sigma_before = sigma;
+                law.update(e0 + l, sigma, Dl, dt, J_mid[l]);
+                result.internal_work +=
+                  (dt / 12) * six_V_mid[l] * ((sigma_before + sigma) * Dl);
+                for (unsigned int k = 0; k < 6; ++k)
+                  s[k][l] = sigma.access_raw_entry(k);
+              }
 
           push_forward(A2, 1.0 / det_A2, s);
-          elements.jacobian[e] = J;
 
-          // Internal forces f_a = V sigma grad N_a = sigma c_a / 6 at t_{n+1},
-          // added to the nodes (no other element of this block colour
-          // touches them).
-          double c0[3] = {0, 0, 0};
-          double f0[3] = {0, 0, 0};
-          for (unsigned int k = 0; k < 3; ++k)
-            {
-              double *fk = force + 3 * n[k + 1];
-              for (unsigned int i = 0; i < 3; ++i)
-                {
-                  const double fi = (1.0 / 6) * (sym(s, i, 0) * cx[k][0] +
-                                                 sym(s, i, 1) * cx[k][1] +
-                                                 sym(s, i, 2) * cx[k][2]);
-                  fk[i] += fi;
-                  f0[i] -= fi;
-                  c0[i] -= cx[k][i];
-                }
-            }
-          double *fn0 = force + 3 * n[0];
+          // Internal forces f_a = V sigma grad N_a = sigma c_a / 6 at t_{n+1}.
+          B f[4][3], c0[3];
           for (unsigned int i = 0; i < 3; ++i)
-            fn0[i] += f0[i];
+            {
+              c0[i]   = -(cx[0][i] + cx[1][i] + cx[2][i]);
+              f[0][i] = B{};
+            }
+          for (unsigned int k = 0; k < 3; ++k)
+            for (unsigned int i = 0; i < 3; ++i)
+              {
+                f[k + 1][i] = (1.0 / 6) * (sym(s, i, 0) * cx[k][0] +
+                                           sym(s, i, 1) * cx[k][1] +
+                                           sym(s, i, 2) * cx[k][2]);
+                f[0][i] -= f[k + 1][i];
+              }
 
           // Stable time step: the largest eigenfrequency of the element with
           // lumped mass is bounded by
@@ -295,8 +340,8 @@ namespace shatter
           // with gmax(G) <= tr G / 3 + sqrt(2/3) |dev G|; by Irons' theorem
           // dt <= 2 / omega_max of every element is stable for the mesh
           // (doc/theory.md).  Here in terms of Gs = (6V)^2 G.
-          double Gs[6] = {c0[0] * c0[0], c0[1] * c0[1], c0[2] * c0[2],
-                          c0[0] * c0[1], c0[0] * c0[2], c0[1] * c0[2]};
+          B Gs[6] = {c0[0] * c0[0], c0[1] * c0[1], c0[2] * c0[2],
+                     c0[0] * c0[1], c0[0] * c0[2], c0[1] * c0[2]};
           for (unsigned int k = 0; k < 3; ++k)
             {
               Gs[0] += cx[k][0] * cx[k][0];
@@ -306,20 +351,37 @@ namespace shatter
               Gs[4] += cx[k][0] * cx[k][2];
               Gs[5] += cx[k][1] * cx[k][2];
             }
-          const double tr   = Gs[0] + Gs[1] + Gs[2];
-          const double m    = tr / 3;
-          const double dev2 = (Gs[0] - m) * (Gs[0] - m) + (Gs[1] - m) * (Gs[1] - m) +
-                              (Gs[2] - m) * (Gs[2] - m) +
-                              2 * (Gs[3] * Gs[3] + Gs[4] * Gs[4] + Gs[5] * Gs[5]);
-          const double gmax = m + std::sqrt((2.0 / 3) * dev2);
-          const auto   mod  = law.moduli_over_density(e, J);
-          const double rate2 =
-            (mod.lambda * tr + mod.two_mu * gmax) / (six_V * six_V);
-          if (rate2 > rate2_max)
-            {
-              rate2_max     = rate2;
-              rate2_element = e;
-            }
+          const B tr   = Gs[0] + Gs[1] + Gs[2];
+          const B m    = tr / 3;
+          const B dev2 = (Gs[0] - m) * (Gs[0] - m) + (Gs[1] - m) * (Gs[1] - m) +
+                         (Gs[2] - m) * (Gs[2] - m) +
+                         2 * (Gs[3] * Gs[3] + Gs[4] * Gs[4] + Gs[5] * Gs[5]);
+
+          // Write back, lane by lane (elements of a batch may share nodes).
+          for (unsigned int l = 0; l < n_lanes; ++l)
+            if (good[l])
+              {
+                const unsigned int e = e0 + l;
+                double *           se = &elements.stress[6 * e];
+                for (unsigned int k = 0; k < 6; ++k)
+                  se[k] = s[k][l];
+                elements.jacobian[e] = J[l];
+                for (unsigned int a = 0; a < 4; ++a)
+                  {
+                    double *fa = force + node[a][l];
+                    for (unsigned int i = 0; i < 3; ++i)
+                      fa[i] += f[a][i][l];
+                  }
+                const double gmax = m[l] + std::sqrt((2.0 / 3) * dev2[l]);
+                const auto   mod  = law.moduli_over_density(e, J[l]);
+                const double rate2 = (mod.lambda * tr[l] + mod.two_mu * gmax) /
+                                     (six_V[l] * six_V[l]);
+                if (rate2 > rate2_max)
+                  {
+                    rate2_max     = rate2;
+                    rate2_element = e;
+                  }
+              }
         }
       if (rate2_max > 0 && 1 / std::sqrt(rate2_max) < result.dt_min)
         {
