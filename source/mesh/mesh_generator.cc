@@ -174,18 +174,26 @@ namespace shatter
         return std::max(1u, static_cast<unsigned int>(std::round(l / h)));
       }
 
-      /** Convert a (possibly refined) hex mesh with manifolds to tets. */
+      /**
+       * Convert a refined hex mesh to tets: flatten it (only coarse meshes
+       * can be converted), put the curved boundary back on @p manifold
+       * (flattening drops manifold ids) so that the face centres the
+       * conversion adds lie on the curved surface, and split.
+       */
       void
-      to_simplices(Triangulation<3> &hex, Triangulation<3> &tria)
+      to_simplices(const Triangulation<3> &   hex,
+                   const Manifold<3> &        manifold,
+                   const types::boundary_id   curved_boundary,
+                   Triangulation<3> &         tria)
       {
-        // Only coarse meshes can be converted: flatten the refined one,
-        // keeping its manifolds so that new face and cell centres lie on
-        // the curved boundary.
         Triangulation<3> flat;
         GridGenerator::flatten_triangulation(hex, flat);
-        for (const auto i : hex.get_manifold_ids())
-          if (i != numbers::flat_manifold_id)
-            flat.set_manifold(i, hex.get_manifold(i));
+        for (const auto &cell : flat.active_cell_iterators())
+          for (const auto f : cell->face_indices())
+            if (cell->face(f)->at_boundary() &&
+                cell->face(f)->boundary_id() == curved_boundary)
+              cell->face(f)->set_manifold_id(1);
+        flat.set_manifold(1, manifold);
         GridGenerator::convert_hypercube_to_simplex_mesh(flat, tria);
       }
     } // namespace
@@ -253,7 +261,7 @@ namespace shatter
                 p.radius,
                 p.length / 2);
               hex.refine_global(refinements);
-              to_simplices(hex, tria);
+              to_simplices(hex, CylindricalManifold<3>(0), 0, tria);
               GridTools::rotate(Tensor<1, 3>({0., 1., 0.}), -M_PI / 2, tria);
             }
           else if (p.shape == "sphere")
@@ -266,7 +274,7 @@ namespace shatter
               Triangulation<3> hex;
               GridGenerator::hyper_ball(hex, Point<3>(), p.radius);
               hex.refine_global(refinements);
-              to_simplices(hex, tria);
+              to_simplices(hex, SphericalManifold<3>(Point<3>()), 0, tria);
             }
           else if (p.shape == "gmsh")
             {
@@ -290,6 +298,32 @@ namespace shatter
                   constants[kv[0]] = Utilities::string_to_double(kv[1]);
                 }
               f.initialize("x,y,z", p.expression, constants);
+              // CGAL needs f < 0 at the interior point and the body inside
+              // the ball; a violated assumption makes it crash, so check
+              // both (the sphere at 4000 points, Fibonacci spiral).
+              AssertThrow(f.value(p.interior_point) < 0,
+                          ExcInput(where + ": 'Function expression' is not "
+                                           "negative at 'Interior point'"));
+              const unsigned int n_samples = 4000;
+              for (unsigned int k = 0; k < n_samples; ++k)
+                {
+                  const double z   = 1 - 2 * (k + 0.5) / n_samples;
+                  const double rho = std::sqrt(1 - z * z);
+                  const double phi = k * M_PI * (3 - std::sqrt(5.));
+                  const Point<3> q =
+                    p.interior_point +
+                    p.bounding_radius *
+                      Tensor<1, 3>({rho * std::cos(phi), rho * std::sin(phi), z});
+                  AssertThrow(f.value(q) > 0,
+                              ExcInput(where + ": the body is not inside the "
+                                               "ball of 'Bounding radius' " +
+                                       Utilities::to_string(p.bounding_radius) +
+                                       " m around 'Interior point' (the "
+                                       "expression is not positive at " +
+                                       Utilities::to_string(q[0]) + ", " +
+                                       Utilities::to_string(q[1]) + ", " +
+                                       Utilities::to_string(q[2]) + ")"));
+                }
               CGALWrappers::AdditionalData<3> data;
               data.cell_size              = h;
               data.facet_size             = h;
