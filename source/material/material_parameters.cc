@@ -1,5 +1,6 @@
 #include <shatter/material/material_parameters.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace shatter
@@ -34,6 +35,149 @@ namespace shatter
                         "",
                         Patterns::Anything(),
                         "Poisson's ratio nu [-], -1 < nu < 0.5. Required.");
+      prm.declare_entry("Plasticity",
+                        "none",
+                        Patterns::Selection("none|johnson-cook"),
+                        "none, or johnson-cook: J2 plasticity with the "
+                        "Johnson-Cook flow stress (subsection Johnson-Cook), "
+                        "radial return on the Truesdell-updated effective "
+                        "deviatoric stress.");
+      prm.declare_entry("Equation of state",
+                        "none",
+                        Patterns::Selection("none|mie-gruneisen"),
+                        "Pressure of the hydrodynamic model (paper eq. 8): "
+                        "mie-gruneisen (subsection Mie-Gruneisen), or none: "
+                        "p = -K ln J when any other part of the hydrodynamic "
+                        "model is on (with Model = hypoelastic alone the full "
+                        "stress follows the Truesdell rate).");
+      prm.declare_entry("Damage",
+                        "",
+                        Patterns::List(Patterns::Selection(
+                          "lemaitre|johnson-cook|brittle")),
+                        "Damage and failure criteria, any of: lemaitre "
+                        "(damage phi on the effective stress, fails at the "
+                        "critical damage), johnson-cook (cumulative fracture "
+                        "strain, fails at 1), brittle (maximum principal "
+                        "stress or spall pressure). Empty: no failure.");
+      prm.declare_entry("Temperature",
+                        "false",
+                        Patterns::Bool(),
+                        "Adiabatic heating by plastic work (paper eq. 6) and "
+                        "Johnson-Cook thermal softening (subsection Thermal).");
+      prm.declare_entry("Artificial viscosity",
+                        "false",
+                        Patterns::Bool(),
+                        "von Neumann-Richtmyer bulk viscosity q in "
+                        "compression (subsection Artificial viscosity), in "
+                        "the stress, the energy and the time step.");
+
+      prm.enter_subsection("Johnson-Cook");
+      prm.declare_entry("A", "0", Patterns::Double(0), "Yield stress A [Pa].");
+      prm.declare_entry("B", "0", Patterns::Double(0), "Hardening modulus B [Pa].");
+      prm.declare_entry("n", "1", Patterns::Double(0), "Hardening exponent n [-].");
+      prm.declare_entry("C", "0", Patterns::Double(0), "Strain-rate coefficient C [-].");
+      prm.declare_entry("Reference strain rate",
+                        "1",
+                        Patterns::Double(0),
+                        "Reference plastic strain rate [1/s].");
+      prm.declare_entry("m", "1", Patterns::Double(0), "Thermal softening exponent m [-].");
+      prm.leave_subsection();
+
+      prm.enter_subsection("Thermal");
+      prm.declare_entry("Specific heat",
+                        "0",
+                        Patterns::Double(0),
+                        "Specific heat c [J/(kg K)].");
+      prm.declare_entry("Taylor-Quinney coefficient",
+                        "0.9",
+                        Patterns::Double(0, 1),
+                        "Fraction eta_e of plastic work turned into heat [-] "
+                        "(0.9, paper eq. 6).");
+      prm.declare_entry("Initial temperature",
+                        "293.15",
+                        Patterns::Double(0),
+                        "Initial and Johnson-Cook reference temperature [K].");
+      prm.declare_entry("Melting temperature",
+                        "1e9",
+                        Patterns::Double(0),
+                        "Melting temperature T_m of Johnson-Cook [K].");
+      prm.leave_subsection();
+
+      prm.enter_subsection("Mie-Gruneisen");
+      prm.declare_entry("Bulk sound speed",
+                        "0",
+                        Patterns::Double(0),
+                        "c0 of the Hugoniot U_s = c0 + s u_p [m/s].");
+      prm.declare_entry("Hugoniot slope",
+                        "0",
+                        Patterns::Double(0),
+                        "s of the Hugoniot U_s = c0 + s u_p [-].");
+      prm.declare_entry("Gruneisen parameter",
+                        "0",
+                        Patterns::Double(0),
+                        "Gamma_0 (Gamma rho = Gamma_0 rho_0) [-].");
+      prm.leave_subsection();
+
+      prm.enter_subsection("Artificial viscosity");
+      prm.declare_entry("Linear coefficient",
+                        "0.06",
+                        Patterns::Double(0),
+                        "Q1 (LS-DYNA default 0.06) [-].");
+      prm.declare_entry("Quadratic coefficient",
+                        "1.5",
+                        Patterns::Double(0),
+                        "Q2 (LS-DYNA default 1.5) [-].");
+      prm.leave_subsection();
+
+      prm.enter_subsection("Lemaitre");
+      prm.declare_entry("Threshold plastic strain",
+                        "0",
+                        Patterns::Double(0),
+                        "epsilon_D: damage grows beyond this plastic strain [-].");
+      prm.declare_entry("Damage strength",
+                        "1e6",
+                        Patterns::Double(0),
+                        "S of dphi = (Y/S)^s depsilon_p [Pa].");
+      prm.declare_entry("Damage exponent",
+                        "1",
+                        Patterns::Double(0),
+                        "s of dphi = (Y/S)^s depsilon_p [-].");
+      prm.declare_entry("Critical damage",
+                        "0.3",
+                        Patterns::Double(0, 1),
+                        "phi_c: the element fails at this damage [-].");
+      prm.leave_subsection();
+
+      prm.enter_subsection("Johnson-Cook fracture");
+      for (unsigned int k = 1; k <= 5; ++k)
+        prm.declare_entry("D" + std::to_string(k),
+                          "0",
+                          Patterns::Double(),
+                          "Johnson-Cook fracture constant D" +
+                            std::to_string(k) + " [-].");
+      prm.leave_subsection();
+
+      prm.enter_subsection("Brittle");
+      prm.declare_entry("Tensile strength",
+                        "0",
+                        Patterns::Double(0),
+                        "Failure at this maximum principal stress [Pa] (the "
+                        "median strength with Weibull scatter).");
+      prm.declare_entry("Spall pressure",
+                        "0",
+                        Patterns::Double(0),
+                        "Failure when the pressure falls below minus this "
+                        "[Pa]; 0: no spall criterion.");
+      prm.declare_entry("Weibull modulus",
+                        "0",
+                        Patterns::Double(0),
+                        "Weibull modulus of the per-element strength; 0: the "
+                        "same strength everywhere [-].");
+      prm.declare_entry("Seed",
+                        "1",
+                        Patterns::Integer(0),
+                        "Seed of the per-element strengths.");
+      prm.leave_subsection();
     }
 
     namespace
@@ -96,6 +240,118 @@ namespace shatter
                                        -1,
                                        0.5,
                                        "-1 < nu < 0.5");
+
+      plasticity  = prm.get("Plasticity") == "johnson-cook";
+      eos         = prm.get("Equation of state") == "mie-gruneisen";
+      thermal     = prm.get_bool("Temperature");
+      viscosity   = prm.get_bool("Artificial viscosity");
+      const auto damage = Parameters::parse_names(prm.get("Damage"));
+      auto       has    = [&](const std::string &d) {
+        return std::find(damage.begin(), damage.end(), d) != damage.end();
+      };
+      lemaitre    = has("lemaitre");
+      jc_fracture = has("johnson-cook");
+      brittle     = has("brittle");
+
+      auto positive = [&](const std::string &sub,
+                          const std::string &entry,
+                          const double       value,
+                          const std::string &why) {
+        if (!(value > 0))
+          Parameters::throw_entry_error(input,
+                                        path + "/" + sub,
+                                        entry,
+                                        "must be > 0 " + why);
+      };
+
+      prm.enter_subsection("Johnson-Cook");
+      johnson_cook = {prm.get_double("A"),
+                      prm.get_double("B"),
+                      prm.get_double("n"),
+                      prm.get_double("C"),
+                      prm.get_double("Reference strain rate"),
+                      prm.get_double("m")};
+      prm.leave_subsection();
+      if (plasticity)
+        {
+          positive("Johnson-Cook", "A", johnson_cook.A, "with Plasticity = johnson-cook");
+          positive("Johnson-Cook",
+                   "Reference strain rate",
+                   johnson_cook.reference_strain_rate,
+                   "[1/s]");
+        }
+
+      prm.enter_subsection("Thermal");
+      thermal_parameters = {prm.get_double("Specific heat"),
+                            prm.get_double("Taylor-Quinney coefficient"),
+                            prm.get_double("Initial temperature"),
+                            prm.get_double("Melting temperature")};
+      prm.leave_subsection();
+      if (thermal)
+        {
+          positive("Thermal",
+                   "Specific heat",
+                   thermal_parameters.specific_heat,
+                   "with Temperature = true [J/(kg K)]");
+          if (!(thermal_parameters.melting_temperature >
+                thermal_parameters.initial_temperature))
+            Parameters::throw_entry_error(input,
+                                          path + "/Thermal",
+                                          "Melting temperature",
+                                          "must exceed 'Initial temperature' [K]");
+        }
+
+      prm.enter_subsection("Mie-Gruneisen");
+      mie_gruneisen = {prm.get_double("Bulk sound speed"),
+                       prm.get_double("Hugoniot slope"),
+                       prm.get_double("Gruneisen parameter")};
+      prm.leave_subsection();
+      if (eos)
+        positive("Mie-Gruneisen",
+                 "Bulk sound speed",
+                 mie_gruneisen.c0,
+                 "with Equation of state = mie-gruneisen [m/s]");
+
+      prm.enter_subsection("Artificial viscosity");
+      viscosity_parameters = {prm.get_double("Linear coefficient"),
+                              prm.get_double("Quadratic coefficient")};
+      prm.leave_subsection();
+
+      prm.enter_subsection("Lemaitre");
+      lemaitre_parameters = {prm.get_double("Threshold plastic strain"),
+                             prm.get_double("Damage strength"),
+                             prm.get_double("Damage exponent"),
+                             prm.get_double("Critical damage")};
+      prm.leave_subsection();
+      if (lemaitre)
+        {
+          positive("Lemaitre", "Damage strength", lemaitre_parameters.S, "[Pa]");
+          positive("Lemaitre", "Critical damage", lemaitre_parameters.critical_damage, "");
+        }
+
+      prm.enter_subsection("Johnson-Cook fracture");
+      for (unsigned int k = 0; k < 5; ++k)
+        jc_fracture_parameters.D[k] = prm.get_double("D" + std::to_string(k + 1));
+      prm.leave_subsection();
+
+      prm.enter_subsection("Brittle");
+      brittle_parameters = {prm.get_double("Tensile strength"),
+                            prm.get_double("Spall pressure"),
+                            prm.get_double("Weibull modulus"),
+                            static_cast<unsigned int>(prm.get_integer("Seed"))};
+      prm.leave_subsection();
+      if (brittle)
+        positive("Brittle",
+                 "Tensile strength",
+                 brittle_parameters.tensile_strength,
+                 "with Damage = brittle [Pa]");
+      if ((lemaitre || jc_fracture) && !plasticity)
+        Parameters::throw_entry_error(input,
+                                      path,
+                                      "Damage",
+                                      "lemaitre and johnson-cook damage grow "
+                                      "with plastic strain: they need "
+                                      "Plasticity = johnson-cook");
     }
   } // namespace Material
 } // namespace shatter

@@ -83,8 +83,9 @@ namespace shatter
 
       history.open(dir + "/history.csv");
       AssertThrow(history, ExcInput("cannot write in '" + dir + "'"));
-      history << "time,step,dt,kinetic,internal,gravitational,external_work,"
-                 "total,energy_error,mass,momentum_x,momentum_y,momentum_z\n";
+      history << "time,step,dt,kinetic,internal,eroded_internal,gravitational,"
+                 "external_work,total,energy_error,mass,momentum_x,momentum_y,"
+                 "momentum_z\n";
       log_file.open(dir + "/log.txt");
 
       // Probes: find the element holding each point (barycentric
@@ -265,7 +266,7 @@ namespace shatter
     {
       history << std::setprecision(10) << e.time << ',' << e.step << ','
               << e.dt << ',' << e.kinetic << ',' << e.internal << ','
-              << e.gravitational << ',' << e.external_work << ','
+              << e.eroded << ',' << e.gravitational << ',' << e.external_work << ','
               << e.total() << ',' << e.error() << ',' << e.mass << ','
               << e.momentum[0] << ',' << e.momentum[1] << ','
               << e.momentum[2] << '\n';

@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <map>
+#include <random>
 #include <set>
 
 namespace shatter
@@ -332,6 +333,49 @@ namespace shatter
       elements.stress.assign(6 * elements.n, 0.);
       elements.jacobian.assign(elements.n, 1.);
       nodes.force.assign(3 * nodes.n, 0.);
+
+      // State of the hydrodynamic model, only if a material uses it.
+      bool hydro = false;
+      for (const auto &body : setup.bodies)
+        hydro = hydro || scene.materials[body.material].hydrodynamic();
+      if (hydro)
+        {
+          const unsigned int n = elements.n;
+          elements.deviator.assign(6 * n, 0.);
+          elements.pressure.assign(n, 0.);
+          elements.energy.assign(n, 0.);
+          elements.plastic_strain.assign(n, 0.);
+          elements.temperature.assign(n, 0.);
+          elements.damage.assign(n, 0.);
+          elements.fracture.assign(n, 0.);
+          elements.strength.assign(n, std::numeric_limits<double>::max());
+          elements.failed.assign(n, 0);
+          for (const auto &body : setup.bodies)
+            {
+              const auto &m = scene.materials[body.material];
+              // Weibull strengths: median 'Tensile strength', modulus m_w,
+              // drawn in element order from the seeded generator.
+              std::mt19937_64 random(m.brittle_parameters.seed);
+              std::uniform_real_distribution<double> uniform(0., 1.);
+              const auto &b = m.brittle_parameters;
+              for (unsigned int e = body.element_begin; e < body.element_end; ++e)
+                {
+                  elements.temperature[e] = m.thermal_parameters.initial_temperature;
+                  if (m.brittle)
+                    {
+                      if (b.weibull_modulus > 0)
+                        {
+                          const double u = std::max(uniform(random), 1e-300);
+                          elements.strength[e] =
+                            b.tensile_strength *
+                            std::pow(-std::log(u) / std::log(2.), 1 / b.weibull_modulus);
+                        }
+                      else
+                        elements.strength[e] = b.tensile_strength;
+                    }
+                }
+            }
+        }
 
       for (unsigned int i = 0; i < nodes.n; ++i)
         AssertThrow(nodes.mass[i] > 0,

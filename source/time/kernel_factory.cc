@@ -2,6 +2,7 @@
 // variants: each (body, model) gets the element kernel instantiated with
 // its law, so that a scene pays only for the physics it enables.
 #include <shatter/base/exceptions.h>
+#include <shatter/material/hydrodynamic.h>
 #include <shatter/material/hypoelastic.h>
 #include <shatter/time/integrator.h>
 
@@ -11,7 +12,8 @@ namespace shatter
   {
     std::vector<ElementRange>
     make_element_ranges(const State::Setup &                              setup,
-                        const std::vector<Material::MaterialParameters> &materials)
+                        const std::vector<Material::MaterialParameters> &materials,
+                        State::State &                                   state)
     {
       std::vector<ElementRange> ranges;
       for (const auto &body : setup.bodies)
@@ -22,24 +24,61 @@ namespace shatter
           r.end   = body.element_end;
           r.block_offsets  = body.block_offsets;
           r.colour_offsets = body.colour_offsets;
-          if (m.model == "hypoelastic")
+          auto &el = state.elements;
+          auto  make = [&](auto law) {
+            r.kernel = [law](const unsigned int b,
+                             const unsigned int e,
+                             const double       dt,
+                             const double *     x,
+                             const double *     v,
+                             double *           f,
+                             State::Elements &  elements,
+                             ElementResult &    res) {
+              element_kernel(b, e, dt, law, x, v, f, elements, res);
+            };
+          };
+          if (!m.hydrodynamic())
             {
-              const Material::Hypoelastic law(m);
               r.description = "body " + body.name + ": hypoelastic (Truesdell)";
-              r.kernel      = [law](const unsigned int b,
-                               const unsigned int e,
-                               const double       dt,
-                               const double *     x,
-                               const double *     v,
-                               double *           f,
-                               State::Elements &  el,
-                               ElementResult &    res) {
-                element_kernel(b, e, dt, law, x, v, f, el, res);
-              };
+              make(Material::Hypoelastic(m, el.stress.data()));
             }
           else
-            throw ExcInput("material " + m.name + ": unknown model '" +
-                           m.model + "'");
+            {
+              const Material::HydroState hs{el.deviator.data(),
+                                            el.pressure.data(),
+                                            el.energy.data(),
+                                            el.plastic_strain.data(),
+                                            el.temperature.data(),
+                                            el.damage.data(),
+                                            el.fracture.data(),
+                                            el.strength.data(),
+                                            el.failed.data(),
+                                            el.stress.data(),
+                                            el.volume0.data(),
+                                            el.jacobian.data()};
+              std::string parts = m.plasticity ? "Johnson-Cook plasticity" : "elastic deviator";
+              parts += m.eos ? ", Mie-Gruneisen EOS" : ", p = -K ln J";
+              if (m.thermal)
+                parts += ", temperature";
+              if (m.viscosity)
+                parts += ", artificial viscosity";
+              if (m.lemaitre)
+                parts += ", Lemaitre damage";
+              if (m.jc_fracture)
+                parts += ", Johnson-Cook fracture";
+              if (m.brittle)
+                parts += ", brittle failure";
+              r.description = "body " + body.name + ": hydrodynamic (" + parts + ")";
+              // The kernel variants: plasticity and EOS are compile-time.
+              if (m.plasticity && m.eos)
+                make(Material::Hydrodynamic<true, true>(m, hs));
+              else if (m.plasticity)
+                make(Material::Hydrodynamic<true, false>(m, hs));
+              else if (m.eos)
+                make(Material::Hydrodynamic<false, true>(m, hs));
+              else
+                make(Material::Hydrodynamic<false, false>(m, hs));
+            }
           ranges.push_back(std::move(r));
         }
       return ranges;

@@ -93,7 +93,7 @@ namespace shatter
       integrator = std::make_unique<Integrator>(
         state_,
         setup_,
-        make_element_ranges(setup_, params.scene.materials),
+        make_element_ranges(setup_, params.scene.materials, state_),
         params.scene.gravity);
 
       log("shatter: scene " + params.file_name + ", " +
@@ -175,7 +175,8 @@ namespace shatter
       energy_.time          = t;
       energy_.step          = n_step;
       energy_.kinetic       = n.kinetic;
-      energy_.internal      = internal;
+      energy_.internal      = internal - eroded;
+      energy_.eroded        = eroded;
       energy_.gravitational = n.gravitational;
       energy_.external_work = external;
       energy_.mass          = n.mass;
@@ -262,6 +263,7 @@ namespace shatter
         wall_elements += now() - start;
         check_element_result(r);
         internal += r.internal_work;
+        eroded += r.eroded_internal;
         dt_critical = r.dt_min;
         dt_element  = r.dt_element;
       }
@@ -348,6 +350,7 @@ namespace shatter
         << "},\n";
       j << "  \"energy\": {\"kinetic\": " << energy_.kinetic
         << ", \"internal\": " << energy_.internal
+        << ", \"eroded_internal\": " << energy_.eroded
         << ", \"gravitational\": " << energy_.gravitational
         << ", \"external_work\": " << energy_.external_work
         << ", \"total\": " << energy_.total()

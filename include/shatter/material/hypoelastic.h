@@ -8,6 +8,7 @@
 
 #include <deal.II/base/symmetric_tensor.h>
 
+#include <shatter/material/hydrodynamic.h>
 #include <shatter/material/material_parameters.h>
 
 namespace shatter
@@ -24,45 +25,71 @@ namespace shatter
     class Hypoelastic
     {
     public:
-      explicit Hypoelastic(const MaterialParameters &p)
-        : lambda(p.lambda())
+      Hypoelastic(const MaterialParameters &p, double *stress)
+        : stress(stress)
+        , lambda(p.lambda())
         , two_mu(2 * p.shear_modulus())
         , lambda_plus_over_rho0(std::max(p.lambda(), 0.) / p.density)
         , two_mu_over_rho0(2 * p.shear_modulus() / p.density)
       {}
 
+      /** The whole Cauchy stress follows the Truesdell rate. */
+      DEAL_II_ALWAYS_INLINE double *
+      transported(const unsigned int e) const
+      {
+        return stress + 6 * e;
+      }
+
+      DEAL_II_ALWAYS_INLINE bool
+      active(const unsigned int) const
+      {
+        return true;
+      }
+
       /**
-       * Add dt (lambda tr D I + 2 G D) to @p sigma (element @p e, J = V/V0).
+       * Add dt (lambda tr D I + 2 G D) to @p sigma in the mid-step
+       * configuration; return the strain energy increment
+       * dt V_mid (sigma_before + sigma_after) / 2 : D.
        */
-      DEAL_II_ALWAYS_INLINE void
+      DEAL_II_ALWAYS_INLINE double
       update(const unsigned int,
              SymmetricTensor<2, 3> &      sigma,
              const SymmetricTensor<2, 3> &D,
              const double                 dt,
-             const double) const
+             const double,
+             const double V_mid) const
       {
-        const double trD = trace(D);
+        const SymmetricTensor<2, 3> before = sigma;
+        const double                trD    = trace(D);
         sigma += (dt * two_mu) * D;
         for (unsigned int i = 0; i < 3; ++i)
           sigma[i][i] += dt * lambda * trD;
+        return 0.5 * dt * V_mid * ((before + sigma) * D);
       }
 
       /**
-       * lambda+/rho and 2G/rho with rho = rho_0 / J [m^2/s^2], for the
-       * stable time step of the element kernel.
+       * The stress of the internal forces is the stress itself; lambda+/rho
+       * and 2G/rho with rho = rho_0 / J [m^2/s^2] for the time step.
        */
-      DEAL_II_ALWAYS_INLINE auto
-      moduli_over_density(const unsigned int, const double J) const
+      DEAL_II_ALWAYS_INLINE LawResult
+      finish(const unsigned int,
+             double *t,
+             const double J,
+             const double,
+             const double,
+             const double,
+             double *force_stress,
+             double &,
+             double &) const
       {
-        struct
-        {
-          double lambda, two_mu;
-        } m{lambda_plus_over_rho0 * J, two_mu_over_rho0 * J};
-        return m;
+        for (unsigned int k = 0; k < 6; ++k)
+          force_stress[k] = t[k];
+        return {lambda_plus_over_rho0 * J, two_mu_over_rho0 * J, 1.};
       }
 
     private:
-      double lambda, two_mu, lambda_plus_over_rho0, two_mu_over_rho0;
+      double *stress;
+      double  lambda, two_mu, lambda_plus_over_rho0, two_mu_over_rho0;
     };
   } // namespace Material
 } // namespace shatter

@@ -19,11 +19,94 @@ namespace shatter
      * Elastic constants and the constitutive model of a material, SI units.
      * The model names the kernel variant (see time/kernel_factory.cc).
      */
+    /** Johnson-Cook flow stress (subsection "Johnson-Cook"). */
+    struct JohnsonCookParameters
+    {
+      double A, B, n, C, reference_strain_rate, m;
+    };
+
+    /** Temperature (eq. 6, subsection "Thermal"). */
+    struct ThermalParameters
+    {
+      double specific_heat;       ///< c [J/(kg K)]
+      double taylor_quinney;      ///< eta_e [-], 0.9 in the paper
+      double initial_temperature; ///< T_0 [K], also the reference T_r
+      double melting_temperature; ///< T_m [K]
+    };
+
+    /** Mie-Grueneisen EOS with a linear U_s-u_p Hugoniot (eq. 8). */
+    struct MieGruneisenParameters
+    {
+      double c0;     ///< bulk sound speed [m/s]
+      double s;      ///< slope of U_s(u_p) [-]
+      double gamma0; ///< Grueneisen parameter [-]
+    };
+
+    /** von Neumann-Richtmyer artificial bulk viscosity (LS-DYNA form). */
+    struct ViscosityParameters
+    {
+      double linear;    ///< Q1 [-]
+      double quadratic; ///< Q2 [-]
+    };
+
+    /** Lemaitre damage on the effective stress. */
+    struct LemaitreParameters
+    {
+      double threshold_plastic_strain; ///< epsilon_D [-]
+      double S;                        ///< damage strength [Pa]
+      double exponent;                 ///< s [-]
+      double critical_damage;          ///< phi_c [-]
+    };
+
+    /** Johnson-Cook fracture strain D1..D5. */
+    struct JohnsonCookFractureParameters
+    {
+      double D[5];
+    };
+
+    /** Brittle tensile failure with optional Weibull scatter. */
+    struct BrittleParameters
+    {
+      double       tensile_strength;  ///< sigma_t: max principal stress [Pa]
+      double       spall_pressure;    ///< p_min > 0: fail when p < -p_min [Pa]
+      double       weibull_modulus;   ///< m_w; 0: no scatter
+      unsigned int seed;
+    };
+
     struct MaterialParameters
     {
       std::string name;
       /** Constitutive model: "hypoelastic" (Truesdell rate, eq. 5). */
       std::string model;
+
+      /** Optional parts of the paper's hydrodynamic model (section 3.4.2). */
+      bool                          plasticity = false; ///< Johnson-Cook
+      bool                          thermal    = false; ///< eq. 6
+      bool                          eos        = false; ///< Mie-Grueneisen
+      bool                          viscosity  = false;
+      bool                          lemaitre   = false;
+      bool                          jc_fracture = false;
+      bool                          brittle    = false;
+      JohnsonCookParameters         johnson_cook;
+      ThermalParameters             thermal_parameters;
+      MieGruneisenParameters        mie_gruneisen;
+      ViscosityParameters           viscosity_parameters;
+      LemaitreParameters            lemaitre_parameters;
+      JohnsonCookFractureParameters jc_fracture_parameters;
+      BrittleParameters             brittle_parameters;
+
+      /** Any of the damage and failure criteria. */
+      bool
+      can_fail() const
+      {
+        return lemaitre || jc_fracture || brittle;
+      }
+      /** Anything beyond plain hypoelasticity. */
+      bool
+      hydrodynamic() const
+      {
+        return plasticity || thermal || eos || viscosity || can_fail();
+      }
       /** Reference density rho_0 [kg/m^3]. */
       double density;
       /** Young's modulus E [Pa]. */

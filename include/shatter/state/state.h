@@ -71,6 +71,20 @@ namespace shatter
       std::vector<double> jacobian;
       /** Body of each element. */
       std::vector<unsigned int> body;
+
+      /**
+       * State of the hydrodynamic model (material/hydrodynamic.h), empty
+       * unless some material uses it.
+       */
+      std::vector<double>       deviator;       ///< s_bar, 6 per element [Pa]
+      std::vector<double>       pressure;       ///< p [Pa]
+      std::vector<double>       energy;         ///< e [J/kg]
+      std::vector<double>       plastic_strain; ///< eps_p [-]
+      std::vector<double>       temperature;    ///< T [K]
+      std::vector<double>       damage;         ///< phi [-]
+      std::vector<double>       fracture;       ///< Johnson-Cook sum [-]
+      std::vector<double>       strength;       ///< brittle strength [Pa]
+      std::vector<std::uint8_t> failed;         ///< 1: removed
     };
 
     /**

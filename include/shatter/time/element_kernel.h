@@ -26,6 +26,7 @@
 #include <deal.II/base/tensor.h>
 #include <deal.II/physics/transformations.h>
 
+#include <shatter/material/hydrodynamic.h>
 #include <shatter/state/state.h>
 
 #include <cmath>
@@ -37,16 +38,7 @@ namespace shatter
   {
     using namespace dealii;
 
-    /**
-     * What a law tells the time step control: lambda / rho (only its
-     * positive part enters the bound) and 2 mu / rho, in m^2/s^2, for the
-     * current density (and, for laws with an EOS, the current bulk modulus).
-     */
-    struct ModuliOverDensity
-    {
-      double lambda;
-      double two_mu;
-    };
+    using Material::LawResult;
 
     /** What an element pass over a chunk reports. */
     struct ElementResult
@@ -56,6 +48,8 @@ namespace shatter
       unsigned int dt_element = numbers::invalid_unsigned_int;
       /** Increment of the internal (strain) energy over the step [J]. */
       double internal_work = 0;
+      /** Internal energy of the elements that failed in this step [J]. */
+      double eroded_internal = 0;
       /** First element that inverted or produced a non-finite value. */
       unsigned int bad_element = numbers::invalid_unsigned_int;
       double       bad_jacobian = 0;
@@ -69,6 +63,7 @@ namespace shatter
             dt_element = o.dt_element;
           }
         internal_work += o.internal_work;
+        eroded_internal += o.eroded_internal;
         if (bad_element == numbers::invalid_unsigned_int)
           {
             bad_element  = o.bad_element;
@@ -251,11 +246,14 @@ namespace shatter
           const B J     = six_V * r6V0;
           const B J_mid = six_V_mid * r6V0;
 
+          // Failed elements are out of the continuum; an active element
+          // that inverted stops the run (Simulator::check_element_result).
           bool good[W];
           for (unsigned int l = 0; l < W; ++l)
             {
-              good[l] = l < n_lanes && J[l] > 0 && J_mid[l] > 0;
-              if (l < n_lanes && !good[l] &&
+              const bool active = l < n_lanes && law.active(e0 + l);
+              good[l]           = active && J[l] > 0 && J_mid[l] > 0;
+              if (active && !good[l] &&
                   result.bad_element == numbers::invalid_unsigned_int)
                 {
                   result.bad_element  = e0 + l;
@@ -283,11 +281,15 @@ namespace shatter
           const B det_I_minus_h = invert(I_minus_h, A1);
           const B det_A2        = determinant(A2);
 
+          // The tensor the law transports (Cauchy stress, or the effective
+          // deviator of the hydrodynamic model), pushed to t_{n+1/2}.
           B s[6];
-          for (unsigned int k = 0; k < 6; ++k)
-            for (unsigned int l = 0; l < W; ++l)
-              s[k][l] =
-                elements.stress[6 * (e0 + std::min(l, n_lanes - 1)) + k];
+          for (unsigned int l = 0; l < W; ++l)
+            {
+              const double *t = law.transported(e0 + std::min(l, n_lanes - 1));
+              for (unsigned int k = 0; k < 6; ++k)
+                s[k][l] = t[k];
+            }
           push_forward(A1, det_I_minus_h, s);
 
           const B D[6] = {L[0][0],
@@ -296,26 +298,56 @@ namespace shatter
                           0.5 * (L[0][1] + L[1][0]),
                           0.5 * (L[0][2] + L[2][0]),
                           0.5 * (L[1][2] + L[2][1])};
-          // The constitutive increment in the mid-step configuration, and
-          // the strain energy by the trapezoidal rule there.
+          // The constitutive increment in the mid-step configuration.
+          double work[W];
           for (unsigned int l = 0; l < n_lanes; ++l)
             if (good[l])
               {
-                SymmetricTensor<2, 3> Dl, sigma;
+                SymmetricTensor<2, 3> Dl, t;
                 for (unsigned int k = 0; k < 6; ++k)
                   {
-                    Dl.access_raw_entry(k)    = D[k][l];
-                    sigma.access_raw_entry(k) = s[k][l];
+                    Dl.access_raw_entry(k) = D[k][l];
+                    t.access_raw_entry(k)  = s[k][l];
                   }
-                const SymmetricTensor<2, 3> sigma_before = sigma;
-                law.update(e0 + l, sigma, Dl, dt, J_mid[l]);
-                result.internal_work +=
-                  (dt / 12) * six_V_mid[l] * ((sigma_before + sigma) * Dl);
+                work[l] = law.update(e0 + l, t, Dl, dt, J_mid[l], six_V_mid[l] / 6);
                 for (unsigned int k = 0; k < 6; ++k)
-                  s[k][l] = sigma.access_raw_entry(k);
+                  s[k][l] = t.access_raw_entry(k);
               }
 
           push_forward(A2, 1.0 / det_A2, s);
+
+          // The law finishes the step (EOS, viscosity, damage, failure) and
+          // gives the stress of the internal forces.
+          B         fs[6];
+          LawResult mod[W];
+          for (unsigned int l = 0; l < W; ++l)
+            if (good[l])
+              {
+                const unsigned int e = e0 + l;
+                double             t[6], sf[6];
+                for (unsigned int k = 0; k < 6; ++k)
+                  t[k] = s[k][l];
+                mod[l] = law.finish(e,
+                                    t,
+                                    J[l],
+                                    six_V[l],
+                                    D[0][l] + D[1][l] + D[2][l],
+                                    dt,
+                                    sf,
+                                    work[l],
+                                    result.eroded_internal);
+                double *te = law.transported(e);
+                for (unsigned int k = 0; k < 6; ++k)
+                  {
+                    te[k]    = t[k];
+                    fs[k][l] = sf[k];
+                  }
+                elements.jacobian[e] = J[l];
+                result.internal_work += work[l];
+              }
+            else
+              for (unsigned int k = 0; k < 6; ++k)
+                fs[k][l] = 0;
 
           // Internal forces f_a = V sigma grad N_a = sigma c_a / 6 at t_{n+1}.
           B f[4][3], c0[3];
@@ -327,9 +359,9 @@ namespace shatter
           for (unsigned int k = 0; k < 3; ++k)
             for (unsigned int i = 0; i < 3; ++i)
               {
-                f[k + 1][i] = (1.0 / 6) * (sym(s, i, 0) * cx[k][0] +
-                                           sym(s, i, 1) * cx[k][1] +
-                                           sym(s, i, 2) * cx[k][2]);
+                f[k + 1][i] = (1.0 / 6) * (sym(fs, i, 0) * cx[k][0] +
+                                           sym(fs, i, 1) * cx[k][1] +
+                                           sym(fs, i, 2) * cx[k][2]);
                 f[0][i] -= f[k + 1][i];
               }
 
@@ -357,29 +389,24 @@ namespace shatter
                          (Gs[2] - m) * (Gs[2] - m) +
                          2 * (Gs[3] * Gs[3] + Gs[4] * Gs[4] + Gs[5] * Gs[5]);
 
-          // Write back, lane by lane (elements of a batch may share nodes).
+          // Scatter, lane by lane (elements of a batch may share nodes).
           for (unsigned int l = 0; l < n_lanes; ++l)
             if (good[l])
               {
-                const unsigned int e = e0 + l;
-                double *           se = &elements.stress[6 * e];
-                for (unsigned int k = 0; k < 6; ++k)
-                  se[k] = s[k][l];
-                elements.jacobian[e] = J[l];
                 for (unsigned int a = 0; a < 4; ++a)
                   {
                     double *fa = force + node[a][l];
                     for (unsigned int i = 0; i < 3; ++i)
                       fa[i] += f[a][i][l];
                   }
-                const double gmax = m[l] + std::sqrt((2.0 / 3) * dev2[l]);
-                const auto   mod  = law.moduli_over_density(e, J[l]);
-                const double rate2 = (mod.lambda * tr[l] + mod.two_mu * gmax) /
+                const double gmax  = m[l] + std::sqrt((2.0 / 3) * dev2[l]);
+                const double rate2 = mod[l].rate_factor *
+                                     (mod[l].lambda * tr[l] + mod[l].two_mu * gmax) /
                                      (six_V[l] * six_V[l]);
                 if (rate2 > rate2_max)
                   {
                     rate2_max     = rate2;
-                    rate2_element = e;
+                    rate2_element = e0 + l;
                   }
               }
         }

@@ -27,7 +27,8 @@ namespace shatter
       unsigned int step    = 0;
       double dt            = 0;
       double kinetic       = 0;
-      double internal      = 0;
+      double internal      = 0; ///< of the elements still in the continuum
+      double eroded        = 0; ///< internal energy of failed elements
       double gravitational = 0;
       double external_work = 0;
       double initial_total = 0;
@@ -38,7 +39,7 @@ namespace shatter
       double
       total() const
       {
-        return kinetic + internal + gravitational;
+        return kinetic + internal + eroded + gravitational;
       }
 
       double

@@ -80,7 +80,8 @@ namespace shatter
      */
     std::vector<ElementRange>
     make_element_ranges(const State::Setup &                              setup,
-                        const std::vector<Material::MaterialParameters> &materials);
+                        const std::vector<Material::MaterialParameters> &materials,
+                        State::State &                                   state);
 
     class Integrator
     {

@@ -123,6 +123,7 @@ namespace shatter
       double        dt_min_seen = std::numeric_limits<double>::max();
       double        dt_max_seen = 0;
       double        internal    = 0;
+      double        eroded      = 0;
       double        external    = 0;
       double        pending_constraint_work = 0;
       bool          have_initial = false;
