@@ -394,11 +394,33 @@ namespace shatter
               pmax = std::max(pmax, Output::pressure(&el.stress[6 * e]));
               pmin = std::min(pmin, Output::pressure(&el.stress[6 * e]));
             }
+          // Maxima of the hydrodynamic state (when the body has it).
+          std::ostringstream state_max;
+          if (!el.plastic_strain.empty())
+            {
+              double       eps = 0, T = 0, phi = 0, D = 0, e_max = 0;
+              unsigned int failed = 0;
+              for (unsigned int e = body.element_begin; e < body.element_end; ++e)
+                {
+                  eps = std::max(eps, el.plastic_strain[e]);
+                  T   = std::max(T, el.temperature[e]);
+                  phi = std::max(phi, el.damage[e]);
+                  D   = std::max(D, el.fracture[e]);
+                  e_max = std::max(e_max, el.energy[e]);
+                  failed += el.failed[e];
+                }
+              state_max << ", \"plastic_strain\": " << eps << ", \"temperature\": " << T
+                        << ", \"damage\": " << phi << ", \"fracture\": " << D
+                        << ", \"specific_internal_energy\": " << e_max;
+              state_max << "}, \"failed_elements\": " << failed << ", \"min\": {";
+            }
+          else
+            state_max << "}, \"min\": {";
           j << "    {\"name\": \"" << body.name << "\", \"bounding_box\": {"
             << "\"min\": [" << lo[0] << ", " << lo[1] << ", " << lo[2]
             << "], \"max\": [" << hi[0] << ", " << hi[1] << ", " << hi[2]
             << "]}, \"max\": {\"speed\": " << vmax << ", \"von_mises\": " << vm
-            << ", \"pressure\": " << pmax << "}, \"min\": {\"pressure\": "
+            << ", \"pressure\": " << pmax << state_max.str() << "\"pressure\": "
             << pmin << "}}" << (b + 1 < setup_.bodies.size() ? "," : "")
             << "\n";
         }
