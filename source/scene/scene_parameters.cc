@@ -59,6 +59,15 @@ namespace shatter
                         Parameters::vector_pattern(),
                         "Initial angular velocity about the body's centre "
                         "of mass [rad/s].");
+      prm.declare_entry("Element formulation",
+                        "auto",
+                        Patterns::Selection("auto|constant-strain|nodal-pressure"),
+                        "constant-strain: the linear tetrahedron. nodal-pressure: "
+                        "the pressure of each element from the average of its "
+                        "nodes' volume ratios (Bonet & Burton 1998; LS-DYNA "
+                        "element form 13), against the volumetric locking of "
+                        "isochoric plastic flow. auto: nodal-pressure for "
+                        "materials with plasticity, constant-strain otherwise.");
       Mesh::MeshParameters::declare_parameters(prm);
     }
 
@@ -85,6 +94,7 @@ namespace shatter
       velocity = vec(prm.get("Initial velocity"), path + "/Initial velocity");
       angular_velocity = vec(prm.get("Initial angular velocity"),
                              path + "/Initial angular velocity");
+      element_formulation = prm.get("Element formulation");
       mesh.parse_parameters(prm, input, path);
     }
 

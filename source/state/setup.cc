@@ -350,6 +350,7 @@ namespace shatter
           elements.fracture.assign(n, 0.);
           elements.strength.assign(n, std::numeric_limits<double>::max());
           elements.failed.assign(n, 0);
+          elements.jacobian_eos.assign(n, 1.);
           for (const auto &body : setup.bodies)
             {
               const auto &m = scene.materials[body.material];
@@ -375,6 +376,28 @@ namespace shatter
                     }
                 }
             }
+        }
+
+      // Averaged nodal pressure: nodal reference volumes.
+      bool nodal_pressure = false;
+      for (unsigned int b = 0; b < setup.bodies.size(); ++b)
+        {
+          auto &      body = setup.bodies[b];
+          const auto &f    = scene.bodies[b].element_formulation;
+          const auto &m    = scene.materials[body.material];
+          body.nodal_pressure =
+            m.hydrodynamic() && (f == "nodal-pressure" || (f == "auto" && m.plasticity));
+          nodal_pressure = nodal_pressure || body.nodal_pressure;
+        }
+      if (nodal_pressure)
+        {
+          nodes.volume0.assign(nodes.n, 0.);
+          nodes.volume_ratio.assign(nodes.n, 1.);
+          for (const auto &body : setup.bodies)
+            if (body.nodal_pressure)
+              for (unsigned int e = body.element_begin; e < body.element_end; ++e)
+                for (const auto i : elements.nodes[e])
+                  nodes.volume0[i] += 0.25 * elements.volume0[e];
         }
 
       for (unsigned int i = 0; i < nodes.n; ++i)

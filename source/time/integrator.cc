@@ -15,9 +15,50 @@ namespace shatter
       , gravity(gravity)
     {}
 
+    void
+    Integrator::nodal_volumes()
+    {
+      auto &      nodes = state.nodes;
+      const auto &el    = state.elements;
+      const double *x   = nodes.x.data();
+      std::fill(nodes.volume_ratio.begin(), nodes.volume_ratio.end(), 0.);
+      double *V = nodes.volume_ratio.data();
+      for (const auto &r : ranges)
+        if (r.nodal_pressure)
+          for (unsigned int c = 0; c + 1 < r.colour_offsets.size(); ++c)
+            dealii::parallel::apply_to_subranges(
+              r.colour_offsets[c],
+              r.colour_offsets[c + 1],
+              [&](const unsigned int begin, const unsigned int end) {
+                for (unsigned int b = begin; b < end; ++b)
+                  for (unsigned int e = r.block_offsets[b]; e < r.block_offsets[b + 1];
+                       ++e)
+                    {
+                      const auto &  n  = el.nodes[e];
+                      const double *x0 = x + 3 * n[0];
+                      double        ed[3][3];
+                      for (unsigned int k = 0; k < 3; ++k)
+                        for (unsigned int i = 0; i < 3; ++i)
+                          ed[k][i] = x[3 * n[k + 1] + i] - x0[i];
+                      const double quarter_V =
+                        (ed[0][0] * (ed[1][1] * ed[2][2] - ed[1][2] * ed[2][1]) +
+                         ed[0][1] * (ed[1][2] * ed[2][0] - ed[1][0] * ed[2][2]) +
+                         ed[0][2] * (ed[1][0] * ed[2][1] - ed[1][1] * ed[2][0])) /
+                        24;
+                      for (const auto i : n)
+                        V[i] += quarter_V;
+                    }
+              },
+              1);
+      for (unsigned int i = 0; i < nodes.n; ++i)
+        V[i] = nodes.volume0[i] > 0 ? V[i] / nodes.volume0[i] : 1;
+    }
+
     ElementResult
     Integrator::element_pass(const double dt)
     {
+      if (!state.nodes.volume_ratio.empty())
+        nodal_volumes();
       ElementResult result;
       const double *x = state.nodes.x.data();
       const double *v = state.nodes.v.data();

@@ -24,6 +24,7 @@ namespace shatter
           r.end   = body.element_end;
           r.block_offsets  = body.block_offsets;
           r.colour_offsets = body.colour_offsets;
+          r.nodal_pressure = body.nodal_pressure;
           auto &el = state.elements;
           auto  make = [&](auto law) {
             r.kernel = [law](const unsigned int b,
@@ -55,7 +56,12 @@ namespace shatter
                                             el.failed.data(),
                                             el.stress.data(),
                                             el.volume0.data(),
-                                            el.jacobian.data()};
+                                            el.jacobian.data(),
+                                            el.jacobian_eos.data(),
+                                            body.nodal_pressure ?
+                                              state.nodes.volume_ratio.data() :
+                                              nullptr,
+                                            el.nodes.data()};
               std::string parts = m.plasticity ? "Johnson-Cook plasticity" : "elastic deviator";
               parts += m.eos ? ", Mie-Gruneisen EOS" : ", p = -K ln J";
               if (m.thermal)
@@ -68,6 +74,8 @@ namespace shatter
                 parts += ", Johnson-Cook fracture";
               if (m.brittle)
                 parts += ", brittle failure";
+              parts += body.nodal_pressure ? "; averaged nodal pressure" :
+                                             "; constant-strain tetrahedra";
               r.description = "body " + body.name + ": hydrodynamic (" + parts + ")";
               // The kernel variants: plasticity and EOS are compile-time.
               if (m.plasticity && m.eos)

@@ -20,6 +20,7 @@
 #include <shatter/state/state.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace shatter
@@ -43,6 +44,10 @@ namespace shatter
       double *       stress;         ///< Cauchy stress for output [Pa]
       const double * volume0;        ///< V_0 [m^3]
       const double * jacobian;       ///< J_n before this step's update [-]
+      double *       jacobian_eos;   ///< J of the EOS (nodal average or J) [-]
+      /** Nodal volume ratios for averaged nodal pressure, or nullptr. */
+      const double *                      nodal_ratio;
+      const std::array<unsigned int, 4> * nodes;
     };
 
     /** What the element kernel gets back from the law after a step. */
@@ -304,10 +309,20 @@ namespace shatter
 
         const double V0  = st.volume0[e];
         const double M   = rho0 * V0;
+        // Averaged nodal pressure: the volume ratio of the EOS is the mean
+        // of the nodal ones (doc/theory.md section 7).
+        double J_eos = J;
+        if (st.nodal_ratio)
+          {
+            const auto &n = st.nodes[e];
+            J_eos         = 0.25 * (st.nodal_ratio[n[0]] + st.nodal_ratio[n[1]] +
+                              st.nodal_ratio[n[2]] + st.nodal_ratio[n[3]]);
+          }
         const double V   = six_V / 6;
-        const double dV  = V - st.jacobian[e] * V0;
-        const double rho = rho0 / J;
-        const double mu  = 1 / J - 1;
+        const double dV  = (J_eos - st.jacobian_eos[e]) * V0;
+        st.jacobian_eos[e] = J_eos;
+        const double rho = rho0 / J_eos;
+        const double mu  = 1 / J_eos - 1;
 
         // Bulk modulus of the current state, for q and the time step.
         double a, b, K_now;
@@ -322,7 +337,7 @@ namespace shatter
           }
         else
           {
-            a     = -K * std::log(J);
+            a     = -K * std::log(J_eos);
             b     = 0;
             K_now = K;
           }
@@ -366,7 +381,9 @@ namespace shatter
             for (unsigned int k = 0; k < 6; ++k)
               force_stress[k] = 0;
           }
-        return {std::max(K_now - 2 * G / 3, 0.) / rho, 2 * G / rho, rate_factor};
+        return {std::max(K_now - 2 * G / 3, 0.) / (rho0 / J),
+                2 * G / (rho0 / J),
+                rate_factor};
       }
 
       /** Any failure criterion met at the end of the step? */

@@ -49,6 +49,11 @@ namespace shatter
       double               rotation_angle; ///< [rad] (entry in degrees)
       Tensor<1, 3>         velocity;         ///< [m/s]
       Tensor<1, 3>         angular_velocity; ///< [rad/s]
+      /**
+       * "constant-strain", "nodal-pressure" (averaged nodal pressure against
+       * volumetric locking) or "auto" (nodal-pressure for plastic materials).
+       */
+      std::string element_formulation;
 
       static void
       declare_parameters(ParameterHandler &prm);

@@ -44,6 +44,8 @@ namespace shatter
        */
       std::vector<unsigned int> block_offsets;
       std::vector<unsigned int> colour_offsets;
+      /** Averaged nodal pressure elements (Element formulation). */
+      bool nodal_pressure = false;
     };
 
     /**

@@ -30,6 +30,12 @@ namespace shatter
       std::vector<double> v;
       /** Lumped (row-sum) mass [kg]. */
       std::vector<double> mass;
+      /**
+       * Averaged nodal pressure elements (empty unless a body uses them):
+       * nodal reference volume sum_e V_0/4 and current volume ratio [-].
+       */
+      std::vector<double> volume0;
+      std::vector<double> volume_ratio;
       /** Index into the boundary-condition records, -1: free. */
       std::vector<int> constraint;
       /** Body of each node. */
@@ -85,6 +91,8 @@ namespace shatter
       std::vector<double>       fracture;       ///< Johnson-Cook sum [-]
       std::vector<double>       strength;       ///< brittle strength [Pa]
       std::vector<std::uint8_t> failed;         ///< 1: removed
+      /** Volume ratio the EOS used (nodal average or element) [-]. */
+      std::vector<double>       jacobian_eos;
     };
 
     /**

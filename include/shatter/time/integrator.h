@@ -66,6 +66,8 @@ namespace shatter
       unsigned int begin, end;
       /** Element blocks and their colours (see State::Body). */
       std::vector<unsigned int> block_offsets, colour_offsets;
+      /** The law reads nodal volume ratios (averaged nodal pressure). */
+      bool                      nodal_pressure = false;
       std::string               description;
       std::function<void(unsigned int, unsigned int, double, const double *,
                          const double *, double *, State::Elements &,
@@ -115,6 +117,10 @@ namespace shatter
       }
 
     private:
+      /** Nodal volume ratios at x_{n+1} for averaged nodal pressure. */
+      void
+      nodal_volumes();
+
       State::State &                   state;
       const State::Setup &             setup;
       std::vector<ElementRange>        ranges;
