@@ -26,14 +26,15 @@ namespace
   {
     double       deviator[6] = {}, pressure = 0, energy = 0, eps = 0,
            temperature = 293, damage = 0, fracture = 0, strength = 1e300,
-           stress[6] = {}, volume0 = 1, jacobian = 1;
+           stress[6] = {}, volume0 = 1, jacobian = 1, jacobian_eos = 1;
     std::uint8_t failed = 0;
 
     Material::HydroState
     view()
     {
       return {deviator, &pressure, &energy, &eps, &temperature, &damage,
-              &fracture, &strength, &failed, stress, &volume0, &jacobian};
+              &fracture, &strength, &failed, stress, &volume0, &jacobian,
+              &jacobian_eos, nullptr, nullptr};
     }
   };
 
