@@ -253,7 +253,8 @@ main()
     const Material::Hydrodynamic<false, true> law(m, p.view());
     for (const double J : {0.9, 1.1})
       {
-        p.jacobian = J;
+        p.jacobian     = J;
+        p.jacobian_eos = J;
         p.energy   = 2e4;
         p.pressure = 0;
         double t[6] = {}, sf[6], work = 0, eroded = 0;
