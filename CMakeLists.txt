@@ -20,6 +20,9 @@ list(REMOVE_ITEM SHATTER_SOURCES ${CMAKE_SOURCE_DIR}/source/main.cc)
 
 add_library(shatter SHARED ${SHATTER_SOURCES})
 target_include_directories(shatter PUBLIC ${CMAKE_SOURCE_DIR}/include)
+# The material library of the source tree (prm/materials), the last place a
+# 'Material NAME/Library' entry is looked up.
+target_compile_definitions(shatter PRIVATE SHATTER_MATERIALS_DIR="${CMAKE_SOURCE_DIR}/prm/materials")
 deal_ii_setup_target(shatter)
 # deal.II's flags carry -g; debug info for a Release build only slows compilation.
 target_compile_options(shatter PRIVATE $<$<CONFIG:Release>:-g0 -O3>)

@@ -4,7 +4,9 @@
 #include <shatter/scene/all_parameters.h>
 
 #include <cmath>
+#include <fstream>
 #include <set>
+#include <sstream>
 
 namespace shatter
 {
@@ -210,6 +212,23 @@ namespace shatter
 
     // ------------------------------------------------------------ scene
     void
+    SceneParameters::declare_libraries(ParameterHandler &prm, const SceneNames &names)
+    {
+      for (const auto &m : names.materials)
+        {
+          prm.enter_subsection("Material " + m);
+          prm.declare_entry("Library",
+                            "",
+                            Patterns::Anything(),
+                            "A material of the library (prm/materials/NAME.prm, "
+                            "e.g. ofhc_copper) or a .prm file relative to this "
+                            "file: its entries are read first, and the entries "
+                            "written here override them. Empty: none.");
+          prm.leave_subsection();
+        }
+    }
+
+    void
     SceneParameters::declare_lists(ParameterHandler &prm)
     {
       prm.enter_subsection("Scene");
@@ -261,6 +280,7 @@ namespace shatter
           BodyParameters::declare_parameters(prm);
           prm.leave_subsection();
         }
+      declare_libraries(prm, names);
       for (const auto &m : names.materials)
         {
           prm.enter_subsection("Material " + m);
@@ -381,6 +401,68 @@ namespace shatter
     Scene::SceneParameters::declare_parameters(prm, names);
   }
 
+  namespace
+  {
+    /**
+     * The material library files named by 'Material NAME/Library', as
+     * parameter texts wrapped in their subsection (the first line of a
+     * library file is a comment, replaced by the subsection line so that
+     * line numbers stay right).
+     */
+    std::vector<Parameters::InputFile>
+    material_libraries(const Parameters::InputFile &input,
+                       const Scene::SceneNames &    names)
+    {
+      ParameterHandler prm;
+      Scene::SceneParameters::declare_libraries(prm, names);
+      input.parse(prm, true);
+      std::vector<Parameters::InputFile> libraries;
+      for (const auto &m : names.materials)
+        {
+          prm.enter_subsection("Material " + m);
+          const std::string name = prm.get("Library");
+          prm.leave_subsection();
+          if (name.empty())
+            continue;
+          std::vector<std::string> candidates;
+          if (name.size() > 4 && name.substr(name.size() - 4) == ".prm")
+            candidates.push_back(Parameters::resolve_path(name, input.directory()));
+          else
+            {
+              candidates.push_back(input.directory() + "/../materials/" + name + ".prm");
+              candidates.push_back(input.directory() + "/materials/" + name + ".prm");
+              candidates.push_back(std::string(SHATTER_MATERIALS_DIR) + "/" + name + ".prm");
+            }
+          std::string file;
+          for (const auto &c : candidates)
+            if (std::ifstream(c))
+              {
+                file = c;
+                break;
+              }
+          if (file.empty())
+            Parameters::throw_entry_error(input,
+                                          "Material " + m,
+                                          "Library",
+                                          "no library file for '" + name +
+                                            "' (looked for " + candidates.front() +
+                                            " and in " SHATTER_MATERIALS_DIR ")");
+          std::ifstream      in(file);
+          std::ostringstream text;
+          text << in.rdbuf();
+          std::string t     = text.str();
+          const auto  first = t.find('\n');
+          AssertThrow(!t.empty() && t[0] == '#',
+                      ExcInput(file + ":1: a material library file starts with a "
+                                      "comment line (it is replaced by the "
+                                      "subsection line)"));
+          t = "subsection Material " + m + t.substr(first) + "\nend\n";
+          libraries.push_back(Parameters::InputFile::from_string(t, file));
+        }
+      return libraries;
+    }
+  } // namespace
+
   AllParameters
   AllParameters::read(const Parameters::InputFile &input)
   {
@@ -393,6 +475,9 @@ namespace shatter
     }
     ParameterHandler prm;
     declare_parameters(prm, names);
+    // Library entries first: the scene's own entries override them.
+    for (const auto &library : material_libraries(input, names))
+      library.parse(prm, false);
     input.parse(prm, false);
 
     AllParameters p;

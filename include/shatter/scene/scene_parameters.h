@@ -113,6 +113,10 @@ namespace shatter
       std::vector<Material::MaterialParameters> materials;
       std::vector<BoundaryConditionParameters> boundary_conditions;
 
+      /** Declare 'Material NAME/Library' of every material. */
+      static void
+      declare_libraries(ParameterHandler &prm, const SceneNames &names);
+
       /** Declare only the lists (first pass). */
       static void
       declare_lists(ParameterHandler &prm);
