@@ -345,6 +345,7 @@ namespace shatter
           elements.pressure.assign(n, 0.);
           elements.energy.assign(n, 0.);
           elements.plastic_strain.assign(n, 0.);
+          elements.yield_stress.assign(n, 0.);
           elements.temperature.assign(n, 0.);
           elements.damage.assign(n, 0.);
           elements.fracture.assign(n, 0.);
@@ -362,6 +363,8 @@ namespace shatter
               for (unsigned int e = body.element_begin; e < body.element_end; ++e)
                 {
                   elements.temperature[e] = m.thermal_parameters.initial_temperature;
+                  // At T_0 = T_r and eps_p = 0 the flow stress is A.
+                  elements.yield_stress[e] = m.johnson_cook.A;
                   if (m.brittle)
                     {
                       if (b.weibull_modulus > 0)

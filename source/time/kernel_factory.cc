@@ -49,6 +49,7 @@ namespace shatter
                                             el.pressure.data(),
                                             el.energy.data(),
                                             el.plastic_strain.data(),
+                                            el.yield_stress.data(),
                                             el.temperature.data(),
                                             el.damage.data(),
                                             el.fracture.data(),

@@ -24,7 +24,7 @@ namespace
   /** One element's worth of state arrays. */
   struct PointState
   {
-    double       deviator[6] = {}, pressure = 0, energy = 0, eps = 0,
+    double       deviator[6] = {}, pressure = 0, energy = 0, eps = 0, yield = 0,
            temperature = 293, damage = 0, fracture = 0, strength = 1e300,
            stress[6] = {}, volume0 = 1, jacobian = 1, jacobian_eos = 1;
     std::uint8_t failed = 0;
@@ -32,7 +32,7 @@ namespace
     Material::HydroState
     view()
     {
-      return {deviator, &pressure, &energy, &eps, &temperature, &damage,
+      return {deviator, &pressure, &energy, &eps, &yield, &temperature, &damage,
               &fracture, &strength, &failed, stress, &volume0, &jacobian,
               &jacobian_eos, nullptr, nullptr};
     }
@@ -138,6 +138,7 @@ main()
     auto m           = copper();
     m.johnson_cook.C = 0;
     PointState                          p;
+    p.yield = m.johnson_cook.A;
     const Material::Hydrodynamic<true, false> law(m, p.view());
     const double                        G = m.shear_modulus(), K = m.bulk_modulus();
     const double                        rate = -1000, dt = 1e-7;
@@ -164,6 +165,7 @@ main()
   {
     auto                                m = copper();
     PointState                          p;
+    p.yield = m.johnson_cook.A;
     const Material::Hydrodynamic<true, false> law(m, p.view());
     const double                        rate = 1000, dt = 2e-7;
     double                              d = -0.5 * rate, eps = 0;
@@ -185,6 +187,7 @@ main()
     m.johnson_cook.C = 0;
     m.thermal        = true;
     PointState p;
+    p.yield       = m.johnson_cook.A;
     p.temperature = m.thermal_parameters.initial_temperature;
     const Material::Hydrodynamic<true, false> law(m, p.view());
     const double                        rate = 1000, dt = 2e-7;
@@ -225,6 +228,7 @@ main()
     m.lemaitre       = true;
     m.lemaitre_parameters = {0.05, 2e6, 1.0, 0.99};
     PointState                          p;
+    p.yield = m.johnson_cook.A;
     const Material::Hydrodynamic<true, false> law(m, p.view());
     const double                        rate = 1000, dt = 2e-7;
     double                              d = -0.5 * rate, eps = 0;

@@ -36,6 +36,7 @@ namespace shatter
       double *       pressure;       ///< p (EOS part, without q) [Pa]
       double *       energy;         ///< specific internal energy e [J/kg]
       double *       plastic_strain; ///< eps_p [-]
+      double *       yield_stress;   ///< static flow stress [Pa]
       double *       temperature;    ///< T [K]
       double *       damage;         ///< phi (Lemaitre) [-]
       double *       fracture;       ///< Johnson-Cook damage sum [-]
@@ -113,9 +114,10 @@ namespace shatter
                   double &     d_rate,
                   double &     d_T) const
       {
-        const double hardening = jc.A + jc.B * std::pow(std::max(eps, 0.), jc.n);
-        const double d_hard =
-          eps > 0 && jc.n > 0 ? jc.B * jc.n * std::pow(eps, jc.n - 1) : 0;
+        // One pow() per term: d/deps eps^n = n eps^n / eps.
+        const double eps_n     = eps > 0 ? std::pow(eps, jc.n) : 0;
+        const double hardening = jc.A + jc.B * eps_n;
+        const double d_hard    = eps > 0 ? jc.B * jc.n * eps_n / eps : 0;
         const double r = rate / jc.reference_strain_rate;
         // Below the reference rate the rate term is 1 (no softening).
         const double rate_term = r > 1 ? 1 + jc.C * std::log(r) : 1;
@@ -125,8 +127,9 @@ namespace shatter
           {
             const double span = th.melting_temperature - th.initial_temperature;
             const double Ts   = std::clamp((T - th.initial_temperature) / span, 0., 1.);
-            thermal_term      = 1 - std::pow(Ts, jc.m);
-            d_thermal = Ts > 0 && Ts < 1 ? -jc.m * std::pow(Ts, jc.m - 1) / span : 0;
+            const double Ts_m = Ts > 0 ? std::pow(Ts, jc.m) : 0;
+            thermal_term      = 1 - Ts_m;
+            d_thermal         = Ts > 0 && Ts < 1 ? -jc.m * Ts_m / Ts / span : 0;
           }
         sigma_y = hardening * rate_term * thermal_term;
         d_eps   = d_hard * rate_term * thermal_term;
@@ -150,6 +153,13 @@ namespace shatter
       {
         const double k  = thermal ? th.taylor_quinney / (rho * th.specific_heat) : 0;
         double       lo = 0, hi = q_trial / (3 * G), x = 0;
+        // Start from the return of the static flow stress (the rate term
+        // then adds a few per cent), saves Newton steps.
+        {
+          double sy, d_eps, d_rate, d_T;
+          flow_stress(eps, 0, T, sy, d_eps, d_rate, d_T);
+          x = std::clamp((q_trial - sy) / (3 * G + d_eps), 0., hi);
+        }
         for (unsigned int it = 0; it < 50; ++it)
           {
             const double Tx = T + k * (q_trial - 3 * G * x) * x;
@@ -197,15 +207,9 @@ namespace shatter
           {
             const double q_trial = std::sqrt(1.5 * (s * s));
             const double rho     = rho0 / J_mid;
-            double       sy, a, b, c;
-            flow_stress(st.plastic_strain[e],
-                        0,
-                        thermal ? st.temperature[e] : th.initial_temperature,
-                        sy,
-                        a,
-                        b,
-                        c);
-            if (q_trial > sy)
+            // The static flow stress changes only in plastic steps: it is
+            // kept per element, so elastic elements need no pow().
+            if (q_trial > st.yield_stress[e])
               {
                 d_eps = plastic_increment(q_trial,
                                           st.plastic_strain[e],
@@ -221,6 +225,14 @@ namespace shatter
                   st.temperature[e] +=
                     th.taylor_quinney * q_new * d_eps / (rho * th.specific_heat);
                 damage_growth(e, s, q_new, d_eps, dt);
+                double a, b, c;
+                flow_stress(st.plastic_strain[e],
+                            0,
+                            thermal ? st.temperature[e] : th.initial_temperature,
+                            st.yield_stress[e],
+                            a,
+                            b,
+                            c);
               }
           }
         t = s;

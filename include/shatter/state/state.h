@@ -86,6 +86,8 @@ namespace shatter
       std::vector<double>       pressure;       ///< p [Pa]
       std::vector<double>       energy;         ///< e [J/kg]
       std::vector<double>       plastic_strain; ///< eps_p [-]
+      /** Static flow stress sigma_y(eps_p, T) at the reference rate [Pa]. */
+      std::vector<double>       yield_stress;
       std::vector<double>       temperature;    ///< T [K]
       std::vector<double>       damage;         ///< phi [-]
       std::vector<double>       fracture;       ///< Johnson-Cook sum [-]
