@@ -36,8 +36,10 @@ for scene in "$src"/prm/benchmarks/*.prm; do
 done
 {
   echo
-  echo "Targets (issue tracker): hypoelastic Truesdell kernel with time-step control"
-  echo "at least 1.4e7 element-cycles/s on 1 thread and 2.5e7 on 2 threads."
+  echo "Targets (issue tracker): elastic_block (hypoelastic Truesdell kernel with"
+  echo "time-step control) at least 1.4e7 element-cycles/s on 1 thread and 2.5e7 on"
+  echo "2 threads; full_kernel (Johnson-Cook + EOS + viscosity + damage + temperature)"
+  echo "at least 1.5e7 on 2 threads with at least 100 000 tetrahedra."
 } >> "$out.tmp"
 mv "$out.tmp" "$out"
 rm -rf "$work"

@@ -133,7 +133,11 @@ namespace shatter
         {
           probes_file.open(dir + "/probes.csv");
           probes_file << "time,step,probe,element,x,y,z,vx,vy,vz,sxx,syy,szz,"
-                         "sxy,sxz,syz,von_mises,pressure,J\n";
+                         "sxy,sxz,syz,von_mises,pressure,J"
+                      << (state.elements.plastic_strain.empty() ?
+                            "" :
+                            ",plastic_strain,temperature,damage,failed")
+                      << "\n";
         }
 
       if (params.write_frames)
@@ -230,6 +234,30 @@ namespace shatter
           data_out.add_data_vector(vm, "von_mises", DataOut<3>::type_cell_data);
           data_out.add_data_vector(p, "pressure", DataOut<3>::type_cell_data);
           data_out.add_data_vector(J, "volume_ratio", DataOut<3>::type_cell_data);
+          // The hydrodynamic state, when the scene has it.
+          std::vector<std::pair<std::string, Vector<double>>> hydro;
+          if (!el.plastic_strain.empty())
+            {
+              const std::vector<std::pair<std::string, const std::vector<double> *>>
+                fields = {{"plastic_strain", &el.plastic_strain},
+                          {"temperature", &el.temperature},
+                          {"damage", &el.damage},
+                          {"fracture", &el.fracture},
+                          {"specific_internal_energy", &el.energy}};
+              for (const auto &[name, values] : fields)
+                {
+                  Vector<double> v(n_cells);
+                  for (unsigned int c = 0; c < n_cells; ++c)
+                    v[c] = (*values)[body.cell_to_element[c]];
+                  hydro.emplace_back(name, v);
+                }
+              Vector<double> failed(n_cells);
+              for (unsigned int c = 0; c < n_cells; ++c)
+                failed[c] = el.failed[body.cell_to_element[c]];
+              hydro.emplace_back("failed", failed);
+            }
+          for (const auto &[name, v] : hydro)
+            data_out.add_data_vector(v, name, DataOut<3>::type_cell_data);
           data_out.build_patches(frame_data->mapping);
           DataOutBase::VtkFlags flags(t, frame);
           flags.compression_level = DataOutBase::VtkFlags::best_speed;
@@ -302,7 +330,12 @@ namespace shatter
           for (unsigned int c = 0; c < 6; ++c)
             probes_file << ',' << s[c];
           probes_file << ',' << von_mises(s) << ',' << pressure(s) << ','
-                      << el.jacobian[pr.element] << '\n';
+                      << el.jacobian[pr.element];
+          if (!el.plastic_strain.empty())
+            probes_file << ',' << el.plastic_strain[pr.element] << ','
+                        << el.temperature[pr.element] << ',' << el.damage[pr.element]
+                        << ',' << int(el.failed[pr.element]);
+          probes_file << '\n';
         }
     }
   } // namespace Output
