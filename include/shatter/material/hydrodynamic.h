@@ -386,12 +386,12 @@ namespace shatter
         for (unsigned int k = 0; k < 3; ++k)
           force_stress[k] -= q;
 
+        // A failed element still gives the forces of this step (whose work
+        // is in its energy) and is out of the continuum from the next one.
         if (failure(e, force_stress, p))
           {
             st.failed[e] = 1;
             eroded += M * e_new;
-            for (unsigned int k = 0; k < 6; ++k)
-              force_stress[k] = 0;
           }
         return {std::max(K_now - 2 * G / 3, 0.) / (rho0 / J),
                 2 * G / (rho0 / J),

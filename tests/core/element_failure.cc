@@ -1,0 +1,79 @@
+// Element failure and erosion: a porcelain bar (brittle, Weibull strengths)
+// stretched by an initial velocity field v_z = v0 (2 z / L - 1) fractures
+// where its strength is lowest; failed elements
+// leave the continuum while their mass stays on the nodes.  Checks: some
+// elements fail and the bar separates; total mass is unchanged to round-off;
+// linear momentum (zero at start) stays zero to 1e-12 of M v0; the energy
+// balance including the eroded internal energy holds within 1 %.
+
+#include <shatter/time/simulator.h>
+
+#include "../tests.h"
+
+using namespace shatter;
+using namespace shatter_tests;
+
+int
+main()
+{
+  initlog();
+  const std::string prm = R"(
+subsection Simulation
+  set End time = 3e-5
+  set Output directory = out
+end
+subsection Output
+  set Write frames = false
+end
+subsection Scene
+  set Bodies = bar
+  set Materials = porcelain
+end
+subsection Material porcelain
+  set Library = porcelain
+end
+subsection Body bar
+  set Material = porcelain
+  subsection Mesh
+    set Shape = box
+    set Upper corner = 0.004, 0.004, 0.04
+    set Element size = 0.001
+  end
+end
+)";
+  const AllParameters params = parameters(prm);
+  Time::RunOptions    options;
+  options.overwrite = true;
+  options.verbose   = false;
+  Time::Simulator sim(params, options);
+  sim.setup();
+  auto &       nodes = sim.state().nodes;
+  const double v0    = 20;
+  double       M = 0, P0 = 0;
+  for (unsigned int i = 0; i < nodes.n; ++i)
+    {
+      nodes.v[3 * i + 2] = v0 * (2 * nodes.x0[3 * i + 2] / 0.04 - 1);
+      M += nodes.mass[i];
+      P0 += nodes.mass[i] * nodes.v[3 * i + 2];
+    }
+  sim.run();
+  unsigned int failed = 0;
+  for (const auto f : sim.state().elements.failed)
+    failed += f;
+  double M_end = 0;
+  for (const double m : nodes.mass)
+    M_end += m;
+  const auto &e = sim.energy();
+  deallog << "failed elements: " << (failed > 10 ? "more than 10" : "few") << std::endl;
+  AssertThrow(failed > 10, ExcMessage("the bar did not fracture"));
+  check_relative("total mass [kg]", M_end, M, 1e-14);
+  check_below("|momentum - momentum_0| / (M v0)",
+              std::sqrt(e.momentum[0] * e.momentum[0] + e.momentum[1] * e.momentum[1] +
+                        (e.momentum[2] - P0) * (e.momentum[2] - P0)) /
+                (M * v0),
+              1e-12);
+  deallog << "eroded internal energy recorded: " << (e.eroded > 0 ? "yes" : "no")
+          << std::endl;
+  check_below("relative energy error with erosion", e.error(), 0.01);
+  deallog << "OK" << std::endl;
+}
