@@ -9,6 +9,7 @@
 #include <shatter/base/exceptions.h>
 #include <shatter/base/parameters.h>
 #include <shatter/scene/all_parameters.h>
+#include <shatter/time/simulator.h>
 
 #include <cmath>
 #include <fstream>
@@ -66,6 +67,32 @@ namespace shatter_tests
     AssertThrow(std::abs(value) < bound,
                 dealii::ExcMessage(what + " = " + std::to_string(value) +
                                    " is not below " + std::to_string(bound)));
+  }
+
+  /**
+   * The boundary conditions of a box-shaped bar in uniaxial strain on a wall:
+   * fixed at z = 0 (boundary id 4), rollers on the four sides (named wall,
+   * sides_x, sides_y; list them in Scene/Boundary conditions).
+   */
+  inline std::string
+  confined_bar_on_wall(const std::string &body)
+  {
+    return "subsection Boundary condition wall\n  set Body = " + body +
+           "\n  set Type = fixed\n  set Boundary ids = 4\nend\n"
+           "subsection Boundary condition sides_x\n  set Body = " + body +
+           "\n  set Type = roller\n  set Boundary ids = 0, 1\n  set Normal = 1, 0, 0\nend\n"
+           "subsection Boundary condition sides_y\n  set Body = " + body +
+           "\n  set Type = roller\n  set Boundary ids = 2, 3\n  set Normal = 0, 1, 0\nend\n";
+  }
+
+  /** Run options of the tests: overwrite the output, print nothing. */
+  inline shatter::Time::RunOptions
+  quiet_run()
+  {
+    shatter::Time::RunOptions options;
+    options.overwrite = true;
+    options.verbose   = false;
+    return options;
   }
 
   /** Parameters from a parameter text (kept alive by the caller). */

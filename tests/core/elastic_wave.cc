@@ -53,29 +53,9 @@ subsection Body bar
     set Element size = 0.0005
   end
 end
-subsection Boundary condition wall
-  set Body = bar
-  set Type = fixed
-  set Boundary ids = 4
-end
-subsection Boundary condition sides_x
-  set Body = bar
-  set Type = roller
-  set Boundary ids = 0, 1
-  set Normal = 1, 0, 0
-end
-subsection Boundary condition sides_y
-  set Body = bar
-  set Type = roller
-  set Boundary ids = 2, 3
-  set Normal = 0, 1, 0
-end
-)";
+)" + confined_bar_on_wall("bar");
   const AllParameters params = parameters(prm);
-  Time::RunOptions    options;
-  options.overwrite = true;
-  options.verbose   = false;
-  Time::Simulator sim(params, options);
+  Time::Simulator     sim(params, quiet_run());
   sim.setup();
 
   const auto &       state = sim.state();
