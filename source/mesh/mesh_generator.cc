@@ -1,11 +1,11 @@
 #include <deal.II/base/function_parser.h>
-#include <deal.II/cgal/additional_data.h>
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/grid_in.h>
 #include <deal.II/grid/grid_tools.h>
 #include <deal.II/grid/manifold_lib.h>
 
 #include <shatter/base/exceptions.h>
+#include <shatter/mesh/implicit_mesher.h>
 #include <shatter/mesh/mesh_generator.h>
 
 #include <cmath>
@@ -75,6 +75,17 @@ namespace shatter
                         "",
                         Patterns::Anything(),
                         "implicit: constants of the expression, \"a=1, b=2\".");
+      prm.declare_entry("Size function",
+                        "",
+                        Patterns::Anything(),
+                        "implicit: element size field h(x, y, z) [m] for a "
+                        "graded mesh (muparser, with 'Function constants'); "
+                        "empty: the constant 'Element size'.");
+      prm.declare_entry("Optimise",
+                        "true",
+                        Patterns::Bool(),
+                        "implicit: remove slivers after meshing (CGAL "
+                        "perturbation and exudation).");
       prm.declare_entry("Interior point",
                         "0, 0, 0",
                         Parameters::vector_pattern(),
@@ -113,6 +124,8 @@ namespace shatter
       scale           = prm.get_double("Scale");
       expression      = prm.get("Function expression");
       constants       = prm.get("Function constants");
+      size_function   = prm.get("Size function");
+      optimise        = prm.get_bool("Optimise");
       interior_point  = Parameters::parse_point(prm.get("Interior point"),
                                                mpath + "/Interior point");
       bounding_radius = prm.get_double("Bounding radius");
@@ -324,17 +337,24 @@ namespace shatter
                                        Utilities::to_string(q[1]) + ", " +
                                        Utilities::to_string(q[2]) + ")"));
                 }
-              CGALWrappers::AdditionalData<3> data;
-              data.cell_size              = h;
-              data.facet_size             = h;
-              data.facet_distance         = 0.05 * h;
-              data.facet_angle            = 25;
-              data.cell_radius_edge_ratio = 2;
-              GridGenerator::implicit_function(tria,
-                                               f,
-                                               data,
-                                               p.interior_point,
-                                               p.bounding_radius);
+              std::unique_ptr<FunctionParser<3>> size;
+              if (!p.size_function.empty())
+                {
+                  size = std::make_unique<FunctionParser<3>>(1);
+                  size->initialize("x,y,z", p.size_function, constants);
+                  AssertThrow(size->value(p.interior_point) > 0,
+                              ExcInput(where + ": 'Size function' is not "
+                                               "positive at 'Interior point'"));
+                }
+              ImplicitMeshData data;
+              data.element_size = h;
+              data.size_field   = size.get();
+              data.optimise     = p.optimise;
+              mesh_implicit_function(f,
+                                     p.interior_point,
+                                     p.bounding_radius,
+                                     data,
+                                     tria);
             }
           else
             throw ExcInput(where + ": unknown mesh shape '" + p.shape + "'");

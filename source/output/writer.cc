@@ -83,9 +83,6 @@ namespace shatter
 
       history.open(dir + "/history.csv");
       AssertThrow(history, ExcInput("cannot write in '" + dir + "'"));
-      history << "time,step,dt,kinetic,internal,eroded_internal,gravitational,"
-                 "external_work,total,energy_error,mass,momentum_x,momentum_y,"
-                 "momentum_z\n";
       log_file.open(dir + "/log.txt");
 
       // Probes: find the element holding each point (barycentric
@@ -292,12 +289,27 @@ namespace shatter
     void
     Writer::write_history(const Time::EnergyBalance &e)
     {
+      if (!history_header_written)
+        {
+          history << "time,step,dt,kinetic,internal,eroded_internal,"
+                     "gravitational,contact_energy,friction_dissipation,"
+                     "external_work,total,energy_error,mass,momentum_x,"
+                     "momentum_y,momentum_z";
+          for (const auto &n : plane_names)
+            history << ',' << n << "_fx," << n << "_fy," << n << "_fz";
+          history << '\n';
+          history_header_written = true;
+        }
       history << std::setprecision(10) << e.time << ',' << e.step << ','
               << e.dt << ',' << e.kinetic << ',' << e.internal << ','
-              << e.eroded << ',' << e.gravitational << ',' << e.external_work << ','
+              << e.eroded << ',' << e.gravitational << ',' << e.contact << ','
+              << e.friction << ',' << e.external_work << ','
               << e.total() << ',' << e.error() << ',' << e.mass << ','
               << e.momentum[0] << ',' << e.momentum[1] << ','
-              << e.momentum[2] << '\n';
+              << e.momentum[2];
+      for (unsigned int k = 0; k < 3 * plane_names.size(); ++k)
+        history << ',' << (k < e.plane_force.size() ? e.plane_force[k] : 0.);
+      history << '\n';
     }
 
     void

@@ -247,6 +247,11 @@ namespace shatter
                         Patterns::List(Patterns::Anything()),
                         "Names of the boundary conditions; each has a "
                         "subsection 'Boundary condition NAME'. Empty: none.");
+      prm.declare_entry("Rigid planes",
+                        "",
+                        Patterns::List(Patterns::Anything()),
+                        "Names of fixed rigid planes (ground, walls); each "
+                        "has a subsection 'Rigid plane NAME'. Empty: none.");
       prm.leave_subsection();
     }
 
@@ -259,6 +264,7 @@ namespace shatter
       n.materials           = Parameters::parse_names(prm.get("Materials"));
       n.boundary_conditions =
         Parameters::parse_names(prm.get("Boundary conditions"));
+      n.rigid_planes = Parameters::parse_names(prm.get("Rigid planes"));
       prm.leave_subsection();
       return n;
     }
@@ -293,6 +299,12 @@ namespace shatter
           BoundaryConditionParameters::declare_parameters(prm);
           prm.leave_subsection();
         }
+      for (const auto &c : names.rigid_planes)
+        {
+          prm.enter_subsection("Rigid plane " + c);
+          Contact::RigidPlaneParameters::declare_parameters(prm);
+          prm.leave_subsection();
+        }
     }
 
     void
@@ -314,6 +326,7 @@ namespace shatter
       check_unique(names.bodies, "Bodies");
       check_unique(names.materials, "Materials");
       check_unique(names.boundary_conditions, "Boundary conditions");
+      check_unique(names.rigid_planes, "Rigid planes");
       if (names.bodies.empty())
         Parameters::throw_entry_error(input,
                                       "Scene",
@@ -379,6 +392,17 @@ namespace shatter
                 join(names.bodies));
           boundary_conditions.push_back(bc);
         }
+      rigid_planes.clear();
+      for (const auto &c : names.rigid_planes)
+        {
+          const std::string path = "Rigid plane " + c;
+          prm.enter_subsection(path);
+          Contact::RigidPlaneParameters rp;
+          rp.name = c;
+          rp.parse_parameters(prm, input, path);
+          prm.leave_subsection();
+          rigid_planes.push_back(rp);
+        }
     }
 
     unsigned int
@@ -398,6 +422,7 @@ namespace shatter
   {
     Time::SimulationParameters::declare_parameters(prm);
     Output::OutputParameters::declare_parameters(prm);
+    Contact::ContactParameters::declare_parameters(prm);
     Scene::SceneParameters::declare_parameters(prm, names);
   }
 
@@ -484,6 +509,7 @@ namespace shatter
     p.file_name = input.name();
     p.simulation.parse_parameters(prm, input);
     p.output.parse_parameters(prm, input);
+    p.contact.parse_parameters(prm, input);
     p.scene.parse_parameters(prm, input);
     return p;
   }
@@ -500,7 +526,7 @@ namespace shatter
         names = Scene::SceneParameters::parse_lists(lists);
       }
     else
-      names = {{"NAME"}, {"NAME"}, {"NAME"}};
+      names = {{"NAME"}, {"NAME"}, {"NAME"}, {"NAME"}};
     ParameterHandler prm;
     declare_parameters(prm, names);
     if (input)

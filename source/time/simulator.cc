@@ -96,6 +96,20 @@ namespace shatter
         make_element_ranges(setup_, params.scene.materials, state_),
         params.scene.gravity);
 
+      if (params.contact.mesh_contact || !params.scene.rigid_planes.empty())
+        {
+          std::vector<double> bulk, density;
+          for (const auto &b : setup_.bodies)
+            {
+              const auto &m = params.scene.materials[b.material];
+              bulk.push_back(m.youngs_modulus / (3 * (1 - 2 * m.poissons_ratio)));
+              density.push_back(m.density);
+            }
+          contact = std::make_unique<Contact::ContactSolver>(
+            params.contact, params.scene.rigid_planes, state_, bulk, density);
+          writer_->set_rigid_planes(params.scene.names.rigid_planes);
+        }
+
       log("shatter: scene " + params.file_name + ", " +
           std::to_string(MultithreadInfo::n_threads()) + " thread(s)");
       const auto &q = setup_.quality;
@@ -117,12 +131,26 @@ namespace shatter
         log("active: " + std::to_string(params.scene.boundary_conditions.size()) +
             " kinematic boundary condition(s)");
 
+      if (contact)
+        {
+          if (params.contact.mesh_contact)
+            log("active: node-to-surface contact (" +
+                std::string(params.contact.self_contact ? "with" : "without") +
+                " self contact), " + std::to_string(contact->n_segments()) +
+                " master segments, " + std::to_string(contact->n_slaves()) +
+                " slave nodes, friction " + fmt(params.contact.friction));
+          for (const auto &p : params.scene.rigid_planes)
+            log("active: rigid plane " + p.name + ", friction " +
+                fmt(p.friction));
+        }
+
       // First element pass at t = 0 (dt = 0): forces of the initial stress
       // and the first stable time step.
       const ElementResult r = integrator->element_pass(0);
       check_element_result(r);
       dt_critical = r.dt_min;
       dt_element  = r.dt_element;
+      contact_pass(0);
       log("stable time step " + fmt(dt_critical) + " s limited by " +
           describe_element(dt_element));
       writer_->write_frame(state_, 0, 0);
@@ -178,6 +206,9 @@ namespace shatter
       energy_.internal      = internal - eroded;
       energy_.eroded        = eroded;
       energy_.gravitational = n.gravitational;
+      energy_.contact       = contact_energy;
+      energy_.friction      = friction_dissipation;
+      energy_.plane_force   = plane_force;
       energy_.external_work = external;
       energy_.mass          = n.mass;
       for (unsigned int d = 0; d < 3; ++d)
@@ -229,7 +260,7 @@ namespace shatter
     Simulator::step()
     {
       const auto & sim    = params.simulation;
-      double       dt_new = sim.time_step_factor * dt_critical;
+      double       dt_new = std::min(sim.time_step_factor * dt_critical, dt_motion);
       if (sim.maximum_time_step > 0)
         dt_new = std::min(dt_new, sim.maximum_time_step);
       if (t + dt_new > sim.end_time)
@@ -267,6 +298,44 @@ namespace shatter
         dt_critical = r.dt_min;
         dt_element  = r.dt_element;
       }
+      contact_pass(dt_new);
+    }
+
+    void
+    Simulator::contact_pass(const double dt)
+    {
+      if (!contact)
+        return;
+      const double start = now();
+      const auto & failed = state_.elements.failed;
+      if (!failed.empty())
+        {
+          const std::size_t n = std::count(failed.begin(), failed.end(), 1);
+          if (n != n_failed)
+            {
+              // Eroding contact: newly exposed faces become segments and
+              // newly freed nodes (particles) slaves.
+              n_failed = n;
+              contact->update_surfaces(state_);
+            }
+        }
+      const Contact::ContactResult c =
+        contact->compute(state_, dt, dt_critical);
+      last_contact = c;
+      contact_energy -= c.work;
+      friction_dissipation += c.friction;
+      max_contacts = std::max(max_contacts, c.n_active);
+      // Weyl: omega^2 of elements and contact add up.  Contact switches on
+      // and off, which can pump energy into a stiff penalty spring near
+      // its linear stability limit: its omega^2 counts four times (the
+      // spring alone then runs at omega dt <= 1).
+      dt_critical = 1 / std::sqrt(1 / (dt_critical * dt_critical) + c.omega2);
+      dt_motion   = c.dt_motion;
+      plane_force.resize(3 * c.plane_force.size());
+      for (unsigned int p = 0; p < c.plane_force.size(); ++p)
+        for (unsigned int d = 0; d < 3; ++d)
+          plane_force[3 * p + d] = c.plane_force[p][d];
+      wall_contact += now() - start;
     }
 
     void
@@ -342,6 +411,14 @@ namespace shatter
         << double(el.n) * n_step / std::max(wall_loop, 1e-9) << ",\n";
       j << "  \"element_pass_seconds\": " << wall_elements << ",\n";
       j << "  \"node_pass_seconds\": " << wall_nodes << ",\n";
+      j << "  \"contact_seconds\": " << wall_contact << ",\n";
+      if (contact)
+        j << "  \"contact\": {\"segments\": " << contact->n_segments()
+          << ", \"slaves\": " << contact->n_slaves()
+          << ", \"searches\": " << contact->n_searches()
+          << ", \"max_active\": " << max_contacts
+          << ", \"energy\": " << contact_energy
+          << ", \"friction_dissipation\": " << friction_dissipation << "},\n";
       j << "  \"time_step\": {\"min\": " << dt_min_seen
         << ", \"max\": " << dt_max_seen << "},\n";
       j << "  \"mesh\": {\"min_edge\": " << setup_.quality.min_edge

@@ -39,6 +39,9 @@ namespace shatter
       double      scale;
       /** Implicit shape: expression negative inside, its constants. */
       std::string expression, constants;
+      /** implicit: element size field (empty: constant) and sliver removal. */
+      std::string size_function;
+      bool        optimise = true;
       Point<3>    interior_point;
       double      bounding_radius;
 

@@ -54,6 +54,14 @@ namespace shatter
       void
       write_frame(const State::State &state, const double t, const unsigned int step);
 
+      /** Rigid planes whose reaction forces go into history.csv (call
+       *  before the first row). */
+      void
+      set_rigid_planes(const std::vector<std::string> &names)
+      {
+        plane_names = names;
+      }
+
       /** Append a row to history.csv. */
       void
       write_history(const Time::EnergyBalance &e);
@@ -95,6 +103,8 @@ namespace shatter
       std::string             dir;
       State::Setup &          setup;
       std::ofstream           history, probes_file, log_file;
+      bool                    history_header_written = false;
+      std::vector<std::string> plane_names;
       std::vector<double>     frame_times;
       std::vector<Probe>      probe_list;
       struct FrameData;

@@ -16,6 +16,7 @@ namespace shatter
   {
     Time::SimulationParameters simulation;
     Output::OutputParameters   output;
+    Contact::ContactParameters contact;
     Scene::SceneParameters     scene;
     /** The file they came from (for messages). */
     std::string file_name;

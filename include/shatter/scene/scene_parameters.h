@@ -12,6 +12,7 @@
 #include <deal.II/base/point.h>
 #include <deal.II/base/tensor.h>
 
+#include <shatter/contact/contact_parameters.h>
 #include <shatter/base/parameters.h>
 #include <shatter/material/material_parameters.h>
 #include <shatter/mesh/mesh_generator.h>
@@ -31,6 +32,7 @@ namespace shatter
       std::vector<std::string> bodies;
       std::vector<std::string> materials;
       std::vector<std::string> boundary_conditions;
+      std::vector<std::string> rigid_planes;
     };
 
     /**
@@ -112,6 +114,7 @@ namespace shatter
       std::vector<BodyParameters>              bodies;
       std::vector<Material::MaterialParameters> materials;
       std::vector<BoundaryConditionParameters> boundary_conditions;
+      std::vector<Contact::RigidPlaneParameters> rigid_planes;
 
       /** Declare 'Material NAME/Library' of every material. */
       static void

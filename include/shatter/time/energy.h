@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
 
 namespace shatter
 {
@@ -30,16 +32,24 @@ namespace shatter
       double internal      = 0; ///< of the elements still in the continuum
       double eroded        = 0; ///< internal energy of failed elements
       double gravitational = 0;
+      /**
+       * Energy taken by contact: stored in the penalty springs plus
+       * dissipated by friction (minus the work of the contact forces).
+       */
+      double contact       = 0;
+      double friction      = 0; ///< frictional dissipation (part of contact)
       double external_work = 0;
       double initial_total = 0;
       double scale         = 0;
       double mass          = 0;
       double momentum[3]   = {0, 0, 0};
+      /** Force of each rigid plane on the bodies [N], x, y, z. */
+      std::vector<double> plane_force;
 
       double
       total() const
       {
-        return kinetic + internal + eroded + gravitational;
+        return kinetic + internal + eroded + gravitational + contact;
       }
 
       double

@@ -9,6 +9,7 @@
 #include <deal.II/base/conditional_ostream.h>
 #include <deal.II/base/timer.h>
 
+#include <shatter/contact/contact.h>
 #include <shatter/output/writer.h>
 #include <shatter/scene/all_parameters.h>
 #include <shatter/state/setup.h>
@@ -103,6 +104,12 @@ namespace shatter
       record_energy(const NodeResult &n, const bool final_half_kick);
       void
       write_summary(const double wall_loop);
+      /**
+       * Contact forces at the current positions after an element pass of
+       * length @p dt, and the stable time step with contact.
+       */
+      void
+      contact_pass(const double dt);
       std::string
       describe_element(const unsigned int e) const;
 
@@ -111,6 +118,8 @@ namespace shatter
       State::State         state_;
       State::Setup         setup_;
       std::unique_ptr<Integrator>     integrator;
+      /** Contact (null when the scene has none: it then costs nothing). */
+      std::unique_ptr<Contact::ContactSolver> contact;
       std::unique_ptr<Output::Writer> writer_;
       ConditionalOStream              pcout;
       TimerOutput                     timer;
@@ -131,7 +140,27 @@ namespace shatter
       EnergyBalance energy_;
       double        next_frame = 0;
       double        max_energy_error = 0;
-      double        wall_elements = 0, wall_nodes = 0;
+      double        wall_elements = 0, wall_nodes = 0, wall_contact = 0;
+      /** Contact: energy, dissipation, motion limit of the time step. */
+      double        contact_energy = 0, friction_dissipation = 0;
+      double        dt_motion      = std::numeric_limits<double>::max();
+      std::size_t   n_failed       = 0;
+      unsigned int  max_contacts   = 0;
+      std::vector<double> plane_force;
+      Contact::ContactResult last_contact;
+    public:
+      /** What the last contact pass found. */
+      const Contact::ContactResult &
+      contact_result() const
+      {
+        return last_contact;
+      }
+      /** The contact solver (null without contact). */
+      const Contact::ContactSolver *
+      contact_solver() const
+      {
+        return contact.get();
+      }
     };
   } // namespace Time
 } // namespace shatter

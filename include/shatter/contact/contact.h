@@ -1,0 +1,165 @@
+/**
+ * @file
+ * Node-to-surface penalty contact with Coulomb friction (paper §3.1,
+ * §3.4.1): every boundary node and every particle (a node whose elements
+ * have all failed) is a slave, every boundary triangle of the remaining
+ * mesh a master segment (renewed when elements fail: eroding contact), and
+ * fixed rigid planes are analytic half-spaces.  See doc/theory.md §8.
+ */
+#ifndef shatter_contact_contact_h
+#define shatter_contact_contact_h
+
+#include <deal.II/base/tensor.h>
+
+#include <shatter/contact/contact_parameters.h>
+#include <shatter/state/state.h>
+
+#include <array>
+#include <limits>
+#include <vector>
+
+namespace shatter
+{
+  namespace Contact
+  {
+    /** What a contact pass reports. */
+    struct ContactResult
+    {
+      /** Work of the contact forces on the nodes over the step [J]. */
+      double work = 0;
+      /** Frictional dissipation over the step [J] (>= 0). */
+      double friction = 0;
+      /** Bound of the contact part of omega^2 (Weyl) [1/s^2]. */
+      double omega2 = 0;
+      /** Time step that keeps contact motion below the motion limit [s]. */
+      double dt_motion = std::numeric_limits<double>::max();
+      /** Slave nodes in contact with a mesh segment or a plane. */
+      unsigned int n_active = 0;
+      /** Force of each rigid plane on the bodies [N]. */
+      std::vector<Tensor<1, 3>> plane_force;
+      /** Contact force on each body (planes and meshes) [N]. */
+      std::vector<Tensor<1, 3>> body_force;
+    };
+
+    class ContactSolver
+    {
+    public:
+      /**
+       * @p bulk_modulus and @p density per body (for the penalty stiffness
+       * and the particle radius).
+       */
+      ContactSolver(const ContactParameters &                params,
+                    const std::vector<RigidPlaneParameters> &planes,
+                    const State::State &                     state,
+                    const std::vector<double> &              bulk_modulus,
+                    const std::vector<double> &              density);
+
+      /** Any contact at all in this scene? */
+      bool
+      enabled() const
+      {
+        return params.mesh_contact || !planes.empty();
+      }
+
+      /**
+       * Renew the master segments and slave nodes from the failed flags
+       * (all elements active when there are none).
+       */
+      void
+      update_surfaces(const State::State &state);
+
+      /**
+       * Contact forces at x_{n+1}, with v_{n+1/2} for friction and the work
+       * over the step @p dt just taken (0 at the start); they are added to
+       * the nodal forces (internal-force sign).  @p dt_element is the
+       * element time-step bound (for the soft penalty).
+       */
+      ContactResult
+      compute(State::State &state, const double dt, const double dt_element);
+
+      unsigned int
+      n_segments() const
+      {
+        return segments.size();
+      }
+      unsigned int
+      n_slaves() const
+      {
+        return slaves.size();
+      }
+      /** How often the candidate pairs were searched. */
+      unsigned int
+      n_searches() const
+      {
+        return searches;
+      }
+      /** Thinnest surface element (height over its boundary face) [m]. */
+      double
+      min_height() const
+      {
+        return h_min;
+      }
+
+    private:
+      struct Segment
+      {
+        std::array<unsigned int, 3> nodes; ///< outward orientation
+        unsigned int                element;
+        unsigned int                body;
+        double                      stiffness; ///< segment penalty [N/m]
+        double                      height;    ///< 3 V / A [m]
+      };
+
+      /** A contact of a slave with a segment in one step. */
+      struct Pair
+      {
+        unsigned int slave;   ///< node
+        unsigned int segment; ///< index into segments
+        double       bary[3];
+        double       force[3]; ///< on the slave [N]
+      };
+
+      void
+      search(const State::State &state);
+
+      const ContactParameters           params;
+      std::vector<RigidPlaneParameters> planes;
+
+      /** Per element face (4 e + f): the element across it, or -1. */
+      std::vector<int> face_neighbour;
+      /** Per node: bulk modulus, density, nodal reference volume. */
+      std::vector<double> node_bulk, node_density, node_volume;
+      unsigned int        n_bodies = 0;
+
+      std::vector<Segment>      segments;
+      std::vector<unsigned int> slaves;
+      /** Per slave: penalty stiffness against a plane (segment mode). */
+      std::vector<double> slave_stiffness;
+      /** Per node: outward unit normal of a surface node (0: particle). */
+      std::vector<double> normal;
+      /** Per node (and plane): tangential force of the stick predictor. */
+      std::vector<double> friction_mesh, friction_plane;
+
+      /** Candidate segments of each slave (CSR over the slaves). */
+      std::vector<unsigned int> candidate_offset, candidates;
+      bool                      search_needed = true;
+      double                    travel        = 0;
+      double                    skin_length   = 0;
+      double                    omega2_mesh   = 0;
+      double                    h_min         = 0;
+      unsigned int              searches      = 0;
+
+      std::vector<Pair> previous_pairs;
+      std::vector<std::array<unsigned int, 3>> previous_segment_nodes;
+      /** Plane contacts of the last step: slave, plane, force. */
+      struct PlaneContact
+      {
+        unsigned int node, plane;
+        double       force[3];
+      };
+      std::vector<PlaneContact> plane_contacts, previous_plane_contacts;
+    };
+  } // namespace Contact
+} // namespace shatter
+
+#endif

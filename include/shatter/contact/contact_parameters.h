@@ -1,0 +1,70 @@
+/**
+ * @file
+ * Subsection "Contact" (node-to-surface penalty contact between and within
+ * bodies) and the subsections "Rigid plane NAME" of the planes listed in
+ * Scene/Rigid planes.
+ */
+#ifndef shatter_contact_contact_parameters_h
+#define shatter_contact_contact_parameters_h
+
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/tensor.h>
+
+#include <shatter/base/parameters.h>
+
+#include <string>
+
+namespace shatter
+{
+  namespace Contact
+  {
+    struct ContactParameters
+    {
+      /** Node-to-surface contact of the meshes (between bodies). */
+      bool mesh_contact;
+      /** Also within one body (fragments of a body hitting each other). */
+      bool self_contact;
+      /** Penalty stiffness: LS-DYNA SOFT = 0 (segment) or 1 (soft). */
+      enum class Stiffness
+      {
+        segment,
+        soft
+      } stiffness;
+      /** segment: k = scale K A^2 / V; soft: k = scale m / dt_e^2. */
+      double penalty_scale;
+      /** Coulomb friction coefficient between meshes [-]. */
+      double friction;
+      /** Tangential (stick) stiffness over the normal stiffness [-]. */
+      double tangential_ratio;
+      /** Search skin as a fraction of the mean surface edge [-]. */
+      double skin;
+      /** Largest relative motion per step as a fraction of the thinnest
+       *  surface element (no tunnelling) [-]. */
+      double motion_limit;
+
+      static void
+      declare_parameters(ParameterHandler &prm);
+      void
+      parse_parameters(ParameterHandler &prm, const Parameters::InputFile &input);
+    };
+
+    /** A rigid, fixed half-space {(x - point) . normal < 0} (ground, wall). */
+    struct RigidPlaneParameters
+    {
+      std::string  name;
+      Tensor<1, 3> point;
+      /** Unit normal pointing out of the rigid half-space. */
+      Tensor<1, 3> normal;
+      double       friction;
+
+      static void
+      declare_parameters(ParameterHandler &prm);
+      void
+      parse_parameters(ParameterHandler &           prm,
+                       const Parameters::InputFile &input,
+                       const std::string &          path);
+    };
+  } // namespace Contact
+} // namespace shatter
+
+#endif

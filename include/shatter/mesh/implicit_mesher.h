@@ -1,0 +1,45 @@
+/**
+ * @file
+ * Our own call of CGAL's Mesh_3 for implicit bodies: a graded element size
+ * (a size field) and sliver removal (perturbation and exudation), which
+ * deal.II's GridGenerator::implicit_function does not offer.
+ */
+#ifndef shatter_mesh_implicit_mesher_h
+#define shatter_mesh_implicit_mesher_h
+
+#include <deal.II/base/function.h>
+#include <deal.II/base/point.h>
+#include <deal.II/grid/tria.h>
+
+namespace shatter
+{
+  using namespace dealii;
+
+  namespace Mesh
+  {
+    struct ImplicitMeshData
+    {
+      /** Element size where no size field is given [m]. */
+      double element_size = 0;
+      /** Optional element size field h(x) [m] (may be null). */
+      const Function<3> *size_field = nullptr;
+      /** Facet distance (surface approximation) as a fraction of h [-]. */
+      double facet_distance_ratio = 0.05;
+      /** Perturb and exude slivers after refinement. */
+      bool optimise = true;
+    };
+
+    /**
+     * Mesh {f < 0} inside the ball (@p centre, @p radius) with tetrahedra.
+     * The caller has checked f(centre) < 0 and f > 0 on the sphere.
+     */
+    void
+    mesh_implicit_function(const Function<3> &     f,
+                           const Point<3> &        centre,
+                           const double            radius,
+                           const ImplicitMeshData &data,
+                           Triangulation<3> &      tria);
+  } // namespace Mesh
+} // namespace shatter
+
+#endif

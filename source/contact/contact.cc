@@ -1,0 +1,701 @@
+#include <deal.II/base/parallel.h>
+
+#include <shatter/base/parallel.h>
+#include <shatter/contact/contact.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+namespace shatter
+{
+  namespace Contact
+  {
+    namespace
+    {
+      inline void
+      sub(const double *a, const double *b, double *r)
+      {
+        r[0] = a[0] - b[0];
+        r[1] = a[1] - b[1];
+        r[2] = a[2] - b[2];
+      }
+      inline double
+      dot(const double *a, const double *b)
+      {
+        return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+      }
+      inline void
+      cross(const double *a, const double *b, double *r)
+      {
+        r[0] = a[1] * b[2] - a[2] * b[1];
+        r[1] = a[2] * b[0] - a[0] * b[2];
+        r[2] = a[0] * b[1] - a[1] * b[0];
+      }
+
+      /** Local vertices of the face opposite vertex f of a tetrahedron. */
+      constexpr unsigned int face_vertices[4][3] = {{1, 2, 3},
+                                                    {0, 3, 2},
+                                                    {0, 1, 3},
+                                                    {0, 2, 1}};
+
+      /** Cell of the search grid and its hash. */
+      inline std::uint64_t
+      cell_hash(const long ix, const long iy, const long iz)
+      {
+        return (std::uint64_t(ix) * 73856093ULL) ^
+               (std::uint64_t(iy) * 19349663ULL) ^
+               (std::uint64_t(iz) * 83492791ULL);
+      }
+
+      /**
+       * Coulomb friction with an elastic stick predictor: update the
+       * tangential force @p ft (in place) for the normal force @p fn, the
+       * unit normal @p n, the tangential stiffness @p kt and the relative
+       * velocity @p v over @p dt; returns the dissipation.
+       */
+      inline double
+      coulomb(double *      ft,
+              const double  fn,
+              const double *n,
+              const double  kt,
+              const double  mu,
+              const double *v,
+              const double  dt)
+      {
+        if (mu <= 0)
+          {
+            ft[0] = ft[1] = ft[2] = 0;
+            return 0;
+          }
+        const double vn = dot(v, n), fn_old = dot(ft, n);
+        double       trial[3];
+        for (unsigned int d = 0; d < 3; ++d)
+          trial[d] = (ft[d] - fn_old * n[d]) - kt * dt * (v[d] - vn * n[d]);
+        const double t     = std::sqrt(dot(trial, trial));
+        const double limit = mu * fn;
+        if (t <= limit)
+          {
+            for (unsigned int d = 0; d < 3; ++d)
+              ft[d] = trial[d];
+            return 0;
+          }
+        for (unsigned int d = 0; d < 3; ++d)
+          ft[d] = trial[d] * (limit / t);
+        return kt > 0 ? limit * (t - limit) / kt : 0;
+      }
+
+      struct Partial
+      {
+        double       power = 0, friction = 0, omega2 = 0, speed = 0;
+        double       vlo[3] = {1e300, 1e300, 1e300}, vhi[3] = {-1e300, -1e300, -1e300};
+        unsigned int n_active = 0;
+        std::vector<double> plane_force;
+
+        void
+        merge(const Partial &o)
+        {
+          power += o.power;
+          friction += o.friction;
+          omega2 = std::max(omega2, o.omega2);
+          speed  = std::max(speed, o.speed);
+          for (unsigned int d = 0; d < 3; ++d)
+            {
+              vlo[d] = std::min(vlo[d], o.vlo[d]);
+              vhi[d] = std::max(vhi[d], o.vhi[d]);
+            }
+          n_active += o.n_active;
+          if (plane_force.size() < o.plane_force.size())
+            plane_force.resize(o.plane_force.size(), 0.);
+          for (unsigned int k = 0; k < o.plane_force.size(); ++k)
+            plane_force[k] += o.plane_force[k];
+        }
+      };
+    } // namespace
+
+    ContactSolver::ContactSolver(const ContactParameters &                params,
+                                 const std::vector<RigidPlaneParameters> &planes,
+                                 const State::State &                     state,
+                                 const std::vector<double> &              bulk_modulus,
+                                 const std::vector<double> &              density)
+      : params(params)
+      , planes(planes)
+    {
+      const auto &nodes = state.nodes;
+      const auto &el    = state.elements;
+      node_bulk.assign(nodes.n, 0);
+      node_density.assign(nodes.n, 0);
+      node_volume.assign(nodes.n, 0);
+      for (unsigned int i = 0; i < nodes.n; ++i)
+        {
+          node_bulk[i]    = bulk_modulus[nodes.body[i]];
+          node_density[i] = density[nodes.body[i]];
+          n_bodies        = std::max(n_bodies, nodes.body[i] + 1);
+        }
+      for (unsigned int e = 0; e < el.n; ++e)
+        for (const auto i : el.nodes[e])
+          node_volume[i] += el.volume0[e] / 4;
+
+      // Face neighbours, by sorting the sorted vertex triples of all faces.
+      struct Face
+      {
+        std::array<unsigned int, 3> key;
+        unsigned int                face;
+        bool
+        operator<(const Face &o) const
+        {
+          return key < o.key || (key == o.key && face < o.face);
+        }
+      };
+      std::vector<Face> faces(4 * el.n);
+      for (unsigned int e = 0; e < el.n; ++e)
+        for (unsigned int f = 0; f < 4; ++f)
+          {
+            std::array<unsigned int, 3> k;
+            for (unsigned int j = 0; j < 3; ++j)
+              k[j] = el.nodes[e][face_vertices[f][j]];
+            std::sort(k.begin(), k.end());
+            faces[4 * e + f] = {k, 4 * e + f};
+          }
+      std::sort(faces.begin(), faces.end());
+      face_neighbour.assign(4 * el.n, -1);
+      for (std::size_t k = 0; k + 1 < faces.size(); ++k)
+        if (faces[k].key == faces[k + 1].key)
+          {
+            face_neighbour[faces[k].face]     = faces[k + 1].face / 4;
+            face_neighbour[faces[k + 1].face] = faces[k].face / 4;
+          }
+
+      normal.assign(3 * nodes.n, 0);
+      if (params.mesh_contact)
+        friction_mesh.assign(3 * nodes.n, 0);
+      friction_plane.assign(3 * nodes.n * planes.size(), 0);
+      update_surfaces(state);
+    }
+
+    void
+    ContactSolver::update_surfaces(const State::State &state)
+    {
+      const auto &nodes = state.nodes;
+      const auto &el    = state.elements;
+      const bool  have_failed = !el.failed.empty();
+      auto        active = [&](const int e) {
+        return !have_failed || el.failed[e] == 0;
+      };
+
+      segments.clear();
+      std::vector<double>       area(nodes.n, 0);
+      std::vector<unsigned int> n_active(nodes.n, 0);
+      for (unsigned int e = 0; e < el.n; ++e)
+        {
+          if (!active(e))
+            continue;
+          for (const auto i : el.nodes[e])
+            ++n_active[i];
+          for (unsigned int f = 0; f < 4; ++f)
+            {
+              const int nb = face_neighbour[4 * e + f];
+              if (nb >= 0 && active(nb))
+                continue;
+              Segment s;
+              for (unsigned int j = 0; j < 3; ++j)
+                s.nodes[j] = el.nodes[e][face_vertices[f][j]];
+              // Orient outwards (away from the opposite vertex), in the
+              // reference configuration.
+              const double *x0 = nodes.x0.data();
+              double        a[3], b[3], c[3], nrm[3];
+              sub(x0 + 3 * s.nodes[1], x0 + 3 * s.nodes[0], a);
+              sub(x0 + 3 * s.nodes[2], x0 + 3 * s.nodes[0], b);
+              sub(x0 + 3 * el.nodes[e][f], x0 + 3 * s.nodes[0], c);
+              cross(a, b, nrm);
+              if (dot(nrm, c) > 0)
+                std::swap(s.nodes[1], s.nodes[2]);
+              const double A = 0.5 * std::sqrt(dot(nrm, nrm));
+              const double V = el.volume0[e];
+              s.element      = e;
+              s.body         = el.body[e];
+              s.height       = 3 * V / A;
+              s.stiffness =
+                params.penalty_scale * node_bulk[s.nodes[0]] * A * A / V;
+              for (const auto i : s.nodes)
+                area[i] += A / 3;
+              segments.push_back(s);
+            }
+        }
+
+      // Slaves: the vertices of the segments and the particles (nodes all
+      // of whose elements have failed), in node order.
+      slaves.clear();
+      slave_stiffness.clear();
+      h_min        = std::numeric_limits<double>::max();
+      double edges = 0;
+      for (const auto &s : segments)
+        {
+          h_min = std::min(h_min, s.height);
+          for (unsigned int j = 0; j < 3; ++j)
+            {
+              double d[3];
+              sub(&nodes.x0[3 * s.nodes[j]], &nodes.x0[3 * s.nodes[(j + 1) % 3]], d);
+              edges += std::sqrt(dot(d, d));
+            }
+        }
+      for (unsigned int i = 0; i < nodes.n; ++i)
+        {
+          const bool particle = n_active[i] == 0 && node_volume[i] > 0;
+          if (area[i] == 0 && !particle)
+            continue;
+          double A = area[i], V = node_volume[i];
+          if (particle)
+            {
+              // The sphere of the particle's volume.
+              const double r = std::cbrt(3 * V / (4 * M_PI));
+              A              = M_PI * r * r;
+              h_min          = std::min(h_min, 2 * r);
+              edges += 6 * r;
+            }
+          slaves.push_back(i);
+          slave_stiffness.push_back(params.penalty_scale * node_bulk[i] * A * A / V);
+        }
+      if (h_min == std::numeric_limits<double>::max())
+        h_min = 0;
+      const double mean_edge =
+        segments.empty() ? h_min : edges / (3. * segments.size());
+      skin_length   = params.skin * mean_edge;
+      search_needed = true;
+    }
+
+    void
+    ContactSolver::search(const State::State &state)
+    {
+      ++searches;
+      travel                = 0;
+      search_needed         = false;
+      const double *x       = state.nodes.x.data();
+      const auto &  el      = state.elements;
+      const auto &  mass    = state.nodes.mass;
+      const unsigned int ns = slaves.size();
+      candidate_offset.assign(ns + 1, 0);
+      candidates.clear();
+      omega2_mesh = 0;
+      if (!params.mesh_contact || segments.empty())
+        return;
+
+      // Inflated boxes of the segments: penetration up to 0.6 h behind,
+      // and the skin all round.
+      const unsigned int  nseg = segments.size();
+      std::vector<double> box(6 * nseg);
+      double              cell = 0;
+      for (unsigned int s = 0; s < nseg; ++s)
+        {
+          double *     b = &box[6 * s];
+          const double m = 0.6 * segments[s].height + skin_length;
+          for (unsigned int d = 0; d < 3; ++d)
+            {
+              b[d]     = std::min({x[3 * segments[s].nodes[0] + d],
+                               x[3 * segments[s].nodes[1] + d],
+                               x[3 * segments[s].nodes[2] + d]}) -
+                     m;
+              b[3 + d] = std::max({x[3 * segments[s].nodes[0] + d],
+                                   x[3 * segments[s].nodes[1] + d],
+                                   x[3 * segments[s].nodes[2] + d]}) +
+                         m;
+              cell = std::max(cell, 0.);
+            }
+          cell += std::max({b[3] - b[0], b[4] - b[1], b[5] - b[2]});
+        }
+      cell /= nseg;
+      const double inv = 1 / cell;
+
+      // Hash table of the grid cells each box overlaps.
+      std::vector<std::pair<std::uint64_t, unsigned int>> entries;
+      entries.reserve(8 * nseg);
+      for (unsigned int s = 0; s < nseg; ++s)
+        {
+          const double *b = &box[6 * s];
+          long          lo[3], hi[3];
+          for (unsigned int d = 0; d < 3; ++d)
+            {
+              lo[d] = long(std::floor(b[d] * inv));
+              hi[d] = long(std::floor(b[3 + d] * inv));
+            }
+          for (long i = lo[0]; i <= hi[0]; ++i)
+            for (long j = lo[1]; j <= hi[1]; ++j)
+              for (long k = lo[2]; k <= hi[2]; ++k)
+                entries.emplace_back(cell_hash(i, j, k), s);
+        }
+      std::size_t table = 1;
+      while (table < 2 * entries.size())
+        table *= 2;
+      for (auto &e : entries)
+        e.first &= (table - 1);
+      std::sort(entries.begin(), entries.end());
+      std::vector<unsigned int> bucket(table + 1, 0);
+      for (const auto &e : entries)
+        ++bucket[e.first + 1];
+      for (std::size_t k = 0; k < table; ++k)
+        bucket[k + 1] += bucket[k];
+
+      // Candidates of each slave: its cell's segments whose box holds it,
+      // without its own faces and elements (and other parts of its own
+      // body unless self contact).  Two passes: count, then fill.
+      auto visit = [&](const unsigned int k, auto &&emit) {
+        const unsigned int i  = slaves[k];
+        const double *     xi = x + 3 * i;
+        const std::size_t  h  = cell_hash(long(std::floor(xi[0] * inv)),
+                                        long(std::floor(xi[1] * inv)),
+                                        long(std::floor(xi[2] * inv))) &
+                              (table - 1);
+        const unsigned int body = state.nodes.body[i];
+        unsigned int       last = numbers::invalid_unsigned_int;
+        for (unsigned int q = bucket[h]; q < bucket[h + 1]; ++q)
+          {
+            const unsigned int s = entries[q].second;
+            if (s == last)
+              continue;
+            last = s;
+            const Segment &seg = segments[s];
+            const double * b   = &box[6 * s];
+            if (xi[0] < b[0] || xi[0] > b[3] || xi[1] < b[1] || xi[1] > b[4] ||
+                xi[2] < b[2] || xi[2] > b[5])
+              continue;
+            if (!params.self_contact && seg.body == body)
+              continue;
+            const auto &en = el.nodes[seg.element];
+            if (en[0] == i || en[1] == i || en[2] == i || en[3] == i)
+              continue;
+            emit(s);
+          }
+      };
+      std::vector<unsigned int> count(ns, 0);
+      dealii::parallel::apply_to_subranges(
+        0u,
+        ns,
+        [&](const unsigned int b, const unsigned int e) {
+          for (unsigned int k = b; k < e; ++k)
+            visit(k, [&](unsigned int) { ++count[k]; });
+        },
+        256);
+      for (unsigned int k = 0; k < ns; ++k)
+        candidate_offset[k + 1] = candidate_offset[k] + count[k];
+      candidates.resize(candidate_offset[ns]);
+      std::vector<double> omega2(ns, 0);
+      const bool          soft = params.stiffness == ContactParameters::Stiffness::soft;
+      dealii::parallel::apply_to_subranges(
+        0u,
+        ns,
+        [&](const unsigned int b, const unsigned int e) {
+          for (unsigned int k = b; k < e; ++k)
+            {
+              unsigned int pos = candidate_offset[k];
+              const unsigned int i = slaves[k];
+              visit(k, [&](const unsigned int s) {
+                candidates[pos++] = s;
+                if (!soft)
+                  {
+                    // omega^2 of the pair: k (1/m_s + sum N_a^2/m_a).
+                    const Segment &seg = segments[s];
+                    const double   kp  = std::min(seg.stiffness, slave_stiffness[k]);
+                    const double   mm  = std::min({mass[seg.nodes[0]],
+                                                mass[seg.nodes[1]],
+                                                mass[seg.nodes[2]]});
+                    omega2[k] = std::max(omega2[k], kp * (1 / mass[i] + 1 / mm));
+                  }
+              });
+            }
+        },
+        256);
+      for (const auto w : omega2)
+        omega2_mesh = std::max(omega2_mesh, w);
+    }
+
+    ContactResult
+    ContactSolver::compute(State::State &state, const double dt, const double dt_element)
+    {
+      ContactResult result;
+      result.plane_force.assign(planes.size(), Tensor<1, 3>());
+      result.body_force.assign(n_bodies, Tensor<1, 3>());
+      if (!enabled())
+        return result;
+      auto &        nodes = state.nodes;
+      const double *x     = nodes.x.data();
+      const double *v     = nodes.v.data();
+      const double *mass  = nodes.mass.data();
+      const bool    soft  = params.stiffness == ContactParameters::Stiffness::soft;
+      const double  soft_factor =
+        params.penalty_scale / (dt_element * dt_element);
+
+      // Power of last step's contact forces at v_{n+1/2}: the first half
+      // of the trapezoidal work over the step.
+      double power_previous = 0;
+      for (std::size_t k = 0; k < previous_pairs.size(); ++k)
+        {
+          const auto &p  = previous_pairs[k];
+          const auto &sn = previous_segment_nodes[k];
+          double      vr[3];
+          for (unsigned int d = 0; d < 3; ++d)
+            vr[d] = v[3 * p.slave + d] - p.bary[0] * v[3 * sn[0] + d] -
+                    p.bary[1] * v[3 * sn[1] + d] - p.bary[2] * v[3 * sn[2] + d];
+          power_previous += dot(p.force, vr);
+        }
+      for (const auto &c : previous_plane_contacts)
+        power_previous += dot(c.force, v + 3 * c.node);
+
+      // Surface normals of the slaves (area weighted, current geometry).
+      for (const auto i : slaves)
+        normal[3 * i] = normal[3 * i + 1] = normal[3 * i + 2] = 0;
+      for (const auto &s : segments)
+        {
+          double a[3], b[3], n[3];
+          sub(x + 3 * s.nodes[1], x + 3 * s.nodes[0], a);
+          sub(x + 3 * s.nodes[2], x + 3 * s.nodes[0], b);
+          cross(a, b, n);
+          for (const auto i : s.nodes)
+            for (unsigned int d = 0; d < 3; ++d)
+              normal[3 * i + d] += n[d];
+        }
+      for (const auto i : slaves)
+        {
+          double *     n = &normal[3 * i];
+          const double l = std::sqrt(dot(n, n));
+          if (l > 0)
+            for (unsigned int d = 0; d < 3; ++d)
+              n[d] /= l;
+        }
+
+      if (search_needed || 2 * travel > skin_length)
+        search(state);
+
+      // Per slave, in parallel: plane contacts (forces straight onto the
+      // slave, which no other slave touches) and the best mesh segment.
+      const unsigned int ns = slaves.size();
+      std::vector<int>   best(ns, -1);
+      std::vector<Pair>  found(params.mesh_contact ? ns : 0);
+      std::vector<std::uint8_t> on_plane(ns * planes.size(), 0);
+      std::vector<std::array<double, 3>> plane_f(ns * planes.size());
+      std::vector<Partial>               partials;
+      double *                           force = nodes.force.data();
+      const unsigned int                 np    = planes.size();
+
+      const Partial sum = Parallel::chunked_reduce(
+        0u,
+        ns,
+        [&](const unsigned int b, const unsigned int e, Partial &r) {
+          r.plane_force.assign(3 * np, 0.);
+          for (unsigned int k = b; k < e; ++k)
+            {
+              const unsigned int i  = slaves[k];
+              const double *     xi = x + 3 * i;
+              const double *     vi = v + 3 * i;
+              const double       sp = std::sqrt(dot(vi, vi));
+              r.speed               = std::max(r.speed, sp);
+              for (unsigned int d = 0; d < 3; ++d)
+                {
+                  r.vlo[d] = std::min(r.vlo[d], vi[d]);
+                  r.vhi[d] = std::max(r.vhi[d], vi[d]);
+                }
+              const double k_plane =
+                soft ? soft_factor * mass[i] : slave_stiffness[k];
+              if (np > 0)
+                r.omega2 = std::max(r.omega2, k_plane / mass[i]);
+              bool touching = false;
+              for (unsigned int p = 0; p < np; ++p)
+                {
+                  const auto & pl = planes[p];
+                  const double n[3] = {pl.normal[0], pl.normal[1], pl.normal[2]};
+                  double       d[3];
+                  for (unsigned int c = 0; c < 3; ++c)
+                    d[c] = xi[c] - pl.point[c];
+                  const double g  = dot(d, n);
+                  double *     ft = &friction_plane[3 * (np * i + p)];
+                  if (g >= 0)
+                    {
+                      ft[0] = ft[1] = ft[2] = 0;
+                      continue;
+                    }
+                  touching        = true;
+                  const double fn = -k_plane * g;
+                  r.friction += coulomb(ft,
+                                        fn,
+                                        n,
+                                        params.tangential_ratio * k_plane,
+                                        pl.friction,
+                                        vi,
+                                        dt);
+                  auto &f = plane_f[np * k + p];
+                  for (unsigned int c = 0; c < 3; ++c)
+                    {
+                      f[c] = fn * n[c] + ft[c];
+                      r.plane_force[3 * p + c] += f[c];
+                      force[3 * i + c] -= f[c];
+                    }
+                  on_plane[np * k + p] = 1;
+                  r.power += dot(f.data(), vi);
+                }
+
+              if (params.mesh_contact)
+                {
+                  // The segment the slave penetrates least deeply (the
+                  // nearest surface), its projection inside the triangle.
+                  const double *ni   = &normal[3 * i];
+                  const bool    has_normal = dot(ni, ni) > 0;
+                  double        best_g = -std::numeric_limits<double>::max();
+                  double        best_n[3] = {0, 0, 0}, best_l[3] = {0, 0, 0};
+                  for (unsigned int q = candidate_offset[k];
+                       q < candidate_offset[k + 1];
+                       ++q)
+                    {
+                      const Segment &s  = segments[candidates[q]];
+                      const double * xa = x + 3 * s.nodes[0];
+                      double         ab[3], ac[3], n[3], ap[3];
+                      sub(x + 3 * s.nodes[1], xa, ab);
+                      sub(x + 3 * s.nodes[2], xa, ac);
+                      cross(ab, ac, n);
+                      const double a2 = std::sqrt(dot(n, n));
+                      if (!(a2 > 0))
+                        continue;
+                      for (unsigned int c = 0; c < 3; ++c)
+                        n[c] /= a2;
+                      sub(xi, xa, ap);
+                      const double g = dot(ap, n);
+                      if (g >= 0 || g < -0.6 * s.height || g <= best_g)
+                        continue;
+                      // Facing surfaces only (not the continuation of an
+                      // adjacent face of the same corner).
+                      if (has_normal && dot(ni, n) > -0.1)
+                        continue;
+                      // Barycentric coordinates of the projection.
+                      double p[3], t[3], l[3];
+                      for (unsigned int c = 0; c < 3; ++c)
+                        p[c] = ap[c] - g * n[c];
+                      cross(p, ac, t);
+                      l[1] = dot(t, n) / a2;
+                      cross(ab, p, t);
+                      l[2] = dot(t, n) / a2;
+                      l[0] = 1 - l[1] - l[2];
+                      const double eps = 0.02;
+                      if (l[0] < -eps || l[1] < -eps || l[2] < -eps)
+                        continue;
+                      best_g = g;
+                      best[k] = candidates[q];
+                      for (unsigned int c = 0; c < 3; ++c)
+                        {
+                          best_n[c] = n[c];
+                          best_l[c] = std::max(l[c], 0.);
+                        }
+                    }
+                  double *ft = &friction_mesh[3 * i];
+                  if (best[k] < 0)
+                    {
+                      ft[0] = ft[1] = ft[2] = 0;
+                    }
+                  else
+                    {
+                      touching           = true;
+                      const Segment &s   = segments[best[k]];
+                      const double   lsum = best_l[0] + best_l[1] + best_l[2];
+                      for (unsigned int c = 0; c < 3; ++c)
+                        best_l[c] /= lsum;
+                      double inv_mm = 0;
+                      for (unsigned int a = 0; a < 3; ++a)
+                        inv_mm += best_l[a] * best_l[a] / mass[s.nodes[a]];
+                      const double kp =
+                        soft ? soft_factor / (1 / mass[i] + inv_mm) :
+                               std::min(s.stiffness, slave_stiffness[k]);
+                      double vr[3];
+                      for (unsigned int c = 0; c < 3; ++c)
+                        vr[c] = vi[c] - best_l[0] * v[3 * s.nodes[0] + c] -
+                                best_l[1] * v[3 * s.nodes[1] + c] -
+                                best_l[2] * v[3 * s.nodes[2] + c];
+                      const double fn = -kp * best_g;
+                      r.friction += coulomb(ft,
+                                            fn,
+                                            best_n,
+                                            params.tangential_ratio * kp,
+                                            params.friction,
+                                            vr,
+                                            dt);
+                      Pair &pr   = found[k];
+                      pr.slave   = i;
+                      pr.segment = best[k];
+                      for (unsigned int c = 0; c < 3; ++c)
+                        {
+                          pr.bary[c]  = best_l[c];
+                          pr.force[c] = fn * best_n[c] + ft[c];
+                        }
+                      r.power += dot(pr.force, vr);
+                    }
+                }
+              if (touching)
+                ++r.n_active;
+            }
+        },
+        partials);
+
+      // Scatter the mesh pairs in slave order: deterministic, and the
+      // segment nodes may be slaves of other pairs.
+      previous_pairs.clear();
+      previous_segment_nodes.clear();
+      for (unsigned int k = 0; k < found.size(); ++k)
+        if (best[k] >= 0)
+          {
+            const Pair &   p = found[k];
+            const Segment &s = segments[p.segment];
+            for (unsigned int c = 0; c < 3; ++c)
+              {
+                force[3 * p.slave + c] -= p.force[c];
+                result.body_force[nodes.body[p.slave]][c] += p.force[c];
+                for (unsigned int a = 0; a < 3; ++a)
+                  {
+                    force[3 * s.nodes[a] + c] += p.bary[a] * p.force[c];
+                    result.body_force[nodes.body[s.nodes[a]]][c] -=
+                      p.bary[a] * p.force[c];
+                  }
+              }
+            previous_pairs.push_back(p);
+            previous_segment_nodes.push_back(s.nodes);
+          }
+      previous_plane_contacts.clear();
+      for (unsigned int k = 0; k < ns; ++k)
+        for (unsigned int p = 0; p < np; ++p)
+          if (on_plane[np * k + p])
+            {
+              PlaneContact c{slaves[k], p, {0, 0, 0}};
+              for (unsigned int d = 0; d < 3; ++d)
+                {
+                  c.force[d] = plane_f[np * k + p][d];
+                  result.body_force[nodes.body[c.node]][d] += c.force[d];
+                }
+              previous_plane_contacts.push_back(c);
+            }
+
+      result.work     = 0.5 * dt * (power_previous + sum.power);
+      result.friction = sum.friction;
+      result.n_active = sum.n_active;
+      for (unsigned int p = 0; p < np; ++p)
+        for (unsigned int d = 0; d < 3; ++d)
+          result.plane_force[p][d] =
+            sum.plane_force.empty() ? 0. : sum.plane_force[3 * p + d];
+      // Stability: Weyl's bound adds the contact omega^2 of planes and
+      // mesh pairs to the elements'.
+      result.omega2 = sum.omega2;
+      if (params.mesh_contact)
+        result.omega2 += soft ? soft_factor : omega2_mesh;
+      // No tunnelling: the relative motion per step stays below a fraction
+      // of the thinnest surface element.
+      double span = 0;
+      if (ns > 0)
+        {
+          double s2 = 0;
+          for (unsigned int d = 0; d < 3; ++d)
+            s2 += (sum.vhi[d] - sum.vlo[d]) * (sum.vhi[d] - sum.vlo[d]);
+          span = std::sqrt(s2);
+          if (np > 0)
+            span = std::max(span, sum.speed);
+        }
+      if (span > 0 && h_min > 0)
+        result.dt_motion = params.motion_limit * h_min / span;
+      travel += dt * sum.speed;
+      return result;
+    }
+  } // namespace Contact
+} // namespace shatter

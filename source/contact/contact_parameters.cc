@@ -1,0 +1,118 @@
+#include <shatter/contact/contact_parameters.h>
+
+namespace shatter
+{
+  namespace Contact
+  {
+    void
+    ContactParameters::declare_parameters(ParameterHandler &prm)
+    {
+      prm.enter_subsection("Contact");
+      prm.declare_entry("Mesh contact",
+                        "false",
+                        Patterns::Bool(),
+                        "Node-to-surface penalty contact between the bodies "
+                        "(every boundary node and particle is a slave, every "
+                        "boundary triangle a master segment, renewed when "
+                        "elements fail). Rigid planes work without it.");
+      prm.declare_entry("Self contact",
+                        "true",
+                        Patterns::Bool(),
+                        "With mesh contact: also between parts of one body "
+                        "(a node's own faces and elements are excluded).");
+      prm.declare_entry("Penalty stiffness",
+                        "segment",
+                        Patterns::Selection("segment|soft"),
+                        "segment: k = scale K A^2/V from the bulk modulus K, "
+                        "area A and volume V of the segment's element (LS-DYNA "
+                        "SOFT=0); soft: k = scale m*/dt_e^2 from the pair's "
+                        "mass and the element time step (SOFT=1). Either "
+                        "way the contact stiffness enters the stable time "
+                        "step.");
+      prm.declare_entry("Penalty scale",
+                        "0.5",
+                        Patterns::Double(0),
+                        "Scale of the penalty stiffness [-] (LS-DYNA's "
+                        "defaults are SLSFAC = SOFSCL = 0.1). Larger: less "
+                        "penetration, smaller time step. The Hertz study in "
+                        "doc/validation.md: contact time +23 % at 0.1, +4 % "
+                        "at 0.5, -0.7 % at 1.");
+      prm.declare_entry("Friction coefficient",
+                        "0",
+                        Patterns::Double(0),
+                        "Coulomb friction coefficient between meshes [-].");
+      prm.declare_entry("Tangential stiffness ratio",
+                        "1",
+                        Patterns::Double(0),
+                        "Stiffness of the elastic stick predictor over the "
+                        "normal penalty stiffness [-].");
+      prm.declare_entry("Search skin",
+                        "0.5",
+                        Patterns::Double(0),
+                        "Verlet skin of the contact search as a fraction of "
+                        "the mean surface edge [-]: the candidate pairs are "
+                        "renewed when nodes have moved half of it.");
+      prm.declare_entry("Motion limit",
+                        "0.3",
+                        Patterns::Double(0.01, 1),
+                        "The time step keeps the relative motion of contact "
+                        "nodes per step below this fraction of the thinnest "
+                        "surface element [-], so that no node tunnels through "
+                        "a wall.");
+      prm.leave_subsection();
+    }
+
+    void
+    ContactParameters::parse_parameters(ParameterHandler &prm,
+                                        const Parameters::InputFile &)
+    {
+      prm.enter_subsection("Contact");
+      mesh_contact = prm.get_bool("Mesh contact");
+      self_contact = prm.get_bool("Self contact");
+      stiffness    = prm.get("Penalty stiffness") == "soft" ? Stiffness::soft :
+                                                              Stiffness::segment;
+      penalty_scale    = prm.get_double("Penalty scale");
+      friction         = prm.get_double("Friction coefficient");
+      tangential_ratio = prm.get_double("Tangential stiffness ratio");
+      skin             = prm.get_double("Search skin");
+      motion_limit     = prm.get_double("Motion limit");
+      prm.leave_subsection();
+    }
+
+    void
+    RigidPlaneParameters::declare_parameters(ParameterHandler &prm)
+    {
+      prm.declare_entry("Point",
+                        "0, 0, 0",
+                        Parameters::vector_pattern(),
+                        "A point of the plane [m].");
+      prm.declare_entry("Normal",
+                        "0, 0, 1",
+                        Parameters::vector_pattern(),
+                        "Normal pointing out of the rigid half-space, "
+                        "towards the bodies (need not be unit).");
+      prm.declare_entry("Friction coefficient",
+                        "0",
+                        Patterns::Double(0),
+                        "Coulomb friction coefficient against this plane [-].");
+    }
+
+    void
+    RigidPlaneParameters::parse_parameters(ParameterHandler &           prm,
+                                           const Parameters::InputFile &input,
+                                           const std::string &          path)
+    {
+      const auto p = Parameters::parse_point(prm.get("Point"), path + "/Point");
+      const auto n = Parameters::parse_point(prm.get("Normal"), path + "/Normal");
+      for (unsigned int d = 0; d < 3; ++d)
+        {
+          point[d]  = p[d];
+          normal[d] = n[d];
+        }
+      if (!(normal.norm() > 0))
+        Parameters::throw_entry_error(input, path, "Normal", "must be a non-zero vector");
+      normal /= normal.norm();
+      friction = prm.get_double("Friction coefficient");
+    }
+  } // namespace Contact
+} // namespace shatter
