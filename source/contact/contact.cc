@@ -56,33 +56,50 @@ namespace shatter
        */
       inline double
       coulomb(double *      ft,
+              double *      applied,
               const double  fn,
               const double *n,
               const double  kt,
+              const double  ct,
               const double  mu,
               const double *v,
               const double  dt)
       {
-        if (mu <= 0)
+        if (mu <= 0 || fn <= 0)
           {
-            ft[0] = ft[1] = ft[2] = 0;
+            ft[0] = ft[1] = ft[2] = applied[0] = applied[1] = applied[2] = 0;
             return 0;
           }
         const double vn = dot(v, n), fn_old = dot(ft, n);
-        double       trial[3];
+        double       trial[3], vt[3];
         for (unsigned int d = 0; d < 3; ++d)
-          trial[d] = (ft[d] - fn_old * n[d]) - kt * dt * (v[d] - vn * n[d]);
-        const double t     = std::sqrt(dot(trial, trial));
+          {
+            vt[d]    = v[d] - vn * n[d];
+            trial[d] = (ft[d] - fn_old * n[d]) - kt * dt * vt[d];
+          }
+        // Stick: the elastic spring plus a viscous part (damps the
+        // stick-slip chatter of bodies at rest, with the normal damping).
+        double total[3];
+        for (unsigned int d = 0; d < 3; ++d)
+          total[d] = trial[d] - ct * vt[d];
+        const double t     = std::sqrt(dot(total, total));
         const double limit = mu * fn;
         if (t <= limit)
           {
             for (unsigned int d = 0; d < 3; ++d)
-              ft[d] = trial[d];
+              {
+                ft[d]      = trial[d];
+                applied[d] = total[d];
+              }
             return 0;
           }
+        const double te = std::sqrt(dot(trial, trial));
         for (unsigned int d = 0; d < 3; ++d)
-          ft[d] = trial[d] * (limit / t);
-        return kt > 0 ? limit * (t - limit) / kt : 0;
+          {
+            applied[d] = total[d] * (limit / t);
+            ft[d]      = applied[d];
+          }
+        return kt > 0 ? limit * std::max(te - limit, 0.) / kt : 0;
       }
 
       struct Partial
@@ -512,19 +529,28 @@ namespace shatter
                       ft[0] = ft[1] = ft[2] = 0;
                       continue;
                     }
-                  touching        = true;
-                  const double fn = -k_plane * g;
+                  touching  = true;
+                  double fn = -k_plane * g;
+                  if (params.damping > 0)
+                    fn = std::max(0.,
+                                  fn - 2 * params.damping *
+                                         std::sqrt(k_plane * mass[i]) *
+                                         dot(vi, n));
+                  double       fa[3];
+                  const double kt = params.tangential_ratio * k_plane;
                   r.friction += coulomb(ft,
+                                        fa,
                                         fn,
                                         n,
-                                        params.tangential_ratio * k_plane,
+                                        kt,
+                                        2 * params.damping * std::sqrt(kt * mass[i]),
                                         pl.friction,
                                         vi,
                                         dt);
                   auto &f = plane_f[np * k + p];
                   for (unsigned int c = 0; c < 3; ++c)
                     {
-                      f[c] = fn * n[c] + ft[c];
+                      f[c] = fn * n[c] + fa[c];
                       r.plane_force[3 * p + c] += f[c];
                       force[3 * i + c] -= f[c];
                     }
@@ -606,21 +632,31 @@ namespace shatter
                         vr[c] = vi[c] - best_l[0] * v[3 * s.nodes[0] + c] -
                                 best_l[1] * v[3 * s.nodes[1] + c] -
                                 best_l[2] * v[3 * s.nodes[2] + c];
-                      const double fn = -kp * best_g;
-                      r.friction += coulomb(ft,
-                                            fn,
-                                            best_n,
-                                            params.tangential_ratio * kp,
-                                            params.friction,
-                                            vr,
-                                            dt);
+                      double fn = -kp * best_g;
+                      if (params.damping > 0)
+                        fn = std::max(0.,
+                                      fn - 2 * params.damping *
+                                             std::sqrt(kp / (1 / mass[i] + inv_mm)) *
+                                             dot(vr, best_n));
+                      double       fa[3];
+                      const double kt = params.tangential_ratio * kp;
+                      r.friction += coulomb(
+                        ft,
+                        fa,
+                        fn,
+                        best_n,
+                        kt,
+                        2 * params.damping * std::sqrt(kt / (1 / mass[i] + inv_mm)),
+                        params.friction,
+                        vr,
+                        dt);
                       Pair &pr   = found[k];
                       pr.slave   = i;
                       pr.segment = best[k];
                       for (unsigned int c = 0; c < 3; ++c)
                         {
                           pr.bary[c]  = best_l[c];
-                          pr.force[c] = fn * best_n[c] + ft[c];
+                          pr.force[c] = fn * best_n[c] + fa[c];
                         }
                       r.power += dot(pr.force, vr);
                     }
@@ -652,6 +688,7 @@ namespace shatter
                   }
               }
             previous_pairs.push_back(p);
+            ++result.n_mesh_pairs;
             previous_segment_nodes.push_back(s.nodes);
           }
       previous_plane_contacts.clear();

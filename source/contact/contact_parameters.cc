@@ -41,6 +41,13 @@ namespace shatter
                         "0",
                         Patterns::Double(0),
                         "Coulomb friction coefficient between meshes [-].");
+      prm.declare_entry("Normal damping",
+                        "0",
+                        Patterns::Double(0, 1),
+                        "Viscous damping of the normal penalty force as a "
+                        "fraction of critical damping of the pair [-] "
+                        "(LS-DYNA VDC/100); it damps the rattling of bodies "
+                        "resting on penalty springs. The force never pulls.");
       prm.declare_entry("Tangential stiffness ratio",
                         "1",
                         Patterns::Double(0),
@@ -73,6 +80,7 @@ namespace shatter
                                                               Stiffness::segment;
       penalty_scale    = prm.get_double("Penalty scale");
       friction         = prm.get_double("Friction coefficient");
+      damping          = prm.get_double("Normal damping");
       tangential_ratio = prm.get_double("Tangential stiffness ratio");
       skin             = prm.get_double("Search skin");
       motion_limit     = prm.get_double("Motion limit");

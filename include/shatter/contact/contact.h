@@ -35,6 +35,8 @@ namespace shatter
       double dt_motion = std::numeric_limits<double>::max();
       /** Slave nodes in contact with a mesh segment or a plane. */
       unsigned int n_active = 0;
+      /** Slave nodes in contact with a mesh segment. */
+      unsigned int n_mesh_pairs = 0;
       /** Force of each rigid plane on the bodies [N]. */
       std::vector<Tensor<1, 3>> plane_force;
       /** Contact force on each body (planes and meshes) [N]. */

@@ -32,6 +32,8 @@ namespace shatter
       } stiffness;
       /** segment: k = scale K A^2 / V; soft: k = scale m / dt_e^2. */
       double penalty_scale;
+      /** Normal viscous damping as a fraction of critical (LS-DYNA VDC). */
+      double damping;
       /** Coulomb friction coefficient between meshes [-]. */
       double friction;
       /** Tangential (stick) stiffness over the normal stiffness [-]. */
