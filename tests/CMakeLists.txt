@@ -5,4 +5,5 @@ set(TEST_TARGET shatter_exe)
 include_directories(${CMAKE_CURRENT_SOURCE_DIR})
 # Tests that check the command line run the real executable.
 add_compile_definitions(SHATTER_EXECUTABLE="$<TARGET_FILE:shatter_exe>")
+add_compile_definitions(SHATTER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_subdirectory(core)

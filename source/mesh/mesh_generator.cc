@@ -9,6 +9,7 @@
 #include <shatter/mesh/mesh_generator.h>
 
 #include <cmath>
+#include <set>
 #include <fstream>
 
 namespace shatter
@@ -27,7 +28,9 @@ namespace shatter
         "'Lower corner' and 'Upper corner' (plate: at least two layers of "
         "cells through its thinnest side). cylinder: axis along z, centred "
         "at the origin, 'Radius' and 'Length'. sphere: centred at the "
-        "origin, 'Radius'. gmsh: tetrahedra read from 'File name' (gmsh "
+        "origin, 'Radius'. hollow box: the walls, 'Wall thickness' thick, "
+        "of the box between the corners (a closed thin-walled shell). "
+        "gmsh: tetrahedra read from 'File name' (gmsh "
         "2.2 format). implicit: the region where 'Function expression' is "
         "negative, meshed by CGAL. Required, no default.");
       prm.declare_entry("Element size",
@@ -75,6 +78,10 @@ namespace shatter
                         "",
                         Patterns::Anything(),
                         "implicit: constants of the expression, \"a=1, b=2\".");
+      prm.declare_entry("Wall thickness",
+                        "0",
+                        Patterns::Double(0),
+                        "hollow box: thickness of the walls [m].");
       prm.declare_entry("Size function",
                         "",
                         Patterns::Anything(),
@@ -106,7 +113,7 @@ namespace shatter
       prm.enter_subsection("Mesh");
       const std::string mpath = path + "/Mesh";
       shape = Parameters::get_required_selection(
-        prm, input, mpath, "Shape", "box|plate|cylinder|sphere|gmsh|implicit");
+        prm, input, mpath, "Shape", "box|plate|hollow box|cylinder|sphere|gmsh|implicit");
       element_size = prm.get_double("Element size");
       lower_corner = Parameters::parse_point(prm.get("Lower corner"),
                                              mpath + "/Lower corner");
@@ -124,6 +131,7 @@ namespace shatter
       scale           = prm.get_double("Scale");
       expression      = prm.get("Function expression");
       constants       = prm.get("Function constants");
+      wall_thickness  = prm.get_double("Wall thickness");
       size_function   = prm.get("Size function");
       optimise        = prm.get_bool("Optimise");
       interior_point  = Parameters::parse_point(prm.get("Interior point"),
@@ -152,6 +160,15 @@ namespace shatter
                                           "Subdivisions",
                                           "give three integers or none");
         }
+      if (shape == "hollow box")
+        for (unsigned int d = 0; d < 3; ++d)
+          if (!(wall_thickness > 0) ||
+              !(upper_corner[d] - lower_corner[d] > 2 * wall_thickness))
+            Parameters::throw_entry_error(
+              input,
+              mpath,
+              "Wall thickness",
+              "must be positive and less than half of every side of the box");
       if ((shape == "cylinder" || shape == "sphere") && !(radius > 0))
         Parameters::throw_entry_error(input, mpath, "Radius", "must be > 0");
       if (shape == "cylinder" && !(length > 0))
@@ -254,6 +271,41 @@ namespace shatter
                             cell->face(f)->set_boundary_id(2 * d + 1);
                         }
                     }
+            }
+          else if (p.shape == "hollow box")
+            {
+              // Hexes graded so that the walls are whole cells, the inner
+              // cells removed, then 24 tetrahedra per hex.
+              std::vector<std::vector<double>> steps(3);
+              const double                     t = p.wall_thickness;
+              for (unsigned int d = 0; d < 3; ++d)
+                {
+                  const double       inner = p.upper_corner[d] - p.lower_corner[d] - 2 * t;
+                  const unsigned int nw    = cells_along(t, h);
+                  const unsigned int ni    = cells_along(inner, h);
+                  for (unsigned int k = 0; k < nw; ++k)
+                    steps[d].push_back(t / nw);
+                  for (unsigned int k = 0; k < ni; ++k)
+                    steps[d].push_back(inner / ni);
+                  for (unsigned int k = 0; k < nw; ++k)
+                    steps[d].push_back(t / nw);
+                }
+              Triangulation<3> full, hex;
+              GridGenerator::subdivided_hyper_rectangle(
+                full, steps, p.lower_corner, p.upper_corner);
+              std::set<Triangulation<3>::active_cell_iterator> inside;
+              for (const auto &cell : full.active_cell_iterators())
+                {
+                  bool interior = true;
+                  for (unsigned int d = 0; d < 3; ++d)
+                    interior = interior &&
+                               cell->center()[d] > p.lower_corner[d] + t &&
+                               cell->center()[d] < p.upper_corner[d] - t;
+                  if (interior)
+                    inside.insert(cell);
+                }
+              GridGenerator::create_triangulation_with_removed_cells(full, inside, hex);
+              GridGenerator::convert_hypercube_to_simplex_mesh(hex, tria);
             }
           else if (p.shape == "cylinder")
             {

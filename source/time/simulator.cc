@@ -324,7 +324,8 @@ namespace shatter
       last_contact = c;
       contact_energy -= c.work;
       friction_dissipation += c.friction;
-      max_contacts = std::max(max_contacts, c.n_active);
+      max_contacts    = std::max(max_contacts, c.n_active);
+      max_mesh_pairs  = std::max(max_mesh_pairs, c.n_mesh_pairs);
       // Weyl: omega^2 of elements and contact add up.  Contact switches on
       // and off, which can pump energy into a stiff penalty spring near
       // its linear stability limit: its omega^2 counts four times (the
@@ -417,6 +418,7 @@ namespace shatter
           << ", \"slaves\": " << contact->n_slaves()
           << ", \"searches\": " << contact->n_searches()
           << ", \"max_active\": " << max_contacts
+          << ", \"max_mesh_pairs\": " << max_mesh_pairs
           << ", \"energy\": " << contact_energy
           << ", \"friction_dissipation\": " << friction_dissipation << "},\n";
       j << "  \"time_step\": {\"min\": " << dt_min_seen

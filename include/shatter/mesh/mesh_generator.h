@@ -41,6 +41,8 @@ namespace shatter
       std::string expression, constants;
       /** implicit: element size field (empty: constant) and sliver removal. */
       std::string size_function;
+      /** hollow box: wall thickness [m]. */
+      double      wall_thickness = 0;
       bool        optimise = true;
       Point<3>    interior_point;
       double      bounding_radius;

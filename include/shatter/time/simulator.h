@@ -146,6 +146,7 @@ namespace shatter
       double        dt_motion      = std::numeric_limits<double>::max();
       std::size_t   n_failed       = 0;
       unsigned int  max_contacts   = 0;
+      unsigned int  max_mesh_pairs = 0;
       std::vector<double> plane_force;
       Contact::ContactResult last_contact;
     public:
