@@ -104,7 +104,7 @@ namespace shatter
 
       struct Partial
       {
-        double       power = 0, friction = 0, omega2 = 0, speed = 0;
+        double       power = 0, friction = 0, omega2 = 0, omega2_mesh = 0, speed = 0;
         double       vlo[3] = {1e300, 1e300, 1e300}, vhi[3] = {-1e300, -1e300, -1e300};
         unsigned int n_active = 0;
         std::vector<double> plane_force;
@@ -114,7 +114,8 @@ namespace shatter
         {
           power += o.power;
           friction += o.friction;
-          omega2 = std::max(omega2, o.omega2);
+          omega2      = std::max(omega2, o.omega2);
+          omega2_mesh = std::max(omega2_mesh, o.omega2_mesh);
           speed  = std::max(speed, o.speed);
           for (unsigned int d = 0; d < 3; ++d)
             {
@@ -275,6 +276,24 @@ namespace shatter
         }
       if (h_min == std::numeric_limits<double>::max())
         h_min = 0;
+      // The segments of each slave (for its normal).
+      {
+        std::vector<unsigned int> slave_of(nodes.n, numbers::invalid_unsigned_int);
+        for (unsigned int k = 0; k < slaves.size(); ++k)
+          slave_of[slaves[k]] = k;
+        slave_segment_offset.assign(slaves.size() + 1, 0);
+        for (const auto &sg : segments)
+          for (const auto i : sg.nodes)
+            ++slave_segment_offset[slave_of[i] + 1];
+        for (unsigned int k = 0; k < slaves.size(); ++k)
+          slave_segment_offset[k + 1] += slave_segment_offset[k];
+        slave_segments.resize(slave_segment_offset.back());
+        std::vector<unsigned int> pos(slave_segment_offset.begin(),
+                                      slave_segment_offset.end() - 1);
+        for (unsigned int q = 0; q < segments.size(); ++q)
+          for (const auto i : segments[q].nodes)
+            slave_segments[pos[slave_of[i]]++] = q;
+      }
       const double mean_edge =
         segments.empty() ? h_min : edges / (3. * segments.size());
       skin_length   = params.skin * mean_edge;
@@ -289,11 +308,9 @@ namespace shatter
       search_needed         = false;
       const double *x       = state.nodes.x.data();
       const auto &  el      = state.elements;
-      const auto &  mass    = state.nodes.mass;
       const unsigned int ns = slaves.size();
       candidate_offset.assign(ns + 1, 0);
       candidates.clear();
-      omega2_mesh = 0;
       if (!params.mesh_contact || segments.empty())
         return;
 
@@ -395,8 +412,6 @@ namespace shatter
       for (unsigned int k = 0; k < ns; ++k)
         candidate_offset[k + 1] = candidate_offset[k] + count[k];
       candidates.resize(candidate_offset[ns]);
-      std::vector<double> omega2(ns, 0);
-      const bool          soft = params.stiffness == ContactParameters::Stiffness::soft;
       dealii::parallel::apply_to_subranges(
         0u,
         ns,
@@ -404,25 +419,10 @@ namespace shatter
           for (unsigned int k = b; k < e; ++k)
             {
               unsigned int pos = candidate_offset[k];
-              const unsigned int i = slaves[k];
-              visit(k, [&](const unsigned int s) {
-                candidates[pos++] = s;
-                if (!soft)
-                  {
-                    // omega^2 of the pair: k (1/m_s + sum N_a^2/m_a).
-                    const Segment &seg = segments[s];
-                    const double   kp  = std::min(seg.stiffness, slave_stiffness[k]);
-                    const double   mm  = std::min({mass[seg.nodes[0]],
-                                                mass[seg.nodes[1]],
-                                                mass[seg.nodes[2]]});
-                    omega2[k] = std::max(omega2[k], kp * (1 / mass[i] + 1 / mm));
-                  }
-              });
+              visit(k, [&](const unsigned int s) { candidates[pos++] = s; });
             }
         },
         256);
-      for (const auto w : omega2)
-        omega2_mesh = std::max(omega2_mesh, w);
     }
 
     ContactResult
@@ -440,6 +440,13 @@ namespace shatter
       const bool    soft  = params.stiffness == ContactParameters::Stiffness::soft;
       const double  soft_factor =
         params.penalty_scale / (dt_element * dt_element);
+      // Gap within which a pair can close in the next step: twice the
+      // relative speed bound of the last step over the element step (all
+      // pairs in the first step).
+      const double reach =
+        last_span < std::numeric_limits<double>::max() ?
+          2 * last_span * dt_element + 1e-3 * h_min :
+          std::numeric_limits<double>::max();
 
       // Power of last step's contact forces at v_{n+1/2}: the first half
       // of the trapezoidal work over the step.
@@ -457,26 +464,54 @@ namespace shatter
       for (const auto &c : previous_plane_contacts)
         power_previous += dot(c.force, v + 3 * c.node);
 
-      // Surface normals of the slaves (area weighted, current geometry).
-      for (const auto i : slaves)
-        normal[3 * i] = normal[3 * i + 1] = normal[3 * i + 2] = 0;
-      for (const auto &s : segments)
+      // Unit normals and doubled areas of the segments, and the slaves'
+      // area-weighted normals (current geometry; mesh contact only).
+      const unsigned int nseg = segments.size();
+      if (params.mesh_contact)
         {
-          double a[3], b[3], n[3];
-          sub(x + 3 * s.nodes[1], x + 3 * s.nodes[0], a);
-          sub(x + 3 * s.nodes[2], x + 3 * s.nodes[0], b);
-          cross(a, b, n);
-          for (const auto i : s.nodes)
-            for (unsigned int d = 0; d < 3; ++d)
-              normal[3 * i + d] += n[d];
-        }
-      for (const auto i : slaves)
-        {
-          double *     n = &normal[3 * i];
-          const double l = std::sqrt(dot(n, n));
-          if (l > 0)
-            for (unsigned int d = 0; d < 3; ++d)
-              n[d] /= l;
+          segment_geometry.resize(4 * nseg);
+          dealii::parallel::apply_to_subranges(
+            0u,
+            nseg,
+            [&](const unsigned int b, const unsigned int e) {
+              for (unsigned int q = b; q < e; ++q)
+                {
+                  const auto &sn = segments[q].nodes;
+                  double      a[3], c[3], n[3];
+                  sub(x + 3 * sn[1], x + 3 * sn[0], a);
+                  sub(x + 3 * sn[2], x + 3 * sn[0], c);
+                  cross(a, c, n);
+                  const double a2 = std::sqrt(dot(n, n));
+                  double *     g  = &segment_geometry[4 * q];
+                  for (unsigned int d = 0; d < 3; ++d)
+                    g[d] = a2 > 0 ? n[d] / a2 : 0;
+                  g[3] = a2;
+                }
+            },
+            512);
+          dealii::parallel::apply_to_subranges(
+            0u,
+            (unsigned int)slaves.size(),
+            [&](const unsigned int b, const unsigned int e) {
+              for (unsigned int k = b; k < e; ++k)
+                {
+                  double *n = &normal[3 * slaves[k]];
+                  n[0] = n[1] = n[2] = 0;
+                  for (unsigned int q = slave_segment_offset[k];
+                       q < slave_segment_offset[k + 1];
+                       ++q)
+                    {
+                      const double *g = &segment_geometry[4 * slave_segments[q]];
+                      for (unsigned int d = 0; d < 3; ++d)
+                        n[d] += g[3] * g[d];
+                    }
+                  const double l = std::sqrt(dot(n, n));
+                  if (l > 0)
+                    for (unsigned int d = 0; d < 3; ++d)
+                      n[d] /= l;
+                }
+            },
+            512);
         }
 
       if (search_needed || 2 * travel > skin_length)
@@ -512,8 +547,6 @@ namespace shatter
                 }
               const double k_plane =
                 soft ? soft_factor * mass[i] : slave_stiffness[k];
-              if (np > 0)
-                r.omega2 = std::max(r.omega2, k_plane / mass[i]);
               bool touching = false;
               for (unsigned int p = 0; p < np; ++p)
                 {
@@ -523,6 +556,10 @@ namespace shatter
                   for (unsigned int c = 0; c < 3; ++c)
                     d[c] = xi[c] - pl.point[c];
                   const double g  = dot(d, n);
+                  // Stiffness bound of the pairs that can touch in the
+                  // next step.
+                  if (g < reach)
+                    r.omega2 = std::max(r.omega2, k_plane / mass[i]);
                   double *     ft = &friction_plane[3 * (np * i + p)];
                   if (g >= 0)
                     {
@@ -570,25 +607,39 @@ namespace shatter
                        q < candidate_offset[k + 1];
                        ++q)
                     {
-                      const Segment &s  = segments[candidates[q]];
+                      const unsigned int sq = candidates[q];
+                      const double *     gq = &segment_geometry[4 * sq];
+                      // Facing surfaces only (not the continuation of an
+                      // adjacent face of the same corner): the cheapest
+                      // test first.
+                      if (has_normal && dot(ni, gq) > -0.1)
+                        continue;
+                      const Segment &s  = segments[sq];
                       const double * xa = x + 3 * s.nodes[0];
-                      double         ab[3], ac[3], n[3], ap[3];
-                      sub(x + 3 * s.nodes[1], xa, ab);
-                      sub(x + 3 * s.nodes[2], xa, ac);
-                      cross(ab, ac, n);
-                      const double a2 = std::sqrt(dot(n, n));
+                      const double   a2 = gq[3];
                       if (!(a2 > 0))
                         continue;
-                      for (unsigned int c = 0; c < 3; ++c)
-                        n[c] /= a2;
+                      double ap[3];
                       sub(xi, xa, ap);
-                      const double g = dot(ap, n);
-                      if (g >= 0 || g < -0.6 * s.height || g <= best_g)
+                      const double g = dot(ap, gq);
+                      if (g < -0.6 * s.height || g >= reach)
                         continue;
-                      // Facing surfaces only (not the continuation of an
-                      // adjacent face of the same corner).
-                      if (has_normal && dot(ni, n) > -0.1)
+                      if (!soft)
+                        r.omega2_mesh = std::max(
+                          r.omega2_mesh,
+                          std::min(s.stiffness, slave_stiffness[k]) *
+                            (1 / mass[i] + 1 / std::min({mass[s.nodes[0]],
+                                                          mass[s.nodes[1]],
+                                                          mass[s.nodes[2]]})));
+                      else
+                        r.omega2_mesh = soft_factor;
+                      if (g >= 0 || g <= best_g)
                         continue;
+                      double ab[3], ac[3], n[3];
+                      sub(x + 3 * s.nodes[1], xa, ab);
+                      sub(x + 3 * s.nodes[2], xa, ac);
+                      for (unsigned int c = 0; c < 3; ++c)
+                        n[c] = gq[c];
                       // Barycentric coordinates of the projection.
                       double p[3], t[3], l[3];
                       for (unsigned int c = 0; c < 3; ++c)
@@ -714,9 +765,7 @@ namespace shatter
             sum.plane_force.empty() ? 0. : sum.plane_force[3 * p + d];
       // Stability: Weyl's bound adds the contact omega^2 of planes and
       // mesh pairs to the elements'.
-      result.omega2 = sum.omega2;
-      if (params.mesh_contact)
-        result.omega2 += soft ? soft_factor : omega2_mesh;
+      result.omega2 = sum.omega2 + sum.omega2_mesh;
       // No tunnelling: the relative motion per step stays below a fraction
       // of the thinnest surface element.
       double span = 0;
@@ -731,6 +780,7 @@ namespace shatter
         }
       if (span > 0 && h_min > 0)
         result.dt_motion = params.motion_limit * h_min / span;
+      last_span = span;
       travel += dt * sum.speed;
       return result;
     }

@@ -137,6 +137,10 @@ namespace shatter
       std::vector<unsigned int> slaves;
       /** Per slave: penalty stiffness against a plane (segment mode). */
       std::vector<double> slave_stiffness;
+      /** Per segment: current unit normal and doubled area. */
+      std::vector<double> segment_geometry;
+      /** Segments of each slave (CSR), for its normal. */
+      std::vector<unsigned int> slave_segment_offset, slave_segments;
       /** Per node: outward unit normal of a surface node (0: particle). */
       std::vector<double> normal;
       /** Per node (and plane): tangential force of the stick predictor. */
@@ -147,7 +151,8 @@ namespace shatter
       bool                      search_needed = true;
       double                    travel        = 0;
       double                    skin_length   = 0;
-      double                    omega2_mesh   = 0;
+      /** Relative speed bound of contact nodes in the last step [m/s]. */
+      double                    last_span = std::numeric_limits<double>::max();
       double                    h_min         = 0;
       unsigned int              searches      = 0;
 
