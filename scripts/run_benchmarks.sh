@@ -17,8 +17,8 @@ json() { # json FILE KEY: a top-level number of summary.json
   echo "$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), $(nproc) cores,"
   echo "$(free -g | awk '/Mem:/{print $2}') GiB memory; build: Release, -O3 -march=native."
   echo
-  echo "| scene | elements | threads | steps | wall s | element-cycles/s | element pass s | node pass s | peak MB |"
-  echo "|---|---|---|---|---|---|---|---|---|"
+  echo "| scene | elements | threads | steps | wall s | element-cycles/s | element pass s | node pass s | contact s | contact share | peak MB |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|"
 } > "$out.tmp"
 for scene in "$src"/prm/benchmarks/*.prm; do
   name=$(basename "$scene" .prm)
@@ -27,10 +27,13 @@ for scene in "$src"/prm/benchmarks/*.prm; do
     "$exe" "$scene" --quiet --overwrite --threads "$threads" \
       --set "Simulation/Output directory=$dir"
     s="$dir/summary.json"
-    printf "| %s | %s | %s | %s | %.3f | %.3g | %.3f | %.3f | %.0f |\n" \
+    wall=$(json "$s" wall_seconds)
+    contact=$(json "$s" contact_seconds)
+    printf "| %s | %s | %s | %s | %.3f | %.3g | %.3f | %.3f | %.3f | %.0f %% | %.0f |\n" \
       "$name" "$(json "$s" cells)" "$threads" "$(json "$s" steps)" \
-      "$(json "$s" wall_seconds)" "$(json "$s" element_cycles_per_second)" \
+      "$wall" "$(json "$s" element_cycles_per_second)" \
       "$(json "$s" element_pass_seconds)" "$(json "$s" node_pass_seconds)" \
+      "$contact" "$(awk -v c="$contact" -v w="$wall" 'BEGIN{print 100*c/w}')" \
       "$(json "$s" peak_memory_mb)" | tee -a "$out.tmp"
   done
 done
@@ -39,7 +42,9 @@ done
   echo "Targets (issue tracker): elastic_block (hypoelastic Truesdell kernel with"
   echo "time-step control) at least 1.4e7 element-cycles/s on 1 thread and 2.5e7 on"
   echo "2 threads; full_kernel (Johnson-Cook + EOS + viscosity + damage + temperature)"
-  echo "at least 1.5e7 on 2 threads with at least 100 000 tetrahedra."
+  echo "at least 1.5e7 on 2 threads with at least 100 000 tetrahedra; contact_cup"
+  echo "(about 40 000 tetrahedra, every surface face a master segment): contact search"
+  echo "and forces at most 25 % of the step time."
 } >> "$out.tmp"
 mv "$out.tmp" "$out"
 rm -rf "$work"

@@ -4,6 +4,7 @@
 #include <shatter/contact/contact.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 
@@ -102,7 +103,7 @@ namespace shatter
         return kt > 0 ? limit * std::max(te - limit, 0.) / kt : 0;
       }
 
-      struct Partial
+      struct ContactPartial
       {
         double       power = 0, friction = 0, omega2 = 0, omega2_mesh = 0, speed = 0;
         double       vlo[3] = {1e300, 1e300, 1e300}, vhi[3] = {-1e300, -1e300, -1e300};
@@ -110,7 +111,7 @@ namespace shatter
         std::vector<double> plane_force;
 
         void
-        merge(const Partial &o)
+        merge(const ContactPartial &o)
         {
           power += o.power;
           friction += o.friction;
@@ -303,6 +304,18 @@ namespace shatter
     void
     ContactSolver::search(const State::State &state)
     {
+      const auto start = std::chrono::steady_clock::now();
+      struct Stop
+      {
+        std::chrono::steady_clock::time_point start;
+        double &                              seconds;
+        ~Stop()
+        {
+          seconds += std::chrono::duration<double>(
+                       std::chrono::steady_clock::now() - start)
+                       .count();
+        }
+      } stop{start, search_time};
       ++searches;
       travel                = 0;
       search_needed         = false;
@@ -397,6 +410,19 @@ namespace shatter
             const auto &en = el.nodes[seg.element];
             if (en[0] == i || en[1] == i || en[2] == i || en[3] == i)
               continue;
+            // Pairs that cannot come into contact while the nodes move
+            // less than the skin: surfaces facing the same way (within 60
+            // degrees; the contact test needs 96) and nodes far from the
+            // segment's plane.
+            const double *gs = &segment_geometry[4 * s];
+            const double *ni = &normal[3 * i];
+            if (dot(ni, gs) > 0.5)
+              continue;
+            double ap[3];
+            sub(xi, x + 3 * seg.nodes[0], ap);
+            const double g = dot(ap, gs);
+            if (g > skin_length || g < -(0.6 * seg.height + skin_length))
+              continue;
             emit(s);
           }
       };
@@ -465,73 +491,107 @@ namespace shatter
         power_previous += dot(c.force, v + 3 * c.node);
 
       // Unit normals and doubled areas of the segments, and the slaves'
-      // area-weighted normals (current geometry; mesh contact only).
+      // area-weighted normals (current geometry; mesh contact only): all of
+      // them when the candidates are searched, otherwise only those the
+      // candidate pairs need.
       const unsigned int nseg = segments.size();
       if (params.mesh_contact)
         {
+          const bool full = search_needed || 2 * travel > skin_length;
           segment_geometry.resize(4 * nseg);
+          auto segment_normal = [&](const unsigned int q) {
+            const auto &sn = segments[q].nodes;
+            double      a[3], c[3], n[3];
+            sub(x + 3 * sn[1], x + 3 * sn[0], a);
+            sub(x + 3 * sn[2], x + 3 * sn[0], c);
+            cross(a, c, n);
+            const double a2 = std::sqrt(dot(n, n));
+            double *     g  = &segment_geometry[4 * q];
+            for (unsigned int d = 0; d < 3; ++d)
+              g[d] = a2 > 0 ? n[d] / a2 : 0;
+            g[3] = a2;
+          };
+          auto slave_normal = [&](const unsigned int k) {
+            double *n = &normal[3 * slaves[k]];
+            n[0] = n[1] = n[2] = 0;
+            for (unsigned int q = slave_segment_offset[k];
+                 q < slave_segment_offset[k + 1];
+                 ++q)
+              {
+                const double *g = &segment_geometry[4 * slave_segments[q]];
+                for (unsigned int d = 0; d < 3; ++d)
+                  n[d] += g[3] * g[d];
+              }
+            const double l = std::sqrt(dot(n, n));
+            if (l > 0)
+              for (unsigned int d = 0; d < 3; ++d)
+                n[d] /= l;
+          };
+          const unsigned int n_geometry =
+            full ? nseg : (unsigned int)geometry_segments.size();
           dealii::parallel::apply_to_subranges(
             0u,
-            nseg,
+            n_geometry,
             [&](const unsigned int b, const unsigned int e) {
               for (unsigned int q = b; q < e; ++q)
-                {
-                  const auto &sn = segments[q].nodes;
-                  double      a[3], c[3], n[3];
-                  sub(x + 3 * sn[1], x + 3 * sn[0], a);
-                  sub(x + 3 * sn[2], x + 3 * sn[0], c);
-                  cross(a, c, n);
-                  const double a2 = std::sqrt(dot(n, n));
-                  double *     g  = &segment_geometry[4 * q];
-                  for (unsigned int d = 0; d < 3; ++d)
-                    g[d] = a2 > 0 ? n[d] / a2 : 0;
-                  g[3] = a2;
-                }
+                segment_normal(full ? q : geometry_segments[q]);
             },
             512);
+          const unsigned int n_normals =
+            full ? (unsigned int)slaves.size() : (unsigned int)normal_slaves.size();
           dealii::parallel::apply_to_subranges(
             0u,
-            (unsigned int)slaves.size(),
+            n_normals,
             [&](const unsigned int b, const unsigned int e) {
               for (unsigned int k = b; k < e; ++k)
-                {
-                  double *n = &normal[3 * slaves[k]];
-                  n[0] = n[1] = n[2] = 0;
-                  for (unsigned int q = slave_segment_offset[k];
-                       q < slave_segment_offset[k + 1];
-                       ++q)
-                    {
-                      const double *g = &segment_geometry[4 * slave_segments[q]];
-                      for (unsigned int d = 0; d < 3; ++d)
-                        n[d] += g[3] * g[d];
-                    }
-                  const double l = std::sqrt(dot(n, n));
-                  if (l > 0)
-                    for (unsigned int d = 0; d < 3; ++d)
-                      n[d] /= l;
-                }
+                slave_normal(full ? k : normal_slaves[k]);
             },
             512);
+          if (full)
+            {
+              search(state);
+              // What the steps until the next search need.
+              normal_slaves.clear();
+              std::vector<std::uint8_t> needed(nseg, 0);
+              for (unsigned int k = 0; k < slaves.size(); ++k)
+                if (candidate_offset[k + 1] > candidate_offset[k])
+                  {
+                    normal_slaves.push_back(k);
+                    for (unsigned int q = slave_segment_offset[k];
+                         q < slave_segment_offset[k + 1];
+                         ++q)
+                      needed[slave_segments[q]] = 1;
+                    for (unsigned int q = candidate_offset[k];
+                         q < candidate_offset[k + 1];
+                         ++q)
+                      needed[candidates[q]] = 1;
+                  }
+              geometry_segments.clear();
+              for (unsigned int q = 0; q < nseg; ++q)
+                if (needed[q])
+                  geometry_segments.push_back(q);
+            }
         }
-
-      if (search_needed || 2 * travel > skin_length)
+      else if (search_needed)
         search(state);
+
 
       // Per slave, in parallel: plane contacts (forces straight onto the
       // slave, which no other slave touches) and the best mesh segment.
       const unsigned int ns = slaves.size();
-      std::vector<int>   best(ns, -1);
-      std::vector<Pair>  found(params.mesh_contact ? ns : 0);
-      std::vector<std::uint8_t> on_plane(ns * planes.size(), 0);
-      std::vector<std::array<double, 3>> plane_f(ns * planes.size());
-      std::vector<Partial>               partials;
+      // Work arrays kept between steps (no allocation in the step).
+      best.resize(ns);
+      found.resize(params.mesh_contact ? ns : 0);
+      on_plane.resize(ns * planes.size());
+      plane_f.resize(ns * planes.size());
       double *                           force = nodes.force.data();
       const unsigned int                 np    = planes.size();
 
-      const Partial sum = Parallel::chunked_reduce(
+      static thread_local std::vector<ContactPartial> contact_partials;
+      const ContactPartial sum = Parallel::chunked_reduce(
         0u,
         ns,
-        [&](const unsigned int b, const unsigned int e, Partial &r) {
+        [&](const unsigned int b, const unsigned int e, ContactPartial &r) {
           r.plane_force.assign(3 * np, 0.);
           for (unsigned int k = b; k < e; ++k)
             {
@@ -539,6 +599,7 @@ namespace shatter
               const double *     xi = x + 3 * i;
               const double *     vi = v + 3 * i;
               const double       sp = std::sqrt(dot(vi, vi));
+              best[k]               = -1;
               r.speed               = std::max(r.speed, sp);
               for (unsigned int d = 0; d < 3; ++d)
                 {
@@ -561,6 +622,7 @@ namespace shatter
                   if (g < reach)
                     r.omega2 = std::max(r.omega2, k_plane / mass[i]);
                   double *     ft = &friction_plane[3 * (np * i + p)];
+                  on_plane[np * k + p] = 0;
                   if (g >= 0)
                     {
                       ft[0] = ft[1] = ft[2] = 0;
@@ -716,7 +778,7 @@ namespace shatter
                 ++r.n_active;
             }
         },
-        partials);
+        contact_partials);
 
       // Scatter the mesh pairs in slave order: deterministic, and the
       // segment nodes may be slaves of other pairs.

@@ -54,7 +54,7 @@ namespace shatter
                         "Stiffness of the elastic stick predictor over the "
                         "normal penalty stiffness [-].");
       prm.declare_entry("Search skin",
-                        "0.5",
+                        "0.3",
                         Patterns::Double(0),
                         "Verlet skin of the contact search as a fraction of "
                         "the mean surface edge [-]: the candidate pairs are "

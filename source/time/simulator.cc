@@ -417,6 +417,7 @@ namespace shatter
         j << "  \"contact\": {\"segments\": " << contact->n_segments()
           << ", \"slaves\": " << contact->n_slaves()
           << ", \"searches\": " << contact->n_searches()
+          << ", \"search_seconds\": " << contact->search_seconds()
           << ", \"max_active\": " << max_contacts
           << ", \"max_mesh_pairs\": " << max_mesh_pairs
           << ", \"energy\": " << contact_energy

@@ -15,6 +15,7 @@
 #include <shatter/state/state.h>
 
 #include <array>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -95,6 +96,12 @@ namespace shatter
       {
         return searches;
       }
+      /** Wall time spent in the searches [s]. */
+      double
+      search_seconds() const
+      {
+        return search_time;
+      }
       /** Thinnest surface element (height over its boundary face) [m]. */
       double
       min_height() const
@@ -139,6 +146,9 @@ namespace shatter
       std::vector<double> slave_stiffness;
       /** Per segment: current unit normal and doubled area. */
       std::vector<double> segment_geometry;
+      /** Between searches: the segments whose geometry and the slaves
+       *  whose normal the candidate pairs need. */
+      std::vector<unsigned int> geometry_segments, normal_slaves;
       /** Segments of each slave (CSR), for its normal. */
       std::vector<unsigned int> slave_segment_offset, slave_segments;
       /** Per node: outward unit normal of a surface node (0: particle). */
@@ -155,6 +165,7 @@ namespace shatter
       double                    last_span = std::numeric_limits<double>::max();
       double                    h_min         = 0;
       unsigned int              searches      = 0;
+      double                    search_time   = 0;
 
       std::vector<Pair> previous_pairs;
       std::vector<std::array<unsigned int, 3>> previous_segment_nodes;
@@ -164,7 +175,13 @@ namespace shatter
         unsigned int node, plane;
         double       force[3];
       };
-      std::vector<PlaneContact> plane_contacts, previous_plane_contacts;
+      std::vector<PlaneContact> previous_plane_contacts;
+
+      /** Work arrays of compute() (per slave), kept to avoid allocation. */
+      std::vector<int>                   best;
+      std::vector<Pair>                  found;
+      std::vector<std::uint8_t>          on_plane;
+      std::vector<std::array<double, 3>> plane_f;
     };
   } // namespace Contact
 } // namespace shatter
