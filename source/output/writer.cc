@@ -293,6 +293,7 @@ namespace shatter
         {
           history << "time,step,dt,kinetic,internal,eroded_internal,"
                      "gravitational,contact_energy,friction_dissipation,"
+                     "particle_potential,particle_creation,particles,"
                      "external_work,total,energy_error,mass,momentum_x,"
                      "momentum_y,momentum_z";
           for (const auto &n : plane_names)
@@ -303,7 +304,9 @@ namespace shatter
       history << std::setprecision(10) << e.time << ',' << e.step << ','
               << e.dt << ',' << e.kinetic << ',' << e.internal << ','
               << e.eroded << ',' << e.gravitational << ',' << e.contact << ','
-              << e.friction << ',' << e.external_work << ','
+              << e.friction << ',' << e.particle_potential << ','
+              << e.particle_creation << ',' << e.particles << ','
+              << e.external_work << ','
               << e.total() << ',' << e.error() << ',' << e.mass << ','
               << e.momentum[0] << ',' << e.momentum[1] << ','
               << e.momentum[2];

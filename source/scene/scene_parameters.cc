@@ -61,6 +61,13 @@ namespace shatter
                         Parameters::vector_pattern(),
                         "Initial angular velocity about the body's centre "
                         "of mass [rad/s].");
+      prm.declare_entry("Start as particles",
+                        "false",
+                        Patterns::Bool(),
+                        "Every node of the mesh starts as a debris particle "
+                        "(all its elements failed): a granular pile or a "
+                        "debris cloud from a mesh, with the nodes' lumped "
+                        "masses.");
       prm.declare_entry("Element formulation",
                         "auto",
                         Patterns::Selection("auto|constant-strain|nodal-pressure"),
@@ -97,6 +104,7 @@ namespace shatter
       angular_velocity = vec(prm.get("Initial angular velocity"),
                              path + "/Initial angular velocity");
       element_formulation = prm.get("Element formulation");
+      start_as_particles  = prm.get_bool("Start as particles");
       mesh.parse_parameters(prm, input, path);
     }
 
@@ -423,6 +431,7 @@ namespace shatter
     Time::SimulationParameters::declare_parameters(prm);
     Output::OutputParameters::declare_parameters(prm);
     Contact::ContactParameters::declare_parameters(prm);
+    Particles::ParticleParameters::declare_parameters(prm);
     Scene::SceneParameters::declare_parameters(prm, names);
   }
 
@@ -510,6 +519,7 @@ namespace shatter
     p.simulation.parse_parameters(prm, input);
     p.output.parse_parameters(prm, input);
     p.contact.parse_parameters(prm, input);
+    p.particles.parse_parameters(prm, input);
     p.scene.parse_parameters(prm, input);
     return p;
   }

@@ -381,6 +381,18 @@ namespace shatter
             }
         }
 
+      // Bodies that start as particles: all their elements failed.
+      for (unsigned int b = 0; b < setup.bodies.size(); ++b)
+        if (scene.bodies[b].start_as_particles)
+          {
+            auto &body     = setup.bodies[b];
+            body.particles = true;
+            if (elements.failed.empty())
+              elements.failed.assign(elements.n, 0);
+            for (unsigned int e = body.element_begin; e < body.element_end; ++e)
+              elements.failed[e] = 1;
+          }
+
       // Averaged nodal pressure: nodal reference volumes.
       bool nodal_pressure = false;
       for (unsigned int b = 0; b < setup.bodies.size(); ++b)
@@ -389,7 +401,8 @@ namespace shatter
           const auto &f    = scene.bodies[b].element_formulation;
           const auto &m    = scene.materials[body.material];
           body.nodal_pressure =
-            m.hydrodynamic() && (f == "nodal-pressure" || (f == "auto" && m.plasticity));
+            !body.particles && m.hydrodynamic() &&
+            (f == "nodal-pressure" || (f == "auto" && m.plasticity));
           nodal_pressure = nodal_pressure || body.nodal_pressure;
         }
       if (nodal_pressure)

@@ -18,6 +18,9 @@ namespace shatter
       std::vector<ElementRange> ranges;
       for (const auto &body : setup.bodies)
         {
+          // A body of particles has no element left to compute.
+          if (body.particles)
+            continue;
           const auto & m = materials[body.material];
           ElementRange r;
           r.begin = body.element_begin;

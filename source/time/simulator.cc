@@ -65,6 +65,8 @@ namespace shatter
     std::string
     Simulator::describe_element(const unsigned int e) const
     {
+      if (e >= state_.elements.n)
+        return "no element (contact, particles or the motion limit)";
       const auto &el   = state_.elements;
       const auto &body = setup_.bodies[el.body[e]];
       double      c[3] = {0, 0, 0};
@@ -96,15 +98,18 @@ namespace shatter
         make_element_ranges(setup_, params.scene.materials, state_),
         params.scene.gravity);
 
+      std::vector<double> bulk, density;
+      for (const auto &b : setup_.bodies)
+        {
+          const auto &m = params.scene.materials[b.material];
+          bulk.push_back(m.youngs_modulus / (3 * (1 - 2 * m.poissons_ratio)));
+          density.push_back(m.density);
+        }
+      if (!state_.elements.failed.empty())
+        particles = std::make_unique<Particles::ParticleSystem>(
+          params.particles, state_, bulk, density);
       if (params.contact.mesh_contact || !params.scene.rigid_planes.empty())
         {
-          std::vector<double> bulk, density;
-          for (const auto &b : setup_.bodies)
-            {
-              const auto &m = params.scene.materials[b.material];
-              bulk.push_back(m.youngs_modulus / (3 * (1 - 2 * m.poissons_ratio)));
-              density.push_back(m.density);
-            }
           contact = std::make_unique<Contact::ContactSolver>(
             params.contact, params.scene.rigid_planes, state_, bulk, density);
           writer_->set_rigid_planes(params.scene.names.rigid_planes);
@@ -150,7 +155,7 @@ namespace shatter
       check_element_result(r);
       dt_critical = r.dt_min;
       dt_element  = r.dt_element;
-      contact_pass(0);
+      failure_and_particle_pass(0);
       log("stable time step " + fmt(dt_critical) + " s limited by " +
           describe_element(dt_element));
       writer_->write_frame(state_, 0, 0);
@@ -209,6 +214,9 @@ namespace shatter
       energy_.contact       = contact_energy;
       energy_.friction      = friction_dissipation;
       energy_.plane_force   = plane_force;
+      energy_.particle_potential = particle_potential + particle_dissipation;
+      energy_.particle_creation  = particle_creation;
+      energy_.particles          = particles ? particles->n_particles() : 0;
       energy_.external_work = external;
       energy_.mass          = n.mass;
       for (unsigned int d = 0; d < 3; ++d)
@@ -261,6 +269,16 @@ namespace shatter
     {
       const auto & sim    = params.simulation;
       double       dt_new = std::min(sim.time_step_factor * dt_critical, dt_motion);
+      // Nothing limits the step (no element, no contact or particle pair
+      // within reach): a ballistic flight, resolved in 1000 steps.
+      if (!(dt_new < 1e300))
+        dt_new = 1e-3 * sim.end_time;
+      // The step grows by at most 5 % per step: leapfrog with abrupt changes
+      // of the step is not time-reversible, and a pair collision whose step
+      // jumped between its motion and stiffness limits lost 1.8 % of its
+      // kinetic energy (0.1 % with the limit).  It shrinks at once.
+      if (dt_old > 0)
+        dt_new = std::min(dt_new, 1.05 * dt_old);
       if (sim.maximum_time_step > 0)
         dt_new = std::min(dt_new, sim.maximum_time_step);
       if (t + dt_new > sim.end_time)
@@ -298,7 +316,48 @@ namespace shatter
         dt_critical = r.dt_min;
         dt_element  = r.dt_element;
       }
-      contact_pass(dt_new);
+      failure_and_particle_pass(dt_new);
+    }
+
+    void
+    Simulator::failure_and_particle_pass(const double dt)
+    {
+      dt_motion = std::numeric_limits<double>::max();
+      const auto &failed = state_.elements.failed;
+      if (!failed.empty())
+        {
+          const std::size_t n = std::count(failed.begin(), failed.end(), 1);
+          if (n != n_failed)
+            {
+              // Nodes whose elements have all failed become particles;
+              // newly exposed faces become master segments, and the new
+              // particles slaves (eroding contact).
+              n_failed = n;
+              if (particles)
+                {
+                  const double start = now();
+                  particles->update(state_);
+                  wall_particles += now() - start;
+                }
+              if (contact)
+                contact->update_surfaces(state_);
+            }
+        }
+      contact_pass(dt);
+      if (particles && particles->n_particles() > 0)
+        {
+          const double start = now();
+          const auto   r     = particles->compute(state_, dt);
+          particle_potential = r.potential;
+          particle_dissipation += r.dissipation;
+          particle_creation += r.created;
+          // The pair stiffness grows steeply (r^-(gamma+2)) while a pair
+          // closes within a step: its omega^2 counts four times, as the
+          // contact's (the pair alone runs at omega dt <= 1).
+          dt_critical = 1 / std::sqrt(1 / (dt_critical * dt_critical) + r.omega2);
+          dt_motion   = std::min(dt_motion, r.dt_motion);
+          wall_particles += now() - start;
+        }
     }
 
     void
@@ -307,18 +366,6 @@ namespace shatter
       if (!contact)
         return;
       const double start = now();
-      const auto & failed = state_.elements.failed;
-      if (!failed.empty())
-        {
-          const std::size_t n = std::count(failed.begin(), failed.end(), 1);
-          if (n != n_failed)
-            {
-              // Eroding contact: newly exposed faces become segments and
-              // newly freed nodes (particles) slaves.
-              n_failed = n;
-              contact->update_surfaces(state_);
-            }
-        }
       const Contact::ContactResult c =
         contact->compute(state_, dt, dt_critical);
       last_contact = c;
@@ -413,6 +460,14 @@ namespace shatter
       j << "  \"element_pass_seconds\": " << wall_elements << ",\n";
       j << "  \"node_pass_seconds\": " << wall_nodes << ",\n";
       j << "  \"contact_seconds\": " << wall_contact << ",\n";
+      j << "  \"particle_seconds\": " << wall_particles << ",\n";
+      if (particles)
+        j << "  \"particles\": {\"count\": " << particles->n_particles()
+          << ", \"neighbour_builds\": " << particles->n_neighbour_builds()
+          << ", \"mean_neighbours\": " << particles->mean_neighbours()
+          << ", \"potential\": " << particle_potential
+          << ", \"damping_dissipation\": " << particle_dissipation
+          << ", \"creation_energy\": " << particle_creation << "},\n";
       if (contact)
         j << "  \"contact\": {\"segments\": " << contact->n_segments()
           << ", \"slaves\": " << contact->n_slaves()

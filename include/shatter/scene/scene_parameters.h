@@ -56,6 +56,8 @@ namespace shatter
        * volumetric locking) or "auto" (nodal-pressure for plastic materials).
        */
       std::string element_formulation;
+      /** All nodes start as particles (all elements failed). */
+      bool start_as_particles = false;
 
       static void
       declare_parameters(ParameterHandler &prm);

@@ -46,6 +46,8 @@ namespace shatter
       std::vector<unsigned int> colour_offsets;
       /** Averaged nodal pressure elements (Element formulation). */
       bool nodal_pressure = false;
+      /** The body starts as particles: its elements are failed. */
+      bool particles = false;
     };
 
     /**

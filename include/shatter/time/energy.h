@@ -38,6 +38,16 @@ namespace shatter
        */
       double contact       = 0;
       double friction      = 0; ///< frictional dissipation (part of contact)
+      /** Potential energy of the particle pair potentials plus what their
+       *  pair damping dissipated. */
+      double particle_potential = 0;
+      /**
+       * Pair energy of particles when they were created (a source, like
+       * external work: the paper's conversion puts particles where their
+       * potentials are not zero).
+       */
+      double particle_creation = 0;
+      unsigned int particles   = 0;
       double external_work = 0;
       double initial_total = 0;
       double scale         = 0;
@@ -49,16 +59,16 @@ namespace shatter
       double
       total() const
       {
-        return kinetic + internal + eroded + gravitational + contact;
+        return kinetic + internal + eroded + gravitational + contact +
+               particle_potential;
       }
 
       double
       error() const
       {
-        const double s = std::max({std::abs(initial_total + external_work),
-                                   scale,
-                                   1e-300});
-        return (total() - initial_total - external_work) / s;
+        const double source = external_work + particle_creation;
+        const double s = std::max({std::abs(initial_total + source), scale, 1e-300});
+        return (total() - initial_total - source) / s;
       }
     };
   } // namespace Time

@@ -11,6 +11,7 @@
 
 #include <shatter/contact/contact.h>
 #include <shatter/output/writer.h>
+#include <shatter/particles/particles.h>
 #include <shatter/scene/all_parameters.h>
 #include <shatter/state/setup.h>
 #include <shatter/state/state.h>
@@ -110,6 +111,10 @@ namespace shatter
        */
       void
       contact_pass(const double dt);
+      /** After an element pass: new failures renew the contact surfaces
+       *  and create particles; then the particle forces. */
+      void
+      failure_and_particle_pass(const double dt);
       std::string
       describe_element(const unsigned int e) const;
 
@@ -118,6 +123,8 @@ namespace shatter
       State::State         state_;
       State::Setup         setup_;
       std::unique_ptr<Integrator>     integrator;
+      /** Particles (null when no element can fail). */
+      std::unique_ptr<Particles::ParticleSystem> particles;
       /** Contact (null when the scene has none: it then costs nothing). */
       std::unique_ptr<Contact::ContactSolver> contact;
       std::unique_ptr<Output::Writer> writer_;
@@ -145,6 +152,9 @@ namespace shatter
       double        contact_energy = 0, friction_dissipation = 0;
       double        dt_motion      = std::numeric_limits<double>::max();
       std::size_t   n_failed       = 0;
+      double        particle_potential = 0, particle_creation = 0;
+      double        particle_dissipation = 0;
+      double        wall_particles = 0;
       unsigned int  max_contacts   = 0;
       unsigned int  max_mesh_pairs = 0;
       std::vector<double> plane_force;
@@ -161,6 +171,12 @@ namespace shatter
       contact_solver() const
       {
         return contact.get();
+      }
+      /** The particle system (null when no element can fail). */
+      const Particles::ParticleSystem *
+      particle_system() const
+      {
+        return particles.get();
       }
     };
   } // namespace Time

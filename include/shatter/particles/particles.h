@@ -1,0 +1,163 @@
+/**
+ * @file
+ * Debris particles (paper sections 3.2, 3.3 and 3.4.3): a node becomes a
+ * particle exactly when all elements connected to it have failed; it keeps
+ * its index, lumped mass, position and velocity (so the conversion conserves
+ * mass and momentum exactly), and the node pass integrates it with the mesh.
+ * Particles interact by the soft-sphere potential (eq. 9) and the pressure
+ * potential (eqs. 10-11), symmetrised so that Newton's third law holds
+ * exactly, through Verlet neighbour lists on a cell grid (O(N)).  They are
+ * slaves of the contact (contact/contact.h).  See doc/theory.md section 9.
+ */
+#ifndef shatter_particles_particles_h
+#define shatter_particles_particles_h
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <shatter/base/parameters.h>
+#include <shatter/state/state.h>
+
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace shatter
+{
+  using namespace dealii;
+
+  namespace Particles
+  {
+    /** Subsection "Particles". */
+    struct ParticleParameters
+    {
+      /** Repulsion exponent gamma of eq. 9 [-]. */
+      double exponent;
+      /** Pair stiffness at r = r_ij = (r_i + r_j)/2 over K r_ij [-]. */
+      double stiffness;
+      /** Cutoff distance over the mean radius r_ij [-]. */
+      double cutoff_ratio;
+      /** The pressure potential of eqs. 10-11. */
+      bool pressure_potential;
+      /** Verlet skin over the mean particle diameter [-]. */
+      double skin;
+      /** Pair damping as a fraction of critical [-]. */
+      double damping;
+
+      static void
+      declare_parameters(ParameterHandler &prm);
+      void
+      parse_parameters(ParameterHandler &prm, const Parameters::InputFile &input);
+    };
+
+    /** What a particle force pass reports. */
+    struct ParticleResult
+    {
+      /** Potential energy of the pair potentials at x_{n+1} [J]. */
+      double potential = 0;
+      /** Energy dissipated by the pair damping over the step [J]. */
+      double dissipation = 0;
+      /** Potential energy of the pairs of particles created now [J]. */
+      double created = 0;
+      /** Largest omega^2 of a pair [1/s^2]. */
+      double omega2 = 0;
+      /** Time step that keeps the relative motion of neighbouring
+       *  particles below 1/20 of the smallest radius per step [s]. */
+      double dt_motion = std::numeric_limits<double>::max();
+    };
+
+    class ParticleSystem
+    {
+    public:
+      /** @p bulk_modulus and @p density per body. */
+      ParticleSystem(const ParticleParameters &  params,
+                     const State::State &        state,
+                     const std::vector<double> & bulk_modulus,
+                     const std::vector<double> & density);
+
+      /**
+       * Convert the nodes all of whose elements have failed into particles
+       * (after a change of the failed flags).  Returns the number of new
+       * particles.
+       */
+      unsigned int
+      update(const State::State &state);
+
+      /** Pair forces at x_{n+1} (with v_{n+1/2} for the damping, after a
+       *  step @p dt), added to the nodal forces. */
+      ParticleResult
+      compute(State::State &state, const double dt);
+
+      unsigned int
+      n_particles() const
+      {
+        return node.size();
+      }
+      /** Node index, radius [m], pressure [Pa] and damage of particle k. */
+      const std::vector<unsigned int> &
+      nodes() const
+      {
+        return node;
+      }
+      const std::vector<double> &
+      radii() const
+      {
+        return radius;
+      }
+      const std::vector<double> &
+      pressures() const
+      {
+        return pressure;
+      }
+      const std::vector<double> &
+      damages() const
+      {
+        return damage;
+      }
+      /** Per node: 1 if it is a particle. */
+      const std::vector<std::uint8_t> &
+      is_particle() const
+      {
+        return particle;
+      }
+      unsigned int
+      n_neighbour_builds() const
+      {
+        return builds;
+      }
+      /** Mean neighbours within the cutoff per particle at the last pass. */
+      double
+      mean_neighbours() const
+      {
+        return neighbours_in_cutoff;
+      }
+
+    private:
+      void
+      build_lists();
+
+      const ParticleParameters params;
+      /** Per node: bulk modulus and density of its body. */
+      std::vector<double>       node_bulk, node_density;
+      std::vector<std::uint8_t> particle;
+
+      /** Per particle (structure of arrays). */
+      std::vector<unsigned int> node;
+      std::vector<double>       radius, volume, pressure, damage, bulk, mass;
+      /** Created in the last update (for the creation energy). */
+      std::vector<std::uint8_t> fresh;
+
+      /** Positions gathered per step, and at the last list build. */
+      std::vector<double> xp, x_build;
+      /** Damping force on each particle in the last pass. */
+      std::vector<double> damping_force;
+      /** Verlet lists (CSR, full: each pair in both lists). */
+      std::vector<unsigned int> list_offset, list;
+      bool                      build_needed = true;
+      double                    skin_length  = 0;
+      unsigned int              builds       = 0;
+      double                    neighbours_in_cutoff = 0;
+    };
+  } // namespace Particles
+} // namespace shatter
+
+#endif

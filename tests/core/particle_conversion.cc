@@ -1,0 +1,103 @@
+// Element -> particle conversion (paper section 3.2): elements are failed
+// by hand (those with centroid x < 0.4 L of a box); exactly the nodes all
+// of whose elements failed become particles (checked against a brute-force
+// count over all elements), no new vertices appear, and mass and momentum
+// are conserved to round-off over the following steps (no external force).
+#include <shatter/time/simulator.h>
+
+#include "../tests.h"
+
+using namespace shatter;
+using namespace shatter_tests;
+
+int
+main()
+{
+  initlog();
+  const std::string prm = R"(
+subsection Simulation
+  set End time = 1
+  set Maximum number of steps = 200
+  set Output directory = out
+end
+subsection Output
+  set Write frames = false
+end
+subsection Scene
+  set Bodies = block
+  set Materials = glass
+end
+subsection Material glass
+  set Model = hypoelastic
+  set Density = 2500
+  set Young's modulus = 70e9
+  set Poisson's ratio = 0.2
+  set Damage = brittle
+  subsection Brittle
+    set Tensile strength = 1e30
+  end
+end
+subsection Body block
+  set Material = glass
+  set Initial velocity = 3, -1, 2
+  set Initial angular velocity = 0, 0, 300
+  subsection Mesh
+    set Shape = box
+    set Upper corner = 0.01, 0.01, 0.01
+    set Subdivisions = 5, 5, 5
+  end
+end
+)";
+  const AllParameters params = parameters(prm);
+  Time::Simulator     sim(params, quiet_run());
+  sim.setup();
+  auto &      state = sim.state();
+  auto &      el    = state.elements;
+  const auto &nodes = state.nodes;
+  const unsigned int n_nodes = nodes.n;
+  for (unsigned int e = 0; e < el.n; ++e)
+    {
+      double cx = 0;
+      for (const auto i : el.nodes[e])
+        cx += 0.25 * nodes.x0[3 * i];
+      if (cx < 0.004)
+        el.failed[e] = 1;
+    }
+  // Brute force: a node is a particle iff every element holding it failed.
+  std::vector<bool> expected(nodes.n, true);
+  for (unsigned int e = 0; e < el.n; ++e)
+    if (!el.failed[e])
+      for (const auto i : el.nodes[e])
+        expected[i] = false;
+  unsigned int n_expected = 0;
+  for (unsigned int i = 0; i < nodes.n; ++i)
+    n_expected += expected[i];
+
+  double m0 = 0, p0[3] = {0, 0, 0};
+  for (unsigned int i = 0; i < nodes.n; ++i)
+    {
+      m0 += nodes.mass[i];
+      for (unsigned int d = 0; d < 3; ++d)
+        p0[d] += nodes.mass[i] * nodes.v[3 * i + d];
+    }
+  sim.run();
+  const auto *ps = sim.particle_system();
+  AssertThrow(ps != nullptr, ExcMessage("no particle system"));
+  unsigned int mismatches = 0;
+  for (unsigned int i = 0; i < nodes.n; ++i)
+    mismatches += (ps->is_particle()[i] != 0) != expected[i];
+  deallog << "particles: " << ps->n_particles() << " of " << nodes.n
+          << " nodes, expected " << n_expected << std::endl;
+  AssertThrow(n_expected > 10 && ps->n_particles() == n_expected,
+              ExcMessage("wrong number of particles"));
+  check_below("nodes whose particle state differs from the rule", mismatches, 0.5);
+  check_below("new vertices", double(nodes.n) - n_nodes, 0.5);
+  const auto &E = sim.energy();
+  check_below("relative mass change", (E.mass - m0) / m0, 1e-14);
+  const double pn = std::sqrt(p0[0] * p0[0] + p0[1] * p0[1] + p0[2] * p0[2]);
+  double       dp = 0;
+  for (unsigned int d = 0; d < 3; ++d)
+    dp += (E.momentum[d] - p0[d]) * (E.momentum[d] - p0[d]);
+  check_below("relative momentum change after 200 steps", std::sqrt(dp) / pn, 1e-12);
+  deallog << "OK" << std::endl;
+}
