@@ -17,8 +17,8 @@ json() { # json FILE KEY: a top-level number of summary.json
   echo "$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), $(nproc) cores,"
   echo "$(free -g | awk '/Mem:/{print $2}') GiB memory; build: Release, -O3 -march=native."
   echo
-  echo "| scene | elements | threads | steps | wall s | element-cycles/s | element pass s | node pass s | contact s | contact share | peak MB |"
-  echo "|---|---|---|---|---|---|---|---|---|---|---|"
+  echo "| scene | elements | particles | threads | steps | wall s | element-cycles/s | particle-steps/s | element pass s | node pass s | contact s | contact share | particle s | peak MB |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
 } > "$out.tmp"
 for scene in "$src"/prm/benchmarks/*.prm; do
   name=$(basename "$scene" .prm)
@@ -29,12 +29,17 @@ for scene in "$src"/prm/benchmarks/*.prm; do
     s="$dir/summary.json"
     wall=$(json "$s" wall_seconds)
     contact=$(json "$s" contact_seconds)
-    printf "| %s | %s | %s | %s | %.3f | %.3g | %.3f | %.3f | %.3f | %.0f %% | %.0f |\n" \
-      "$name" "$(json "$s" cells)" "$threads" "$(json "$s" steps)" \
-      "$wall" "$(json "$s" element_cycles_per_second)" \
-      "$(json "$s" element_pass_seconds)" "$(json "$s" node_pass_seconds)" \
+    steps=$(json "$s" steps)
+    np=$(json "$s" count || true); np=${np:-0}
+    # A body of particles has no element pass: no element-cycles then.
+    epass=$(json "$s" element_pass_seconds)
+    ecyc=$(awk -v e="$epass" -v c="$(json "$s" element_cycles_per_second)" 'BEGIN{print (e > 0.001 ? sprintf("%.3g", c) : "-")}')
+    pcyc=$(awk -v n="$np" -v s="$steps" -v w="$wall" 'BEGIN{print (n > 0 ? sprintf("%.3g", n*s/w) : "-")}')
+    printf "| %s | %s | %s | %s | %s | %.3f | %s | %s | %.3f | %.3f | %.3f | %.0f %% | %.3f | %.0f |\n" \
+      "$name" "$(json "$s" cells)" "$np" "$threads" "$steps" \
+      "$wall" "$ecyc" "$pcyc" "$epass" "$(json "$s" node_pass_seconds)" \
       "$contact" "$(awk -v c="$contact" -v w="$wall" 'BEGIN{print 100*c/w}')" \
-      "$(json "$s" peak_memory_mb)" | tee -a "$out.tmp"
+      "$(json "$s" particle_seconds)" "$(json "$s" peak_memory_mb)" | tee -a "$out.tmp"
   done
 done
 {
@@ -44,7 +49,9 @@ done
   echo "2 threads; full_kernel (Johnson-Cook + EOS + viscosity + damage + temperature)"
   echo "at least 1.5e7 on 2 threads with at least 100 000 tetrahedra; contact_cup"
   echo "(about 40 000 tetrahedra, every surface face a master segment): contact search"
-  echo "and forces at most 25 % of the step time."
+  echo "and forces at most 25 % of the step time; particles (about 100 000 particles"
+  echo "with about a dozen neighbours within the cutoff) at least 1.5e7 particle-steps/s"
+  echo "on 2 threads (LAMMPS: 6.0e6 on one core, 1.48e7 on two MPI ranks)."
 } >> "$out.tmp"
 mv "$out.tmp" "$out"
 rm -rf "$work"

@@ -223,11 +223,45 @@ namespace shatter
                              long(std::floor(xp[3 * k + 2] * inv))),
                     k};
       std::sort(keyed.begin(), keyed.end());
-      auto find = [&](const std::uint64_t key) {
-        const auto it = std::lower_bound(keyed.begin(),
-                                         keyed.end(),
-                                         std::make_pair(key, 0u));
-        return it - keyed.begin();
+      // Open-addressing table from a cell key to its range in 'keyed'.
+      std::vector<std::uint64_t> table_key;
+      std::vector<unsigned int>  table_begin, table_end;
+      {
+        std::size_t size = 16;
+        while (size < 2 * n)
+          size *= 2;
+        table_key.assign(size, ~0ULL);
+        table_begin.assign(size, 0);
+        table_end.assign(size, 0);
+        for (unsigned int q = 0; q < n;)
+          {
+            const std::uint64_t key = keyed[q].first;
+            unsigned int        e   = q;
+            while (e < n && keyed[e].first == key)
+              ++e;
+            std::size_t h = (key * 0x9E3779B97F4A7C15ULL) >> 20 & (size - 1);
+            while (table_key[h] != ~0ULL)
+              h = (h + 1) & (size - 1);
+            table_key[h]   = key;
+            table_begin[h] = q;
+            table_end[h]   = e;
+            q              = e;
+          }
+      }
+      const std::size_t mask = table_key.size() - 1;
+      auto              find = [&](const std::uint64_t key, unsigned int &b, unsigned int &e) {
+        std::size_t h = (key * 0x9E3779B97F4A7C15ULL) >> 20 & mask;
+        while (table_key[h] != ~0ULL)
+          {
+            if (table_key[h] == key)
+              {
+                b = table_begin[h];
+                e = table_end[h];
+                return;
+              }
+            h = (h + 1) & mask;
+          }
+        b = e = 0;
       };
 
       std::vector<unsigned int> count(n, 0);
@@ -240,7 +274,9 @@ namespace shatter
             for (long c = -1; c <= 1; ++c)
               {
                 const std::uint64_t key = cell_key(ci + a, cj + b, ck + c);
-                for (auto q = find(key); q < long(n) && keyed[q].first == key; ++q)
+                unsigned int        q0, q1;
+                find(key, q0, q1);
+                for (unsigned int q = q0; q < q1; ++q)
                   {
                     const unsigned int j = keyed[q].second;
                     if (j == k)
@@ -294,9 +330,31 @@ namespace shatter
       xp.resize(3 * n);
       damping_force.resize(3 * n, 0.);
       double max_move2 = 0;
+      vp.resize(3 * n);
+      // Gathered positions and velocities (locality in the pair loop), and
+      // the mean velocity: the relative speed of two particles is at most
+      // twice the largest deviation from it.
+      double v_mean[3] = {0, 0, 0}, m_sum = 0;
       for (unsigned int k = 0; k < n; ++k)
-        for (unsigned int d = 0; d < 3; ++d)
-          xp[3 * k + d] = nodes.x[3 * node[k] + d];
+        {
+          for (unsigned int d = 0; d < 3; ++d)
+            {
+              xp[3 * k + d] = nodes.x[3 * node[k] + d];
+              vp[3 * k + d] = nodes.v[3 * node[k] + d];
+              v_mean[d] += mass[k] * vp[3 * k + d];
+            }
+          m_sum += mass[k];
+        }
+      double dev2 = 0;
+      for (unsigned int d = 0; d < 3; ++d)
+        v_mean[d] /= m_sum;
+      for (unsigned int k = 0; k < n; ++k)
+        {
+          double w2 = 0;
+          for (unsigned int d = 0; d < 3; ++d)
+            w2 += (vp[3 * k + d] - v_mean[d]) * (vp[3 * k + d] - v_mean[d]);
+          dev2 = std::max(dev2, w2);
+        }
       if (!build_needed && x_build.size() == xp.size())
         for (unsigned int k = 0; k < n; ++k)
           {
@@ -314,6 +372,10 @@ namespace shatter
       double r_min = std::numeric_limits<double>::max();
       for (const auto r : radius)
         r_min = std::min(r_min, r);
+      bool any_pressure = false;
+      if (params.pressure_potential)
+        for (const auto p : pressure)
+          any_pressure = any_pressure || p > 0;
       const Power  power(params.exponent);
       const double gamma = params.exponent;
       const double rc    = params.cutoff_ratio;
@@ -329,7 +391,7 @@ namespace shatter
             {
               const double *xk = &xp[3 * k];
               double        f[3] = {0, 0, 0};
-              const double *vk   = &nodes.v[3 * node[k]];
+              const double *vk   = &vp[3 * k];
               double        fdk[3] = {0, 0, 0};
               for (unsigned int q = list_offset[k]; q < list_offset[k + 1]; ++q)
                 {
@@ -338,11 +400,6 @@ namespace shatter
                                              xk[1] - xp[3 * j + 1],
                                              xk[2] - xp[3 * j + 2]};
                   const double       r2    = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-                  {
-                    const double *vj = &nodes.v[3 * node[j]];
-                    const double  w[3] = {vk[0] - vj[0], vk[1] - vj[1], vk[2] - vj[2]};
-                    r.speed = std::max(r.speed, w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
-                  }
                   // The paper's r_i, symmetric: the mean radius.
                   const double       sigma = 0.5 * (radius[k] + radius[j]);
                   const double       rcut  = rc * sigma;
@@ -366,7 +423,7 @@ namespace shatter
                   // c = (p_i r_i V_j + p_j r_j V_i)/2 and the compressive
                   // pressures (p > 0 here, p <= 0 in the paper's sign):
                   // F = c (1/r^2 - 1/r_c^2), U = c (1/r - 1/r_c) + c (r - r_c)/r_c^2.
-                  if (params.pressure_potential)
+                  if (any_pressure)
                     {
                       const double c = 0.5 * (std::max(pressure[k], 0.) *
                                                 radius[k] * volume[j] +
@@ -385,7 +442,7 @@ namespace shatter
                   if (params.damping > 0)
                     {
                       // -c (v_rel . n) n, c = 2 zeta sqrt(k m*), k at r_ij.
-                      const double *vj = &nodes.v[3 * node[j]];
+                      const double *vj = &vp[3 * j];
                       const double  vn = ((vk[0] - vj[0]) * d[0] + (vk[1] - vj[1]) * d[1] +
                                          (vk[2] - vj[2]) * d[2]);
                       const double  k0 = params.stiffness * Kij * sigma;
@@ -422,8 +479,12 @@ namespace shatter
       result.created        = sum.created;
       result.omega2         = sum.omega2;
       neighbours_in_cutoff  = sum.neighbours / n;
-      if (sum.speed > 0)
-        result.dt_motion = 0.05 * r_min / std::sqrt(sum.speed);
+      // The speed bound decays slowly (1 % per step): during a collision
+      // the speeds drop and come back, and a step that follows them would
+      // change abruptly, which costs leapfrog its time reversibility.
+      speed_memory = std::max(2 * std::sqrt(dev2), 0.99 * speed_memory);
+      if (speed_memory > 0)
+        result.dt_motion = 0.05 * r_min / speed_memory;
       return result;
     }
   } // namespace Particles

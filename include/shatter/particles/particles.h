@@ -147,7 +147,7 @@ namespace shatter
       std::vector<std::uint8_t> fresh;
 
       /** Positions gathered per step, and at the last list build. */
-      std::vector<double> xp, x_build;
+      std::vector<double> xp, vp, x_build;
       /** Damping force on each particle in the last pass. */
       std::vector<double> damping_force;
       /** Verlet lists (CSR, full: each pair in both lists). */
@@ -156,6 +156,8 @@ namespace shatter
       double                    skin_length  = 0;
       unsigned int              builds       = 0;
       double                    neighbours_in_cutoff = 0;
+      /** Slowly decaying bound of the relative particle speed [m/s]. */
+      double                    speed_memory = 0;
     };
   } // namespace Particles
 } // namespace shatter
