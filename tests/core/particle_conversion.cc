@@ -3,6 +3,9 @@
 // of whose elements failed become particles (checked against a brute-force
 // count over all elements), no new vertices appear, and mass and momentum
 // are conserved to round-off over the following steps (no external force).
+// Eroding contact: the master segments are then exactly the faces of
+// unfailed elements without an unfailed neighbour (brute force over all
+// faces), and the slaves their vertices plus the particles.
 #include <shatter/time/simulator.h>
 
 #include "../tests.h"
@@ -26,6 +29,9 @@ end
 subsection Scene
   set Bodies = block
   set Materials = glass
+end
+subsection Contact
+  set Mesh contact = true
 end
 subsection Material glass
   set Model = hypoelastic
@@ -99,5 +105,37 @@ end
   for (unsigned int d = 0; d < 3; ++d)
     dp += (E.momentum[d] - p0[d]) * (E.momentum[d] - p0[d]);
   check_below("relative momentum change after 200 steps", std::sqrt(dp) / pn, 1e-12);
+  // Brute-force surface of the remaining mesh.
+  std::map<std::array<unsigned int, 3>, unsigned int> faces;
+  const unsigned int fv[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
+  for (unsigned int e = 0; e < el.n; ++e)
+    if (!el.failed[e])
+      for (const auto &f : fv)
+        {
+          std::array<unsigned int, 3> k = {el.nodes[e][f[0]], el.nodes[e][f[1]],
+                                           el.nodes[e][f[2]]};
+          std::sort(k.begin(), k.end());
+          ++faces[k];
+        }
+  unsigned int      n_surface = 0;
+  std::vector<bool> slave(nodes.n, false);
+  for (const auto &f : faces)
+    if (f.second == 1)
+      {
+        ++n_surface;
+        for (const auto i : f.first)
+          slave[i] = true;
+      }
+  unsigned int n_slaves = 0;
+  for (unsigned int i = 0; i < nodes.n; ++i)
+    n_slaves += slave[i] || expected[i];
+  const auto *c = sim.contact_solver();
+  AssertThrow(c != nullptr, ExcMessage("no contact"));
+  check_below("master segments - faces of the remaining surface",
+              double(c->n_segments()) - n_surface,
+              0.5);
+  check_below("slave nodes - (surface vertices + particles)",
+              double(c->n_slaves()) - n_slaves,
+              0.5);
   deallog << "OK" << std::endl;
 }
