@@ -77,7 +77,8 @@ namespace shatter
                        "directory");
       if (overwrite && fs::exists(dir))
         for (const auto &f : {"frames", "history.csv", "probes.csv",
-                              "summary.json", "frames.pvd", "log.txt"})
+                              "summary.json", "frames.pvd", "log.txt",
+                              "fragments.csv", "diagnostic.txt"})
           fs::remove_all(fs::path(dir) / f);
       fs::create_directories(fs::path(dir) / "frames");
 
@@ -284,6 +285,28 @@ namespace shatter
           }
       pvd << "</Collection>\n</VTKFile>\n";
       write_atomically(dir + "/frames.pvd", pvd.str());
+    }
+
+    void
+    Writer::write_fragments(const double       t,
+                            const unsigned int step,
+                            const unsigned int fragments,
+                            const unsigned int mesh_fragments,
+                            const unsigned int particles,
+                            const double       largest_fraction,
+                            const double       exponent)
+    {
+      if (!fragments_file.is_open())
+        {
+          fragments_file.open(dir + "/fragments.csv");
+          AssertThrow(fragments_file, ExcInput("cannot write in '" + dir + "'"));
+          fragments_file << "time,step,fragments,mesh_fragments,particles,"
+                            "largest_mass_fraction,cumulative_mass_exponent\n";
+        }
+      fragments_file << std::setprecision(10) << t << ',' << step << ',' << fragments
+                     << ',' << mesh_fragments << ',' << particles << ','
+                     << largest_fraction << ',' << exponent << '\n';
+      fragments_file.flush();
     }
 
     void

@@ -106,8 +106,11 @@ namespace shatter
           density.push_back(m.density);
         }
       if (!state_.elements.failed.empty())
-        particles = std::make_unique<Particles::ParticleSystem>(
-          params.particles, state_, bulk, density);
+        {
+          particles = std::make_unique<Particles::ParticleSystem>(
+            params.particles, state_, bulk, density);
+          fragments = std::make_unique<Particles::FragmentAnalysis>(state_);
+        }
       if (params.contact.mesh_contact || !params.scene.rigid_planes.empty())
         {
           contact = std::make_unique<Contact::ContactSolver>(
@@ -158,7 +161,7 @@ namespace shatter
       failure_and_particle_pass(0);
       log("stable time step " + fmt(dt_critical) + " s limited by " +
           describe_element(dt_element));
-      writer_->write_frame(state_, 0, 0);
+      write_frame();
       next_frame = params.output.frame_interval;
     }
 
@@ -361,6 +364,24 @@ namespace shatter
     }
 
     void
+    Simulator::write_frame()
+    {
+      writer_->write_frame(state_, t, n_step);
+      if (fragments)
+        {
+          last_fragments = fragments->compute(state_, particles->is_particle());
+          const auto &f  = last_fragments;
+          writer_->write_fragments(t,
+                                   n_step,
+                                   f.n_fragments,
+                                   f.n_mesh_fragments,
+                                   f.n_particles,
+                                   f.largest_fraction,
+                                   f.exponent);
+        }
+    }
+
+    void
     Simulator::contact_pass(const double dt)
     {
       if (!contact)
@@ -401,7 +422,7 @@ namespace shatter
             if (params.output.frame_interval > 0 && t >= next_frame)
               {
                 TimerOutput::Scope out(timer, "output");
-                writer_->write_frame(state_, t, n_step);
+                write_frame();
                 while (next_frame <= t)
                   next_frame += params.output.frame_interval;
               }
@@ -428,7 +449,7 @@ namespace shatter
       writer_->write_history(energy_);
       writer_->write_probes(state_, t, n_step);
       if (writer_->last_frame_time() < t)
-        writer_->write_frame(state_, t, n_step);
+        write_frame();
 
       log("done: " + std::to_string(n_step) + " steps to t = " + fmt(t) +
           " s in " + fmt(wall_loop) + " s wall, " +
@@ -468,6 +489,11 @@ namespace shatter
           << ", \"potential\": " << particle_potential
           << ", \"damping_dissipation\": " << particle_dissipation
           << ", \"creation_energy\": " << particle_creation << "},\n";
+      if (fragments)
+        j << "  \"fragments\": {\"count\": " << last_fragments.n_fragments
+          << ", \"mesh_fragments\": " << last_fragments.n_mesh_fragments
+          << ", \"largest_mass_fraction\": " << last_fragments.largest_fraction
+          << ", \"cumulative_mass_exponent\": " << last_fragments.exponent << "},\n";
       if (contact)
         j << "  \"contact\": {\"segments\": " << contact->n_segments()
           << ", \"slaves\": " << contact->n_slaves()

@@ -1,5 +1,6 @@
 // Element -> particle conversion (paper section 3.2): elements are failed
-// by hand (those with centroid x < 0.4 L of a box); exactly the nodes all
+// by hand (the slab of centroids 0.2 L < x < 0.8 L of a box, leaving two
+// end layers); exactly the nodes all
 // of whose elements failed become particles (checked against a brute-force
 // count over all elements), no new vertices appear, and mass and momentum
 // are conserved to round-off over the following steps (no external force).
@@ -66,7 +67,7 @@ end
       double cx = 0;
       for (const auto i : el.nodes[e])
         cx += 0.25 * nodes.x0[3 * i];
-      if (cx < 0.004)
+      if (cx > 0.002 && cx < 0.008)
         el.failed[e] = 1;
     }
   // Brute force: a node is a particle iff every element holding it failed.
@@ -137,5 +138,31 @@ end
   check_below("slave nodes - (surface vertices + particles)",
               double(c->n_slaves()) - n_slaves,
               0.5);
+  // Fragments: the two end layers and the particles; the end layers hold
+  // the nodes with x <= 0.2 L and x >= 0.8 L.
+  const auto &fs = sim.fragment_statistics();
+  double      m_left = 0, m_right = 0;
+  for (unsigned int i = 0; i < nodes.n; ++i)
+    {
+      if (nodes.x0[3 * i] < 0.0021)
+        m_left += nodes.mass[i];
+      if (nodes.x0[3 * i] > 0.0079)
+        m_right += nodes.mass[i];
+    }
+  deallog << "fragments: " << fs.n_fragments << " (" << fs.n_mesh_fragments
+          << " mesh pieces and " << fs.n_particles << " particles)" << std::endl;
+  AssertThrow(fs.n_mesh_fragments == 2 && fs.n_particles == n_expected &&
+                fs.n_fragments == 2 + n_expected,
+              ExcMessage("wrong fragments"));
+  double sum = 0;
+  for (const auto m : fs.masses)
+    sum += m;
+  check_below("fragment masses: relative difference of the sum to the total mass",
+              (sum - m0) / m0,
+              1e-14);
+  check_relative("largest fragment's mass fraction",
+                 fs.largest_fraction,
+                 std::max(m_left, m_right) / m0,
+                 1e-12);
   deallog << "OK" << std::endl;
 }

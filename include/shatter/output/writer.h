@@ -62,6 +62,12 @@ namespace shatter
         plane_names = names;
       }
 
+      /** Append a row to fragments.csv (opened at the first row). */
+      void
+      write_fragments(const double t, const unsigned int step, const unsigned int fragments,
+                      const unsigned int mesh_fragments, const unsigned int particles,
+                      const double largest_fraction, const double exponent);
+
       /** Append a row to history.csv. */
       void
       write_history(const Time::EnergyBalance &e);
@@ -104,6 +110,7 @@ namespace shatter
       State::Setup &          setup;
       std::ofstream           history, probes_file, log_file;
       bool                    history_header_written = false;
+      std::ofstream           fragments_file;
       std::vector<std::string> plane_names;
       std::vector<double>     frame_times;
       std::vector<Probe>      probe_list;

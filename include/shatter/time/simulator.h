@@ -11,6 +11,7 @@
 
 #include <shatter/contact/contact.h>
 #include <shatter/output/writer.h>
+#include <shatter/particles/fragments.h>
 #include <shatter/particles/particles.h>
 #include <shatter/scene/all_parameters.h>
 #include <shatter/state/setup.h>
@@ -123,6 +124,12 @@ namespace shatter
       State::State         state_;
       State::Setup         setup_;
       std::unique_ptr<Integrator>     integrator;
+      /** Fragment statistics at the frames (with the particles). */
+      std::unique_ptr<Particles::FragmentAnalysis> fragments;
+      Particles::FragmentStatistics                last_fragments;
+      /** Write a frame and, with particles, its fragment statistics. */
+      void
+      write_frame();
       /** Particles (null when no element can fail). */
       std::unique_ptr<Particles::ParticleSystem> particles;
       /** Contact (null when the scene has none: it then costs nothing). */
@@ -171,6 +178,12 @@ namespace shatter
       contact_solver() const
       {
         return contact.get();
+      }
+      /** Fragment statistics at the last frame. */
+      const Particles::FragmentStatistics &
+      fragment_statistics() const
+      {
+        return last_fragments;
       }
       /** The particle system (null when no element can fail). */
       const Particles::ParticleSystem *

@@ -1,0 +1,123 @@
+#include <shatter/particles/fragments.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numeric>
+
+namespace shatter
+{
+  namespace Particles
+  {
+    FragmentAnalysis::FragmentAnalysis(const State::State &state)
+    {
+      const auto &el = state.elements;
+      // Faces by their sorted vertex triples; equal triples are neighbours.
+      std::vector<std::pair<std::array<unsigned int, 3>, unsigned int>> faces(4 * el.n);
+      for (unsigned int e = 0; e < el.n; ++e)
+        for (unsigned int f = 0; f < 4; ++f)
+          {
+            std::array<unsigned int, 3> k;
+            unsigned int                j = 0;
+            for (unsigned int a = 0; a < 4; ++a)
+              if (a != f)
+                k[j++] = el.nodes[e][a];
+            std::sort(k.begin(), k.end());
+            faces[4 * e + f] = {k, 4 * e + f};
+          }
+      std::sort(faces.begin(), faces.end());
+      face_neighbour.assign(4 * el.n, -1);
+      for (std::size_t k = 0; k + 1 < faces.size(); ++k)
+        if (faces[k].first == faces[k + 1].first)
+          {
+            face_neighbour[faces[k].second]     = faces[k + 1].second / 4;
+            face_neighbour[faces[k + 1].second] = faces[k].second / 4;
+          }
+    }
+
+    FragmentStatistics
+    FragmentAnalysis::compute(const State::State &              state,
+                              const std::vector<std::uint8_t> &particle) const
+    {
+      const auto &el    = state.elements;
+      const auto &nodes = state.nodes;
+      auto        active = [&](const unsigned int e) {
+        return el.failed.empty() || el.failed[e] == 0;
+      };
+      // Union-find over the unfailed elements through shared faces.
+      std::vector<unsigned int> parent(el.n);
+      std::iota(parent.begin(), parent.end(), 0u);
+      auto find = [&](unsigned int a) {
+        while (parent[a] != a)
+          a = parent[a] = parent[parent[a]];
+        return a;
+      };
+      for (unsigned int e = 0; e < el.n; ++e)
+        if (active(e))
+          for (unsigned int f = 0; f < 4; ++f)
+            {
+              const int nb = face_neighbour[4 * e + f];
+              if (nb >= 0 && active(nb))
+                {
+                  const unsigned int a = find(e), b = find(nb);
+                  if (a != b)
+                    parent[std::max(a, b)] = std::min(a, b);
+                }
+            }
+      FragmentStatistics s;
+      std::vector<double> mass_of_root(el.n, 0.);
+      for (unsigned int i = 0; i < nodes.n; ++i)
+        {
+          const double m = nodes.mass[i];
+          s.total_mass += m;
+          if (!particle.empty() && particle[i])
+            {
+              s.masses.push_back(m);
+              ++s.n_particles;
+              continue;
+            }
+          unsigned int owner = el.n;
+          for (unsigned int q = nodes.slot_offset[i]; q < nodes.slot_offset[i + 1]; ++q)
+            {
+              const unsigned int e = nodes.slots[q] / 4;
+              if (active(e))
+                owner = std::min(owner, e);
+            }
+          if (owner < el.n)
+            mass_of_root[find(owner)] += m;
+          else if (m > 0)
+            {
+              // A node without elements (not in a mesh): its own piece.
+              s.masses.push_back(m);
+              ++s.n_particles;
+            }
+        }
+      for (unsigned int e = 0; e < el.n; ++e)
+        if (active(e) && find(e) == e)
+          {
+            s.masses.push_back(mass_of_root[e]);
+            ++s.n_mesh_fragments;
+          }
+      s.n_fragments = s.masses.size();
+      std::sort(s.masses.begin(), s.masses.end(), std::greater<double>());
+      if (!s.masses.empty() && s.total_mass > 0)
+        s.largest_fraction = s.masses.front() / s.total_mass;
+      // Least-squares slope of log N(>= m) against log m.
+      double sx = 0, sy = 0, sxx = 0, sxy = 0;
+      unsigned int n = 0;
+      for (unsigned int k = 0; k < s.masses.size(); ++k)
+        if (s.masses[k] > 0 && (k + 1 == s.masses.size() || s.masses[k + 1] < s.masses[k]))
+          {
+            const double x = std::log(s.masses[k]), y = std::log(k + 1.);
+            sx += x;
+            sy += y;
+            sxx += x * x;
+            sxy += x * y;
+            ++n;
+          }
+      if (n >= 3 && n * sxx - sx * sx > 0)
+        s.exponent = -(n * sxy - sx * sy) / (n * sxx - sx * sx);
+      return s;
+    }
+  } // namespace Particles
+} // namespace shatter
