@@ -2,6 +2,7 @@
 
 #include <shatter/base/parallel.h>
 #include <shatter/contact/contact.h>
+#include <shatter/state/setup.h>
 
 #include <algorithm>
 #include <chrono>
@@ -155,35 +156,7 @@ namespace shatter
         for (const auto i : el.nodes[e])
           node_volume[i] += el.volume0[e] / 4;
 
-      // Face neighbours, by sorting the sorted vertex triples of all faces.
-      struct Face
-      {
-        std::array<unsigned int, 3> key;
-        unsigned int                face;
-        bool
-        operator<(const Face &o) const
-        {
-          return key < o.key || (key == o.key && face < o.face);
-        }
-      };
-      std::vector<Face> faces(4 * el.n);
-      for (unsigned int e = 0; e < el.n; ++e)
-        for (unsigned int f = 0; f < 4; ++f)
-          {
-            std::array<unsigned int, 3> k;
-            for (unsigned int j = 0; j < 3; ++j)
-              k[j] = el.nodes[e][face_vertices[f][j]];
-            std::sort(k.begin(), k.end());
-            faces[4 * e + f] = {k, 4 * e + f};
-          }
-      std::sort(faces.begin(), faces.end());
-      face_neighbour.assign(4 * el.n, -1);
-      for (std::size_t k = 0; k + 1 < faces.size(); ++k)
-        if (faces[k].key == faces[k + 1].key)
-          {
-            face_neighbour[faces[k].face]     = faces[k + 1].face / 4;
-            face_neighbour[faces[k + 1].face] = faces[k].face / 4;
-          }
+      face_neighbour = State::face_neighbours(el);
 
       normal.assign(3 * nodes.n, 0);
       if (params.mesh_contact)

@@ -1,4 +1,5 @@
 #include <shatter/particles/fragments.h>
+#include <shatter/state/setup.h>
 
 #include <algorithm>
 #include <array>
@@ -10,30 +11,8 @@ namespace shatter
   namespace Particles
   {
     FragmentAnalysis::FragmentAnalysis(const State::State &state)
-    {
-      const auto &el = state.elements;
-      // Faces by their sorted vertex triples; equal triples are neighbours.
-      std::vector<std::pair<std::array<unsigned int, 3>, unsigned int>> faces(4 * el.n);
-      for (unsigned int e = 0; e < el.n; ++e)
-        for (unsigned int f = 0; f < 4; ++f)
-          {
-            std::array<unsigned int, 3> k;
-            unsigned int                j = 0;
-            for (unsigned int a = 0; a < 4; ++a)
-              if (a != f)
-                k[j++] = el.nodes[e][a];
-            std::sort(k.begin(), k.end());
-            faces[4 * e + f] = {k, 4 * e + f};
-          }
-      std::sort(faces.begin(), faces.end());
-      face_neighbour.assign(4 * el.n, -1);
-      for (std::size_t k = 0; k + 1 < faces.size(); ++k)
-        if (faces[k].first == faces[k + 1].first)
-          {
-            face_neighbour[faces[k].second]     = faces[k + 1].second / 4;
-            face_neighbour[faces[k + 1].second] = faces[k].second / 4;
-          }
-    }
+      : face_neighbour(State::face_neighbours(state.elements))
+    {}
 
     FragmentStatistics
     FragmentAnalysis::compute(const State::State &              state,

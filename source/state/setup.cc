@@ -8,6 +8,8 @@
 #include <shatter/base/exceptions.h>
 #include <shatter/state/setup.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <random>
@@ -618,6 +620,31 @@ namespace shatter
               }
         }
       return q;
+    }
+    std::vector<int>
+    face_neighbours(const Elements &el)
+    {
+      std::vector<std::pair<std::array<unsigned int, 3>, unsigned int>> faces(4 * el.n);
+      for (unsigned int e = 0; e < el.n; ++e)
+        for (unsigned int f = 0; f < 4; ++f)
+          {
+            std::array<unsigned int, 3> k;
+            unsigned int                j = 0;
+            for (unsigned int a = 0; a < 4; ++a)
+              if (a != f)
+                k[j++] = el.nodes[e][a];
+            std::sort(k.begin(), k.end());
+            faces[4 * e + f] = {k, 4 * e + f};
+          }
+      std::sort(faces.begin(), faces.end());
+      std::vector<int> neighbour(4 * el.n, -1);
+      for (std::size_t k = 0; k + 1 < faces.size(); ++k)
+        if (faces[k].first == faces[k + 1].first)
+          {
+            neighbour[faces[k].second]     = faces[k + 1].second / 4;
+            neighbour[faces[k + 1].second] = faces[k].second / 4;
+          }
+      return neighbour;
     }
   } // namespace State
 } // namespace shatter

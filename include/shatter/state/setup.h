@@ -83,6 +83,14 @@ namespace shatter
           State &                       state,
           Setup &                       setup);
 
+    /**
+     * Face neighbours of the tetrahedra: entry 4 e + f is the element
+     * across the face of e opposite its local vertex f, or -1 on the
+     * boundary (by sorting the faces' vertex triples).
+     */
+    std::vector<int>
+    face_neighbours(const Elements &elements);
+
     /** Quality figures computed from the reference configuration. */
     MeshQuality
     mesh_quality(const State &state);
