@@ -3,6 +3,7 @@
 // with elements graded towards the contact point:
 //  (a) on a rigid plane: contact time within 5 % and peak force within
 //      10 % of Hertz with E* = E/(1 - nu^2);
+//  (a') the same with the soft penalty (LS-DYNA SOFT=1, scale 0.1);
 //  (b) on a thick free block of the same glass: Hertz with the combined
 //      modulus E* = E/(2 (1 - nu^2)) and the reduced mass of the two bodies.
 // Both: the total energy error (contact energy included) below 1 %, and in
@@ -122,6 +123,33 @@ end
 )" + sphere,
                          false);
     compare("rigid plane", r, E / (1 - nu * nu), m);
+  }
+  {
+    const Impact r = run(R"(
+subsection Simulation
+  set End time = 6e-5
+  set Output directory = out_soft
+end
+subsection Output
+  set Write frames = false
+end
+subsection Scene
+  set Bodies = ball
+  set Materials = glass
+  set Rigid planes = ground
+end
+subsection Rigid plane ground
+  set Point = 0, 0, 0
+  set Normal = 0, 0, 1
+end
+)" + sphere + R"(
+subsection Contact
+  set Penalty stiffness = soft
+  set Penalty scale = 0.1
+end
+)",
+                         false);
+    compare("rigid plane, soft penalty", r, E / (1 - nu * nu), m);
   }
   {
     const Impact r = run(R"(
