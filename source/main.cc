@@ -14,13 +14,15 @@ namespace
 
 Runs the scene described by the parameter file SCENE.prm and writes its
 outputs (frames.pvd + frames/*.vtu, history.csv, probes.csv, summary.json,
-log.txt) to the directory named by 'Simulation/Output directory'.
+log.txt, and fragments.csv when elements can fail) to the directory named
+by 'Simulation/Output directory'.
 
 options:
   --help                   this text
   --print-parameters       print every entry with its documentation, unit and
                            default (with SCENE.prm: for that scene's bodies,
-                           materials and boundary conditions) and exit
+                           materials, boundary conditions and rigid planes)
+                           and exit
   --set "Sub/Entry=value"  override an entry of the file (repeatable), e.g.
                            --set "Simulation/End time=1e-4"
                            --set "Body bar/Mesh/Element size=0.002"

@@ -319,7 +319,6 @@ namespace shatter
                                    x[3 * segments[s].nodes[1] + d],
                                    x[3 * segments[s].nodes[2] + d]}) +
                          m;
-              cell = std::max(cell, 0.);
             }
           cell += std::max({b[3] - b[0], b[4] - b[1], b[5] - b[2]});
         }
@@ -560,7 +559,7 @@ namespace shatter
       double *                           force = nodes.force.data();
       const unsigned int                 np    = planes.size();
 
-      static thread_local std::vector<ContactPartial> contact_partials;
+      std::vector<ContactPartial> contact_partials;
       const ContactPartial sum = Parallel::chunked_reduce(
         0u,
         ns,

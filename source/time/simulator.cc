@@ -102,7 +102,7 @@ namespace shatter
       for (const auto &b : setup_.bodies)
         {
           const auto &m = params.scene.materials[b.material];
-          bulk.push_back(m.youngs_modulus / (3 * (1 - 2 * m.poissons_ratio)));
+          bulk.push_back(m.bulk_modulus());
           density.push_back(m.density);
         }
       if (!state_.elements.failed.empty())

@@ -102,11 +102,12 @@ main()
 {
   initlog();
   const double m = rho * 4. / 3 * M_PI * R * R * R;
-  {
-    const Impact r = run(R"(
+  // The sphere on the rigid plane z = 0, with extra entries.
+  auto on_plane = [&](const std::string &directory, const std::string &extra) {
+    return run(R"(
 subsection Simulation
   set End time = 6e-5
-  set Output directory = out_plane
+  set Output directory = )" + directory + R"(
 end
 subsection Output
   set Write frames = false
@@ -120,37 +121,19 @@ subsection Rigid plane ground
   set Point = 0, 0, 0
   set Normal = 0, 0, 1
 end
-)" + sphere,
-                         false);
-    compare("rigid plane", r, E / (1 - nu * nu), m);
-  }
-  {
-    const Impact r = run(R"(
-subsection Simulation
-  set End time = 6e-5
-  set Output directory = out_soft
-end
-subsection Output
-  set Write frames = false
-end
-subsection Scene
-  set Bodies = ball
-  set Materials = glass
-  set Rigid planes = ground
-end
-subsection Rigid plane ground
-  set Point = 0, 0, 0
-  set Normal = 0, 0, 1
-end
-)" + sphere + R"(
+)" + sphere + extra,
+               false);
+  };
+  compare("rigid plane", on_plane("out_plane", ""), E / (1 - nu * nu), m);
+  compare("rigid plane, soft penalty",
+          on_plane("out_soft", R"(
 subsection Contact
   set Penalty stiffness = soft
   set Penalty scale = 0.1
 end
-)",
-                         false);
-    compare("rigid plane, soft penalty", r, E / (1 - nu * nu), m);
-  }
+)"),
+          E / (1 - nu * nu),
+          m);
   {
     const Impact r = run(R"(
 subsection Simulation
