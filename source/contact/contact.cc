@@ -15,6 +15,43 @@ namespace shatter
   {
     namespace
     {
+      /**
+       * The penetration the penalty acts on, g_eff = g - g0 <= 0, with an
+       * offset g0 <= 0 (LS-DYNA's IGNORE, generalised): in one step a
+       * contact's penetration may grow by at most twice the approach of
+       * its surfaces (|v_n| dt); a deeper jump -- a segment exposed by
+       * erosion behind a node, the node switching to a deeper segment,
+       * bodies placed interpenetrating -- moves into the offset, so the
+       * penalty stores no energy it was not given.  The offset follows the
+       * node out (g0 = max(g0, g)), so the force never pulls, and is
+       * forgotten when the contact opens.  @p g_last: this contact's g_eff
+       * of the last step (0 when it was open).  @p vn: the relative normal
+       * velocity (negative approaching).
+       */
+      inline double
+      penetration_with_offset(const double g,
+                              double &     g0,
+                              double &     g_last,
+                              const double vn,
+                              const double dt)
+      {
+        if (g >= 0)
+          {
+            g0 = g_last = 0;
+            return g;
+          }
+        g0                   = std::max(g0, g);
+        double       g_eff   = g - g0;
+        const double deepest = g_last - 2 * std::max(-vn, 0.) * dt - 1e-12;
+        if (g_eff < deepest)
+          {
+            g0    = g - deepest;
+            g_eff = deepest;
+          }
+        g_last = g_eff;
+        return g_eff;
+      }
+
       inline void
       sub(const double *a, const double *b, double *r)
       {
@@ -45,9 +82,16 @@ namespace shatter
       inline std::uint64_t
       cell_hash(const long ix, const long iy, const long iz)
       {
-        return (std::uint64_t(ix) * 73856093ULL) ^
-               (std::uint64_t(iy) * 19349663ULL) ^
-               (std::uint64_t(iz) * 83492791ULL);
+        // Teschner's hash, then a splitmix64 finaliser: the tables are
+        // masked to their low bits, which the products alone mix poorly.
+        std::uint64_t h = (std::uint64_t(ix) * 73856093ULL) ^
+                          (std::uint64_t(iy) * 19349663ULL) ^
+                          (std::uint64_t(iz) * 83492791ULL);
+        h ^= h >> 30;
+        h *= 0xbf58476d1ce4e5b9ULL;
+        h ^= h >> 27;
+        h *= 0x94d049bb133111ebULL;
+        return h ^ (h >> 31);
       }
 
       /**
@@ -162,6 +206,10 @@ namespace shatter
       if (params.mesh_contact)
         friction_mesh.assign(3 * nodes.n, 0);
       friction_plane.assign(3 * nodes.n * planes.size(), 0);
+      offset_mesh.assign(nodes.n, 0);
+      offset_plane.assign(nodes.n * planes.size(), 0);
+      last_mesh.assign(nodes.n, 0);
+      last_plane.assign(nodes.n * planes.size(), 0);
       update_surfaces(state);
     }
 
@@ -304,7 +352,7 @@ namespace shatter
       // and the skin all round.
       const unsigned int  nseg = segments.size();
       std::vector<double> box(6 * nseg);
-      double              cell = 0;
+      std::vector<double> extent(nseg);
       for (unsigned int s = 0; s < nseg; ++s)
         {
           double *     b = &box[6 * s];
@@ -320,10 +368,15 @@ namespace shatter
                                    x[3 * segments[s].nodes[2] + d]}) +
                          m;
             }
-          cell += std::max({b[3] - b[0], b[4] - b[1], b[5] - b[2]});
+          extent[s] = std::max({b[3] - b[0], b[4] - b[1], b[5] - b[2]});
         }
-      cell /= nseg;
-      const double inv = 1 / cell;
+      // The cell: the median box (not the mean: a few elements stretched
+      // between separating fragments would make every cell hold every
+      // segment).  Boxes over many cells are checked against every slave.
+      std::nth_element(extent.begin(), extent.begin() + nseg / 2, extent.end());
+      const double cell = extent[nseg / 2];
+      const double inv  = 1 / cell;
+      std::vector<unsigned int> oversized;
 
       // Hash table of the grid cells each box overlaps.
       std::vector<std::pair<std::uint64_t, unsigned int>> entries;
@@ -336,6 +389,12 @@ namespace shatter
             {
               lo[d] = long(std::floor(b[d] * inv));
               hi[d] = long(std::floor(b[3 + d] * inv));
+            }
+          if ((hi[0] - lo[0] + 1) * (hi[1] - lo[1] + 1) * (hi[2] - lo[2] + 1) >
+              512)
+            {
+              oversized.push_back(s);
+              continue;
             }
           for (long i = lo[0]; i <= hi[0]; ++i)
             for (long j = lo[1]; j <= hi[1]; ++j)
@@ -366,9 +425,11 @@ namespace shatter
                               (table - 1);
         const unsigned int body = state.nodes.body[i];
         unsigned int       last = numbers::invalid_unsigned_int;
-        for (unsigned int q = bucket[h]; q < bucket[h + 1]; ++q)
+        const unsigned int n_bucket = bucket[h + 1] - bucket[h];
+        for (unsigned int q = 0; q < n_bucket + oversized.size(); ++q)
           {
-            const unsigned int s = entries[q].second;
+            const unsigned int s = q < n_bucket ? entries[bucket[h] + q].second :
+                                                  oversized[q - n_bucket];
             if (s == last)
               continue;
             last = s;
@@ -588,13 +649,17 @@ namespace shatter
                   double       d[3];
                   for (unsigned int c = 0; c < 3; ++c)
                     d[c] = xi[c] - pl.point[c];
-                  const double g  = dot(d, n);
+                  double       g  = dot(d, n);
                   // Stiffness bound of the pairs that can touch in the
                   // next step.
                   if (g < reach)
                     r.omega2 = std::max(r.omega2, k_plane / mass[i]);
                   double *     ft = &friction_plane[3 * (np * i + p)];
+                  double &     g0 = offset_plane[np * i + p];
                   on_plane[np * k + p] = 0;
+                  const double gp = g;
+                  g = penetration_with_offset(
+                    gp, g0, last_plane[np * i + p], dot(vi, n), dt);
                   if (g >= 0)
                     {
                       ft[0] = ft[1] = ft[2] = 0;
@@ -695,6 +760,24 @@ namespace shatter
                         }
                     }
                   double *ft = &friction_mesh[3 * i];
+                  if (best[k] >= 0)
+                    {
+                      double vr0[3];
+                      const Segment &s = segments[best[k]];
+                      for (unsigned int c = 0; c < 3; ++c)
+                        vr0[c] = vi[c] - best_l[0] * v[3 * s.nodes[0] + c] -
+                                 best_l[1] * v[3 * s.nodes[1] + c] -
+                                 best_l[2] * v[3 * s.nodes[2] + c];
+                      best_g = penetration_with_offset(best_g,
+                                                       offset_mesh[i],
+                                                       last_mesh[i],
+                                                       dot(vr0, best_n),
+                                                       dt);
+                      if (!(best_g < 0))
+                        best[k] = -1;
+                    }
+                  else
+                    offset_mesh[i] = last_mesh[i] = 0;
                   if (best[k] < 0)
                     {
                       ft[0] = ft[1] = ft[2] = 0;

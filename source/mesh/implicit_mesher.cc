@@ -45,6 +45,7 @@ namespace shatter
           if (data->size_field == nullptr)
             return scale * data->element_size;
           const double h =
+            data->size_scale *
             data->size_field->value(Point<3>(p.x(), p.y(), p.z()));
           // A non-positive size would make CGAL refine forever.
           return scale * std::max(h, 1e-3 * data->element_size);
@@ -78,12 +79,15 @@ namespace shatter
         data.optimise ?
           CGAL::make_mesh_3<C3t3>(domain,
                                   criteria,
+                                  CGAL::parameters::odt(
+                                    CGAL::parameters::time_limit = 30,
+                                    CGAL::parameters::max_iteration_number = 20),
                                   CGAL::parameters::perturb(
                                     CGAL::parameters::time_limit  = 30,
-                                    CGAL::parameters::sliver_bound = 10),
+                                    CGAL::parameters::sliver_bound = 15),
                                   CGAL::parameters::exude(
                                     CGAL::parameters::time_limit  = 30,
-                                    CGAL::parameters::sliver_bound = 10)) :
+                                    CGAL::parameters::sliver_bound = 15)) :
           CGAL::make_mesh_3<C3t3>(domain,
                                   criteria,
                                   CGAL::parameters::no_perturb(),

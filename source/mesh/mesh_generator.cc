@@ -7,6 +7,9 @@
 #include <shatter/base/exceptions.h>
 #include <shatter/mesh/implicit_mesher.h>
 #include <shatter/mesh/mesh_generator.h>
+#include <shatter/mesh/revolution.h>
+
+#include <memory>
 
 #include <cmath>
 #include <set>
@@ -32,7 +35,10 @@ namespace shatter
         "of the box between the corners (a closed thin-walled shell). "
         "gmsh: tetrahedra read from 'File name' (gmsh "
         "2.2 format). implicit: the region where 'Function expression' is "
-        "negative, meshed by CGAL. Required, no default.");
+        "negative, meshed by CGAL. revolution: a thin-walled solid of "
+        "revolution about z (vase, bowl, bottle), the points within half of "
+        "'Wall thickness' of the 'Profile' curve, meshed by CGAL. Required, "
+        "no default.");
       prm.declare_entry("Element size",
                         "0.001",
                         Patterns::Double(0),
@@ -81,7 +87,16 @@ namespace shatter
       prm.declare_entry("Wall thickness",
                         "0",
                         Patterns::Double(0),
-                        "hollow box: thickness of the walls [m].");
+                        "hollow box and revolution: thickness of the walls "
+                        "[m].");
+      prm.declare_entry("Profile",
+                        "",
+                        Patterns::Anything(),
+                        "revolution: points \"r,z; r,z; ...\" [m] of the "
+                        "wall's mid-surface in the meridian plane (r >= 0, "
+                        "the distance from the z axis), joined by a "
+                        "Catmull-Rom spline; the wall's ends are rounded. "
+                        "Start at r = 0 for a closed bottom.");
       prm.declare_entry("Size function",
                         "",
                         Patterns::Anything(),
@@ -113,7 +128,7 @@ namespace shatter
       prm.enter_subsection("Mesh");
       const std::string mpath = path + "/Mesh";
       shape = Parameters::get_required_selection(
-        prm, input, mpath, "Shape", "box|plate|hollow box|cylinder|sphere|gmsh|implicit");
+        prm, input, mpath, "Shape", "box|plate|hollow box|cylinder|sphere|gmsh|implicit|revolution");
       element_size = prm.get_double("Element size");
       lower_corner = Parameters::parse_point(prm.get("Lower corner"),
                                              mpath + "/Lower corner");
@@ -132,6 +147,36 @@ namespace shatter
       expression      = prm.get("Function expression");
       constants       = prm.get("Function constants");
       wall_thickness  = prm.get_double("Wall thickness");
+      profile.clear();
+      for (const auto &pt : Utilities::split_string_list(prm.get("Profile"), ';'))
+        {
+          const auto rz = Utilities::split_string_list(pt, ',');
+          double     r = 0, z = 0;
+          bool       ok = rz.size() == 2;
+          try
+            {
+              if (ok)
+                {
+                  r = Utilities::string_to_double(rz[0]);
+                  z = Utilities::string_to_double(rz[1]);
+                }
+            }
+          catch (...)
+            {
+              ok = false;
+            }
+          if (!ok || r < 0)
+            {
+              prm.leave_subsection();
+              Parameters::throw_entry_error(
+                input,
+                mpath,
+                "Profile",
+                "expected points \"r,z; r,z; ...\" with r >= 0 [m], got '" +
+                  pt + "'");
+            }
+          profile.push_back({{r, z}});
+        }
       size_function   = prm.get("Size function");
       optimise        = prm.get_bool("Optimise");
       interior_point  = Parameters::parse_point(prm.get("Interior point"),
@@ -188,6 +233,21 @@ namespace shatter
                                           "cannot open mesh file '" +
                                             file_name + "'");
         }
+      if (shape == "revolution")
+        {
+          if (profile.size() < 2)
+            Parameters::throw_entry_error(input,
+                                          mpath,
+                                          "Profile",
+                                          "a revolution needs at least two "
+                                          "profile points");
+          if (!(wall_thickness > 0))
+            Parameters::throw_entry_error(input,
+                                          mpath,
+                                          "Wall thickness",
+                                          "must be positive for Shape = "
+                                          "revolution [m]");
+        }
       if (shape == "implicit" && expression.empty())
         Parameters::throw_entry_error(input,
                                       mpath,
@@ -234,7 +294,7 @@ namespace shatter
                 const std::string &   where)
     {
       tria.clear();
-      const double h = p.element_size;
+      const double h = p.element_size * p.size_factor;
       try
         {
           if (p.shape == "box" || p.shape == "plate")
@@ -243,7 +303,9 @@ namespace shatter
               const Tensor<1, 3>        size = p.upper_corner - p.lower_corner;
               for (unsigned int d = 0; d < 3; ++d)
                 n[d] = p.subdivisions.size() == 3 ?
-                         p.subdivisions[d] :
+                         std::max(1u,
+                                  static_cast<unsigned int>(std::lround(
+                                    p.subdivisions[d] / p.size_factor))) :
                          cells_along(size[d], h);
               if (p.shape == "plate")
                 {
@@ -350,9 +412,8 @@ namespace shatter
               if (p.scale != 1.0)
                 GridTools::scale(p.scale, tria);
             }
-          else if (p.shape == "implicit")
+          else if (p.shape == "implicit" || p.shape == "revolution")
             {
-              FunctionParser<3>             f(1);
               std::map<std::string, double> constants;
               for (const auto &c : Utilities::split_string_list(p.constants, ','))
                 {
@@ -362,11 +423,27 @@ namespace shatter
                                                "\"name=value\", got '" + c + "'"));
                   constants[kv[0]] = Utilities::string_to_double(kv[1]);
                 }
-              f.initialize("x,y,z", p.expression, constants);
+              std::unique_ptr<Function<3>> f;
+              Point<3>                     interior = p.interior_point;
+              double                       radius   = p.bounding_radius;
+              if (p.shape == "implicit")
+                {
+                  auto parser = std::make_unique<FunctionParser<3>>(1);
+                  parser->initialize("x,y,z", p.expression, constants);
+                  f = std::move(parser);
+                }
+              else
+                {
+                  auto shell =
+                    std::make_unique<RevolutionShell>(p.profile, p.wall_thickness);
+                  interior = shell->interior_point();
+                  radius   = shell->bounding_radius();
+                  f        = std::move(shell);
+                }
               // CGAL needs f < 0 at the interior point and the body inside
               // the ball; a violated assumption makes it crash, so check
               // both (the sphere at 4000 points, Fibonacci spiral).
-              AssertThrow(f.value(p.interior_point) < 0,
+              AssertThrow(f->value(interior) < 0,
                           ExcInput(where + ": 'Function expression' is not "
                                            "negative at 'Interior point'"));
               const unsigned int n_samples = 4000;
@@ -376,13 +453,13 @@ namespace shatter
                   const double rho = std::sqrt(1 - z * z);
                   const double phi = k * M_PI * (3 - std::sqrt(5.));
                   const Point<3> q =
-                    p.interior_point +
-                    p.bounding_radius *
+                    interior +
+                    radius *
                       Tensor<1, 3>({rho * std::cos(phi), rho * std::sin(phi), z});
-                  AssertThrow(f.value(q) > 0,
+                  AssertThrow(f->value(q) > 0,
                               ExcInput(where + ": the body is not inside the "
                                                "ball of 'Bounding radius' " +
-                                       Utilities::to_string(p.bounding_radius) +
+                                       Utilities::to_string(radius) +
                                        " m around 'Interior point' (the "
                                        "expression is not positive at " +
                                        Utilities::to_string(q[0]) + ", " +
@@ -394,19 +471,16 @@ namespace shatter
                 {
                   size = std::make_unique<FunctionParser<3>>(1);
                   size->initialize("x,y,z", p.size_function, constants);
-                  AssertThrow(size->value(p.interior_point) > 0,
+                  AssertThrow(size->value(interior) > 0,
                               ExcInput(where + ": 'Size function' is not "
                                                "positive at 'Interior point'"));
                 }
               ImplicitMeshData data;
               data.element_size = h;
               data.size_field   = size.get();
+              data.size_scale   = p.size_factor;
               data.optimise     = p.optimise;
-              mesh_implicit_function(f,
-                                     p.interior_point,
-                                     p.bounding_radius,
-                                     data,
-                                     tria);
+              mesh_implicit_function(*f, interior, radius, data, tria);
             }
           else
             throw ExcInput(where + ": unknown mesh shape '" + p.shape + "'");

@@ -115,6 +115,8 @@ namespace shatter
       {
         double potential = 0, created = 0, omega2 = 0, neighbours = 0, speed = 0;
         double dissipation = 0;
+        /** max over the listed pairs of (normal relative speed / sigma)^2. */
+        double closing2 = 0;
         void
         merge(const Partial &o)
         {
@@ -124,6 +126,7 @@ namespace shatter
           neighbours += o.neighbours;
           speed = std::max(speed, o.speed);
           dissipation += o.dissipation;
+          closing2 = std::max(closing2, o.closing2);
         }
       };
     } // namespace
@@ -184,6 +187,25 @@ namespace shatter
           const double V = nodes.mass[i] / node_density[i];
           volume.push_back(V);
           radius.push_back(std::cbrt(3 * V / (4 * M_PI)));
+          // Interaction radius: no pair of neighbours starts inside the
+          // cutoff, so a new particle stores no potential energy (mesh
+          // nodes are closer than two radii, by up to 10x on graded or
+          // sliver-cleaned meshes; overlapping soft spheres would explode).
+          double d2_min = std::numeric_limits<double>::max();
+          for (unsigned int s = b; s < e; ++s)
+            for (const unsigned int j : el.nodes[nodes.slots[s] / 4])
+              if (j != i)
+                {
+                  double d2 = 0;
+                  for (unsigned int d = 0; d < 3; ++d)
+                    {
+                      const double dx = nodes.x[3 * i + d] - nodes.x[3 * j + d];
+                      d2 += dx * dx;
+                    }
+                  d2_min = std::min(d2_min, d2);
+                }
+          reach.push_back(
+            std::min(radius.back(), std::sqrt(d2_min) / params.cutoff_ratio));
           pressure.push_back(p / w);
           damage.push_back(phi / w);
           bulk.push_back(node_bulk[i]);
@@ -195,9 +217,9 @@ namespace shatter
         {
           build_needed = true;
           double d = 0;
-          for (const auto r : radius)
+          for (const auto r : reach)
             d += 2 * r;
-          skin_length = params.skin * d / radius.size();
+          skin_length = params.skin * d / reach.size();
         }
       return n_new;
     }
@@ -210,7 +232,7 @@ namespace shatter
       const unsigned int n = node.size();
       x_build            = xp;
       double r_max       = 0;
-      for (const auto r : radius)
+      for (const auto r : reach)
         r_max = std::max(r_max, r);
       const double cell = params.cutoff_ratio * r_max + skin_length;
       const double inv  = 1 / cell;
@@ -288,7 +310,7 @@ namespace shatter
                         d2 += d * d;
                       }
                     const double rl =
-                      params.cutoff_ratio * 0.5 * (radius[k] + radius[j]) + skin_length;
+                      params.cutoff_ratio * 0.5 * (reach[k] + reach[j]) + skin_length;
                     if (d2 < rl * rl)
                       emit(j);
                   }
@@ -317,6 +339,64 @@ namespace shatter
             }
         },
         512);
+
+      // The length of each pair: the mean interaction radius, or the
+      // pair's own (smaller) length when it was born overlapping.
+      list_sigma.resize(list.size());
+      auto pair_key = [](const unsigned int a, const unsigned int b) {
+        return (std::uint64_t(std::min(a, b)) << 32) | std::max(a, b);
+      };
+      auto distance = [&](const unsigned int k, const unsigned int j) {
+        double d2 = 0;
+        for (unsigned int e = 0; e < 3; ++e)
+          {
+            const double d = xp[3 * k + e] - xp[3 * j + e];
+            d2 += d * d;
+          }
+        return std::sqrt(d2);
+      };
+      for (unsigned int k = 0; k < n; ++k)
+        for (unsigned int q = list_offset[k]; q < list_offset[k + 1]; ++q)
+          {
+            const unsigned int j = list[q];
+            list_sigma[q]        = 0.5 * (reach[k] + reach[j]);
+            if (!pair_sigma.empty())
+              {
+                const auto it = pair_sigma.find(pair_key(k, j));
+                if (it != pair_sigma.end())
+                  list_sigma[q] = it->second;
+              }
+          }
+      // A particle born within the cutoff of another (a node that sat on a
+      // fragment's surface next to a particle, two sides of a closed
+      // crack): the pair starts at its cutoff, so the birth stores no
+      // energy (theory section 9).  Both entries of the pair change.
+      const double rc = params.cutoff_ratio;
+      for (unsigned int k = 0; k < n; ++k)
+        if (fresh[k])
+          for (unsigned int q = list_offset[k]; q < list_offset[k + 1]; ++q)
+            {
+              const unsigned int j = list[q];
+              const double       d = distance(k, j);
+              if (d >= rc * list_sigma[q])
+                continue;
+              const double sigma = d / rc;
+              pair_sigma[pair_key(k, j)] = sigma;
+              list_sigma[q]              = sigma;
+              for (unsigned int w = list_offset[j]; w < list_offset[j + 1]; ++w)
+                if (list[w] == k)
+                  list_sigma[w] = sigma;
+            }
+      // Forget the pairs that have separated beyond their normal cutoff
+      // (neither potential acts there, so nothing jumps).
+      for (auto it = pair_sigma.begin(); it != pair_sigma.end();)
+        {
+          const unsigned int k = it->first >> 32, j = it->first & 0xffffffffu;
+          if (distance(k, j) > rc * 0.5 * (reach[k] + reach[j]))
+            it = pair_sigma.erase(it);
+          else
+            ++it;
+        }
     }
 
     ParticleResult
@@ -331,30 +411,13 @@ namespace shatter
       damping_force.resize(3 * n, 0.);
       double max_move2 = 0;
       vp.resize(3 * n);
-      // Gathered positions and velocities (locality in the pair loop), and
-      // the mean velocity: the relative speed of two particles is at most
-      // twice the largest deviation from it.
-      double v_mean[3] = {0, 0, 0}, m_sum = 0;
+      // Gathered positions and velocities (locality in the pair loop).
       for (unsigned int k = 0; k < n; ++k)
-        {
-          for (unsigned int d = 0; d < 3; ++d)
-            {
-              xp[3 * k + d] = nodes.x[3 * node[k] + d];
-              vp[3 * k + d] = nodes.v[3 * node[k] + d];
-              v_mean[d] += mass[k] * vp[3 * k + d];
-            }
-          m_sum += mass[k];
-        }
-      double dev2 = 0;
-      for (unsigned int d = 0; d < 3; ++d)
-        v_mean[d] /= m_sum;
-      for (unsigned int k = 0; k < n; ++k)
-        {
-          double w2 = 0;
-          for (unsigned int d = 0; d < 3; ++d)
-            w2 += (vp[3 * k + d] - v_mean[d]) * (vp[3 * k + d] - v_mean[d]);
-          dev2 = std::max(dev2, w2);
-        }
+        for (unsigned int d = 0; d < 3; ++d)
+          {
+            xp[3 * k + d] = nodes.x[3 * node[k] + d];
+            vp[3 * k + d] = nodes.v[3 * node[k] + d];
+          }
       if (!build_needed && x_build.size() == xp.size())
         for (unsigned int k = 0; k < n; ++k)
           {
@@ -369,9 +432,6 @@ namespace shatter
       if (build_needed || 4 * max_move2 > skin_length * skin_length)
         build_lists();
 
-      double r_min = std::numeric_limits<double>::max();
-      for (const auto r : radius)
-        r_min = std::min(r_min, r);
       bool any_pressure = false;
       if (params.pressure_potential)
         for (const auto p : pressure)
@@ -400,9 +460,22 @@ namespace shatter
                                              xk[1] - xp[3 * j + 1],
                                              xk[2] - xp[3 * j + 2]};
                   const double       r2    = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-                  // The paper's r_i, symmetric: the mean radius.
-                  const double       sigma = 0.5 * (radius[k] + radius[j]);
+                  // The paper's r_i, symmetric: the pair's length.
+                  const double       sigma = list_sigma[q];
                   const double       rcut  = rc * sigma;
+                  {
+                    // Normal relative speed of the pair (every pair of the lists
+                    // can reach its cutoff before the next build).
+                    const double *vj = &vp[3 * j];
+                    const double  dv = (vk[0] - vj[0]) * d[0] +
+                                      (vk[1] - vj[1]) * d[1] +
+                                      (vk[2] - vj[2]) * d[2];
+                    // Approaching and separating alike: a step that
+                    // follows the pair symmetrically keeps leapfrog
+                    // time-reversible through the collision.
+                    r.closing2 =
+                      std::max(r.closing2, dv * dv / (r2 * sigma * sigma));
+                  }
                   if (r2 >= rcut * rcut)
                     continue;
                   r.neighbours += 1;
@@ -426,9 +499,9 @@ namespace shatter
                   if (any_pressure)
                     {
                       const double c = 0.5 * (std::max(pressure[k], 0.) *
-                                                radius[k] * volume[j] +
+                                                reach[k] * volume[j] +
                                               std::max(pressure[j], 0.) *
-                                                radius[j] * volume[k]);
+                                                reach[j] * volume[k]);
                       if (c > 0)
                         {
                           Fm += c * (1 / r2 - 1 / (rcut * rcut));
@@ -482,9 +555,10 @@ namespace shatter
       // The speed bound decays slowly (1 % per step): during a collision
       // the speeds drop and come back, and a step that follows them would
       // change abruptly, which costs leapfrog its time reversibility.
-      speed_memory = std::max(2 * std::sqrt(dev2), 0.99 * speed_memory);
-      if (speed_memory > 0)
-        result.dt_motion = 0.05 * r_min / speed_memory;
+      // No listed pair moves by more than 1/20 of its length sigma_ij per
+      // step along its line.
+      if (sum.closing2 > 0)
+        result.dt_motion = 0.05 / std::sqrt(sum.closing2);
       return result;
     }
   } // namespace Particles

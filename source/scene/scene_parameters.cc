@@ -287,6 +287,21 @@ namespace shatter
                         "0, 0, 0",
                         Parameters::vector_pattern(),
                         "Gravitational acceleration [m/s^2], e.g. 0, 0, -9.81.");
+      prm.declare_entry("Resolutions",
+                        "",
+                        Patterns::Map(Patterns::Anything(),
+                                      Patterns::Double(0)),
+                        "Named mesh resolutions of the scene, \"name: "
+                        "factor, ...\" (e.g. \"preview: 2, paper: 1\"): the "
+                        "factor multiplies every body's 'Element size' and "
+                        "'Size function' (and divides box 'Subdivisions') "
+                        "[-]. Empty: none.");
+      prm.declare_entry("Resolution",
+                        "",
+                        Patterns::Anything(),
+                        "Which of 'Resolutions' this run uses (e.g. --set "
+                        "Scene/Resolution=paper). Empty: the first one, or "
+                        "factor 1 when there are none.");
       prm.leave_subsection();
       for (const auto &b : names.bodies)
         {
@@ -348,6 +363,42 @@ namespace shatter
 
       prm.enter_subsection("Scene");
       gravity = vec(prm.get("Gravity"), "Scene/Gravity");
+      resolution        = prm.get("Resolution");
+      resolution_factor = 1;
+      {
+        std::vector<std::pair<std::string, double>> levels;
+        for (const auto &item : Utilities::split_string_list(
+               prm.get("Resolutions"), ','))
+          {
+            const auto kv = Utilities::split_string_list(item, ':');
+            levels.emplace_back(kv.at(0), Utilities::string_to_double(kv.at(1)));
+          }
+        if (!levels.empty() || !resolution.empty())
+          {
+            if (resolution.empty())
+              resolution = levels.front().first;
+            auto it = std::find_if(levels.begin(),
+                                   levels.end(),
+                                   [&](const auto &l) {
+                                     return l.first == resolution;
+                                   });
+            if (it == levels.end())
+              {
+                std::vector<std::string> accepted;
+                for (const auto &l : levels)
+                  accepted.push_back(l.first);
+                Parameters::throw_entry_error(
+                  input,
+                  "Scene",
+                  "Resolution",
+                  "unknown resolution '" + resolution + "'; accepted: " +
+                    (accepted.empty() ? std::string("none (the scene has no "
+                                                    "'Resolutions')") :
+                                        join(accepted)));
+              }
+            resolution_factor = it->second;
+          }
+      }
       prm.leave_subsection();
 
       materials.clear();
@@ -369,6 +420,7 @@ namespace shatter
           BodyParameters bp;
           bp.name = b;
           bp.parse_parameters(prm, input, path);
+          bp.mesh.size_factor = resolution_factor;
           prm.leave_subsection();
           if (std::find(names.materials.begin(),
                         names.materials.end(),

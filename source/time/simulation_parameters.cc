@@ -21,6 +21,15 @@ namespace shatter
                         "0",
                         Patterns::Double(0),
                         "Upper bound on the time step [s]; 0: none.");
+      prm.declare_entry("Mass scaling time step",
+                        "0",
+                        Patterns::Double(0),
+                        "Selective mass scaling (LS-DYNA DT2MS < 0): at the "
+                        "start, the density of every element whose stable "
+                        "step times 'Time step safety factor' is below this "
+                        "[s] is raised until it reaches it (slivers, small "
+                        "elements of a curved rim); the added mass is "
+                        "reported. 0: none.");
       prm.declare_entry("Maximum number of steps",
                         "0",
                         Patterns::Integer(0),
@@ -64,6 +73,7 @@ namespace shatter
                                       "must be > 0 (accepted: 0 < factor <= "
                                       "1; above 1 the run is unstable)");
       maximum_time_step    = prm.get_double("Maximum time step");
+      mass_scaling_time_step = prm.get_double("Mass scaling time step");
       maximum_steps        = prm.get_integer("Maximum number of steps");
       output_directory     = prm.get("Output directory");
       maximum_energy_error = prm.get_double("Maximum energy error");

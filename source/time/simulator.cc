@@ -1,3 +1,4 @@
+#include <sys/resource.h>
 #include <deal.II/base/multithread_info.h>
 #include <deal.II/base/utilities.h>
 
@@ -34,6 +35,16 @@ namespace shatter
           if (line.rfind("VmHWM:", 0) == 0)
             return std::stod(line.substr(6)) / 1024;
         return 0;
+      }
+
+      /** User plus system CPU time of the process so far [s]. */
+      double
+      process_cpu_seconds()
+      {
+        rusage u;
+        getrusage(RUSAGE_SELF, &u);
+        return u.ru_utime.tv_sec + 1e-6 * u.ru_utime.tv_usec +
+               u.ru_stime.tv_sec + 1e-6 * u.ru_stime.tv_usec;
       }
 
       double
@@ -154,15 +165,72 @@ namespace shatter
 
       // First element pass at t = 0 (dt = 0): forces of the initial stress
       // and the first stable time step.
+      const double dt2ms = params.simulation.mass_scaling_time_step;
+      if (dt2ms > 0)
+        state_.elements.rate2.assign(state_.elements.n, 0.);
       const ElementResult r = integrator->element_pass(0);
       check_element_result(r);
       dt_critical = r.dt_min;
       dt_element  = r.dt_element;
+      if (dt2ms > 0)
+        apply_mass_scaling(dt2ms);
       failure_and_particle_pass(0);
       log("stable time step " + fmt(dt_critical) + " s limited by " +
           describe_element(dt_element));
       write_frame();
       next_frame = params.output.frame_interval;
+    }
+
+    void
+    Simulator::apply_mass_scaling(const double target)
+    {
+      // Element e gets the density factor s_e = (target / (f dt_e))^2 >= 1,
+      // f the safety factor, dt_e = 1/sqrt(rate2_e) its stable step: the
+      // step of the scaled element is target / f.  The added mass goes to
+      // its nodes as a quarter each, as the lumped mass.
+      auto &       el = state_.elements;
+      auto &       nodes = state_.nodes;
+      const double f  = params.simulation.time_step_factor;
+      el.inertia_scale.assign(el.n, 1.);
+      double       m0 = 0, added = 0, rate2_max = 0;
+      unsigned int scaled = 0, rate2_element = 0;
+      for (const auto m : nodes.mass)
+        m0 += m;
+      for (unsigned int e = 0; e < el.n; ++e)
+        {
+          if (!el.failed.empty() && el.failed[e])
+            continue;
+          const double s = target * target * el.rate2[e] / (f * f);
+          double       rate2 = el.rate2[e];
+          if (s > 1)
+            {
+              const double rho =
+                params.scene.materials[setup_.bodies[el.body[e]].material]
+                  .density;
+              const double dm = (s - 1) * rho * el.volume0[e];
+              for (const auto n : el.nodes[e])
+                nodes.mass[n] += dm / 4;
+              added += dm;
+              el.inertia_scale[e] = s;
+              rate2 /= s;
+              ++scaled;
+            }
+          if (rate2 > rate2_max)
+            {
+              rate2_max     = rate2;
+              rate2_element = e;
+            }
+        }
+      el.rate2.clear();
+      if (rate2_max > 0)
+        {
+          dt_critical = 1 / std::sqrt(rate2_max);
+          dt_element  = rate2_element;
+        }
+      added_mass_fraction = added / m0;
+      log("active: mass scaling to a step of " + fmt(target) + " s: " +
+          std::to_string(scaled) + " element(s) scaled, added mass " +
+          fmt(100 * added_mass_fraction) + " % of " + fmt(m0) + " kg");
     }
 
     void
@@ -272,6 +340,18 @@ namespace shatter
     {
       const auto & sim    = params.simulation;
       double       dt_new = std::min(sim.time_step_factor * dt_critical, dt_motion);
+      // What limits this step (counted for summary.json).
+      {
+        unsigned int cause = limit_elements;
+        if (dt_motion < sim.time_step_factor * dt_critical)
+          cause = motion_from_particles ? limit_particle_motion :
+                                          limit_contact_motion;
+        else if (dt_critical < 0.999 * dt_critical_elements)
+          cause = stiffness_from_particles ? limit_particle_stiffness :
+                                             limit_contact_stiffness;
+        ++limit_counts[cause];
+        current_limit = cause;
+      }
       // Nothing limits the step (no element, no contact or particle pair
       // within reach): a ballistic flight, resolved in 1000 steps.
       if (!(dt_new < 1e300))
@@ -319,6 +399,7 @@ namespace shatter
         dt_critical = r.dt_min;
         dt_element  = r.dt_element;
       }
+      dt_critical_elements = dt_critical;
       failure_and_particle_pass(dt_new);
     }
 
@@ -326,6 +407,7 @@ namespace shatter
     Simulator::failure_and_particle_pass(const double dt)
     {
       dt_motion = std::numeric_limits<double>::max();
+      stiffness_from_particles = motion_from_particles = false;
       const auto &failed = state_.elements.failed;
       if (!failed.empty())
         {
@@ -357,7 +439,11 @@ namespace shatter
           // The pair stiffness grows steeply (r^-(gamma+2)) while a pair
           // closes within a step: its omega^2 counts four times, as the
           // contact's (the pair alone runs at omega dt <= 1).
+          const double dt_contact = dt_critical;
           dt_critical = 1 / std::sqrt(1 / (dt_critical * dt_critical) + r.omega2);
+          stiffness_from_particles =
+            dt_contact - dt_critical > dt_critical_elements - dt_contact;
+          motion_from_particles = r.dt_motion < dt_motion;
           dt_motion   = std::min(dt_motion, r.dt_motion);
           wall_particles += now() - start;
         }
@@ -433,7 +519,8 @@ namespace shatter
                 const double rate = t / (w - wall_start);
                 std::ostringstream s;
                 s << "step " << n_step << "  t = " << std::setprecision(4) << t
-                  << " s  dt = " << energy_.dt << " s  energy error "
+                  << " s  dt = " << energy_.dt << " s ("
+                  << limit_names[current_limit] << ")  energy error "
                   << std::setprecision(2) << energy_.error() << "  ETA "
                   << std::setprecision(3) << (sim.end_time - t) / rate << " s";
                 log(s.str());
@@ -456,6 +543,20 @@ namespace shatter
           fmt(double(state_.elements.n) * n_step / std::max(wall_loop, 1e-9)) +
           " element-cycles/s, energy error " + fmt(energy_.error(), 3) +
           " (max " + fmt(max_energy_error, 3) + ")");
+      {
+        // The paper's Table 1 line.
+        const unsigned int frames = writer_->n_frames();
+        log("table 1: " + std::to_string(state_.elements.n) + " tets, " +
+            std::to_string(state_.nodes.n) + " nodes, " +
+            std::to_string(particles ? particles->n_particles() : 0) +
+            " particles at the end, " + std::to_string(frames) +
+            " frames, frame interval " +
+            fmt(params.output.frame_interval * 1e6) + " us, " +
+            fmt(process_cpu_seconds() / std::max(frames, 1u), 3) +
+            " CPU s per frame (" +
+            fmt(wall_loop / std::max(frames, 1u), 3) + " wall s per frame, " +
+            std::to_string(MultithreadInfo::n_threads()) + " threads)");
+      }
       write_summary(wall_loop);
       if (options.verbose)
         timer.print_summary();
@@ -503,6 +604,21 @@ namespace shatter
           << ", \"max_mesh_pairs\": " << max_mesh_pairs
           << ", \"energy\": " << contact_energy
           << ", \"friction_dissipation\": " << friction_dissipation << "},\n";
+      {
+        const unsigned int frames = std::max(writer_->n_frames(), 1u);
+        j << "  \"table1\": {\"tets\": " << el.n << ", \"nodes\": " << nodes.n
+          << ", \"particles\": " << (particles ? particles->n_particles() : 0)
+          << ", \"frames\": " << writer_->n_frames()
+          << ", \"frame_interval_us\": " << params.output.frame_interval * 1e6
+          << ", \"cpu_seconds_per_frame\": " << process_cpu_seconds() / frames
+          << ", \"wall_seconds_per_frame\": " << wall_loop / frames
+          << ", \"resolution\": \"" << params.scene.resolution << "\"},\n";
+      }
+      j << "  \"added_mass_fraction\": " << added_mass_fraction << ",\n";
+      j << "  \"steps_limited_by\": {";
+      for (unsigned int c = 0; c < n_limits; ++c)
+        j << (c ? ", " : "") << "\"" << limit_names[c] << "\": " << limit_counts[c];
+      j << "},\n";
       j << "  \"time_step\": {\"min\": " << dt_min_seen
         << ", \"max\": " << dt_max_seen << "},\n";
       j << "  \"mesh\": {\"min_edge\": " << setup_.quality.min_edge

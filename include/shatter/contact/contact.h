@@ -155,6 +155,11 @@ namespace shatter
       std::vector<double> normal;
       /** Per node (and plane): tangential force of the stick predictor. */
       std::vector<double> friction_mesh, friction_plane;
+      /** Per node (and plane): penetration offset of a contact that began
+       *  penetrated (<= 0) [m]. */
+      std::vector<double> offset_mesh, offset_plane;
+      /** Per node (and plane): the penetration g_eff of the last step. */
+      std::vector<double> last_mesh, last_plane;
 
       /** Candidate segments of each slave (CSR over the slaves). */
       std::vector<unsigned int> candidate_offset, candidates;

@@ -23,8 +23,10 @@ namespace shatter
       double element_size = 0;
       /** Optional element size field h(x) [m] (may be null). */
       const Function<3> *size_field = nullptr;
+      /** Factor on the size field (the scene resolution) [-]. */
+      double size_scale = 1;
       /** Facet distance (surface approximation) as a fraction of h [-]. */
-      double facet_distance_ratio = 0.05;
+      double facet_distance_ratio = 0.1;
       /** Perturb and exude slivers after refinement. */
       bool optimise = true;
     };

@@ -13,6 +13,7 @@
 
 #include <shatter/base/parameters.h>
 
+#include <array>
 #include <string>
 
 namespace shatter
@@ -43,7 +44,11 @@ namespace shatter
       std::string size_function;
       /** hollow box: wall thickness [m]. */
       double      wall_thickness = 0;
+      /** revolution: profile points (r, z) of the mid-surface [m]. */
+      std::vector<std::array<double, 2>> profile;
       bool        optimise = true;
+      /** Scene/Resolutions factor on element size and size field [-]. */
+      double      size_factor = 1;
       Point<3>    interior_point;
       double      bounding_radius;
 

@@ -19,6 +19,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <unordered_map>
 #include <vector>
 
 namespace shatter
@@ -60,8 +61,8 @@ namespace shatter
       double created = 0;
       /** Largest omega^2 of a pair [1/s^2]. */
       double omega2 = 0;
-      /** Time step that keeps the relative motion of neighbouring
-       *  particles below 1/20 of the smallest radius per step [s]. */
+      /** Time step in which no pair of the neighbour lists moves by more
+       *  than 1/20 of its length sigma_ij along its line [s]. */
       double dt_motion = std::numeric_limits<double>::max();
     };
 
@@ -103,6 +104,12 @@ namespace shatter
       {
         return radius;
       }
+      /** Interaction radii [m] (the potentials' length). */
+      const std::vector<double> &
+      interaction_radii() const
+      {
+        return reach;
+      }
       const std::vector<double> &
       pressures() const
       {
@@ -143,6 +150,12 @@ namespace shatter
       /** Per particle (structure of arrays). */
       std::vector<unsigned int> node;
       std::vector<double>       radius, volume, pressure, damage, bulk, mass;
+      /**
+       * Interaction radius r~_k = min(r_k, d_k / cutoff ratio), d_k the
+       * distance to the nearest node of its elements at its creation: the
+       * length of both potentials (doc/theory.md, section 9).
+       */
+      std::vector<double> reach;
       /** Created in the last update (for the creation energy). */
       std::vector<std::uint8_t> fresh;
 
@@ -152,12 +165,15 @@ namespace shatter
       std::vector<double> damping_force;
       /** Verlet lists (CSR, full: each pair in both lists). */
       std::vector<unsigned int> list_offset, list;
+      /** Per list entry: the pair's length sigma_ij [m]. */
+      std::vector<double> list_sigma;
+      /** Pairs born within their cutoff: their own length d_0 / r_c [m]. */
+      std::unordered_map<std::uint64_t, double> pair_sigma;
       bool                      build_needed = true;
       double                    skin_length  = 0;
       unsigned int              builds       = 0;
       double                    neighbours_in_cutoff = 0;
       /** Slowly decaying bound of the relative particle speed [m/s]. */
-      double                    speed_memory = 0;
     };
   } // namespace Particles
 } // namespace shatter

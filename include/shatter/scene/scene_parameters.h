@@ -117,6 +117,10 @@ namespace shatter
       std::vector<Material::MaterialParameters> materials;
       std::vector<BoundaryConditionParameters> boundary_conditions;
       std::vector<Contact::RigidPlaneParameters> rigid_planes;
+      /** Scene/Resolution (empty when the scene names none). */
+      std::string resolution;
+      /** Factor of the chosen resolution on every body's element size. */
+      double resolution_factor = 1;
 
       /** Declare 'Material NAME/Library' of every material. */
       static void

@@ -62,6 +62,12 @@ namespace shatter
       unsigned int n = 0;
       /** The four node indices. */
       std::vector<std::array<unsigned int, 4>> nodes;
+      /** Selective mass scaling: factor on the element's density in the
+       *  lumped mass and the stable step (empty: none). */
+      std::vector<double> inertia_scale;
+      /** When not empty, the element pass writes each element's
+       *  (omega/2)^2 bound here [1/s^2] (mass scaling at the start). */
+      std::vector<double> rate2;
       /** Reference shape gradients dN_a/dX, 12 per element [1/m]. */
       std::vector<double> grad0;
       /** Reference volume V_0 [m^3]. */

@@ -400,9 +400,14 @@ namespace shatter
                       fa[i] += f[a][i][l];
                   }
                 const double gmax  = m[l] + std::sqrt((2.0 / 3) * dev2[l]);
-                const double rate2 = mod[l].rate_factor *
-                                     (mod[l].lambda * tr[l] + mod[l].two_mu * gmax) /
-                                     (six_V[l] * six_V[l]);
+                double rate2 = mod[l].rate_factor *
+                               (mod[l].lambda * tr[l] + mod[l].two_mu * gmax) /
+                               (six_V[l] * six_V[l]);
+                // Selective mass scaling: the element's inertia is scaled.
+                if (!elements.inertia_scale.empty())
+                  rate2 /= elements.inertia_scale[e0 + l];
+                if (!elements.rate2.empty())
+                  elements.rate2[e0 + l] = rate2;
                 if (rate2 > rate2_max)
                   {
                     rate2_max     = rate2;

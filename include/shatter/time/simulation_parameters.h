@@ -21,6 +21,8 @@ namespace shatter
       double time_step_factor;
       /** Upper bound on the time step [s]; 0: none. */
       double maximum_time_step;
+      /** Selective mass scaling target step [s]; 0: none. */
+      double mass_scaling_time_step = 0;
       /** Stop after this many steps; 0: no limit. */
       unsigned int maximum_steps;
       /** Output directory, relative to the working directory. */

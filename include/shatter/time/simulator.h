@@ -19,6 +19,9 @@
 #include <shatter/time/energy.h>
 #include <shatter/time/integrator.h>
 
+#include <array>
+#include <cstdint>
+#include <limits>
 #include <memory>
 #include <ostream>
 #include <string>
@@ -100,6 +103,32 @@ namespace shatter
     private:
       void
       log(const std::string &line);
+      /** Selective mass scaling at the start (Simulation/Mass scaling). */
+      void
+      apply_mass_scaling(const double target);
+      /** What limits the time step: causes, names, steps per cause. */
+      enum : unsigned int
+      {
+        limit_elements,
+        limit_contact_stiffness,
+        limit_particle_stiffness,
+        limit_contact_motion,
+        limit_particle_motion,
+        n_limits
+      };
+      static constexpr const char *limit_names[n_limits] = {
+        "elements",
+        "contact_stiffness",
+        "particle_stiffness",
+        "contact_motion",
+        "particle_motion"};
+      std::array<std::uint64_t, n_limits> limit_counts{};
+      unsigned int                        current_limit = limit_elements;
+      double dt_critical_elements = std::numeric_limits<double>::max();
+      bool   stiffness_from_particles = false, motion_from_particles = false;
+      /** Added mass of the mass scaling over the initial mass [-]. */
+      double added_mass_fraction = 0;
+
       void
       check_element_result(const ElementResult &r);
       void
@@ -178,6 +207,12 @@ namespace shatter
       contact_solver() const
       {
         return contact.get();
+      }
+      /** Largest |relative energy error| seen so far [-]. */
+      double
+      max_relative_energy_error() const
+      {
+        return max_energy_error;
       }
       /** Fragment statistics at the last frame. */
       const Particles::FragmentStatistics &

@@ -1,0 +1,102 @@
+// A tiny porcelain vase (a few hundred tetrahedra, Shape = revolution)
+// dropped at 25 m/s onto a rigid ground: the whole chain of the method --
+// brittle failure, erosion, nodes turned into particles, eroding contact,
+// fragments.  Asserted against conservation laws: the fragments' masses add
+// up to the initial mass to 1e-12, the mass itself is unchanged to 1e-12,
+// the energy balance closes within 2 %, and the drop produces particles and
+// more than one fragment (a 25 m/s impact puts about rho c v = 340 MPa into
+// a material with a 40 MPa strength).
+
+#include <shatter/time/simulator.h>
+
+#include "../tests.h"
+
+using namespace shatter;
+using namespace shatter_tests;
+
+int
+main()
+{
+  initlog();
+  const std::string prm = R"(
+subsection Simulation
+  set End time = 1.5e-3
+  set Output directory = out
+  set Mass scaling time step = 3e-7
+end
+subsection Output
+  set Write frames = false
+  set Frame interval = 5e-4
+end
+subsection Scene
+  set Bodies = vase
+  set Materials = porcelain
+  set Rigid planes = ground
+  set Gravity = 0, 0, -9.81
+end
+subsection Material porcelain
+  set Model = hypoelastic
+  set Density = 2400
+  set Young's modulus = 70e9
+  set Poisson's ratio = 0.17
+  set Damage = brittle
+  set Artificial viscosity = true
+  subsection Brittle
+    set Tensile strength = 40e6
+    set Spall pressure = 40e6
+    set Weibull modulus = 10
+    set Seed = 1
+  end
+end
+subsection Body vase
+  set Material = porcelain
+  set Rotation axis = 1, 0, 0
+  set Rotation angle = 8
+  set Translation = 0, 0, 0.004
+  set Initial velocity = 0, 0, -25
+  subsection Mesh
+    set Shape = revolution
+    set Profile = 0,0.003; 0.014,0.003; 0.02,0.008; 0.026,0.025; 0.02,0.045; 0.016,0.06
+    set Wall thickness = 0.006
+    set Element size = 0.008
+  end
+end
+subsection Rigid plane ground
+  set Normal = 0, 0, 1
+  set Friction coefficient = 0.3
+end
+subsection Contact
+  set Mesh contact = true
+  set Penalty stiffness = soft
+  set Penalty scale = 0.1
+end
+)";
+  const AllParameters params = parameters(prm);
+  Time::Simulator     sim(params, quiet_run());
+  sim.setup();
+  const auto &nodes = sim.state().nodes;
+  double      m0    = 0;
+  for (unsigned int i = 0; i < nodes.n; ++i)
+    m0 += nodes.mass[i];
+  const unsigned int n_cells = sim.state().elements.n;
+  deallog << "a few hundred tetrahedra: " << (n_cells >= 100 && n_cells <= 1500 ? "yes" : "NO")
+          << std::endl;
+  AssertThrow(n_cells >= 100 && n_cells <= 1500,
+              ExcMessage("the tiny vase has " + std::to_string(n_cells) + " cells"));
+  sim.run(); // writes the last frame: the fragments at the end
+  const double max_error = sim.max_relative_energy_error();
+  const auto & f         = sim.fragment_statistics();
+  double      m = 0;
+  for (unsigned int i = 0; i < nodes.n; ++i)
+    m += nodes.mass[i];
+  deallog << "particles were created: " << (f.n_particles > 0 ? "yes" : "NO") << std::endl;
+  AssertThrow(f.n_particles > 0, ExcMessage("no particle"));
+  deallog << "more than one fragment: " << (f.n_fragments > 1 ? "yes" : "NO") << std::endl;
+  AssertThrow(f.n_fragments > 1, ExcMessage("one fragment"));
+  check_below("|fragment masses - initial mass| / initial mass",
+              std::abs(f.total_mass - m0) / m0,
+              1e-12);
+  check_below("|final mass - initial mass| / initial mass", std::abs(m - m0) / m0, 1e-12);
+  check_below("max |energy error|", max_error, 0.02);
+  deallog << "OK" << std::endl;
+}
