@@ -223,6 +223,20 @@ namespace shatter
         return !have_failed || el.failed[e] == 0;
       };
 
+      // What the last search found, for an incremental update below.
+      const bool incremental = params.mesh_contact && !search_needed &&
+                               !segments.empty() && !candidates.empty();
+      std::vector<unsigned int> old_keys, old_slaves, old_offset, old_candidates;
+      if (incremental)
+        {
+          old_keys.reserve(segments.size());
+          for (const auto &sg : segments)
+            old_keys.push_back(4 * sg.element + sg.face);
+          old_slaves.swap(slaves);
+          old_offset.swap(candidate_offset);
+          old_candidates.swap(candidates);
+        }
+
       segments.clear();
       std::vector<double>       area(nodes.n, 0);
       std::vector<unsigned int> n_active(nodes.n, 0);
@@ -253,6 +267,7 @@ namespace shatter
               const double A = 0.5 * std::sqrt(dot(nrm, nrm));
               const double V = el.volume0[e];
               s.element      = e;
+              s.face         = f;
               s.body         = el.body[e];
               s.height       = 3 * V / A;
               s.stiffness =
@@ -320,6 +335,177 @@ namespace shatter
         segments.empty() ? h_min : edges / (3. * segments.size());
       skin_length   = params.skin * mean_edge;
       search_needed = true;
+      if (incremental)
+        update_candidates(state, old_keys, old_slaves, old_offset, old_candidates);
+    }
+
+    bool
+    ContactSolver::is_candidate(const State::State &state,
+                                const unsigned int  k,
+                                const unsigned int  s) const
+    {
+      const double * x   = state.nodes.x.data();
+      const unsigned int i = slaves[k];
+      const double * xi  = x + 3 * i;
+      const Segment &seg = segments[s];
+      const double   m   = 0.6 * seg.height + skin_length;
+      for (unsigned int d = 0; d < 3; ++d)
+        {
+          const double a = x[3 * seg.nodes[0] + d], b = x[3 * seg.nodes[1] + d],
+                       c = x[3 * seg.nodes[2] + d];
+          if (xi[d] < std::min({a, b, c}) - m || xi[d] > std::max({a, b, c}) + m)
+            return false;
+        }
+      if (!params.self_contact && seg.body == state.nodes.body[i])
+        return false;
+      const auto &en = state.elements.nodes[seg.element];
+      if (en[0] == i || en[1] == i || en[2] == i || en[3] == i)
+        return false;
+      const double *gs = &segment_geometry[4 * s];
+      const double *ni = &normal[3 * i];
+      if (dot(ni, gs) > 0.5)
+        return false;
+      double ap[3];
+      sub(xi, x + 3 * seg.nodes[0], ap);
+      const double g = dot(ap, gs);
+      return !(g > skin_length || g < -(0.6 * seg.height + skin_length));
+    }
+
+    void
+    ContactSolver::update_candidates(const State::State &             state,
+                                     const std::vector<unsigned int> &old_keys,
+                                     const std::vector<unsigned int> &old_slaves,
+                                     const std::vector<unsigned int> &old_offset,
+                                     const std::vector<unsigned int> &old_candidates)
+    {
+      // Erosion changed a few segments: keep the last search's candidates
+      // of the segments that remain, and test only the new segments
+      // against every slave and the new slaves against every segment --
+      // unless that is more work than a full search.
+      const auto &       el   = state.elements;
+      const unsigned int nseg = segments.size(), ns = slaves.size();
+      face_segment.resize(4 * el.n, -1);
+      for (unsigned int q = 0; q < nseg; ++q)
+        face_segment[4 * segments[q].element + segments[q].face] = q;
+      std::vector<std::uint8_t> is_old(nseg, 0);
+      std::vector<int>          old_to_new(old_keys.size(), -1);
+      for (unsigned int c = 0; c < old_keys.size(); ++c)
+        if ((old_to_new[c] = face_segment[old_keys[c]]) >= 0)
+          is_old[old_to_new[c]] = 1;
+      std::vector<unsigned int> new_segments, new_slaves;
+      for (unsigned int q = 0; q < nseg; ++q)
+        if (!is_old[q])
+          new_segments.push_back(q);
+      std::vector<int> old_slave_of(state.nodes.n, -1);
+      for (unsigned int k = 0; k < old_slaves.size(); ++k)
+        old_slave_of[old_slaves[k]] = k;
+      for (unsigned int k = 0; k < ns; ++k)
+        if (old_slave_of[slaves[k]] < 0)
+          new_slaves.push_back(k);
+      const double work =
+        double(new_segments.size()) * ns + double(new_slaves.size()) * nseg;
+      if (work > 8. * (ns + nseg) * 16)
+        {
+          for (const auto &sg : segments)
+            face_segment[4 * sg.element + sg.face] = -1;
+          return; // search_needed stays true: a full search
+        }
+
+      // Current geometry: the segments' normals and the slaves' normals.
+      const double *x = state.nodes.x.data();
+      segment_geometry.resize(4 * nseg);
+      for (unsigned int q = 0; q < nseg; ++q)
+        {
+          const auto &sn = segments[q].nodes;
+          double      a[3], c[3], n[3];
+          sub(x + 3 * sn[1], x + 3 * sn[0], a);
+          sub(x + 3 * sn[2], x + 3 * sn[0], c);
+          cross(a, c, n);
+          const double a2 = std::sqrt(dot(n, n));
+          double *     g  = &segment_geometry[4 * q];
+          for (unsigned int d = 0; d < 3; ++d)
+            g[d] = a2 > 0 ? n[d] / a2 : 0;
+          g[3] = a2;
+        }
+      for (unsigned int k = 0; k < ns; ++k)
+        {
+          double *n = &normal[3 * slaves[k]];
+          n[0] = n[1] = n[2] = 0;
+          for (unsigned int q = slave_segment_offset[k]; q < slave_segment_offset[k + 1]; ++q)
+            {
+              const double *g = &segment_geometry[4 * slave_segments[q]];
+              for (unsigned int d = 0; d < 3; ++d)
+                n[d] += g[3] * g[d];
+            }
+          const double l = std::sqrt(dot(n, n));
+          if (l > 0)
+            for (unsigned int d = 0; d < 3; ++d)
+              n[d] /= l;
+        }
+
+      std::vector<std::pair<unsigned int, unsigned int>> pairs;
+      pairs.reserve(old_candidates.size() + 64);
+      for (unsigned int k = 0; k < ns; ++k)
+        {
+          const int ko = old_slave_of[slaves[k]];
+          if (ko >= 0)
+            for (unsigned int c = old_offset[ko]; c < old_offset[ko + 1]; ++c)
+              {
+                const int q = old_to_new[old_candidates[c]];
+                if (q >= 0)
+                  pairs.emplace_back(k, q);
+              }
+          for (const auto q : new_segments)
+            if (is_candidate(state, k, q))
+              pairs.emplace_back(k, q);
+        }
+      for (const auto k : new_slaves)
+        for (unsigned int q = 0; q < nseg; ++q)
+          if (is_old[q] && is_candidate(state, k, q))
+            pairs.emplace_back(k, q);
+      std::sort(pairs.begin(), pairs.end());
+      pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+      candidate_offset.assign(ns + 1, 0);
+      candidates.resize(pairs.size());
+      for (std::size_t c = 0; c < pairs.size(); ++c)
+        {
+          ++candidate_offset[pairs[c].first + 1];
+          candidates[c] = pairs[c].second;
+        }
+      for (unsigned int k = 0; k < ns; ++k)
+        candidate_offset[k + 1] += candidate_offset[k];
+      for (const auto &sg : segments)
+        face_segment[4 * sg.element + sg.face] = -1;
+      collect_needed();
+      search_needed = false;
+      ++incremental_updates;
+    }
+
+    void
+    ContactSolver::collect_needed()
+    {
+      // What the steps until the next search need: the normals of the
+      // slaves with candidates, the geometry of their segments.
+      const unsigned int nseg = segments.size();
+      normal_slaves.clear();
+      std::vector<std::uint8_t> needed(nseg, 0);
+      for (unsigned int k = 0; k < slaves.size(); ++k)
+        if (candidate_offset[k + 1] > candidate_offset[k])
+          {
+            normal_slaves.push_back(k);
+            for (unsigned int q = slave_segment_offset[k];
+                 q < slave_segment_offset[k + 1];
+                 ++q)
+              needed[slave_segments[q]] = 1;
+            for (unsigned int q = candidate_offset[k];
+                 q < candidate_offset[k + 1];
+                 ++q)
+              needed[candidates[q]] = 1;
+          }
+      geometry_segments.clear();
+      for (unsigned int q = 0; q < nseg; ++q)
+        if (needed[q])
+          geometry_segments.push_back(q);
     }
 
     void
@@ -583,26 +769,7 @@ namespace shatter
           if (full)
             {
               search(state);
-              // What the steps until the next search need.
-              normal_slaves.clear();
-              std::vector<std::uint8_t> needed(nseg, 0);
-              for (unsigned int k = 0; k < slaves.size(); ++k)
-                if (candidate_offset[k + 1] > candidate_offset[k])
-                  {
-                    normal_slaves.push_back(k);
-                    for (unsigned int q = slave_segment_offset[k];
-                         q < slave_segment_offset[k + 1];
-                         ++q)
-                      needed[slave_segments[q]] = 1;
-                    for (unsigned int q = candidate_offset[k];
-                         q < candidate_offset[k + 1];
-                         ++q)
-                      needed[candidates[q]] = 1;
-                  }
-              geometry_segments.clear();
-              for (unsigned int q = 0; q < nseg; ++q)
-                if (needed[q])
-                  geometry_segments.push_back(q);
+              collect_needed();
             }
         }
       else if (search_needed)

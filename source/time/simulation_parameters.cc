@@ -21,6 +21,22 @@ namespace shatter
                         "0",
                         Patterns::Double(0),
                         "Upper bound on the time step [s]; 0: none.");
+      prm.declare_entry("Erosion time step ratio",
+                        "0",
+                        Patterns::Double(0, 1),
+                        "Erosion by time step (LS-DYNA ERODE with DTMIN): an "
+                        "element of a material that can fail (hydrodynamic "
+                        "model) whose stable step falls below this fraction "
+                        "of the initial stable step fails and is removed, as "
+                        "by its damage (crushed elements of a hypervelocity "
+                        "impact). 0: off [-].");
+      prm.declare_entry("Erosion volume ratio",
+                        "0",
+                        Patterns::Double(0, 1),
+                        "Erosion by compression: an element of a material "
+                        "that can fail compressed below this volume ratio J = "
+                        "V/V0 fails (a crushed element near the singularity "
+                        "of the linear Hugoniot, J = (s-1)/s). 0: off [-].");
       prm.declare_entry("Mass scaling time step",
                         "0",
                         Patterns::Double(0),
@@ -74,6 +90,8 @@ namespace shatter
                                       "1; above 1 the run is unstable)");
       maximum_time_step    = prm.get_double("Maximum time step");
       mass_scaling_time_step = prm.get_double("Mass scaling time step");
+      erosion_time_step_ratio = prm.get_double("Erosion time step ratio");
+      erosion_volume_ratio    = prm.get_double("Erosion volume ratio");
       maximum_steps        = prm.get_integer("Maximum number of steps");
       output_directory     = prm.get("Output directory");
       maximum_energy_error = prm.get_double("Maximum energy error");

@@ -165,6 +165,10 @@ namespace shatter
 
       // First element pass at t = 0 (dt = 0): forces of the initial stress
       // and the first stable time step.
+      state_.elements.erosion_min_ratio = params.simulation.erosion_volume_ratio;
+      if (params.simulation.erosion_volume_ratio > 0)
+        log("active: erosion by compression below a volume ratio of " +
+            fmt(params.simulation.erosion_volume_ratio));
       const double dt2ms = params.simulation.mass_scaling_time_step;
       if (dt2ms > 0)
         state_.elements.rate2.assign(state_.elements.n, 0.);
@@ -174,6 +178,15 @@ namespace shatter
       dt_element  = r.dt_element;
       if (dt2ms > 0)
         apply_mass_scaling(dt2ms);
+      if (params.simulation.erosion_time_step_ratio > 0)
+        {
+          const double dt_erode =
+            params.simulation.erosion_time_step_ratio * dt_critical;
+          state_.elements.erosion_rate2 = 1 / (dt_erode * dt_erode);
+          log("active: erosion by time step: elements whose stable step "
+              "falls below " +
+              fmt(dt_erode) + " s fail");
+        }
       failure_and_particle_pass(0);
       log("stable time step " + fmt(dt_critical) + " s limited by " +
           describe_element(dt_element));
@@ -328,6 +341,48 @@ namespace shatter
                                                           "")
             << "); the time step was limited by " << describe_element(dt_element)
             << ".";
+          // Where it happened: the fastest node and the element of the
+          // largest internal energy density.
+          {
+            const auto & nodes = state_.nodes;
+            const auto & el    = state_.elements;
+            unsigned int fast = 0;
+            double       v2   = -1;
+            for (unsigned int i = 0; i < nodes.n; ++i)
+              {
+                const double w = nodes.v[3 * i] * nodes.v[3 * i] +
+                                 nodes.v[3 * i + 1] * nodes.v[3 * i + 1] +
+                                 nodes.v[3 * i + 2] * nodes.v[3 * i + 2];
+                if (w > v2)
+                  {
+                    v2   = w;
+                    fast = i;
+                  }
+              }
+            m << " The fastest node is " << fast << " (body "
+              << setup_.bodies[nodes.body[fast]].name << ", at "
+              << fmt(nodes.x[3 * fast]) << ", " << fmt(nodes.x[3 * fast + 1])
+              << ", " << fmt(nodes.x[3 * fast + 2]) << " m, speed "
+              << fmt(std::sqrt(v2)) << " m/s"
+              << (particles && particles->is_particle()[fast] ? ", a particle" : "")
+              << ").";
+            if (!el.energy.empty())
+              {
+                unsigned int hot = 0;
+                double       e_max = -1;
+                for (unsigned int e = 0; e < el.n; ++e)
+                  if ((el.failed.empty() || !el.failed[e]) &&
+                      std::abs(el.energy[e]) > e_max)
+                    {
+                      e_max = std::abs(el.energy[e]);
+                      hot   = e;
+                    }
+                m << " The largest specific internal energy is " << fmt(el.energy[hot])
+                  << " J/kg in " << describe_element(hot) << ": pressure "
+                  << fmt(el.pressure[hot]) << " Pa, volume ratio "
+                  << fmt(el.jacobian[hot]) << ".";
+              }
+          }
           writer_->log("error: " + m.str());
           Output::write_atomically(writer_->directory() + "/diagnostic.txt",
                                    m.str() + "\n");
@@ -396,6 +451,7 @@ namespace shatter
         check_element_result(r);
         internal += r.internal_work;
         eroded += r.eroded_internal;
+        eroded_by_time_step += r.eroded_by_time_step;
         dt_critical = r.dt_min;
         dt_element  = r.dt_element;
       }
@@ -599,6 +655,7 @@ namespace shatter
         j << "  \"contact\": {\"segments\": " << contact->n_segments()
           << ", \"slaves\": " << contact->n_slaves()
           << ", \"searches\": " << contact->n_searches()
+          << ", \"incremental_updates\": " << contact->n_incremental_updates()
           << ", \"search_seconds\": " << contact->search_seconds()
           << ", \"max_active\": " << max_contacts
           << ", \"max_mesh_pairs\": " << max_mesh_pairs
@@ -615,6 +672,7 @@ namespace shatter
           << ", \"resolution\": \"" << params.scene.resolution << "\"},\n";
       }
       j << "  \"added_mass_fraction\": " << added_mass_fraction << ",\n";
+      j << "  \"eroded_by_time_step\": " << eroded_by_time_step << ",\n";
       j << "  \"steps_limited_by\": {";
       for (unsigned int c = 0; c < n_limits; ++c)
         j << (c ? ", " : "") << "\"" << limit_names[c] << "\": " << limit_counts[c];

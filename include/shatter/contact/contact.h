@@ -96,6 +96,12 @@ namespace shatter
       {
         return searches;
       }
+      /** Candidate updates after erosion without a full search. */
+      unsigned int
+      n_incremental_updates() const
+      {
+        return incremental_updates;
+      }
       /** Wall time spent in the searches [s]. */
       double
       search_seconds() const
@@ -114,6 +120,7 @@ namespace shatter
       {
         std::array<unsigned int, 3> nodes; ///< outward orientation
         unsigned int                element;
+        unsigned int                face; ///< local face of the element
         unsigned int                body;
         double                      stiffness; ///< segment penalty [N/m]
         double                      height;    ///< 3 V / A [m]
@@ -130,6 +137,25 @@ namespace shatter
 
       void
       search(const State::State &state);
+      /** After erosion: the last search's candidates, remapped, plus the
+       *  new segments' and new slaves' (or leave a full search due). */
+      void
+      update_candidates(const State::State &             state,
+                        const std::vector<unsigned int> &old_keys,
+                        const std::vector<unsigned int> &old_slaves,
+                        const std::vector<unsigned int> &old_offset,
+                        const std::vector<unsigned int> &old_candidates);
+      /** Can slave k touch segment s before the next search? */
+      bool
+      is_candidate(const State::State &state,
+                   const unsigned int  k,
+                   const unsigned int  s) const;
+      /** The slaves and segments whose geometry the candidates need. */
+      void
+      collect_needed();
+      /** Per element face: its segment while updating (else -1). */
+      std::vector<int> face_segment;
+      unsigned int     incremental_updates = 0;
 
       const ContactParameters           params;
       std::vector<RigidPlaneParameters> planes;

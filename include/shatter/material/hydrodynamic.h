@@ -398,6 +398,20 @@ namespace shatter
                 rate_factor};
       }
 
+      /**
+       * Fail element @p e now (erosion by time step), booking its internal
+       * energy as eroded; false if the material cannot fail.
+       */
+      DEAL_II_ALWAYS_INLINE bool
+      erode(const unsigned int e, double &eroded) const
+      {
+        if (st.failed == nullptr || st.failed[e])
+          return false;
+        st.failed[e] = 1;
+        eroded += rho0 * st.volume0[e] * st.energy[e];
+        return true;
+      }
+
       /** Any failure criterion met at the end of the step? */
       DEAL_II_ALWAYS_INLINE bool
       failure(const unsigned int e, const double *sigma, const double p) const

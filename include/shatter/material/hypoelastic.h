@@ -71,6 +71,13 @@ namespace shatter
        * The stress of the internal forces is the stress itself; lambda+/rho
        * and 2G/rho with rho = rho_0 / J [m^2/s^2] for the time step.
        */
+      /** Hypoelastic elements cannot fail. */
+      DEAL_II_ALWAYS_INLINE bool
+      erode(const unsigned int, double &) const
+      {
+        return false;
+      }
+
       DEAL_II_ALWAYS_INLINE LawResult
       finish(const unsigned int,
              double *t,

@@ -10,6 +10,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <limits>
 #include <vector>
 
 namespace shatter
@@ -68,6 +69,12 @@ namespace shatter
       /** When not empty, the element pass writes each element's
        *  (omega/2)^2 bound here [1/s^2] (mass scaling at the start). */
       std::vector<double> rate2;
+      /** Elements whose (omega/2)^2 exceeds this fail (erosion by time
+       *  step) [1/s^2]; infinite: off. */
+      double erosion_rate2 = std::numeric_limits<double>::infinity();
+      /** Elements compressed to a volume ratio J below this fail [-]; 0:
+       *  only inverted elements (which stop the run without erosion). */
+      double erosion_min_ratio = 0;
       /** Reference shape gradients dN_a/dX, 12 per element [1/m]. */
       std::vector<double> grad0;
       /** Reference volume V_0 [m^3]. */

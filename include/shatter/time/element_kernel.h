@@ -50,6 +50,8 @@ namespace shatter
       double internal_work = 0;
       /** Internal energy of the elements that failed in this step [J]. */
       double eroded_internal = 0;
+      /** Elements eroded by the time-step criterion in this step. */
+      unsigned int eroded_by_time_step = 0;
       /** First element that inverted or produced a non-finite value. */
       unsigned int bad_element = numbers::invalid_unsigned_int;
       double       bad_jacobian = 0;
@@ -64,6 +66,7 @@ namespace shatter
           }
         internal_work += o.internal_work;
         eroded_internal += o.eroded_internal;
+        eroded_by_time_step += o.eroded_by_time_step;
         if (bad_element == numbers::invalid_unsigned_int)
           {
             bad_element  = o.bad_element;
@@ -252,7 +255,19 @@ namespace shatter
           for (unsigned int l = 0; l < W; ++l)
             {
               const bool active = l < n_lanes && law.active(e0 + l);
-              good[l]           = active && J[l] > 0 && J_mid[l] > 0;
+              good[l]           = active && J[l] > elements.erosion_min_ratio &&
+                        J_mid[l] > 0;
+              // With erosion by time step or by compression, an element
+              // that inverts in one step (its step went to zero) or is
+              // compressed below 'Erosion volume ratio' is eroded.
+              if (active && !good[l] &&
+                  (elements.erosion_rate2 < std::numeric_limits<double>::infinity() ||
+                   elements.erosion_min_ratio > 0) &&
+                  law.erode(e0 + l, result.eroded_internal))
+                {
+                  ++result.eroded_by_time_step;
+                  continue;
+                }
               if (active && !good[l] &&
                   result.bad_element == numbers::invalid_unsigned_int)
                 {
@@ -408,6 +423,14 @@ namespace shatter
                   rate2 /= elements.inertia_scale[e0 + l];
                 if (!elements.rate2.empty())
                   elements.rate2[e0 + l] = rate2;
+                // Erosion by time step (LS-DYNA ERODE/DTMIN): an element
+                // crushed until its step is a small fraction of the initial
+                // one fails (only where the material can fail).
+                if (rate2 > elements.erosion_rate2 && law.erode(e0 + l, result.eroded_internal))
+                  {
+                    ++result.eroded_by_time_step;
+                    continue;
+                  }
                 if (rate2 > rate2_max)
                   {
                     rate2_max     = rate2;

@@ -23,6 +23,10 @@ namespace shatter
       double maximum_time_step;
       /** Selective mass scaling target step [s]; 0: none. */
       double mass_scaling_time_step = 0;
+      /** Erosion by time step: fraction of the initial step; 0: off. */
+      double erosion_time_step_ratio = 0;
+      /** Erosion by compression: volume ratio; 0: off. */
+      double erosion_volume_ratio = 0;
       /** Stop after this many steps; 0: no limit. */
       unsigned int maximum_steps;
       /** Output directory, relative to the working directory. */

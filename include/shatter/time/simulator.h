@@ -128,6 +128,8 @@ namespace shatter
       bool   stiffness_from_particles = false, motion_from_particles = false;
       /** Added mass of the mass scaling over the initial mass [-]. */
       double added_mass_fraction = 0;
+      /** Elements failed by the erosion time-step criterion. */
+      std::uint64_t eroded_by_time_step = 0;
 
       void
       check_element_result(const ElementResult &r);
