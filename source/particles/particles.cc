@@ -149,13 +149,14 @@ namespace shatter
     }
 
     unsigned int
-    ParticleSystem::update(const State::State &state)
+    ParticleSystem::update(const State::State &state, const bool relax_births)
     {
       const auto &nodes = state.nodes;
       const auto &el    = state.elements;
       if (el.failed.empty())
         return 0;
       std::fill(fresh.begin(), fresh.end(), 0);
+      relax_fresh        = relax_births;
       unsigned int n_new = 0;
       for (unsigned int i = 0; i < nodes.n; ++i)
         {
@@ -204,8 +205,12 @@ namespace shatter
                     }
                   d2_min = std::min(d2_min, d2);
                 }
-          reach.push_back(
-            std::min(radius.back(), std::sqrt(d2_min) / params.cutoff_ratio));
+          // (Bodies that start as particles keep their radii: the user
+          // placed them.)
+          reach.push_back(relax_births ?
+                            std::min(radius.back(),
+                                     std::sqrt(d2_min) / params.cutoff_ratio) :
+                            radius.back());
           pressure.push_back(p / w);
           damage.push_back(phi / w);
           bulk.push_back(node_bulk[i]);
@@ -373,7 +378,7 @@ namespace shatter
       // energy (theory section 9).  Both entries of the pair change.
       const double rc = params.cutoff_ratio;
       for (unsigned int k = 0; k < n; ++k)
-        if (fresh[k])
+        if (fresh[k] && relax_fresh)
           for (unsigned int q = list_offset[k]; q < list_offset[k + 1]; ++q)
             {
               const unsigned int j = list[q];

@@ -477,7 +477,8 @@ namespace shatter
               if (particles)
                 {
                   const double start = now();
-                  particles->update(state_);
+                  // Particles at t = 0 are bodies that start as particles.
+                  particles->update(state_, t > 0);
                   wall_particles += now() - start;
                 }
               if (contact)

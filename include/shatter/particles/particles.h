@@ -78,10 +78,12 @@ namespace shatter
       /**
        * Convert the nodes all of whose elements have failed into particles
        * (after a change of the failed flags).  Returns the number of new
-       * particles.
+       * particles.  With @p relax_births the new particles get interaction
+       * radii and pair lengths that store no energy (theory section 9);
+       * without (bodies that start as particles) they keep their radii.
        */
       unsigned int
-      update(const State::State &state);
+      update(const State::State &state, const bool relax_births = true);
 
       /** Pair forces at x_{n+1} (with v_{n+1/2} for the damping, after a
        *  step @p dt), added to the nodal forces. */
@@ -158,6 +160,8 @@ namespace shatter
       std::vector<double> reach;
       /** Created in the last update (for the creation energy). */
       std::vector<std::uint8_t> fresh;
+      /** Whether the fresh particles' pairs get their birth lengths. */
+      bool relax_fresh = true;
 
       /** Positions gathered per step, and at the last list build. */
       std::vector<double> xp, vp, x_build;
