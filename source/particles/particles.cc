@@ -215,6 +215,7 @@ namespace shatter
           damage.push_back(phi / w);
           bulk.push_back(node_bulk[i]);
           mass.push_back(nodes.mass[i]);
+          inv_mass.push_back(1 / nodes.mass[i]);
           fresh.push_back(1);
           ++n_new;
         }
@@ -446,6 +447,9 @@ namespace shatter
       const double rc    = params.cutoff_ratio;
       const double s2c   = 1 / (rc * rc);
       const double uc    = power(s2c); // (sigma/r_c)^gamma
+      const double rc2   = rc * rc;
+      const double inv_rc = 1 / rc;
+      const double alpha_factor = params.stiffness / (gamma * (gamma + 1));
       double *     force = nodes.force.data();
       std::vector<Partial> partials;
       const Partial        sum = Parallel::chunked_reduce(
@@ -458,6 +462,10 @@ namespace shatter
               double        f[3] = {0, 0, 0};
               const double *vk   = &vp[3 * k];
               double        fdk[3] = {0, 0, 0};
+              const double  Kk  = bulk[k];
+              const double  imk = inv_mass[k];
+              double        closing2 = r.closing2, omega2 = r.omega2;
+              double        potential = 0, created = 0, neighbours = 0;
               for (unsigned int q = list_offset[k]; q < list_offset[k + 1]; ++q)
                 {
                   const unsigned int j = list[q];
@@ -466,37 +474,43 @@ namespace shatter
                                              xk[2] - xp[3 * j + 2]};
                   const double       r2    = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
                   // The paper's r_i, symmetric: the pair's length.
-                  const double       sigma = list_sigma[q];
-                  const double       rcut  = rc * sigma;
+                  const double sigma  = list_sigma[q];
+                  const double sigma2 = sigma * sigma;
                   {
-                    // Normal relative speed of the pair (every pair of the lists
-                    // can reach its cutoff before the next build).
+                    // Normal relative speed of the pair (every pair of the
+                    // lists can reach its cutoff before the next build),
+                    // approaching and separating alike: a step that follows
+                    // the pair symmetrically keeps leapfrog time-reversible
+                    // through the collision.  (dv/(r sigma))^2 > closing2
+                    // without a division.
                     const double *vj = &vp[3 * j];
                     const double  dv = (vk[0] - vj[0]) * d[0] +
                                       (vk[1] - vj[1]) * d[1] +
                                       (vk[2] - vj[2]) * d[2];
-                    // Approaching and separating alike: a step that
-                    // follows the pair symmetrically keeps leapfrog
-                    // time-reversible through the collision.
-                    r.closing2 =
-                      std::max(r.closing2, dv * dv / (r2 * sigma * sigma));
+                    if (dv * dv > closing2 * r2 * sigma2)
+                      closing2 = dv * dv / (r2 * sigma2);
                   }
-                  if (r2 >= rcut * rcut)
+                  if (r2 >= rc2 * sigma2)
                     continue;
-                  r.neighbours += 1;
-                  const double rr = std::sqrt(r2);
+                  neighbours += 1;
+                  const double inv_r2 = 1 / r2;
+                  const double inv_r  = std::sqrt(inv_r2);
+                  const double rr     = r2 * inv_r;
+                  const double rcut   = rc * sigma;
                   // Soft sphere, symmetric in i and j, shifted-force form
                   // (force and energy continuous at the cutoff):
                   //   F(r) = alpha gamma (sigma/r)^gamma / r - F_c,
-                  //   U(r) = alpha ((sigma/r)^gamma - u_c) + (r - r_c) F_c.
-                  const double Kij   = 0.5 * (bulk[k] + bulk[j]);
-                  const double alpha = params.stiffness * Kij * sigma * sigma * sigma /
-                                       (gamma * (gamma + 1));
-                  const double s     = power(sigma * sigma / r2);
-                  const double Fc    = alpha * gamma * uc / rcut;
-                  double       Fm    = alpha * gamma * s / rr - Fc; // |F|
+                  //   U(r) = alpha ((sigma/r)^gamma - u_c) + (r - r_c) F_c,
+                  // alpha = beta K sigma^3/(gamma (gamma+1)), F_c = alpha
+                  // gamma u_c / r_c (no division: alpha/r_c ~ sigma^2).
+                  const double Kij   = 0.5 * (Kk + bulk[j]);
+                  const double a2    = alpha_factor * Kij * sigma2; // alpha / sigma
+                  const double alpha = a2 * sigma;
+                  const double s     = power(sigma2 * inv_r2);
+                  const double Fc    = a2 * gamma * uc * inv_rc;
+                  double       Fm    = alpha * gamma * s * inv_r - Fc; // |F|
                   double       U     = alpha * (s - uc) + (rr - rcut) * Fc;
-                  double       k2    = alpha * gamma * (gamma + 1) * s / r2;
+                  double       k2    = alpha * gamma * (gamma + 1) * s * inv_r2;
                   // Pressure potential (eqs. 10-11) made symmetric, with
                   // c = (p_i r_i V_j + p_j r_j V_i)/2 and the compressive
                   // pressures (p > 0 here, p <= 0 in the paper's sign):
@@ -509,12 +523,12 @@ namespace shatter
                                                 reach[j] * volume[k]);
                       if (c > 0)
                         {
-                          Fm += c * (1 / r2 - 1 / (rcut * rcut));
-                          U += c * (1 / rr - 1 / rcut) + c * (rr - rcut) / (rcut * rcut);
-                          k2 += 2 * c / (r2 * rr);
+                          Fm += c * (inv_r2 - 1 / (rcut * rcut));
+                          U += c * (inv_r - 1 / rcut) + c * (rr - rcut) / (rcut * rcut);
+                          k2 += 2 * c * inv_r2 * inv_r;
                         }
                     }
-                  const double fr = Fm / rr; // F = fr d
+                  const double fr = Fm * inv_r; // F = fr d
                   for (unsigned int e2 = 0; e2 < 3; ++e2)
                     f[e2] += fr * d[e2];
                   if (params.damping > 0)
@@ -526,15 +540,20 @@ namespace shatter
                       const double  k0 = params.stiffness * Kij * sigma;
                       const double  c  = 2 * params.damping *
                                        std::sqrt(k0 * mass[k] * mass[j] / (mass[k] + mass[j]));
-                      const double  fd = -c * vn / r2; // times d: -c (v.n) n
+                      const double  fd = -c * vn * inv_r2; // times d: -c (v.n) n
                       for (unsigned int e2 = 0; e2 < 3; ++e2)
                         fdk[e2] += fd * d[e2];
                     }
-                  r.potential += 0.5 * U;
+                  potential += U;
                   if (fresh[k] || fresh[j])
-                    r.created += 0.5 * U;
-                  r.omega2 = std::max(r.omega2, k2 * (1 / mass[k] + 1 / mass[j]));
+                    created += U;
+                  omega2 = std::max(omega2, k2 * (imk + inv_mass[j]));
                 }
+              r.closing2 = closing2;
+              r.omega2   = omega2;
+              r.potential += 0.5 * potential;
+              r.created += 0.5 * created;
+              r.neighbours += neighbours;
               // Damping work over the step, trapezoidal as the contact's:
               // last step's and this step's damping forces at v_{n+1/2}.
               double *fp = &damping_force[3 * k];
@@ -557,9 +576,6 @@ namespace shatter
       result.created        = sum.created;
       result.omega2         = sum.omega2;
       neighbours_in_cutoff  = sum.neighbours / n;
-      // The speed bound decays slowly (1 % per step): during a collision
-      // the speeds drop and come back, and a step that follows them would
-      // change abruptly, which costs leapfrog its time reversibility.
       // No listed pair moves by more than 1/20 of its length sigma_ij per
       // step along its line.
       if (sum.closing2 > 0)

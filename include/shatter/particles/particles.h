@@ -152,6 +152,7 @@ namespace shatter
       /** Per particle (structure of arrays). */
       std::vector<unsigned int> node;
       std::vector<double>       radius, volume, pressure, damage, bulk, mass;
+      std::vector<double>       inv_mass;
       /**
        * Interaction radius r~_k = min(r_k, d_k / cutoff ratio), d_k the
        * distance to the nearest node of its elements at its creation: the
