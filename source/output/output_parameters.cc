@@ -17,6 +17,13 @@ namespace shatter
                         "true",
                         Patterns::Bool(),
                         "Write ParaView frames (frames.pvd + .vtu files).");
+      prm.declare_entry("Write render states",
+                        "false",
+                        Patterns::Bool(),
+                        "Write the renderer's state files at every frame "
+                        "(render/mesh.bin once, render/state_NNNN.bin: node "
+                        "positions, failed elements, particles, nodal "
+                        "damage), for shatter-render.");
       prm.declare_entry("History interval",
                         "10",
                         Patterns::Integer(1),
@@ -42,6 +49,7 @@ namespace shatter
       prm.enter_subsection("Output");
       frame_interval    = prm.get_double("Frame interval");
       write_frames      = prm.get_bool("Write frames");
+      write_render_states = prm.get_bool("Write render states");
       history_interval  = prm.get_integer("History interval");
       probe_points      = Parameters::parse_point_list(prm.get("Probe points"),
                                                   "Output/Probe points");

@@ -7,7 +7,11 @@
 #include <deal.II/numerics/data_out.h>
 
 #include <shatter/base/exceptions.h>
+#include <shatter/output/state_file.h>
 #include <shatter/output/writer.h>
+
+#include <cstdio>
+#include <filesystem>
 
 #include <cmath>
 #include <cstdio>
@@ -156,6 +160,76 @@ namespace shatter
     }
 
     Writer::~Writer() = default;
+
+    void
+    Writer::write_render_state(const State::State &             state,
+                               const double                     t,
+                               const unsigned int               step,
+                               const std::vector<std::uint8_t> &particle,
+                               const std::vector<double> &      radius)
+    {
+      if (!params.write_render_states)
+        return;
+      namespace fs         = std::filesystem;
+      const auto &nodes    = state.nodes;
+      const auto &el       = state.elements;
+      const std::string rd = dir + "/render";
+      if (!render_mesh_written)
+        {
+          fs::create_directories(rd);
+          StateFile m;
+          m.add("x0", nodes.x0);
+          std::vector<std::uint32_t> tets(4 * el.n), body(el.n), node_body(nodes.n);
+          for (unsigned int e = 0; e < el.n; ++e)
+            {
+              for (unsigned int a = 0; a < 4; ++a)
+                tets[4 * e + a] = el.nodes[e][a];
+              body[e] = el.body[e];
+            }
+          for (unsigned int i = 0; i < nodes.n; ++i)
+            node_body[i] = nodes.body[i];
+          m.add("tets", tets);
+          m.add("element_body", body);
+          m.add("node_body", node_body);
+          m.write(rd + "/mesh.bin");
+          render_mesh_written = true;
+        }
+      StateFile s;
+      s.add("time", std::vector<double>{t});
+      s.add("step", std::vector<std::uint32_t>{step});
+      s.add("x", nodes.x);
+      s.add("v", nodes.v);
+      std::vector<std::uint8_t> failed(el.n, 0);
+      if (!el.failed.empty())
+        failed = el.failed;
+      s.add("failed", failed);
+      std::vector<std::uint8_t> p(nodes.n, 0);
+      std::vector<double>       r(nodes.n, 0.);
+      for (unsigned int i = 0; i < nodes.n && i < particle.size(); ++i)
+        p[i] = particle[i];
+      for (unsigned int i = 0; i < nodes.n && i < radius.size(); ++i)
+        r[i] = radius[i];
+      s.add("particle", p);
+      s.add("radius", r);
+      // Nodal damage: the volume-weighted mean of the elements' damage (1
+      // for a failed element).
+      std::vector<double> damage(nodes.n, 0.), w(nodes.n, 0.);
+      for (unsigned int e = 0; e < el.n; ++e)
+        {
+          const double d = failed[e] ? 1. : (el.damage.empty() ? 0. : el.damage[e]);
+          for (const auto i : el.nodes[e])
+            {
+              damage[i] += el.volume0[e] * d;
+              w[i] += el.volume0[e];
+            }
+        }
+      for (unsigned int i = 0; i < nodes.n; ++i)
+        damage[i] = w[i] > 0 ? damage[i] / w[i] : 0.;
+      s.add("damage", damage);
+      char name[32];
+      std::snprintf(name, sizeof(name), "/state_%04u.bin", n_render_states++);
+      s.write(rd + name);
+    }
 
     void
     Writer::log(const std::string &line)

@@ -510,6 +510,23 @@ namespace shatter
     Simulator::write_frame()
     {
       writer_->write_frame(state_, t, n_step);
+      if (params.output.write_render_states)
+        {
+          // Particle flags and radii per node for the renderer.
+          std::vector<std::uint8_t> flag(state_.nodes.n, 0);
+          std::vector<double>       radius(state_.nodes.n, 0.);
+          if (particles)
+            {
+              const auto &nodes = particles->nodes();
+              const auto &r     = particles->radii();
+              for (unsigned int k = 0; k < nodes.size(); ++k)
+                {
+                  flag[nodes[k]]   = 1;
+                  radius[nodes[k]] = r[k];
+                }
+            }
+          writer_->write_render_state(state_, t, n_step, flag, radius);
+        }
       if (fragments)
         {
           last_fragments = fragments->compute(state_, particles->is_particle());

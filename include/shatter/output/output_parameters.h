@@ -22,6 +22,8 @@ namespace shatter
       double frame_interval;
       /** Write .vtu/.pvd frames at all. */
       bool write_frames;
+      /** Render state files at every frame (render/). */
+      bool write_render_states = false;
       /** Steps between rows of history.csv and probes.csv. */
       unsigned int history_interval;
       /** Probe points in placed coordinates at t = 0 [m]. */

@@ -54,6 +54,19 @@ namespace shatter
       void
       write_frame(const State::State &state, const double t, const unsigned int step);
 
+      /**
+       * The renderer's state file of the frame just written (Output/Write
+       * render states): positions, failed elements, particle flags and
+       * radii (0 for mesh nodes), nodal damage.  The reference mesh is
+       * written with the first one.
+       */
+      void
+      write_render_state(const State::State &             state,
+                         const double                     t,
+                         const unsigned int               step,
+                         const std::vector<std::uint8_t> &particle,
+                         const std::vector<double> &      radius);
+
       /** Rigid planes whose reaction forces go into history.csv (call
        *  before the first row). */
       void
@@ -107,6 +120,8 @@ namespace shatter
     private:
       const OutputParameters &params;
       std::string             dir;
+      bool                    render_mesh_written = false;
+      unsigned int            n_render_states     = 0;
       State::Setup &          setup;
       std::ofstream           history, probes_file, log_file;
       bool                    history_header_written = false;

@@ -1,0 +1,13 @@
+# shatter-render: the off-screen renderer (OSMesa, VTK for the files).
+add_library(shatter_render SHARED renderer.cc)
+target_include_directories(shatter_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+deal_ii_setup_target(shatter_render)
+target_link_libraries(shatter_render shatter PkgConfig::OSMESA ${VTK_LIBRARIES})
+target_compile_options(shatter_render PRIVATE $<$<CONFIG:Release>:-g0 -O2>)
+
+add_executable(shatter_render_exe main.cc)
+set_target_properties(shatter_render_exe PROPERTIES OUTPUT_NAME shatter-render
+  RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+deal_ii_setup_target(shatter_render_exe)
+target_link_libraries(shatter_render_exe shatter_render)
+target_compile_options(shatter_render_exe PRIVATE $<$<CONFIG:Release>:-g0>)

@@ -1,0 +1,42 @@
+// shatter-render OUTPUT_DIR [render.prm]: PNG frames (and an MP4 with
+// ffmpeg) of a run from its render state files, without a display.
+#include <deal.II/base/parameter_handler.h>
+
+#include "renderer.h"
+
+#include <filesystem>
+#include <iostream>
+
+int
+main(int argc, char **argv)
+{
+  using namespace shatter::Render;
+  if (argc < 2 || std::string(argv[1]) == "--help")
+    {
+      std::cout << "usage: shatter-render OUTPUT_DIR [render.prm]\n"
+                   "Renders OUTPUT_DIR/render/state_*.bin (written with 'set Write render\n"
+                   "states = true' in subsection Output) into OUTPUT_DIR/images/frame_NNNN.png,\n"
+                   "OUTPUT_DIR/render/surface_NNNN.vtp and OUTPUT_DIR/movie.mp4 (with ffmpeg).\n"
+                   "Settings: subsection Render of render.prm, or of OUTPUT_DIR/render/render.prm.\n";
+      return argc < 2 ? 2 : 0;
+    }
+  try
+    {
+      dealii::ParameterHandler prm;
+      RenderParameters::declare_parameters(prm);
+      std::string file = argc > 2 ? argv[2] : std::string(argv[1]) + "/render/render.prm";
+      if (std::filesystem::exists(file))
+        prm.parse_input(file, "", true, true);
+      else if (argc > 2)
+        throw std::runtime_error("cannot open '" + file + "'");
+      RenderParameters params;
+      params.parse_parameters(prm);
+      render_run(argv[1], params);
+    }
+  catch (const std::exception &e)
+    {
+      std::cerr << "shatter-render: " << e.what() << std::endl;
+      return 1;
+    }
+  return 0;
+}

@@ -1,0 +1,703 @@
+#include <shatter/output/state_file.h>
+
+#include "renderer.h"
+
+#define GL_GLEXT_PROTOTYPES
+#include <GL/gl.h>
+#include <GL/osmesa.h>
+#include <vtkCellArray.h>
+#include <vtkFloatArray.h>
+#include <vtkImageData.h>
+#include <vtkNew.h>
+#include <vtkPNGWriter.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkUnsignedCharArray.h>
+#include <vtkXMLPolyDataWriter.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <stdexcept>
+
+namespace shatter
+{
+  namespace Render
+  {
+    namespace
+    {
+      constexpr unsigned int face_vertices[4][3] = {{1, 2, 3},
+                                                     {0, 3, 2},
+                                                     {0, 1, 3},
+                                                     {0, 2, 1}};
+
+      /** Body colours (porcelain white, granite grey, aluminium, ...). */
+      std::array<float, 3>
+      body_colour(const unsigned int b)
+      {
+        static const float palette[6][3] = {{0.93f, 0.91f, 0.86f},
+                                            {0.62f, 0.66f, 0.74f},
+                                            {0.80f, 0.55f, 0.35f},
+                                            {0.45f, 0.70f, 0.50f},
+                                            {0.75f, 0.45f, 0.60f},
+                                            {0.55f, 0.55f, 0.55f}};
+        const float *c = palette[b % 6];
+        return {{c[0], c[1], c[2]}};
+      }
+
+      /** A 1D colour map of damage (the paper's Fig. 3): blue - cyan -
+       *  green - yellow - red. */
+      std::array<float, 3>
+      damage_colour(double d)
+      {
+        d                         = std::clamp(d, 0., 1.);
+        static const float k[5][3] = {{0.23f, 0.30f, 0.75f},
+                                      {0.25f, 0.70f, 0.85f},
+                                      {0.35f, 0.80f, 0.35f},
+                                      {0.95f, 0.85f, 0.25f},
+                                      {0.85f, 0.15f, 0.12f}};
+        const double   s = d * 4;
+        const unsigned i = std::min(3u, static_cast<unsigned>(s));
+        const float    w = static_cast<float>(s - i);
+        return {{(1 - w) * k[i][0] + w * k[i + 1][0],
+                 (1 - w) * k[i][1] + w * k[i + 1][1],
+                 (1 - w) * k[i][2] + w * k[i + 1][2]}};
+      }
+
+      std::array<double, 3>
+      sub(const std::array<double, 3> &a, const std::array<double, 3> &b)
+      {
+        return {{a[0] - b[0], a[1] - b[1], a[2] - b[2]}};
+      }
+      std::array<double, 3>
+      cross(const std::array<double, 3> &a, const std::array<double, 3> &b)
+      {
+        return {{a[1] * b[2] - a[2] * b[1],
+                 a[2] * b[0] - a[0] * b[2],
+                 a[0] * b[1] - a[1] * b[0]}};
+      }
+      std::array<double, 3>
+      normalise(std::array<double, 3> a)
+      {
+        const double l = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+        if (l > 0)
+          for (auto &c : a)
+            c /= l;
+        return a;
+      }
+
+      /** Unit icosphere (one subdivision, 80 triangles) as a soup. */
+      std::vector<float>
+      icosphere()
+      {
+        const double t = (1 + std::sqrt(5.)) / 2;
+        std::vector<std::array<double, 3>> v = {
+          {{-1, t, 0}}, {{1, t, 0}}, {{-1, -t, 0}}, {{1, -t, 0}},
+          {{0, -1, t}}, {{0, 1, t}}, {{0, -1, -t}}, {{0, 1, -t}},
+          {{t, 0, -1}}, {{t, 0, 1}}, {{-t, 0, -1}}, {{-t, 0, 1}}};
+        const unsigned int f[20][3] = {
+          {0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+          {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+          {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+          {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+        std::vector<float> out;
+        auto               push = [&](const std::array<double, 3> &p) {
+          const auto n = normalise(p);
+          for (const double c : n)
+            out.push_back(static_cast<float>(c));
+        };
+        for (const auto &tri : f)
+          {
+            const auto a = normalise(v[tri[0]]), b = normalise(v[tri[1]]),
+                       c = normalise(v[tri[2]]);
+            auto mid = [](const std::array<double, 3> &p,
+                          const std::array<double, 3> &q) {
+              return normalise({{p[0] + q[0], p[1] + q[1], p[2] + q[2]}});
+            };
+            const auto ab = mid(a, b), bc = mid(b, c), ca = mid(c, a);
+            for (const auto &s : {std::array<std::array<double, 3>, 3>{{a, ab, ca}},
+                                  std::array<std::array<double, 3>, 3>{{ab, b, bc}},
+                                  std::array<std::array<double, 3>, 3>{{ca, bc, c}},
+                                  std::array<std::array<double, 3>, 3>{{ab, bc, ca}}})
+              for (const auto &p : s)
+                push(p);
+          }
+        return out;
+      }
+
+      /** Column-major lookAt and perspective matrices (no GLU). */
+      void
+      look_at(const std::array<double, 3> &eye,
+              const std::array<double, 3> &target,
+              const std::array<double, 3> &up,
+              double                       m[16])
+      {
+        const auto f = normalise(sub(target, eye));
+        const auto s = normalise(cross(f, up));
+        const auto u = cross(s, f);
+        const double r[16] = {s[0], u[0], -f[0], 0, s[1], u[1], -f[1], 0,
+                              s[2], u[2], -f[2], 0, 0,    0,    0,     1};
+        for (unsigned int i = 0; i < 16; ++i)
+          m[i] = r[i];
+        m[12] = -(s[0] * eye[0] + s[1] * eye[1] + s[2] * eye[2]);
+        m[13] = -(u[0] * eye[0] + u[1] * eye[1] + u[2] * eye[2]);
+        m[14] = f[0] * eye[0] + f[1] * eye[1] + f[2] * eye[2];
+      }
+    } // namespace
+
+    void
+    RenderParameters::declare_parameters(ParameterHandler &prm)
+    {
+      prm.enter_subsection("Render");
+      prm.declare_entry("Resolution", "1280, 720", Patterns::List(Patterns::Integer(16), 2, 2, ","),
+                        "Image width, height [pixels].");
+      prm.declare_entry("Supersampling", "2", Patterns::Integer(1, 4),
+                        "Anti-aliasing: pixels rendered per image pixel and axis [-].");
+      prm.declare_entry("Camera", "auto", Patterns::Selection("auto|fixed"),
+                        "auto: frame the first frame's bounding box from 'Azimuth' "
+                        "and 'Elevation'; fixed: 'Camera position' and 'Camera target'.");
+      prm.declare_entry("Camera position", "1, -1, 1", Patterns::List(Patterns::Double(), 3, 3, ","),
+                        "Camera = fixed: eye position [m].");
+      prm.declare_entry("Camera target", "0, 0, 0", Patterns::List(Patterns::Double(), 3, 3, ","),
+                        "Camera = fixed: point looked at [m].");
+      prm.declare_entry("Field of view", "35", Patterns::Double(1, 170),
+                        "Vertical field of view [degrees].");
+      prm.declare_entry("Azimuth", "-60", Patterns::Double(),
+                        "Camera = auto: direction of the eye about z from x [degrees].");
+      prm.declare_entry("Elevation", "25", Patterns::Double(-89, 89),
+                        "Camera = auto: angle of the eye above the horizontal [degrees].");
+      prm.declare_entry("Colour mode", "material", Patterns::Selection("material|damage"),
+                        "material: a colour per body; damage: nodal damage through a "
+                        "colour map (blue 0 .. red 1, the paper's Fig. 3).");
+      prm.declare_entry("Particles", "spheres", Patterns::Selection("spheres|none"),
+                        "spheres: particles as spheres of their radius; none: not drawn.");
+      prm.declare_entry("Ground", "true", Patterns::Bool(), "Draw the ground plane.");
+      prm.declare_entry("Shadows", "true", Patterns::Bool(),
+                        "Shadows of the bodies and particles on the ground.");
+      prm.declare_entry("Ground height", "auto", Patterns::Anything(),
+                        "z of the ground [m]; auto: the lowest point of the first frame.");
+      prm.declare_entry("Background", "0.16, 0.18, 0.22", Patterns::List(Patterns::Double(0, 1), 3, 3, ","),
+                        "Background colour (RGB in 0..1).");
+      prm.declare_entry("Write surfaces", "true", Patterns::Bool(),
+                        "Write the boundary surface of every frame as .vtp "
+                        "(render/surface_NNNN.vtp) for ParaView.");
+      prm.leave_subsection();
+    }
+
+    void
+    RenderParameters::parse_parameters(ParameterHandler &prm)
+    {
+      prm.enter_subsection("Render");
+      auto list = [](const std::string &s) {
+        std::vector<double> v;
+        for (const auto &x : Utilities::split_string_list(s, ','))
+          v.push_back(Utilities::string_to_double(x));
+        return v;
+      };
+      const auto res = list(prm.get("Resolution"));
+      width          = static_cast<unsigned int>(res[0]);
+      height         = static_cast<unsigned int>(res[1]);
+      supersampling  = prm.get_integer("Supersampling");
+      auto_camera    = prm.get("Camera") == "auto";
+      const auto cp = list(prm.get("Camera position")), ct = list(prm.get("Camera target"));
+      camera_position = {{cp[0], cp[1], cp[2]}};
+      camera_target   = {{ct[0], ct[1], ct[2]}};
+      field_of_view   = prm.get_double("Field of view");
+      azimuth         = prm.get_double("Azimuth");
+      elevation       = prm.get_double("Elevation");
+      colour_mode     = prm.get("Colour mode");
+      particles       = prm.get("Particles");
+      ground          = prm.get_bool("Ground");
+      shadows         = prm.get_bool("Shadows");
+      const std::string gh = prm.get("Ground height");
+      ground_height = gh == "auto" ? std::numeric_limits<double>::quiet_NaN() :
+                                     Utilities::string_to_double(gh);
+      const auto bg = list(prm.get("Background"));
+      background    = {{bg[0], bg[1], bg[2]}};
+      write_vtp     = prm.get_bool("Write surfaces");
+      prm.leave_subsection();
+    }
+
+    RenderMesh
+    RenderMesh::read(const std::string &file)
+    {
+      const auto s = Output::StateFile::read(file);
+      RenderMesh m;
+      m.x0             = s.f64("x0");
+      const auto &t    = s.u32("tets");
+      const auto &eb   = s.u32("element_body");
+      const auto &nb   = s.u32("node_body");
+      const unsigned n = t.size() / 4;
+      if (t.size() != 4 * std::size_t(n) || eb.size() != n || nb.size() * 3 != m.x0.size())
+        throw std::runtime_error("'" + file + "': inconsistent array sizes");
+      m.tets.resize(n);
+      for (unsigned e = 0; e < n; ++e)
+        for (unsigned a = 0; a < 4; ++a)
+          {
+            m.tets[e][a] = t[4 * e + a];
+            if (t[4 * e + a] >= nb.size())
+              throw std::runtime_error("'" + file + "': element " + std::to_string(e) +
+                                       " refers to node " + std::to_string(t[4 * e + a]) +
+                                       " of " + std::to_string(nb.size()));
+          }
+      m.element_body.assign(eb.begin(), eb.end());
+      m.node_body.assign(nb.begin(), nb.end());
+      // Face neighbours by sorting the faces' sorted vertex triples.
+      std::vector<std::pair<std::array<unsigned int, 3>, unsigned int>> faces;
+      faces.reserve(4 * std::size_t(n));
+      for (unsigned e = 0; e < n; ++e)
+        for (unsigned f = 0; f < 4; ++f)
+          {
+            std::array<unsigned int, 3> k = {{m.tets[e][face_vertices[f][0]],
+                                              m.tets[e][face_vertices[f][1]],
+                                              m.tets[e][face_vertices[f][2]]}};
+            std::sort(k.begin(), k.end());
+            faces.emplace_back(k, 4 * e + f);
+          }
+      std::sort(faces.begin(), faces.end());
+      m.neighbour.assign(4 * std::size_t(n), -1);
+      for (std::size_t q = 0; q + 1 < faces.size(); ++q)
+        if (faces[q].first == faces[q + 1].first)
+          {
+            m.neighbour[faces[q].second]     = faces[q + 1].second / 4;
+            m.neighbour[faces[q + 1].second] = faces[q].second / 4;
+          }
+      return m;
+    }
+
+    TriangleSoup
+    boundary_surface(const RenderMesh &       mesh,
+                     const Output::StateFile &state,
+                     const RenderParameters & params)
+    {
+      const auto &x      = state.f64("x");
+      const auto &failed = state.u8("failed");
+      const auto &damage = state.f64("damage");
+      if (x.size() != mesh.x0.size() || failed.size() != mesh.tets.size())
+        throw std::runtime_error("a state file does not match the mesh (" +
+                                 std::to_string(x.size() / 3) + " nodes, " +
+                                 std::to_string(failed.size()) + " elements)");
+      const bool by_damage = params.colour_mode == "damage";
+      // The boundary triangles (outwards) and their area-weighted normals.
+      struct Face
+      {
+        std::array<unsigned int, 3> v;
+        std::array<double, 3>       n; ///< area-weighted
+        unsigned int                element;
+      };
+      std::vector<Face> faces;
+      for (unsigned e = 0; e < mesh.tets.size(); ++e)
+        {
+          if (failed[e])
+            continue;
+          for (unsigned f = 0; f < 4; ++f)
+            {
+              const int nb = mesh.neighbour[4 * e + f];
+              if (nb >= 0 && !failed[nb])
+                continue;
+              Face fc;
+              fc.v = {{mesh.tets[e][face_vertices[f][0]],
+                       mesh.tets[e][face_vertices[f][1]],
+                       mesh.tets[e][face_vertices[f][2]]}};
+              fc.element = e;
+              // The simulator's elements are positively oriented (it checks
+              // them at the start and stops or erodes an inverted one), so
+              // these faces point outwards -- a test against the opposite
+              // vertex is ambiguous for the flat slivers on a surface.
+              std::array<std::array<double, 3>, 3> p;
+              for (unsigned a = 0; a < 3; ++a)
+                p[a] = {{x[3 * fc.v[a]], x[3 * fc.v[a] + 1], x[3 * fc.v[a] + 2]}};
+              fc.n = cross(sub(p[1], p[0]), sub(p[2], p[0]));
+              faces.push_back(fc);
+            }
+        }
+      // Vertex normals with a crease angle of 50 degrees: smooth across
+      // the gently curved surface, sharp at crack edges and corners (and
+      // no lighting speckle from the nearly coplanar faces of surface
+      // slivers).
+      const unsigned int        n_nodes = x.size() / 3;
+      std::vector<unsigned int> offset(n_nodes + 1, 0), incident;
+      for (const auto &fc : faces)
+        for (const auto v : fc.v)
+          ++offset[v + 1];
+      for (unsigned int i = 0; i < n_nodes; ++i)
+        offset[i + 1] += offset[i];
+      incident.resize(offset[n_nodes]);
+      {
+        std::vector<unsigned int> pos(offset.begin(), offset.end() - 1);
+        for (unsigned int q = 0; q < faces.size(); ++q)
+          for (const auto v : faces[q].v)
+            incident[pos[v]++] = q;
+      }
+      const double cos_crease = std::cos(50 * M_PI / 180);
+      TriangleSoup s;
+      s.position.reserve(9 * faces.size());
+      s.normal.reserve(9 * faces.size());
+      s.colour.reserve(9 * faces.size());
+      for (const auto &fc : faces)
+        {
+          const auto nf = normalise(fc.n);
+          for (unsigned a = 0; a < 3; ++a)
+            {
+              const unsigned int    v = fc.v[a];
+              std::array<double, 3> n{{0, 0, 0}};
+              for (unsigned int q = offset[v]; q < offset[v + 1]; ++q)
+                {
+                  const auto &g  = faces[incident[q]].n;
+                  const auto  ng = normalise(g);
+                  if (ng[0] * nf[0] + ng[1] * nf[1] + ng[2] * nf[2] >= cos_crease)
+                    for (unsigned k = 0; k < 3; ++k)
+                      n[k] += g[k];
+                }
+              n = normalise(n);
+              const auto c = by_damage ? damage_colour(damage[v]) :
+                                         body_colour(mesh.element_body[fc.element]);
+              for (unsigned k = 0; k < 3; ++k)
+                {
+                  s.position.push_back(static_cast<float>(x[3 * v + k]));
+                  s.normal.push_back(static_cast<float>(n[k]));
+                  s.colour.push_back(c[k]);
+                }
+            }
+        }
+      return s;
+    }
+
+    Renderer::Renderer(const RenderParameters &p)
+      : params(p)
+    {
+      const unsigned int W = params.width * params.supersampling,
+                         H = params.height * params.supersampling;
+      OSMesaContext ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);
+      if (!ctx)
+        throw std::runtime_error("OSMesa: cannot create an off-screen context");
+      context = ctx;
+      buffer.resize(std::size_t(W) * H * 4);
+      if (!OSMesaMakeCurrent(ctx, buffer.data(), GL_UNSIGNED_BYTE, W, H))
+        throw std::runtime_error("OSMesa: cannot make the context current");
+    }
+
+    Renderer::~Renderer()
+    {
+      if (context)
+        OSMesaDestroyContext(static_cast<OSMesaContext>(context));
+    }
+
+    void
+    Renderer::frame_camera(const std::vector<double> &x)
+    {
+      std::array<double, 3> lo{{1e300, 1e300, 1e300}}, hi{{-1e300, -1e300, -1e300}};
+      for (std::size_t i = 0; i + 2 < x.size(); i += 3)
+        for (unsigned d = 0; d < 3; ++d)
+          {
+            lo[d] = std::min(lo[d], x[i + d]);
+            hi[d] = std::max(hi[d], x[i + d]);
+          }
+      ground_z = std::isnan(params.ground_height) ? lo[2] : params.ground_height;
+      const std::array<double, 3> c = {{0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]),
+                                        0.5 * (lo[2] + hi[2])}};
+      scene_radius = 0.5 * std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) +
+                                     (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                                     (hi[2] - lo[2]) * (hi[2] - lo[2]));
+      if (params.auto_camera)
+        {
+          const double a = params.azimuth * M_PI / 180, e = params.elevation * M_PI / 180;
+          const double half = 0.5 * params.field_of_view * M_PI / 180;
+          const double dist = 1.15 * scene_radius / std::sin(half);
+          target = c;
+          eye = {{c[0] + dist * std::cos(e) * std::cos(a), c[1] + dist * std::cos(e) * std::sin(a),
+                  c[2] + dist * std::sin(e)}};
+        }
+      else
+        {
+          eye    = params.camera_position;
+          target = params.camera_target;
+        }
+    }
+
+    Image
+    Renderer::render(const TriangleSoup &       surface,
+                     const std::vector<double> &px,
+                     const std::vector<double> &pr,
+                     const std::vector<float> & pc)
+    {
+      const unsigned int S = params.supersampling;
+      const unsigned int W = params.width * S, H = params.height * S;
+      glViewport(0, 0, W, H);
+      glClearColor(params.background[0], params.background[1], params.background[2], 1);
+      glClearStencil(0);
+      glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+      glEnable(GL_DEPTH_TEST);
+      glEnable(GL_NORMALIZE);
+
+      const double dist = std::sqrt((eye[0] - target[0]) * (eye[0] - target[0]) +
+                                    (eye[1] - target[1]) * (eye[1] - target[1]) +
+                                    (eye[2] - target[2]) * (eye[2] - target[2]));
+      const double zn = std::max(1e-4 * dist, dist - 20 * scene_radius - dist * 0.5),
+                   zf = dist + 40 * scene_radius;
+      const double top = zn * std::tan(0.5 * params.field_of_view * M_PI / 180);
+      const double right = top * W / H;
+      glMatrixMode(GL_PROJECTION);
+      glLoadIdentity();
+      glFrustum(-right, right, -top, top, std::max(zn, 1e-6), zf);
+      glMatrixMode(GL_MODELVIEW);
+      double view[16];
+      const auto dir = normalise(sub(target, eye));
+      const std::array<double, 3> up_ = std::abs(dir[2]) > 0.999 ?
+                                          std::array<double, 3>{{0, 1, 0}} : up;
+      look_at(eye, target, up_, view);
+      glLoadMatrixd(view);
+
+      // A key light from above, behind the camera's left; ambient fill.
+      const float light_dir[4] = {-0.4f, -0.3f, 1.0f, 0.0f};
+      const float ambient[4] = {0.28f, 0.28f, 0.30f, 1}, diffuse[4] = {0.85f, 0.83f, 0.8f, 1};
+      const float specular[4] = {0.25f, 0.25f, 0.25f, 1};
+      glEnable(GL_LIGHT0);
+      glLightfv(GL_LIGHT0, GL_POSITION, light_dir);
+      glLightfv(GL_LIGHT0, GL_AMBIENT, ambient);
+      glLightfv(GL_LIGHT0, GL_DIFFUSE, diffuse);
+      glLightfv(GL_LIGHT0, GL_SPECULAR, specular);
+      glMaterialfv(GL_FRONT_AND_BACK, GL_SPECULAR, specular);
+      glMateriali(GL_FRONT_AND_BACK, GL_SHININESS, 24);
+      glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);
+      glEnable(GL_COLOR_MATERIAL);
+      glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
+      glShadeModel(GL_SMOOTH);
+
+      static const std::vector<float> sphere = icosphere();
+      auto draw_scene = [&](const bool colours) {
+        if (surface.n_triangles() > 0)
+          {
+            glEnableClientState(GL_VERTEX_ARRAY);
+            glEnableClientState(GL_NORMAL_ARRAY);
+            glVertexPointer(3, GL_FLOAT, 0, surface.position.data());
+            glNormalPointer(GL_FLOAT, 0, surface.normal.data());
+            if (colours)
+              {
+                glEnableClientState(GL_COLOR_ARRAY);
+                glColorPointer(3, GL_FLOAT, 0, surface.colour.data());
+              }
+            glDrawArrays(GL_TRIANGLES, 0, surface.n_triangles() * 3);
+            glDisableClientState(GL_COLOR_ARRAY);
+          }
+        if (params.particles == "spheres" && !pr.empty())
+          {
+            glEnableClientState(GL_VERTEX_ARRAY);
+            glEnableClientState(GL_NORMAL_ARRAY);
+            glVertexPointer(3, GL_FLOAT, 0, sphere.data());
+            glNormalPointer(GL_FLOAT, 0, sphere.data());
+            for (std::size_t k = 0; k < pr.size(); ++k)
+              {
+                if (colours)
+                  glColor3f(pc[3 * k], pc[3 * k + 1], pc[3 * k + 2]);
+                glPushMatrix();
+                glTranslated(px[3 * k], px[3 * k + 1], px[3 * k + 2]);
+                glScaled(pr[k], pr[k], pr[k]);
+                glDrawArrays(GL_TRIANGLES, 0, sphere.size() / 3);
+                glPopMatrix();
+              }
+          }
+        glDisableClientState(GL_VERTEX_ARRAY);
+        glDisableClientState(GL_NORMAL_ARRAY);
+      };
+
+      if (params.ground)
+        {
+          // The ground, marked in the stencil buffer for the shadows.
+          const double g = 40 * scene_radius;
+          glEnable(GL_STENCIL_TEST);
+          glStencilFunc(GL_ALWAYS, 1, 0xff);
+          glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+          glEnable(GL_LIGHTING);
+          glColor3f(0.52f, 0.50f, 0.47f);
+          glBegin(GL_QUADS);
+          glNormal3f(0, 0, 1);
+          glVertex3d(target[0] - g, target[1] - g, ground_z);
+          glVertex3d(target[0] + g, target[1] - g, ground_z);
+          glVertex3d(target[0] + g, target[1] + g, ground_z);
+          glVertex3d(target[0] - g, target[1] + g, ground_z);
+          glEnd();
+          if (params.shadows)
+            {
+              // Planar projected shadows from the directional light: drawn
+              // once per ground pixel (stencil), darkening by blending.
+              const double L[3] = {light_dir[0], light_dir[1], light_dir[2]};
+              // Project x along -L onto z = ground_z.
+              double M[16] = {1, 0, 0, 0, 0, 1, 0, 0, -L[0] / L[2], -L[1] / L[2], 0, 0,
+                              L[0] / L[2] * ground_z, L[1] / L[2] * ground_z, ground_z, 1};
+              // No depth test (the shadow lies in the ground: it would
+              // fight it) and no depth writes (the bodies come after).
+              glStencilFunc(GL_EQUAL, 1, 0xff);
+              glStencilOp(GL_KEEP, GL_KEEP, GL_INCR);
+              glDisable(GL_LIGHTING);
+              glDisable(GL_DEPTH_TEST);
+              glDepthMask(GL_FALSE);
+              glEnable(GL_BLEND);
+              glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+              glColor4f(0, 0, 0, 0.45f);
+              glPushMatrix();
+              glMultMatrixd(M);
+              draw_scene(false);
+              glPopMatrix();
+              glDisable(GL_BLEND);
+              glDepthMask(GL_TRUE);
+              glEnable(GL_DEPTH_TEST);
+            }
+          glDisable(GL_STENCIL_TEST);
+        }
+      glEnable(GL_LIGHTING);
+      draw_scene(true);
+      glFinish();
+
+      // Box filter down to the image resolution.
+      Image img;
+      img.width  = params.width;
+      img.height = params.height;
+      img.rgb.resize(std::size_t(img.width) * img.height * 3);
+      for (unsigned int j = 0; j < img.height; ++j)
+        for (unsigned int i = 0; i < img.width; ++i)
+          for (unsigned int c = 0; c < 3; ++c)
+            {
+              unsigned int sum = 0;
+              for (unsigned int b = 0; b < S; ++b)
+                for (unsigned int a = 0; a < S; ++a)
+                  sum += buffer[4 * ((std::size_t(j) * S + b) * W + i * S + a) + c];
+              img.rgb[3 * (std::size_t(j) * img.width + i) + c] =
+                static_cast<unsigned char>((sum + S * S / 2) / (S * S));
+            }
+      return img;
+    }
+
+    void
+    Renderer::write_png(const Image &image, const std::string &file)
+    {
+      vtkNew<vtkImageData> data;
+      data->SetDimensions(image.width, image.height, 1);
+      data->AllocateScalars(VTK_UNSIGNED_CHAR, 3);
+      auto *p = static_cast<unsigned char *>(data->GetScalarPointer());
+      std::copy(image.rgb.begin(), image.rgb.end(), p);
+      vtkNew<vtkPNGWriter> w;
+      const std::string tmp = file + ".tmp.png";
+      w->SetFileName(tmp.c_str());
+      w->SetInputData(data);
+      w->Write();
+      std::filesystem::rename(tmp, file);
+    }
+
+    void
+    write_vtp(const TriangleSoup &surface, const std::string &file)
+    {
+      vtkNew<vtkPoints>    points;
+      vtkNew<vtkCellArray> cells;
+      const std::size_t    n = surface.n_triangles();
+      points->SetNumberOfPoints(3 * n);
+      for (std::size_t v = 0; v < 3 * n; ++v)
+        points->SetPoint(v, surface.position[3 * v], surface.position[3 * v + 1],
+                         surface.position[3 * v + 2]);
+      for (std::size_t t = 0; t < n; ++t)
+        {
+          const vtkIdType ids[3] = {vtkIdType(3 * t), vtkIdType(3 * t + 1), vtkIdType(3 * t + 2)};
+          cells->InsertNextCell(3, ids);
+        }
+      vtkNew<vtkPolyData> poly;
+      poly->SetPoints(points);
+      poly->SetPolys(cells);
+      vtkNew<vtkUnsignedCharArray> colours;
+      colours->SetName("colour");
+      colours->SetNumberOfComponents(3);
+      colours->SetNumberOfTuples(3 * n);
+      for (std::size_t v = 0; v < 3 * n; ++v)
+        for (unsigned c = 0; c < 3; ++c)
+          colours->SetValue(3 * v + c, static_cast<unsigned char>(255 * surface.colour[3 * v + c]));
+      poly->GetPointData()->SetScalars(colours);
+      vtkNew<vtkXMLPolyDataWriter> w;
+      const std::string tmp = file + ".tmp.vtp";
+      w->SetFileName(tmp.c_str());
+      w->SetInputData(poly);
+      w->SetDataModeToBinary();
+      w->Write();
+      std::filesystem::rename(tmp, file);
+    }
+
+    void
+    render_run(const std::string &output_dir, const RenderParameters &params)
+    {
+      namespace fs = std::filesystem;
+      const fs::path rd = fs::path(output_dir) / "render";
+      if (!fs::exists(rd / "mesh.bin"))
+        throw std::runtime_error("'" + (rd / "mesh.bin").string() +
+                                 "' does not exist: run the scene with 'set Write "
+                                 "render states = true' in subsection Output");
+      const RenderMesh mesh = RenderMesh::read((rd / "mesh.bin").string());
+      std::vector<fs::path> states;
+      for (const auto &e : fs::directory_iterator(rd))
+        {
+          const auto n = e.path().filename().string();
+          if (n.rfind("state_", 0) == 0 && e.path().extension() == ".bin")
+            states.push_back(e.path());
+        }
+      std::sort(states.begin(), states.end());
+      if (states.empty())
+        throw std::runtime_error("no state files in '" + rd.string() + "'");
+      fs::create_directories(fs::path(output_dir) / "images");
+      Renderer   renderer(params);
+      const auto start = std::chrono::steady_clock::now();
+      for (std::size_t f = 0; f < states.size(); ++f)
+        {
+          const auto state = Output::StateFile::read(states[f].string());
+          if (f == 0)
+            renderer.frame_camera(state.f64("x"));
+          const auto surface = boundary_surface(mesh, state, params);
+          const auto &x = state.f64("x");
+          const auto &flag = state.u8("particle");
+          const auto &radius = state.f64("radius");
+          const auto &damage = state.f64("damage");
+          std::vector<double> px, pr;
+          std::vector<float>  pc;
+          for (std::size_t i = 0; i < flag.size(); ++i)
+            if (flag[i])
+              {
+                for (unsigned d = 0; d < 3; ++d)
+                  px.push_back(x[3 * i + d]);
+                pr.push_back(radius[i]);
+                const auto c = params.colour_mode == "damage" ?
+                                 damage_colour(damage[i]) :
+                                 body_colour(mesh.node_body[i]);
+                pc.insert(pc.end(), c.begin(), c.end());
+              }
+          const Image img = renderer.render(surface, px, pr, pc);
+          char name[64];
+          std::snprintf(name, sizeof(name), "frame_%04zu.png", f);
+          Renderer::write_png(img, (fs::path(output_dir) / "images" / name).string());
+          if (params.write_vtp)
+            {
+              std::snprintf(name, sizeof(name), "surface_%04zu.vtp", f);
+              write_vtp(surface, (rd / name).string());
+            }
+          // Progress bar with ETA.
+          const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          const double eta = el / (f + 1) * (states.size() - f - 1);
+          const unsigned int bar = static_cast<unsigned int>(30.0 * (f + 1) / states.size());
+          std::cout << "\r[" << std::string(bar, '#') << std::string(30 - bar, ' ') << "] "
+                    << f + 1 << "/" << states.size() << " frames, "
+                    << static_cast<int>(el / (f + 1) * 1000) << " ms/frame, ETA "
+                    << static_cast<int>(eta) << " s   " << std::flush;
+        }
+      std::cout << std::endl;
+      // An MP4 when ffmpeg is installed.
+      if (std::system("command -v ffmpeg > /dev/null 2>&1") == 0)
+        {
+          const std::string cmd = "ffmpeg -loglevel error -y -framerate 25 -i '" +
+                                  (fs::path(output_dir) / "images" / "frame_%04d.png").string() +
+                                  "' -c:v libx264 -pix_fmt yuv420p -vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' '" +
+                                  (fs::path(output_dir) / "movie.mp4").string() + "'";
+          if (std::system(cmd.c_str()) != 0)
+            std::cerr << "shatter-render: ffmpeg failed; the PNG frames are in images/" << std::endl;
+        }
+    }
+  } // namespace Render
+} // namespace shatter

@@ -1,0 +1,130 @@
+/**
+ * @file
+ * shatter-render: images of a run from its render state files alone
+ * (paper section 4: the visualisation stage is separate from the
+ * simulation).  Off-screen OpenGL through OSMesa (no display), PNG through
+ * VTK, fragment surfaces as .vtp for ParaView.
+ */
+#ifndef shatter_render_renderer_h
+#define shatter_render_renderer_h
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <shatter/output/state_file.h>
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace shatter
+{
+  namespace Render
+  {
+    using namespace dealii;
+
+    /** Subsection "Render" of a scene (or of OUTPUT_DIR/render/render.prm). */
+    struct RenderParameters
+    {
+      unsigned int width = 1280, height = 720;
+      /** Supersampling factor per axis (anti-aliasing). */
+      unsigned int supersampling = 2;
+      /** auto: frame the first frame's bounding box from azimuth/elevation. */
+      bool                  auto_camera = true;
+      std::array<double, 3> camera_position{{1, -1, 1}}, camera_target{{0, 0, 0}};
+      double                field_of_view = 35; ///< vertical [degrees]
+      double                azimuth = -60, elevation = 25; ///< [degrees]
+      /** material: a colour per body; damage: nodal damage through a colour map. */
+      std::string colour_mode = "material";
+      /** spheres: particles as spheres of their radius; none: not drawn. */
+      std::string particles = "spheres";
+      bool        ground = true, shadows = true;
+      /** Ground height [m]; nan: the lowest point of the first frame. */
+      double                ground_height = std::numeric_limits<double>::quiet_NaN();
+      std::array<double, 3> background{{0.16, 0.18, 0.22}};
+      bool                  write_vtp = true;
+
+      static void
+      declare_parameters(ParameterHandler &prm);
+      void
+      parse_parameters(ParameterHandler &prm);
+    };
+
+    /** The reference mesh and its boundary faces (from render/mesh.bin). */
+    struct RenderMesh
+    {
+      std::vector<double>                      x0;
+      std::vector<std::array<unsigned int, 4>> tets;
+      std::vector<unsigned int>                element_body, node_body;
+      /** Per element face 4 e + f: the element across it, or -1. */
+      std::vector<int> neighbour;
+
+      static RenderMesh
+      read(const std::string &file);
+    };
+
+    /** Triangles of one frame, with per-vertex normals and colours. */
+    struct TriangleSoup
+    {
+      std::vector<float> position, normal, colour;
+      std::size_t
+      n_triangles() const
+      {
+        return position.size() / 9;
+      }
+    };
+
+    /**
+     * The boundary surface of the unfailed elements of a frame, oriented
+     * outwards, flat-shaded, coloured by body or damage.
+     */
+    TriangleSoup
+    boundary_surface(const RenderMesh &       mesh,
+                     const Output::StateFile &state,
+                     const RenderParameters & params);
+
+    /** An RGB image, rows bottom-up. */
+    struct Image
+    {
+      unsigned int               width = 0, height = 0;
+      std::vector<unsigned char> rgb;
+    };
+
+    class Renderer
+    {
+    public:
+      explicit Renderer(const RenderParameters &params);
+      ~Renderer();
+
+      /** Fix the camera (auto: from the bounding box of @p x). */
+      void
+      frame_camera(const std::vector<double> &x);
+
+      /** Render the surface and the particles (positions, radii). */
+      Image
+      render(const TriangleSoup &         surface,
+             const std::vector<double> &  particle_x,
+             const std::vector<double> &  particle_r,
+             const std::vector<float> &   particle_colour);
+
+      static void
+      write_png(const Image &image, const std::string &file);
+
+    private:
+      RenderParameters      params;
+      void *                context = nullptr;
+      std::vector<unsigned char> buffer;
+      std::array<double, 3> eye, target, up{{0, 0, 1}};
+      double                ground_z = 0, scene_radius = 1;
+    };
+
+    /** Write @p surface as VTK PolyData (.vtp). */
+    void
+    write_vtp(const TriangleSoup &surface, const std::string &file);
+
+    /** Render every state file of OUTPUT_DIR/render into OUTPUT_DIR/images. */
+    void
+    render_run(const std::string &output_dir, const RenderParameters &params);
+  } // namespace Render
+} // namespace shatter
+
+#endif

@@ -1,0 +1,208 @@
+#include <shatter/output/state_file.h>
+
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace shatter
+{
+  namespace Output
+  {
+    namespace
+    {
+      const char start_magic[8] = {'S', 'H', 'T', 'R', 'S', 'T', 'A', 'T'};
+      const char end_magic[8]   = {'S', 'H', 'T', 'R', 'E', 'N', 'D', '!'};
+
+      template <typename T>
+      void
+      put(std::string &out, const T &v)
+      {
+        out.append(reinterpret_cast<const char *>(&v), sizeof(T));
+      }
+    } // namespace
+
+    void
+    StateFile::add(const std::string &name, const std::vector<double> &data)
+    {
+      doubles[name] = data;
+      order.emplace_back(name, 0);
+    }
+
+    void
+    StateFile::add(const std::string &name, const std::vector<std::uint32_t> &data)
+    {
+      words[name] = data;
+      order.emplace_back(name, 1);
+    }
+
+    void
+    StateFile::add(const std::string &name, const std::vector<std::uint8_t> &data)
+    {
+      bytes[name] = data;
+      order.emplace_back(name, 2);
+    }
+
+    void
+    StateFile::write(const std::string &file) const
+    {
+      std::string out;
+      out.append(start_magic, 8);
+      put(out, version);
+      put(out, std::uint32_t(order.size()));
+      for (const auto &[name, type] : order)
+        {
+          put(out, std::uint32_t(name.size()));
+          out.append(name);
+          put(out, std::uint8_t(type));
+          const void *  data  = nullptr;
+          std::uint64_t count = 0, size = 0;
+          if (type == 0)
+            {
+              const auto &v = doubles.at(name);
+              data          = v.data();
+              count         = v.size();
+              size          = count * sizeof(double);
+            }
+          else if (type == 1)
+            {
+              const auto &v = words.at(name);
+              data          = v.data();
+              count         = v.size();
+              size          = count * sizeof(std::uint32_t);
+            }
+          else
+            {
+              const auto &v = bytes.at(name);
+              data          = v.data();
+              count         = v.size();
+              size          = count;
+            }
+          put(out, count);
+          out.append(static_cast<const char *>(data), size);
+        }
+      out.append(end_magic, 8);
+      put(out, std::uint64_t(out.size() + sizeof(std::uint64_t)));
+
+      const std::string tmp = file + ".tmp";
+      {
+        std::ofstream f(tmp, std::ios::binary);
+        f.write(out.data(), out.size());
+        if (!f)
+          throw std::runtime_error("cannot write the state file '" + tmp + "'");
+      }
+      if (std::rename(tmp.c_str(), file.c_str()) != 0)
+        throw std::runtime_error("cannot rename '" + tmp + "' to '" + file + "'");
+    }
+
+    StateFile
+    StateFile::read(const std::string &file)
+    {
+      std::ifstream f(file, std::ios::binary);
+      if (!f)
+        throw std::runtime_error("cannot open the state file '" + file + "'");
+      std::stringstream ss;
+      ss << f.rdbuf();
+      const std::string in = ss.str();
+      auto fail = [&](const std::string &what) -> void {
+        throw std::runtime_error("'" + file + "' is not a valid shatter state file: " +
+                                 what);
+      };
+      if (in.size() < 8 + 8 + 16 || std::memcmp(in.data(), start_magic, 8) != 0)
+        fail("it does not start with the magic SHTRSTAT (a foreign file)");
+      std::uint64_t stated = 0;
+      std::memcpy(&stated, in.data() + in.size() - 8, 8);
+      if (std::memcmp(in.data() + in.size() - 16, end_magic, 8) != 0 ||
+          stated != in.size())
+        fail("it is truncated (" + std::to_string(in.size()) + " bytes; the end "
+             "marker is missing or states another size)");
+      std::size_t pos  = 8;
+      auto        take = [&](void *dst, const std::size_t n) {
+        if (pos + n > in.size() - 16)
+          fail("an array runs past the end of the data");
+        std::memcpy(dst, in.data() + pos, n);
+        pos += n;
+      };
+      std::uint32_t v = 0, n_arrays = 0;
+      take(&v, 4);
+      if (v != version)
+        fail("format version " + std::to_string(v) + ", this reader knows " +
+             std::to_string(version));
+      take(&n_arrays, 4);
+      StateFile s;
+      s.source = file;
+      for (std::uint32_t a = 0; a < n_arrays; ++a)
+        {
+          std::uint32_t l = 0;
+          take(&l, 4);
+          if (l > 256)
+            fail("an array name is " + std::to_string(l) + " bytes long");
+          std::string name(l, ' ');
+          take(name.data(), l);
+          std::uint8_t  type  = 0;
+          std::uint64_t count = 0;
+          take(&type, 1);
+          take(&count, 8);
+          const std::size_t width = type == 0 ? 8 : type == 1 ? 4 : type == 2 ? 1 : 0;
+          if (width == 0)
+            fail("array '" + name + "' has the unknown type " + std::to_string(type));
+          if (count > (in.size() - pos) / width)
+            fail("array '" + name + "' states more data than the file holds");
+          if (type == 0)
+            {
+              std::vector<double> d(count);
+              take(d.data(), count * 8);
+              s.doubles[name] = std::move(d);
+            }
+          else if (type == 1)
+            {
+              std::vector<std::uint32_t> d(count);
+              take(d.data(), count * 4);
+              s.words[name] = std::move(d);
+            }
+          else
+            {
+              std::vector<std::uint8_t> d(count);
+              take(d.data(), count);
+              s.bytes[name] = std::move(d);
+            }
+          s.order.emplace_back(name, type);
+        }
+      return s;
+    }
+
+    bool
+    StateFile::has(const std::string &name) const
+    {
+      return doubles.count(name) || words.count(name) || bytes.count(name);
+    }
+
+    const std::vector<double> &
+    StateFile::f64(const std::string &name) const
+    {
+      const auto it = doubles.find(name);
+      if (it == doubles.end())
+        throw std::runtime_error("'" + source + "' has no float64 array '" + name + "'");
+      return it->second;
+    }
+
+    const std::vector<std::uint32_t> &
+    StateFile::u32(const std::string &name) const
+    {
+      const auto it = words.find(name);
+      if (it == words.end())
+        throw std::runtime_error("'" + source + "' has no uint32 array '" + name + "'");
+      return it->second;
+    }
+
+    const std::vector<std::uint8_t> &
+    StateFile::u8(const std::string &name) const
+    {
+      const auto it = bytes.find(name);
+      if (it == bytes.end())
+        throw std::runtime_error("'" + source + "' has no uint8 array '" + name + "'");
+      return it->second;
+    }
+  } // namespace Output
+} // namespace shatter

@@ -1,0 +1,2 @@
+set(TEST_LIBRARIES shatter shatter_render)
+deal_ii_pickup_tests()
