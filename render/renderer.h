@@ -10,6 +10,7 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <shatter/output/render_parameters.h>
 #include <shatter/output/state_file.h>
 
 #include <array>
@@ -21,33 +22,6 @@ namespace shatter
   namespace Render
   {
     using namespace dealii;
-
-    /** Subsection "Render" of a scene (or of OUTPUT_DIR/render/render.prm). */
-    struct RenderParameters
-    {
-      unsigned int width = 1280, height = 720;
-      /** Supersampling factor per axis (anti-aliasing). */
-      unsigned int supersampling = 2;
-      /** auto: frame the first frame's bounding box from azimuth/elevation. */
-      bool                  auto_camera = true;
-      std::array<double, 3> camera_position{{1, -1, 1}}, camera_target{{0, 0, 0}};
-      double                field_of_view = 35; ///< vertical [degrees]
-      double                azimuth = -60, elevation = 25; ///< [degrees]
-      /** material: a colour per body; damage: nodal damage through a colour map. */
-      std::string colour_mode = "material";
-      /** spheres: particles as spheres of their radius; none: not drawn. */
-      std::string particles = "spheres";
-      bool        ground = true, shadows = true;
-      /** Ground height [m]; nan: the lowest point of the first frame. */
-      double                ground_height = std::numeric_limits<double>::quiet_NaN();
-      std::array<double, 3> background{{0.16, 0.18, 0.22}};
-      bool                  write_vtp = true;
-
-      static void
-      declare_parameters(ParameterHandler &prm);
-      void
-      parse_parameters(ParameterHandler &prm);
-    };
 
     /** The reference mesh and its boundary faces (from render/mesh.bin). */
     struct RenderMesh

@@ -40,7 +40,7 @@ case "$mode" in
     cd "$build" && ctest -j "$jobs" --output-on-failure --timeout 900
     ;;
   run)
-    scene="${2:-prm/examples/bar_wave.prm}"
+    scene="${2:-prm/vase_drop.prm}"
     "$build/shatter" "$scene" "${@:3}"
     ;;
   *) echo "usage: $0 run [scene.prm] | test | build" >&2; exit 2 ;;

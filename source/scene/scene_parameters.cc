@@ -484,6 +484,7 @@ namespace shatter
     Output::OutputParameters::declare_parameters(prm);
     Contact::ContactParameters::declare_parameters(prm);
     Particles::ParticleParameters::declare_parameters(prm);
+    Render::RenderParameters::declare_parameters(prm);
     Scene::SceneParameters::declare_parameters(prm, names);
   }
 
@@ -572,6 +573,7 @@ namespace shatter
     p.output.parse_parameters(prm, input);
     p.contact.parse_parameters(prm, input);
     p.particles.parse_parameters(prm, input);
+    p.render.parse_parameters(prm);
     p.scene.parse_parameters(prm, input);
     return p;
   }

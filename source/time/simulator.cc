@@ -1,4 +1,6 @@
 #include <sys/resource.h>
+
+#include <filesystem>
 #include <deal.II/base/multithread_info.h>
 #include <deal.II/base/utilities.h>
 
@@ -163,6 +165,12 @@ namespace shatter
                 fmt(p.friction));
         }
 
+      if (params.output.write_render_states)
+        {
+          std::filesystem::create_directories(writer_->directory() + "/render");
+          Output::write_atomically(writer_->directory() + "/render/render.prm",
+                                   params.render.to_prm());
+        }
       // First element pass at t = 0 (dt = 0): forces of the initial stress
       // and the first stable time step.
       state_.elements.erosion_min_ratio = params.simulation.erosion_volume_ratio;
@@ -632,6 +640,27 @@ namespace shatter
             std::to_string(MultithreadInfo::n_threads()) + " threads)");
       }
       write_summary(wall_loop);
+      if (params.render.render_after_run && params.output.write_render_states)
+        {
+          // The renderer next to this executable (the build directory).
+          namespace fs = std::filesystem;
+          std::error_code ec;
+          const fs::path  exe = fs::read_symlink("/proc/self/exe", ec);
+          const fs::path  renderer = exe.parent_path() / "shatter-render";
+          if (ec || !fs::exists(renderer))
+            log("warning: 'Render/Render after run' is set but shatter-render "
+                "is not next to this executable (built with "
+                "SHATTER_WITH_RENDER=OFF?); run it by hand on " +
+                writer_->directory());
+          else
+            {
+              log("render: " + renderer.string() + " " + writer_->directory());
+              const std::string cmd =
+                "'" + renderer.string() + "' '" + writer_->directory() + "'";
+              if (std::system(cmd.c_str()) != 0)
+                log("warning: shatter-render failed on " + writer_->directory());
+            }
+        }
       if (options.verbose)
         timer.print_summary();
     }

@@ -7,6 +7,7 @@
 
 #include <shatter/base/parameters.h>
 #include <shatter/output/output_parameters.h>
+#include <shatter/output/render_parameters.h>
 #include <shatter/particles/particles.h>
 #include <shatter/scene/scene_parameters.h>
 #include <shatter/time/simulation_parameters.h>
@@ -19,6 +20,7 @@ namespace shatter
     Output::OutputParameters   output;
     Contact::ContactParameters contact;
     Particles::ParticleParameters particles;
+    Render::RenderParameters      render;
     Scene::SceneParameters     scene;
     /** The file they came from (for messages). */
     std::string file_name;

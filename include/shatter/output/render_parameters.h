@@ -1,0 +1,60 @@
+/**
+ * @file
+ * Subsection "Render": what shatter-render draws (camera, light, ground,
+ * colours, resolution).  Declared by the simulator too, so that a scene
+ * carries its render settings; the simulator writes them to
+ * OUTPUT_DIR/render/render.prm for the renderer.
+ */
+#ifndef shatter_output_render_parameters_h
+#define shatter_output_render_parameters_h
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <array>
+#include <limits>
+#include <string>
+
+namespace shatter
+{
+  namespace Render
+  {
+    using namespace dealii;
+
+    /** Subsection "Render" of a scene (or of OUTPUT_DIR/render/render.prm). */
+    struct RenderParameters
+    {
+      unsigned int width = 1280, height = 720;
+      /** Supersampling factor per axis (anti-aliasing). */
+      unsigned int supersampling = 2;
+      /** auto: frame the first frame's bounding box from azimuth/elevation. */
+      bool                  auto_camera = true;
+      std::array<double, 3> camera_position{{1, -1, 1}}, camera_target{{0, 0, 0}};
+      double                field_of_view = 35; ///< vertical [degrees]
+      double                azimuth = -60, elevation = 25; ///< [degrees]
+      /** material: a colour per body; damage: nodal damage through a colour map. */
+      std::string colour_mode = "material";
+      /** spheres: particles as spheres of their radius; none: not drawn. */
+      std::string particles = "spheres";
+      bool        ground = true, shadows = true;
+      /** Ground height [m]; nan: the lowest point of the first frame. */
+      double                ground_height = std::numeric_limits<double>::quiet_NaN();
+      std::array<double, 3> background{{0.16, 0.18, 0.22}};
+      bool                  write_vtp = true;
+
+      /** Run shatter-render on the output directory after the run. */
+      bool render_after_run = false;
+
+      static void
+      declare_parameters(ParameterHandler &prm);
+      void
+      parse_parameters(ParameterHandler &prm);
+      /** The values as a parameter file (subsection Render), for the
+       *  renderer: OUTPUT_DIR/render/render.prm. */
+      std::string
+      to_prm() const;
+    };
+
+  } // namespace Render
+} // namespace shatter
+
+#endif

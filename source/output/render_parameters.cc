@@ -1,0 +1,127 @@
+#include <deal.II/base/utilities.h>
+
+#include <shatter/output/render_parameters.h>
+
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+namespace shatter
+{
+  namespace Render
+  {
+    void
+    RenderParameters::declare_parameters(ParameterHandler &prm)
+    {
+      prm.enter_subsection("Render");
+      prm.declare_entry("Resolution", "1280, 720", Patterns::List(Patterns::Integer(16), 2, 2, ","),
+                        "Image width, height [pixels].");
+      prm.declare_entry("Supersampling", "2", Patterns::Integer(1, 4),
+                        "Anti-aliasing: pixels rendered per image pixel and axis [-].");
+      prm.declare_entry("Camera", "auto", Patterns::Selection("auto|fixed"),
+                        "auto: frame the first frame's bounding box from 'Azimuth' "
+                        "and 'Elevation'; fixed: 'Camera position' and 'Camera target'.");
+      prm.declare_entry("Camera position", "1, -1, 1", Patterns::List(Patterns::Double(), 3, 3, ","),
+                        "Camera = fixed: eye position [m].");
+      prm.declare_entry("Camera target", "0, 0, 0", Patterns::List(Patterns::Double(), 3, 3, ","),
+                        "Camera = fixed: point looked at [m].");
+      prm.declare_entry("Field of view", "35", Patterns::Double(1, 170),
+                        "Vertical field of view [degrees].");
+      prm.declare_entry("Azimuth", "-60", Patterns::Double(),
+                        "Camera = auto: direction of the eye about z from x [degrees].");
+      prm.declare_entry("Elevation", "25", Patterns::Double(-89, 89),
+                        "Camera = auto: angle of the eye above the horizontal [degrees].");
+      prm.declare_entry("Colour mode", "material", Patterns::Selection("material|damage"),
+                        "material: a colour per body; damage: nodal damage through a "
+                        "colour map (blue 0 .. red 1, the paper's Fig. 3).");
+      prm.declare_entry("Particles", "spheres", Patterns::Selection("spheres|none"),
+                        "spheres: particles as spheres of their radius; none: not drawn.");
+      prm.declare_entry("Ground", "true", Patterns::Bool(), "Draw the ground plane.");
+      prm.declare_entry("Shadows", "true", Patterns::Bool(),
+                        "Shadows of the bodies and particles on the ground.");
+      prm.declare_entry("Ground height", "auto", Patterns::Anything(),
+                        "z of the ground [m]; auto: the lowest point of the first frame.");
+      prm.declare_entry("Background", "0.16, 0.18, 0.22", Patterns::List(Patterns::Double(0, 1), 3, 3, ","),
+                        "Background colour (RGB in 0..1).");
+      prm.declare_entry("Render after run", "false", Patterns::Bool(),
+                        "Run shatter-render on the output directory when the "
+                        "simulation ends (needs Output/Write render states).");
+      prm.declare_entry("Write surfaces", "true", Patterns::Bool(),
+                        "Write the boundary surface of every frame as .vtp "
+                        "(render/surface_NNNN.vtp) for ParaView.");
+      prm.leave_subsection();
+    }
+
+    void
+    RenderParameters::parse_parameters(ParameterHandler &prm)
+    {
+      prm.enter_subsection("Render");
+      auto list = [](const std::string &s) {
+        std::vector<double> v;
+        for (const auto &x : Utilities::split_string_list(s, ','))
+          v.push_back(Utilities::string_to_double(x));
+        return v;
+      };
+      const auto res = list(prm.get("Resolution"));
+      width          = static_cast<unsigned int>(res[0]);
+      height         = static_cast<unsigned int>(res[1]);
+      supersampling  = prm.get_integer("Supersampling");
+      auto_camera    = prm.get("Camera") == "auto";
+      const auto cp = list(prm.get("Camera position")), ct = list(prm.get("Camera target"));
+      camera_position = {{cp[0], cp[1], cp[2]}};
+      camera_target   = {{ct[0], ct[1], ct[2]}};
+      field_of_view   = prm.get_double("Field of view");
+      azimuth         = prm.get_double("Azimuth");
+      elevation       = prm.get_double("Elevation");
+      colour_mode     = prm.get("Colour mode");
+      particles       = prm.get("Particles");
+      ground          = prm.get_bool("Ground");
+      shadows         = prm.get_bool("Shadows");
+      const std::string gh = prm.get("Ground height");
+      ground_height = gh == "auto" ? std::numeric_limits<double>::quiet_NaN() :
+                                     Utilities::string_to_double(gh);
+      const auto bg = list(prm.get("Background"));
+      background    = {{bg[0], bg[1], bg[2]}};
+      write_vtp     = prm.get_bool("Write surfaces");
+      render_after_run = prm.get_bool("Render after run");
+      prm.leave_subsection();
+    }
+
+    std::string
+    RenderParameters::to_prm() const
+    {
+      std::ostringstream o;
+      o << std::setprecision(17);
+      auto v3 = [&](const std::array<double, 3> &a) {
+        std::ostringstream s;
+        s << std::setprecision(17) << a[0] << ", " << a[1] << ", " << a[2];
+        return s.str();
+      };
+      o << "# Written by shatter from the scene's subsection Render.\n"
+        << "subsection Render\n"
+        << "  set Resolution      = " << width << ", " << height << "\n"
+        << "  set Supersampling   = " << supersampling << "\n"
+        << "  set Camera          = " << (auto_camera ? "auto" : "fixed") << "\n"
+        << "  set Camera position = " << v3(camera_position) << "\n"
+        << "  set Camera target   = " << v3(camera_target) << "\n"
+        << "  set Field of view   = " << field_of_view << "\n"
+        << "  set Azimuth         = " << azimuth << "\n"
+        << "  set Elevation       = " << elevation << "\n"
+        << "  set Colour mode     = " << colour_mode << "\n"
+        << "  set Particles       = " << particles << "\n"
+        << "  set Ground          = " << (ground ? "true" : "false") << "\n"
+        << "  set Shadows         = " << (shadows ? "true" : "false") << "\n"
+        << "  set Ground height   = ";
+      if (std::isnan(ground_height))
+        o << "auto";
+      else
+        o << ground_height;
+      o << "\n"
+        << "  set Background      = " << v3(background) << "\n"
+        << "  set Render after run = " << (render_after_run ? "true" : "false") << "\n"
+        << "  set Write surfaces  = " << (write_vtp ? "true" : "false") << "\n"
+        << "end\n";
+      return o.str();
+    }
+  } // namespace Render
+} // namespace shatter
