@@ -1,5 +1,5 @@
 # shatter-render: the off-screen renderer (OSMesa, VTK for the files).
-add_library(shatter_render SHARED renderer.cc)
+add_library(shatter_render SHARED renderer.cc reconstruction.cc)
 target_include_directories(shatter_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 deal_ii_setup_target(shatter_render)
 target_link_libraries(shatter_render shatter PkgConfig::OSMESA ${VTK_LIBRARIES})

@@ -1,0 +1,118 @@
+// Tetrahedral splitting (paper section 4.1): a failed tetrahedron with
+// edge neighbours that set the owners of its vertices, in the split cases
+// 1-1-1-1 (four particles), 2-1-1 (a fragment holds an edge, two
+// particles), 2-2 (two fragments hold opposite edges) and 3-1 (a fragment
+// holds a face, one particle).  In the reference configuration every
+// owner's surface is closed and consistently oriented, and the enclosed
+// volumes add up to the mesh volume (relative error < 1e-10).  Then the
+// particle moves away: its piece keeps its volume (its virtual tetrahedron
+// moves with it) and stays closed.
+
+#include <shatter/output/state_file.h>
+
+#include "../tests.h"
+#include "reconstruction.h"
+
+#include <cmath>
+#include <set>
+
+using namespace shatter;
+using namespace shatter_tests;
+
+namespace
+{
+  using P = std::array<double, 3>;
+
+  double
+  signed_volume(const P &a, const P &b, const P &c, const P &d)
+  {
+    const P u{{b[0] - a[0], b[1] - a[1], b[2] - a[2]}}, v{{c[0] - a[0], c[1] - a[1], c[2] - a[2]}},
+      w{{d[0] - a[0], d[1] - a[1], d[2] - a[2]}};
+    return (u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) +
+            u[2] * (v[0] * w[1] - v[1] * w[0])) /
+           6;
+  }
+} // namespace
+
+int
+main()
+{
+  initlog();
+  // The tetrahedron 0..3 and an edge neighbour on each of its edges 01 and
+  // 23 (sharing only that edge), and a face neighbour on face 012.
+  std::vector<P> x = {{{0, 0, 0}}, {{1, 0, 0}}, {{0, 1, 0}}, {{0, 0, 1}},
+                      {{0.5, -0.6, -0.3}}, {{0.5, -0.3, -0.8}},   // edge 01
+                      {{-0.4, 0.9, 0.9}}, {{-0.8, 0.4, 0.8}},     // edge 23
+                      {{0.4, 0.4, -0.7}}};                        // face 012
+  std::vector<std::array<unsigned int, 4>> tets = {
+    {{0, 1, 2, 3}}, {{0, 1, 4, 5}}, {{2, 3, 6, 7}}, {{0, 2, 1, 8}}};
+  double total = 0;
+  for (auto &t : tets)
+    {
+      if (signed_volume(x[t[0]], x[t[1]], x[t[2]], x[t[3]]) < 0)
+        std::swap(t[2], t[3]);
+      total += signed_volume(x[t[0]], x[t[1]], x[t[2]], x[t[3]]);
+    }
+  Output::StateFile m;
+  std::vector<double>        x0;
+  std::vector<std::uint32_t> tv, eb(tets.size(), 0), nb(x.size(), 0);
+  for (const auto &p : x)
+    x0.insert(x0.end(), p.begin(), p.end());
+  for (const auto &t : tets)
+    tv.insert(tv.end(), t.begin(), t.end());
+  m.add("x0", x0);
+  m.add("tets", tv);
+  m.add("element_body", eb);
+  m.add("node_body", nb);
+  m.write("mesh.bin");
+  const auto mesh = Render::RenderMesh::read("mesh.bin");
+
+  struct Case
+  {
+    std::string               name;
+    std::vector<std::uint8_t> failed;   // per element
+    std::vector<std::uint8_t> particle; // per node
+  };
+  // Elements: 0 the split one, 1 edge-01 neighbour, 2 edge-23 neighbour,
+  // 3 face-012 neighbour.  A failed neighbour's outer nodes are particles.
+  const std::vector<Case> cases = {
+    {"1-1-1-1", {1, 1, 1, 1}, {1, 1, 1, 1, 1, 1, 1, 1, 1}},
+    {"2-1-1", {1, 0, 1, 1}, {0, 0, 1, 1, 0, 0, 1, 1, 1}},
+    {"2-2", {1, 0, 0, 1}, {0, 0, 0, 0, 0, 0, 0, 0, 1}},
+    {"3-1", {1, 1, 1, 0}, {0, 0, 0, 1, 1, 1, 1, 1, 0}}};
+  for (const auto &c : cases)
+    {
+      const auto   r = Render::reconstruct(mesh, x0, c.failed, c.particle);
+      std::set<unsigned int> owners(r.owner.begin(), r.owner.end());
+      double       sum    = 0;
+      bool         closed = true;
+      for (const auto o : owners)
+        {
+          sum += Render::enclosed_volume(r, o);
+          closed = closed && Render::is_closed(r, o);
+        }
+      deallog << c.name << ": " << owners.size() << " pieces, closed and oriented: "
+              << (closed ? "yes" : "NO") << std::endl;
+      AssertThrow(closed, ExcMessage(c.name + ": a piece is not closed"));
+      check_relative(c.name + ": volume of the pieces [m^3]", sum, total, 1e-10);
+    }
+
+  // 3-1 with the particle (node 3) moved by (0.3, -0.2, 2): its piece moves
+  // with it, closed and of the same volume.
+  {
+    const auto &c  = cases[3];
+    const auto  r0 = Render::reconstruct(mesh, x0, c.failed, c.particle);
+    auto        x1 = x0;
+    x1[9] += 0.3;
+    x1[10] -= 0.2;
+    x1[11] += 2;
+    const auto         r1 = Render::reconstruct(mesh, x1, c.failed, c.particle);
+    const unsigned int p3 = r0.n_fragments + 3;
+    deallog << "moved particle's piece closed: " << (Render::is_closed(r1, p3) ? "yes" : "NO")
+            << std::endl;
+    AssertThrow(Render::is_closed(r1, p3), ExcMessage("moved piece not closed"));
+    check_relative("moved particle's piece volume [m^3]", Render::enclosed_volume(r1, p3),
+                   Render::enclosed_volume(r0, p3), 1e-10);
+  }
+  deallog << "OK" << std::endl;
+}
