@@ -61,7 +61,10 @@ namespace shatter
             {
               const unsigned int root = find(parent, e);
               if (id[root] < 0)
-                id[root] = r.n_fragments++;
+                {
+                  id[root] = r.n_fragments++;
+                  r.fragment_body.push_back(mesh.element_body[e]);
+                }
               fragment[e] = id[root];
             }
       }
@@ -102,7 +105,12 @@ namespace shatter
       // The point of an entity (its vertices) for owner o: the reference
       // centroid moved with the mean displacement of o's vertices on it
       // (the current centroid when they are all o's).
-      auto point = [&](const unsigned int *v, const unsigned int n, const unsigned int o) {
+      auto point = [&](const unsigned int *v_in, const unsigned int n, const unsigned int o) {
+        // In a canonical vertex order, so that every element computes a
+        // shared point to the same bits.
+        unsigned int v[4];
+        std::copy(v_in, v_in + n, v);
+        std::sort(v, v + n);
         P      c{{0, 0, 0}}, u{{0, 0, 0}};
         double m = 0;
         for (unsigned int k = 0; k < n; ++k)

@@ -41,6 +41,8 @@ namespace shatter
        *  for a particle. */
       std::vector<unsigned int> owner;
       unsigned int              n_fragments = 0;
+      /** Body of each fragment. */
+      std::vector<unsigned int> fragment_body;
       /** Triangles from the split of failed elements (the rest are faces
        *  of unfailed elements). */
       std::size_t n_split_triangles = 0;

@@ -1,5 +1,6 @@
 #include <shatter/output/state_file.h>
 
+#include "reconstruction.h"
 #include "renderer.h"
 
 #define GL_GLEXT_PROTOTYPES
@@ -578,15 +579,45 @@ namespace shatter
           const auto state = Output::StateFile::read(states[f].string());
           if (f == 0)
             renderer.frame_camera(state.f64("x"));
-          const auto surface = boundary_surface(mesh, state, params);
           const auto &x = state.f64("x");
+          const bool  reconstructed = params.shapes == "reconstructed";
+          TriangleSoup surface;
+          if (reconstructed)
+            {
+              // Fragment and particle shapes, flat-shaded.
+              const auto &flags = state.u8("particle");
+              const auto  r     = reconstruct(mesh, x, state.u8("failed"), flags);
+              const auto &dmg   = state.f64("damage");
+              for (std::size_t t = 0; t < r.owner.size(); ++t)
+                {
+                  const double *p = &r.position[9 * t];
+                  const auto    n = normalise(cross(sub({{p[3], p[4], p[5]}}, {{p[0], p[1], p[2]}}),
+                                                 sub({{p[6], p[7], p[8]}}, {{p[0], p[1], p[2]}})));
+                  const unsigned int o = r.owner[t];
+                  std::array<float, 3> c;
+                  if (o < r.n_fragments)
+                    c = body_colour(r.fragment_body[o]);
+                  else
+                    c = params.colour_mode == "damage" ? damage_colour(dmg[o - r.n_fragments]) :
+                                                         body_colour(mesh.node_body[o - r.n_fragments]);
+                  for (unsigned int v = 0; v < 3; ++v)
+                    for (unsigned int k = 0; k < 3; ++k)
+                      {
+                        surface.position.push_back(static_cast<float>(p[3 * v + k]));
+                        surface.normal.push_back(static_cast<float>(n[k]));
+                        surface.colour.push_back(c[k]);
+                      }
+                }
+            }
+          else
+            surface = boundary_surface(mesh, state, params);
           const auto &flag = state.u8("particle");
           const auto &radius = state.f64("radius");
           const auto &damage = state.f64("damage");
           std::vector<double> px, pr;
           std::vector<float>  pc;
           for (std::size_t i = 0; i < flag.size(); ++i)
-            if (flag[i])
+            if (flag[i] && !reconstructed)
               {
                 for (unsigned d = 0; d < 3; ++d)
                   px.push_back(x[3 * i + d]);

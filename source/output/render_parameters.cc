@@ -36,6 +36,12 @@ namespace shatter
                         "colour map (blue 0 .. red 1, the paper's Fig. 3).");
       prm.declare_entry("Particles", "spheres", Patterns::Selection("spheres|none"),
                         "spheres: particles as spheres of their radius; none: not drawn.");
+      prm.declare_entry("Shapes", "reconstructed", Patterns::Selection("reconstructed|mesh"),
+                        "reconstructed: the shapes of the fragments and particles "
+                        "by tetrahedral splitting of the failed elements (paper "
+                        "section 4, the paper's Fig. 8 bottom row); mesh: the "
+                        "remaining elements' surface, particles as 'Particles' "
+                        "says (Fig. 8 top row with spheres).");
       prm.declare_entry("Ground", "true", Patterns::Bool(), "Draw the ground plane.");
       prm.declare_entry("Shadows", "true", Patterns::Bool(),
                         "Shadows of the bodies and particles on the ground.");
@@ -75,6 +81,7 @@ namespace shatter
       elevation       = prm.get_double("Elevation");
       colour_mode     = prm.get("Colour mode");
       particles       = prm.get("Particles");
+      shapes          = prm.get("Shapes");
       ground          = prm.get_bool("Ground");
       shadows         = prm.get_bool("Shadows");
       const std::string gh = prm.get("Ground height");
@@ -109,6 +116,7 @@ namespace shatter
         << "  set Elevation       = " << elevation << "\n"
         << "  set Colour mode     = " << colour_mode << "\n"
         << "  set Particles       = " << particles << "\n"
+        << "  set Shapes          = " << shapes << "\n"
         << "  set Ground          = " << (ground ? "true" : "false") << "\n"
         << "  set Shadows         = " << (shadows ? "true" : "false") << "\n"
         << "  set Ground height   = ";

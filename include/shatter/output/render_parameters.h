@@ -35,6 +35,10 @@ namespace shatter
       std::string colour_mode = "material";
       /** spheres: particles as spheres of their radius; none: not drawn. */
       std::string particles = "spheres";
+      /** reconstructed: fragment and particle shapes by tetrahedral
+       *  splitting (paper section 4); mesh: the remaining elements'
+       *  surface with the particles as 'Particles' says. */
+      std::string shapes = "reconstructed";
       bool        ground = true, shadows = true;
       /** Ground height [m]; nan: the lowest point of the first frame. */
       double                ground_height = std::numeric_limits<double>::quiet_NaN();
