@@ -509,6 +509,7 @@ namespace shatter
       auto *p = static_cast<unsigned char *>(data->GetScalarPointer());
       std::copy(image.rgb.begin(), image.rgb.end(), p);
       vtkNew<vtkPNGWriter> w;
+      w->SetCompressionLevel(2); // zlib's time, not the file size, matters here
       const std::string tmp = file + ".tmp.png";
       w->SetFileName(tmp.c_str());
       w->SetInputData(data);

@@ -52,9 +52,11 @@ namespace shatter
       prm.declare_entry("Render after run", "false", Patterns::Bool(),
                         "Run shatter-render on the output directory when the "
                         "simulation ends (needs Output/Write render states).");
-      prm.declare_entry("Write surfaces", "true", Patterns::Bool(),
-                        "Write the boundary surface of every frame as .vtp "
-                        "(render/surface_NNNN.vtp) for ParaView.");
+      prm.declare_entry("Write surfaces", "false", Patterns::Bool(),
+                        "Write the drawn surfaces of every frame as .vtp "
+                        "(render/surface_NNNN.vtp, zlib-compressed) for "
+                        "ParaView; several MB per frame for a shattered "
+                        "scene.");
       prm.leave_subsection();
     }
 

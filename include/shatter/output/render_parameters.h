@@ -43,7 +43,7 @@ namespace shatter
       /** Ground height [m]; nan: the lowest point of the first frame. */
       double                ground_height = std::numeric_limits<double>::quiet_NaN();
       std::array<double, 3> background{{0.16, 0.18, 0.22}};
-      bool                  write_vtp = true;
+      bool                  write_vtp = false;
 
       /** Run shatter-render on the output directory after the run. */
       bool render_after_run = false;
