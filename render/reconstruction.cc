@@ -31,7 +31,8 @@ namespace shatter
     reconstruct(const RenderMesh &               mesh,
                 const std::vector<double> &      x,
                 const std::vector<std::uint8_t> &failed,
-                const std::vector<std::uint8_t> &particle)
+                const std::vector<std::uint8_t> &particle,
+                ReconstructionHistory *          history)
     {
       const unsigned int n_el = mesh.tets.size(), n_nodes = mesh.x0.size() / 3;
       if (x.size() != mesh.x0.size() || failed.size() != n_el || particle.size() != n_nodes)
@@ -53,7 +54,8 @@ namespace shatter
                 }
             }
       Reconstruction r;
-      std::vector<int> fragment(n_el, -1);
+      std::vector<int>          fragment(n_el, -1);
+      std::vector<unsigned int> fragment_root;
       {
         std::vector<int> id(n_el, -1);
         for (unsigned int e = 0; e < n_el; ++e)
@@ -64,6 +66,9 @@ namespace shatter
                 {
                   id[root] = r.n_fragments++;
                   r.fragment_body.push_back(mesh.element_body[e]);
+                  // Its lowest element (the union-find root): a name that
+                  // lasts while the fragment does, for the history.
+                  fragment_root.push_back(root);
                 }
               fragment[e] = id[root];
             }
@@ -111,8 +116,8 @@ namespace shatter
         unsigned int v[4];
         std::copy(v_in, v_in + n, v);
         std::sort(v, v + n);
-        P      c{{0, 0, 0}}, u{{0, 0, 0}};
-        double m = 0;
+        P            c{{0, 0, 0}}, u{{0, 0, 0}}, mean{{0, 0, 0}};
+        unsigned int m = 0;
         for (unsigned int k = 0; k < n; ++k)
           {
             const P r0 = ref(v[k]);
@@ -122,19 +127,71 @@ namespace shatter
               {
                 const P xc = cur(v[k]);
                 for (unsigned d = 0; d < 3; ++d)
-                  u[d] += xc[d] - r0[d];
-                m += 1;
+                  {
+                    u[d] += xc[d] - r0[d];
+                    mean[d] += xc[d];
+                  }
+                ++m;
               }
           }
         for (unsigned d = 0; d < 3; ++d)
-          c[d] += u[d] / m;
-        return c;
+          {
+            u[d] /= m;
+            mean[d] /= m;
+          }
+        if (m == n)
+          {
+            // All the owner's: the current centroid.
+            P cc{{0, 0, 0}};
+            for (unsigned int k = 0; k < n; ++k)
+              {
+                const P xc = cur(v[k]);
+                for (unsigned d = 0; d < 3; ++d)
+                  cc[d] += xc[d] / n;
+              }
+            return cc;
+          }
+        if (history == nullptr)
+          {
+            for (unsigned d = 0; d < 3; ++d)
+              c[d] += u[d];
+            return c;
+          }
+        // Owners by names that last between frames: a particle by its
+        // node, a fragment by its lowest element.
+        const unsigned int stable =
+          o >= r.n_fragments ? 0x80000000u + (o - r.n_fragments) : fragment_root[o];
+        std::array<unsigned int, 5> key{{~0u, ~0u, ~0u, ~0u, stable}};
+        std::copy(v, v + n, key.begin());
+        auto it = history->offset.find(key);
+        if (it == history->offset.end())
+          {
+            // First split: where the point is now (the current centroid),
+            // relative to the owner's vertices on the entity.
+            P cc{{0, 0, 0}};
+            for (unsigned int k = 0; k < n; ++k)
+              {
+                const P xc = cur(v[k]);
+                for (unsigned d = 0; d < 3; ++d)
+                  cc[d] += xc[d] / n;
+              }
+            P off;
+            for (unsigned d = 0; d < 3; ++d)
+              off[d] = cc[d] - mean[d];
+            it = history->offset.emplace(key, off).first;
+          }
+        P q;
+        for (unsigned d = 0; d < 3; ++d)
+          q[d] = mean[d] + it->second[d];
+        return q;
       };
+      unsigned int current_element = 0;
       auto triangle = [&](const P &a, const P &b, const P &c, const unsigned int o) {
         for (const P *p : {&a, &b, &c})
           for (unsigned d = 0; d < 3; ++d)
             r.position.push_back((*p)[d]);
         r.owner.push_back(o);
+        r.element.push_back(current_element);
       };
       // A quad (a, b, c, d), split along a-c.
       auto quad = [&](const P &a, const P &b, const P &c, const P &d, const unsigned int o) {
@@ -150,6 +207,7 @@ namespace shatter
           for (unsigned int f = 0; f < 4; ++f)
             if (mesh.neighbour[4 * e + f] < 0)
               {
+                current_element = e;
                 const auto &       t      = mesh.tets[e];
                 const auto &       fv     = face_vertices[f];
                 const unsigned int abc[3] = {t[fv[0]], t[fv[1]], t[fv[2]]};
@@ -173,6 +231,7 @@ namespace shatter
               const int nb = mesh.neighbour[4 * e + f];
               if (nb < 0 || !failed[nb])
                 continue;
+              current_element = e;
               const auto &       t  = mesh.tets[e];
               const auto &       fv = face_vertices[f];
               const unsigned int o  = fragment[e];
@@ -191,6 +250,7 @@ namespace shatter
         {
           if (!failed[e])
             continue;
+          current_element = e;
           const auto &t = mesh.tets[e];
           for (unsigned int a = 0; a < 4; ++a)
             {

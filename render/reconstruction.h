@@ -28,6 +28,8 @@
 
 #include "renderer.h"
 
+#include <unordered_map>
+
 namespace shatter
 {
   namespace Render
@@ -40,6 +42,8 @@ namespace shatter
       /** Owner of each triangle: fragment f (0..), or n_fragments + node
        *  for a particle. */
       std::vector<unsigned int> owner;
+      /** The element each triangle comes from. */
+      std::vector<unsigned int> element;
       unsigned int              n_fragments = 0;
       /** Body of each fragment. */
       std::vector<unsigned int> fragment_body;
@@ -49,14 +53,44 @@ namespace shatter
     };
 
     /**
+     * What the reconstruction of a frame sequence remembers: the offset of
+     * every split point of an (entity, owner) from the mean of the owner's
+     * vertices on the entity, frozen when the entity was first split
+     * between owners (the paper's local coordinates fixed at a particle's
+     * creation, and the timestamps that keep shared split points
+     * consistent).
+     */
+    struct ReconstructionHistory
+    {
+      struct KeyHash
+      {
+        std::size_t
+        operator()(const std::array<unsigned int, 5> &k) const
+        {
+          std::size_t h = 1469598103934665603ULL;
+          for (const auto v : k)
+            h = (h ^ v) * 1099511628211ULL;
+          return h;
+        }
+      };
+      std::unordered_map<std::array<unsigned int, 5>, std::array<double, 3>, KeyHash>
+        offset;
+    };
+
+    /**
      * Reconstruct the surfaces of the frame @p x (current positions),
-     * @p failed, @p particle of @p mesh.
+     * @p failed, @p particle of @p mesh.  With @p history (frames in
+     * order), a split point is continuous in time: where an entity is first
+     * split between owners it sits at the current centroid, as before, and
+     * from then on moves with the owner's vertices on it.  Without, it is
+     * the reference point moved with them.
      */
     Reconstruction
     reconstruct(const RenderMesh &                mesh,
                 const std::vector<double> &       x,
                 const std::vector<std::uint8_t> & failed,
-                const std::vector<std::uint8_t> & particle);
+                const std::vector<std::uint8_t> & particle,
+                ReconstructionHistory *           history = nullptr);
 
     /** Signed volume enclosed by the triangles of @p owner (divergence
      *  theorem) [m^3]. */

@@ -574,6 +574,8 @@ namespace shatter
         throw std::runtime_error("no state files in '" + rd.string() + "'");
       fs::create_directories(fs::path(output_dir) / "images");
       Renderer   renderer(params);
+      // The split points' history: the frames are reconstructed in order.
+      ReconstructionHistory history;
       const auto start = std::chrono::steady_clock::now();
       for (std::size_t f = 0; f < states.size(); ++f)
         {
@@ -587,7 +589,7 @@ namespace shatter
             {
               // Fragment and particle shapes, flat-shaded.
               const auto &flags = state.u8("particle");
-              const auto  r     = reconstruct(mesh, x, state.u8("failed"), flags);
+              const auto  r     = reconstruct(mesh, x, state.u8("failed"), flags, &history);
               const auto &dmg   = state.f64("damage");
               for (std::size_t t = 0; t < r.owner.size(); ++t)
                 {

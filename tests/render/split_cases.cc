@@ -6,7 +6,11 @@
 // owner's surface is closed and consistently oriented, and the enclosed
 // volumes add up to the mesh volume (relative error < 1e-10).  Then the
 // particle moves away: its piece keeps its volume (its virtual tetrahedron
-// moves with it) and stays closed.
+// moves with it) and stays closed.  Coherence: a tetrahedron passing from
+// case 3-1 to 1-1-1-1 between two frames (the fragment's last element
+// fails) keeps its pieces' shapes continuous: with the frames' history no
+// point of the second frame is farther from the first frame's points than
+// the largest motion of a vertex between them.
 
 #include <shatter/output/state_file.h>
 
@@ -113,6 +117,101 @@ main()
     AssertThrow(Render::is_closed(r1, p3), ExcMessage("moved piece not closed"));
     check_relative("moved particle's piece volume [m^3]", Render::enclosed_volume(r1, p3),
                    Render::enclosed_volume(r0, p3), 1e-10);
+  }
+  {
+    // Frame A: 3-1, sheared (x += 0.2 z: away from the reference, so that
+    // pieces placed from the reference shape would jump); frame B: 1-1-1-1
+    // after every node moved by up to 1e-3 more.
+    Render::ReconstructionHistory history;
+    const auto &a  = cases[3];
+    auto        xA = x0;
+    for (unsigned int v = 0; v < xA.size() / 3; ++v)
+      xA[3 * v] += 0.2 * xA[3 * v + 2];
+    const auto rA = Render::reconstruct(mesh, xA, a.failed, a.particle, &history);
+    auto       xB = xA;
+    double      motion = 0;
+    unsigned    seed   = 7;
+    for (auto &c : xB)
+      {
+        seed = seed * 1103515245u + 12345u;
+        const double d = 1e-3 * (((seed >> 16) % 2001) / 1000. - 1);
+        c += d;
+      }
+    for (unsigned int v = 0; v < xB.size() / 3; ++v)
+      {
+        double d2 = 0;
+        for (unsigned int k = 0; k < 3; ++k)
+          d2 += (xB[3 * v + k] - xA[3 * v + k]) * (xB[3 * v + k] - xA[3 * v + k]);
+        motion = std::max(motion, std::sqrt(d2));
+      }
+    const auto &b  = cases[0];
+    const auto  rB = Render::reconstruct(mesh, xB, b.failed, b.particle, &history);
+    // The pieces of the split tetrahedron (element 0) in frame B against
+    // frame A's: its pieces' points and the 1-1-1-1 points of its vertices
+    // in frame A (where a new interface opens -- the particles 0, 1, 2 part
+    // along face 012 -- its points start there).
+    std::vector<double> candidates;
+    for (std::size_t j = 0; j < rA.position.size(); ++j)
+      if (rA.element[j / 9] == 0)
+        candidates.push_back(rA.position[j]);
+    {
+      const auto &t = tets[0];
+      for (unsigned int mask = 1; mask < 16; ++mask)
+        {
+          double       c[3] = {0, 0, 0};
+          unsigned int n    = 0;
+          for (unsigned int a = 0; a < 4; ++a)
+            if (mask & (1u << a))
+              {
+                for (unsigned int k = 0; k < 3; ++k)
+                  c[k] += xA[3 * t[a] + k];
+                ++n;
+              }
+          for (unsigned int k = 0; k < 3; ++k)
+            candidates.push_back(c[k] / n);
+        }
+    }
+    double jump = 0;
+    for (std::size_t i = 0; i < rB.position.size(); i += 3)
+      {
+        if (rB.element[i / 9] != 0)
+          continue;
+        double best = 1e300;
+        for (std::size_t j = 0; j < candidates.size(); j += 3)
+          {
+            double d2 = 0;
+            for (unsigned int k = 0; k < 3; ++k)
+              d2 += (rB.position[i + k] - candidates[j + k]) *
+                    (rB.position[i + k] - candidates[j + k]);
+            best = std::min(best, d2);
+          }
+        jump = std::max(jump, std::sqrt(best));
+      }
+    check_below("3-1 -> 1-1-1-1: largest jump of a point / largest vertex motion",
+                jump / motion,
+                1 + 1e-9);
+    // The same without the history: the new particles' pieces take their
+    // reference shape and jump by the shear.
+    const auto rB0 = Render::reconstruct(mesh, xB, b.failed, b.particle);
+    double     jump0 = 0;
+    for (std::size_t i = 0; i < rB0.position.size(); i += 3)
+      {
+        if (rB0.element[i / 9] != 0)
+          continue;
+        double best = 1e300;
+        for (std::size_t j = 0; j < candidates.size(); j += 3)
+          {
+            double d2 = 0;
+            for (unsigned int k = 0; k < 3; ++k)
+              d2 += (rB0.position[i + k] - candidates[j + k]) *
+                    (rB0.position[i + k] - candidates[j + k]);
+            best = std::min(best, d2);
+          }
+        jump0 = std::max(jump0, std::sqrt(best));
+      }
+    deallog << "without the history the pieces jump (more than 10x the motion): "
+            << (jump0 > 10 * motion ? "yes" : "NO") << std::endl;
+    AssertThrow(jump0 > 10 * motion, ExcMessage("the coherence test does not discriminate"));
   }
   deallog << "OK" << std::endl;
 }
