@@ -14,8 +14,10 @@ namespace
 
 Runs the scene described by the parameter file SCENE.prm and writes its
 outputs (frames.pvd + frames/*.vtu, history.csv, probes.csv, summary.json,
-log.txt, and fragments.csv when elements can fail) to the directory named
-by 'Simulation/Output directory'.
+log.txt, fragments.csv when elements can fail, render/state_NNNN.bin with
+'Output/Write render states') to the directory named by 'Simulation/Output
+directory'.  'Render/Render after run' then runs shatter-render on it
+(images/frame_NNNN.png).
 
 options:
   --help                   this text
@@ -25,6 +27,7 @@ options:
                            and exit
   --set "Sub/Entry=value"  override an entry of the file (repeatable), e.g.
                            --set "Simulation/End time=1e-4"
+                           --set "Scene/Resolution=paper"
                            --set "Body bar/Mesh/Element size=0.002"
   --threads N              number of threads (default: all cores)
   --overwrite              replace the contents of an existing output directory
