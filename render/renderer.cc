@@ -22,6 +22,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <stdexcept>
 
@@ -576,6 +577,7 @@ namespace shatter
       Renderer   renderer(params);
       // The split points' history: the frames are reconstructed in order.
       ReconstructionHistory history;
+      std::size_t           particle_triangles = 0, particle_count = 0;
       const auto start = std::chrono::steady_clock::now();
       for (std::size_t f = 0; f < states.size(); ++f)
         {
@@ -590,6 +592,10 @@ namespace shatter
               // Fragment and particle shapes, flat-shaded.
               const auto &flags = state.u8("particle");
               const auto  r     = reconstruct(mesh, x, state.u8("failed"), flags, &history);
+              for (const auto o : r.owner)
+                particle_triangles += o >= r.n_fragments;
+              for (const auto p : flags)
+                particle_count += p;
               const auto &dmg   = state.f64("damage");
               for (std::size_t t = 0; t < r.owner.size(); ++t)
                 {
@@ -649,6 +655,24 @@ namespace shatter
                     << static_cast<int>(eta) << " s   " << std::flush;
         }
       std::cout << std::endl;
+      {
+        // What the paper reports: the seconds per frame and the triangles
+        // a particle brings (about 100 before simplification).
+        const double el =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        const double per_particle =
+          particle_count > 0 ? double(particle_triangles) / particle_count : 0.;
+        std::cout << "shatter-render: " << states.size() << " frames, "
+                  << el / states.size() << " s per frame at " << params.width << "x"
+                  << params.height << ", " << per_particle
+                  << " triangles per particle" << std::endl;
+        std::ofstream j(rd / "summary.json");
+        j << "{\n  \"frames\": " << states.size() << ",\n  \"seconds_per_frame\": "
+          << el / states.size() << ",\n  \"width\": " << params.width
+          << ",\n  \"height\": " << params.height << ",\n  \"supersampling\": "
+          << params.supersampling << ",\n  \"shapes\": \"" << params.shapes
+          << "\",\n  \"triangles_per_particle\": " << per_particle << "\n}\n";
+      }
       // An MP4 when ffmpeg is installed.
       if (std::system("command -v ffmpeg > /dev/null 2>&1") == 0)
         {
