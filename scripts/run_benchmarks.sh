@@ -8,7 +8,7 @@ src="${2:-.}"
 out="$src/doc/benchmarks.md"
 work="$(mktemp -d)"
 json() { # json FILE KEY: a top-level number of summary.json
-  grep -o "\"$2\": [0-9.eE+-]*" "$1" | head -1 | awk '{print $2}'
+  grep -o "\"$2\": -\?[0-9][0-9.eE+-]*" "$1" | head -1 | awk '{print $2}'
 }
 {
   echo "# Benchmarks"
@@ -42,6 +42,46 @@ for scene in "$src"/prm/benchmarks/*.prm; do
       "$(json "$s" particle_seconds)" "$(json "$s" peak_memory_mb)" | tee -a "$out.tmp"
   done
 done
+# The paper's scenes against its Table 1: simulation CPU time per frame and
+# the renderer's seconds per frame (SHATTER_BENCH_RESOLUTION=paper for the
+# paper's mesh sizes; preview by default).  Skipped with SHATTER_BENCH_SCENES=0.
+resolution="${SHATTER_BENCH_RESOLUTION:-preview}"
+renderer="$(dirname "$exe")/shatter-render"
+if [ "${SHATTER_BENCH_SCENES:-1}" != 0 ]; then
+  {
+    echo
+    echo "## Scenes against the paper's Table 1 (resolution: $resolution, 2 threads)"
+    echo
+    echo "| scene | tets | nodes | particles at the end | frames | frame interval us | CPU s per frame | wall s per frame | render s per frame | triangles per particle |"
+    echo "|---|---|---|---|---|---|---|---|---|---|"
+  } >> "$out.tmp"
+  for name in vase_drop plate_drop; do
+    dir="$work/scene-$name"
+    "$exe" "$src/prm/$name.prm" --quiet --overwrite --threads 2 \
+      --set "Scene/Resolution=$resolution" --set "Output/Write frames=false" \
+      --set "Render/Render after run=false" --set "Simulation/Output directory=$dir"
+    s="$dir/summary.json"
+    rs="-"; tp="-"
+    if [ -x "$renderer" ]; then
+      "$renderer" "$dir" > /dev/null
+      rs=$(json "$dir/render/summary.json" seconds_per_frame)
+      tp=$(json "$dir/render/summary.json" triangles_per_particle)
+    fi
+    printf "| %s | %s | %s | %s | %s | %s | %.3g | %.3g | %.3g | %.3g |\n" "$name" \
+      "$(json "$s" tets)" "$(json "$s" nodes)" "$(json "$s" particles)" \
+      "$(json "$s" frames)" "$(json "$s" frame_interval_us)" \
+      "$(json "$s" cpu_seconds_per_frame)" "$(json "$s" wall_seconds_per_frame)" \
+      "$rs" "$tp" | tee -a "$out.tmp"
+  done
+  {
+    echo
+    echo "The paper (a 2006 PC): vase 40.4K tets, 13.8K nodes, 3 445 particles, 650"
+    echo "frames of 40 us, 37.2 CPU s per frame; plate 23.1K tets, 5.4K nodes, 644"
+    echo "particles, 220 frames of 50 us, 21.5 s; rendering under 1 s per frame, about"
+    echo "100 triangles per particle.  Targets: at most 2.5 CPU s per frame for"
+    echo "vase_drop at paper resolution, rendering at most 0.5 s per frame."
+  } >> "$out.tmp"
+fi
 {
   echo
   echo "Targets (issue tracker): elastic_block (hypoelastic Truesdell kernel with"
