@@ -339,6 +339,38 @@ namespace shatter
         update_candidates(state, old_keys, old_slaves, old_offset, old_candidates);
     }
 
+    void
+    ContactSolver::update_segment_geometry(const unsigned int q, const double *x)
+    {
+      const auto &sn = segments[q].nodes;
+      double      a[3], c[3], n[3];
+      sub(x + 3 * sn[1], x + 3 * sn[0], a);
+      sub(x + 3 * sn[2], x + 3 * sn[0], c);
+      cross(a, c, n);
+      const double a2 = std::sqrt(dot(n, n));
+      double *     g  = &segment_geometry[4 * q];
+      for (unsigned int d = 0; d < 3; ++d)
+        g[d] = a2 > 0 ? n[d] / a2 : 0;
+      g[3] = a2;
+    }
+
+    void
+    ContactSolver::update_slave_normal(const unsigned int k)
+    {
+      double *n = &normal[3 * slaves[k]];
+      n[0] = n[1] = n[2] = 0;
+      for (unsigned int q = slave_segment_offset[k]; q < slave_segment_offset[k + 1]; ++q)
+        {
+          const double *g = &segment_geometry[4 * slave_segments[q]];
+          for (unsigned int d = 0; d < 3; ++d)
+            n[d] += g[3] * g[d];
+        }
+      const double l = std::sqrt(dot(n, n));
+      if (l > 0)
+        for (unsigned int d = 0; d < 3; ++d)
+          n[d] /= l;
+    }
+
     bool
     ContactSolver::is_candidate(const State::State &state,
                                 const unsigned int  k,
@@ -415,33 +447,9 @@ namespace shatter
       const double *x = state.nodes.x.data();
       segment_geometry.resize(4 * nseg);
       for (unsigned int q = 0; q < nseg; ++q)
-        {
-          const auto &sn = segments[q].nodes;
-          double      a[3], c[3], n[3];
-          sub(x + 3 * sn[1], x + 3 * sn[0], a);
-          sub(x + 3 * sn[2], x + 3 * sn[0], c);
-          cross(a, c, n);
-          const double a2 = std::sqrt(dot(n, n));
-          double *     g  = &segment_geometry[4 * q];
-          for (unsigned int d = 0; d < 3; ++d)
-            g[d] = a2 > 0 ? n[d] / a2 : 0;
-          g[3] = a2;
-        }
+        update_segment_geometry(q, x);
       for (unsigned int k = 0; k < ns; ++k)
-        {
-          double *n = &normal[3 * slaves[k]];
-          n[0] = n[1] = n[2] = 0;
-          for (unsigned int q = slave_segment_offset[k]; q < slave_segment_offset[k + 1]; ++q)
-            {
-              const double *g = &segment_geometry[4 * slave_segments[q]];
-              for (unsigned int d = 0; d < 3; ++d)
-                n[d] += g[3] * g[d];
-            }
-          const double l = std::sqrt(dot(n, n));
-          if (l > 0)
-            for (unsigned int d = 0; d < 3; ++d)
-              n[d] /= l;
-        }
+        update_slave_normal(k);
 
       std::vector<std::pair<unsigned int, unsigned int>> pairs;
       pairs.reserve(old_candidates.size() + 64);
@@ -718,34 +726,6 @@ namespace shatter
         {
           const bool full = search_needed || 2 * travel > skin_length;
           segment_geometry.resize(4 * nseg);
-          auto segment_normal = [&](const unsigned int q) {
-            const auto &sn = segments[q].nodes;
-            double      a[3], c[3], n[3];
-            sub(x + 3 * sn[1], x + 3 * sn[0], a);
-            sub(x + 3 * sn[2], x + 3 * sn[0], c);
-            cross(a, c, n);
-            const double a2 = std::sqrt(dot(n, n));
-            double *     g  = &segment_geometry[4 * q];
-            for (unsigned int d = 0; d < 3; ++d)
-              g[d] = a2 > 0 ? n[d] / a2 : 0;
-            g[3] = a2;
-          };
-          auto slave_normal = [&](const unsigned int k) {
-            double *n = &normal[3 * slaves[k]];
-            n[0] = n[1] = n[2] = 0;
-            for (unsigned int q = slave_segment_offset[k];
-                 q < slave_segment_offset[k + 1];
-                 ++q)
-              {
-                const double *g = &segment_geometry[4 * slave_segments[q]];
-                for (unsigned int d = 0; d < 3; ++d)
-                  n[d] += g[3] * g[d];
-              }
-            const double l = std::sqrt(dot(n, n));
-            if (l > 0)
-              for (unsigned int d = 0; d < 3; ++d)
-                n[d] /= l;
-          };
           const unsigned int n_geometry =
             full ? nseg : (unsigned int)geometry_segments.size();
           dealii::parallel::apply_to_subranges(
@@ -753,7 +733,7 @@ namespace shatter
             n_geometry,
             [&](const unsigned int b, const unsigned int e) {
               for (unsigned int q = b; q < e; ++q)
-                segment_normal(full ? q : geometry_segments[q]);
+                update_segment_geometry(full ? q : geometry_segments[q], x);
             },
             512);
           const unsigned int n_normals =
@@ -763,7 +743,7 @@ namespace shatter
             n_normals,
             [&](const unsigned int b, const unsigned int e) {
               for (unsigned int k = b; k < e; ++k)
-                slave_normal(full ? k : normal_slaves[k]);
+                update_slave_normal(full ? k : normal_slaves[k]);
             },
             512);
           if (full)

@@ -573,6 +573,29 @@ namespace shatter
     p.output.parse_parameters(prm, input);
     p.contact.parse_parameters(prm, input);
     p.particles.parse_parameters(prm, input);
+    {
+      // 'Ground height' is free text ("auto" or a number): checked here,
+      // where the error can name the file and line.
+      prm.enter_subsection("Render");
+      const std::string gh = prm.get("Ground height");
+      prm.leave_subsection();
+      bool ok = gh == "auto";
+      if (!ok)
+        try
+          {
+            Utilities::string_to_double(gh);
+            ok = true;
+          }
+        catch (...)
+          {
+          }
+      if (!ok)
+        Parameters::throw_entry_error(input,
+                                      "Render",
+                                      "Ground height",
+                                      "got '" + gh + "'; accepted: auto or a "
+                                      "height z [m]");
+    }
     p.render.parse_parameters(prm);
     p.scene.parse_parameters(prm, input);
     return p;

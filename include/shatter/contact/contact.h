@@ -145,6 +145,12 @@ namespace shatter
                         const std::vector<unsigned int> &old_slaves,
                         const std::vector<unsigned int> &old_offset,
                         const std::vector<unsigned int> &old_candidates);
+      /** Unit normal and doubled area of segment q at positions x. */
+      void
+      update_segment_geometry(const unsigned int q, const double *x);
+      /** Area-weighted unit normal of slave k from its segments. */
+      void
+      update_slave_normal(const unsigned int k);
       /** Can slave k touch segment s before the next search? */
       bool
       is_candidate(const State::State &state,
