@@ -16,13 +16,15 @@ option(SHATTER_WITH_RENDER
 option(SHATTER_NATIVE "Compile the hot kernels for the build machine's CPU (-march=native)" ON)
 
 file(GLOB_RECURSE SHATTER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/source/*.cc)
-list(REMOVE_ITEM SHATTER_SOURCES ${CMAKE_SOURCE_DIR}/source/main.cc)
+list(REMOVE_ITEM SHATTER_SOURCES ${CMAKE_SOURCE_DIR}/source/main.cc
+  ${CMAKE_SOURCE_DIR}/source/validate.cc)
 
 add_library(shatter SHARED ${SHATTER_SOURCES})
 target_include_directories(shatter PUBLIC ${CMAKE_SOURCE_DIR}/include)
 # The material library of the source tree (prm/materials), the last place a
 # 'Material NAME/Library' entry is looked up.
-target_compile_definitions(shatter PRIVATE SHATTER_MATERIALS_DIR="${CMAKE_SOURCE_DIR}/prm/materials")
+target_compile_definitions(shatter PRIVATE SHATTER_MATERIALS_DIR="${CMAKE_SOURCE_DIR}/prm/materials"
+  SHATTER_PRM_DIR="${CMAKE_SOURCE_DIR}/prm")
 deal_ii_setup_target(shatter)
 # deal.II's flags carry -g; debug info for a Release build only slows compilation.
 target_compile_options(shatter PRIVATE $<$<CONFIG:Release>:-g0 -O3>)
@@ -37,6 +39,14 @@ set_target_properties(shatter_exe PROPERTIES OUTPUT_NAME shatter)
 deal_ii_setup_target(shatter_exe)
 target_link_libraries(shatter_exe shatter)
 target_compile_options(shatter_exe PRIVATE $<$<CONFIG:Release>:-g0>)
+
+# The verification study (doc/validation.md): the cases of the test suite at
+# several resolutions and safety factors.
+add_executable(shatter_validate ${CMAKE_SOURCE_DIR}/source/validate.cc)
+set_target_properties(shatter_validate PROPERTIES OUTPUT_NAME shatter-validate)
+deal_ii_setup_target(shatter_validate)
+target_link_libraries(shatter_validate shatter)
+target_compile_options(shatter_validate PRIVATE $<$<CONFIG:Release>:-g0>)
 
 # The renderer's stack (CGAL, Eigen, VTK, OSMesa): the simulator itself needs
 # none of it beyond deal.II, so a headless cluster builds with
@@ -60,5 +70,14 @@ add_subdirectory(tests)
 add_custom_target(benchmarks
   COMMAND ${CMAKE_SOURCE_DIR}/scripts/run_benchmarks.sh $<TARGET_FILE:shatter_exe> ${CMAKE_SOURCE_DIR}
   DEPENDS shatter_exe
+  WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
+  USES_TERMINAL)
+
+# The verification study: error against run time, orders of convergence, the
+# scenes' energy and mass errors, stiff and extreme cases (doc/validation.md;
+# about an hour; SHATTER_VALIDATION_QUICK=1 for a smoke test).
+add_custom_target(validation
+  COMMAND ${CMAKE_SOURCE_DIR}/scripts/run_validation.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}
+  DEPENDS shatter_exe shatter_validate
   WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
   USES_TERMINAL)

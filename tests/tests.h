@@ -10,6 +10,7 @@
 #include <shatter/base/parameters.h>
 #include <shatter/scene/all_parameters.h>
 #include <shatter/time/simulator.h>
+#include <shatter/verification/cases.h>
 
 #include <cmath>
 #include <fstream>
@@ -70,19 +71,19 @@ namespace shatter_tests
   }
 
   /**
-   * The boundary conditions of a box-shaped bar in uniaxial strain on a wall:
-   * fixed at z = 0 (boundary id 4), rollers on the four sides (named wall,
-   * sides_x, sides_y; list them in Scene/Boundary conditions).
+   * Log the notes of a verification case (shatter/verification/cases.h) and
+   * assert each of its quantities against its reference and tolerance.
    */
-  inline std::string
-  confined_bar_on_wall(const std::string &body)
+  inline void
+  check(const shatter::Verification::Result &r)
   {
-    return "subsection Boundary condition wall\n  set Body = " + body +
-           "\n  set Type = fixed\n  set Boundary ids = 4\nend\n"
-           "subsection Boundary condition sides_x\n  set Body = " + body +
-           "\n  set Type = roller\n  set Boundary ids = 0, 1\n  set Normal = 1, 0, 0\nend\n"
-           "subsection Boundary condition sides_y\n  set Body = " + body +
-           "\n  set Type = roller\n  set Boundary ids = 2, 3\n  set Normal = 0, 1, 0\nend\n";
+    for (const auto &note : r.notes)
+      dealii::deallog << note << std::endl;
+    for (const auto &q : r.quantities)
+      if (q.relative)
+        check_relative(q.name, q.value, q.reference, q.tolerance);
+      else
+        check_below(q.name, q.value, q.tolerance);
   }
 
   /** Run options of the tests: overwrite the output, print nothing. */

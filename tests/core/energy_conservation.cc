@@ -1,8 +1,9 @@
 // Energy balance of the explicit integrator.  (1) Free vibration of an
-// elastic steel block (no supports) started with a bending velocity field:
-// over 10 000 steps the relative energy error (history.csv's energy_error,
-// doc/user-guide.md) stays below 0.1 % and linear momentum is conserved to
-// round-off.  (2) A block dropped under gravity gains exactly the potential
+// elastic steel block (no supports) started with a bending velocity field
+// (Verification::free_vibration, which doc/validation.md also runs at other
+// resolutions): over 3 ms (about 10 000 steps) the relative energy error
+// (history.csv's energy_error, doc/user-guide.md) stays below 0.1 % and
+// linear momentum is conserved to round-off.  (2) A block dropped under gravity gains exactly the potential
 // energy it loses (leapfrog is exact for constant acceleration) and stays
 // stress-free.
 #include <shatter/time/simulator.h>
@@ -57,30 +58,7 @@ main()
   Time::RunOptions options;
   options.overwrite = true;
   options.verbose   = false;
-  {
-    const AllParameters params = parameters(scene("0, 0, 0", 10000));
-    Time::Simulator     sim(params, options);
-    sim.setup();
-    auto &nodes = sim.state().nodes;
-    // Bending: v_x = v0 sin(pi z / L), v0 = 1 m/s.
-    for (unsigned int i = 0; i < nodes.n; ++i)
-      nodes.v[3 * i] = std::sin(M_PI * nodes.x0[3 * i + 2] / 0.06);
-    double max_error = 0, p0 = 0, max_dp = 0;
-    while (sim.n_steps() < params.simulation.maximum_steps)
-      {
-        sim.step();
-        max_error = std::max(max_error, std::abs(sim.energy().error()));
-        if (sim.n_steps() == 1)
-          p0 = sim.energy().momentum[0];
-        max_dp = std::max(max_dp, std::abs(sim.energy().momentum[0] - p0));
-      }
-    deallog << "free vibration: " << sim.n_steps() << " steps, "
-            << sim.state().elements.n << " elements, internal energy reached "
-            << (sim.energy().internal > 0.01 * sim.energy().kinetic ? "yes" : "no")
-            << std::endl;
-    check_below("max relative energy error over the run", max_error, 1e-3);
-    check_below("max relative change of momentum", max_dp / std::abs(p0), 1e-12);
-  }
+  check(Verification::free_vibration(Verification::Settings()));
   {
     const AllParameters params = parameters(scene("0, 0, -9.81", 2000));
     Time::Simulator     sim(params, options);

@@ -1,0 +1,350 @@
+// shatter-validate: the verification cases of the test suite at several
+// resolutions and time-step safety factors -- error against run time and the
+// observed order of convergence (doc/validation.md, written by
+// scripts/run_validation.sh from what this program writes).
+#include <deal.II/base/multithread_info.h>
+
+#include <shatter/base/exceptions.h>
+#include <shatter/verification/cases.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+namespace
+{
+  using namespace shatter;
+
+  const char *usage = R"(usage: shatter-validate [options]
+
+Runs the verification cases (source/verification/cases.cc: elastic wave,
+Hertz impacts, flyer plate, Taylor bar, free vibration) at several
+resolutions and time-step safety factors and writes
+
+  DIR/verification.csv   one row per run and measured quantity: element
+                         size, elements, steps, wall seconds, minimum time
+                         step, energy error, value, reference, error
+  DIR/orders.csv         per case, quantity and safety factor: the observed
+                         order of convergence in the element size (least
+                         squares on log error against log h) and the slope
+                         of log error against log wall time
+  DIR/verification.md    the tables of doc/validation.md for these runs
+
+options:
+  --case NAME        run only this case (repeatable); default: all
+  --quick            two resolutions per case (a smoke test of the study)
+  --output DIR       default: validation
+  --threads N        number of threads (default: all cores)
+  --help             this text
+)";
+
+  /** The study plan of a case: size factors, safety factors, expectation. */
+  struct Plan
+  {
+    std::vector<double> size_factors;
+    std::vector<double> safety_factors;
+    /** The order of convergence in h expected, and why. */
+    double      expected_order;
+    std::string reason;
+  };
+
+  std::map<std::string, Plan>
+  plans()
+  {
+    // Sizes are factors on the test suite's element size (1 = ctest).
+    // Two safety factors where the time step matters to the error.
+    return {
+      {"elastic_wave",
+       {{2, 1, 0.5, 0.25},
+        {0.9, 0.45},
+        2. / 3,
+        "the undamped front of linear elements is an Airy-type front of "
+        "width (h^2 z)^(1/3): times read at a fixed fraction of the jump "
+        "move with that width, O(h^(2/3))"}},
+      {"hertz_plane",
+       {{2, 1.41, 1, 0.71},
+        {0.9},
+        1,
+        "the contact patch (radius a) is resolved by the surface facets and "
+        "the penalty gap scales with h: O(h/a)"}},
+      {"hertz_soft",
+       {{2, 1.41, 1, 0.71}, {0.9}, 1, "as hertz_plane (penalty from the time step)"}},
+      {"hertz_block",
+       {{2, 1.41, 1, 0.71},
+        {0.9},
+        1,
+        "as hertz_plane, with the block's surface resolution on both sides"}},
+      {"flyer_plate",
+       {{2, 1, 0.5, 0.25},
+        {0.9},
+        1,
+        "the artificial viscosity spreads the shock over a fixed number of "
+        "elements: arrival times and the averaged plateau converge as O(h)"}},
+      {"taylor_bar",
+       {{1.5, 1.2, 1, 0.75},
+        {0.9},
+        1,
+        "linear tetrahedra (averaged nodal pressure) in large plastic flow: "
+        "O(h); the references themselves differ by 0.1-0.4 % (DynELA against "
+        "Abaqus), the floor of the measured error"}},
+      {"free_vibration",
+       {{2, 1.41, 1, 0.71, 0.5},
+        {0.9, 0.45},
+        2,
+        "leapfrog conserves a shadow energy within O((omega dt)^2) of the "
+        "true one; the bending mode's omega is fixed and dt is proportional "
+        "to h, so the energy error is O(h^2), and O(dt^2) between the two "
+        "safety factors"}}};
+  }
+
+  /** Least-squares slope of log y against log x. */
+  double
+  log_slope(const std::vector<double> &x, const std::vector<double> &y)
+  {
+    const unsigned int n = x.size();
+    if (n < 2)
+      return std::nan("");
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    for (unsigned int i = 0; i < n; ++i)
+      {
+        const double lx = std::log(x[i]), ly = std::log(std::max(y[i], 1e-300));
+        sx += lx;
+        sy += ly;
+        sxx += lx * lx;
+        sxy += lx * ly;
+      }
+    const double d = n * sxx - sx * sx;
+    return std::abs(d) < 1e-300 ? std::nan("") : (n * sxy - sx * sy) / d;
+  }
+
+  std::string
+  num(const double x, const int digits = 3)
+  {
+    std::ostringstream s;
+    s << std::setprecision(digits) << x;
+    return s.str();
+  }
+} // namespace
+
+int
+main(int argc, char **argv)
+{
+  std::vector<std::string> cases;
+  std::string              dir   = "validation";
+  bool                     quick = false;
+  for (int i = 1; i < argc; ++i)
+    {
+      const std::string a    = argv[i];
+      auto              need = [&]() -> std::string {
+        if (i + 1 >= argc)
+          {
+            std::cerr << "shatter-validate: " << a << " needs a value\n";
+            std::exit(2);
+          }
+        return argv[++i];
+      };
+      if (a == "--help" || a == "-h")
+        {
+          std::cout << usage;
+          return 0;
+        }
+      else if (a == "--case")
+        cases.push_back(need());
+      else if (a == "--quick")
+        quick = true;
+      else if (a == "--output")
+        dir = need();
+      else if (a == "--threads")
+        {
+          const std::string n   = need();
+          char *            end = nullptr;
+          const long        k   = std::strtol(n.c_str(), &end, 10);
+          if (*end != '\0' || k < 1)
+            {
+              std::cerr << "shatter-validate: --threads needs a positive integer\n";
+              return 2;
+            }
+          dealii::MultithreadInfo::set_thread_limit(k);
+        }
+      else
+        {
+          std::cerr << "shatter-validate: unknown argument '" << a << "'\n" << usage;
+          return 2;
+        }
+    }
+  const auto all = plans();
+  if (cases.empty())
+    cases = Verification::case_names();
+  for (const auto &c : cases)
+    if (all.find(c) == all.end())
+      {
+        std::cerr << "shatter-validate: unknown case '" << c << "' (accepted:";
+        for (const auto &n : Verification::case_names())
+          std::cerr << " " << n;
+        std::cerr << ")\n";
+        return 2;
+      }
+
+  try
+    {
+      std::filesystem::create_directories(dir + "/runs");
+      std::ofstream csv(dir + "/verification.csv");
+      csv << "case,size_factor,element_size,time_step_factor,elements,nodes,"
+             "steps,wall_seconds,min_time_step,max_energy_error,quantity,value,"
+             "reference,error,tolerance\n"
+          << std::setprecision(10);
+      std::ofstream orders(dir + "/orders.csv");
+      orders << "case,quantity,time_step_factor,observed_order,"
+                "error_per_wall_time_slope,expected_order\n";
+      std::ofstream md(dir + "/verification.md");
+      md << "| case | quantity | safety | h [mm] | elements | steps | wall [s] | "
+            "min dt [s] | value | reference | error |\n"
+            "|---|---|---|---|---|---|---|---|---|---|---|\n";
+      std::ostringstream order_table;
+      std::map<std::string,
+               std::vector<std::pair<double, std::vector<Verification::Result>>>>
+        results;
+      // gnuplot: per case, error against wall time and against h (log-log),
+      // one line per quantity and safety factor, with the expected slope.
+      std::ofstream gp(dir + "/plots.gp");
+      gp << "set terminal pngcairo size 1200,480 font 'DejaVu Sans,10'\n"
+            "set logscale xy\nset grid\nset key outside right top\n"
+            "set format y '%.0e'\n";
+      order_table << "| case | quantity | safety | observed order in h | "
+                     "slope against wall time | expected order |\n"
+                     "|---|---|---|---|---|---|\n";
+
+      for (const auto &name : cases)
+        {
+          const Plan &plan  = all.at(name);
+          auto        sizes = plan.size_factors;
+          if (quick)
+            sizes = {sizes.front(), sizes[1]};
+          for (const double safety : plan.safety_factors)
+            {
+              results[name].emplace_back(safety, std::vector<Verification::Result>());
+              auto &runs = results[name].back().second;
+              for (const double f : sizes)
+                {
+                  Verification::Settings settings;
+                  settings.size_factor      = f;
+                  settings.time_step_factor = safety;
+                  settings.directory =
+                    dir + "/runs/" + name + "_h" + num(f) + "_s" + num(safety);
+                  std::cout << "shatter-validate: " << name << ", size factor " << f
+                            << ", safety factor " << safety << " ..." << std::flush;
+                  runs.push_back(Verification::run_case(name, settings));
+                  const auto &r = runs.back();
+                  std::cout << " " << r.elements << " elements, " << r.steps
+                            << " steps, " << num(r.wall_seconds) << " s\n";
+                  for (const auto &q : r.quantities)
+                    {
+                      csv << name << ',' << f << ',' << r.element_size << ','
+                          << r.time_step_factor << ',' << r.elements << ','
+                          << r.nodes << ',' << r.steps << ',' << r.wall_seconds
+                          << ',' << r.min_time_step << ',' << r.max_energy_error
+                          << ",\"" << q.name << "\"," << q.value << ','
+                          << (q.relative ? q.reference : 0.) << ',' << q.error()
+                          << ',' << q.tolerance << '\n';
+                      md << "| " << name << " | " << q.name << " | " << safety
+                         << " | " << num(r.element_size * 1e3) << " | " << r.elements
+                         << " | " << r.steps << " | " << num(r.wall_seconds) << " | "
+                         << num(r.min_time_step) << " | " << num(q.value, 5)
+                         << " | " << (q.relative ? num(q.reference, 5) : "0")
+                         << " | " << num(q.error()) << " |\n";
+                    }
+                  csv.flush();
+                }
+              // Plot data: one block per quantity.
+              for (unsigned int k = 0; k < runs.front().quantities.size(); ++k)
+                {
+                  gp << "$" << name << "_s" << int(100 * safety + 0.5) << "_q" << k
+                     << " << EOD\n";
+                  for (const auto &r : runs)
+                    gp << std::setprecision(8) << r.element_size * 1e3 << ' '
+                       << r.wall_seconds << ' '
+                       << std::max(r.quantities[k].error(), 1e-17) << '\n';
+                  gp << "EOD\n";
+                }
+              // Orders per quantity (the balance of the block's forces is
+              // round-off: no order).
+              for (unsigned int k = 0; k < runs.front().quantities.size(); ++k)
+                {
+                  std::vector<double> h, w, e;
+                  for (const auto &r : runs)
+                    {
+                      h.push_back(r.element_size);
+                      w.push_back(r.wall_seconds);
+                      e.push_back(r.quantities[k].error());
+                    }
+                  const std::string &q = runs.front().quantities[k].name;
+                  // Round-off (momentum, force balance): no order to fit.
+                  const bool   round_off = *std::max_element(e.begin(), e.end()) < 1e-12;
+                  const double p     = round_off ? std::nan("") : log_slope(h, e);
+                  const double slope = round_off ? std::nan("") : log_slope(w, e);
+                  orders << name << ",\"" << q << "\"," << safety << ',' << p << ','
+                         << slope << ',' << plan.expected_order << '\n';
+                  order_table << "| " << name << " | " << q << " | " << safety
+                              << " | " << (round_off ? "round-off" : num(p, 2))
+                              << " | " << (round_off ? "-" : num(slope, 2)) << " | "
+                              << (round_off ? "-" : num(plan.expected_order, 2))
+                              << " |\n";
+                }
+            }
+        }
+      for (const auto &[name, by_safety] : results)
+        {
+          const Plan &plan = all.at(name);
+          const auto &first_runs = by_safety.front().second;
+          auto series = [&](const std::string &using_columns) {
+            std::ostringstream p;
+            bool               first = true;
+            for (const auto &[safety, runs] : by_safety)
+              for (unsigned int k = 0; k < runs.front().quantities.size(); ++k)
+                {
+                  std::string title = runs.front().quantities[k].name;
+                  for (auto &c : title)
+                    if (c == '_' || c == '\'')
+                      c = ' ';
+                  if (by_safety.size() > 1)
+                    title += " (safety " + num(safety) + ")";
+                  p << (first ? "" : ", ") << "$" << name << "_s"
+                    << int(100 * safety + 0.5) << "_q" << k << " using "
+                    << using_columns << " with linespoints lw 2 title '" << title
+                    << "'";
+                  first = false;
+                }
+            return p.str();
+          };
+          // The expected slope through the coarsest run's first quantity.
+          const double h0 = first_runs.front().element_size * 1e3;
+          const double e0 = std::max(first_runs.front().quantities[0].error(), 1e-17);
+          gp << "set output '" << name << ".png'\n"
+             << "set multiplot layout 1,2 title '" << name
+             << ": relative error against run time (left) and element size (right)'\n"
+             << "set xlabel 'wall time [s]'\nset ylabel 'relative error'\n"
+             << "unset key\nplot " << series("2:3") << "\n"
+             << "set xlabel 'element size h [mm]'\nset key outside right top\n"
+             << "plot " << series("1:3") << ", " << e0 << " * (x / " << h0
+             << ")**" << plan.expected_order << " with lines dt 2 lc 'black' title "
+             << "'expected order " << num(plan.expected_order, 2) << "'\n"
+             << "unset multiplot\n";
+        }
+      md << "\n" << order_table.str() << "\nExpected orders:\n\n";
+      for (const auto &name : cases)
+        md << "- `" << name << "`: " << num(all.at(name).expected_order, 2) << ", "
+           << all.at(name).reason << ".\n";
+    }
+  catch (const std::exception &e)
+    {
+      std::cerr << "shatter-validate: " << e.what() << "\n";
+      return 1;
+    }
+  return 0;
+}
