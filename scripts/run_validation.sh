@@ -8,7 +8,8 @@
 # Environment: SHATTER_VALIDATION_QUICK=1 runs two resolutions per case, the
 # scenes at preview only and the extreme cases with a short end time (a smoke
 # test of the study itself, a few minutes); SHATTER_VALIDATION_PARTS
-# (default "cases scenes extreme") selects the parts.
+# (default "cases scenes extreme") selects the parts; SHATTER_VALIDATION_THREADS
+# (default 1: wall times that other work on the machine disturbs least).
 set -euo pipefail
 build="$(cd "${1:-build}" && pwd)"
 src="$(cd "${2:-.}" && pwd)"
@@ -19,6 +20,7 @@ figs="$src/doc/validation"
 work="$build/validation"
 quick="${SHATTER_VALIDATION_QUICK:-0}"
 parts="${SHATTER_VALIDATION_PARTS:-cases scenes extreme}"
+threads="${SHATTER_VALIDATION_THREADS:-1}"
 mkdir -p "$work" "$figs"
 
 # gnuplot (Debian's gnuplot-nox) for the figures.
@@ -48,7 +50,7 @@ history_figures() {
 if [[ " $parts " == *" cases "* ]]; then
   q=""
   [ "$quick" = 1 ] && q="--quick"
-  "$validate" $q --output "$work/cases"
+  "$validate" $q --threads "$threads" --output "$work/cases"
   if [ "$have_gnuplot" = 1 ]; then
     (cd "$figs" && gnuplot "$work/cases/plots.gp")
   fi
@@ -75,7 +77,7 @@ if [[ " $parts " == *" scenes "* ]]; then
     for res in $resolutions; do
       dir="$work/scenes/$name-$res"
       start=$(date +%s.%N)
-      "$exe" "$src/prm/$name.prm" --quiet --overwrite --threads "$(nproc)" \
+      "$exe" "$src/prm/$name.prm" --quiet --overwrite --threads "$threads" \
         --set "Scene/Resolution=$res" --set "Output/Write frames=false" \
         --set "Output/Write render states=false" \
         --set "Render/Render after run=false" \
@@ -130,7 +132,8 @@ if [[ " $parts " == *" extreme "* ]]; then
     k=$((k + 1))
     dir="$work/extreme/case_$k"
     rm -rf "$dir"
-    args=(--quiet --overwrite --threads "$(nproc)" --set "Simulation/Output directory=$dir")
+    mkdir -p "$work/extreme"
+    args=(--quiet --overwrite --threads "$threads" --set "Simulation/Output directory=$dir")
     if [ -n "$overrides" ]; then
       IFS=';' read -ra sets <<< "$overrides"
       for s in "${sets[@]}"; do args+=(--set "$s"); done
@@ -160,6 +163,9 @@ if [[ " $parts " == *" extreme "* ]]; then
       *) outcome="**FAILED: exit status $rc (crash)**" ;;
     esac
     [ $garbage = 1 ] && outcome="$outcome **FAILED: non-finite numbers written**"
+    # Warnings of the run (input repaired, safety factor above 1).
+    warning=$(grep -o '"warnings": \["[^"]*' "$dir/summary.json" 2> /dev/null | sed 's/.*\["//' | sed 's/^[^:]*: //' | cut -c1-200 || true)
+    [ -n "$warning" ] && outcome="$outcome; warning: $warning"
     outcome="${outcome//|//}"
     printf "| %s | %s | %s | %s | %s | %s |\n" "$title" "$outcome" "$elast" "$emax" \
       "$dtmin" "$wall" | tee -a "$extreme_rows"
@@ -184,7 +190,7 @@ fi
   echo "deviation from the independent reference (analytic solution, Hugoniot,"
   echo "published simulation; see ../shared/reference/validation-cases.md and the"
   echo "comments of each case); for a bound (energy error, momentum) its value."
-  echo "Wall time covers meshing and time steps on $(nproc) threads."
+  echo "Wall time covers meshing and time steps on $threads thread(s)."
   echo
   if [ -f "$work/cases/verification.md" ]; then
     for f in "$figs"/*.png; do
@@ -201,7 +207,8 @@ fi
   echo
   echo "## 2. The scenes: energy and mass errors"
   echo
-  echo "The paper's scenes at their resolutions (\`Scene/Resolution\`), frames off."
+  echo "The paper's scenes at their resolutions (\`Scene/Resolution\`), frames off,"
+  echo "$threads thread(s)."
   echo "Energy error: (E(t) - E(0) - W_ext) / scale at the end and its largest"
   echo "magnitude over the run (doc/user-guide.md); mass error: (m_end - m_0)/m_0"
   echo "with failed elements' mass on their nodes and particles."

@@ -31,11 +31,19 @@ options:
                            --set "Body bar/Mesh/Element size=0.002"
   --threads N              number of threads (default: all cores)
   --overwrite              replace the contents of an existing output directory
+  --restart OUTPUT_DIR     continue the run of OUTPUT_DIR from its checkpoint
+                           (OUTPUT_DIR/checkpoint.bin, written every
+                           'Output/Checkpoint interval' steps or 'Output/
+                           Checkpoint wall interval' seconds and on SIGINT or
+                           SIGTERM); the continued run is bitwise identical
+                           to an uninterrupted one with the same threads
   --quiet                  print nothing but errors
 
 exit status: 0 done, 1 bad input (the message names file, line and entry),
              2 bad command line, 3 the solution blew up (diagnostic.txt in the
-             output directory names element, time and cause)
+             output directory names element, time and cause), 4 internal
+             error, 5 interrupted (SIGINT/SIGTERM) after writing a checkpoint:
+             resume with --restart OUTPUT_DIR
 
 See doc/user-guide.md for how to write a scene and what each output means.
 )";
@@ -85,6 +93,13 @@ main(int argc, char **argv)
         }
       else if (a == "--overwrite")
         options.overwrite = true;
+      else if (a == "--restart")
+        {
+          // Continue the run of OUTPUT_DIR from its checkpoint.
+          const std::string dir = need("the output directory of the run");
+          overrides.push_back("Simulation/Output directory=" + dir);
+          options.restart = true;
+        }
       else if (a == "--quiet")
         options.verbose = false;
       else if (!a.empty() && a[0] == '-')
@@ -137,6 +152,11 @@ main(int argc, char **argv)
     {
       std::cerr << "shatter: " << message_of(e) << std::endl;
       return 3;
+    }
+  catch (const ExcInterrupted &e)
+    {
+      std::cerr << "shatter: " << message_of(e) << std::endl;
+      return 5;
     }
   catch (const std::exception &e)
     {

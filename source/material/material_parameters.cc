@@ -162,7 +162,8 @@ namespace shatter
                         "0",
                         Patterns::Double(0),
                         "Failure at this maximum principal stress [Pa] (the "
-                        "median strength with Weibull scatter).");
+                        "median strength with Weibull scatter); 0: no "
+                        "principal-stress criterion (spall only, for metals).");
       prm.declare_entry("Spall pressure",
                         "0",
                         Patterns::Double(0),
@@ -340,11 +341,13 @@ namespace shatter
                             prm.get_double("Weibull modulus"),
                             static_cast<unsigned int>(prm.get_integer("Seed"))};
       prm.leave_subsection();
-      if (brittle)
-        positive("Brittle",
-                 "Tensile strength",
-                 brittle_parameters.tensile_strength,
-                 "with Damage = brittle [Pa]");
+      if (brittle && !(brittle_parameters.tensile_strength > 0) &&
+          !(brittle_parameters.spall_pressure > 0))
+        Parameters::throw_entry_error(input,
+                                      path + "/Brittle",
+                                      "Tensile strength",
+                                      "Damage = brittle needs a 'Tensile strength' > 0 "
+                                      "or a 'Spall pressure' > 0 [Pa] (or both)");
       if ((lemaitre || jc_fracture) && !plasticity)
         Parameters::throw_entry_error(input,
                                       path,

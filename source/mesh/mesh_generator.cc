@@ -14,6 +14,9 @@
 #include <cmath>
 #include <set>
 #include <fstream>
+#include <array>
+#include <sstream>
+#include <unordered_map>
 
 namespace shatter
 {
@@ -288,10 +291,81 @@ namespace shatter
       }
     } // namespace
 
+    std::pair<unsigned int, unsigned int>
+    inverted_gmsh_tetrahedra(const std::string &file_name)
+    {
+      std::ifstream in(file_name);
+      std::string   line;
+      // Node coordinates by gmsh number, then the tetrahedra.
+      std::unordered_map<long, std::array<double, 3>> x;
+      unsigned int count = 0, first = 0;
+      while (std::getline(in, line))
+        {
+          if (line.rfind("$Nodes", 0) == 0)
+            {
+              long n = 0;
+              in >> n;
+              for (long i = 0; i < n && in; ++i)
+                {
+                  long                  id;
+                  std::array<double, 3> p;
+                  in >> id >> p[0] >> p[1] >> p[2];
+                  x[id] = p;
+                }
+            }
+          else if (line.rfind("$Elements", 0) == 0)
+            {
+              long n = 0;
+              in >> n;
+              std::getline(in, line);
+              for (long i = 0; i < n && std::getline(in, line); ++i)
+                {
+                  std::istringstream s(line);
+                  long               id, type, ntags;
+                  if (!(s >> id >> type >> ntags) || type != 4)
+                    continue;
+                  long tag;
+                  for (long t = 0; t < ntags; ++t)
+                    s >> tag;
+                  long v[4];
+                  if (!(s >> v[0] >> v[1] >> v[2] >> v[3]))
+                    continue;
+                  std::array<double, 3> p[4];
+                  bool                  known = true;
+                  for (unsigned int a = 0; a < 4; ++a)
+                    {
+                      const auto it = x.find(v[a]);
+                      known         = known && it != x.end();
+                      if (known)
+                        p[a] = it->second;
+                    }
+                  if (!known)
+                    continue; // GridIn names the missing vertex
+                  double e[3][3];
+                  for (unsigned int a = 0; a < 3; ++a)
+                    for (unsigned int d = 0; d < 3; ++d)
+                      e[a][d] = p[a + 1][d] - p[0][d];
+                  const double det =
+                    e[0][0] * (e[1][1] * e[2][2] - e[1][2] * e[2][1]) -
+                    e[0][1] * (e[1][0] * e[2][2] - e[1][2] * e[2][0]) +
+                    e[0][2] * (e[1][0] * e[2][1] - e[1][1] * e[2][0]);
+                  if (det < 0)
+                    {
+                      if (count == 0)
+                        first = id;
+                      ++count;
+                    }
+                }
+            }
+        }
+      return {count, first};
+    }
+
     void
-    create_mesh(const MeshParameters &p,
-                Triangulation<3> &    tria,
-                const std::string &   where)
+    create_mesh(const MeshParameters &    p,
+                Triangulation<3> &        tria,
+                const std::string &       where,
+                std::vector<std::string> &warnings)
     {
       tria.clear();
       const double h = p.element_size * p.size_factor;
@@ -405,6 +479,15 @@ namespace shatter
             }
           else if (p.shape == "gmsh")
             {
+              const auto inverted = inverted_gmsh_tetrahedra(p.file_name);
+              if (inverted.first > 0)
+                warnings.push_back(
+                  where + ": " + std::to_string(inverted.first) +
+                  " tetrahedra of '" + p.file_name +
+                  "' have a negative volume (vertex order inverted; the first "
+                  "is element " + std::to_string(inverted.second) +
+                  "); re-oriented on reading. Check the mesh generator's "
+                  "output.");
               GridIn<3> in(tria);
               std::ifstream f(p.file_name);
               AssertThrow(f, ExcInput("cannot open mesh file '" + p.file_name + "'"));

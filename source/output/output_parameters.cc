@@ -39,6 +39,19 @@ namespace shatter
                         Patterns::Double(0),
                         "Wall seconds between progress lines on the "
                         "terminal.");
+      prm.declare_entry("Checkpoint interval",
+                        "0",
+                        Patterns::Integer(0),
+                        "Write OUTPUT_DIR/checkpoint.bin every this many "
+                        "steps (the complete state; 'shatter SCENE.prm "
+                        "--restart OUTPUT_DIR' continues from it). 0: by "
+                        "wall time only.");
+      prm.declare_entry("Checkpoint wall interval",
+                        "600",
+                        Patterns::Double(0),
+                        "Write the checkpoint every this many wall seconds "
+                        "[s]; 0: never by time. SIGINT and SIGTERM always "
+                        "write one before the run stops.");
       prm.leave_subsection();
     }
 
@@ -54,6 +67,8 @@ namespace shatter
       probe_points      = Parameters::parse_point_list(prm.get("Probe points"),
                                                   "Output/Probe points");
       progress_interval = prm.get_double("Progress interval");
+      checkpoint_interval      = prm.get_integer("Checkpoint interval");
+      checkpoint_wall_interval = prm.get_double("Checkpoint wall interval");
       prm.leave_subsection();
     }
   } // namespace Output

@@ -67,14 +67,23 @@ namespace shatter
                    const std::string &     directory,
                    const bool              overwrite,
                    State::Setup &          setup,
-                   const State::State &    state)
+                   const State::State &    state,
+                   const bool              resume)
       : params(params)
       , dir(directory)
       , setup(setup)
+      , resuming(resume)
       , frame_data(std::make_unique<FrameData>())
     {
       namespace fs = std::filesystem;
-      if (fs::exists(dir) && !fs::is_empty(dir) && !overwrite)
+      if (resume)
+        {
+          AssertThrow(fs::exists(fs::path(dir) / "checkpoint.bin"),
+                      ExcInput("--restart: no checkpoint in '" + dir +
+                               "' (checkpoint.bin; see 'Output/Checkpoint "
+                               "interval')"));
+        }
+      else if (fs::exists(dir) && !fs::is_empty(dir) && !overwrite)
         throw ExcInput("output directory '" + dir +
                        "' exists and is not empty; use --overwrite to "
                        "replace its contents, or set Simulation/Output "
@@ -86,9 +95,14 @@ namespace shatter
           fs::remove_all(fs::path(dir) / f);
       fs::create_directories(fs::path(dir) / "frames");
 
-      history.open(dir + "/history.csv");
-      AssertThrow(history, ExcInput("cannot write in '" + dir + "'"));
-      log_file.open(dir + "/log.txt");
+      // On a restart the files are opened by serialize(), after they were
+      // cut back to their length at the checkpoint.
+      if (!resume)
+        {
+          history.open(dir + "/history.csv");
+          AssertThrow(history, ExcInput("cannot write in '" + dir + "'"));
+          log_file.open(dir + "/log.txt");
+        }
 
       // Probes: find the element holding each point (barycentric
       // coordinates in the reference configuration).
@@ -131,7 +145,7 @@ namespace shatter
                                " is not inside any body"));
           probe_list.push_back(probe);
         }
-      if (!probe_list.empty())
+      if (!probe_list.empty() && !resume)
         {
           probes_file.open(dir + "/probes.csv");
           probes_file << "time,step,probe,element,x,y,z,vx,vy,vz,sxx,syy,szz,"
@@ -157,6 +171,31 @@ namespace shatter
             frame_data->dof_handlers.push_back(std::move(dh));
             frame_data->dof_node.push_back(std::move(map));
           }
+    }
+
+    void
+    Writer::resume_file(std::ofstream &file, const std::string &name, const std::uint64_t size)
+    {
+      namespace fs = std::filesystem;
+      const fs::path path = fs::path(dir) / name;
+      if (size == 0 && !fs::exists(path))
+        return;
+      AssertThrow(fs::exists(path) && fs::file_size(path) >= size,
+                  ExcInput("--restart: '" + path.string() +
+                           "' is shorter than at the checkpoint; the output "
+                           "directory was changed after it"));
+      fs::resize_file(path, size);
+      file.open(path, std::ios::app);
+      AssertThrow(file, ExcInput("cannot write in '" + dir + "'"));
+    }
+
+    std::uint64_t
+    Writer::file_size(std::ofstream &file)
+    {
+      if (!file.is_open())
+        return 0;
+      file.flush();
+      return static_cast<std::uint64_t>(file.tellp());
     }
 
     Writer::~Writer() = default;

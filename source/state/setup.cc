@@ -117,11 +117,12 @@ namespace shatter
                const Material::MaterialParameters &material,
                const std::string &          input_name,
                Body &                       body,
-               State &                      state)
+               State &                      state,
+               std::vector<std::string> &   warnings)
       {
         const std::string where = input_name + ": Body " + p.name + "/Mesh";
         body.tria = std::make_unique<Triangulation<3>>();
-        Mesh::create_mesh(p.mesh, *body.tria, where);
+        Mesh::create_mesh(p.mesh, *body.tria, where, warnings);
         Triangulation<3> &tria = *body.tria;
 
         // Placement: rotate about the mesh origin, then translate.
@@ -320,7 +321,8 @@ namespace shatter
                    scene.materials[body.material],
                    input_name,
                    body,
-                   state);
+                   state,
+                   setup.warnings);
           state.nodes.body.resize(state.nodes.n);
           for (unsigned int i = body.node_begin; i < body.node_end; ++i)
             state.nodes.body[i] = b;
@@ -367,7 +369,10 @@ namespace shatter
                   elements.temperature[e] = m.thermal_parameters.initial_temperature;
                   // At T_0 = T_r and eps_p = 0 the flow stress is A.
                   elements.yield_stress[e] = m.johnson_cook.A;
-                  if (m.brittle)
+                  if (m.brittle && !(b.tensile_strength > 0))
+                    // Spall only: no principal-stress criterion.
+                    elements.strength[e] = std::numeric_limits<double>::infinity();
+                  else if (m.brittle)
                     {
                       if (b.weibull_modulus > 0)
                         {
@@ -411,6 +416,7 @@ namespace shatter
         {
           nodes.volume0.assign(nodes.n, 0.);
           nodes.volume_ratio.assign(nodes.n, 1.);
+          nodes.average_changed.assign(nodes.n, 0);
           for (const auto &body : setup.bodies)
             if (body.nodal_pressure)
               for (unsigned int e = body.element_begin; e < body.element_end; ++e)

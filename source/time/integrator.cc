@@ -21,8 +21,15 @@ namespace shatter
       auto &      nodes = state.nodes;
       const auto &el    = state.elements;
       const double *x   = nodes.x.data();
+      // Failed elements leave the averages: their nodes' reference volume
+      // becomes the sum over the unfailed elements (a failed element whose
+      // nodes became particles flying apart reached J = 84 and, still
+      // counted, pulled its neighbours' pressure to -5 TPa).
+      const std::uint8_t *failed = el.failed.empty() ? nullptr : el.failed.data();
       std::fill(nodes.volume_ratio.begin(), nodes.volume_ratio.end(), 0.);
-      double *V = nodes.volume_ratio.data();
+      volume0_new.assign(nodes.n, 0.);
+      double *V  = nodes.volume_ratio.data();
+      double *V0 = volume0_new.data();
       for (const auto &r : ranges)
         if (r.nodal_pressure)
           for (unsigned int c = 0; c + 1 < r.colour_offsets.size(); ++c)
@@ -34,6 +41,8 @@ namespace shatter
                   for (unsigned int e = r.block_offsets[b]; e < r.block_offsets[b + 1];
                        ++e)
                     {
+                      if (failed && failed[e])
+                        continue;
                       const auto &  n  = el.nodes[e];
                       const double *x0 = x + 3 * n[0];
                       double        ed[3][3];
@@ -45,13 +54,23 @@ namespace shatter
                          ed[0][1] * (ed[1][2] * ed[2][0] - ed[1][0] * ed[2][2]) +
                          ed[0][2] * (ed[1][0] * ed[2][1] - ed[1][1] * ed[2][0])) /
                         24;
+                      const double quarter_V0 = 0.25 * el.volume0[e];
                       for (const auto i : n)
-                        V[i] += quarter_V;
+                        {
+                          V[i] += quarter_V;
+                          V0[i] += quarter_V0;
+                        }
                     }
               },
               1);
+      // The same sums in the same order: bitwise equal unless the set of
+      // unfailed elements of the node changed.
       for (unsigned int i = 0; i < nodes.n; ++i)
-        V[i] = nodes.volume0[i] > 0 ? V[i] / nodes.volume0[i] : 1;
+        {
+          nodes.average_changed[i] = V0[i] != nodes.volume0[i];
+          nodes.volume0[i]         = V0[i];
+          V[i] = V0[i] > 0 ? V[i] / V0[i] : 1;
+        }
     }
 
     ElementResult

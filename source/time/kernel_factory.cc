@@ -65,6 +65,9 @@ namespace shatter
                                             body.nodal_pressure ?
                                               state.nodes.volume_ratio.data() :
                                               nullptr,
+                                            body.nodal_pressure ?
+                                              state.nodes.average_changed.data() :
+                                              nullptr,
                                             el.nodes.data()};
               std::string parts = m.plasticity ? "Johnson-Cook plasticity" : "elastic deviator";
               parts += m.eos ? ", Mie-Gruneisen EOS" : ", p = -K ln J";

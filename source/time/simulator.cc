@@ -4,8 +4,12 @@
 #include <deal.II/base/multithread_info.h>
 #include <deal.II/base/utilities.h>
 
+#include <shatter/base/archive.h>
 #include <shatter/base/exceptions.h>
 #include <shatter/time/simulator.h>
+
+#include <csignal>
+#include <cstring>
 
 #include <chrono>
 #include <fstream>
@@ -71,6 +75,9 @@ namespace shatter
     Simulator::log(const std::string &line)
     {
       pcout << line << std::endl;
+      // Warnings reach the user also with --quiet.
+      if (!options.verbose && line.rfind("warning:", 0) == 0)
+        std::cerr << "shatter: " << line << std::endl;
       if (writer_)
         writer_->log(line);
     }
@@ -104,7 +111,8 @@ namespace shatter
                                                  params.simulation.output_directory,
                                                  options.overwrite,
                                                  setup_,
-                                                 state_);
+                                                 state_,
+                                                 options.restart);
       integrator = std::make_unique<Integrator>(
         state_,
         setup_,
@@ -139,6 +147,21 @@ namespace shatter
           " .. " + fmt(q.max_edge) + " m, min dihedral angle " +
           fmt(q.min_dihedral_angle) + " deg at " +
           describe_element(q.min_dihedral_element));
+      for (const auto &w : setup_.warnings)
+        log("warning: " + w);
+      if (params.simulation.time_step_factor > 1)
+        {
+          // Above 1 the step exceeds the stable estimate (a bound on the
+          // largest eigenfrequency of each element): leapfrog may become
+          // unstable; the energy check stops it when it does.
+          setup_.warnings.push_back(
+            params.file_name + ": 'Simulation/Time step safety factor' = " +
+            fmt(params.simulation.time_step_factor) +
+            " is above 1: the step exceeds the stable estimate and the run may "
+            "become unstable (the energy check, 'Simulation/Maximum energy "
+            "error', stops it when it does). Use 0 < factor <= 1.");
+          log("warning: " + setup_.warnings.back());
+        }
       for (const auto &r : integrator->element_ranges())
         log("active: " + r.description + ", elements " +
             std::to_string(r.begin) + ".." + std::to_string(r.end) + " in " +
@@ -198,6 +221,13 @@ namespace shatter
       failure_and_particle_pass(0);
       log("stable time step " + fmt(dt_critical) + " s limited by " +
           describe_element(dt_element));
+      if (options.restart)
+        {
+          // Everything above rebuilt what the checkpoint does not hold
+          // (meshes, kernels, contact surfaces); the state comes from it.
+          read_checkpoint();
+          return;
+        }
       write_frame();
       next_frame = params.output.frame_interval;
     }
@@ -585,12 +615,142 @@ namespace shatter
       wall_contact += now() - start;
     }
 
+    namespace
+    {
+      volatile std::sig_atomic_t interrupt_signal = 0;
+
+      extern "C" void
+      on_interrupt(int signal)
+      {
+        interrupt_signal = signal;
+      }
+
+      constexpr char          checkpoint_magic[9] = "SHTRCKPT";
+      constexpr std::uint32_t checkpoint_version  = 1;
+    } // namespace
+
+    template <class Archive>
+    void
+    Simulator::serialize(Archive &ar)
+    {
+      ar &limit_counts &current_limit &dt_critical_elements &stiffness_from_particles &
+        motion_from_particles &added_mass_fraction &eroded_by_time_step &t &n_step &
+        dt_old &dt_critical &dt_element &dt_min_seen &dt_max_seen &internal &eroded &
+        external &pending_constraint_work &have_initial &initial_velocity &energy_ &
+        next_frame &max_energy_error &wall_elements &wall_nodes &wall_contact &
+        contact_energy &friction_dissipation &dt_motion &n_failed &particle_potential &
+        particle_creation &particle_dissipation &wall_particles &max_contacts &
+        max_mesh_pairs &plane_force &last_contact &last_fragments &state_;
+      if (contact)
+        ar &*contact;
+      if (particles)
+        ar &*particles;
+      ar &*writer_;
+    }
+
+    std::uint64_t
+    Simulator::mesh_checksum() const
+    {
+      // FNV-1a over the reference positions and the connectivity.
+      std::uint64_t h     = 1469598103934665603ull;
+      auto          bytes = [&](const void *p, const std::size_t n) {
+        const auto *c = static_cast<const unsigned char *>(p);
+        for (std::size_t i = 0; i < n; ++i)
+          h = (h ^ c[i]) * 1099511628211ull;
+      };
+      bytes(state_.nodes.x0.data(), state_.nodes.x0.size() * sizeof(double));
+      bytes(state_.elements.nodes.data(),
+            state_.elements.nodes.size() * sizeof(state_.elements.nodes[0]));
+      return h;
+    }
+
+    void
+    Simulator::write_checkpoint()
+    {
+      Checkpoint::OArchive ar;
+      serialize(ar);
+      const std::string &payload = ar.bytes();
+      std::string        file(checkpoint_magic, 8);
+      auto               put   = [&](const auto &x) {
+        file.append(reinterpret_cast<const char *>(&x), sizeof(x));
+      };
+      put(checkpoint_version);
+      put(mesh_checksum());
+      put(static_cast<std::uint32_t>(MultithreadInfo::n_threads()));
+      put(static_cast<std::uint64_t>(payload.size()));
+      file += payload;
+      file.append(checkpoint_magic, 8);
+      Output::write_atomically(writer_->directory() + "/checkpoint.bin", file);
+      last_checkpoint_wall = now();
+    }
+
+    void
+    Simulator::read_checkpoint()
+    {
+      const std::string name = writer_->directory() + "/checkpoint.bin";
+      std::ifstream     in(name, std::ios::binary);
+      AssertThrow(in, ExcInput("--restart: cannot read '" + name + "'"));
+      const std::string file((std::istreambuf_iterator<char>(in)),
+                             std::istreambuf_iterator<char>());
+      const std::size_t header = 8 + 4 + 8 + 4 + 8;
+      AssertThrow(file.size() >= header + 8 && file.compare(0, 8, checkpoint_magic) == 0,
+                  ExcInput("--restart: '" + name + "' is not a shatter checkpoint"));
+      std::uint32_t version = 0, threads = 0;
+      std::uint64_t checksum = 0, size = 0;
+      std::memcpy(&version, file.data() + 8, 4);
+      std::memcpy(&checksum, file.data() + 12, 8);
+      std::memcpy(&threads, file.data() + 20, 4);
+      std::memcpy(&size, file.data() + 24, 8);
+      AssertThrow(version == checkpoint_version,
+                  ExcInput("--restart: '" + name + "' has version " +
+                           std::to_string(version) + "; this shatter reads " +
+                           std::to_string(checkpoint_version)));
+      AssertThrow(file.size() == header + size + 8 &&
+                    file.compare(header + size, 8, checkpoint_magic) == 0,
+                  ExcInput("--restart: '" + name +
+                           "' is truncated (the run stopped while writing it?)"));
+      AssertThrow(checksum == mesh_checksum(),
+                  ExcInput("--restart: '" + name +
+                           "' belongs to another mesh: the scene (" + params.file_name +
+                           ") or its --set options differ from the run that wrote it"));
+      if (threads != MultithreadInfo::n_threads())
+        setup_.warnings.push_back(
+          "--restart: the checkpoint was written with " + std::to_string(threads) +
+          " threads, this run has " + std::to_string(MultithreadInfo::n_threads()) +
+          ": the continuation is correct but not bitwise identical");
+      const std::string      payload = file.substr(header, size);
+      Checkpoint::IArchive   ar(payload, name);
+      serialize(ar);
+      AssertThrow(ar.remaining() == 0,
+                  ExcInput("--restart: '" + name + "' does not match this scene"));
+      log("restart: from the checkpoint at step " + std::to_string(n_step) +
+          ", t = " + fmt(t) + " s");
+      for (const auto &w : setup_.warnings)
+        if (w.rfind("--restart", 0) == 0)
+          log("warning: " + w);
+    }
+
     void
     Simulator::run()
     {
       const auto & sim        = params.simulation;
       const double wall_start = now();
       double       last_print = wall_start;
+      last_checkpoint_wall    = wall_start;
+      // SIGINT and SIGTERM end the run after the current step, with a
+      // checkpoint (the handler only sets a flag).
+      interrupt_signal = 0;
+      auto old_int     = std::signal(SIGINT, on_interrupt);
+      auto old_term    = std::signal(SIGTERM, on_interrupt);
+      struct RestoreSignals
+      {
+        void (*i)(int), (*t)(int);
+        ~RestoreSignals()
+        {
+          std::signal(SIGINT, i);
+          std::signal(SIGTERM, t);
+        }
+      } restore{old_int, old_term};
       {
         TimerOutput::Scope scope(timer, "time steps");
         while (t < sim.end_time * (1 - 1e-12) &&
@@ -604,6 +764,33 @@ namespace shatter
                 while (next_frame <= t)
                   next_frame += params.output.frame_interval;
               }
+            if (interrupt_signal != 0)
+              {
+                const int signal = interrupt_signal;
+                write_checkpoint();
+                writer_->write_history(energy_);
+                write_summary(now() - wall_start);
+                throw ExcInterrupted(
+                  std::string(signal == SIGINT ? "SIGINT" : "SIGTERM") +
+                  ": stopped after step " + std::to_string(n_step) + " at t = " +
+                  fmt(t) + " s with a checkpoint; continue with\n  shatter " +
+                  params.file_name + " --restart " + writer_->directory() +
+                  " (with the same --set options and --threads " +
+                  std::to_string(MultithreadInfo::n_threads()) +
+                  " for a bitwise identical result)");
+              }
+            {
+              const auto &o = params.output;
+              const bool  by_steps =
+                o.checkpoint_interval > 0 && n_step % o.checkpoint_interval == 0;
+              const bool by_wall = o.checkpoint_wall_interval > 0 &&
+                                   now() - last_checkpoint_wall > o.checkpoint_wall_interval;
+              if (by_steps || by_wall)
+                {
+                  TimerOutput::Scope out(timer, "checkpoint");
+                  write_checkpoint();
+                }
+            }
             const double w = now();
             if (w - last_print > params.output.progress_interval)
               {
@@ -728,6 +915,15 @@ namespace shatter
           << ", \"wall_seconds_per_frame\": " << wall_loop / frames
           << ", \"resolution\": \"" << params.scene.resolution << "\"},\n";
       }
+      j << "  \"warnings\": [";
+      for (unsigned int w = 0; w < setup_.warnings.size(); ++w)
+        {
+          std::string text;
+          for (const char c : setup_.warnings[w])
+            text += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
+          j << (w ? ", " : "") << "\"" << text << "\"";
+        }
+      j << "],\n";
       j << "  \"added_mass_fraction\": " << added_mass_fraction << ",\n";
       j << "  \"eroded_by_time_step\": " << eroded_by_time_step << ",\n";
       j << "  \"steps_limited_by\": {";

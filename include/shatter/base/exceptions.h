@@ -27,6 +27,12 @@ namespace shatter
   DeclException1(ExcBlowUp, std::string, << arg1);
 
   /**
+   * The run was interrupted (SIGINT, SIGTERM) and stopped after a complete
+   * step with a checkpoint; the message says how to resume.
+   */
+  DeclException1(ExcInterrupted, std::string, << arg1);
+
+  /**
    * Return the user-facing text of an exception: for deal.II exceptions the
    * "additional information" only, for others what().
    */

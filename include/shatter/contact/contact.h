@@ -42,6 +42,15 @@ namespace shatter
       std::vector<Tensor<1, 3>> plane_force;
       /** Contact force on each body (planes and meshes) [N]. */
       std::vector<Tensor<1, 3>> body_force;
+
+      /** Checkpoints (shatter/base/archive.h). */
+      template <class Archive>
+      void
+      serialize(Archive &ar)
+      {
+        ar &work &friction &omega2 &dt_motion &n_active &n_mesh_pairs &plane_force &
+          body_force;
+      }
     };
 
     class ContactSolver
@@ -219,6 +228,21 @@ namespace shatter
       std::vector<Pair>                  found;
       std::vector<std::uint8_t>          on_plane;
       std::vector<std::array<double, 3>> plane_f;
+
+    public:
+      /** Checkpoints (shatter/base/archive.h): everything but the settings. */
+      template <class Archive>
+      void
+      serialize(Archive &ar)
+      {
+        ar &face_segment &incremental_updates &face_neighbour &node_bulk &node_density &
+          node_volume &n_bodies &segments &slaves &slave_stiffness &segment_geometry &
+          geometry_segments &normal_slaves &slave_segment_offset &slave_segments &
+          normal &friction_mesh &friction_plane &offset_mesh &offset_plane &last_mesh &
+          last_plane &candidate_offset &candidates &search_needed &travel &skin_length &
+          last_span &h_min &searches &search_time &previous_pairs &
+          previous_segment_nodes &previous_plane_contacts &best &found &on_plane &plane_f;
+      }
     };
   } // namespace Contact
 } // namespace shatter

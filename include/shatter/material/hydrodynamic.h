@@ -48,6 +48,8 @@ namespace shatter
       double *       jacobian_eos;   ///< J of the EOS (nodal average or J) [-]
       /** Nodal volume ratios for averaged nodal pressure, or nullptr. */
       const double *                      nodal_ratio;
+      /** Per node: its set of unfailed elements changed (nodal pressure). */
+      const std::uint8_t *                nodal_changed;
       const std::array<unsigned int, 4> * nodes;
     };
 
@@ -330,8 +332,21 @@ namespace shatter
             J_eos         = 0.25 * (st.nodal_ratio[n[0]] + st.nodal_ratio[n[1]] +
                               st.nodal_ratio[n[2]] + st.nodal_ratio[n[3]]);
           }
-        const double V   = six_V / 6;
-        const double dV  = (J_eos - st.jacobian_eos[e]) * V0;
+        const double V = six_V / 6;
+        // The work increment of the energy equation: the change of J_eos.
+        // In a step where a neighbour failed and left the nodal averages,
+        // J_eos jumps without any motion; the work of that step is then the
+        // element's own volume change, the one its nodal forces -(p + q)
+        // dV/dx work on (doc/theory.md section 7).  Booking the jump created
+        // 1e4 J in 0.6 us in a 2 km/s copper-on-steel impact with erosion.
+        double dV = (J_eos - st.jacobian_eos[e]) * V0;
+        if (st.nodal_ratio)
+          {
+            const auto &n = st.nodes[e];
+            if (st.nodal_changed[n[0]] | st.nodal_changed[n[1]] |
+                st.nodal_changed[n[2]] | st.nodal_changed[n[3]])
+              dV = (J - st.jacobian[e]) * V0;
+          }
         st.jacobian_eos[e] = J_eos;
         const double rho = rho0 / J_eos;
         const double mu  = 1 / J_eos - 1;

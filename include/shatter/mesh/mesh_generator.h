@@ -65,12 +65,24 @@ namespace shatter
      * plate 0..5 for x-, x+, y-, y+, z-, z+; cylinder 0 hull, 1 bottom (z-),
      * 2 top (z+); sphere and implicit 0; gmsh: the file's physical tags.
      * Throws ExcInput (naming @p where) when the mesh cannot be made or
-     * contains cells that are not tetrahedra.
+     * contains cells that are not tetrahedra.  What the mesh needed
+     * repaired (gmsh tetrahedra with a negative volume, which deal.II's
+     * GridIn re-orients) is appended to @p warnings.
      */
     void
-    create_mesh(const MeshParameters &p,
-                Triangulation<3> &    tria,
-                const std::string &   where);
+    create_mesh(const MeshParameters &    p,
+                Triangulation<3> &        tria,
+                const std::string &       where,
+                std::vector<std::string> &warnings);
+
+    /**
+     * The tetrahedra (type 4) of the gmsh 2.2 ASCII file @p file_name whose
+     * vertex order gives a negative volume: their count and the gmsh number
+     * of the first.  deal.II's GridIn::read_msh re-orients them silently
+     * (GridTools::invert_all_negative_measure_cells); this tells the user.
+     */
+    std::pair<unsigned int, unsigned int>
+    inverted_gmsh_tetrahedra(const std::string &file_name);
   } // namespace Mesh
 } // namespace shatter
 

@@ -30,6 +30,10 @@ namespace shatter
       std::vector<Point<3>> probe_points;
       /** Wall seconds between progress lines. */
       double progress_interval;
+      /** Checkpoint every this many steps (0: by wall time only). */
+      unsigned int checkpoint_interval = 0;
+      /** Checkpoint every this many wall seconds (0: never by time). */
+      double checkpoint_wall_interval = 0;
 
       static void
       declare_parameters(ParameterHandler &prm);

@@ -47,8 +47,35 @@ namespace shatter
              const std::string &     directory,
              const bool              overwrite,
              State::Setup &          setup,
-             const State::State &    state);
+             const State::State &    state,
+             const bool              resume = false);
       ~Writer();
+
+      /**
+       * Checkpoints (shatter/base/archive.h): the frame counters and the
+       * lengths of the csv files and the log; reading cuts those files back
+       * to them and opens them for appending, so a restarted run writes
+       * them exactly as an uninterrupted one.
+       */
+      template <class Archive>
+      void
+      serialize(Archive &ar)
+      {
+        std::uint64_t sizes[4] = {file_size(history),
+                                  file_size(probes_file),
+                                  file_size(log_file),
+                                  file_size(fragments_file)};
+        ar &frame_times &n_render_states &render_mesh_written &history_header_written &
+          sizes;
+        if constexpr (Archive::loading)
+          {
+            resume_file(history, "history.csv", sizes[0]);
+            if (!probe_list.empty())
+              resume_file(probes_file, "probes.csv", sizes[1]);
+            resume_file(log_file, "log.txt", sizes[2]);
+            resume_file(fragments_file, "fragments.csv", sizes[3]);
+          }
+      }
 
       /** Write one frame of all bodies at time @p t. */
       void
@@ -125,6 +152,13 @@ namespace shatter
       State::Setup &          setup;
       std::ofstream           history, probes_file, log_file;
       bool                    history_header_written = false;
+      bool                    resuming               = false;
+      /** Flush @p file and return its length (0 when not open). */
+      static std::uint64_t
+      file_size(std::ofstream &file);
+      /** Cut @p name back to @p size and open it for appending. */
+      void
+      resume_file(std::ofstream &file, const std::string &name, const std::uint64_t size);
       std::ofstream           fragments_file;
       std::vector<std::string> plane_names;
       std::vector<double>     frame_times;

@@ -34,6 +34,15 @@ namespace shatter
       double exponent = 0;
       /** Fragment masses, largest first [kg]. */
       std::vector<double> masses;
+
+      /** Checkpoints (shatter/base/archive.h). */
+      template <class Archive>
+      void
+      serialize(Archive &ar)
+      {
+        ar &n_fragments &n_mesh_fragments &n_particles &total_mass &largest_fraction &
+          exponent &masses;
+      }
     };
 
     class FragmentAnalysis

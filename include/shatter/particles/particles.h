@@ -178,7 +178,18 @@ namespace shatter
       double                    skin_length  = 0;
       unsigned int              builds       = 0;
       double                    neighbours_in_cutoff = 0;
-      /** Slowly decaying bound of the relative particle speed [m/s]. */
+
+    public:
+      /** Checkpoints (shatter/base/archive.h): everything but the settings. */
+      template <class Archive>
+      void
+      serialize(Archive &ar)
+      {
+        ar &node_bulk &node_density &particle &node &radius &volume &pressure &damage &
+          bulk &mass &inv_mass &reach &fresh &relax_fresh &xp &vp &x_build &
+          damping_force &list_offset &list &list_sigma &pair_sigma &build_needed &
+          skin_length &builds &neighbours_in_cutoff;
+      }
     };
   } // namespace Particles
 } // namespace shatter

@@ -71,6 +71,8 @@ namespace shatter
       /** Velocity functions of the constraints (Type::velocity). */
       std::vector<std::unique_ptr<FunctionParser<3>>> velocity_functions;
       MeshQuality                                     quality;
+      /** What the input needed repaired (logged, and in summary.json). */
+      std::vector<std::string> warnings;
     };
 
     /**

@@ -37,6 +37,12 @@ namespace shatter
        */
       std::vector<double> volume0;
       std::vector<double> volume_ratio;
+      /**
+       * Averaged nodal pressure: 1 where the set of unfailed elements
+       * around the node changed in the last step (its volume0 is the sum
+       * over the unfailed ones), so that its ratio jumped.
+       */
+      std::vector<std::uint8_t> average_changed;
       /** Index into the boundary-condition records, -1: free. */
       std::vector<int> constraint;
       /** Body of each node. */
@@ -53,6 +59,15 @@ namespace shatter
        */
       std::vector<unsigned int> slot_offset;
       std::vector<unsigned int> slots;
+
+      /** Checkpoints (shatter/base/archive.h). */
+      template <class Archive>
+      void
+      serialize(Archive &ar)
+      {
+        ar &n &x0 &x &v &mass &volume0 &volume_ratio &average_changed &constraint &body &force &
+          slot_offset &slots;
+      }
     };
 
     /**
@@ -106,8 +121,19 @@ namespace shatter
       std::vector<double>       fracture;       ///< Johnson-Cook sum [-]
       std::vector<double>       strength;       ///< brittle strength [Pa]
       std::vector<std::uint8_t> failed;         ///< 1: removed
-      /** Volume ratio the EOS used (nodal average or element) [-]. */
+      /** Volume ratio the EOS used at the last step (nodal average or J) [-]. */
       std::vector<double>       jacobian_eos;
+
+      /** Checkpoints (shatter/base/archive.h). */
+      template <class Archive>
+      void
+      serialize(Archive &ar)
+      {
+        ar &n &nodes &inertia_scale &rate2 &erosion_rate2 &erosion_min_ratio &grad0 &
+          volume0 &inverse_six_volume0 &stress &jacobian &body &deviator &pressure &
+          energy &plastic_strain &yield_stress &temperature &damage &fracture &
+          strength &failed &jacobian_eos;
+      }
     };
 
     /**
@@ -135,6 +161,14 @@ namespace shatter
       Nodes                   nodes;
       Elements                elements;
       std::vector<Constraint> constraints;
+
+      /** Checkpoints (shatter/base/archive.h). */
+      template <class Archive>
+      void
+      serialize(Archive &ar)
+      {
+        ar &nodes &elements &constraints;
+      }
     };
   } // namespace State
 } // namespace shatter

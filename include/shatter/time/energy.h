@@ -56,6 +56,16 @@ namespace shatter
       /** Force of each rigid plane on the bodies [N], x, y, z. */
       std::vector<double> plane_force;
 
+      /** Checkpoints (shatter/base/archive.h). */
+      template <class Archive>
+      void
+      serialize(Archive &ar)
+      {
+        ar &time &step &dt &kinetic &internal &eroded &gravitational &contact &friction &
+          particle_potential &particle_creation &particles &external_work &
+          initial_total &scale &mass &momentum &plane_force;
+      }
+
       double
       total() const
       {

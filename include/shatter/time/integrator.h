@@ -127,6 +127,8 @@ namespace shatter
       Tensor<1, 3>                     gravity;
       std::vector<ElementResult>       element_partials;
       std::vector<NodeResult>          node_partials;
+      /** Scratch of nodal_volumes(): reference volumes of this pass. */
+      std::vector<double> volume0_new;
     };
   } // namespace Time
 } // namespace shatter

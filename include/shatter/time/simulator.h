@@ -37,6 +37,8 @@ namespace shatter
       bool overwrite = false;
       /** Print the log to standard output. */
       bool verbose = true;
+      /** Continue from the checkpoint in the output directory. */
+      bool restart = false;
     };
 
     class Simulator
@@ -56,6 +58,13 @@ namespace shatter
       /** One explicit step. */
       void
       step();
+
+      /**
+       * Write the complete state to OUTPUT_DIR/checkpoint.bin (atomically:
+       * the previous checkpoint stays until the new one is complete).
+       */
+      void
+      write_checkpoint();
 
       State::State &
       state()
@@ -101,6 +110,18 @@ namespace shatter
       }
 
     private:
+      /** Read OUTPUT_DIR/checkpoint.bin after setup() (RunOptions::restart). */
+      void
+      read_checkpoint();
+      /** The checkpoint's contents, in one list for writing and reading. */
+      template <class Archive>
+      void
+      serialize(Archive &ar);
+      /** Checksum of the mesh (reference positions, connectivity). */
+      std::uint64_t
+      mesh_checksum() const;
+      double last_checkpoint_wall = 0;
+
       void
       log(const std::string &line);
       /** Selective mass scaling at the start (Simulation/Mass scaling). */

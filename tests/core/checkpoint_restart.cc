@@ -1,0 +1,279 @@
+// Checkpoint and restart (issue 8): an aluminium block (averaged nodal
+// pressure, Johnson-Cook fracture, spall) at 150 m/s onto a porcelain plate
+// (brittle, Weibull strengths) lying on a rigid ground, with mesh contact,
+// erosion and particles -- every part of the state a checkpoint must hold.
+//  (A) the run uninterrupted;
+//  (B) the same run killed with SIGKILL at a random moment after its first
+//      checkpoint, then continued with --restart;
+//  (C) the same run stopped with SIGINT: exit status 5, a message naming
+//      --restart, then continued.
+// The continued runs must be bitwise identical to (A) with the same thread
+// count: history.csv, fragments.csv and every render state file (positions,
+// velocities, failed elements, particles, damage) byte for byte, and the
+// physics lines of summary.json (steps, energies, mass, fragments, bodies).
+#include <sys/types.h>
+#include <sys/wait.h>
+
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <random>
+#include <regex>
+#include <thread>
+#include <unistd.h>
+
+#include "../tests.h"
+
+using namespace shatter_tests;
+using dealii::deallog;
+namespace fs = std::filesystem;
+
+namespace
+{
+  const std::string scene = R"(
+subsection Simulation
+  set End time = 2e-4
+  set Erosion time step ratio = 0.1
+end
+subsection Output
+  set Write frames = false
+  set Write render states = true
+  set Frame interval = 2e-5
+  set History interval = 10
+  set Checkpoint interval = 200
+  set Checkpoint wall interval = 0
+end
+subsection Scene
+  set Bodies = block, plate
+  set Materials = aluminium, porcelain
+  set Rigid planes = ground
+end
+subsection Rigid plane ground
+  set Point = 0, 0, 0
+  set Normal = 0, 0, 1
+  set Friction coefficient = 0.3
+end
+subsection Contact
+  set Mesh contact = true
+end
+subsection Material aluminium
+  set Library = al6061_t6
+  set Damage = johnson-cook, brittle
+  subsection Brittle
+    set Spall pressure = 1.2e9
+  end
+end
+subsection Material porcelain
+  set Library = porcelain
+end
+subsection Body block
+  set Material = aluminium
+  set Translation = 0, 0, 0.0041
+  set Initial velocity = 0, 0, -150
+  subsection Mesh
+    set Shape = box
+    set Lower corner = -0.003, -0.003, 0
+    set Upper corner = 0.003, 0.003, 0.006
+    set Element size = 0.0015
+  end
+end
+subsection Body plate
+  set Material = porcelain
+  subsection Mesh
+    set Shape = plate
+    set Lower corner = -0.012, -0.012, 0.0001
+    set Upper corner = 0.012, 0.012, 0.004
+    set Element size = 0.0015
+  end
+end
+)";
+
+  std::string
+  read(const fs::path &file)
+  {
+    std::ifstream      in(file, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+
+  /** The lines of summary.json that hold physics, not timings. */
+  std::string
+  physics_of_summary(const fs::path &file)
+  {
+    std::istringstream in(read(file));
+    std::string        line, kept;
+    const std::regex   timing("\"[a-z_]*second[a-z_]*\": [-+0-9.eE]*,? ?");
+    for (const char *key : {"\"steps\"", "\"end_time\"", "\"energy\"", "\"mass\"",
+                            "\"fragments\"", "\"particles\"", "\"time_step\"",
+                            "\"name\""})
+      {
+        in.clear();
+        in.seekg(0);
+        while (std::getline(in, line))
+          if (line.find(key) != std::string::npos)
+            // Timing fields share lines with physics (table1, contact).
+            kept += std::regex_replace(line, timing, "") + "\n";
+      }
+    return kept;
+  }
+
+  std::vector<std::string>
+  arguments(const std::string &dir)
+  {
+    return {SHATTER_EXECUTABLE, "scene.prm", "--quiet", "--overwrite",
+            "--threads",        "2",         "--set",   "Simulation/Output directory=" + dir};
+  }
+
+  pid_t
+  spawn(const std::vector<std::string> &args)
+  {
+    const pid_t pid = fork();
+    if (pid == 0)
+      {
+        std::vector<char *> argv;
+        for (const auto &a : args)
+          argv.push_back(const_cast<char *>(a.c_str()));
+        argv.push_back(nullptr);
+        std::freopen("/dev/null", "w", stdout);
+        std::freopen((args.back().substr(args.back().find('=') + 1) + ".stderr").c_str(),
+                     "w",
+                     stderr);
+        execv(argv[0], argv.data());
+        std::_Exit(127);
+      }
+    return pid;
+  }
+
+  int
+  wait_for(const pid_t pid)
+  {
+    int status = 0;
+    waitpid(pid, &status, 0);
+    return status;
+  }
+
+  /** Wait until @p dir has its first checkpoint (or the run ended). */
+  void
+  wait_for_checkpoint(const std::string &dir, const pid_t pid)
+  {
+    for (unsigned int k = 0; k < 6000; ++k)
+      {
+        if (fs::exists(dir + "/checkpoint.bin"))
+          return;
+        int status = 0;
+        if (waitpid(pid, &status, WNOHANG) == pid)
+          AssertThrow(false, dealii::ExcMessage("the run ended before its first checkpoint"));
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
+    AssertThrow(false, dealii::ExcMessage("no checkpoint after 60 s"));
+  }
+
+  int
+  restart(const std::string &dir)
+  {
+    const std::string cmd = std::string(SHATTER_EXECUTABLE) +
+                            " scene.prm --quiet --threads 2 --restart " + dir + " 2> " +
+                            dir + ".restart.stderr";
+    const int status = std::system(cmd.c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+
+  /** Compare the outputs of @p dir with those of the uninterrupted run. */
+  void
+  compare(const std::string &what, const std::string &dir)
+  {
+    unsigned int files = 0, different = 0;
+    auto         same  = [&](const fs::path &a, const fs::path &b) {
+      ++files;
+      if (!fs::exists(b) || read(a) != read(b))
+        {
+          ++different;
+          dealii::deallog << what << ": " << b.string() << " differs" << std::endl;
+        }
+    };
+    same("A/history.csv", dir + "/history.csv");
+    same("A/fragments.csv", dir + "/fragments.csv");
+    for (const auto &f : fs::directory_iterator("A/render"))
+      if (f.path().extension() == ".bin")
+        same(f.path(), dir + "/render/" + f.path().filename().string());
+    ++files;
+    if (physics_of_summary("A/summary.json") != physics_of_summary(dir + "/summary.json"))
+      {
+        ++different;
+        dealii::deallog << what << ": summary.json differs" << std::endl;
+      }
+    dealii::deallog << what << ": " << (files > 10 ? "more than 10" : "too few")
+                    << " files compared, all bitwise identical: "
+                    << (different == 0 ? "yes" : "NO") << std::endl;
+    AssertThrow(files > 10 && different == 0,
+                dealii::ExcMessage(what + ": " + std::to_string(different) + " of " +
+                                   std::to_string(files) + " outputs differ"));
+  }
+} // namespace
+
+int
+main()
+{
+  initlog();
+  std::ofstream("scene.prm") << scene;
+
+  // (A) uninterrupted.
+  AssertThrow(wait_for(spawn(arguments("A"))) == 0,
+              dealii::ExcMessage("the uninterrupted run failed (A.stderr)"));
+  const std::string summary = read("A/summary.json");
+  AssertThrow(summary.find("\"particles\": {\"count\": 0") == std::string::npos,
+              dealii::ExcMessage("the scene made no particles: it tests too little"));
+  deallog << "uninterrupted run: particles and fragments made: yes" << std::endl;
+
+  // (B) SIGKILL at a random moment after the first checkpoint.
+  {
+    std::mt19937 random(std::random_device{}());
+    const pid_t  pid = spawn(arguments("B"));
+    wait_for_checkpoint("B", pid);
+    std::this_thread::sleep_for(std::chrono::milliseconds(random() % 400));
+    kill(pid, SIGKILL);
+    wait_for(pid);
+    AssertThrow(restart("B") == 0, dealii::ExcMessage("the restart of B failed"));
+    compare("killed with SIGKILL, restarted", "B");
+  }
+
+  // (C) SIGINT: a checkpoint, exit status 5, a message naming --restart.
+  {
+    const pid_t pid = spawn(arguments("C"));
+    wait_for_checkpoint("C", pid);
+    kill(pid, SIGINT);
+    const int  status = wait_for(pid);
+    const bool ended  = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    // The run may have ended before the signal arrived; otherwise it must
+    // stop with status 5 and say how to resume.
+    if (!ended)
+      {
+        AssertThrow(WIFEXITED(status) && WEXITSTATUS(status) == 5,
+                    dealii::ExcMessage("SIGINT: exit status " +
+                                       std::to_string(WEXITSTATUS(status)) +
+                                       ", expected 5"));
+        AssertThrow(read("C.stderr").find("--restart C") != std::string::npos,
+                    dealii::ExcMessage("SIGINT: the message does not say how to resume"));
+        AssertThrow(restart("C") == 0, dealii::ExcMessage("the restart of C failed"));
+      }
+    deallog << "SIGINT: exit status 5 and the --restart command (or the run "
+               "had ended): yes"
+            << std::endl;
+    compare("stopped with SIGINT, restarted", "C");
+  }
+
+  // A checkpoint of another scene is refused with a clear message.
+  {
+    std::ofstream("other.prm") << scene << "subsection Body plate\n  subsection Mesh\n"
+                               << "    set Element size = 0.002\n  end\nend\n";
+    const int status = std::system((std::string(SHATTER_EXECUTABLE) +
+                                    " other.prm --quiet --restart B 2> other.stderr")
+                                     .c_str());
+    AssertThrow(WIFEXITED(status) && WEXITSTATUS(status) == 1 &&
+                  read("other.stderr").find("another mesh") != std::string::npos,
+                dealii::ExcMessage("a checkpoint of another mesh was not refused"));
+    deallog << "checkpoint of another mesh refused (status 1): yes" << std::endl;
+  }
+  deallog << "OK" << std::endl;
+}
