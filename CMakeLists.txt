@@ -19,7 +19,21 @@ file(GLOB_RECURSE SHATTER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/source/*
 list(REMOVE_ITEM SHATTER_SOURCES ${CMAKE_SOURCE_DIR}/source/main.cc
   ${CMAKE_SOURCE_DIR}/source/validate.cc)
 
-add_library(shatter SHARED ${SHATTER_SOURCES})
+# The CGAL mesher (the heaviest file to compile): one object file for the
+# library and its sanitized twin (CGAL itself is not what the sanitizers
+# look at).
+list(REMOVE_ITEM SHATTER_SOURCES ${CMAKE_SOURCE_DIR}/source/mesh/implicit_mesher.cc)
+add_library(shatter_cgal_mesher OBJECT ${CMAKE_SOURCE_DIR}/source/mesh/implicit_mesher.cc)
+set_target_properties(shatter_cgal_mesher PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(shatter_cgal_mesher PUBLIC ${CMAKE_SOURCE_DIR}/include)
+deal_ii_setup_target(shatter_cgal_mesher)
+target_compile_options(shatter_cgal_mesher PRIVATE $<$<CONFIG:Release>:-g0 -O3>)
+if(SHATTER_NATIVE)
+  target_compile_options(shatter_cgal_mesher PRIVATE -march=native)
+endif()
+target_precompile_headers(shatter_cgal_mesher PRIVATE ${CMAKE_SOURCE_DIR}/include/shatter/base/pch.h)
+
+add_library(shatter SHARED ${SHATTER_SOURCES} $<TARGET_OBJECTS:shatter_cgal_mesher>)
 target_include_directories(shatter PUBLIC ${CMAKE_SOURCE_DIR}/include)
 # The material library of the source tree (prm/materials), the last place a
 # 'Material NAME/Library' entry is looked up.
@@ -39,6 +53,29 @@ set_target_properties(shatter_exe PROPERTIES OUTPUT_NAME shatter)
 deal_ii_setup_target(shatter_exe)
 target_link_libraries(shatter_exe shatter)
 target_compile_options(shatter_exe PRIVATE $<$<CONFIG:Release>:-g0>)
+
+# The same library and driver built with AddressSanitizer and
+# UndefinedBehaviorSanitizer (-O1): tests/core/bad_input_sanitized runs the
+# corpus of malformed inputs and a short scene through it.  Costs about three
+# minutes of build on two cores; OFF skips it.
+option(SHATTER_SANITIZERS "Build shatter-sanitized (ASan + UBSan) for the bad-input test" ON)
+if(SHATTER_SANITIZERS)
+  set(SHATTER_SANITIZE_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_library(shatter_sanitized SHARED ${SHATTER_SOURCES} $<TARGET_OBJECTS:shatter_cgal_mesher>)
+  target_include_directories(shatter_sanitized PUBLIC ${CMAKE_SOURCE_DIR}/include)
+  target_compile_definitions(shatter_sanitized PRIVATE
+    SHATTER_MATERIALS_DIR="${CMAKE_SOURCE_DIR}/prm/materials"
+    SHATTER_PRM_DIR="${CMAKE_SOURCE_DIR}/prm")
+  deal_ii_setup_target(shatter_sanitized)
+  target_compile_options(shatter_sanitized PRIVATE ${SHATTER_SANITIZE_FLAGS} -g0 -O1)
+  target_link_options(shatter_sanitized PUBLIC ${SHATTER_SANITIZE_FLAGS})
+  target_precompile_headers(shatter_sanitized PRIVATE ${CMAKE_SOURCE_DIR}/include/shatter/base/pch.h)
+  add_executable(shatter_sanitized_exe ${CMAKE_SOURCE_DIR}/source/main.cc)
+  set_target_properties(shatter_sanitized_exe PROPERTIES OUTPUT_NAME shatter-sanitized)
+  deal_ii_setup_target(shatter_sanitized_exe)
+  target_compile_options(shatter_sanitized_exe PRIVATE ${SHATTER_SANITIZE_FLAGS} -g0 -O1)
+  target_link_libraries(shatter_sanitized_exe shatter_sanitized)
+endif()
 
 # The verification study (doc/validation.md): the cases of the test suite at
 # several resolutions and safety factors.

@@ -86,8 +86,10 @@ options:
         1,
         "the artificial viscosity spreads the shock over a fixed number of "
         "elements: arrival times and the averaged plateau converge as O(h)"}},
+      // The cylinder mesh is a refined hyper-ball: sizes come in levels, and
+      // 1.5, 1.2 and 1 gave one mesh; 2, 1 and 0.75 are three levels.
       {"taylor_bar",
-       {{1.5, 1.2, 1, 0.75},
+       {{2, 1, 0.75},
         {0.9},
         1,
         "linear tetrahedra (averaged nodal pressure) in large plastic flow: "
@@ -213,9 +215,9 @@ main(int argc, char **argv)
       // gnuplot: per case, error against wall time and against h (log-log),
       // one line per quantity and safety factor, with the expected slope.
       std::ofstream gp(dir + "/plots.gp");
-      gp << "set terminal pngcairo size 1200,480 font 'DejaVu Sans,10'\n"
-            "set logscale xy\nset grid\nset key outside right top\n"
-            "set format y '%.0e'\n";
+      gp << "set terminal pngcairo noenhanced size 1600,600 font 'DejaVu Sans,10'\n"
+            "set logscale xy\nset grid\nset format y '%.0e'\n"
+            "set tmargin at screen 0.9\nset bmargin at screen 0.12\n";
       order_table << "| case | quantity | safety | observed order in h | "
                      "slope against wall time | expected order |\n"
                      "|---|---|---|---|---|---|\n";
@@ -326,11 +328,13 @@ main(int argc, char **argv)
           const double h0 = first_runs.front().element_size * 1e3;
           const double e0 = std::max(first_runs.front().quantities[0].error(), 1e-17);
           gp << "set output '" << name << ".png'\n"
-             << "set multiplot layout 1,2 title '" << name
+             << "set multiplot title '" << name
              << ": relative error against run time (left) and element size (right)'\n"
+             << "unset key\nset lmargin at screen 0.06\nset rmargin at screen 0.36\n"
              << "set xlabel 'wall time [s]'\nset ylabel 'relative error'\n"
-             << "unset key\nplot " << series("2:3") << "\n"
-             << "set xlabel 'element size h [mm]'\nset key outside right top\n"
+             << "plot " << series("2:3") << "\n"
+             << "set key outside right top\nset lmargin at screen 0.43\n"
+             << "set rmargin at screen 0.70\nset xlabel 'element size h [mm]'\n"
              << "plot " << series("1:3") << ", " << e0 << " * (x / " << h0
              << ")**" << plan.expected_order << " with lines dt 2 lc 'black' title "
              << "'expected order " << num(plan.expected_order, 2) << "'\n"

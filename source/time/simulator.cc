@@ -107,6 +107,7 @@ namespace shatter
     {
       TimerOutput::Scope scope(timer, "setup");
       State::build(params.scene, params.file_name, state_, setup_);
+      check_bodies_against_planes();
       writer_ = std::make_unique<Output::Writer>(params.output,
                                                  params.simulation.output_directory,
                                                  options.overwrite,
@@ -230,6 +231,59 @@ namespace shatter
         }
       write_frame();
       next_frame = params.output.frame_interval;
+    }
+
+    void
+    Simulator::check_bodies_against_planes()
+    {
+      // A body wholly behind a rigid plane is outside the domain of the
+      // scene: an input error.  A body partly behind one starts penetrated;
+      // that penetration is ignored (per-node offsets, LS-DYNA IGNORE) and
+      // reported.
+      const auto &nodes = state_.nodes;
+      for (const auto &plane : params.scene.rigid_planes)
+        for (unsigned int b = 0; b < setup_.bodies.size(); ++b)
+          {
+            const auto & body    = setup_.bodies[b];
+            double       highest = -std::numeric_limits<double>::max();
+            double       deepest = 0;
+            unsigned int behind = 0, deepest_node = body.node_begin;
+            for (unsigned int i = body.node_begin; i < body.node_end; ++i)
+              {
+                double d = 0;
+                for (unsigned int k = 0; k < 3; ++k)
+                  d += (nodes.x[3 * i + k] - plane.point[k]) * plane.normal[k];
+                highest = std::max(highest, d);
+                if (d < 0)
+                  {
+                    ++behind;
+                    if (d < deepest)
+                      {
+                        deepest      = d;
+                        deepest_node = i;
+                      }
+                  }
+              }
+            if (body.node_end == body.node_begin)
+              continue;
+            const std::string at = fmt(nodes.x[3 * deepest_node]) + ", " +
+                                   fmt(nodes.x[3 * deepest_node + 1]) + ", " +
+                                   fmt(nodes.x[3 * deepest_node + 2]) + " m";
+            AssertThrow(highest >= 0,
+                        ExcInput(params.file_name + ": Body " + body.name +
+                                 " lies wholly behind Rigid plane " + plane.name +
+                                 " (outside the scene's domain; its node at " + at +
+                                 " is " + fmt(-deepest) +
+                                 " m behind it): check the body's Translation "
+                                 "and the plane's Point and Normal (which points "
+                                 "towards the bodies)"));
+            if (behind > 0)
+              setup_.warnings.push_back(
+                params.file_name + ": " + std::to_string(behind) +
+                " nodes of Body " + body.name + " start behind Rigid plane " +
+                plane.name + " (deepest " + fmt(-deepest) + " m, at " + at +
+                "); that penetration is ignored (the contact acts on its growth)");
+          }
     }
 
     void

@@ -124,6 +124,9 @@ namespace shatter
 
       void
       log(const std::string &line);
+      /** A body wholly behind a rigid plane is an input error. */
+      void
+      check_bodies_against_planes();
       /** Selective mass scaling at the start (Simulation/Mass scaling). */
       void
       apply_mass_scaling(const double target);
