@@ -43,9 +43,9 @@ for scene in "$src"/prm/benchmarks/*.prm; do
   done
 done
 # The paper's scenes against its Table 1: simulation CPU time per frame and
-# the renderer's seconds per frame (SHATTER_BENCH_RESOLUTION=paper for the
-# paper's mesh sizes; preview by default).  Skipped with SHATTER_BENCH_SCENES=0.
-resolution="${SHATTER_BENCH_RESOLUTION:-preview}"
+# the renderer's seconds per frame (SHATTER_BENCH_RESOLUTION=preview for the
+# small meshes; the paper's mesh sizes by default).  Skipped with SHATTER_BENCH_SCENES=0.
+resolution="${SHATTER_BENCH_RESOLUTION:-paper}"
 renderer="$(dirname "$exe")/shatter-render"
 if [ "${SHATTER_BENCH_SCENES:-1}" != 0 ]; then
   {

@@ -65,7 +65,7 @@ if [[ " $parts " == *" scenes "* ]]; then
   : > "$scene_rows"
   plot="$work/scenes.gp"
   {
-    echo "set terminal pngcairo size 1000,480 font 'DejaVu Sans,10'"
+    echo "set terminal pngcairo noenhanced size 1000,480 font 'DejaVu Sans,10'"
     echo "set output 'scenes_energy_error.png'"
     echo "set datafile separator ','"
     echo "set grid; set key outside right top"
@@ -108,7 +108,10 @@ fi
 # the outputs (garbage) is a failure of the method.
 extreme_rows="$work/extreme.md"
 if [[ " $parts " == *" extreme "* ]]; then
-  : > "$extreme_rows"
+  # SHATTER_VALIDATION_EXTREME (a regular expression on the case titles)
+  # runs some of the cases and appends their rows.
+  filter="${SHATTER_VALIDATION_EXTREME:-}"
+  [ -z "$filter" ] && : > "$extreme_rows"
   x="$src/prm/extreme"
   # name | scene | overrides (separated by ';')
   cases=(
@@ -125,11 +128,14 @@ if [[ " $parts " == *" extreme "* ]]; then
     "inverted element at start|$x/inverted_element.prm|"
     "thin plate hit edge-on|$x/thin_plate_edge_on.prm|"
     "10^5 particles piled in a box|$x/particle_pile.prm|"
+    "time-step safety factor 1.5 (beyond the stable step)|$x/block_on_plane.prm|Simulation/Time step safety factor=1.5"
+    "time-step safety factor 2|$x/block_on_plane.prm|Simulation/Time step safety factor=2"
   )
   k=0
   for c in "${cases[@]}"; do
     IFS='|' read -r title scene overrides <<< "$c"
     k=$((k + 1))
+    if [ -n "$filter" ] && ! [[ "$title" =~ $filter ]]; then continue; fi
     dir="$work/extreme/case_$k"
     rm -rf "$dir"
     mkdir -p "$work/extreme"
@@ -185,7 +191,8 @@ fi
   echo "## 1. Verification cases: error against run time and element size"
   echo
   echo "Each case (\`source/verification/cases.cc\`, the same code the test suite runs"
-  echo "at size factor 1) is run at several element sizes h and, where the time"
+  echo "at size factor 1) is run at several element sizes h (of the mesh as it"
+  echo "came out: h = (6 V / N)^(1/3), the edge of a cube of six mean elements) and, where the time"
   echo "step matters, two time-step safety factors.  The error is the relative"
   echo "deviation from the independent reference (analytic solution, Hugoniot,"
   echo "published simulation; see ../shared/reference/validation-cases.md and the"
@@ -200,7 +207,17 @@ fi
       echo "![$b](validation/$b.png)"
       echo
     done
-    cat "$work/cases/verification.md"
+    # One table per case (shatter-validate writes them as one), then the
+    # table of orders and the expected orders.
+    awk -F'|' '
+      /^\| case \| quantity \| safety \| h/ { header = $0; next }
+      /^\|---/ && !orders { next }
+      /^\| case \| quantity \| safety \| observed/ { orders = 1; print "### Observed orders of convergence\n"; print; next }
+      orders || !/^\|/ { print; next }
+      { c = $2; gsub(/ /, "", c);
+        if (c != current) { current = c;
+          print "\n### " c "\n"; print header; print "|---|---|---|---|---|---|---|---|---|---|---|" }
+        print }' "$work/cases/verification.md"
   else
     echo "(not run)"
   fi
@@ -230,6 +247,11 @@ fi
   echo "| case | outcome | energy error at the end | max energy error | min dt [s] | wall s |"
   echo "|---|---|---|---|---|---|"
   [ -f "$extreme_rows" ] && cat "$extreme_rows"
+  # The reading of these figures (hand-written, dated; doc/validation-notes.md).
+  if [ -f "$src/doc/validation-notes.md" ]; then
+    echo
+    cat "$src/doc/validation-notes.md"
+  fi
 } > "$doc.tmp"
 mv "$doc.tmp" "$doc"
 echo "wrote $doc"

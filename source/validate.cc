@@ -125,6 +125,16 @@ options:
     return std::abs(d) < 1e-300 ? std::nan("") : (n * sxy - sx * sy) / d;
   }
 
+  /** @p text with its '|' escaped for a markdown table cell. */
+  std::string
+  markdown(const std::string &text)
+  {
+    std::string out;
+    for (const char c : text)
+      out += c == '|' ? std::string("\\|") : std::string(1, c);
+    return out;
+  }
+
   std::string
   num(const double x, const int digits = 3)
   {
@@ -254,7 +264,7 @@ main(int argc, char **argv)
                           << ",\"" << q.name << "\"," << q.value << ','
                           << (q.relative ? q.reference : 0.) << ',' << q.error()
                           << ',' << q.tolerance << '\n';
-                      md << "| " << name << " | " << q.name << " | " << safety
+                      md << "| " << name << " | " << markdown(q.name) << " | " << safety
                          << " | " << num(r.element_size * 1e3) << " | " << r.elements
                          << " | " << r.steps << " | " << num(r.wall_seconds) << " | "
                          << num(r.min_time_step) << " | " << num(q.value, 5)
@@ -292,7 +302,7 @@ main(int argc, char **argv)
                   const double slope = round_off ? std::nan("") : log_slope(w, e);
                   orders << name << ",\"" << q << "\"," << safety << ',' << p << ','
                          << slope << ',' << plan.expected_order << '\n';
-                  order_table << "| " << name << " | " << q << " | " << safety
+                  order_table << "| " << name << " | " << markdown(q) << " | " << safety
                               << " | " << (round_off ? "round-off" : num(p, 2))
                               << " | " << (round_off ? "-" : num(slope, 2)) << " | "
                               << (round_off ? "-" : num(plan.expected_order, 2))

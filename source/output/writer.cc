@@ -91,7 +91,8 @@ namespace shatter
       if (overwrite && fs::exists(dir))
         for (const auto &f : {"frames", "history.csv", "probes.csv",
                               "summary.json", "frames.pvd", "log.txt",
-                              "fragments.csv", "diagnostic.txt"})
+                              "fragments.csv", "diagnostic.txt", "checkpoint.bin",
+                              "checkpoint.bin.tmp", "render", "images"})
           fs::remove_all(fs::path(dir) / f);
       fs::create_directories(fs::path(dir) / "frames");
 

@@ -106,6 +106,15 @@ namespace shatter
         if (after)
           after(sim);
         r.wall_seconds     = now() - start;
+        // The resolution of the mesh as it came out (CGAL and the refined
+        // cylinder do not follow the size factor exactly): the edge of a
+        // cube of six mean elements, (6 V / N)^(1/3).
+        {
+          double volume = 0;
+          for (const double v : sim.state().elements.volume0)
+            volume += v;
+          r.element_size = std::cbrt(6 * volume / sim.state().elements.n);
+        }
         r.elements         = sim.state().elements.n;
         r.nodes            = sim.state().nodes.n;
         r.steps            = sim.n_steps();
@@ -153,7 +162,7 @@ namespace shatter
       // stress rho c_p v0 behind a front running at c_p = sqrt((lambda +
       // 2G)/rho); the front stops the material at z at t = z/c_p and
       // reaches the free end at L/c_p, where the end velocity reverses.
-      const double E = 210e9, nu = 0.3, rho = 7850, v0 = 10, L = 0.1, h = 0.0005;
+      const double E = 210e9, nu = 0.3, rho = 7850, v0 = 10, L = 0.1;
       const double lambda = E * nu / ((1 + nu) * (1 - 2 * nu)), G = E / (2 * (1 + nu));
       const double c     = std::sqrt((lambda + 2 * G) / rho);
       const double sigma = rho * c * v0;
@@ -188,7 +197,6 @@ end
                                common_entries(settings, settings.directory);
       Result r;
       r.case_name    = "elastic_wave";
-      r.element_size = h * settings.size_factor;
 
       std::vector<unsigned int> free_end, mid;
       unsigned int              probe = 0;
@@ -333,7 +341,6 @@ end
 
       Result r;
       r.case_name    = "hertz_" + variant;
-      r.element_size = 0.0002 * settings.size_factor; // at the contact point
       double masses[2] = {0, 0};
       double t_first = -1, t_last = -1, peak_force = 0, max_force_sum = 0;
       run_scene(
@@ -389,7 +396,7 @@ end
       // By symmetry, a strength-free copper bar in uniaxial strain moving at
       // v/2 = 500 m/s onto a fixed wall: u_p = 500 m/s, U_s = c0 + s u_p
       // (in the reference coordinate), P = rho0 U_s u_p.
-      const double rho0 = 8930, c0 = 3940, s = 1.489, up = 500, h = 0.00025;
+      const double rho0 = 8930, c0 = 3940, s = 1.489, up = 500;
       const double Us = c0 + s * up, P = rho0 * Us * up;
       const std::string text = R"(
 subsection Simulation
@@ -430,7 +437,6 @@ end
                                common_entries(settings, settings.directory);
       Result r;
       r.case_name    = "flyer_plate";
-      r.element_size = h * settings.size_factor;
       double       Z[2] = {0, 0}, t_arrival[2] = {-1, -1}, p_old[2] = {0, 0}, t_old = 0;
       unsigned int probe[2] = {0, 0};
       double       plateau = 0, plateau_time = 0;
@@ -494,7 +500,6 @@ end
            << common_entries(settings, settings.directory);
       Result r;
       r.case_name    = "taylor_bar";
-      r.element_size = h * settings.size_factor;
       double length = 0, radius = 0, eps = 0, T = 0, final_error = 0;
       run_scene(text.str(), "taylor_bar.prm", settings, r, nullptr, nullptr, [&](Time::Simulator &sim) {
         const auto &nodes = sim.state().nodes;
@@ -535,7 +540,7 @@ end
       // 10 000 steps at the default resolution): no energy enters or leaves,
       // so the relative energy error measures the integrator alone
       // (leapfrog: O(dt^2)); linear momentum is conserved to round-off.
-      const double h = 0.005, L = 0.06;
+      const double L = 0.06;
       const std::string text = R"(
 subsection Simulation
   set End time = 3e-3
@@ -564,7 +569,6 @@ end
 )" + common_entries(settings, settings.directory);
       Result r;
       r.case_name    = "free_vibration";
-      r.element_size = h * settings.size_factor;
       double p0 = 0, max_dp = 0;
       bool   strained = false;
       run_scene(

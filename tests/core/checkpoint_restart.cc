@@ -217,6 +217,9 @@ main()
 {
   initlog();
   std::ofstream("scene.prm") << scene;
+  // A checkpoint left from an earlier run must not be taken for this one's.
+  for (const char *dir : {"A", "B", "C"})
+    fs::remove_all(dir);
 
   // (A) uninterrupted.
   AssertThrow(wait_for(spawn(arguments("A"))) == 0,
@@ -250,9 +253,12 @@ main()
     if (!ended)
       {
         AssertThrow(WIFEXITED(status) && WEXITSTATUS(status) == 5,
-                    dealii::ExcMessage("SIGINT: exit status " +
-                                       std::to_string(WEXITSTATUS(status)) +
-                                       ", expected 5"));
+                    dealii::ExcMessage(
+                      "SIGINT: " +
+                      (WIFEXITED(status) ?
+                         "exit status " + std::to_string(WEXITSTATUS(status)) :
+                         "killed by signal " + std::to_string(WTERMSIG(status))) +
+                      ", expected exit status 5"));
         AssertThrow(read("C.stderr").find("--restart C") != std::string::npos,
                     dealii::ExcMessage("SIGINT: the message does not say how to resume"));
         AssertThrow(restart("C") == 0, dealii::ExcMessage("the restart of C failed"));

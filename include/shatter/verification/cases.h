@@ -59,7 +59,8 @@ namespace shatter
     {
       /** Name of the case (elastic_wave, ...). */
       std::string case_name;
-      /** Nominal element size of the run [m]. */
+      /** Element size of the mesh, (6 V / N)^(1/3): the edge of a cube of
+       *  six mean elements [m]. */
       double element_size = 0;
       /** Time-step safety factor used. */
       double time_step_factor = 0;
