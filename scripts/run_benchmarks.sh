@@ -52,8 +52,8 @@ if [ "${SHATTER_BENCH_SCENES:-1}" != 0 ]; then
     echo
     echo "## Scenes against the paper's Table 1 (resolution: $resolution, 2 threads)"
     echo
-    echo "| scene | tets | nodes | particles at the end | frames | frame interval us | CPU s per frame | wall s per frame | render s per frame | triangles per particle |"
-    echo "|---|---|---|---|---|---|---|---|---|---|"
+    echo "| scene | tets | nodes | particles at the end | frames | frame interval us | CPU s per frame | wall s per frame | elements / contact / particles / output s | render s per frame | triangles per particle |"
+    echo "|---|---|---|---|---|---|---|---|---|---|---|"
   } >> "$out.tmp"
   for name in vase_drop plate_drop; do
     dir="$work/scene-$name"
@@ -67,11 +67,15 @@ if [ "${SHATTER_BENCH_SCENES:-1}" != 0 ]; then
       rs=$(json "$dir/render/summary.json" seconds_per_frame)
       tp=$(json "$dir/render/summary.json" triangles_per_particle)
     fi
-    printf "| %s | %s | %s | %s | %s | %s | %.3g | %.3g | %.3g | %.3g |\n" "$name" \
+    # Where the simulation's wall time goes (summary.json; output: the
+    # timer section of frames and state files).
+    split=$(printf "%.1f / %.1f / %.1f / %.1f" "$(json "$s" element_pass_seconds)" \
+      "$(json "$s" contact_seconds)" "$(json "$s" particle_seconds)" "$(json "$s" output)")
+    printf "| %s | %s | %s | %s | %s | %s | %.3g | %.3g | %s | %.3g | %.3g |\n" "$name" \
       "$(json "$s" tets)" "$(json "$s" nodes)" "$(json "$s" particles)" \
       "$(json "$s" frames)" "$(json "$s" frame_interval_us)" \
       "$(json "$s" cpu_seconds_per_frame)" "$(json "$s" wall_seconds_per_frame)" \
-      "$rs" "$tp" | tee -a "$out.tmp"
+      "$split" "$rs" "$tp" | tee -a "$out.tmp"
   done
   {
     echo
