@@ -59,6 +59,30 @@ namespace shatter
                "\n  set Type = roller\n  set Boundary ids = 2, 3\n  set Normal = 0, 1, 0\nend\n";
       }
 
+      /**
+       * The bar of cases 1 and 3: a box of cross-section 1 x 1 mm and
+       * length @p length [m] of @p material, meshed at @p h [m], moving at
+       * @p velocity [m/s] along -z onto a fixed wall in uniaxial strain.
+       */
+      std::string
+      confined_bar(const std::string &material,
+                   const double       length,
+                   const double       h,
+                   const double       velocity)
+      {
+        std::ostringstream s;
+        s.precision(17);
+        s << "subsection Scene\n  set Bodies = bar\n  set Materials = " << material
+          << "\n  set Boundary conditions = wall, sides_x, sides_y\nend\n"
+          << "subsection Body bar\n  set Material = " << material
+          << "\n  set Initial velocity = 0, 0, " << -velocity
+          << "\n  subsection Mesh\n    set Shape = box\n"
+          << "    set Upper corner = 0.001, 0.001, " << length
+          << "\n    set Element size = " << h << "\n  end\nend\n"
+          << confined_bar_on_wall("bar");
+        return s.str();
+      }
+
       double
       now()
       {
@@ -173,27 +197,13 @@ end
 subsection Output
   set Probe points = 0.0005, 0.0005, 0.05
 end
-subsection Scene
-  set Bodies = bar
-  set Materials = steel
-  set Boundary conditions = wall, sides_x, sides_y
-end
 subsection Material steel
   set Model = hypoelastic
   set Density = 7850
   set Young's modulus = 210e9
   set Poisson's ratio = 0.3
 end
-subsection Body bar
-  set Material = steel
-  set Initial velocity = 0, 0, -10
-  subsection Mesh
-    set Shape = box
-    set Upper corner = 0.001, 0.001, 0.1
-    set Element size = 0.0005
-  end
-end
-)" + confined_bar_on_wall("bar") +
+)" + confined_bar("steel", L, 0.0005, v0) +
                                common_entries(settings, settings.directory);
       Result r;
       r.case_name    = "elastic_wave";
@@ -405,11 +415,6 @@ end
 subsection Output
   set Probe points = 0.0005, 0.0005, 0.005; 0.0005, 0.0005, 0.012
 end
-subsection Scene
-  set Bodies = bar
-  set Materials = copper
-  set Boundary conditions = wall, sides_x, sides_y
-end
 subsection Material copper
   set Model = hypoelastic
   set Density = 8930
@@ -424,16 +429,7 @@ subsection Material copper
     set Gruneisen parameter = 2.02
   end
 end
-subsection Body bar
-  set Material = copper
-  set Initial velocity = 0, 0, -500
-  subsection Mesh
-    set Shape = box
-    set Upper corner = 0.001, 0.001, 0.02
-    set Element size = 0.00025
-  end
-end
-)" + confined_bar_on_wall("bar") +
+)" + confined_bar("copper", 0.02, 0.00025, up) +
                                common_entries(settings, settings.directory);
       Result r;
       r.case_name    = "flyer_plate";
