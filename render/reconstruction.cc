@@ -5,6 +5,7 @@
 #include <map>
 #include <numeric>
 #include <stdexcept>
+#include <unordered_set>
 
 namespace shatter
 {
@@ -17,6 +18,15 @@ namespace shatter
                                                      {0, 1, 3},
                                                      {0, 2, 1}};
       using P = std::array<double, 3>;
+
+      /** Sort a few vertex numbers (an entity's). */
+      void
+      sort_small(unsigned int *v, const unsigned int n)
+      {
+        for (unsigned int i = 1; i < n; ++i)
+          for (unsigned int j = i; j > 0 && v[j - 1] > v[j]; --j)
+            std::swap(v[j - 1], v[j]);
+      }
 
       unsigned int
       find(std::vector<unsigned int> &parent, unsigned int i)
@@ -32,12 +42,17 @@ namespace shatter
                 const std::vector<double> &      x,
                 const std::vector<std::uint8_t> &failed,
                 const std::vector<std::uint8_t> &particle,
-                ReconstructionHistory *          history)
+                ReconstructionHistory *          history,
+                const std::vector<double> *      damage,
+                const ReconstructionOptions &    options,
+                const std::vector<std::uint8_t> *skip)
     {
       const unsigned int n_el = mesh.tets.size(), n_nodes = mesh.x0.size() / 3;
       if (x.size() != mesh.x0.size() || failed.size() != n_el || particle.size() != n_nodes)
         throw std::runtime_error("reconstruct: the frame does not match the mesh");
-
+      const bool use_damage = damage != nullptr && options.damage_threshold >= 0;
+      if (use_damage && damage->size() != n_nodes)
+        throw std::runtime_error("reconstruct: the damage does not match the mesh");
       // Fragments: unfailed elements joined through shared faces.
       std::vector<unsigned int> parent(n_el);
       std::iota(parent.begin(), parent.end(), 0u);
@@ -103,59 +118,255 @@ namespace shatter
         const auto &l = node_fragments[v];
         return std::find(l.begin(), l.end(), o) != l.end();
       };
-      auto cur = [&](const unsigned int v) { return P{{x[3 * v], x[3 * v + 1], x[3 * v + 2]}}; };
-      auto ref = [&](const unsigned int v) {
-        return P{{mesh.x0[3 * v], mesh.x0[3 * v + 1], mesh.x0[3 * v + 2]}};
+      using Key4 = std::array<unsigned int, 4>;
+      using W4   = std::array<double, 4>;
+      // Split-point weights (barycentric in the entity's sorted vertices):
+      // an edge point where the nodal damage interpolated along the edge
+      // crosses the threshold (else the midpoint); face and tetrahedron
+      // points the means of their edge points.
+      auto edge_fraction = [&](const unsigned int a, const unsigned int b) {
+        if (history != nullptr)
+          {
+            const auto it = history->weights.find(Key4{{a, b, ~0u, ~0u}});
+            if (it != history->weights.end())
+              return it->second[1];
+          }
+        const double da = (*damage)[a], db = (*damage)[b], th = options.damage_threshold;
+        double       s  = 0.5;
+        if ((da - th) * (db - th) < 0)
+          s = (th - da) / (db - da);
+        return std::clamp(s, options.min_edge_fraction, 1 - options.min_edge_fraction);
       };
-      // The point of an entity (its vertices) for owner o: the reference
-      // centroid moved with the mean displacement of o's vertices on it
-      // (the current centroid when they are all o's).
+      auto compute_weights = [&](const unsigned int *v, const unsigned int n) {
+        W4 w{{0, 0, 0, 0}};
+        if (n == 1)
+          w[0] = 1;
+        else if (n == 2)
+          {
+            const double s = edge_fraction(v[0], v[1]);
+            w[0]           = 1 - s;
+            w[1]           = s;
+          }
+        else
+          {
+            for (unsigned int i = 0; i < n; ++i)
+              for (unsigned int j = i + 1; j < n; ++j)
+                {
+                  const double s = edge_fraction(v[i], v[j]);
+                  w[i] += 1 - s;
+                  w[j] += s;
+                }
+            const double edges = n == 3 ? 3 : 6;
+            for (unsigned int i = 0; i < n; ++i)
+              w[i] /= edges;
+          }
+        return w;
+      };
+      auto weights = [&](const unsigned int *v, const unsigned int n) {
+        if (!use_damage || n == 1)
+          {
+            W4 w{{0, 0, 0, 0}};
+            for (unsigned int i = 0; i < n; ++i)
+              w[i] = 1. / n;
+            return w;
+          }
+        if (history != nullptr)
+          {
+            Key4 k{{~0u, ~0u, ~0u, ~0u}};
+            std::copy(v, v + n, k.begin());
+            const auto it = history->weights.find(k);
+            if (it != history->weights.end())
+              return it->second;
+          }
+        return compute_weights(v, n);
+      };
+      // Frozen once: the weights of every entity of a failed element, from
+      // the damage of the frame it is first seen failed in (edges first,
+      // so that faces and the tetrahedron use the frozen edge points).
+      if (use_damage && history != nullptr)
+        for (unsigned int e = 0; e < n_el; ++e)
+          if (failed[e])
+            {
+              const auto &t = mesh.tets[e];
+              for (unsigned int n = 2; n <= 4; ++n)
+                for (unsigned int mask = 0; mask < 16; ++mask)
+                  if (static_cast<unsigned int>(__builtin_popcount(mask)) == n)
+                    {
+                      unsigned int v[4], m = 0;
+                      for (unsigned int k = 0; k < 4; ++k)
+                        if (mask & (1u << k))
+                          v[m++] = t[k];
+                      sort_small(v, n);
+                      Key4 key{{~0u, ~0u, ~0u, ~0u}};
+                      std::copy(v, v + n, key.begin());
+                      if (history->weights.find(key) == history->weights.end())
+                        history->weights.emplace(key, compute_weights(v, n));
+                    }
+            }
+
+      // Base triangles for the virtual tetrahedra of fragments: per node,
+      // the faces of the fragments' boundaries through it (faces of
+      // unfailed elements without an unfailed neighbour of their fragment).
+      std::vector<unsigned int>                node_face_start, node_face_list;
+      std::vector<std::array<unsigned int, 3>> boundary_face;
+      std::vector<unsigned int>                boundary_face_fragment;
+      if (options.rotate)
+        {
+          for (unsigned int e = 0; e < n_el; ++e)
+            if (!failed[e])
+              for (unsigned int f = 0; f < 4; ++f)
+                {
+                  const int nb = mesh.neighbour[4 * e + f];
+                  if (nb >= 0 && !failed[nb] && fragment[nb] == fragment[e])
+                    continue;
+                  std::array<unsigned int, 3> abc{{mesh.tets[e][face_vertices[f][0]],
+                                                   mesh.tets[e][face_vertices[f][1]],
+                                                   mesh.tets[e][face_vertices[f][2]]}};
+                  std::sort(abc.begin(), abc.end());
+                  boundary_face.push_back(abc);
+                  boundary_face_fragment.push_back(fragment[e]);
+                }
+          node_face_start.assign(n_nodes + 1, 0);
+          for (const auto &f : boundary_face)
+            for (const auto v : f)
+              ++node_face_start[v + 1];
+          for (unsigned int v = 0; v < n_nodes; ++v)
+            node_face_start[v + 1] += node_face_start[v];
+          node_face_list.resize(node_face_start[n_nodes]);
+          std::vector<unsigned int> fill(node_face_start.begin(), node_face_start.end() - 1);
+          for (unsigned int i = 0; i < boundary_face.size(); ++i)
+            for (const auto v : boundary_face[i])
+              node_face_list[fill[v]++] = i;
+        }
+      const std::array<unsigned int, 3> no_base{{~0u, ~0u, ~0u}};
+      // A base triangle of fragment o for its vertices owned[0..m) on an
+      // entity: the three themselves (the paper's case 3-1), else the
+      // lowest boundary face of o through both (an edge, case 2-x) or
+      // through one of them (a single vertex).
+      auto find_base = [&](const unsigned int *owned, const unsigned int m, const unsigned int o) {
+        if (m >= 3)
+          return std::array<unsigned int, 3>{{owned[0], owned[1], owned[2]}};
+        std::array<unsigned int, 3> best = no_base, best_one = no_base;
+        for (unsigned int k = 0; k < m; ++k)
+          for (unsigned int i = node_face_start[owned[k]]; i < node_face_start[owned[k] + 1]; ++i)
+            {
+              const unsigned int fi = node_face_list[i];
+              if (boundary_face_fragment[fi] != o)
+                continue;
+              const auto &f   = boundary_face[fi];
+              bool        all = true;
+              for (unsigned int j = 0; j < m; ++j)
+                all = all && std::find(f.begin(), f.end(), owned[j]) != f.end();
+              if (all && f < best)
+                best = f;
+              if (f < best_one)
+                best_one = f;
+            }
+        return best != no_base ? best : best_one;
+      };
+      // A triangle's local frame (paper eq. 13): centroid, perimeter and
+      // the axes (first edge, in-plane normal to it, triangle normal).
+      struct Frame
+      {
+        P      c, ex, ey, ez;
+        double perimeter = 0;
+        bool   valid     = false;
+      };
+      auto frame = [&](const std::array<unsigned int, 3> &B, const std::vector<double> &pos) {
+        Frame        F;
+        const double *a = &pos[3 * B[0]], *b = &pos[3 * B[1]], *c = &pos[3 * B[2]];
+        P            ab, ac, bc;
+        for (unsigned d = 0; d < 3; ++d)
+          {
+            F.c[d] = (a[d] + b[d] + c[d]) / 3;
+            ab[d]  = b[d] - a[d];
+            ac[d]  = c[d] - a[d];
+            bc[d]  = c[d] - b[d];
+          }
+        auto norm = [](const P &u) { return std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]); };
+        const double lab = norm(ab);
+        F.perimeter      = lab + norm(ac) + norm(bc);
+        const P n{{ab[1] * ac[2] - ab[2] * ac[1], ab[2] * ac[0] - ab[0] * ac[2],
+                   ab[0] * ac[1] - ab[1] * ac[0]}};
+        const double ln = norm(n);
+        F.valid         = lab > 0 && ln > 1e-8 * F.perimeter * F.perimeter;
+        if (!F.valid)
+          return F;
+        for (unsigned d = 0; d < 3; ++d)
+          {
+            F.ex[d] = ab[d] / lab;
+            F.ez[d] = n[d] / ln;
+          }
+        F.ey = {{F.ez[1] * F.ex[2] - F.ez[2] * F.ex[1], F.ez[2] * F.ex[0] - F.ez[0] * F.ex[2],
+                 F.ez[0] * F.ex[1] - F.ez[1] * F.ex[0]}};
+        return F;
+      };
+      auto to_local = [](const Frame &F, const P &q) {
+        P u;
+        for (unsigned d = 0; d < 3; ++d)
+          u[d] = q[d] - F.c[d];
+        return P{{(u[0] * F.ex[0] + u[1] * F.ex[1] + u[2] * F.ex[2]) / F.perimeter,
+                  (u[0] * F.ey[0] + u[1] * F.ey[1] + u[2] * F.ey[2]) / F.perimeter,
+                  (u[0] * F.ez[0] + u[1] * F.ez[1] + u[2] * F.ez[2]) / F.perimeter}};
+      };
+      auto from_local = [](const Frame &F, const P &l) {
+        P q;
+        for (unsigned d = 0; d < 3; ++d)
+          q[d] = F.c[d] + F.perimeter * (l[0] * F.ex[d] + l[1] * F.ey[d] + l[2] * F.ez[d]);
+        return q;
+      };
+
+      // The point of an entity (its vertices) for owner o: the weighted
+      // point of the current positions when all its vertices are o's;
+      // otherwise the point of o's virtual tetrahedron (see the header).
       auto point = [&](const unsigned int *v_in, const unsigned int n, const unsigned int o) {
         // In a canonical vertex order, so that every element computes a
         // shared point to the same bits.
         unsigned int v[4];
         std::copy(v_in, v_in + n, v);
-        std::sort(v, v + n);
-        P            c{{0, 0, 0}}, u{{0, 0, 0}}, mean{{0, 0, 0}};
-        unsigned int m = 0;
+        sort_small(v, n);
+        const W4     w = weights(v, n);
+        unsigned int owned[4], m = 0;
         for (unsigned int k = 0; k < n; ++k)
-          {
-            const P r0 = ref(v[k]);
+          if (belongs(v[k], o))
+            owned[m++] = v[k];
+        auto combine = [&](const std::vector<double> &pos) {
+          P q{{0, 0, 0}};
+          for (unsigned int k = 0; k < n; ++k)
             for (unsigned d = 0; d < 3; ++d)
-              c[d] += r0[d] / n;
-            if (belongs(v[k], o))
-              {
-                const P xc = cur(v[k]);
-                for (unsigned d = 0; d < 3; ++d)
-                  {
-                    u[d] += xc[d] - r0[d];
-                    mean[d] += xc[d];
-                  }
-                ++m;
-              }
-          }
-        for (unsigned d = 0; d < 3; ++d)
-          {
-            u[d] /= m;
-            mean[d] /= m;
-          }
+              q[d] += w[k] * pos[3 * v[k] + d];
+          return q;
+        };
         if (m == n)
-          {
-            // All the owner's: the current centroid.
-            P cc{{0, 0, 0}};
-            for (unsigned int k = 0; k < n; ++k)
-              {
-                const P xc = cur(v[k]);
-                for (unsigned d = 0; d < 3; ++d)
-                  cc[d] += xc[d] / n;
-              }
-            return cc;
-          }
+          return combine(x);
+        auto mean_of = [&](const std::vector<double> &pos) {
+          P q{{0, 0, 0}};
+          for (unsigned int k = 0; k < m; ++k)
+            for (unsigned d = 0; d < 3; ++d)
+              q[d] += pos[3 * owned[k] + d] / m;
+          return q;
+        };
+        const P    mean     = mean_of(x);
+        const bool rotating = options.rotate && o < r.n_fragments;
         if (history == nullptr)
           {
+            // Eqs. 12-14 from the reference configuration.
+            const P p0 = combine(mesh.x0);
+            if (rotating)
+              {
+                const auto B = find_base(owned, m, o);
+                if (B != no_base)
+                  {
+                    const Frame F0 = frame(B, mesh.x0), Ft = frame(B, x);
+                    if (F0.valid && Ft.valid)
+                      return from_local(Ft, to_local(F0, p0));
+                  }
+              }
+            const P mean0 = mean_of(mesh.x0);
+            P       q;
             for (unsigned d = 0; d < 3; ++d)
-              c[d] += u[d];
-            return c;
+              q[d] = mean[d] + p0[d] - mean0[d];
+            return q;
           }
         // Owners by names that last between frames: a particle by its
         // node, a fragment by its lowest element.
@@ -163,27 +374,56 @@ namespace shatter
           o >= r.n_fragments ? 0x80000000u + (o - r.n_fragments) : fragment_root[o];
         std::array<unsigned int, 5> key{{~0u, ~0u, ~0u, ~0u, stable}};
         std::copy(v, v + n, key.begin());
+        auto predict = [&](const ReconstructionHistory::Frozen &z) {
+          if (z.base != no_base)
+            {
+              const Frame Ft = frame(z.base, x);
+              if (Ft.valid)
+                return from_local(Ft, z.local);
+            }
+          P q;
+          for (unsigned d = 0; d < 3; ++d)
+            q[d] = mean[d] + z.world[d];
+          return q;
+        };
         auto it = history->offset.find(key);
-        if (it == history->offset.end())
+        bool freeze = it == history->offset.end();
+        P    at;
+        if (freeze)
+          // First split: where the point is now.
+          at = combine(x);
+        else if (rotating && it->second.base != no_base &&
+                 !(belongs(it->second.base[0], o) && belongs(it->second.base[1], o) &&
+                   belongs(it->second.base[2], o)))
           {
-            // First split: where the point is now (the current centroid),
-            // relative to the owner's vertices on the entity.
-            P cc{{0, 0, 0}};
-            for (unsigned int k = 0; k < n; ++k)
-              {
-                const P xc = cur(v[k]);
-                for (unsigned d = 0; d < 3; ++d)
-                  cc[d] += xc[d] / n;
-              }
-            P off;
-            for (unsigned d = 0; d < 3; ++d)
-              off[d] = cc[d] - mean[d];
-            it = history->offset.emplace(key, off).first;
+            // The base triangle left the fragment: a new one, from where
+            // the point is.
+            at     = predict(it->second);
+            freeze = true;
           }
-        P q;
-        for (unsigned d = 0; d < 3; ++d)
-          q[d] = mean[d] + it->second[d];
-        return q;
+        if (freeze)
+          {
+            ReconstructionHistory::Frozen z;
+            z.base = no_base;
+            z.local = {{0, 0, 0}};
+            for (unsigned d = 0; d < 3; ++d)
+              z.world[d] = at[d] - mean[d];
+            if (rotating)
+              {
+                const auto B = find_base(owned, m, o);
+                if (B != no_base)
+                  {
+                    const Frame Fs = frame(B, x);
+                    if (Fs.valid)
+                      {
+                        z.base  = B;
+                        z.local = to_local(Fs, at);
+                      }
+                  }
+              }
+            it = history->offset.insert_or_assign(key, z).first;
+          }
+        return predict(it->second);
       };
       unsigned int current_element = 0;
       auto triangle = [&](const P &a, const P &b, const P &c, const unsigned int o) {
@@ -199,9 +439,26 @@ namespace shatter
         triangle(a, c, d, o);
       };
 
-      // Faces of unfailed elements on the boundary (no neighbour), in the
-      // split's subdivision (three quads about the mid-edges and the face
-      // point), so that they meet the split pieces without T-junctions.
+      // Faces of unfailed elements on the boundary (no neighbour): the edges
+      // of failed elements among their edges carry the split points, so
+      // that the faces meet the split pieces without T-junctions -- a fan
+      // about the face point over the corners and those edge points; a
+      // face away from the failed elements stays one triangle.
+      std::unordered_set<std::uint64_t> failed_edges;
+      for (unsigned int e = 0; e < n_el; ++e)
+        if (failed[e])
+          for (unsigned int i = 0; i < 4; ++i)
+            for (unsigned int j = i + 1; j < 4; ++j)
+              {
+                const std::uint64_t a = mesh.tets[e][i], b = mesh.tets[e][j];
+                failed_edges.insert(std::min(a, b) << 32 | std::max(a, b));
+              }
+      auto edge_split = [&](const unsigned int a, const unsigned int b) {
+        if (failed_edges.empty())
+          return false;
+        const std::uint64_t lo = std::min(a, b), hi = std::max(a, b);
+        return failed_edges.count(lo << 32 | hi) > 0;
+      };
       for (unsigned int e = 0; e < n_el; ++e)
         if (!failed[e])
           for (unsigned int f = 0; f < 4; ++f)
@@ -212,13 +469,29 @@ namespace shatter
                 const auto &       fv     = face_vertices[f];
                 const unsigned int abc[3] = {t[fv[0]], t[fv[1]], t[fv[2]]};
                 const unsigned int o      = fragment[e];
-                const P            cf     = point(abc, 3, o);
+                bool               split[3];
+                unsigned int       n_split = 0;
+                for (unsigned int k = 0; k < 3; ++k)
+                  n_split += split[k] = edge_split(abc[k], abc[(k + 1) % 3]);
+                if (n_split == 0)
+                  {
+                    triangle(point(&abc[0], 1, o), point(&abc[1], 1, o), point(&abc[2], 1, o), o);
+                    continue;
+                  }
+                P            ring[6];
+                unsigned int n_ring = 0;
                 for (unsigned int k = 0; k < 3; ++k)
                   {
-                    const unsigned int ab[2] = {abc[k], abc[(k + 1) % 3]},
-                                       ac[2] = {abc[k], abc[(k + 2) % 3]};
-                    quad(point(&abc[k], 1, o), point(ab, 2, o), cf, point(ac, 2, o), o);
+                    ring[n_ring++] = point(&abc[k], 1, o);
+                    if (split[k])
+                      {
+                        const unsigned int ab[2] = {abc[k], abc[(k + 1) % 3]};
+                        ring[n_ring++]           = point(ab, 2, o);
+                      }
                   }
+                const P cf = point(abc, 3, o);
+                for (unsigned int k = 0; k < n_ring; ++k)
+                  triangle(cf, ring[k], ring[(k + 1) % n_ring], o);
               }
       // Faces between an unfailed element and a failed one: the failed
       // side's corner of a vertex owned by another fragment (pieces that
@@ -255,6 +528,8 @@ namespace shatter
           for (unsigned int a = 0; a < 4; ++a)
             {
               const unsigned int o = owner[t[a]];
+              if (skip != nullptr && o >= r.n_fragments && (*skip)[t[a]])
+                continue;
               const P            xa = point(&t[a], 1, o);
               const P            ct = point(t.data(), 4, o);
               // The corner region of vertex a: on each of its three faces a

@@ -19,9 +19,10 @@
  * thus keep their shape relative to it (the paper's fixed local
  * coordinates), and the pieces of a fragment follow its nodes; the points
  * depend only on the entity and the owner, so neighbouring pieces of one
- * owner share them and every owner's surface is closed.  (The paper also
- * rotates the virtual tetrahedra with a base triangle, eqs. 12-14; here
- * they are translated.)
+ * owner share them and every owner's surface is closed.  A fragment's
+ * virtual tetrahedron rotates and stretches with a base triangle on its
+ * boundary (eqs. 12-14); split points can be placed from the nodal damage
+ * (ReconstructionOptions).
  */
 #ifndef shatter_render_reconstruction_h
 #define shatter_render_reconstruction_h
@@ -52,20 +53,55 @@ namespace shatter
       std::size_t n_split_triangles = 0;
     };
 
+    /** How the split points are placed and moved (subsection Render). */
+    struct ReconstructionOptions
+    {
+      /**
+       * Split points from the nodal damage against this threshold (paper
+       * section 4.2): on an edge whose two nodal damages lie on either side
+       * of it, the point where the damage interpolated along the edge
+       * equals it; on other edges the mid-edge point.  A face point is the
+       * mean of its three edge points and the tetrahedron point the mean of
+       * its six, in barycentric coordinates of the reference tetrahedron
+       * (so they are the mid-face and mid-tetrahedron points when the edge
+       * points are midpoints).  Negative: midpoints throughout.
+       */
+      double damage_threshold = 0.5;
+      /** The least fraction of an edge a split point leaves to either
+       *  end, against sliver pieces. */
+      double min_edge_fraction = 0.15;
+      /**
+       * Virtual tetrahedra of fragments rotate and stretch with a base
+       * triangle on the fragment's boundary (paper eqs. 12-14): a point
+       * of an entity split between owners is, for a fragment, the centroid
+       * of the base triangle plus its differential vector turned with the
+       * triangle's local frame and scaled by the ratio of its perimeters.
+       * false: the point translates with the mean of the fragment's
+       * vertices on the entity.  Particles translate in either case (no
+       * rotational momentum, paper section 4.2).
+       */
+      bool rotate = true;
+    };
+
     /**
-     * What the reconstruction of a frame sequence remembers: the offset of
-     * every split point of an (entity, owner) from the mean of the owner's
-     * vertices on the entity, frozen when the entity was first split
-     * between owners (the paper's local coordinates fixed at a particle's
-     * creation, and the timestamps that keep shared split points
-     * consistent).
+     * What the reconstruction of a frame sequence remembers (the paper's
+     * local coordinates fixed at a particle's creation, and the timestamps
+     * that keep shared split points consistent): the barycentric weights
+     * of every split point of a failed element, computed once from the
+     * damage of the frame in which the element is first seen failed; and
+     * for every (entity, owner) whose entity is split between owners, the
+     * point's differential vector, frozen in the frame where the split
+     * first appears -- in the local frame of its base triangle (scaled by
+     * the perimeter) for a fragment, as an offset from its vertex for a
+     * particle.
      */
     struct ReconstructionHistory
     {
       struct KeyHash
       {
+        template <std::size_t N>
         std::size_t
-        operator()(const std::array<unsigned int, 5> &k) const
+        operator()(const std::array<unsigned int, N> &k) const
         {
           std::size_t h = 1469598103934665603ULL;
           for (const auto v : k)
@@ -73,24 +109,46 @@ namespace shatter
           return h;
         }
       };
-      std::unordered_map<std::array<unsigned int, 5>, std::array<double, 3>, KeyHash>
-        offset;
+      /** A frozen differential vector. */
+      struct Frozen
+      {
+        /** Base triangle (nodes), or ~0u: translation only. */
+        std::array<unsigned int, 3> base;
+        /** The differential vector in the base triangle's frame, divided
+         *  by its perimeter [-]. */
+        std::array<double, 3> local;
+        /** The offset from the mean of the owner's vertices on the
+         *  entity [m] (particles, and fragments without a base). */
+        std::array<double, 3> world;
+      };
+      /** Split-point weights per entity (sorted vertices, ~0u padded). */
+      std::unordered_map<std::array<unsigned int, 4>, std::array<double, 4>, KeyHash> weights;
+      /** Per (entity, stable owner name). */
+      std::unordered_map<std::array<unsigned int, 5>, Frozen, KeyHash> offset;
     };
 
     /**
      * Reconstruct the surfaces of the frame @p x (current positions),
-     * @p failed, @p particle of @p mesh.  With @p history (frames in
-     * order), a split point is continuous in time: where an entity is first
-     * split between owners it sits at the current centroid, as before, and
-     * from then on moves with the owner's vertices on it.  Without, it is
-     * the reference point moved with them.
+     * @p failed, @p particle of @p mesh, with the split points placed from
+     * the nodal @p damage (nullptr: midpoints) as @p options says.  With
+     * @p history (frames in order), a split point is continuous in time:
+     * where an entity is first split between owners it sits where it is
+     * (the weighted point of the current positions), and from then on
+     * moves with its owner.  Without, the paper's eqs. 12-14 from the
+     * reference configuration: the reference point carried by the owner.
+     * The corners of the particles flagged in @p skip are left out (their
+     * surfaces are taken from a CleanupCache: with the history, a
+     * particle's pieces only translate with it once it exists).
      */
     Reconstruction
     reconstruct(const RenderMesh &                mesh,
                 const std::vector<double> &       x,
                 const std::vector<std::uint8_t> & failed,
                 const std::vector<std::uint8_t> & particle,
-                ReconstructionHistory *           history = nullptr);
+                ReconstructionHistory *           history = nullptr,
+                const std::vector<double> *       damage  = nullptr,
+                const ReconstructionOptions &     options = ReconstructionOptions(),
+                const std::vector<std::uint8_t> * skip    = nullptr);
 
     /** Signed volume enclosed by the triangles of @p owner (divergence
      *  theorem) [m^3]. */

@@ -1,5 +1,6 @@
 #include <shatter/output/state_file.h>
 
+#include "cleanup.h"
 #include "reconstruction.h"
 #include "renderer.h"
 
@@ -23,7 +24,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
+#include <map>
+#include <numeric>
+#include <sstream>
 #include <stdexcept>
 
 namespace shatter
@@ -32,6 +37,9 @@ namespace shatter
   {
     namespace
     {
+      /** Towards the key light (world coordinates). */
+      constexpr float light_direction[3] = {-0.4f, -0.3f, 1.0f};
+
       constexpr unsigned int face_vertices[4][3] = {{1, 2, 3},
                                                      {0, 3, 2},
                                                      {0, 1, 3},
@@ -382,7 +390,7 @@ namespace shatter
       glLoadMatrixd(view);
 
       // A key light from above, behind the camera's left; ambient fill.
-      const float light_dir[4] = {-0.4f, -0.3f, 1.0f, 0.0f};
+      const float light_dir[4] = {light_direction[0], light_direction[1], light_direction[2], 0.0f};
       const float ambient[4] = {0.28f, 0.28f, 0.30f, 1}, diffuse[4] = {0.85f, 0.83f, 0.8f, 1};
       const float specular[4] = {0.25f, 0.25f, 0.25f, 1};
       glEnable(GL_LIGHT0);
@@ -519,6 +527,111 @@ namespace shatter
     }
 
     void
+    Renderer::write_povray(const TriangleSoup &       surface,
+                           const std::vector<double> &px,
+                           const std::vector<double> &pr,
+                           const std::vector<float> & pc,
+                           const std::string &        file) const
+    {
+      const std::string tmp = file + ".tmp";
+      std::ofstream     o(tmp);
+      if (!o)
+        throw std::runtime_error("cannot write '" + file + "'");
+      o << std::setprecision(7);
+      auto v3 = [&](const double a, const double b, const double c) {
+        std::ostringstream s;
+        s << std::setprecision(9) << "<" << a << ", " << b << ", " << c << ">";
+        return s.str();
+      };
+      const double aspect = double(params.width) / params.height;
+      // POV-Ray's angle is the horizontal field of view.
+      const double hfov =
+        2 * std::atan(std::tan(0.5 * params.field_of_view * M_PI / 180) * aspect) * 180 / M_PI;
+      const double dist = std::sqrt((eye[0] - target[0]) * (eye[0] - target[0]) +
+                                    (eye[1] - target[1]) * (eye[1] - target[1]) +
+                                    (eye[2] - target[2]) * (eye[2] - target[2]));
+      o << "// shatter-render: POV-Ray 3.7 scene (z up, SI units).\n"
+        << "// povray +W" << params.width << " +H" << params.height << " +A0.1 +FN " << file
+        << "\n#version 3.7;\n"
+        << "global_settings { assumed_gamma 1.0 }\n"
+        << "background { color rgb " << v3(params.background[0], params.background[1], params.background[2])
+        << " }\n"
+        // A right-handed camera with z up: the right vector reversed.
+        << "camera {\n  perspective\n  location " << v3(eye[0], eye[1], eye[2])
+        << "\n  sky <0, 0, 1>\n  up <0, 0, 1>\n  right <-" << aspect
+        << ", 0, 0>\n  direction <0, 1, 0>\n  angle " << hfov << "\n  look_at "
+        << v3(target[0], target[1], target[2]) << "\n}\n";
+      const double L = 100 * (dist + scene_radius);
+      const double ln = std::sqrt(light_direction[0] * light_direction[0] +
+                                  light_direction[1] * light_direction[1] +
+                                  light_direction[2] * light_direction[2]);
+      o << "light_source {\n  "
+        << v3(target[0] + L * light_direction[0] / ln, target[1] + L * light_direction[1] / ln,
+              target[2] + L * light_direction[2] / ln)
+        << "\n  color rgb <0.85, 0.83, 0.8>\n  parallel\n  point_at "
+        << v3(target[0], target[1], target[2]) << "\n" << (params.shadows ? "" : "  shadowless\n")
+        << "}\n"
+        << "#default { finish { ambient 0.28 diffuse 0.85 specular 0.25 roughness 0.04 } }\n";
+      if (params.ground)
+        o << "plane {\n  <0, 0, 1>, " << ground_z
+          << "\n  pigment { color rgb <0.52, 0.53, 0.55> }\n}\n";
+      // The surface: vertices welded by their coordinates, a texture per
+      // distinct (quantised) colour.
+      const std::size_t n_tri = surface.n_triangles();
+      if (n_tri > 0)
+        {
+          std::vector<std::uint32_t> corner(3 * n_tri);
+          std::iota(corner.begin(), corner.end(), 0u);
+          const float *P = surface.position.data();
+          std::sort(corner.begin(), corner.end(), [&](const std::uint32_t a, const std::uint32_t b) {
+            return std::lexicographical_compare(P + 3 * a, P + 3 * a + 3, P + 3 * b, P + 3 * b + 3);
+          });
+          std::vector<std::uint32_t> index(3 * n_tri);
+          std::vector<std::uint32_t> vertex_corner;
+          for (std::size_t i = 0; i < corner.size(); ++i)
+            {
+              if (i == 0 || !std::equal(P + 3 * corner[i], P + 3 * corner[i] + 3,
+                                        P + 3 * corner[i - 1]))
+                vertex_corner.push_back(corner[i]);
+              index[corner[i]] = vertex_corner.size() - 1;
+            }
+          std::map<std::array<int, 3>, unsigned int> colours;
+          std::vector<unsigned int>                  texture(n_tri);
+          for (std::size_t t = 0; t < n_tri; ++t)
+            {
+              const float *c = &surface.colour[9 * t];
+              const std::array<int, 3> q{{int(std::lround(c[0] * 255)), int(std::lround(c[1] * 255)),
+                                          int(std::lround(c[2] * 255))}};
+              texture[t] = colours.emplace(q, colours.size()).first->second;
+            }
+          o << "mesh2 {\n  vertex_vectors {\n    " << vertex_corner.size();
+          for (const auto c : vertex_corner)
+            o << ",\n    <" << P[3 * c] << ", " << P[3 * c + 1] << ", " << P[3 * c + 2] << ">";
+          o << "\n  }\n  texture_list {\n    " << colours.size();
+          std::vector<std::array<int, 3>> by_index(colours.size());
+          for (const auto &[q, k] : colours)
+            by_index[k] = q;
+          for (const auto &q : by_index)
+            o << ",\n    texture { pigment { color rgb <" << q[0] / 255. << ", " << q[1] / 255.
+              << ", " << q[2] / 255. << "> } }";
+          o << "\n  }\n  face_indices {\n    " << n_tri;
+          for (std::size_t t = 0; t < n_tri; ++t)
+            o << ",\n    <" << index[3 * t] << ", " << index[3 * t + 1] << ", " << index[3 * t + 2]
+              << ">, " << texture[t];
+          o << "\n  }\n}\n";
+        }
+      if (params.particles == "spheres")
+        for (std::size_t k = 0; k < pr.size(); ++k)
+          o << "sphere { " << v3(px[3 * k], px[3 * k + 1], px[3 * k + 2]) << ", " << pr[k]
+            << " pigment { color rgb <" << pc[3 * k] << ", " << pc[3 * k + 1] << ", "
+            << pc[3 * k + 2] << "> } }\n";
+      o.close();
+      if (!o)
+        throw std::runtime_error("cannot write '" + file + "'");
+      std::filesystem::rename(tmp, file);
+    }
+
+    void
     write_vtp(const TriangleSoup &surface, const std::string &file)
     {
       vtkNew<vtkPoints>    points;
@@ -577,7 +690,23 @@ namespace shatter
       Renderer   renderer(params);
       // The split points' history: the frames are reconstructed in order.
       ReconstructionHistory history;
-      std::size_t           particle_triangles = 0, particle_count = 0;
+      ReconstructionOptions reconstruction_options;
+      reconstruction_options.damage_threshold =
+        params.split_points == "damage" ? params.damage_threshold : -1.;
+      reconstruction_options.rotate = params.rotate_virtual_tetrahedra;
+      CleanupCache   cleanup_cache;
+      CleanupOptions cleanup_options;
+      cleanup_options.simplification       = params.simplification;
+      cleanup_options.simplification_ratio = params.simplification_ratio;
+      cleanup_options.smoothing            = params.smoothing;
+      cleanup_options.smoothing_iterations = params.smoothing_iterations;
+      cleanup_options.feature_angle        = params.feature_angle;
+      if (params.write_povray)
+        fs::create_directories(fs::path(output_dir) / "pov");
+      std::size_t particle_triangles = 0, particle_triangles_clean = 0, particle_count = 0;
+      double      seconds_reconstruction = 0, seconds_cleanup = 0, seconds_drawing = 0;
+      std::size_t particles_built = 0, particles_reused = 0;
+      std::size_t surfaces_built = 0, surfaces_open = 0;
       const auto start = std::chrono::steady_clock::now();
       for (std::size_t f = 0; f < states.size(); ++f)
         {
@@ -589,33 +718,65 @@ namespace shatter
           TriangleSoup surface;
           if (reconstructed)
             {
-              // Fragment and particle shapes, flat-shaded.
+              // Fragment and particle shapes (paper section 4), as CGAL
+              // surface meshes, cleaned up, flat-shaded.
               const auto &flags = state.u8("particle");
-              const auto  r     = reconstruct(mesh, x, state.u8("failed"), flags, &history);
-              for (const auto o : r.owner)
-                particle_triangles += o >= r.n_fragments;
+              const auto &dmg   = state.f64("damage");
+              auto        t0    = std::chrono::steady_clock::now();
+              // Particles whose surface is cached only move.
+              std::vector<std::uint8_t> skip(flags.size(), 0);
+              for (std::size_t v = 0; v < flags.size(); ++v)
+                skip[v] = flags[v] && cleanup_cache.particle.count(v) > 0;
+              const auto r = reconstruct(mesh, x, state.u8("failed"), flags, &history, &dmg,
+                                         reconstruction_options, &skip);
+              auto       t1     = std::chrono::steady_clock::now();
+              const auto meshes = surface_meshes(r, cleanup_options, &cleanup_cache, &x, &skip);
+              auto        t2     = std::chrono::steady_clock::now();
+              seconds_reconstruction += std::chrono::duration<double>(t1 - t0).count();
+              seconds_cleanup += std::chrono::duration<double>(t2 - t1).count();
+              particles_built += cleanup_cache.n_built;
+              particles_reused += cleanup_cache.n_reused;
               for (const auto p : flags)
                 particle_count += p;
-              const auto &dmg   = state.f64("damage");
-              for (std::size_t t = 0; t < r.owner.size(); ++t)
+              for (const auto &m : meshes)
                 {
-                  const double *p = &r.position[9 * t];
-                  const auto    n = normalise(cross(sub({{p[3], p[4], p[5]}}, {{p[0], p[1], p[2]}}),
-                                                 sub({{p[6], p[7], p[8]}}, {{p[0], p[1], p[2]}})));
-                  const unsigned int o = r.owner[t];
+                  const unsigned int o = m.owner;
+                  if (m.built)
+                    {
+                      ++surfaces_built;
+                      surfaces_open += !CGAL::is_closed(*m.mesh);
+                    }
+                  if (o >= r.n_fragments)
+                    {
+                      particle_triangles += m.n_triangles_reconstructed;
+                      particle_triangles_clean += m.mesh->number_of_faces();
+                    }
                   std::array<float, 3> c;
                   if (o < r.n_fragments)
                     c = body_colour(r.fragment_body[o]);
                   else
                     c = params.colour_mode == "damage" ? damage_colour(dmg[o - r.n_fragments]) :
                                                          body_colour(mesh.node_body[o - r.n_fragments]);
-                  for (unsigned int v = 0; v < 3; ++v)
-                    for (unsigned int k = 0; k < 3; ++k)
-                      {
-                        surface.position.push_back(static_cast<float>(p[3 * v + k]));
-                        surface.normal.push_back(static_cast<float>(n[k]));
-                        surface.colour.push_back(c[k]);
-                      }
+                  const SurfaceMesh &sm = *m.mesh;
+                  const auto &       tr = m.translation;
+                  for (const auto f : sm.faces())
+                    {
+                      std::array<std::array<double, 3>, 3> p;
+                      unsigned int                          k = 0;
+                      for (const auto v : CGAL::vertices_around_face(sm.halfedge(f), sm))
+                        {
+                          const auto &q = sm.point(v);
+                          p[k++]        = {{q.x() + tr[0], q.y() + tr[1], q.z() + tr[2]}};
+                        }
+                      const auto n = normalise(cross(sub(p[1], p[0]), sub(p[2], p[0])));
+                      for (unsigned int v = 0; v < 3; ++v)
+                        for (unsigned int d = 0; d < 3; ++d)
+                          {
+                            surface.position.push_back(static_cast<float>(p[v][d]));
+                            surface.normal.push_back(static_cast<float>(n[d]));
+                            surface.colour.push_back(c[d]);
+                          }
+                    }
                 }
             }
           else
@@ -636,10 +797,19 @@ namespace shatter
                                  body_colour(mesh.node_body[i]);
                 pc.insert(pc.end(), c.begin(), c.end());
               }
+          const auto  t_draw = std::chrono::steady_clock::now();
           const Image img = renderer.render(surface, px, pr, pc);
           char name[64];
           std::snprintf(name, sizeof(name), "frame_%04zu.png", f);
           Renderer::write_png(img, (fs::path(output_dir) / "images" / name).string());
+          seconds_drawing +=
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t_draw).count();
+          if (params.write_povray)
+            {
+              std::snprintf(name, sizeof(name), "frame_%04zu.pov", f);
+              renderer.write_povray(surface, px, pr, pc,
+                                    (fs::path(output_dir) / "pov" / name).string());
+            }
           if (params.write_vtp)
             {
               std::snprintf(name, sizeof(name), "surface_%04zu.vtp", f);
@@ -662,13 +832,28 @@ namespace shatter
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         const double per_particle =
           particle_count > 0 ? double(particle_triangles) / particle_count : 0.;
-        std::cout << "shatter-render: " << states.size() << " frames, "
-                  << el / states.size() << " s per frame at " << params.width << "x"
-                  << params.height << ", " << per_particle
-                  << " triangles per particle" << std::endl;
+        const double per_particle_clean =
+          particle_count > 0 ? double(particle_triangles_clean) / particle_count : 0.;
+        const double nf = states.size();
+        std::cout << "shatter-render: " << states.size() << " frames, " << el / nf
+                  << " s per frame at " << params.width << "x" << params.height
+                  << " (reconstruction " << seconds_reconstruction / nf << ", clean-up "
+                  << seconds_cleanup / nf << ", drawing and PNG " << seconds_drawing / nf
+                  << "), " << per_particle << " triangles per particle ("
+                  << per_particle_clean << " after the clean-up); particle surfaces built "
+                  << particles_built << " times, moved " << particles_reused
+                  << " times; " << surfaces_open << " of " << surfaces_built
+                  << " surfaces built not closed" << std::endl;
         std::ofstream j(rd / "summary.json");
         j << "{\n  \"frames\": " << states.size() << ",\n  \"seconds_per_frame\": "
-          << el / states.size() << ",\n  \"width\": " << params.width
+          << el / nf << ",\n  \"reconstruction_seconds_per_frame\": "
+          << seconds_reconstruction / nf << ",\n  \"cleanup_seconds_per_frame\": "
+          << seconds_cleanup / nf << ",\n  \"drawing_seconds_per_frame\": "
+          << seconds_drawing / nf << ",\n  \"triangles_per_particle_after_cleanup\": "
+          << per_particle_clean << ",\n  \"surfaces_built\": " << surfaces_built
+          << ",\n  \"surfaces_not_closed\": " << surfaces_open << ",\n  \"simplification\": \"" << params.simplification
+          << "\",\n  \"smoothing\": \"" << params.smoothing
+          << "\",\n  \"width\": " << params.width
           << ",\n  \"height\": " << params.height << ",\n  \"supersampling\": "
           << params.supersampling << ",\n  \"shapes\": \"" << params.shapes
           << "\",\n  \"triangles_per_particle\": " << per_particle << "\n}\n";

@@ -83,6 +83,19 @@ namespace shatter
       static void
       write_png(const Image &image, const std::string &file);
 
+      /**
+       * The same scene as a POV-Ray scene file (the camera, light, ground
+       * and background of render(); the surface as one mesh2 with welded
+       * vertices and a texture per colour; particles as spheres), for
+       * ray-traced stills.
+       */
+      void
+      write_povray(const TriangleSoup &        surface,
+                   const std::vector<double> & particle_x,
+                   const std::vector<double> & particle_r,
+                   const std::vector<float> &  particle_colour,
+                   const std::string &         file) const;
+
     private:
       RenderParameters      params;
       void *                context = nullptr;

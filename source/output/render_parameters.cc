@@ -57,6 +57,44 @@ namespace shatter
                         "(render/surface_NNNN.vtp, zlib-compressed) for "
                         "ParaView; several MB per frame for a shattered "
                         "scene.");
+      prm.declare_entry("Split points", "damage", Patterns::Selection("damage|midpoint"),
+                        "Where a failed tetrahedron is split (paper section 4.2): "
+                        "damage: on an edge whose nodal damages lie on either side "
+                        "of 'Damage threshold', where the damage interpolated "
+                        "along it equals the threshold (mid-edge on the other "
+                        "edges; face and tetrahedron points the means of their "
+                        "edge points), fixed once when the element is first seen "
+                        "failed; midpoint: mid-edge, mid-face and mid-tetrahedron "
+                        "points.");
+      prm.declare_entry("Damage threshold", "0.5", Patterns::Double(0, 1),
+                        "Split points = damage: the damage the cut follows [-].");
+      prm.declare_entry("Virtual tetrahedra", "rotating", Patterns::Selection("rotating|translating"),
+                        "rotating: the pieces of a fragment turn and stretch with "
+                        "a base triangle on its boundary (paper eqs. 12-14); "
+                        "translating: they move with the mean of the fragment's "
+                        "vertices.  Particles' pieces translate either way.");
+      prm.declare_entry("Simplification", "edge-collapse", Patterns::Selection("none|edge-collapse"),
+                        "Clean-up of every reconstructed surface with CGAL: "
+                        "edge-collapse simplification (Lindstrom-Turk) down to "
+                        "'Simplification ratio' of its edges, or none.");
+      prm.declare_entry("Simplification ratio", "0.5", Patterns::Double(0.01, 1),
+                        "Fraction of the edges a surface keeps [-].");
+      prm.declare_entry("Smoothing", "none", Patterns::Selection("none|tangential|shape"),
+                        "Clean-up smoothing with CGAL (Polygon Mesh Processing), "
+                        "edges sharper than 'Feature angle' kept: tangential "
+                        "(relaxation within the surface, better triangles, same "
+                        "shape), shape (mean-curvature flow, rounds the cut "
+                        "surfaces) or none.");
+      prm.declare_entry("Smoothing iterations", "3", Patterns::Integer(1, 100),
+                        "Iterations of the smoothing [-].");
+      prm.declare_entry("Feature angle", "40", Patterns::Double(0, 180),
+                        "Dihedral angle above which an edge is a feature the "
+                        "smoothing keeps [degrees].");
+      prm.declare_entry("Write POV-Ray", "false", Patterns::Bool(),
+                        "Write a POV-Ray scene per frame (pov/frame_NNNN.pov: "
+                        "camera, light, ground, the drawn surfaces as mesh2) for "
+                        "ray-traced stills, as the paper's images were made "
+                        "(povray +W1280 +H720 +A pov/frame_0100.pov).");
       prm.leave_subsection();
     }
 
@@ -93,6 +131,15 @@ namespace shatter
       background    = {{bg[0], bg[1], bg[2]}};
       write_vtp     = prm.get_bool("Write surfaces");
       render_after_run = prm.get_bool("Render after run");
+      split_points     = prm.get("Split points");
+      damage_threshold = prm.get_double("Damage threshold");
+      rotate_virtual_tetrahedra = prm.get("Virtual tetrahedra") == "rotating";
+      simplification       = prm.get("Simplification");
+      simplification_ratio = prm.get_double("Simplification ratio");
+      smoothing            = prm.get("Smoothing");
+      smoothing_iterations = prm.get_integer("Smoothing iterations");
+      feature_angle        = prm.get_double("Feature angle");
+      write_povray         = prm.get_bool("Write POV-Ray");
       prm.leave_subsection();
     }
 
@@ -130,6 +177,16 @@ namespace shatter
         << "  set Background      = " << v3(background) << "\n"
         << "  set Render after run = " << (render_after_run ? "true" : "false") << "\n"
         << "  set Write surfaces  = " << (write_vtp ? "true" : "false") << "\n"
+        << "  set Split points    = " << split_points << "\n"
+        << "  set Damage threshold = " << damage_threshold << "\n"
+        << "  set Virtual tetrahedra = " << (rotate_virtual_tetrahedra ? "rotating" : "translating")
+        << "\n"
+        << "  set Simplification  = " << simplification << "\n"
+        << "  set Simplification ratio = " << simplification_ratio << "\n"
+        << "  set Smoothing       = " << smoothing << "\n"
+        << "  set Smoothing iterations = " << smoothing_iterations << "\n"
+        << "  set Feature angle   = " << feature_angle << "\n"
+        << "  set Write POV-Ray   = " << (write_povray ? "true" : "false") << "\n"
         << "end\n";
       return o.str();
     }

@@ -5,6 +5,16 @@
 // and the enclosed volumes add up to the mesh volume -- in the reference
 // configuration and after the particles have flown off (each piece moves
 // with its particle).  Tolerance 1e-10 (the issue asks 1 %).
+//
+// The same as CGAL Surface_mesh objects (render/cleanup.h), with split
+// points placed from a nodal damage field and the frames' history, the
+// fragments turned and the particles flown off: CGAL finds every surface
+// closed, valid and free of non-manifold vertices, and PMP::volume adds up
+// to the mesh volume (1e-10); after the clean-up (edge-collapse
+// simplification to half the edges, then tangential or shape smoothing)
+// still closed and manifold, volume within 1 %.  The particle surfaces
+// taken from the cache in a later frame (with more elements failed) are
+// those built afresh, to 1e-12, and all surfaces closed and manifold.
 
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/tria.h>
@@ -12,6 +22,10 @@
 #include <shatter/output/state_file.h>
 
 #include "../tests.h"
+#include <CGAL/Polygon_mesh_processing/manifoldness.h>
+#include <CGAL/Polygon_mesh_processing/measure.h>
+
+#include "cleanup.h"
 #include "reconstruction.h"
 
 #include <set>
@@ -97,5 +111,146 @@ main()
           x[3 * v + d] += 0.3 * (((seed >> 16) % 1000) / 1000. - 0.5);
         }
   check(x, "particles flown off");
+
+  // CGAL surface meshes.  Nodal damage: 1 on particles, scattered in
+  // [0, 0.8] elsewhere; threshold 0.5.
+  std::vector<double> damage(n_nodes);
+  for (unsigned int v = 0; v < n_nodes; ++v)
+    {
+      seed      = seed * 1103515245u + 12345u;
+      damage[v] = particle[v] ? 1. : 0.8 * ((seed >> 16) % 1000) / 1000.;
+    }
+  Render::ReconstructionOptions ro;
+  ro.damage_threshold = 0.5;
+  // Frame 2: the whole mesh turned by 0.7 rad about z and the particles
+  // flown off (as above).
+  auto x2 = x;
+  for (unsigned int v = 0; v < n_nodes; ++v)
+    {
+      const double c = std::cos(0.7), s = std::sin(0.7);
+      const double px = x[3 * v], py = x[3 * v + 1];
+      x2[3 * v]     = c * px - s * py;
+      x2[3 * v + 1] = s * px + c * py;
+    }
+  auto cgal_check = [&](const std::vector<Render::OwnerSurface> &meshes,
+                        const std::string &                    what,
+                        const double                           tolerance) {
+    namespace PMP = CGAL::Polygon_mesh_processing;
+    bool   closed = true, valid = true, manifold = true;
+    double volume = 0;
+    for (const auto &m : meshes)
+      {
+        closed = closed && CGAL::is_closed(*m.mesh);
+        valid  = valid && m.mesh->is_valid(false);
+        for (const auto v : m.mesh->vertices())
+          manifold = manifold && !PMP::is_non_manifold_vertex(v, *m.mesh);
+        volume += PMP::volume(*m.mesh);
+      }
+    deallog << what << ": " << meshes.size()
+            << " surface meshes, CGAL: closed: " << (closed ? "yes" : "NO")
+            << ", valid: " << (valid ? "yes" : "NO")
+            << ", no non-manifold vertex: " << (manifold ? "yes" : "NO") << std::endl;
+    AssertThrow(closed && valid && manifold, ExcMessage(what + ": CGAL check failed"));
+    if (tolerance > 0)
+      check_relative(what + ": PMP::volume sum [m^3]", volume, 1., tolerance);
+  };
+  Render::ReconstructionHistory history;
+  const auto r1 = Render::reconstruct(mesh, x0, failed, particle, &history, &damage, ro);
+  cgal_check(Render::surface_meshes(r1), "frame 1, damage-placed points", 1e-10);
+  Render::CleanupCache cache;
+  Render::surface_meshes(r1, Render::CleanupOptions(), &cache, &x0);
+  const auto r2 = Render::reconstruct(mesh, x2, failed, particle, &history, &damage, ro);
+  cgal_check(Render::surface_meshes(r2), "frame 2, turned and flown off", 1e-10);
+  for (const std::string smoothing : {"tangential", "shape"})
+    {
+      Render::CleanupOptions co;
+      co.simplification       = "edge-collapse";
+      co.simplification_ratio = 0.5;
+      co.smoothing            = smoothing;
+      const auto   cleaned    = Render::surface_meshes(r2, co);
+      std::size_t  before = 0, after = 0;
+      for (const auto &m : cleaned)
+        {
+          before += m.n_triangles_reconstructed;
+          after += m.mesh->number_of_faces();
+        }
+      deallog << "clean-up (edge-collapse 0.5, " << smoothing
+              << " smoothing): triangles reduced to less than 60 %: "
+              << (after < 0.6 * before ? "yes" : "NO") << std::endl;
+      AssertThrow(after < 0.6 * before, ExcMessage("the simplification did not simplify"));
+      cgal_check(cleaned, "frame 2 cleaned up (" + smoothing + ")", 0.01);
+    }
+
+  // Frame 3: more elements fail (new particles); the old particles'
+  // surfaces come from the cache.
+  auto failed3 = failed;
+  for (auto &f : failed3)
+    {
+      seed = seed * 1103515245u + 12345u;
+      f    = f || (seed >> 16) % 4 == 0;
+    }
+  std::vector<std::uint8_t> particle3(n_nodes, 1);
+  for (unsigned int e = 0; e < n_el; ++e)
+    if (!failed3[e])
+      for (const auto v : mesh.tets[e])
+        particle3[v] = 0;
+  for (unsigned int v = 0; v < n_nodes; ++v)
+    if (particle3[v])
+      damage[v] = 1;
+  std::vector<std::uint8_t> skip(n_nodes, 0);
+  unsigned int              n_new = 0, n_skipped = 0;
+  for (unsigned int v = 0; v < n_nodes; ++v)
+    {
+      skip[v] = particle3[v] && cache.particle.count(v) > 0;
+      n_skipped += skip[v];
+      n_new += particle3[v] && !skip[v];
+    }
+  auto x3 = x2;
+  for (unsigned int v = 0; v < n_nodes; ++v)
+    if (particle3[v])
+      x3[3 * v + 2] -= 0.5;
+  Render::ReconstructionHistory history_copy = history;
+  const auto r3 = Render::reconstruct(mesh, x3, failed3, particle3, &history, &damage, ro, &skip);
+  const auto cached = Render::surface_meshes(r3, Render::CleanupOptions(), &cache, &x3, &skip);
+  const auto r3_full =
+    Render::reconstruct(mesh, x3, failed3, particle3, &history_copy, &damage, ro);
+  const auto fresh = Render::surface_meshes(r3_full);
+  deallog << "frame 3: " << n_new << " new particles, " << n_skipped
+          << " from the cache; same owners: " << (cached.size() == fresh.size() ? "yes" : "NO")
+          << std::endl;
+  AssertThrow(n_new > 0 && n_skipped > 0 && cached.size() == fresh.size(),
+              ExcMessage("frame 3 does not test the cache"));
+  double worst = 0;
+  for (std::size_t i = 0; i < cached.size(); ++i)
+    {
+      AssertThrow(cached[i].owner == fresh[i].owner &&
+                    cached[i].mesh->number_of_vertices() == fresh[i].mesh->number_of_vertices(),
+                  ExcMessage("a cached surface differs in its vertices"));
+      std::vector<std::array<double, 3>> a, b;
+      for (const auto v : cached[i].mesh->vertices())
+        {
+          const auto &p = cached[i].mesh->point(v);
+          a.push_back({{p.x() + cached[i].translation[0], p.y() + cached[i].translation[1],
+                        p.z() + cached[i].translation[2]}});
+        }
+      for (const auto v : fresh[i].mesh->vertices())
+        {
+          const auto &p = fresh[i].mesh->point(v);
+          b.push_back({{p.x() + fresh[i].translation[0], p.y() + fresh[i].translation[1],
+                        p.z() + fresh[i].translation[2]}});
+        }
+      // Match every cached vertex to its nearest fresh one.
+      for (const auto &p : a)
+        {
+          double best = 1e300;
+          for (const auto &q : b)
+            best = std::min(best, std::hypot(p[0] - q[0], p[1] - q[1], p[2] - q[2]));
+          worst = std::max(worst, best);
+        }
+    }
+  check_below("frame 3: cached surfaces from the fresh ones [m]", worst, 1e-12);
+  // (New pieces start from the current shape, which the older pieces
+  // of the fragments no longer fit exactly: no volume invariant here.)
+  cgal_check(cached, "frame 3 with the cache", -1);
   deallog << "OK" << std::endl;
 }

@@ -11,12 +11,22 @@
 // fails) keeps its pieces' shapes continuous: with the frames' history no
 // point of the second frame is farther from the first frame's points than
 // the largest motion of a vertex between them.
+//
+// Rotating virtual tetrahedra (paper eqs. 12-14): in case 2-2, one fragment
+// turned by 60 degrees, stretched by 1.3 and moved: its pieces follow it
+// exactly (each of their points is the transformed point, to 1e-12), with
+// and without the frames' history; translated virtual tetrahedra would be
+// off by more than a tenth of the element.  Damage-placed split points
+// (section 4.2): nodal damage 0 at node 0 and 1 elsewhere, threshold 0.3:
+// the points of edges 01, 02, 03 lie at 0.3 of the edge from node 0 (to
+// 1e-12), the pieces stay closed and add up to the volume (1e-10).
 
 #include <shatter/output/state_file.h>
 
 #include "../tests.h"
 #include "reconstruction.h"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -212,6 +222,122 @@ main()
     deallog << "without the history the pieces jump (more than 10x the motion): "
             << (jump0 > 10 * motion ? "yes" : "NO") << std::endl;
     AssertThrow(jump0 > 10 * motion, ExcMessage("the coherence test does not discriminate"));
+  }
+  {
+    // Case 2-2: fragment A = element 1 (nodes 0, 1, 4, 5), fragment B =
+    // element 2 (nodes 2, 3, 6, 7).  A turns by 60 degrees about an oblique
+    // axis through its centroid, stretches by 1.3 and moves by (0.4, -1, 2).
+    const auto &c  = cases[2];
+    const double ang = M_PI / 3, scale = 1.3;
+    double       axis[3] = {1, 2, -0.5};
+    const double la      = std::sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
+    for (auto &a : axis)
+      a /= la;
+    double R[3][3];
+    const double co = std::cos(ang), si = std::sin(ang);
+    for (unsigned int i = 0; i < 3; ++i)
+      for (unsigned int j = 0; j < 3; ++j)
+        R[i][j] = (i == j ? co : 0) + (1 - co) * axis[i] * axis[j];
+    R[0][1] -= si * axis[2];
+    R[1][0] += si * axis[2];
+    R[0][2] += si * axis[1];
+    R[2][0] -= si * axis[1];
+    R[1][2] -= si * axis[0];
+    R[2][1] += si * axis[0];
+    const unsigned int A[4]      = {0, 1, 4, 5};
+    double             centre[3] = {0, 0, 0};
+    for (const auto v : A)
+      for (unsigned int k = 0; k < 3; ++k)
+        centre[k] += x0[3 * v + k] / 4;
+    const double shift[3] = {0.4, -1, 2};
+    auto         move     = [&](const double *p, double *q) {
+      for (unsigned int i = 0; i < 3; ++i)
+        {
+          q[i] = centre[i] + shift[i];
+          for (unsigned int j = 0; j < 3; ++j)
+            q[i] += scale * R[i][j] * (p[j] - centre[j]);
+        }
+    };
+    auto x1 = x0;
+    for (const auto v : A)
+      move(&x0[3 * v], &x1[3 * v]);
+    for (const bool with_history : {true, false})
+      for (const bool rotate : {true, false})
+        {
+          Render::ReconstructionOptions o;
+          o.rotate = rotate;
+          Render::ReconstructionHistory h;
+          auto *hp = with_history ? &h : nullptr;
+          const auto r0 = Render::reconstruct(mesh, x0, c.failed, c.particle, hp, nullptr, o);
+          const auto r1 = Render::reconstruct(mesh, x1, c.failed, c.particle, hp, nullptr, o);
+          AssertThrow(r0.position.size() == r1.position.size(),
+                      ExcMessage("the frames differ in their triangles"));
+          // Fragment A: the owner of node 0's unfailed element.
+          // Fragment A: the owner of element 1's boundary faces.
+          const auto first =
+            std::find(r0.element.begin(), r0.element.end(), 1u) - r0.element.begin();
+          const unsigned int fa  = r0.owner[first];
+          double             err = 0;
+          for (std::size_t t = 0; t < r0.owner.size(); ++t)
+            if (r0.owner[t] == fa && r0.element[t] == 0)
+              for (unsigned int v = 0; v < 3; ++v)
+                {
+                  double q[3];
+                  move(&r0.position[9 * t + 3 * v], q);
+                  for (unsigned int k = 0; k < 3; ++k)
+                    err = std::max(err, std::abs(q[k] - r1.position[9 * t + 3 * v + k]));
+                }
+          const std::string what = std::string(rotate ? "rotating" : "translating") +
+                                   " virtual tetrahedra, " +
+                                   (with_history ? "with" : "without") + " history";
+          if (rotate)
+            check_below(what + ": pieces of the turned fragment off its motion [m]", err, 1e-12);
+          else
+            {
+              deallog << what << ": pieces off the fragment's motion by more than 0.1 m: "
+                      << (err > 0.1 ? "yes" : "NO") << std::endl;
+              AssertThrow(err > 0.1, ExcMessage("the rotation test does not discriminate"));
+            }
+        }
+  }
+  {
+    // Damage-placed split points, case 1-1-1-1.
+    const auto &       c = cases[0];
+    std::vector<double> damage(x.size(), 1.);
+    damage[0] = 0;
+    Render::ReconstructionOptions o;
+    o.damage_threshold = 0.3;
+    Render::ReconstructionHistory h;
+    const auto r = Render::reconstruct(mesh, x0, c.failed, c.particle, &h, &damage, o);
+    std::set<unsigned int> owners(r.owner.begin(), r.owner.end());
+    double                 sum    = 0;
+    bool                   closed = true;
+    for (const auto ow : owners)
+      {
+        sum += Render::enclosed_volume(r, ow);
+        closed = closed && Render::is_closed(r, ow);
+      }
+    deallog << "damage-placed points: closed and oriented: " << (closed ? "yes" : "NO")
+            << std::endl;
+    AssertThrow(closed, ExcMessage("damage-placed points: a piece is not closed"));
+    check_relative("damage-placed points: volume of the pieces [m^3]", sum, total, 1e-10);
+    for (const unsigned int b : {1u, 2u, 3u})
+      {
+        double expected[3], best = 1e300;
+        for (unsigned int k = 0; k < 3; ++k)
+          expected[k] = 0.7 * x0[k] + 0.3 * x0[3 * b + k];
+        for (std::size_t i = 0; i < r.position.size(); i += 3)
+          if (r.element[i / 9] == 0)
+            {
+              double d2 = 0;
+              for (unsigned int k = 0; k < 3; ++k)
+                d2 += (r.position[i + k] - expected[k]) * (r.position[i + k] - expected[k]);
+              best = std::min(best, std::sqrt(d2));
+            }
+        check_below("split point of edge 0" + std::to_string(b) +
+                      " from the point at 0.3 of the edge [m]",
+                    best, 1e-12);
+      }
   }
   deallog << "OK" << std::endl;
 }

@@ -45,6 +45,24 @@ namespace shatter
       std::array<double, 3> background{{0.16, 0.18, 0.22}};
       bool                  write_vtp = false;
 
+      /** Split points: damage (from the nodal damage against
+       *  damage_threshold, paper section 4.2) or midpoint. */
+      std::string split_points     = "damage";
+      double      damage_threshold = 0.5;
+      /** Virtual tetrahedra of fragments rotate with a base triangle
+       *  (paper eqs. 12-14); false: they translate. */
+      bool rotate_virtual_tetrahedra = true;
+      /** Clean-up with CGAL: none or edge-collapse simplification to a
+       *  fraction of the edges; none, tangential or shape smoothing with
+       *  the edges sharper than feature_angle kept. */
+      std::string  simplification       = "edge-collapse";
+      double       simplification_ratio = 0.5;
+      std::string  smoothing            = "none";
+      unsigned int smoothing_iterations = 3;
+      double       feature_angle        = 40; ///< [degrees]
+      /** A POV-Ray scene per frame (OUTPUT_DIR/pov/frame_NNNN.pov). */
+      bool write_povray = false;
+
       /** Run shatter-render on the output directory after the run. */
       bool render_after_run = false;
 

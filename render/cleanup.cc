@@ -1,0 +1,452 @@
+#include <deal.II/base/parallel.h>
+
+#include <CGAL/Polygon_mesh_processing/detect_features.h>
+#include <CGAL/Polygon_mesh_processing/measure.h>
+#include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
+#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
+#include <CGAL/Polygon_mesh_processing/smooth_shape.h>
+#include <CGAL/Polygon_mesh_processing/tangential_relaxation.h>
+#include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Count_ratio_stop_predicate.h>
+#include <CGAL/Surface_mesh_simplification/edge_collapse.h>
+
+#include "cleanup.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+#include <map>
+#include <cstdio>
+
+namespace shatter
+{
+  namespace Render
+  {
+    namespace PMP = CGAL::Polygon_mesh_processing;
+    namespace SMS = CGAL::Surface_mesh_simplification;
+
+    namespace
+    {
+      /**
+       * The triangles @p tris (indices into r's triangles) of one owner as a
+       * closed 2-manifold Surface_mesh.
+       */
+      SurfaceMesh
+      build_mesh(const Reconstruction &r, const unsigned int *tris, const std::size_t n)
+      {
+        // Weld the corners by their coordinates: sort them.
+        std::vector<std::uint32_t> corner(3 * n);
+        std::iota(corner.begin(), corner.end(), 0u);
+        auto xyz = [&](const std::uint32_t c) {
+          return &r.position[9 * tris[c / 3] + 3 * (c % 3)];
+        };
+        std::sort(corner.begin(), corner.end(), [&](const std::uint32_t a, const std::uint32_t b) {
+          const double *p = xyz(a), *q = xyz(b);
+          return std::lexicographical_compare(p, p + 3, q, q + 3);
+        });
+        std::vector<std::uint32_t>         index(3 * n);
+        std::vector<Kernel::Point_3>       points;
+        for (std::size_t i = 0; i < corner.size(); ++i)
+          {
+            const double *p = xyz(corner[i]);
+            if (i == 0 || !std::equal(p, p + 3, xyz(corner[i - 1])))
+              points.emplace_back(p[0], p[1], p[2]);
+            index[corner[i]] = points.size() - 1;
+          }
+        std::vector<std::array<std::uint32_t, 3>> tri;
+        std::vector<std::uint32_t>                tri_element;
+        tri.reserve(n);
+        for (std::size_t t = 0; t < n; ++t)
+          {
+            const std::array<std::uint32_t, 3> f{{index[3 * t], index[3 * t + 1], index[3 * t + 2]}};
+            // A triangle with two equal corners has no area; dropping it
+            // keeps every edge's two uses.
+            if (f[0] != f[1] && f[1] != f[2] && f[0] != f[2])
+              {
+                tri.push_back(f);
+                tri_element.push_back(r.element.empty() ? 0u : r.element[tris[t]]);
+              }
+          }
+        {
+          // A triangle and its reverse (two pieces of one owner meeting
+          // face to face) cancel.
+          std::vector<std::pair<std::array<std::uint32_t, 3>, std::uint32_t>> key(tri.size());
+          for (std::uint32_t t = 0; t < tri.size(); ++t)
+            {
+              auto f = tri[t];
+              // Rotate the smallest first; the reverse then sorts next to it.
+              const auto k = std::min_element(f.begin(), f.end()) - f.begin();
+              std::rotate(f.begin(), f.begin() + k, f.end());
+              key[t] = {f, t};
+            }
+          auto canonical = [](std::array<std::uint32_t, 3> f) {
+            if (f[1] > f[2])
+              std::swap(f[1], f[2]);
+            return f;
+          };
+          std::sort(key.begin(), key.end(), [&](const auto &a, const auto &b) {
+            return canonical(a.first) < canonical(b.first);
+          });
+          std::vector<std::uint8_t> drop(tri.size(), 0);
+          for (std::size_t i = 0; i + 1 < key.size();)
+            {
+              std::size_t j = i;
+              while (j < key.size() && canonical(key[j].first) == canonical(key[i].first))
+                ++j;
+              // Within the group: as many of one orientation cancel as of
+              // the other.
+              std::vector<std::uint32_t> pos, neg;
+              for (std::size_t k = i; k < j; ++k)
+                (key[k].first[1] < key[k].first[2] ? pos : neg).push_back(key[k].second);
+              for (std::size_t k = 0; k < std::min(pos.size(), neg.size()); ++k)
+                drop[pos[k]] = drop[neg[k]] = 1;
+              i = j;
+            }
+          std::size_t w = 0;
+          for (std::size_t t = 0; t < tri.size(); ++t)
+            if (!drop[t])
+              {
+                tri_element[w] = tri_element[t];
+                tri[w++]       = tri[t];
+              }
+          tri.resize(w);
+          tri_element.resize(w);
+        }
+        const std::size_t nt = tri.size();
+        // Half-edges (face, corner k: the edge from corner k to k+1), sorted
+        // by their undirected edge.
+        std::vector<std::uint32_t> half(3 * nt);
+        std::iota(half.begin(), half.end(), 0u);
+        auto from = [&](const std::uint32_t h) { return tri[h / 3][h % 3]; };
+        auto to   = [&](const std::uint32_t h) { return tri[h / 3][(h % 3 + 1) % 3]; };
+        auto edge_key = [&](const std::uint32_t h) {
+          const std::uint64_t a = from(h), b = to(h);
+          return std::min(a, b) << 32 | std::max(a, b);
+        };
+        std::sort(half.begin(), half.end(), [&](const std::uint32_t a, const std::uint32_t b) {
+          return edge_key(a) < edge_key(b);
+        });
+        // The opposite of every half-edge: its twin on a manifold edge; on
+        // an edge where pieces touch (four or more uses) the half-edge of
+        // the face that bounds the same piece -- the next face clockwise
+        // about the edge (the outward normal turns the face's third vertex
+        // counter-clockwise, so the piece lies clockwise of it).
+        std::vector<std::uint32_t> opposite(3 * nt, ~0u);
+        for (std::size_t i = 0; i < half.size();)
+          {
+            std::size_t j = i;
+            while (j < half.size() && edge_key(half[j]) == edge_key(half[i]))
+              ++j;
+            if (j - i == 2 && from(half[i]) == to(half[i + 1]))
+              {
+                opposite[half[i]]     = half[i + 1];
+                opposite[half[i + 1]] = half[i];
+              }
+            else if (j - i > 2)
+              {
+                // Angles of the third vertices about the axis a -> b.
+                const std::uint32_t ea = std::min(from(half[i]), to(half[i])),
+                                    eb = std::max(from(half[i]), to(half[i]));
+                const auto &        pa = points[ea], &pb = points[eb];
+                const Kernel::Vector_3 d = pb - pa;
+                Kernel::Vector_3       u = CGAL::cross_product(d, Kernel::Vector_3(1, 0, 0));
+                if (u.squared_length() < 1e-6 * d.squared_length())
+                  u = CGAL::cross_product(d, Kernel::Vector_3(0, 1, 0));
+                const Kernel::Vector_3 w = CGAL::cross_product(d, u);
+                std::vector<std::pair<double, std::uint32_t>> around;
+                for (std::size_t k = i; k < j; ++k)
+                  {
+                    const std::uint32_t h = half[k];
+                    const auto &        c = points[tri[h / 3][(h % 3 + 2) % 3]];
+                    const auto          r = c - pa;
+                    around.emplace_back(std::atan2(r * w, r * u), h);
+                  }
+                std::sort(around.begin(), around.end());
+                const std::size_t m = around.size();
+                // The two faces one element's piece has at the edge bound
+                // that piece.
+                for (std::size_t k = 0; k < m; ++k)
+                  {
+                    const std::uint32_t h = around[k].second;
+                    if (from(h) != ea)
+                      continue;
+                    std::uint32_t match = ~0u, count = 0;
+                    for (std::size_t l = 0; l < m; ++l)
+                      {
+                        const std::uint32_t g = around[l].second;
+                        if (tri_element[g / 3] == tri_element[h / 3])
+                          {
+                            ++count;
+                            if (from(g) == eb)
+                              match = g;
+                          }
+                      }
+                    if (count == 2 && match != ~0u)
+                      {
+                        opposite[h]     = match;
+                        opposite[match] = h;
+                      }
+                  }
+                // The rest: the next face clockwise.
+                for (std::size_t k = 0; k < m; ++k)
+                  {
+                    const std::uint32_t h = around[k].second;
+                    if (from(h) != ea || opposite[h] != ~0u)
+                      continue;
+                    // a -> b: its piece is clockwise (smaller angle).
+                    const std::uint32_t g = around[(k + m - 1) % m].second;
+                    if (from(g) == eb && opposite[g] == ~0u)
+                      {
+                        opposite[h] = g;
+                        opposite[g] = h;
+                      }
+
+                  }
+              }
+            i = j;
+          }
+        // Every vertex once per fan of faces about it (faces joined through
+        // their opposite half-edges): a vertex where pieces touch gets a
+        // copy per piece.
+        std::vector<std::uint32_t> corner_vertex(3 * nt, ~0u);
+        std::vector<Kernel::Point_3> vertex_points;
+        for (std::uint32_t c0 = 0; c0 < 3 * nt; ++c0)
+          if (corner_vertex[c0] == ~0u)
+            {
+              const std::uint32_t v = tri[c0 / 3][c0 % 3];
+              const std::uint32_t id = vertex_points.size();
+              vertex_points.push_back(points[v]);
+              // Walk the fan both ways: corner c of face t is the start of
+              // half-edge c and the end of half-edge prev(c).
+              std::vector<std::uint32_t> stack{c0};
+              corner_vertex[c0] = id;
+              while (!stack.empty())
+                {
+                  const std::uint32_t c = stack.back();
+                  stack.pop_back();
+                  const std::uint32_t t = c / 3, k = c % 3;
+                  const std::uint32_t out_h = c, in_h = 3 * t + (k + 2) % 3;
+                  for (const std::uint32_t h : {out_h, in_h})
+                    {
+                      const std::uint32_t o = opposite[h];
+                      if (o == ~0u)
+                        continue;
+                      // The corner of v in the opposite face.
+                      const std::uint32_t ot = o / 3;
+                      for (std::uint32_t kk = 0; kk < 3; ++kk)
+                        if (tri[ot][kk] == v && corner_vertex[3 * ot + kk] == ~0u)
+                          {
+                            corner_vertex[3 * ot + kk] = id;
+                            stack.push_back(3 * ot + kk);
+                          }
+                    }
+                }
+            }
+        SurfaceMesh mesh;
+        mesh.reserve(vertex_points.size(), 3 * nt / 2, nt);
+        for (const auto &p : vertex_points)
+          mesh.add_vertex(p);
+        bool ok = true;
+        for (std::size_t t = 0; t < nt && ok; ++t)
+          ok = mesh.add_face(SurfaceMesh::Vertex_index(corner_vertex[3 * t]),
+                             SurfaceMesh::Vertex_index(corner_vertex[3 * t + 1]),
+                             SurfaceMesh::Vertex_index(corner_vertex[3 * t + 2])) !=
+               SurfaceMesh::null_face();
+        if (!ok)
+          {
+            // Not expected from a reconstruction; CGAL's repair as a last
+            // resort (it leaves the offending edges open).
+            mesh.clear();
+            std::vector<std::array<std::size_t, 3>> polygons;
+            for (const auto &f : tri)
+              polygons.push_back({{f[0], f[1], f[2]}});
+            PMP::orient_polygon_soup(points, polygons);
+            PMP::polygon_soup_to_polygon_mesh(points, polygons, mesh);
+          }
+        return mesh;
+      }
+    } // namespace
+
+    void
+    clean_up(SurfaceMesh &mesh, const CleanupOptions &options)
+    {
+      if (options.simplification == "edge-collapse" && mesh.number_of_faces() > 4)
+        {
+          SMS::Count_ratio_stop_predicate<SurfaceMesh> stop(options.simplification_ratio);
+          SMS::edge_collapse(mesh, stop);
+          mesh.collect_garbage();
+        }
+      if (options.smoothing != "none" && mesh.number_of_faces() > 4)
+        {
+          // Features: edges sharper than the feature angle, and their
+          // vertices, stay where they are.
+          auto eif = mesh.add_property_map<SurfaceMesh::Edge_index, bool>("e:feature", false).first;
+          PMP::detect_sharp_edges(mesh, options.feature_angle, eif);
+          auto vcm =
+            mesh.add_property_map<SurfaceMesh::Vertex_index, bool>("v:constrained", false).first;
+          for (const auto e : mesh.edges())
+            if (eif[e])
+              {
+                vcm[mesh.vertex(e, 0)] = true;
+                vcm[mesh.vertex(e, 1)] = true;
+              }
+          if (options.smoothing == "tangential")
+            PMP::tangential_relaxation(mesh,
+                                       CGAL::parameters::number_of_iterations(
+                                         options.smoothing_iterations)
+                                         .edge_is_constrained_map(eif)
+                                         .vertex_is_constrained_map(vcm));
+          else
+            {
+              // The flow's time step scales with the square of the edge
+              // length (cotangent Laplacian against the mass matrix).
+              double l2 = 0;
+              for (const auto e : mesh.edges())
+                l2 += CGAL::squared_distance(mesh.point(mesh.vertex(e, 0)),
+                                             mesh.point(mesh.vertex(e, 1)));
+              l2 /= std::max<std::size_t>(1, mesh.number_of_edges());
+              PMP::smooth_shape(mesh, 0.05 * l2,
+                                CGAL::parameters::number_of_iterations(
+                                  options.smoothing_iterations)
+                                  .vertex_is_constrained_map(vcm));
+            }
+          mesh.remove_property_map(vcm);
+          mesh.remove_property_map(eif);
+        }
+    }
+
+    std::vector<OwnerSurface>
+    surface_meshes(const Reconstruction &     r,
+                   const CleanupOptions &     options,
+                   CleanupCache *                   cache,
+                   const std::vector<double> *      x,
+                   const std::vector<std::uint8_t> *skip)
+    {
+      if (cache != nullptr && x == nullptr)
+        throw std::runtime_error("surface_meshes: a cache needs the node positions");
+      if (skip != nullptr && cache == nullptr)
+        throw std::runtime_error("surface_meshes: skipped particles need a cache");
+      // The triangles of each owner (counting sort by owner); the skipped
+      // particles have none.
+      std::vector<unsigned int> owners(r.owner);
+      if (skip != nullptr)
+        for (unsigned int v = 0; v < skip->size(); ++v)
+          if ((*skip)[v])
+            owners.push_back(r.n_fragments + v);
+      std::sort(owners.begin(), owners.end());
+      owners.erase(std::unique(owners.begin(), owners.end()), owners.end());
+      std::vector<unsigned int> slot_of;
+      const unsigned int        max_owner = owners.empty() ? 0 : owners.back() + 1;
+      slot_of.assign(max_owner, 0);
+      for (unsigned int i = 0; i < owners.size(); ++i)
+        slot_of[owners[i]] = i;
+      std::vector<std::size_t> start(owners.size() + 1, 0);
+      for (const auto o : r.owner)
+        ++start[slot_of[o] + 1];
+      for (std::size_t i = 0; i < owners.size(); ++i)
+        start[i + 1] += start[i];
+      std::vector<unsigned int> tris(r.owner.size());
+      {
+        std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+        for (unsigned int t = 0; t < r.owner.size(); ++t)
+          tris[fill[slot_of[r.owner[t]]]++] = t;
+      }
+      // Cached particles: the entries are looked up (and made) here, so
+      // that the parallel loop only reads and writes its own.
+      std::vector<CleanupCache::Entry *> entry(owners.size(), nullptr);
+      if (cache != nullptr)
+        {
+          std::unordered_map<unsigned int, CleanupCache::Entry> kept;
+          for (unsigned int i = 0; i < owners.size(); ++i)
+            if (owners[i] >= r.n_fragments)
+              {
+                const unsigned int node = owners[i] - r.n_fragments;
+                auto               it   = cache->particle.find(node);
+                if (it != cache->particle.end())
+                  kept.emplace(node, std::move(it->second));
+                entry[i] = &kept[node];
+              }
+          // Particles gone from the frame leave the cache.
+          cache->particle.swap(kept);
+          for (unsigned int i = 0; i < owners.size(); ++i)
+            if (owners[i] >= r.n_fragments)
+              entry[i] = &cache->particle.at(owners[i] - r.n_fragments);
+        }
+      std::vector<OwnerSurface> out(owners.size());
+      std::vector<std::uint8_t> built(owners.size(), 0);
+      dealii::parallel::apply_to_subranges(
+        0u,
+        static_cast<unsigned int>(owners.size()),
+        [&](const unsigned int b, const unsigned int e) {
+          std::vector<double> relative;
+          for (unsigned int i = b; i < e; ++i)
+            {
+              const std::size_t n = start[i + 1] - start[i];
+              out[i].owner                     = owners[i];
+              out[i].n_triangles_reconstructed = n;
+              if (entry[i] != nullptr)
+                {
+                  // A particle: its triangles relative to it, against the
+                  // cached ones.
+                  const unsigned int node = owners[i] - r.n_fragments;
+                  const double *     xp   = &(*x)[3 * node];
+                  out[i].translation      = {{xp[0], xp[1], xp[2]}};
+                  if (skip != nullptr && (*skip)[node])
+                    {
+                      if (entry[i]->mesh == nullptr)
+                        throw std::runtime_error("surface_meshes: a skipped particle is not cached");
+                      out[i].mesh                      = entry[i]->mesh;
+                      out[i].n_triangles_reconstructed = entry[i]->relative.size() / 9;
+                      continue;
+                    }
+                  relative.resize(9 * n);
+                  double scale = 0;
+                  for (std::size_t t = 0; t < n; ++t)
+                    for (unsigned int k = 0; k < 9; ++k)
+                      {
+                        relative[9 * t + k] = r.position[9 * tris[start[i] + t] + k] - xp[k % 3];
+                        scale = std::max(scale, std::abs(relative[9 * t + k]));
+                      }
+                  bool same = entry[i]->mesh != nullptr && entry[i]->relative.size() == relative.size();
+                  for (std::size_t k = 0; same && k < relative.size(); ++k)
+                    same = std::abs(relative[k] - entry[i]->relative[k]) <= 1e-9 * scale;
+                  if (!same)
+                    {
+                      // Built about the particle: positions relative to it.
+                      Reconstruction local;
+                      local.position = relative;
+                      for (std::size_t t = 0; t < n; ++t)
+                        local.element.push_back(r.element[tris[start[i] + t]]);
+                      std::vector<unsigned int> ids(n);
+                      std::iota(ids.begin(), ids.end(), 0u);
+                      auto m = std::make_shared<SurfaceMesh>(build_mesh(local, ids.data(), n));
+                      clean_up(*m, options);
+                      entry[i]->mesh     = m;
+                      entry[i]->relative = relative;
+                      built[i]           = 1;
+                      out[i].built       = true;
+                    }
+                  out[i].mesh = entry[i]->mesh;
+                  continue;
+                }
+              auto m = std::make_shared<SurfaceMesh>(build_mesh(r, tris.data() + start[i], n));
+              clean_up(*m, options);
+              out[i].mesh  = m;
+              out[i].built = true;
+              built[i]     = owners[i] >= r.n_fragments;
+            }
+        },
+        16);
+      if (cache != nullptr)
+        {
+          cache->n_built  = 0;
+          cache->n_reused = 0;
+          for (unsigned int i = 0; i < owners.size(); ++i)
+            if (owners[i] >= r.n_fragments)
+              (built[i] ? cache->n_built : cache->n_reused) += 1;
+        }
+      return out;
+    }
+  } // namespace Render
+} // namespace shatter
