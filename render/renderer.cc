@@ -556,9 +556,11 @@ namespace shatter
         << "global_settings { assumed_gamma 1.0 }\n"
         << "background { color rgb " << v3(params.background[0], params.background[1], params.background[2])
         << " }\n"
-        // A right-handed camera with z up: the right vector reversed.
+        // A right-handed camera with z up: direction y, up z, right x
+        // (POV-Ray's own frame is left-handed; tests/render/povray_cube
+        // checks the image is not mirrored).
         << "camera {\n  perspective\n  location " << v3(eye[0], eye[1], eye[2])
-        << "\n  sky <0, 0, 1>\n  up <0, 0, 1>\n  right <-" << aspect
+        << "\n  sky <0, 0, 1>\n  up <0, 0, 1>\n  right <" << aspect
         << ", 0, 0>\n  direction <0, 1, 0>\n  angle " << hfov << "\n  look_at "
         << v3(target[0], target[1], target[2]) << "\n}\n";
       const double L = 100 * (dist + scene_radius);
@@ -701,7 +703,7 @@ namespace shatter
       cleanup_options.smoothing            = params.smoothing;
       cleanup_options.smoothing_iterations = params.smoothing_iterations;
       cleanup_options.feature_angle        = params.feature_angle;
-      if (params.write_povray)
+      if (params.povray_interval > 0)
         fs::create_directories(fs::path(output_dir) / "pov");
       std::size_t particle_triangles = 0, particle_triangles_clean = 0, particle_count = 0;
       double      seconds_reconstruction = 0, seconds_cleanup = 0, seconds_drawing = 0;
@@ -804,7 +806,7 @@ namespace shatter
           Renderer::write_png(img, (fs::path(output_dir) / "images" / name).string());
           seconds_drawing +=
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t_draw).count();
-          if (params.write_povray)
+          if (params.povray_interval > 0 && f % params.povray_interval == 0)
             {
               std::snprintf(name, sizeof(name), "frame_%04zu.pov", f);
               renderer.write_povray(surface, px, pr, pc,

@@ -52,8 +52,8 @@ if [ "${SHATTER_BENCH_SCENES:-1}" != 0 ]; then
     echo
     echo "## Scenes against the paper's Table 1 (resolution: $resolution, 2 threads)"
     echo
-    echo "| scene | tets | nodes | particles at the end | frames | frame interval us | CPU s per frame | wall s per frame | elements / contact / particles / output s | render s per frame | triangles per particle |"
-    echo "|---|---|---|---|---|---|---|---|---|---|---|"
+    echo "| scene | tets | nodes | particles at the end | frames | frame interval us | CPU s per frame | wall s per frame | elements / contact / particles / output s | render s per frame | reconstruction / clean-up / drawing s per frame | triangles per particle (after clean-up) |"
+    echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
   } >> "$out.tmp"
   for name in vase_drop plate_drop; do
     dir="$work/scene-$name"
@@ -61,21 +61,25 @@ if [ "${SHATTER_BENCH_SCENES:-1}" != 0 ]; then
       --set "Scene/Resolution=$resolution" --set "Output/Write frames=false" \
       --set "Render/Render after run=false" --set "Simulation/Output directory=$dir"
     s="$dir/summary.json"
-    rs="-"; tp="-"
+    rs="-"; tp="-"; rsplit="-"
     if [ -x "$renderer" ]; then
       "$renderer" "$dir" > /dev/null
-      rs=$(json "$dir/render/summary.json" seconds_per_frame)
-      tp=$(json "$dir/render/summary.json" triangles_per_particle)
+      r="$dir/render/summary.json"
+      rs=$(json "$r" seconds_per_frame)
+      tp=$(printf "%.3g (%.3g)" "$(json "$r" triangles_per_particle)" \
+        "$(json "$r" triangles_per_particle_after_cleanup)")
+      rsplit=$(printf "%.3g / %.3g / %.3g" "$(json "$r" reconstruction_seconds_per_frame)" \
+        "$(json "$r" cleanup_seconds_per_frame)" "$(json "$r" drawing_seconds_per_frame)")
     fi
     # Where the simulation's wall time goes (summary.json; output: the
     # timer section of frames and state files).
     split=$(printf "%.1f / %.1f / %.1f / %.1f" "$(json "$s" element_pass_seconds)" \
       "$(json "$s" contact_seconds)" "$(json "$s" particle_seconds)" "$(json "$s" output)")
-    printf "| %s | %s | %s | %s | %s | %s | %.3g | %.3g | %s | %.3g | %.3g |\n" "$name" \
+    printf "| %s | %s | %s | %s | %s | %s | %.3g | %.3g | %s | %.3g | %s | %s |\n" "$name" \
       "$(json "$s" tets)" "$(json "$s" nodes)" "$(json "$s" particles)" \
       "$(json "$s" frames)" "$(json "$s" frame_interval_us)" \
       "$(json "$s" cpu_seconds_per_frame)" "$(json "$s" wall_seconds_per_frame)" \
-      "$split" "$rs" "$tp" | tee -a "$out.tmp"
+      "$split" "$rs" "$rsplit" "$tp" | tee -a "$out.tmp"
   done
   {
     echo

@@ -15,7 +15,8 @@ render="${SHATTER_WITH_RENDER:-ON}"
 
 packages=(cmake g++ make perl pkg-config numdiff libdeal.ii-dev)
 if [ "$render" = "ON" ]; then
-  packages+=(libcgal-dev libeigen3-dev libosmesa6-dev libvtk9-dev)
+  # povray: tests/render/povray_cube ray-traces the scene file it writes.
+  packages+=(libcgal-dev libeigen3-dev libosmesa6-dev libvtk9-dev povray)
 fi
 
 missing=()

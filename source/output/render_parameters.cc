@@ -90,11 +90,12 @@ namespace shatter
       prm.declare_entry("Feature angle", "40", Patterns::Double(0, 180),
                         "Dihedral angle above which an edge is a feature the "
                         "smoothing keeps [degrees].");
-      prm.declare_entry("Write POV-Ray", "false", Patterns::Bool(),
-                        "Write a POV-Ray scene per frame (pov/frame_NNNN.pov: "
-                        "camera, light, ground, the drawn surfaces as mesh2) for "
-                        "ray-traced stills, as the paper's images were made "
-                        "(povray +W1280 +H720 +A pov/frame_0100.pov).");
+      prm.declare_entry("POV-Ray interval", "0", Patterns::Integer(0),
+                        "Write a POV-Ray scene every this many frames (0: none) "
+                        "as pov/frame_NNNN.pov (camera, light, ground, the drawn "
+                        "surfaces as one mesh2) for ray-traced stills, as the "
+                        "paper's images were made: povray +W1280 +H720 +A "
+                        "pov/frame_0100.pov.  About 60 bytes per triangle [frames].");
       prm.leave_subsection();
     }
 
@@ -139,7 +140,7 @@ namespace shatter
       smoothing            = prm.get("Smoothing");
       smoothing_iterations = prm.get_integer("Smoothing iterations");
       feature_angle        = prm.get_double("Feature angle");
-      write_povray         = prm.get_bool("Write POV-Ray");
+      povray_interval      = prm.get_integer("POV-Ray interval");
       prm.leave_subsection();
     }
 
@@ -186,7 +187,7 @@ namespace shatter
         << "  set Smoothing       = " << smoothing << "\n"
         << "  set Smoothing iterations = " << smoothing_iterations << "\n"
         << "  set Feature angle   = " << feature_angle << "\n"
-        << "  set Write POV-Ray   = " << (write_povray ? "true" : "false") << "\n"
+        << "  set POV-Ray interval = " << povray_interval << "\n"
         << "end\n";
       return o.str();
     }

@@ -60,8 +60,9 @@ namespace shatter
       std::string  smoothing            = "none";
       unsigned int smoothing_iterations = 3;
       double       feature_angle        = 40; ///< [degrees]
-      /** A POV-Ray scene per frame (OUTPUT_DIR/pov/frame_NNNN.pov). */
-      bool write_povray = false;
+      /** A POV-Ray scene every this many frames (OUTPUT_DIR/pov/
+       *  frame_NNNN.pov); 0: none. */
+      unsigned int povray_interval = 0;
 
       /** Run shatter-render on the output directory after the run. */
       bool render_after_run = false;
