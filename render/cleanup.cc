@@ -16,8 +16,6 @@
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
-#include <map>
-#include <cstdio>
 
 namespace shatter
 {
@@ -255,8 +253,11 @@ namespace shatter
                SurfaceMesh::null_face();
         if (!ok)
           {
-            // Not expected from a reconstruction; CGAL's repair as a last
-            // resort (it leaves the offending edges open).
+            // A vertex where pieces of one owner touch along several edges
+            // can leave a fan that is not a disc (seen in 3 of 11 199
+            // surfaces of the paper-resolution vase, all large fragments):
+            // CGAL's repair as a last resort, which keeps every triangle
+            // but leaves those edges open.
             mesh.clear();
             std::vector<std::array<std::size_t, 3>> polygons;
             for (const auto &f : tri)
