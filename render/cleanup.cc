@@ -366,7 +366,8 @@ namespace shatter
                 auto               it   = cache->particle.find(node);
                 if (it != cache->particle.end())
                   kept.emplace(node, std::move(it->second));
-                entry[i] = &kept[node];
+                else
+                  kept.emplace(node, CleanupCache::Entry());
               }
           // Particles gone from the frame leave the cache.
           cache->particle.swap(kept);
