@@ -350,6 +350,7 @@ namespace shatter
           elements.energy.assign(n, 0.);
           elements.plastic_strain.assign(n, 0.);
           elements.yield_stress.assign(n, 0.);
+          elements.plastic_rate.assign(n, 0.);
           elements.temperature.assign(n, 0.);
           elements.damage.assign(n, 0.);
           elements.fracture.assign(n, 0.);

@@ -53,6 +53,7 @@ namespace shatter
                                             el.energy.data(),
                                             el.plastic_strain.data(),
                                             el.yield_stress.data(),
+                                            el.plastic_rate.data(),
                                             el.temperature.data(),
                                             el.damage.data(),
                                             el.fracture.data(),

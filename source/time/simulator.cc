@@ -680,7 +680,8 @@ namespace shatter
       }
 
       constexpr char          checkpoint_magic[9] = "SHTRCKPT";
-      constexpr std::uint32_t checkpoint_version  = 1;
+      // 2: the elements' plastic strain rate (the return's first guess).
+      constexpr std::uint32_t checkpoint_version  = 2;
     } // namespace
 
     template <class Archive>

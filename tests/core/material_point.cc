@@ -25,14 +25,14 @@ namespace
   struct PointState
   {
     double       deviator[6] = {}, pressure = 0, energy = 0, eps = 0, yield = 0,
-           temperature = 293, damage = 0, fracture = 0, strength = 1e300,
+           plastic_rate = 0, temperature = 293, damage = 0, fracture = 0, strength = 1e300,
            stress[6] = {}, volume0 = 1, jacobian = 1, jacobian_eos = 1;
     std::uint8_t failed = 0;
 
     Material::HydroState
     view()
     {
-      return {deviator, &pressure, &energy, &eps, &yield, &temperature, &damage,
+      return {deviator, &pressure, &energy, &eps, &yield, &plastic_rate, &temperature, &damage,
               &fracture, &strength, &failed, stress, &volume0, &jacobian,
               &jacobian_eos, nullptr, nullptr};
     }

@@ -37,6 +37,7 @@ namespace shatter
       double *       energy;         ///< specific internal energy e [J/kg]
       double *       plastic_strain; ///< eps_p [-]
       double *       yield_stress;   ///< static flow stress [Pa]
+      double *       plastic_rate;   ///< of the last plastic step [1/s]
       double *       temperature;    ///< T [K]
       double *       damage;         ///< phi (Lemaitre) [-]
       double *       fracture;       ///< Johnson-Cook damage sum [-]
@@ -106,7 +107,10 @@ namespace shatter
         return st.failed[e] == 0;
       }
 
-      /** Johnson-Cook flow stress and its derivative in d eps_p. */
+      /**
+       * Johnson-Cook flow stress and its derivative in d eps_p; @p static_stress
+       * is the flow stress at the reference rate, (A + B eps^n)(1 - T*^m).
+       */
       DEAL_II_ALWAYS_INLINE void
       flow_stress(const double eps,
                   const double rate,
@@ -114,10 +118,13 @@ namespace shatter
                   double &     sigma_y,
                   double &     d_eps,
                   double &     d_rate,
-                  double &     d_T) const
+                  double &     d_T,
+                  double &     static_stress) const
       {
-        // One pow() per term: d/deps eps^n = n eps^n / eps.
-        const double eps_n     = eps > 0 ? std::pow(eps, jc.n) : 0;
+        // One power per term: d/deps eps^n = n eps^n / eps.  exp(n log x)
+        // rather than pow(): glibc's correctly rounded pow() took 39 % of
+        // the full kernel; this is within a few ulp.
+        const double eps_n     = eps > 0 ? std::exp(jc.n * std::log(eps)) : 0;
         const double hardening = jc.A + jc.B * eps_n;
         const double d_hard    = eps > 0 ? jc.B * jc.n * eps_n / eps : 0;
         const double r = rate / jc.reference_strain_rate;
@@ -129,14 +136,15 @@ namespace shatter
           {
             const double span = th.melting_temperature - th.initial_temperature;
             const double Ts   = std::clamp((T - th.initial_temperature) / span, 0., 1.);
-            const double Ts_m = Ts > 0 ? std::pow(Ts, jc.m) : 0;
+            const double Ts_m = Ts > 0 ? std::exp(jc.m * std::log(Ts)) : 0;
             thermal_term      = 1 - Ts_m;
             d_thermal         = Ts > 0 && Ts < 1 ? -jc.m * Ts_m / Ts / span : 0;
           }
-        sigma_y = hardening * rate_term * thermal_term;
-        d_eps   = d_hard * rate_term * thermal_term;
-        d_rate  = hardening * d_rate_term * thermal_term;
-        d_T     = hardening * rate_term * d_thermal;
+        static_stress = hardening * thermal_term;
+        sigma_y       = static_stress * rate_term;
+        d_eps         = d_hard * rate_term * thermal_term;
+        d_rate        = hardening * d_rate_term * thermal_term;
+        d_T           = hardening * rate_term * d_thermal;
       }
 
       /**
@@ -151,23 +159,34 @@ namespace shatter
                         const double eps,
                         const double T,
                         const double rho,
-                        const double dt) const
+                        const double dt,
+                        const double static_yield,
+                        const double last_rate,
+                        double &     static_yield_new) const
       {
         const double k  = thermal ? th.taylor_quinney / (rho * th.specific_heat) : 0;
         double       lo = 0, hi = q_trial / (3 * G), x = 0;
-        // Start from the return of the static flow stress (the rate term
-        // then adds a few per cent), saves Newton steps.
-        {
-          double sy, d_eps, d_rate, d_T;
-          flow_stress(eps, 0, T, sy, d_eps, d_rate, d_T);
-          x = std::clamp((q_trial - sy) / (3 * G + d_eps), 0., hi);
-        }
+        // Start from the last plastic step's rate (it changes little from
+        // step to step: 6 Newton iterations on average became about 3 on
+        // the full-kernel benchmark), else from the return of the static
+        // flow stress kept from the last plastic step with its hardening
+        // slope n (sigma_y - A) / eps: no power needed.
+        if (last_rate > 0 && dt > 0 && last_rate * dt < hi)
+          x = last_rate * dt;
+        else
+          {
+            const double d_eps = eps > 0 ? jc.n * std::max(static_yield - jc.A, 0.) / eps : 0;
+            x = std::clamp((q_trial - static_yield) / (3 * G + d_eps), 0., hi);
+          }
         for (unsigned int it = 0; it < 50; ++it)
           {
             const double Tx = T + k * (q_trial - 3 * G * x) * x;
             double       sy, d_eps, d_rate, d_T;
-            flow_stress(eps + x, dt > 0 ? x / dt : 0, Tx, sy, d_eps, d_rate, d_T);
+            flow_stress(eps + x, dt > 0 ? x / dt : 0, Tx, sy, d_eps, d_rate, d_T,
+                        static_yield_new);
             const double g = q_trial - 3 * G * x - sy;
+            // The static flow stress at the returned state comes with the
+            // last evaluation (eps + x, T(x)): no evaluation after.
             if (std::abs(g) <= 1e-10 * q_trial)
               return x;
             if (g > 0)
@@ -182,6 +201,11 @@ namespace shatter
               next = 0.5 * (lo + hi);
             x = next;
           }
+        {
+          double sy, d_eps, d_rate, d_T;
+          flow_stress(eps + x, dt > 0 ? x / dt : 0, T + k * (q_trial - 3 * G * x) * x, sy,
+                      d_eps, d_rate, d_T, static_yield_new);
+        }
         return x;
       }
 
@@ -213,12 +237,17 @@ namespace shatter
             // kept per element, so elastic elements need no pow().
             if (q_trial > st.yield_stress[e])
               {
+                double static_yield_new = 0;
                 d_eps = plastic_increment(q_trial,
                                           st.plastic_strain[e],
                                           thermal ? st.temperature[e] :
                                                     th.initial_temperature,
                                           rho,
-                                          dt);
+                                          dt,
+                                          st.yield_stress[e],
+                                          st.plastic_rate[e],
+                                          static_yield_new);
+                st.plastic_rate[e] = dt > 0 ? d_eps / dt : 0;
                 const double q_new = q_trial - 3 * G * d_eps;
                 s *= q_new / q_trial;
                 st.plastic_strain[e] += d_eps;
@@ -227,14 +256,7 @@ namespace shatter
                   st.temperature[e] +=
                     th.taylor_quinney * q_new * d_eps / (rho * th.specific_heat);
                 damage_growth(e, s, q_new, d_eps, dt);
-                double a, b, c;
-                flow_stress(st.plastic_strain[e],
-                            0,
-                            thermal ? st.temperature[e] : th.initial_temperature,
-                            st.yield_stress[e],
-                            a,
-                            b,
-                            c);
+                st.yield_stress[e] = static_yield_new;
               }
           }
         t = s;

@@ -116,6 +116,9 @@ namespace shatter
       std::vector<double>       plastic_strain; ///< eps_p [-]
       /** Static flow stress sigma_y(eps_p, T) at the reference rate [Pa]. */
       std::vector<double>       yield_stress;
+      /** Plastic strain rate of the last plastic step: the first guess of
+       *  the next return [1/s]. */
+      std::vector<double>       plastic_rate;
       std::vector<double>       temperature;    ///< T [K]
       std::vector<double>       damage;         ///< phi [-]
       std::vector<double>       fracture;       ///< Johnson-Cook sum [-]
@@ -131,7 +134,7 @@ namespace shatter
       {
         ar &n &nodes &inertia_scale &rate2 &erosion_rate2 &erosion_min_ratio &grad0 &
           volume0 &inverse_six_volume0 &stress &jacobian &body &deviator &pressure &
-          energy &plastic_strain &yield_stress &temperature &damage &fracture &
+          energy &plastic_strain &yield_stress &plastic_rate &temperature &damage &fracture &
           strength &failed &jacobian_eos;
       }
     };
