@@ -2,6 +2,9 @@
 // ffmpeg) of a run from its render state files, without a display.
 #include <deal.II/base/parameter_handler.h>
 
+#include <shatter/base/exceptions.h>
+#include <shatter/base/parameters.h>
+
 #include "renderer.h"
 
 #include <filesystem>
@@ -26,7 +29,9 @@ main(int argc, char **argv)
       RenderParameters::declare_parameters(prm);
       std::string file = argc > 2 ? argv[2] : std::string(argv[1]) + "/render/render.prm";
       if (std::filesystem::exists(file))
-        prm.parse_input(file, "", true, true);
+        // The simulator's reader: a wrong entry names the file, the line
+        // and the accepted values, without deal.II's stack trace.
+        shatter::Parameters::InputFile(file, {}).parse(prm, true);
       else if (argc > 2)
         throw std::runtime_error("cannot open '" + file + "'");
       RenderParameters params;
@@ -35,7 +40,7 @@ main(int argc, char **argv)
     }
   catch (const std::exception &e)
     {
-      std::cerr << "shatter-render: " << e.what() << std::endl;
+      std::cerr << "shatter-render: " << shatter::message_of(e) << std::endl;
       return 1;
     }
   return 0;
