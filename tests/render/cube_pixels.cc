@@ -8,6 +8,7 @@
 #include <shatter/output/state_file.h>
 
 #include "../tests.h"
+#include "cube_soup.h"
 #include "renderer.h"
 
 #include <cmath>
@@ -22,35 +23,7 @@ main()
 {
   initlog();
   // A unit cube [-0.5, 0.5]^3 as an outward-oriented triangle soup.
-  Render::TriangleSoup cube;
-  const int quads[6][4][3] = {{{-1, -1, -1}, {1, -1, -1}, {1, -1, 1}, {-1, -1, 1}},
-                              {{1, 1, -1}, {-1, 1, -1}, {-1, 1, 1}, {1, 1, 1}},
-                              {{-1, 1, -1}, {-1, -1, -1}, {-1, -1, 1}, {-1, 1, 1}},
-                              {{1, -1, -1}, {1, 1, -1}, {1, 1, 1}, {1, -1, 1}},
-                              {{-1, -1, 1}, {1, -1, 1}, {1, 1, 1}, {-1, 1, 1}},
-                              {{-1, 1, -1}, {1, 1, -1}, {1, -1, -1}, {-1, -1, -1}}};
-  for (const auto &q : quads)
-    {
-      const int tri[2][3] = {{0, 1, 2}, {0, 2, 3}};
-      double    n[3];
-      const double a[3] = {double(q[1][0] - q[0][0]), double(q[1][1] - q[0][1]),
-                           double(q[1][2] - q[0][2])};
-      const double b[3] = {double(q[2][0] - q[0][0]), double(q[2][1] - q[0][1]),
-                           double(q[2][2] - q[0][2])};
-      n[0] = a[1] * b[2] - a[2] * b[1];
-      n[1] = a[2] * b[0] - a[0] * b[2];
-      n[2] = a[0] * b[1] - a[1] * b[0];
-      const double l = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-      for (const auto &t : tri)
-        for (const int v : t)
-          for (unsigned int k = 0; k < 3; ++k)
-            {
-              cube.position.push_back(0.5f * q[v][k]);
-              cube.normal.push_back(static_cast<float>(n[k] / l));
-              cube.colour.push_back(0.9f);
-            }
-    }
-
+  const Render::TriangleSoup cube = cube_soup();
   Render::RenderParameters p;
   p.width           = 320;
   p.height          = 240;
