@@ -41,7 +41,9 @@ target_compile_definitions(shatter PRIVATE SHATTER_MATERIALS_DIR="${CMAKE_SOURCE
   SHATTER_PRM_DIR="${CMAKE_SOURCE_DIR}/prm")
 deal_ii_setup_target(shatter)
 # deal.II's flags carry -g; debug info for a Release build only slows compilation.
-target_compile_options(shatter PRIVATE $<$<CONFIG:Release>:-g0 -O3>)
+# -fno-math-errno: sqrt becomes one instruction (and vectorizes in the
+# element kernels' batches); nothing here reads errno after a math call.
+target_compile_options(shatter PRIVATE $<$<CONFIG:Release>:-g0 -O3> -fno-math-errno)
 if(SHATTER_NATIVE)
   target_compile_options(shatter PRIVATE -march=native)
 endif()

@@ -9,7 +9,12 @@
 //      dT/deps_p = eta sigma_y(eps_p, T) / (rho c) integrated by RK4, 1 %;
 //  (4) Lemaitre damage, perfectly plastic, uniaxial stress (triaxiality
 //      1/3): phi = (Y/S)^s (eps_p - eps_D), Y = sigma_y^2 R_nu / (2E), 0.5 %;
-//  (5) the Mie-Grueneisen pressure p(rho, e) against eq. 8 by hand, 1e-12.
+//  (5) the Mie-Grueneisen pressure p(rho, e) against eq. 8 by hand, 1e-12;
+//  (6) the element kernel evaluates the law on 8 elements at once (SIMD
+//      lanes): 7 different histories in one batch (tension, compression,
+//      shear, rates 1e2-1e5 /s, all parts of the model on) equal each
+//      element run alone to 1e-13, and the lane of a failed element is
+//      left untouched (exactly).
 #include <shatter/material/hydrodynamic.h>
 #include <shatter/time/element_kernel.h>
 
@@ -269,6 +274,168 @@ main()
         const double ref = (1 - g * mu / 2) * pH + g * r0 * 2e4;
         check_relative("Mie-Gruneisen p at J = " + fmt(J) + " [Pa]", p.pressure, ref, 1e-12);
       }
+  }
+  // (6) lanes of a batch are independent.
+  {
+    using B                 = Simd::Batch;
+    constexpr unsigned int W = Simd::width;
+    auto                   m = copper();
+    m.thermal                = true;
+    m.eos                    = true;
+    m.viscosity              = true;
+    m.lemaitre               = true;
+    m.jc_fracture            = true;
+    m.mie_gruneisen          = {3940, 1.489, 2.02};
+    m.viscosity_parameters   = {0.06, 1.5};
+    m.lemaitre_parameters    = {0.05, 2e6, 1.0, 0.99};
+    m.jc_fracture_parameters = {{0.54, 4.89, -3.03, 0.014, 1.12}};
+    // Element arrays of W elements (the state layout of the kernel).
+    struct Arrays
+    {
+      std::vector<double> deviator = std::vector<double>(6 * W), pressure = std::vector<double>(W),
+                          energy = std::vector<double>(W), eps = std::vector<double>(W),
+                          yield, rate = std::vector<double>(W), temperature,
+                          damage = std::vector<double>(W), fracture = std::vector<double>(W),
+                          strength = std::vector<double>(W, 1e300),
+                          stress = std::vector<double>(6 * W), volume0 = std::vector<double>(W, 1),
+                          jacobian = std::vector<double>(W, 1), jacobian_eos = std::vector<double>(W, 1);
+      std::vector<std::uint8_t> failed = std::vector<std::uint8_t>(W);
+      Material::HydroState
+      view()
+      {
+        return {deviator.data(), pressure.data(), energy.data(), eps.data(),
+                yield.data(),    rate.data(),     temperature.data(), damage.data(),
+                fracture.data(), strength.data(), failed.data(), stress.data(),
+                volume0.data(),  jacobian.data(), jacobian_eos.data(), nullptr, nullptr, nullptr};
+      }
+    };
+    auto fresh = [&]() {
+      Arrays a;
+      a.yield       = std::vector<double>(W, m.johnson_cook.A);
+      a.temperature = std::vector<double>(W, 293);
+      return a;
+    };
+    // Rate of deformation of lane l: volumetric and deviatoric mixes.
+    auto rate_of = [](const unsigned int l, double (&Dm)[3][3]) {
+      const double r = std::pow(10., 2 + 0.5 * l), c = std::cos(0.7 * l), s = std::sin(0.7 * l);
+      const double D[3][3] = {{r * c, 0.3 * r * s, 0}, {0.3 * r * s, -0.4 * r, 0.1 * r}, {0, 0.1 * r, -0.2 * r * s}};
+      for (unsigned int i = 0; i < 3; ++i)
+        for (unsigned int j = 0; j < 3; ++j)
+          Dm[i][j] = D[i][j];
+    };
+    // One step of element set 'lanes' in one batch (as the kernel does).
+    auto step_batch = [&](const Material::Hydrodynamic<true, true> &law, Arrays &a,
+                          const bool (&good)[W], const unsigned int (&idx)[W], const double dt) {
+      using namespace Time::Kernel;
+      B t[6], Db[6], J_mid, J, trD;
+      double A2s[W][3][3], rA2[W];
+      for (unsigned int l = 0; l < W; ++l)
+        {
+          double Dm[3][3], A1[3][3], A2[3][3], Bm[3][3];
+          rate_of(idx[l], Dm);
+          for (unsigned int i = 0; i < 3; ++i)
+            for (unsigned int j = 0; j < 3; ++j)
+              {
+                Bm[i][j] = (i == j) - 0.5 * dt * Dm[i][j];
+                A2[i][j] = (i == j) + 0.5 * dt * Dm[i][j];
+                A2s[l][i][j] = A2[i][j];
+              }
+          const double det_B = invert(Bm, A1);
+          rA2[l]             = 1 / determinant(A2);
+          J_mid[l]           = a.jacobian[idx[l]] / det_B;
+          J[l]               = J_mid[l] / rA2[l];
+          trD[l]             = Dm[0][0] + Dm[1][1] + Dm[2][2];
+          double tl[6];
+          for (unsigned int k = 0; k < 6; ++k)
+            tl[k] = a.deviator[6 * idx[l] + k];
+          push_forward(A1, det_B, tl);
+          for (unsigned int k = 0; k < 6; ++k)
+            t[k][l] = tl[k];
+          const double Dr[6] = {Dm[0][0], Dm[1][1], Dm[2][2], Dm[0][1], Dm[0][2], Dm[1][2]};
+          for (unsigned int k = 0; k < 6; ++k)
+            Db[k][l] = Dr[k];
+        }
+      B work = law.update(idx, good, t, Db, dt, J_mid, J_mid);
+      for (unsigned int l = 0; l < W; ++l)
+        {
+          double tl[6];
+          for (unsigned int k = 0; k < 6; ++k)
+            tl[k] = t[k][l];
+          push_forward(A2s[l], rA2[l], tl);
+          for (unsigned int k = 0; k < 6; ++k)
+            t[k][l] = tl[k];
+        }
+      B      fs[6];
+      double eroded = 0;
+      law.finish(idx, good, t, J, 6 * J, trD, dt, fs, work, eroded);
+      for (unsigned int l = 0; l < W; ++l)
+        if (good[l])
+          {
+            for (unsigned int k = 0; k < 6; ++k)
+              a.deviator[6 * idx[l] + k] = t[k][l];
+            a.jacobian[idx[l]] = J[l];
+          }
+    };
+    const double       dt = 2e-8;
+    const unsigned int n  = 300;
+    // All together, lane 5 failed (out of the continuum).
+    Arrays together = fresh();
+    together.failed[5] = 1;
+    together.eps[5]    = 0.123;
+    const Arrays before_failed = together;
+    {
+      const Material::Hydrodynamic<true, true> law(m, together.view());
+      bool         good[W];
+      unsigned int idx[W];
+      for (unsigned int l = 0; l < W; ++l)
+        {
+          good[l] = law.active(l);
+          idx[l]  = l;
+        }
+      for (unsigned int it = 0; it < n; ++it)
+        step_batch(law, together, good, idx, dt);
+    }
+    // Each alone: lane 0 of a batch whose other lanes are not computed.
+    double worst = 0, max_eps = 0;
+    for (unsigned int e = 0; e < W; ++e)
+      if (e != 5)
+        {
+          Arrays                                   alone = fresh();
+          const Material::Hydrodynamic<true, true> law(m, alone.view());
+          bool                                     good[W] = {true};
+          unsigned int                             idx[W];
+          for (unsigned int l = 0; l < W; ++l)
+            idx[l] = e;
+          for (unsigned int it = 0; it < n; ++it)
+            step_batch(law, alone, good, idx, dt);
+          auto diff = [&](const std::vector<double> &x, const std::vector<double> &y,
+                          const unsigned int k) {
+            return std::abs(x[k] - y[k]) / std::max(std::abs(y[k]), 1e-300);
+          };
+          using Field = std::vector<double> Arrays::*;
+          for (const Field f : {&Arrays::pressure, &Arrays::energy, &Arrays::eps,
+                                &Arrays::yield, &Arrays::temperature, &Arrays::damage,
+                                &Arrays::fracture, &Arrays::jacobian})
+            if ((alone.*f)[e] != 0)
+              worst = std::max(worst, diff(together.*f, alone.*f, e));
+          for (unsigned int k = 0; k < 6; ++k)
+            worst = std::max(worst, diff(together.stress, alone.stress, 6 * e + k));
+          max_eps = std::max(max_eps, alone.eps[e]);
+        }
+    deallog << "batch of 7 histories: largest plastic strain " << fmt(max_eps) << std::endl;
+    AssertThrow(max_eps > 0.01, ExcMessage("the histories must be plastic"));
+    check_below("lanes together vs alone: largest relative difference", worst, 1e-13);
+    bool untouched = true;
+    using Field = std::vector<double> Arrays::*;
+    for (const Field f : {&Arrays::pressure, &Arrays::energy, &Arrays::eps, &Arrays::yield,
+                          &Arrays::temperature, &Arrays::damage, &Arrays::fracture,
+                          &Arrays::jacobian, &Arrays::jacobian_eos, &Arrays::rate})
+      untouched = untouched && (together.*f)[5] == (before_failed.*f)[5];
+    for (unsigned int k = 0; k < 6; ++k)
+      untouched = untouched && together.stress[30 + k] == before_failed.stress[30 + k] &&
+                  together.deviator[30 + k] == before_failed.deviator[30 + k];
+    deallog << "failed lane untouched: " << (untouched ? "yes" : "NO") << std::endl;
+    AssertThrow(untouched, ExcMessage("the law wrote to a failed element's lane"));
   }
   deallog << "OK" << std::endl;
 }

@@ -16,6 +16,7 @@
 
 #include <deal.II/base/symmetric_tensor.h>
 
+#include <shatter/base/simd.h>
 #include <shatter/material/material_parameters.h>
 #include <shatter/state/state.h>
 
@@ -72,6 +73,9 @@ namespace shatter
     class Hydrodynamic
     {
     public:
+      using Batch = Simd::Batch;
+      using Mask  = Simd::Mask;
+
       Hydrodynamic(const MaterialParameters &p, const HydroState &state)
         : st(state)
         , rho0(p.density)
@@ -107,38 +111,46 @@ namespace shatter
         return st.failed[e] == 0;
       }
 
+      /** Lanes per batch of the batched interface. */
+      static constexpr unsigned int W = Simd::width;
+      /** The element kernel calls the batched interface. */
+      static constexpr bool batched = true;
+
       /**
-       * Johnson-Cook flow stress and its derivative in d eps_p; @p static_stress
-       * is the flow stress at the reference rate, (A + B eps^n)(1 - T*^m).
+       * Johnson-Cook flow stress and its derivatives in eps_p, the rate
+       * and T, on all lanes; @p static_stress is the flow stress at the
+       * reference rate, (A + B eps^n)(1 - T*^m).
        */
       DEAL_II_ALWAYS_INLINE void
-      flow_stress(const double eps,
-                  const double rate,
-                  const double T,
-                  double &     sigma_y,
-                  double &     d_eps,
-                  double &     d_rate,
-                  double &     d_T,
-                  double &     static_stress) const
+      flow_stress(const Batch eps,
+                  const Batch rate,
+                  const Batch T,
+                  Batch &     sigma_y,
+                  Batch &     d_eps,
+                  Batch &     d_rate,
+                  Batch &     d_T,
+                  Batch &     static_stress) const
       {
-        // One power per term: d/deps eps^n = n eps^n / eps.  exp(n log x)
-        // rather than pow(): glibc's correctly rounded pow() took 39 % of
-        // the full kernel; this is within a few ulp.
-        const double eps_n     = eps > 0 ? std::exp(jc.n * std::log(eps)) : 0;
-        const double hardening = jc.A + jc.B * eps_n;
-        const double d_hard    = eps > 0 ? jc.B * jc.n * eps_n / eps : 0;
-        const double r = rate / jc.reference_strain_rate;
+        // One power per term: d/deps eps^n = n eps^n / eps.
+        const Mask  has_eps   = eps > 0;
+        const Batch eps_n     = Simd::select(has_eps, Simd::pow(eps, jc.n), 0.);
+        const Batch hardening = jc.A + jc.B * eps_n;
+        const Batch d_hard    = Simd::select(has_eps, (jc.B * jc.n) * eps_n / eps, 0.);
+        const Batch r         = rate * (1 / jc.reference_strain_rate);
         // Below the reference rate the rate term is 1 (no softening).
-        const double rate_term = r > 1 ? 1 + jc.C * std::log(r) : 1;
-        const double d_rate_term = r > 1 ? jc.C / rate : 0;
-        double       thermal_term = 1, d_thermal = 0;
+        const Mask  fast        = r > 1;
+        const Batch rate_term   = Simd::select(fast, 1 + jc.C * Simd::log(r), 1.);
+        const Batch d_rate_term = Simd::select(fast, jc.C / rate, 0.);
+        Batch       thermal_term = Batch{} + 1, d_thermal = Batch{};
         if (thermal)
           {
             const double span = th.melting_temperature - th.initial_temperature;
-            const double Ts   = std::clamp((T - th.initial_temperature) / span, 0., 1.);
-            const double Ts_m = Ts > 0 ? std::exp(jc.m * std::log(Ts)) : 0;
-            thermal_term      = 1 - Ts_m;
-            d_thermal         = Ts > 0 && Ts < 1 ? -jc.m * Ts_m / Ts / span : 0;
+            const Batch  Ts =
+              Simd::clamp((T - th.initial_temperature) * (1 / span), 0., 1.);
+            const Mask  hot  = Ts > 0;
+            const Batch Ts_m = Simd::select(hot, Simd::pow(Ts, jc.m), 0.);
+            thermal_term     = 1 - Ts_m;
+            d_thermal = Simd::select(hot & (Ts < 1), (-jc.m / span) * Ts_m / Ts, 0.);
           }
         static_stress = hardening * thermal_term;
         sigma_y       = static_stress * rate_term;
@@ -148,74 +160,368 @@ namespace shatter
       }
 
       /**
-       * Plastic multiplier of the radial return: solves
+       * Plastic multiplier of the radial return on the lanes of @p yielding:
+       * solves
        *   g(x) = q_trial - 3 G x - sigma_y(eps + x, x / dt, T(x)) = 0,
        *   T(x) = T_n + eta (q_trial - 3 G x) x / (rho c),
-       * by Newton's method safeguarded by bisection on [0, q_trial / 3G].
-       * Rate and heating are thereby consistent with the return.
+       * by Newton's method safeguarded by bisection on [0, q_trial / 3G],
+       * all lanes together until every one has converged.  Rate and
+       * heating are thereby consistent with the return.
        */
-      double
-      plastic_increment(const double q_trial,
-                        const double eps,
-                        const double T,
-                        const double rho,
+      Batch
+      plastic_increment(const Mask  yielding,
+                        const Batch q_trial,
+                        const Batch eps,
+                        const Batch T,
+                        const Batch rho,
                         const double dt,
-                        const double static_yield,
-                        const double last_rate,
-                        double &     static_yield_new) const
+                        const Batch static_yield,
+                        const Batch last_rate,
+                        Batch &     static_yield_new) const
       {
-        const double k  = thermal ? th.taylor_quinney / (rho * th.specific_heat) : 0;
-        double       lo = 0, hi = q_trial / (3 * G), x = 0;
+        const Batch k =
+          thermal ? th.taylor_quinney / (rho * th.specific_heat) : Batch{};
+        Batch lo = Batch{}, hi = q_trial * (1 / (3 * G));
         // Start from the last plastic step's rate (it changes little from
         // step to step: 6 Newton iterations on average became about 3 on
         // the full-kernel benchmark), else from the return of the static
         // flow stress kept from the last plastic step with its hardening
         // slope n (sigma_y - A) / eps: no power needed.
-        if (last_rate > 0 && dt > 0 && last_rate * dt < hi)
-          x = last_rate * dt;
-        else
-          {
-            const double d_eps = eps > 0 ? jc.n * std::max(static_yield - jc.A, 0.) / eps : 0;
-            x = std::clamp((q_trial - static_yield) / (3 * G + d_eps), 0., hi);
-          }
+        const Batch d_eps0 =
+          Simd::select(eps > 0, jc.n * Simd::max(static_yield - jc.A, Batch{}) / eps, 0.);
+        const Batch from_yield =
+          Simd::min(Simd::max((q_trial - static_yield) / (3 * G + d_eps0), Batch{}), hi);
+        const Batch from_rate = last_rate * dt;
+        Batch       x =
+          Simd::select((last_rate > 0) & (from_rate < hi), from_rate, from_yield);
+        if (!(dt > 0))
+          x = from_yield;
+        const double rdt  = dt > 0 ? 1 / dt : 0;
+        Mask         done = ~yielding;
         for (unsigned int it = 0; it < 50; ++it)
           {
-            const double Tx = T + k * (q_trial - 3 * G * x) * x;
-            double       sy, d_eps, d_rate, d_T;
-            flow_stress(eps + x, dt > 0 ? x / dt : 0, Tx, sy, d_eps, d_rate, d_T,
-                        static_yield_new);
-            const double g = q_trial - 3 * G * x - sy;
+            const Batch Tx = T + k * (q_trial - 3 * G * x) * x;
+            Batch       sy, d_eps, d_rate, d_T, sy0;
+            flow_stress(eps + x, x * rdt, Tx, sy, d_eps, d_rate, d_T, sy0);
+            const Batch g = q_trial - 3 * G * x - sy;
             // The static flow stress at the returned state comes with the
             // last evaluation (eps + x, T(x)): no evaluation after.
-            if (std::abs(g) <= 1e-10 * q_trial)
+            static_yield_new = Simd::select(done, static_yield_new, sy0);
+            done |= Simd::abs(g) <= 1e-10 * q_trial;
+            if (Simd::all(done))
               return x;
-            if (g > 0)
-              lo = x;
-            else
-              hi = x;
-            const double dg =
-              -3 * G - d_eps - (dt > 0 ? d_rate / dt : 0) -
-              d_T * k * (q_trial - 6 * G * x);
-            double next = dg < 0 ? x - g / dg : 0.5 * (lo + hi);
-            if (!(next > lo && next < hi))
-              next = 0.5 * (lo + hi);
-            x = next;
+            const Mask up = g > 0;
+            lo            = Simd::select(up, x, lo);
+            hi            = Simd::select(up, hi, x);
+            const Batch dg =
+              -3 * G - d_eps - d_rate * rdt - d_T * k * (q_trial - 6 * G * x);
+            const Batch mid  = 0.5 * (lo + hi);
+            Batch       next = Simd::select(dg < 0, x - g / dg, mid);
+            next             = Simd::select((next > lo) & (next < hi), next, mid);
+            x                = Simd::select(done, x, next);
           }
-        {
-          double sy, d_eps, d_rate, d_T;
-          flow_stress(eps + x, dt > 0 ? x / dt : 0, T + k * (q_trial - 3 * G * x) * x, sy,
-                      d_eps, d_rate, d_T, static_yield_new);
-        }
+        Batch sy, d_eps, d_rate, d_T, sy0;
+        flow_stress(eps + x, x * rdt, T + k * (q_trial - 3 * G * x) * x, sy, d_eps,
+                    d_rate, d_T, sy0);
+        static_yield_new = Simd::select(done, static_yield_new, sy0);
         return x;
       }
 
       /**
-       * The constitutive increment in the mid-step configuration: @p t is
-       * P_{A_1}[s_bar_n] on entry and s_bar at the end of the step (before
-       * the last push-forward) on exit.  Returns the deviatoric work
+       * The constitutive increment in the mid-step configuration on the
+       * lanes of @p good (elements @p idx): @p t is P_{A_1}[s_bar_n] on
+       * entry and s_bar at the end of the step (before the last
+       * push-forward) on exit.  Returns the deviatoric work
        * (1 - phi) s_bar : D_D V dt, trapezoidal.
        */
-      DEAL_II_ALWAYS_INLINE double
+      DEAL_II_ALWAYS_INLINE Batch
+      update(const unsigned int (&idx)[W],
+             const bool (&good)[W],
+             Batch (&t)[6],
+             const Batch (&D)[6],
+             const double dt,
+             const Batch  J_mid,
+             const Batch  V_mid) const
+      {
+        // The Truesdell transport of a deviator has a trace: drop it, the
+        // pressure is a state function (EOS).
+        Batch before[6], D_dev[6], s[6];
+        deviator(t, before);
+        deviator(D, D_dev);
+        for (unsigned int k = 0; k < 6; ++k)
+          s[k] = before[k] + (2 * G * dt) * D_dev[k];
+        if constexpr (plastic)
+          {
+            const Batch q_trial = Simd::sqrt(1.5 * contract(s, s));
+            // The static flow stress changes only in plastic steps: it is
+            // kept per element, so elastic elements need no power.
+            const Batch yield = Simd::gather(st.yield_stress, idx);
+            const Mask  yielding = (q_trial > yield) & Simd::mask(good);
+            if (Simd::any(yielding))
+              {
+                const Batch rho = rho0 / J_mid;
+                const Batch eps = Simd::gather(st.plastic_strain, idx);
+                const Batch T   = thermal ? Simd::gather(st.temperature, idx) :
+                                            Batch{} + th.initial_temperature;
+                Batch static_yield_new = yield;
+                const Batch d_eps = plastic_increment(yielding,
+                                                      q_trial,
+                                                      eps,
+                                                      T,
+                                                      rho,
+                                                      dt,
+                                                      yield,
+                                                      Simd::gather(st.plastic_rate, idx),
+                                                      static_yield_new);
+                const Batch q_new = q_trial - 3 * G * d_eps;
+                const Batch scale = Simd::select(yielding, q_new / q_trial, 1.);
+                for (unsigned int k = 0; k < 6; ++k)
+                  s[k] *= scale;
+                // eq. 6: rho c dT = eta s : D_D^p dt = eta sigma_y d eps_p.
+                const Batch T_new =
+                  T + th.taylor_quinney * q_new * d_eps / (rho * th.specific_heat);
+                const Batch eps_new = eps + d_eps;
+                bool        y[W];
+                for (unsigned int l = 0; l < W; ++l)
+                  y[l] = yielding[l] != 0;
+                Simd::scatter(st.plastic_rate, idx, y, d_eps * (dt > 0 ? 1 / dt : 0));
+                Simd::scatter(st.plastic_strain, idx, y, eps_new);
+                if (thermal)
+                  Simd::scatter(st.temperature, idx, y, T_new);
+                damage_growth(idx, y, yielding, eps_new, T_new, q_new, d_eps, dt);
+                Simd::scatter(st.yield_stress, idx, y, static_yield_new);
+              }
+          }
+        for (unsigned int k = 0; k < 6; ++k)
+          t[k] = s[k];
+        Batch work = 0.5 * dt * V_mid;
+        {
+          Batch sum[6];
+          for (unsigned int k = 0; k < 6; ++k)
+            sum[k] = before[k] + s[k];
+          work *= contract(sum, D_dev);
+        }
+        if (lemaitre)
+          work *= 1 - Simd::gather(st.damage, idx);
+        return work;
+      }
+
+      /**
+       * Lemaitre damage and Johnson-Cook fracture sum on the lanes
+       * @p y / @p yielding of a plastic step (plastic strain, temperature
+       * and equivalent stress after the return).
+       */
+      DEAL_II_ALWAYS_INLINE void
+      damage_growth(const unsigned int (&idx)[W],
+                    const bool (&y)[W],
+                    const Mask   yielding,
+                    const Batch  eps_p,
+                    const Batch  T,
+                    const Batch  q,
+                    const Batch  d_eps,
+                    const double dt) const
+      {
+        if (!(lemaitre || jc_fracture))
+          return;
+        const Mask grow = yielding & (q > 0);
+        bool       g[W];
+        for (unsigned int l = 0; l < W; ++l)
+          g[l] = y[l] && grow[l] != 0;
+        // Triaxiality with the pressure of the previous step.
+        const Batch eta = -Simd::gather(st.pressure, idx) / q;
+        if (lemaitre)
+          {
+            const Batch R = 2. / 3 * (1 + nu) + 3 * (1 - 2 * nu) * eta * eta;
+            const Batch Y = q * q * R * (1 / (2 * E));
+            const Batch phi  = Simd::gather(st.damage, idx);
+            const Batch grown = phi + Simd::pow(Y * (1 / lem.S), lem.exponent) * d_eps;
+            bool        l_on[W];
+            for (unsigned int l = 0; l < W; ++l)
+              l_on[l] = g[l] && eps_p[l] > lem.threshold_plastic_strain;
+            Simd::scatter(st.damage, idx, l_on, grown);
+          }
+        if (jc_fracture)
+          {
+            const Batch rate = d_eps * (dt > 0 ? 1 / dt / jc.reference_strain_rate : 0);
+            Batch       Ts   = Batch{};
+            if (thermal)
+              Ts = Simd::clamp((T - th.initial_temperature) *
+                                 (1 / (th.melting_temperature - th.initial_temperature)),
+                               0.,
+                               1.);
+            const Batch eps_f = (jcf.D[0] + jcf.D[1] * Simd::exp(jcf.D[2] * eta)) *
+                                (1 + jcf.D[3] * Simd::log(Simd::max(rate, Batch{} + 1))) *
+                                (1 + jcf.D[4] * Ts);
+            Simd::scatter(st.fracture,
+                          idx,
+                          g,
+                          Simd::gather(st.fracture, idx) +
+                            d_eps / Simd::max(eps_f, Batch{} + 1e-12));
+          }
+      }
+
+      /** Hugoniot pressure of the linear U_s-u_p fit and its derivative. */
+      DEAL_II_ALWAYS_INLINE void
+      hugoniot(const Batch mu, Batch &pH, Batch &dpH) const
+      {
+        const double k = rho0 * mg.c0 * mg.c0;
+        // Keep away from the pole of the fit at mu = 1 / (s - 1).
+        const Batch d  = Simd::max(1 - (mg.s - 1) * mu, Batch{} + 0.05);
+        const Batch rd = 1 / d;
+        const Mask  compressed = mu > 0;
+        pH  = Simd::select(compressed, k * mu * (1 + mu) * rd * rd, k * mu);
+        dpH = Simd::select(compressed,
+                           k * ((1 + 2 * mu) * d + 2 * (mg.s - 1) * mu * (1 + mu)) *
+                             (rd * rd * rd),
+                           k);
+      }
+
+      /** What finish() gives back per lane: see LawResult. */
+      struct BatchResult
+      {
+        Batch lambda, two_mu, rate_factor;
+      };
+
+      /**
+       * After the last push-forward, on the lanes of @p good (elements
+       * @p idx): the deviator is made deviatoric and stored, the pressure
+       * follows from the EOS with the time-centred energy equation (eq. 7),
+       * the viscosity q is added, the failure criteria are checked, and
+       * @p force_stress receives (1 - phi) s_bar - (p + q) I.  Adds the
+       * volumetric work to @p work.
+       */
+      DEAL_II_ALWAYS_INLINE BatchResult
+      finish(const unsigned int (&idx)[W],
+             const bool (&good)[W],
+             Batch (&t)[6],
+             const Batch J,
+             const Batch six_V,
+             const Batch trD,
+             const double,
+             Batch (&force_stress)[6],
+             Batch &  work,
+             double & eroded) const
+      {
+        {
+          Batch s[6];
+          deviator(t, s);
+          for (unsigned int k = 0; k < 6; ++k)
+            t[k] = s[k];
+        }
+        const Batch V0 = Simd::gather(st.volume0, idx);
+        const Batch M  = rho0 * V0;
+        const Batch J_eos_old = Simd::gather(st.jacobian_eos, idx);
+        // Averaged nodal pressure: the volume ratio of the EOS is the mean
+        // of the nodal ones (doc/theory.md section 7).
+        Batch J_eos = J;
+        // The work increment of the energy equation: the change of J_eos.
+        // In a step where a neighbour failed and left the nodal averages,
+        // J_eos jumps without any motion; the work of that step is then the
+        // element's own volume change, the one its nodal forces -(p + q)
+        // dV/dx work on (doc/theory.md section 7).  Booking the jump created
+        // 1e4 J in 0.6 us in a 2 km/s copper-on-steel impact with erosion.
+        Mask changed = Mask{};
+        if (st.nodal_ratio)
+          for (unsigned int l = 0; l < W; ++l)
+            {
+              const auto &n = st.nodes[idx[l]];
+              J_eos[l] = 0.25 * (st.nodal_ratio[n[0]] + st.nodal_ratio[n[1]] +
+                                 st.nodal_ratio[n[2]] + st.nodal_ratio[n[3]]);
+              changed[l] = (st.nodal_changed[n[0]] | st.nodal_changed[n[1]] |
+                            st.nodal_changed[n[2]] | st.nodal_changed[n[3]]) ?
+                             -1 :
+                             0;
+            }
+        const Batch dV = Simd::select(changed,
+                                      (J - Simd::gather(st.jacobian, idx)) * V0,
+                                      (J_eos - J_eos_old) * V0);
+        Simd::scatter(st.jacobian_eos, idx, good, J_eos);
+        const Batch rho = rho0 / J_eos;
+        const Batch mu  = 1 / J_eos - 1;
+        const Batch V   = six_V * (1. / 6);
+
+        // Bulk modulus of the current state, for q and the time step.
+        Batch a, b, K_now;
+        if constexpr (mie_gruneisen)
+          {
+            Batch pH, dpH;
+            hugoniot(mu, pH, dpH);
+            a = (1 - 0.5 * mg.gamma0 * mu) * pH;
+            b = Batch{} + mg.gamma0 * rho0;
+            const Batch dp_dmu = (1 - 0.5 * mg.gamma0 * mu) * dpH - 0.5 * mg.gamma0 * pH;
+            K_now = Simd::max((1 + mu) * dp_dmu, Batch{} + 0.1 * rho0 * mg.c0 * mg.c0);
+          }
+        else
+          {
+            a     = -K * Simd::log(J_eos);
+            b     = Batch{};
+            K_now = Batch{} + K;
+          }
+        const Batch c2 = (K_now + 4 * G / 3) / rho;
+        Batch       q = Batch{}, rate_factor = Batch{} + 1;
+        if (viscous)
+          {
+            const Mask compressing = trD < 0;
+            if (Simd::any(compressing & Simd::mask(good)))
+              {
+                const Batch l  = Simd::cbrt(V);
+                const Batch c  = Simd::sqrt(c2);
+                const Batch Q  = visc.linear * c - visc.quadratic * l * trD;
+                const Batch f  = (Q + Simd::sqrt(Q * Q + c2)) / c;
+                q              = Simd::select(compressing, -rho * l * Q * trD, 0.);
+                // LS-DYNA: dt = l / (Q + sqrt(Q^2 + c^2)) instead of l / c.
+                rate_factor = Simd::select(compressing, f * f, 1.);
+              }
+          }
+        // Time-centred energy (eq. 7): p_{n+1} = a + b e_{n+1} is linear
+        // in e_{n+1}, so the centred update is solved in closed form.
+        const Batch p_n   = Simd::gather(st.pressure, idx);
+        const Batch e_old = Simd::gather(st.energy, idx);
+        const Batch e_new =
+          (M * e_old + work - q * dV - 0.5 * (p_n + a) * dV) / (M + 0.5 * b * dV);
+        const Batch p = a + b * e_new;
+        work += -q * dV - 0.5 * (p_n + p) * dV;
+        Simd::scatter(st.energy, idx, good, e_new);
+        Simd::scatter(st.pressure, idx, good, p);
+
+        const Batch phi = lemaitre ? Simd::gather(st.damage, idx) : Batch{};
+        for (unsigned int k = 0; k < 6; ++k)
+          force_stress[k] = (1 - phi) * t[k];
+        for (unsigned int k = 0; k < 3; ++k)
+          force_stress[k] -= p;
+        for (unsigned int l = 0; l < W; ++l)
+          if (good[l])
+            for (unsigned int k = 0; k < 6; ++k)
+              st.stress[6 * idx[l] + k] = force_stress[k][l];
+        for (unsigned int k = 0; k < 3; ++k)
+          force_stress[k] -= q;
+
+        // A failed element still gives the forces of this step (whose work
+        // is in its energy) and is out of the continuum from the next one.
+        if (lemaitre || jc_fracture || brittle)
+          for (unsigned int l = 0; l < W; ++l)
+            if (good[l])
+              {
+                double sf[6];
+                for (unsigned int k = 0; k < 6; ++k)
+                  sf[k] = force_stress[k][l];
+                if (failure(idx[l], sf, p[l]))
+                  {
+                    st.failed[idx[l]] = 1;
+                    eroded += M[l] * e_new[l];
+                  }
+              }
+        const Batch r_rho = J * (1 / rho0);
+        return {Simd::max(K_now - 2 * G / 3, Batch{}) * r_rho,
+                (2 * G) * r_rho,
+                rate_factor};
+      }
+
+      /**
+       * The scalar interface, one element (material-point tests): the
+       * batched functions on lane 0.
+       */
+      double
       update(const unsigned int           e,
              SymmetricTensor<2, 3> &      t,
              const SymmetricTensor<2, 3> &D,
@@ -223,216 +529,50 @@ namespace shatter
              const double                 J_mid,
              const double                 V_mid) const
       {
-        // The Truesdell transport of a deviator has a trace: drop it, the
-        // pressure is a state function (EOS).
-        const SymmetricTensor<2, 3> before = deviator(t);
-        const SymmetricTensor<2, 3> D_dev  = deviator(D);
-        SymmetricTensor<2, 3>       s      = before + (2 * G * dt) * D_dev;
-        double                      d_eps  = 0;
-        if constexpr (plastic)
+        unsigned int idx[W];
+        bool         good[W] = {true};
+        Batch        tb[6], Db[6];
+        for (unsigned int l = 0; l < W; ++l)
+          idx[l] = e;
+        for (unsigned int k = 0; k < 6; ++k)
           {
-            const double q_trial = std::sqrt(1.5 * (s * s));
-            const double rho     = rho0 / J_mid;
-            // The static flow stress changes only in plastic steps: it is
-            // kept per element, so elastic elements need no pow().
-            if (q_trial > st.yield_stress[e])
-              {
-                double static_yield_new = 0;
-                d_eps = plastic_increment(q_trial,
-                                          st.plastic_strain[e],
-                                          thermal ? st.temperature[e] :
-                                                    th.initial_temperature,
-                                          rho,
-                                          dt,
-                                          st.yield_stress[e],
-                                          st.plastic_rate[e],
-                                          static_yield_new);
-                st.plastic_rate[e] = dt > 0 ? d_eps / dt : 0;
-                const double q_new = q_trial - 3 * G * d_eps;
-                s *= q_new / q_trial;
-                st.plastic_strain[e] += d_eps;
-                if (thermal)
-                  // eq. 6: rho c dT = eta s : D_D^p dt = eta sigma_y d eps_p.
-                  st.temperature[e] +=
-                    th.taylor_quinney * q_new * d_eps / (rho * th.specific_heat);
-                damage_growth(e, s, q_new, d_eps, dt);
-                st.yield_stress[e] = static_yield_new;
-              }
+            tb[k] = Batch{} + t.access_raw_entry(k);
+            Db[k] = Batch{} + D.access_raw_entry(k);
           }
-        t = s;
-        const double phi = lemaitre ? st.damage[e] : 0;
-        return (1 - phi) * 0.5 * ((before + s) * D_dev) * dt * V_mid;
+        const Batch work = update(idx, good, tb, Db, dt, Batch{} + J_mid, Batch{} + V_mid);
+        for (unsigned int k = 0; k < 6; ++k)
+          t.access_raw_entry(k) = tb[k][0];
+        return work[0];
       }
 
-      /** Lemaitre damage and Johnson-Cook fracture sum for a plastic step. */
-      DEAL_II_ALWAYS_INLINE void
-      damage_growth(const unsigned int           e,
-                    const SymmetricTensor<2, 3> &s,
-                    const double                 q,
-                    const double                 d_eps,
-                    const double                 dt) const
-      {
-        (void)s;
-        if (!(lemaitre || jc_fracture) || !(q > 0))
-          return;
-        // Triaxiality with the pressure of the previous step.
-        const double eta = -st.pressure[e] / q;
-        if (lemaitre && st.plastic_strain[e] > lem.threshold_plastic_strain)
-          {
-            const double R =
-              2. / 3 * (1 + nu) + 3 * (1 - 2 * nu) * eta * eta;
-            const double Y = q * q * R / (2 * E);
-            st.damage[e] += std::pow(Y / lem.S, lem.exponent) * d_eps;
-          }
-        if (jc_fracture)
-          {
-            const double rate = dt > 0 ? d_eps / dt / jc.reference_strain_rate : 0;
-            double       Ts   = 0;
-            if (thermal)
-              Ts = std::clamp((st.temperature[e] - th.initial_temperature) /
-                                (th.melting_temperature - th.initial_temperature),
-                              0.,
-                              1.);
-            const double eps_f =
-              (jcf.D[0] + jcf.D[1] * std::exp(jcf.D[2] * eta)) *
-              (1 + jcf.D[3] * std::log(std::max(rate, 1.))) * (1 + jcf.D[4] * Ts);
-            st.fracture[e] += d_eps / std::max(eps_f, 1e-12);
-          }
-      }
-
-      /** Hugoniot pressure of the linear U_s-u_p fit and its derivative. */
-      DEAL_II_ALWAYS_INLINE void
-      hugoniot(const double mu, double &pH, double &dpH) const
-      {
-        const double k = rho0 * mg.c0 * mg.c0;
-        if (mu <= 0)
-          {
-            pH  = k * mu;
-            dpH = k;
-            return;
-          }
-        // Keep away from the pole of the fit at mu = 1 / (s - 1).
-        const double d = std::max(1 - (mg.s - 1) * mu, 0.05);
-        pH             = k * mu * (1 + mu) / (d * d);
-        dpH            = k * ((1 + 2 * mu) * d + 2 * (mg.s - 1) * mu * (1 + mu)) /
-              (d * d * d);
-      }
-
-      /**
-       * After the last push-forward: the deviator is made deviatoric and
-       * stored, the pressure follows from the EOS with the time-centred
-       * energy equation (eq. 7), the viscosity q is added, the failure
-       * criteria are checked, and @p force_stress receives
-       * (1 - phi) s_bar - (p + q) I.  Adds the volumetric work to @p work.
-       */
-      DEAL_II_ALWAYS_INLINE LawResult
+      LawResult
       finish(const unsigned int e,
              double *           t,
              const double       J,
              const double       six_V,
              const double       trD,
-             const double,
+             const double       dt,
              double *           force_stress,
              double &           work,
              double &           eroded) const
       {
-        SymmetricTensor<2, 3> s;
+        unsigned int idx[W];
+        bool         good[W] = {true};
+        Batch        tb[6], fs[6];
+        for (unsigned int l = 0; l < W; ++l)
+          idx[l] = e;
         for (unsigned int k = 0; k < 6; ++k)
-          s.access_raw_entry(k) = t[k];
-        s = deviator(s);
+          tb[k] = Batch{} + t[k];
+        Batch      w = Batch{} + work;
+        const auto r = finish(idx, good, tb, Batch{} + J, Batch{} + six_V, Batch{} + trD, dt,
+                              fs, w, eroded);
         for (unsigned int k = 0; k < 6; ++k)
-          t[k] = s.access_raw_entry(k);
-
-        const double V0  = st.volume0[e];
-        const double M   = rho0 * V0;
-        // Averaged nodal pressure: the volume ratio of the EOS is the mean
-        // of the nodal ones (doc/theory.md section 7).
-        double J_eos = J;
-        if (st.nodal_ratio)
           {
-            const auto &n = st.nodes[e];
-            J_eos         = 0.25 * (st.nodal_ratio[n[0]] + st.nodal_ratio[n[1]] +
-                              st.nodal_ratio[n[2]] + st.nodal_ratio[n[3]]);
+            t[k]            = tb[k][0];
+            force_stress[k] = fs[k][0];
           }
-        const double V = six_V / 6;
-        // The work increment of the energy equation: the change of J_eos.
-        // In a step where a neighbour failed and left the nodal averages,
-        // J_eos jumps without any motion; the work of that step is then the
-        // element's own volume change, the one its nodal forces -(p + q)
-        // dV/dx work on (doc/theory.md section 7).  Booking the jump created
-        // 1e4 J in 0.6 us in a 2 km/s copper-on-steel impact with erosion.
-        double dV = (J_eos - st.jacobian_eos[e]) * V0;
-        if (st.nodal_ratio)
-          {
-            const auto &n = st.nodes[e];
-            if (st.nodal_changed[n[0]] | st.nodal_changed[n[1]] |
-                st.nodal_changed[n[2]] | st.nodal_changed[n[3]])
-              dV = (J - st.jacobian[e]) * V0;
-          }
-        st.jacobian_eos[e] = J_eos;
-        const double rho = rho0 / J_eos;
-        const double mu  = 1 / J_eos - 1;
-
-        // Bulk modulus of the current state, for q and the time step.
-        double a, b, K_now;
-        if constexpr (mie_gruneisen)
-          {
-            double pH, dpH;
-            hugoniot(mu, pH, dpH);
-            a = (1 - 0.5 * mg.gamma0 * mu) * pH;
-            b = mg.gamma0 * rho0;
-            const double dp_dmu = (1 - 0.5 * mg.gamma0 * mu) * dpH - 0.5 * mg.gamma0 * pH;
-            K_now = std::max((1 + mu) * dp_dmu, 0.1 * rho0 * mg.c0 * mg.c0);
-          }
-        else
-          {
-            a     = -K * std::log(J_eos);
-            b     = 0;
-            K_now = K;
-          }
-        const double c2 = (K_now + 4 * G / 3) / rho;
-        double       q  = 0, rate_factor = 1;
-        if (viscous && trD < 0)
-          {
-            const double l = std::cbrt(V);
-            const double c = std::sqrt(c2);
-            const double Q = visc.linear * c + visc.quadratic * l * (-trD);
-            q              = rho * l * Q * (-trD);
-            // LS-DYNA: dt = l / (Q + sqrt(Q^2 + c^2)) instead of l / c.
-            const double f = (Q + std::sqrt(Q * Q + c2)) / c;
-            rate_factor    = f * f;
-          }
-        // Time-centred energy (eq. 7): p_{n+1} = a + b e_{n+1} is linear
-        // in e_{n+1}, so the centred update is solved in closed form.
-        const double p_n   = st.pressure[e];
-        const double e_old = st.energy[e];
-        const double e_new =
-          (M * e_old + work - q * dV - 0.5 * (p_n + a) * dV) / (M + 0.5 * b * dV);
-        const double p = a + b * e_new;
-        work += -q * dV - 0.5 * (p_n + p) * dV;
-        st.energy[e]   = e_new;
-        st.pressure[e] = p;
-
-        const double phi = lemaitre ? st.damage[e] : 0;
-        for (unsigned int k = 0; k < 6; ++k)
-          force_stress[k] = (1 - phi) * t[k];
-        for (unsigned int k = 0; k < 3; ++k)
-          force_stress[k] -= p;
-        for (unsigned int k = 0; k < 6; ++k)
-          st.stress[6 * e + k] = force_stress[k];
-        for (unsigned int k = 0; k < 3; ++k)
-          force_stress[k] -= q;
-
-        // A failed element still gives the forces of this step (whose work
-        // is in its energy) and is out of the continuum from the next one.
-        if (failure(e, force_stress, p))
-          {
-            st.failed[e] = 1;
-            eroded += M * e_new;
-          }
-        return {std::max(K_now - 2 * G / 3, 0.) / (rho0 / J),
-                2 * G / (rho0 / J),
-                rate_factor};
+        work = w[0];
+        return {r.lambda[0], r.two_mu[0], r.rate_factor[0]};
       }
 
       /**
@@ -485,6 +625,26 @@ namespace shatter
       }
 
     private:
+
+      /** Deviatoric part of a symmetric tensor in unrolled order. */
+      static DEAL_II_ALWAYS_INLINE void
+      deviator(const Batch (&a)[6], Batch (&d)[6])
+      {
+        const Batch m = (a[0] + a[1] + a[2]) * (1. / 3);
+        for (unsigned int k = 0; k < 3; ++k)
+          d[k] = a[k] - m;
+        for (unsigned int k = 3; k < 6; ++k)
+          d[k] = a[k];
+      }
+
+      /** a : b of symmetric tensors in unrolled order. */
+      static DEAL_II_ALWAYS_INLINE Batch
+      contract(const Batch (&a)[6], const Batch (&b)[6])
+      {
+        return a[0] * b[0] + a[1] * b[1] + a[2] * b[2] +
+               2 * (a[3] * b[3] + a[4] * b[4] + a[5] * b[5]);
+      }
+
       HydroState                    st;
       double                        rho0, G, K, E, nu;
       JohnsonCookParameters         jc;

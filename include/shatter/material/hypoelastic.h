@@ -25,6 +25,9 @@ namespace shatter
     class Hypoelastic
     {
     public:
+      /** Called element by element (no transcendental functions). */
+      static constexpr bool batched = false;
+
       Hypoelastic(const MaterialParameters &p, double *stress)
         : stress(stress)
         , lambda(p.lambda())

@@ -26,6 +26,7 @@
 #include <deal.II/base/tensor.h>
 #include <deal.II/physics/transformations.h>
 
+#include <shatter/base/simd.h>
 #include <shatter/material/hydrodynamic.h>
 #include <shatter/state/state.h>
 
@@ -77,15 +78,11 @@ namespace shatter
 
     namespace Kernel
     {
-      /** Elements per batch: one SIMD lane each. */
-      constexpr unsigned int width = 8;
+      /** Elements per batch: one SIMD lane each (base/simd.h). */
+      constexpr unsigned int width = Simd::width;
 
-      /**
-       * A batch of doubles, one per element (GCC/Clang vector extension:
-       * arithmetic is element-wise, scalars broadcast).  With
-       * -march=native this is one AVX-512 register or two AVX2 ones.
-       */
-      using Batch = double __attribute__((vector_size(8 * width)));
+      /** A batch of doubles, one per element. */
+      using Batch = Simd::Batch;
 
       /** Small fixed-size helpers, for doubles and batches alike. */
       template <typename T>
@@ -313,56 +310,93 @@ namespace shatter
                           0.5 * (L[0][1] + L[1][0]),
                           0.5 * (L[0][2] + L[2][0]),
                           0.5 * (L[1][2] + L[2][1])};
-          // The constitutive increment in the mid-step configuration.
-          double work[W];
-          for (unsigned int l = 0; l < n_lanes; ++l)
-            if (good[l])
-              {
-                SymmetricTensor<2, 3> Dl, t;
-                for (unsigned int k = 0; k < 6; ++k)
-                  {
-                    Dl.access_raw_entry(k) = D[k][l];
-                    t.access_raw_entry(k)  = s[k][l];
-                  }
-                work[l] = law.update(e0 + l, t, Dl, dt, J_mid[l], six_V_mid[l] / 6);
-                for (unsigned int k = 0; k < 6; ++k)
-                  s[k][l] = t.access_raw_entry(k);
-              }
-
-          push_forward(A2, 1.0 / det_A2, s);
-
-          // The law finishes the step (EOS, viscosity, damage, failure) and
-          // gives the stress of the internal forces.
           B         fs[6];
           LawResult mod[W];
-          for (unsigned int l = 0; l < W; ++l)
-            if (good[l])
-              {
-                const unsigned int e = e0 + l;
-                double             t[6], sf[6];
-                for (unsigned int k = 0; k < 6; ++k)
-                  t[k] = s[k][l];
-                mod[l] = law.finish(e,
-                                    t,
-                                    J[l],
-                                    six_V[l],
-                                    D[0][l] + D[1][l] + D[2][l],
-                                    dt,
-                                    sf,
-                                    work[l],
-                                    result.eroded_internal);
-                double *te = law.transported(e);
-                for (unsigned int k = 0; k < 6; ++k)
+          if constexpr (Law::batched)
+            {
+              // The law on all lanes at once (its transcendental functions
+              // in SIMD too); it reads and writes only the good lanes.
+              unsigned int idx[W];
+              for (unsigned int l = 0; l < W; ++l)
+                idx[l] = e0 + std::min(l, n_lanes - 1);
+              B work = law.update(idx, good, s, D, dt, J_mid, six_V_mid * (1. / 6));
+              push_forward(A2, 1.0 / det_A2, s);
+              const auto r = law.finish(idx,
+                                        good,
+                                        s,
+                                        J,
+                                        six_V,
+                                        D[0] + D[1] + D[2],
+                                        dt,
+                                        fs,
+                                        work,
+                                        result.eroded_internal);
+              for (unsigned int l = 0; l < W; ++l)
+                if (good[l])
                   {
-                    te[k]    = t[k];
-                    fs[k][l] = sf[k];
+                    const unsigned int e  = e0 + l;
+                    double *           te = law.transported(e);
+                    for (unsigned int k = 0; k < 6; ++k)
+                      te[k] = s[k][l];
+                    mod[l]               = {r.lambda[l], r.two_mu[l], r.rate_factor[l]};
+                    elements.jacobian[e] = J[l];
+                    result.internal_work += work[l];
                   }
-                elements.jacobian[e] = J[l];
-                result.internal_work += work[l];
-              }
-            else
-              for (unsigned int k = 0; k < 6; ++k)
-                fs[k][l] = 0;
+                else
+                  for (unsigned int k = 0; k < 6; ++k)
+                    fs[k][l] = 0;
+            }
+          else
+            {
+              // The constitutive increment in the mid-step configuration.
+              double work[W];
+              for (unsigned int l = 0; l < n_lanes; ++l)
+                if (good[l])
+                  {
+                    SymmetricTensor<2, 3> Dl, t;
+                    for (unsigned int k = 0; k < 6; ++k)
+                      {
+                        Dl.access_raw_entry(k) = D[k][l];
+                        t.access_raw_entry(k)  = s[k][l];
+                      }
+                    work[l] = law.update(e0 + l, t, Dl, dt, J_mid[l], six_V_mid[l] / 6);
+                    for (unsigned int k = 0; k < 6; ++k)
+                      s[k][l] = t.access_raw_entry(k);
+                  }
+
+              push_forward(A2, 1.0 / det_A2, s);
+
+              // The law finishes the step (EOS, viscosity, damage, failure) and
+              // gives the stress of the internal forces.
+              for (unsigned int l = 0; l < W; ++l)
+                if (good[l])
+                  {
+                    const unsigned int e = e0 + l;
+                    double             t[6], sf[6];
+                    for (unsigned int k = 0; k < 6; ++k)
+                      t[k] = s[k][l];
+                    mod[l] = law.finish(e,
+                                        t,
+                                        J[l],
+                                        six_V[l],
+                                        D[0][l] + D[1][l] + D[2][l],
+                                        dt,
+                                        sf,
+                                        work[l],
+                                        result.eroded_internal);
+                    double *te = law.transported(e);
+                    for (unsigned int k = 0; k < 6; ++k)
+                      {
+                        te[k]    = t[k];
+                        fs[k][l] = sf[k];
+                      }
+                    elements.jacobian[e] = J[l];
+                    result.internal_work += work[l];
+                  }
+                else
+                  for (unsigned int k = 0; k < 6; ++k)
+                    fs[k][l] = 0;
+            }
 
           // Internal forces f_a = V sigma grad N_a = sigma c_a / 6 at t_{n+1}.
           B f[4][3], c0[3];
