@@ -1,9 +1,12 @@
 #include <deal.II/base/parallel.h>
 
 #include <shatter/base/parallel.h>
+#include <shatter/base/simd.h>
 #include <shatter/particles/particles.h>
 
 #include <algorithm>
+#include <cstring>
+#include <type_traits>
 #include <cmath>
 
 namespace shatter
@@ -101,14 +104,74 @@ namespace shatter
         }
       };
 
+      /** s2^Half for a compile-time Half >= 1 (doubles or batches). */
+      template <unsigned int Half, typename T>
+      DEAL_II_ALWAYS_INLINE inline T
+      power_of(const T s2)
+      {
+        T r = s2, b = s2;
+        for (unsigned int e = Half >> 1, first = Half & 1; e > 0; e >>= 1)
+          {
+            b *= b;
+            if (e & 1)
+              {
+                r     = first ? r * b : b;
+                first = 1;
+              }
+          }
+        return r;
+      }
+
+      /** c[i][l] = r[l][i]: 8 x 8 doubles in three shuffle stages. */
+      DEAL_II_ALWAYS_INLINE inline void
+      transpose(const Simd::Batch (&r)[8], Simd::Batch (&c)[8])
+      {
+        static_assert(Simd::width == 8, "the transpose is 8 x 8");
+        using M = Simd::Mask;
+        Simd::Batch t[8], u[8];
+        for (unsigned int i = 0; i < 4; ++i)
+          {
+            t[2 * i]     = __builtin_shuffle(r[2 * i], r[2 * i + 1], M{0, 8, 2, 10, 4, 12, 6, 14});
+            t[2 * i + 1] = __builtin_shuffle(r[2 * i], r[2 * i + 1], M{1, 9, 3, 11, 5, 13, 7, 15});
+          }
+        for (unsigned int h = 0; h < 2; ++h)
+          for (unsigned int i = 0; i < 2; ++i)
+            {
+              // Rows 4h..4h+3: components i, i+4 and i+2, i+6.
+              u[4 * h + i]     = __builtin_shuffle(t[4 * h + i], t[4 * h + i + 2],
+                                               M{0, 1, 8, 9, 4, 5, 12, 13});
+              u[4 * h + i + 2] = __builtin_shuffle(t[4 * h + i], t[4 * h + i + 2],
+                                                   M{2, 3, 10, 11, 6, 7, 14, 15});
+            }
+        // u[m] (m < 4) holds component m of rows 0..3 in its low half and
+        // m + 4 in its high half; u[m + 4] the same for rows 4..7.
+        for (unsigned int m = 0; m < 4; ++m)
+          {
+            c[m]     = __builtin_shuffle(u[m], u[m + 4], M{0, 1, 2, 3, 8, 9, 10, 11});
+            c[m + 4] = __builtin_shuffle(u[m], u[m + 4], M{4, 5, 6, 7, 12, 13, 14, 15});
+          }
+      }
+
+      /** Spread the low 21 bits of v to every third bit. */
+      inline std::uint64_t
+      spread(std::uint64_t v)
+      {
+        v &= 0x1FFFFF;
+        v = (v | v << 32) & 0x1F00000000FFFFULL;
+        v = (v | v << 16) & 0x1F0000FF0000FFULL;
+        v = (v | v << 8) & 0x100F00F00F00F00FULL;
+        v = (v | v << 4) & 0x10C30C30C30C30C3ULL;
+        v = (v | v << 2) & 0x1249249249249249ULL;
+        return v;
+      }
+
+      /** Morton key of a search cell (21 bits per coordinate, offset). */
       inline std::uint64_t
       cell_key(const long i, const long j, const long k)
       {
-        // 21 bits per coordinate, offset to be positive.
         const std::uint64_t o = 1ULL << 20;
-        return ((std::uint64_t(i + o) & 0x1FFFFF) << 42) |
-               ((std::uint64_t(j + o) & 0x1FFFFF) << 21) |
-               (std::uint64_t(k + o) & 0x1FFFFF);
+        return spread(std::uint64_t(i + o)) << 2 | spread(std::uint64_t(j + o)) << 1 |
+               spread(std::uint64_t(k + o));
       }
 
       struct Partial
@@ -231,27 +294,66 @@ namespace shatter
     }
 
     void
-    ParticleSystem::build_lists()
+    ParticleSystem::build_lists(const State::State &state)
     {
       ++builds;
-      build_needed       = false;
+      build_needed         = false;
       const unsigned int n = node.size();
-      x_build            = xp;
-      double r_max       = 0;
+      const double *     X = state.nodes.x.data();
+      double             r_max = 0;
       for (const auto r : reach)
         r_max = std::max(r_max, r);
       const double cell = params.cutoff_ratio * r_max + skin_length;
       const double inv  = 1 / cell;
+      auto         cell_of = [&](const double *x, long (&c)[3]) {
+        for (unsigned int d = 0; d < 3; ++d)
+          c[d] = long(std::floor(x[d] * inv));
+      };
 
-      // Particles sorted by cell key (counting by sort), CSR over keys.
+      // Slots: the particles sorted by the Morton key of their cell.
       std::vector<std::pair<std::uint64_t, unsigned int>> keyed(n);
       for (unsigned int k = 0; k < n; ++k)
-        keyed[k] = {cell_key(long(std::floor(xp[3 * k] * inv)),
-                             long(std::floor(xp[3 * k + 1] * inv)),
-                             long(std::floor(xp[3 * k + 2] * inv))),
-                    k};
+        {
+          long c[3];
+          cell_of(X + 3 * node[k], c);
+          keyed[k] = {cell_key(c[0], c[1], c[2]), k};
+        }
       std::sort(keyed.begin(), keyed.end());
-      // Open-addressing table from a cell key to its range in 'keyed'.
+      order.resize(n);
+      slot_of.resize(n);
+      slot_node.resize(n);
+      s_reach.resize(n);
+      s_bulk.resize(n);
+      s_inv_mass.resize(n);
+      s_mass.resize(n);
+      s_pressure.resize(n);
+      s_volume.resize(n);
+      s_fresh.resize(n);
+      for (unsigned int q = 0; q < n; ++q)
+        {
+          const unsigned int k = keyed[q].second;
+          order[q]             = k;
+          slot_of[k]           = q;
+          slot_node[q]         = node[k];
+          s_reach[q]           = reach[k];
+          s_bulk[q]            = bulk[k];
+          s_inv_mass[q]        = inv_mass[k];
+          s_mass[q]            = mass[k];
+          s_pressure[q]        = std::max(pressure[k], 0.);
+          s_volume[q]          = volume[k];
+          s_fresh[q]           = fresh[k];
+        }
+      pack(state);
+      x_build.resize(3 * n);
+      for (unsigned int q = 0; q < n; ++q)
+        for (unsigned int d = 0; d < 3; ++d)
+          x_build[3 * q + d] = xv[8 * q + d];
+      // Chunks of about n / 16 slots, 256 to 4096: enough chunks for the
+      // threads, and most pairs inside one (about 90 % at 4096 slots of a
+      // lattice).
+      pair_chunk = std::clamp((n + 15) / 16, 256u, 4096u);
+
+      // Open-addressing table from a cell key to its slot range.
       std::vector<std::uint64_t> table_key;
       std::vector<unsigned int>  table_begin, table_end;
       {
@@ -292,290 +394,471 @@ namespace shatter
         b = e = 0;
       };
 
-      std::vector<unsigned int> count(n, 0);
-      auto visit = [&](const unsigned int k, auto &&emit) {
-        const long ci = long(std::floor(xp[3 * k] * inv));
-        const long cj = long(std::floor(xp[3 * k + 1] * inv));
-        const long ck = long(std::floor(xp[3 * k + 2] * inv));
-        for (long a = -1; a <= 1; ++a)
-          for (long b = -1; b <= 1; ++b)
-            for (long c = -1; c <= 1; ++c)
-              {
-                const std::uint64_t key = cell_key(ci + a, cj + b, ck + c);
-                unsigned int        q0, q1;
-                find(key, q0, q1);
-                for (unsigned int q = q0; q < q1; ++q)
-                  {
-                    const unsigned int j = keyed[q].second;
-                    if (j == k)
-                      continue;
-                    double d2 = 0;
-                    for (unsigned int e = 0; e < 3; ++e)
-                      {
-                        const double d = xp[3 * k + e] - xp[3 * j + e];
-                        d2 += d * d;
-                      }
-                    const double rl =
-                      params.cutoff_ratio * 0.5 * (reach[k] + reach[j]) + skin_length;
-                    if (d2 < rl * rl)
-                      emit(j);
-                  }
-              }
-      };
+      // The lists, chunk by chunk in parallel: each chunk scans the 27
+      // cells around each of its cells once (consecutive slots share their
+      // cell) and keeps its rows in its own buffer.
+      const unsigned int n_chunks = (n + pair_chunk - 1) / pair_chunk;
+      std::vector<std::vector<unsigned int>> chunk_entries(n_chunks);
+      std::vector<unsigned int>              row_half(n), row_cross(n);
+      const double                           rc = params.cutoff_ratio;
       dealii::parallel::apply_to_subranges(
         0u,
-        n,
-        [&](const unsigned int b, const unsigned int e) {
-          for (unsigned int k = b; k < e; ++k)
-            visit(k, [&](unsigned int) { ++count[k]; });
-        },
-        512);
-      list_offset.assign(n + 1, 0);
-      for (unsigned int k = 0; k < n; ++k)
-        list_offset[k + 1] = list_offset[k] + count[k];
-      list.resize(list_offset[n]);
-      dealii::parallel::apply_to_subranges(
-        0u,
-        n,
-        [&](const unsigned int b, const unsigned int e) {
-          for (unsigned int k = b; k < e; ++k)
+        n_chunks,
+        [&](const unsigned int c_begin, const unsigned int c_end) {
+          std::vector<unsigned int> half, cross;
+          for (unsigned int c = c_begin; c < c_end; ++c)
             {
-              unsigned int pos = list_offset[k];
-              visit(k, [&](const unsigned int j) { list[pos++] = j; });
+              const unsigned int b = c * pair_chunk, e = std::min(n, b + pair_chunk);
+              auto &             out      = chunk_entries[c];
+              std::uint64_t      last_key = ~0ULL;
+              unsigned int       range[27][2];
+              for (unsigned int k = b; k < e; ++k)
+                {
+                  if (keyed[k].first != last_key)
+                    {
+                      last_key = keyed[k].first;
+                      long cc[3];
+                      cell_of(&xv[8 * k], cc);
+                      unsigned int r = 0;
+                      for (long i = -1; i <= 1; ++i)
+                        for (long j = -1; j <= 1; ++j)
+                          for (long l = -1; l <= 1; ++l, ++r)
+                            find(cell_key(cc[0] + i, cc[1] + j, cc[2] + l), range[r][0],
+                                 range[r][1]);
+                    }
+                  half.clear();
+                  cross.clear();
+                  const double *xk = &xv[8 * k];
+                  for (unsigned int r = 0; r < 27; ++r)
+                    for (unsigned int j = range[r][0]; j < range[r][1]; ++j)
+                      {
+                        const bool inside = j >= b && j < e;
+                        if (j == k || (inside && j < k))
+                          continue;
+                        const double dx = xk[0] - xv[8 * j], dy = xk[1] - xv[8 * j + 1],
+                                     dz = xk[2] - xv[8 * j + 2];
+                        const double rl = rc * 0.5 * (s_reach[k] + s_reach[j]) + skin_length;
+                        if (dx * dx + dy * dy + dz * dz < rl * rl)
+                          (inside ? half : cross).push_back(j);
+                      }
+                  // Ascending slots: the same rows for any thread count.
+                  std::sort(half.begin(), half.end());
+                  std::sort(cross.begin(), cross.end());
+                  row_half[k]  = half.size();
+                  row_cross[k] = cross.size();
+                  out.insert(out.end(), half.begin(), half.end());
+                  out.insert(out.end(), cross.begin(), cross.end());
+                }
             }
         },
-        512);
+        1);
+      list_offset.assign(n + 1, 0);
+      list_split.resize(n);
+      for (unsigned int k = 0; k < n; ++k)
+        {
+          list_split[k]      = list_offset[k] + row_half[k];
+          list_offset[k + 1] = list_split[k] + row_cross[k];
+        }
+      // W padding entries: the pair loop reads whole batches of a row.
+      list.assign(list_offset[n] + Simd::width, 0);
+      for (unsigned int c = 0; c < n_chunks; ++c)
+        std::copy(chunk_entries[c].begin(),
+                  chunk_entries[c].end(),
+                  list.begin() + list_offset[c * pair_chunk]);
+      chunk_force.assign(3 * n, 0.);
+      chunk_damping.assign(3 * n, 0.);
 
       // The length of each pair: the mean interaction radius, or the
       // pair's own (smaller) length when it was born overlapping.
-      list_sigma.resize(list.size());
-      auto pair_key = [](const unsigned int a, const unsigned int b) {
-        return (std::uint64_t(std::min(a, b)) << 32) | std::max(a, b);
+      list_sigma.assign(list.size(), 1.);
+      auto pair_key = [&](const unsigned int a, const unsigned int b) {
+        const unsigned int pa = order[a], pb = order[b];
+        return (std::uint64_t(std::min(pa, pb)) << 32) | std::max(pa, pb);
       };
       auto distance = [&](const unsigned int k, const unsigned int j) {
         double d2 = 0;
         for (unsigned int e = 0; e < 3; ++e)
           {
-            const double d = xp[3 * k + e] - xp[3 * j + e];
+            const double d = xv[8 * k + e] - xv[8 * j + e];
             d2 += d * d;
           }
         return std::sqrt(d2);
       };
+      auto set_sigma = [&](const unsigned int k, const unsigned int q) {
+        const unsigned int j = list[q];
+        list_sigma[q]        = 0.5 * (s_reach[k] + s_reach[j]);
+        if (!pair_sigma.empty())
+          {
+            const auto it = pair_sigma.find(pair_key(k, j));
+            if (it != pair_sigma.end())
+              list_sigma[q] = it->second;
+          }
+      };
       for (unsigned int k = 0; k < n; ++k)
         for (unsigned int q = list_offset[k]; q < list_offset[k + 1]; ++q)
-          {
-            const unsigned int j = list[q];
-            list_sigma[q]        = 0.5 * (reach[k] + reach[j]);
-            if (!pair_sigma.empty())
-              {
-                const auto it = pair_sigma.find(pair_key(k, j));
-                if (it != pair_sigma.end())
-                  list_sigma[q] = it->second;
-              }
-          }
+          set_sigma(k, q);
       // A particle born within the cutoff of another (a node that sat on a
       // fragment's surface next to a particle, two sides of a closed
       // crack): the pair starts at its cutoff, so the birth stores no
-      // energy (theory section 9).  Both entries of the pair change.
-      const double rc = params.cutoff_ratio;
-      for (unsigned int k = 0; k < n; ++k)
-        if (fresh[k] && relax_fresh)
-          for (unsigned int q = list_offset[k]; q < list_offset[k + 1]; ++q)
-            {
-              const unsigned int j = list[q];
-              const double       d = distance(k, j);
-              if (d >= rc * list_sigma[q])
-                continue;
-              const double sigma = d / rc;
-              pair_sigma[pair_key(k, j)] = sigma;
-              list_sigma[q]              = sigma;
-              for (unsigned int w = list_offset[j]; w < list_offset[j + 1]; ++w)
-                if (list[w] == k)
-                  list_sigma[w] = sigma;
-            }
+      // energy (theory section 9).  Every entry of the pair changes.
+      if (relax_fresh)
+        {
+          bool changed = false;
+          for (unsigned int k = 0; k < n; ++k)
+            for (unsigned int q = list_offset[k]; q < list_offset[k + 1]; ++q)
+              {
+                const unsigned int j = list[q];
+                if (!(s_fresh[k] || s_fresh[j]))
+                  continue;
+                const double d = distance(k, j);
+                if (d >= rc * list_sigma[q])
+                  continue;
+                pair_sigma[pair_key(k, j)] = d / rc;
+                changed                    = true;
+              }
+          if (changed)
+            for (unsigned int k = 0; k < n; ++k)
+              for (unsigned int q = list_offset[k]; q < list_offset[k + 1]; ++q)
+                if (s_fresh[k] || s_fresh[list[q]])
+                  set_sigma(k, q);
+        }
       // Forget the pairs that have separated beyond their normal cutoff
       // (neither potential acts there, so nothing jumps).
       for (auto it = pair_sigma.begin(); it != pair_sigma.end();)
         {
-          const unsigned int k = it->first >> 32, j = it->first & 0xffffffffu;
-          if (distance(k, j) > rc * 0.5 * (reach[k] + reach[j]))
+          const unsigned int k = slot_of[it->first >> 32],
+                             j = slot_of[it->first & 0xffffffffu];
+          if (distance(k, j) > rc * 0.5 * (s_reach[k] + s_reach[j]))
             it = pair_sigma.erase(it);
           else
             ++it;
         }
     }
 
+    void
+    ParticleSystem::pack(const State::State &state)
+    {
+      const unsigned int n = order.size();
+      if (xv_storage.size() != 8 * n + 8)
+        xv_storage.resize(8 * n + 8);
+      const auto misalignment = reinterpret_cast<std::uintptr_t>(xv_storage.data()) % 64;
+      xv = xv_storage.data() + (misalignment == 0 ? 0 : (64 - misalignment) / 8);
+      const double *x = state.nodes.x.data(), *v = state.nodes.v.data();
+      for (unsigned int q = 0; q < n; ++q)
+        {
+          double *     p = xv + 8 * q;
+          const double *xn = x + 3 * slot_node[q], *vn = v + 3 * slot_node[q];
+          p[0] = xn[0];
+          p[1] = xn[1];
+          p[2] = xn[2];
+          p[3] = vn[0];
+          p[4] = vn[1];
+          p[5] = vn[2];
+          p[6] = s_bulk[q];
+          p[7] = s_inv_mass[q];
+        }
+    }
+
     ParticleResult
     ParticleSystem::compute(State::State &state, const double dt)
     {
-      ParticleResult     result;
       const unsigned int n = node.size();
       if (n == 0)
-        return result;
+        return ParticleResult();
       auto &nodes = state.nodes;
-      xp.resize(3 * n);
       damping_force.resize(3 * n, 0.);
-      double max_move2 = 0;
-      vp.resize(3 * n);
-      // Gathered positions and velocities (locality in the pair loop).
-      for (unsigned int k = 0; k < n; ++k)
-        for (unsigned int d = 0; d < 3; ++d)
-          {
-            xp[3 * k + d] = nodes.x[3 * node[k] + d];
-            vp[3 * k + d] = nodes.v[3 * node[k] + d];
-          }
-      if (!build_needed && x_build.size() == xp.size())
-        for (unsigned int k = 0; k < n; ++k)
-          {
-            double d2 = 0;
-            for (unsigned int d = 0; d < 3; ++d)
-              {
-                const double m = xp[3 * k + d] - x_build[3 * k + d];
-                d2 += m * m;
-              }
-            max_move2 = std::max(max_move2, d2);
-          }
-      if (build_needed || 4 * max_move2 > skin_length * skin_length)
-        build_lists();
+      bool rebuild = build_needed || order.size() != n;
+      if (!rebuild)
+        {
+          // Positions and velocities gathered in slot order (locality in
+          // the pair loop); a list build when a particle moved half the skin.
+          pack(state);
+          double max_move2 = 0;
+          for (unsigned int q = 0; q < n; ++q)
+            {
+              double d2 = 0;
+              for (unsigned int d = 0; d < 3; ++d)
+                {
+                  const double m = xv[8 * q + d] - x_build[3 * q + d];
+                  d2 += m * m;
+                }
+              max_move2 = std::max(max_move2, d2);
+            }
+          rebuild = 4 * max_move2 > skin_length * skin_length;
+        }
+      if (rebuild)
+        build_lists(state);
+      // Scratch of the pair loop (not in checkpoints).
+      chunk_force.resize(3 * n);
+      chunk_damping.resize(3 * n);
+      const Power power(params.exponent);
+      return power.half == 6 ? pair_forces<6>(state, dt) : pair_forces<0>(state, dt);
+    }
 
+    template <unsigned int Half>
+    ParticleResult
+    ParticleSystem::pair_forces(State::State &state, const double dt)
+    {
+      ParticleResult     result;
+      const unsigned int n = node.size();
       bool any_pressure = false;
       if (params.pressure_potential)
-        for (const auto p : pressure)
+        for (const auto p : s_pressure)
           any_pressure = any_pressure || p > 0;
+      bool any_fresh = false;
+      for (const auto f : s_fresh)
+        any_fresh = any_fresh || f;
       const Power  power(params.exponent);
-      const double gamma = params.exponent;
-      const double rc    = params.cutoff_ratio;
-      const double s2c   = 1 / (rc * rc);
-      const double uc    = power(s2c); // (sigma/r_c)^gamma
-      const double rc2   = rc * rc;
-      const double inv_rc = 1 / rc;
+      const double gamma        = params.exponent;
+      const double rc           = params.cutoff_ratio;
+      const double uc           = power(1 / (rc * rc)); // (sigma/r_c)^gamma
+      const double rc2          = rc * rc;
+      const double inv_rc       = 1 / rc;
       const double alpha_factor = params.stiffness / (gamma * (gamma + 1));
-      double *     force = nodes.force.data();
-      std::vector<Partial> partials;
-      const Partial        sum = Parallel::chunked_reduce(
+      const double damping      = params.damping;
+      const double stiffness    = params.stiffness;
+      double *     force        = state.nodes.force.data();
+      // A neighbour j is one cache line: X + 8 j (position), V + 8 j
+      // (velocity), K[8 j] (bulk modulus), IM[8 j] (1 / mass).
+      const double *DEAL_II_RESTRICT X  = xv;
+      const double *DEAL_II_RESTRICT V  = xv + 3;
+      const double *DEAL_II_RESTRICT K  = xv + 6;
+      const double *DEAL_II_RESTRICT IM = xv + 7;
+      const double *DEAL_II_RESTRICT M = s_mass.data();
+      const double *DEAL_II_RESTRICT P = s_pressure.data();
+      const double *DEAL_II_RESTRICT R = s_reach.data();
+      const double *DEAL_II_RESTRICT Vol = s_volume.data();
+      const std::uint8_t *DEAL_II_RESTRICT fresh_slot = s_fresh.data();
+      const unsigned int *DEAL_II_RESTRICT L = list.data();
+      const double *DEAL_II_RESTRICT S = list_sigma.data();
+      const unsigned int n_chunks = (n + pair_chunk - 1) / pair_chunk;
+      std::vector<Partial> partials(n_chunks);
+      dealii::parallel::apply_to_subranges(
         0u,
-        n,
-        [&](const unsigned int b, const unsigned int e, Partial &r) {
-          for (unsigned int k = b; k < e; ++k)
+        n_chunks,
+        [&](const unsigned int c_begin, const unsigned int c_end) {
+          constexpr unsigned int W = Simd::width;
+          for (unsigned int c = c_begin; c < c_end; ++c)
             {
-              const double *xk = &xp[3 * k];
-              double        f[3] = {0, 0, 0};
-              const double *vk   = &vp[3 * k];
-              double        fdk[3] = {0, 0, 0};
-              const double  Kk  = bulk[k];
-              const double  imk = inv_mass[k];
-              double        closing2 = r.closing2, omega2 = r.omega2;
-              double        potential = 0, created = 0, neighbours = 0;
-              for (unsigned int q = list_offset[k]; q < list_offset[k + 1]; ++q)
+              Partial &          r = partials[c];
+              const unsigned int b = c * pair_chunk, e = std::min(n, b + pair_chunk);
+              double *DEAL_II_RESTRICT F  = chunk_force.data();
+              double *DEAL_II_RESTRICT FD = chunk_damping.data();
+              std::fill(F + 3 * b, F + 3 * e, 0.);
+              if (damping > 0)
+                std::fill(FD + 3 * b, FD + 3 * e, 0.);
+              // Row by row, eight list entries at a time (SIMD lanes): the
+              // neighbours' records (one cache line each) are loaded whole
+              // and transposed, so the lanes need no gathers; every lane
+              // is computed and those outside the cutoff (about half of a
+              // list is skin) are weighted out.  In-chunk pairs (before
+              // list_split) are listed once: the pair's energy and count
+              // are whole, and j gets the opposite force; the other pairs
+              // are seen from both chunks, each taking half the energy.
+              using B = Simd::Batch;
+              B closing2_b = B{}, potential_b = B{}, created_b = B{}, omega2_b = B{},
+                neighbours_b = B{};
+              B lane_index;
+              for (unsigned int l = 0; l < W; ++l)
+                lane_index[l] = l;
+              for (unsigned int k = b; k < e; ++k)
                 {
-                  const unsigned int j = list[q];
-                  const double       d[3] = {xk[0] - xp[3 * j],
-                                             xk[1] - xp[3 * j + 1],
-                                             xk[2] - xp[3 * j + 2]};
-                  const double       r2    = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-                  // The paper's r_i, symmetric: the pair's length.
-                  const double sigma  = list_sigma[q];
-                  const double sigma2 = sigma * sigma;
-                  {
-                    // Normal relative speed of the pair (every pair of the
-                    // lists can reach its cutoff before the next build),
-                    // approaching and separating alike: a step that follows
-                    // the pair symmetrically keeps leapfrog time-reversible
-                    // through the collision.  (dv/(r sigma))^2 > closing2
-                    // without a division.
-                    const double *vj = &vp[3 * j];
-                    const double  dv = (vk[0] - vj[0]) * d[0] +
-                                      (vk[1] - vj[1]) * d[1] +
-                                      (vk[2] - vj[2]) * d[2];
-                    if (dv * dv > closing2 * r2 * sigma2)
-                      closing2 = dv * dv / (r2 * sigma2);
-                  }
-                  if (r2 >= rc2 * sigma2)
-                    continue;
-                  neighbours += 1;
-                  const double inv_r2 = 1 / r2;
-                  const double inv_r  = std::sqrt(inv_r2);
-                  const double rr     = r2 * inv_r;
-                  const double rcut   = rc * sigma;
-                  // Soft sphere, symmetric in i and j, shifted-force form
-                  // (force and energy continuous at the cutoff):
-                  //   F(r) = alpha gamma (sigma/r)^gamma / r - F_c,
-                  //   U(r) = alpha ((sigma/r)^gamma - u_c) + (r - r_c) F_c,
-                  // alpha = beta K sigma^3/(gamma (gamma+1)), F_c = alpha
-                  // gamma u_c / r_c (no division: alpha/r_c ~ sigma^2).
-                  const double Kij   = 0.5 * (Kk + bulk[j]);
-                  const double a2    = alpha_factor * Kij * sigma2; // alpha / sigma
-                  const double alpha = a2 * sigma;
-                  const double s     = power(sigma2 * inv_r2);
-                  const double Fc    = a2 * gamma * uc * inv_rc;
-                  double       Fm    = alpha * gamma * s * inv_r - Fc; // |F|
-                  double       U     = alpha * (s - uc) + (rr - rcut) * Fc;
-                  double       k2    = alpha * gamma * (gamma + 1) * s * inv_r2;
-                  // Pressure potential (eqs. 10-11) made symmetric, with
-                  // c = (p_i r_i V_j + p_j r_j V_i)/2 and the compressive
-                  // pressures (p > 0 here, p <= 0 in the paper's sign):
-                  // F = c (1/r^2 - 1/r_c^2), U = c (1/r - 1/r_c) + c (r - r_c)/r_c^2.
-                  if (any_pressure)
+                  const double *xk = X + 8 * k, *vk = V + 8 * k;
+                  const double  Kk = K[8 * k], imk = IM[8 * k];
+                  const unsigned int q_begin = list_offset[k], split = list_split[k],
+                                     q_end = list_offset[k + 1];
+                  B fk[3] = {B{}, B{}, B{}}, fdk[3] = {B{}, B{}, B{}};
+                  for (unsigned int q0 = q_begin; q0 < q_end; q0 += W)
                     {
-                      const double c = 0.5 * (std::max(pressure[k], 0.) *
-                                                reach[k] * volume[j] +
-                                              std::max(pressure[j], 0.) *
-                                                reach[j] * volume[k]);
-                      if (c > 0)
+                      unsigned int jj[W];
+                      B            rec[W];
+                      for (unsigned int l = 0; l < W; ++l)
                         {
-                          Fm += c * (inv_r2 - 1 / (rcut * rcut));
-                          U += c * (inv_r - 1 / rcut) + c * (rr - rcut) / (rcut * rcut);
-                          k2 += 2 * c * inv_r2 * inv_r;
+                          jj[l]  = L[q0 + l];
+                          std::memcpy(&rec[l], X + 8 * jj[l], sizeof(B));
+                        }
+                      B c[8]; // x, y, z, vx, vy, vz, K, 1/m of the neighbours
+                      transpose(rec, c);
+                      B sigma;
+                      std::memcpy(&sigma, S + q0, sizeof(B));
+                      // Lanes past the row read the next entries (the list
+                      // is padded): masked out, by selection (their r may
+                      // be 0, and 0 * inf is no zero).
+                      const B    pos    = lane_index + (q0 - q_begin);
+                      const auto valid  = pos < double(q_end - q_begin);
+                      const B    once_l = Simd::select(pos < double(split - q_begin), 1., B{});
+                      const B d[3]   = {xk[0] - c[0], xk[1] - c[1], xk[2] - c[2]};
+                      const B r2     = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                      const B sigma2 = sigma * sigma;
+                      // Normal relative speed of every listed pair (each
+                      // can reach its cutoff before the next build),
+                      // approaching and separating alike: a step that
+                      // follows the pair symmetrically keeps leapfrog
+                      // time-reversible through the collision.
+                      const B dv = (vk[0] - c[3]) * d[0] + (vk[1] - c[4]) * d[1] +
+                                   (vk[2] - c[5]) * d[2];
+                      closing2_b =
+                        Simd::max(closing2_b, Simd::select(valid, dv * dv / (r2 * sigma2), 0.));
+                      const auto w     = valid & (r2 < rc2 * sigma2);
+                      const B    share = 0.5 + 0.5 * once_l;
+                      neighbours_b += Simd::select(w, 1 + once_l, 0.);
+                      const B inv_r2 = 1 / r2;
+                      const B inv_r  = Simd::sqrt(inv_r2);
+                      const B rr     = r2 * inv_r;
+                      const B rcut   = rc * sigma;
+                      // Soft sphere, symmetric in i and j, shifted-force
+                      // form (force and energy continuous at the cutoff):
+                      //   F(r) = alpha gamma (sigma/r)^gamma / r - F_c,
+                      //   U(r) = alpha ((sigma/r)^gamma - u_c) + (r - r_c) F_c,
+                      // alpha = beta K sigma^3/(gamma (gamma+1)), F_c =
+                      // alpha gamma u_c / r_c (alpha/r_c ~ sigma^2).
+                      const B Kij   = 0.5 * (Kk + c[6]);
+                      const B a2    = alpha_factor * Kij * sigma2; // alpha / sigma
+                      const B alpha = a2 * sigma;
+                      const B s2    = sigma2 * inv_r2;
+                      B       s;
+                      if constexpr (Half == 0)
+                        s = Simd::pow(s2, 0.5 * gamma);
+                      else
+                        s = power_of<Half>(s2);
+                      const B Fc = a2 * (gamma * uc * inv_rc);
+                      B       Fm = alpha * gamma * s * inv_r - Fc; // |F|
+                      B       U  = alpha * (s - uc) + (rr - rcut) * Fc;
+                      B       k2 = alpha * (gamma * (gamma + 1)) * s * inv_r2;
+                      // Pressure potential (eqs. 10-11) made symmetric,
+                      // with c = (p_i r_i V_j + p_j r_j V_i)/2 and the
+                      // compressive pressures (p > 0 here, p <= 0 in the
+                      // paper's sign): F = c (1/r^2 - 1/r_c^2),
+                      // U = c (1/r - 1/r_c) + c (r - r_c)/r_c^2.
+                      if (any_pressure)
+                        {
+                          B cp;
+                          for (unsigned int l = 0; l < W; ++l)
+                            {
+                              const unsigned int j = jj[l];
+                              cp[l] = 0.5 * (P[k] * R[k] * Vol[j] + P[j] * R[j] * Vol[k]);
+                            }
+                          const B ir2c = 1 / (rcut * rcut);
+                          Fm += cp * (inv_r2 - ir2c);
+                          U += cp * (inv_r - 1 / rcut) + cp * (rr - rcut) * ir2c;
+                          k2 += 2 * cp * inv_r2 * inv_r;
+                        }
+                      const B fr = Simd::select(w, Fm * inv_r, 0.); // F = fr d
+                      potential_b += Simd::select(w, share * U, 0.);
+                      omega2_b = Simd::max(omega2_b, Simd::select(w, k2 * (imk + c[7]), 0.));
+                      if (any_fresh)
+                        {
+                          B fresh_lane;
+                          for (unsigned int l = 0; l < W; ++l)
+                            fresh_lane[l] = fresh_slot[k] || fresh_slot[jj[l]] ? 1. : 0.;
+                          created_b += Simd::select(w, share * fresh_lane * U, 0.);
+                        }
+                      B fj[3];
+                      for (unsigned int i = 0; i < 3; ++i)
+                        {
+                          fj[i] = fr * d[i];
+                          fk[i] += fj[i];
+                        }
+                      B fdj[3] = {B{}, B{}, B{}};
+                      if (damping > 0)
+                        {
+                          // -c (v_rel . n) n, c = 2 zeta sqrt(k m*), k at r_ij.
+                          B mj;
+                          for (unsigned int l = 0; l < W; ++l)
+                            mj[l] = M[jj[l]];
+                          const B k0 = stiffness * Kij * sigma;
+                          const B cd = 2 * damping * Simd::sqrt(k0 * M[k] * mj / (M[k] + mj));
+                          const B fd = Simd::select(w, -cd * dv * inv_r2, 0.); // times d: -c (v.n) n
+                          for (unsigned int i = 0; i < 3; ++i)
+                            {
+                              fdj[i] = fd * d[i];
+                              fdk[i] += fdj[i];
+                            }
+                        }
+                      // The opposite forces on the in-chunk neighbours
+                      // within the cutoff, lane by lane.
+                      if (q0 < split)
+                        {
+                          // The lanes as bits, visited lowest first (a
+                          // branch per lane would be mispredicted half the
+                          // time: about half the pairs are in the cutoff).
+                          const auto   hit  = w & (once_l > 0);
+                          unsigned int bits = 0;
+                          for (unsigned int l = 0; l < W; ++l)
+                            bits |= unsigned(hit[l] & 1) << l;
+                          for (; bits != 0; bits &= bits - 1)
+                              {
+                                const unsigned int l = __builtin_ctz(bits);
+                                double *Fj = F + 3 * jj[l];
+                                Fj[0] -= fj[0][l];
+                                Fj[1] -= fj[1][l];
+                                Fj[2] -= fj[2][l];
+                                if (damping > 0)
+                                  {
+                                    double *FDj = FD + 3 * jj[l];
+                                    FDj[0] -= fdj[0][l];
+                                    FDj[1] -= fdj[1][l];
+                                    FDj[2] -= fdj[2][l];
+                                  }
+                              }
                         }
                     }
-                  const double fr = Fm * inv_r; // F = fr d
-                  for (unsigned int e2 = 0; e2 < 3; ++e2)
-                    f[e2] += fr * d[e2];
-                  if (params.damping > 0)
+                  for (unsigned int i = 0; i < 3; ++i)
                     {
-                      // -c (v_rel . n) n, c = 2 zeta sqrt(k m*), k at r_ij.
-                      const double *vj = &vp[3 * j];
-                      const double  vn = ((vk[0] - vj[0]) * d[0] + (vk[1] - vj[1]) * d[1] +
-                                         (vk[2] - vj[2]) * d[2]);
-                      const double  k0 = params.stiffness * Kij * sigma;
-                      const double  c  = 2 * params.damping *
-                                       std::sqrt(k0 * mass[k] * mass[j] / (mass[k] + mass[j]));
-                      const double  fd = -c * vn * inv_r2; // times d: -c (v.n) n
-                      for (unsigned int e2 = 0; e2 < 3; ++e2)
-                        fdk[e2] += fd * d[e2];
+                      double f = 0, fd = 0;
+                      for (unsigned int l = 0; l < W; ++l)
+                        {
+                          f += fk[i][l];
+                          fd += fdk[i][l];
+                        }
+                      F[3 * k + i] += f;
+                      FD[3 * k + i] += fd;
                     }
-                  potential += U;
-                  if (fresh[k] || fresh[j])
-                    created += U;
-                  omega2 = std::max(omega2, k2 * (imk + inv_mass[j]));
                 }
-              r.closing2 = closing2;
-              r.omega2   = omega2;
-              r.potential += 0.5 * potential;
-              r.created += 0.5 * created;
-              r.neighbours += neighbours;
-              // Damping work over the step, trapezoidal as the contact's:
-              // last step's and this step's damping forces at v_{n+1/2}.
-              double *fp = &damping_force[3 * k];
-              for (unsigned int e2 = 0; e2 < 3; ++e2)
+              double closing2 = 0, potential = 0, created = 0, omega2 = 0, neighbours = 0;
+              for (unsigned int l = 0; l < W; ++l)
                 {
-                  r.dissipation -= 0.5 * dt * (fp[e2] + fdk[e2]) * vk[e2];
-                  fp[e2] = fdk[e2];
-                  f[e2] += fdk[e2];
+                  closing2 = std::max(closing2, closing2_b[l]);
+                  potential += potential_b[l];
+                  created += created_b[l];
+                  omega2 = std::max(omega2, omega2_b[l]);
+                  neighbours += neighbours_b[l];
                 }
-              // Each particle is one node: no other thread writes it.
-              double *fi = force + 3 * node[k];
-              for (unsigned int e2 = 0; e2 < 3; ++e2)
-                fi[e2] -= f[e2];
+              // The chunk's forces are complete: hand them to the nodes
+              // (each particle is one node, each slot in one chunk).
+              for (unsigned int k = b; k < e; ++k)
+                {
+                  double *fp = &damping_force[3 * order[k]];
+                  double *fi = force + 3 * slot_node[k];
+                  for (unsigned int i = 0; i < 3; ++i)
+                    {
+                      const double fd = damping > 0 ? FD[3 * k + i] : 0.;
+                      // Damping work over the step, trapezoidal as the
+                      // contact's: last step's and this step's damping
+                      // forces at v_{n+1/2}.
+                      r.dissipation -= 0.5 * dt * (fp[i] + fd) * V[8 * k + i];
+                      fp[i] = fd;
+                      fi[i] -= F[3 * k + i] + fd;
+                    }
+                }
+              r.closing2   = closing2;
+              r.omega2     = omega2;
+              r.potential  = potential;
+              r.created    = created;
+              r.neighbours = neighbours;
             }
         },
-        partials);
+        1);
+      Partial sum;
+      for (const auto &p : partials)
+        sum.merge(p);
       std::fill(fresh.begin(), fresh.end(), 0);
-      result.potential      = sum.potential;
-      result.dissipation = sum.dissipation;
-      result.created        = sum.created;
-      result.omega2         = sum.omega2;
-      neighbours_in_cutoff  = sum.neighbours / n;
+      std::fill(s_fresh.begin(), s_fresh.end(), 0);
+      result.potential     = sum.potential;
+      result.dissipation   = sum.dissipation;
+      result.created       = sum.created;
+      result.omega2        = sum.omega2;
+      neighbours_in_cutoff = sum.neighbours / n;
       // No listed pair moves by more than 1/20 of its length sigma_ij per
       // step along its line.
       if (sum.closing2 > 0)

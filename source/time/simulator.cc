@@ -681,7 +681,7 @@ namespace shatter
 
       constexpr char          checkpoint_magic[9] = "SHTRCKPT";
       // 2: the elements' plastic strain rate (the return's first guess).
-      constexpr std::uint32_t checkpoint_version  = 2;
+      constexpr std::uint32_t checkpoint_version  = 3;
     } // namespace
 
     template <class Archive>

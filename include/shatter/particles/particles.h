@@ -142,7 +142,12 @@ namespace shatter
 
     private:
       void
-      build_lists();
+      build_lists(const State::State &state);
+
+      /** The pair loop over the chunks, exponent gamma = 2 Half (0: any). */
+      template <unsigned int Half>
+      ParticleResult
+      pair_forces(State::State &state, const double dt);
 
       const ParticleParameters params;
       /** Per node: bulk modulus and density of its body. */
@@ -164,14 +169,46 @@ namespace shatter
       /** Whether the fresh particles' pairs get their birth lengths. */
       bool relax_fresh = true;
 
-      /** Positions gathered per step, and at the last list build. */
-      std::vector<double> xp, vp, x_build;
-      /** Damping force on each particle in the last pass. */
+      /**
+       * The pair loop works in the order of the last list build: particles
+       * sorted by the Morton key of their search cell ("slots"), so that
+       * the fixed chunks of consecutive slots are compact in space.
+       * order[slot] is the particle, slot_of[particle] its slot.
+       */
+      std::vector<unsigned int> order, slot_of, slot_node;
+      /** Per slot: reach, bulk modulus, 1/mass, mass, compressive
+       *  pressure, volume, fresh flag (copied at the build). */
+      std::vector<double>       s_reach, s_bulk, s_inv_mass, s_mass, s_pressure, s_volume;
+      std::vector<std::uint8_t> s_fresh;
+      /** Slots per chunk of the pair loop (a function of the count only:
+       *  the forces are bitwise the same for any number of threads). */
+      unsigned int pair_chunk = 1;
+      /** Positions at the last list build, per slot. */
+      std::vector<double> x_build;
+      /**
+       * Per slot, one 64-byte cache line: position, velocity, bulk modulus
+       * and 1/mass (what the pair loop reads of a neighbour), gathered
+       * every step; xv points into the storage at a 64-byte boundary.
+       */
+      std::vector<double> xv_storage;
+      double *            xv = nullptr;
+      /** Resize and align the packed slot data to @p n slots. */
+      void
+      pack(const State::State &state);
+      /** Damping force on each particle in the last pass (per particle). */
       std::vector<double> damping_force;
-      /** Verlet lists (CSR, full: each pair in both lists). */
-      std::vector<unsigned int> list_offset, list;
+      /**
+       * Verlet lists per slot k (CSR over slots): first the pairs with a
+       * later slot of the same chunk, each pair once (Newton's third law:
+       * both forces from one evaluation), to list_split[k]; then the pairs
+       * with slots of other chunks, which both chunks list (each side
+       * takes its own force, so no chunk writes another's).
+       */
+      std::vector<unsigned int> list_offset, list_split, list;
       /** Per list entry: the pair's length sigma_ij [m]. */
       std::vector<double> list_sigma;
+      /** Per chunk: force accumulators of its slots (pair, damping). */
+      std::vector<double> chunk_force, chunk_damping;
       /** Pairs born within their cutoff: their own length d_0 / r_c [m]. */
       std::unordered_map<std::uint64_t, double> pair_sigma;
       bool                      build_needed = true;
@@ -186,9 +223,10 @@ namespace shatter
       serialize(Archive &ar)
       {
         ar &node_bulk &node_density &particle &node &radius &volume &pressure &damage &
-          bulk &mass &inv_mass &reach &fresh &relax_fresh &xp &vp &x_build &
-          damping_force &list_offset &list &list_sigma &pair_sigma &build_needed &
-          skin_length &builds &neighbours_in_cutoff;
+          bulk &mass &inv_mass &reach &fresh &relax_fresh &order &slot_of &slot_node &
+          s_reach &s_bulk &s_inv_mass &s_mass &s_pressure &s_volume &s_fresh &pair_chunk &
+          x_build &damping_force &list_offset &list_split &list &list_sigma &
+          pair_sigma &build_needed &skin_length &builds &neighbours_in_cutoff;
       }
     };
   } // namespace Particles
