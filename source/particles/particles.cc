@@ -544,19 +544,46 @@ namespace shatter
       const auto misalignment = reinterpret_cast<std::uintptr_t>(xv_storage.data()) % 64;
       xv = xv_storage.data() + (misalignment == 0 ? 0 : (64 - misalignment) / 8);
       const double *x = state.nodes.x.data(), *v = state.nodes.v.data();
-      for (unsigned int q = 0; q < n; ++q)
+      // With the largest move since the last build (squared), for the
+      // rebuild criterion (a maximum: the same for any thread count).
+      struct Move
+      {
+        double max2 = 0;
+        void
+        merge(const Move &o)
         {
-          double *     p = xv + 8 * q;
-          const double *xn = x + 3 * slot_node[q], *vn = v + 3 * slot_node[q];
-          p[0] = xn[0];
-          p[1] = xn[1];
-          p[2] = xn[2];
-          p[3] = vn[0];
-          p[4] = vn[1];
-          p[5] = vn[2];
-          p[6] = s_bulk[q];
-          p[7] = s_inv_mass[q];
+          max2 = std::max(max2, o.max2);
         }
+      };
+      std::vector<Move> partials;
+      const bool        built = x_build.size() == 3 * n;
+      max_move2               = Parallel::chunked_reduce(
+                    0u,
+                    n,
+                    [&](const unsigned int b, const unsigned int e, Move &r) {
+                      for (unsigned int q = b; q < e; ++q)
+                        {
+                          double *      p  = xv + 8 * q;
+                          const double *xn = x + 3 * slot_node[q], *vn = v + 3 * slot_node[q];
+                          p[0]             = xn[0];
+                          p[1]             = xn[1];
+                          p[2]             = xn[2];
+                          p[3]             = vn[0];
+                          p[4]             = vn[1];
+                          p[5]             = vn[2];
+                          p[6]             = s_bulk[q];
+                          p[7]             = s_inv_mass[q];
+                          if (built)
+                            {
+                              const double *xb = &x_build[3 * q];
+                              const double  d0 = p[0] - xb[0], d1 = p[1] - xb[1],
+                                           d2 = p[2] - xb[2];
+                              r.max2 = std::max(r.max2, d0 * d0 + d1 * d1 + d2 * d2);
+                            }
+                        }
+                    },
+                    partials)
+                    .max2;
     }
 
     ParticleResult
@@ -565,7 +592,6 @@ namespace shatter
       const unsigned int n = node.size();
       if (n == 0)
         return ParticleResult();
-      auto &nodes = state.nodes;
       damping_force.resize(3 * n, 0.);
       bool rebuild = build_needed || order.size() != n;
       if (!rebuild)
@@ -573,17 +599,6 @@ namespace shatter
           // Positions and velocities gathered in slot order (locality in
           // the pair loop); a list build when a particle moved half the skin.
           pack(state);
-          double max_move2 = 0;
-          for (unsigned int q = 0; q < n; ++q)
-            {
-              double d2 = 0;
-              for (unsigned int d = 0; d < 3; ++d)
-                {
-                  const double m = xv[8 * q + d] - x_build[3 * q + d];
-                  d2 += m * m;
-                }
-              max_move2 = std::max(max_move2, d2);
-            }
           rebuild = 4 * max_move2 > skin_length * skin_length;
         }
       if (rebuild)
@@ -591,6 +606,8 @@ namespace shatter
       // Scratch of the pair loop (not in checkpoints).
       chunk_force.resize(3 * n);
       chunk_damping.resize(3 * n);
+      chunk_stiffness.resize(n);
+      chunk_viscosity.resize(n);
       const Power power(params.exponent);
       return power.half == 6 ? pair_forces<6>(state, dt) : pair_forces<0>(state, dt);
     }
@@ -644,7 +661,12 @@ namespace shatter
               const unsigned int b = c * pair_chunk, e = std::min(n, b + pair_chunk);
               double *DEAL_II_RESTRICT F  = chunk_force.data();
               double *DEAL_II_RESTRICT FD = chunk_damping.data();
+              double *DEAL_II_RESTRICT KS = chunk_stiffness.data();
+              double *DEAL_II_RESTRICT CS = chunk_viscosity.data();
               std::fill(F + 3 * b, F + 3 * e, 0.);
+              std::fill(KS + b, KS + e, 0.);
+              if (damping > 0)
+                std::fill(CS + b, CS + e, 0.);
               if (damping > 0)
                 std::fill(FD + 3 * b, FD + 3 * e, 0.);
               // Row by row, eight list entries at a time (SIMD lanes): the
@@ -656,7 +678,7 @@ namespace shatter
               // are whole, and j gets the opposite force; the other pairs
               // are seen from both chunks, each taking half the energy.
               using B = Simd::Batch;
-              B closing2_b = B{}, potential_b = B{}, created_b = B{}, omega2_b = B{},
+              B closing2_b = B{}, potential_b = B{}, created_b = B{},
                 neighbours_b = B{};
               B lane_index;
               for (unsigned int l = 0; l < W; ++l)
@@ -664,10 +686,10 @@ namespace shatter
               for (unsigned int k = b; k < e; ++k)
                 {
                   const double *xk = X + 8 * k, *vk = V + 8 * k;
-                  const double  Kk = K[8 * k], imk = IM[8 * k];
+                  const double  Kk = K[8 * k];
                   const unsigned int q_begin = list_offset[k], split = list_split[k],
                                      q_end = list_offset[k + 1];
-                  B fk[3] = {B{}, B{}, B{}}, fdk[3] = {B{}, B{}, B{}};
+                  B fk[3] = {B{}, B{}, B{}}, fdk[3] = {B{}, B{}, B{}}, ksk = B{}, csk = B{};
                   for (unsigned int q0 = q_begin; q0 < q_end; q0 += W)
                     {
                       unsigned int jj[W];
@@ -745,7 +767,9 @@ namespace shatter
                         }
                       const B fr = Simd::select(w, Fm * inv_r, 0.); // F = fr d
                       potential_b += Simd::select(w, share * U, 0.);
-                      omega2_b = Simd::max(omega2_b, Simd::select(w, k2 * (imk + c[7]), 0.));
+                      // The particle's stiffness: the sum over its pairs.
+                      const B k2w = Simd::select(w, k2, 0.);
+                      ksk += k2w;
                       if (any_fresh)
                         {
                           B fresh_lane;
@@ -759,7 +783,7 @@ namespace shatter
                           fj[i] = fr * d[i];
                           fk[i] += fj[i];
                         }
-                      B fdj[3] = {B{}, B{}, B{}};
+                      B fdj[3] = {B{}, B{}, B{}}, cdw = B{};
                       if (damping > 0)
                         {
                           // -c (v_rel . n) n, c = 2 zeta sqrt(k m*), k at r_ij.
@@ -767,8 +791,11 @@ namespace shatter
                           for (unsigned int l = 0; l < W; ++l)
                             mj[l] = M[jj[l]];
                           const B k0 = stiffness * Kij * sigma;
-                          const B cd = 2 * damping * Simd::sqrt(k0 * M[k] * mj / (M[k] + mj));
+                          // m_k m_j first: the same rounding from both sides of a pair.
+                          const B cd = 2 * damping * Simd::sqrt(k0 * (M[k] * mj) / (M[k] + mj));
                           const B fd = Simd::select(w, -cd * dv * inv_r2, 0.); // times d: -c (v.n) n
+                          cdw        = Simd::select(w, cd, 0.);
+                          csk += cdw;
                           for (unsigned int i = 0; i < 3; ++i)
                             {
                               fdj[i] = fd * d[i];
@@ -790,12 +817,14 @@ namespace shatter
                               {
                                 const unsigned int l = __builtin_ctz(bits);
                                 double *Fj = F + 3 * jj[l];
+                                KS[jj[l]] += k2w[l];
                                 Fj[0] -= fj[0][l];
                                 Fj[1] -= fj[1][l];
                                 Fj[2] -= fj[2][l];
                                 if (damping > 0)
                                   {
                                     double *FDj = FD + 3 * jj[l];
+                                    CS[jj[l]] += cdw[l];
                                     FDj[0] -= fdj[0][l];
                                     FDj[1] -= fdj[1][l];
                                     FDj[2] -= fdj[2][l];
@@ -805,14 +834,30 @@ namespace shatter
                     }
                   for (unsigned int i = 0; i < 3; ++i)
                     {
-                      double f = 0, fd = 0;
+                      double f = 0;
                       for (unsigned int l = 0; l < W; ++l)
-                        {
-                          f += fk[i][l];
-                          fd += fdk[i][l];
-                        }
+                        f += fk[i][l];
                       F[3 * k + i] += f;
-                      FD[3 * k + i] += fd;
+                    }
+                  {
+                    double ks = 0;
+                    for (unsigned int l = 0; l < W; ++l)
+                      ks += ksk[l];
+                    KS[k] += ks;
+                  }
+                  if (damping > 0)
+                    {
+                      for (unsigned int i = 0; i < 3; ++i)
+                        {
+                          double fd = 0;
+                          for (unsigned int l = 0; l < W; ++l)
+                            fd += fdk[i][l];
+                          FD[3 * k + i] += fd;
+                        }
+                      double cs = 0;
+                      for (unsigned int l = 0; l < W; ++l)
+                        cs += csk[l];
+                      CS[k] += cs;
                     }
                 }
               double closing2 = 0, potential = 0, created = 0, omega2 = 0, neighbours = 0;
@@ -821,13 +866,32 @@ namespace shatter
                   closing2 = std::max(closing2, closing2_b[l]);
                   potential += potential_b[l];
                   created += created_b[l];
-                  omega2 = std::max(omega2, omega2_b[l]);
                   neighbours += neighbours_b[l];
                 }
               // The chunk's forces are complete: hand them to the nodes
-              // (each particle is one node, each slot in one chunk).
+              // (each particle is one node, each slot in one chunk).  The
+              // largest eigenfrequency of the pair springs is bounded by
+              // Gershgorin's theorem: omega^2 <= max_k 2 sum_j k_kj / m_k
+              // (a particle in a dense pack has up to 18 pairs; the
+              // largest single pair, k (1/m_k + 1/m_j), underestimates it
+              // by that much and a pack without other stiffness blew up).
+              // With pair damping, the dashpots c_kj likewise give the
+              // damping rate beta <= max_k 2 sum_j c_kj / m_k, and the
+              // central-difference step of a damped oscillator,
+              // dt <= 2 / omega (sqrt(1 + xi^2) - xi), xi = beta / (2 omega),
+              // is that of the frequency sqrt(omega^2 + beta^2 / 4) + beta / 2
+              // (explicit damping alone: dt <= 2 / beta).
               for (unsigned int k = b; k < e; ++k)
                 {
+                  const double w2 = 2 * KS[k] * IM[8 * k];
+                  if (damping > 0)
+                    {
+                      const double beta = 2 * CS[k] * IM[8 * k];
+                      const double w = std::sqrt(w2 + 0.25 * beta * beta) + 0.5 * beta;
+                      omega2         = std::max(omega2, w * w);
+                    }
+                  else
+                    omega2 = std::max(omega2, w2);
                   double *fp = &damping_force[3 * order[k]];
                   double *fi = force + 3 * slot_node[k];
                   for (unsigned int i = 0; i < 3; ++i)

@@ -192,9 +192,11 @@ namespace shatter
        */
       std::vector<double> xv_storage;
       double *            xv = nullptr;
-      /** Resize and align the packed slot data to @p n slots. */
+      /** Gather the packed slot data (aligned), and max_move2. */
       void
       pack(const State::State &state);
+      /** Largest squared move of a particle since the last build [m^2]. */
+      double max_move2 = 0;
       /** Damping force on each particle in the last pass (per particle). */
       std::vector<double> damping_force;
       /**
@@ -207,8 +209,9 @@ namespace shatter
       std::vector<unsigned int> list_offset, list_split, list;
       /** Per list entry: the pair's length sigma_ij [m]. */
       std::vector<double> list_sigma;
-      /** Per chunk: force accumulators of its slots (pair, damping). */
-      std::vector<double> chunk_force, chunk_damping;
+      /** Per chunk: accumulators of its slots (pair force, damping force,
+       *  sums of the pair stiffnesses and dashpot coefficients). */
+      std::vector<double> chunk_force, chunk_damping, chunk_stiffness, chunk_viscosity;
       /** Pairs born within their cutoff: their own length d_0 / r_c [m]. */
       std::unordered_map<std::uint64_t, double> pair_sigma;
       bool                      build_needed = true;

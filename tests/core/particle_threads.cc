@@ -1,0 +1,139 @@
+// The particle pair loop uses Newton's third law inside fixed chunks of
+// Morton-sorted slots and evaluates pairs across chunks from both sides
+// (doc/theory.md section 9).  A compressed cloud of 1331 particles (an
+// 11^3 lattice, cutoff 2.4 mean radii: 6 chunks of 256 slots, so many
+// pairs cross chunks), no gravity, no planes, pair damping 0.05, expands
+// for 2000 steps (3 list builds):
+//  (1) its total momentum stays M v_0 to 1e-13 relative (the pair forces,
+//      damping included, cancel in pairs across chunks as inside them);
+//  (2) the energy balance closes to 1e-4: the time step is bounded by the
+//      summed pair stiffnesses and dashpots of each particle (with the
+//      largest single pair's stiffness alone this pack blew up in 3 steps);
+//  (3) the cloud did interact: more than 0.1 % of its initial pair
+//      potential energy has been released (the lattice's interior is in
+//      balance; its faces move);
+//  (4) on the state at the end, the pair forces computed by fresh particle
+//      systems with 1 and with 2 threads are bitwise identical, and they
+//      sum to zero to 1e-14 of the sum of their magnitudes.
+#include <deal.II/base/multithread_info.h>
+
+#include <shatter/time/simulator.h>
+
+#include "../tests.h"
+
+using namespace shatter;
+using namespace shatter_tests;
+using namespace dealii;
+
+namespace
+{
+  const std::string prm = R"(
+subsection Simulation
+  set End time = 1
+  set Maximum number of steps = 2000
+  set Output directory = out
+end
+subsection Output
+  set Write frames = false
+  set History interval = 100
+end
+subsection Scene
+  set Bodies = cloud
+  set Materials = rock
+end
+subsection Particles
+  set Cutoff ratio = 2.4
+  set Pair damping = 0.05
+end
+subsection Material rock
+  set Model = hypoelastic
+  set Density = 2600
+  set Young's modulus = 1e8
+  set Poisson's ratio = 0.25
+end
+subsection Body cloud
+  set Material = rock
+  set Start as particles = true
+  set Initial velocity = 3, -1, 2
+  subsection Mesh
+    set Shape = box
+    set Lower corner = 0, 0, 0
+    set Upper corner = 0.01, 0.01, 0.01
+    set Subdivisions = 10, 10, 10
+  end
+end
+)";
+} // namespace
+
+int
+main()
+{
+  initlog();
+  MultithreadInfo::set_thread_limit(2);
+  const AllParameters params = parameters(prm);
+  Time::Simulator     sim(params, quiet_run());
+  sim.setup();
+  const auto &nodes    = sim.state().nodes;
+  auto        momentum = [&](double (&p)[3]) {
+    p[0] = p[1] = p[2] = 0;
+    for (unsigned int i = 0; i < nodes.n; ++i)
+      for (unsigned int d = 0; d < 3; ++d)
+        p[d] += nodes.mass[i] * nodes.v[3 * i + d];
+  };
+  double p0[3], p1[3];
+  momentum(p0);
+  sim.step(); // the first pair pass
+  const double potential0 = sim.energy().particle_potential;
+  sim.run();
+  momentum(p1);
+  double err = 0, ref = 0;
+  for (unsigned int d = 0; d < 3; ++d)
+    {
+      err += (p1[d] - p0[d]) * (p1[d] - p0[d]);
+      ref += p0[d] * p0[d];
+    }
+  const auto *ps = sim.particle_system();
+  AssertThrow(ps && ps->n_particles() == 1331, ExcMessage("1331 particles"));
+  deallog << "particles: " << ps->n_particles() << ", list builds: "
+          << (ps->n_neighbour_builds() >= 3 ? "at least 3" : "fewer than 3") << std::endl;
+  AssertThrow(ps->n_neighbour_builds() >= 3, ExcMessage("the lists were not rebuilt"));
+  check_below("total momentum change / initial", std::sqrt(err / ref), 1e-13);
+  check_below("relative energy error", sim.energy().error(), 1e-4);
+  const double potential = sim.energy().particle_potential;
+  deallog << "pair potential released: more than 0.1 %: "
+          << (potential < 0.999 * potential0 ? "yes" : "NO") << std::endl;
+  AssertThrow(potential < 0.999 * potential0,
+              ExcMessage("the cloud did not interact: the test tests nothing"));
+
+  // (4) the pair forces on the final state, with 1 and 2 threads.
+  const double K = params.scene.materials[0].bulk_modulus(),
+               rho = params.scene.materials[0].density;
+  auto forces = [&](const unsigned int threads) {
+    MultithreadInfo::set_thread_limit(threads);
+    State::State state = sim.state();
+    // As a body that starts as particles: every node, its radius kept.
+    std::fill(state.elements.failed.begin(), state.elements.failed.end(), 1);
+    Particles::ParticleSystem system(params.particles, state, {K}, {rho});
+    system.update(state, false);
+    std::fill(state.nodes.force.begin(), state.nodes.force.end(), 0.);
+    system.compute(state, 1e-7);
+    return state.nodes.force;
+  };
+  const std::vector<double> f1 = forces(1), f2 = forces(2);
+  double sum[3] = {0, 0, 0}, magnitude = 0;
+  for (unsigned int i = 0; i < nodes.n; ++i)
+    for (unsigned int d = 0; d < 3; ++d)
+      {
+        sum[d] += f1[3 * i + d];
+        magnitude += std::abs(f1[3 * i + d]);
+      }
+  AssertThrow(magnitude > 0, ExcMessage("no pair forces"));
+  const bool same = f1 == f2;
+  deallog << "pair forces with 1 and 2 threads bitwise identical: " << (same ? "yes" : "NO")
+          << std::endl;
+  AssertThrow(same, ExcMessage("the pair forces depend on the thread count"));
+  check_below("|sum of the pair forces| / sum of their magnitudes",
+              std::sqrt(sum[0] * sum[0] + sum[1] * sum[1] + sum[2] * sum[2]) / magnitude,
+              1e-14);
+  deallog << "OK" << std::endl;
+}
