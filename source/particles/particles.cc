@@ -690,6 +690,14 @@ namespace shatter
                   const unsigned int q_begin = list_offset[k], split = list_split[k],
                                      q_end = list_offset[k + 1];
                   B fk[3] = {B{}, B{}, B{}}, fdk[3] = {B{}, B{}, B{}}, ksk = B{}, csk = B{};
+                  // The neighbours' records of a later row on their way
+                  // into the cache (the loop waits on them otherwise).
+                  if (k + 2 < e)
+                    for (unsigned int q = list_offset[k + 2]; q < list_offset[k + 3]; ++q)
+                      {
+                        __builtin_prefetch(X + 8 * L[q]);
+                        __builtin_prefetch(F + 3 * L[q], 1);
+                      }
                   for (unsigned int q0 = q_begin; q0 < q_end; q0 += W)
                     {
                       unsigned int jj[W];
