@@ -572,7 +572,7 @@ namespace shatter
                           p[4]             = vn[1];
                           p[5]             = vn[2];
                           p[6]             = s_bulk[q];
-                          p[7]             = s_inv_mass[q];
+                          p[7]             = s_reach[q];
                           if (built)
                             {
                               const double *xb = &x_build[3 * q];
@@ -636,11 +636,16 @@ namespace shatter
       const double stiffness    = params.stiffness;
       double *     force        = state.nodes.force.data();
       // A neighbour j is one cache line: X + 8 j (position), V + 8 j
-      // (velocity), K[8 j] (bulk modulus), IM[8 j] (1 / mass).
+      // (velocity), K[8 j] (bulk modulus), R8[8 j] (interaction radius).
       const double *DEAL_II_RESTRICT X  = xv;
       const double *DEAL_II_RESTRICT V  = xv + 3;
       const double *DEAL_II_RESTRICT K  = xv + 6;
-      const double *DEAL_II_RESTRICT IM = xv + 7;
+      const double *DEAL_II_RESTRICT R8 = xv + 7;
+      const double *DEAL_II_RESTRICT IM = s_inv_mass.data();
+      // Without pairs born overlapping (their own lengths) every pair's
+      // length is the mean of the two radii, computed here: the list's
+      // lengths need not be read (8 bytes per entry less to stream).
+      const bool mean_sigma = pair_sigma.empty();
       const double *DEAL_II_RESTRICT M = s_mass.data();
       const double *DEAL_II_RESTRICT P = s_pressure.data();
       const double *DEAL_II_RESTRICT R = s_reach.data();
@@ -710,7 +715,10 @@ namespace shatter
                       B c[8]; // x, y, z, vx, vy, vz, K, 1/m of the neighbours
                       transpose(rec, c);
                       B sigma;
-                      std::memcpy(&sigma, S + q0, sizeof(B));
+                      if (mean_sigma)
+                        sigma = 0.5 * (R8[8 * k] + c[7]);
+                      else
+                        std::memcpy(&sigma, S + q0, sizeof(B));
                       // Lanes past the row read the next entries (the list
                       // is padded): masked out, by selection (their r may
                       // be 0, and 0 * inf is no zero).
@@ -891,10 +899,10 @@ namespace shatter
               // (explicit damping alone: dt <= 2 / beta).
               for (unsigned int k = b; k < e; ++k)
                 {
-                  const double w2 = 2 * KS[k] * IM[8 * k];
+                  const double w2 = 2 * KS[k] * IM[k];
                   if (damping > 0)
                     {
-                      const double beta = 2 * CS[k] * IM[8 * k];
+                      const double beta = 2 * CS[k] * IM[k];
                       const double w = std::sqrt(w2 + 0.25 * beta * beta) + 0.5 * beta;
                       omega2         = std::max(omega2, w * w);
                     }

@@ -187,8 +187,9 @@ namespace shatter
       std::vector<double> x_build;
       /**
        * Per slot, one 64-byte cache line: position, velocity, bulk modulus
-       * and 1/mass (what the pair loop reads of a neighbour), gathered
-       * every step; xv points into the storage at a 64-byte boundary.
+       * and interaction radius (what the pair loop reads of a neighbour),
+       * gathered every step; xv points into the storage at a 64-byte
+       * boundary.
        */
       std::vector<double> xv_storage;
       double *            xv = nullptr;
