@@ -193,7 +193,7 @@ namespace shatter
         FEValues<3>            fe_values(mapping,
                               fe,
                               quadrature,
-                              update_gradients | update_values |
+                              update_gradients |
                                 update_JxW_values);
         body.element_begin = elements.n;
         const double rho   = material.density;
@@ -227,23 +227,25 @@ namespace shatter
                                  Utilities::to_string(signed_volume) +
                                  " m^3); fix the mesh"));
 
-            double volume = 0;
+            double jxw = 0;
             for (unsigned int q = 0; q < quadrature.size(); ++q)
-              volume += fe_values.JxW(q);
+              jxw += fe_values.JxW(q);
             // The element kernel computes gradients from the vertex
             // positions (cross products of edges); check that it agrees
             // with deal.II's FE_SimplexP numbering and FEValues.
             const Tensor<1, 3> c1 = cross_product_3d(e2, e3) / (6 * signed_volume);
             AssertThrow((fe_values.shape_grad(1, 0) - c1).norm() <=
                             1e-8 * c1.norm() &&
-                          std::abs(volume - signed_volume) <= 1e-8 * volume,
+                          std::abs(jxw - signed_volume) <= 1e-8 * jxw,
                         ExcInternalError());
+            // Volume and lumped masses (int N_a = V/4 on the linear
+            // tetrahedron) from the vertices, not from FEValues' JxW: the
+            // latter differed in the last bit between 1 and 2 threads for
+            // some cells, and the run with them.
+            const double volume = signed_volume;
             for (unsigned int a = 0; a < 4; ++a)
               {
-                double m = 0;
-                for (unsigned int q = 0; q < quadrature.size(); ++q)
-                  m += rho * fe_values.shape_value(a, q) * fe_values.JxW(q);
-                nodes.mass[n[a]] += m;
+                nodes.mass[n[a]] += rho * volume / 4;
                 const Tensor<1, 3> g = fe_values.shape_grad(a, 0);
                 for (unsigned int d = 0; d < 3; ++d)
                   elements.grad0.push_back(g[d]);

@@ -14,7 +14,12 @@
 //      balance; its faces move);
 //  (4) on the state at the end, the pair forces computed by fresh particle
 //      systems with 1 and with 2 threads are bitwise identical, and they
-//      sum to zero to 1e-14 of the sum of their magnitudes.
+//      sum to zero to 1e-14 of the sum of their magnitudes;
+//  (5) the whole run with 1 thread ends bitwise where the run with 2
+//      threads did (positions and velocities of every particle).  Until
+//      the set-up took element volumes and lumped masses from the vertices
+//      rather than from FEValues' JxW, 38 of the 1331 masses differed in
+//      the last bit between 1 and 2 threads, and the runs drifted apart.
 #include <deal.II/base/multithread_info.h>
 
 #include <shatter/time/simulator.h>
@@ -135,5 +140,15 @@ main()
   check_below("|sum of the pair forces| / sum of their magnitudes",
               std::sqrt(sum[0] * sum[0] + sum[1] * sum[1] + sum[2] * sum[2]) / magnitude,
               1e-14);
+
+  // (5) the whole run again, with 1 thread.
+  MultithreadInfo::set_thread_limit(1);
+  Time::Simulator again(params, quiet_run());
+  again.setup();
+  again.run();
+  const bool same_run = again.state().nodes.x == nodes.x && again.state().nodes.v == nodes.v;
+  deallog << "whole run with 1 and 2 threads bitwise identical: " << (same_run ? "yes" : "NO")
+          << std::endl;
+  AssertThrow(same_run, ExcMessage("the run depends on the thread count"));
   deallog << "OK" << std::endl;
 }
