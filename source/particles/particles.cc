@@ -176,7 +176,7 @@ namespace shatter
 
       struct Partial
       {
-        double potential = 0, created = 0, omega2 = 0, neighbours = 0, speed = 0;
+        double potential = 0, created = 0, omega2 = 0, neighbours = 0;
         double dissipation = 0;
         /** max over the listed pairs of (normal relative speed / sigma)^2. */
         double closing2 = 0;
@@ -187,7 +187,6 @@ namespace shatter
           created += o.created;
           omega2 = std::max(omega2, o.omega2);
           neighbours += o.neighbours;
-          speed = std::max(speed, o.speed);
           dissipation += o.dissipation;
           closing2 = std::max(closing2, o.closing2);
         }
