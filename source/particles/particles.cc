@@ -848,41 +848,20 @@ namespace shatter
                         }
                     }
                   for (unsigned int i = 0; i < 3; ++i)
-                    {
-                      double f = 0;
-                      for (unsigned int l = 0; l < W; ++l)
-                        f += fk[i][l];
-                      F[3 * k + i] += f;
-                    }
-                  {
-                    double ks = 0;
-                    for (unsigned int l = 0; l < W; ++l)
-                      ks += ksk[l];
-                    KS[k] += ks;
-                  }
+                    F[3 * k + i] += Simd::sum(fk[i]);
+                  KS[k] += Simd::sum(ksk);
                   if (damping > 0)
                     {
                       for (unsigned int i = 0; i < 3; ++i)
-                        {
-                          double fd = 0;
-                          for (unsigned int l = 0; l < W; ++l)
-                            fd += fdk[i][l];
-                          FD[3 * k + i] += fd;
-                        }
-                      double cs = 0;
-                      for (unsigned int l = 0; l < W; ++l)
-                        cs += csk[l];
-                      CS[k] += cs;
+                        FD[3 * k + i] += Simd::sum(fdk[i]);
+                      CS[k] += Simd::sum(csk);
                     }
                 }
-              double closing2 = 0, potential = 0, created = 0, omega2 = 0, neighbours = 0;
-              for (unsigned int l = 0; l < W; ++l)
-                {
-                  closing2 = std::max(closing2, closing2_b[l]);
-                  potential += potential_b[l];
-                  created += created_b[l];
-                  neighbours += neighbours_b[l];
-                }
+              const double closing2   = std::max(0., Simd::max_lane(closing2_b));
+              const double potential  = Simd::sum(potential_b);
+              const double created    = Simd::sum(created_b);
+              const double neighbours = Simd::sum(neighbours_b);
+              double       omega2     = 0;
               // The chunk's forces are complete: hand them to the nodes
               // (each particle is one node, each slot in one chunk).  The
               // largest eigenfrequency of the pair springs is bounded by

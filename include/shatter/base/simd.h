@@ -102,6 +102,27 @@ namespace shatter
       return r != 0;
     }
 
+    /** Sum of the lanes, lane 0 first (a fixed order: bitwise the same
+     *  in every run). */
+    SHATTER_SIMD_INLINE double
+    sum(const Batch a)
+    {
+      double r = 0;
+      for (unsigned int l = 0; l < width; ++l)
+        r += a[l];
+      return r;
+    }
+
+    /** Largest lane. */
+    SHATTER_SIMD_INLINE double
+    max_lane(const Batch a)
+    {
+      double r = a[0];
+      for (unsigned int l = 1; l < width; ++l)
+        r = r > a[l] ? r : a[l];
+      return r;
+    }
+
     /** The lanes of @p good as a mask. */
     SHATTER_SIMD_INLINE Mask
     mask(const bool (&good)[width])
