@@ -771,7 +771,10 @@ namespace shatter
       const ContactPartial sum = Parallel::chunked_reduce(
         0u,
         ns,
-        [&](const unsigned int b, const unsigned int e, ContactPartial &r) {
+        [&](const unsigned int b, const unsigned int e, ContactPartial &result) {
+          // The sums in a local (kept in registers; the partial in memory
+          // could alias the nodal arrays and would be reloaded per slave).
+          ContactPartial r;
           r.plane_force.assign(3 * np, 0.);
           for (unsigned int k = b; k < e; ++k)
             {
@@ -979,6 +982,7 @@ namespace shatter
               if (touching)
                 ++r.n_active;
             }
+          result = std::move(r);
         },
         contact_partials);
 

@@ -4,7 +4,10 @@
 #include <shatter/base/simd.h>
 #include <shatter/particles/particles.h>
 
+#include <tbb/parallel_sort.h>
+
 #include <algorithm>
+#include <chrono>
 #include <cstring>
 #include <type_traits>
 #include <cmath>
@@ -309,15 +312,26 @@ namespace shatter
           c[d] = long(std::floor(x[d] * inv));
       };
 
-      // Slots: the particles sorted by the Morton key of their cell.
+      // Slots: the particles sorted by the Morton key of their cell (the
+      // keys in the last build's slot order, which is nearly sorted; the
+      // pairs (key, particle) are distinct, so the order is unique).
+      const bool had_slots = order.size() == n;
       std::vector<std::pair<std::uint64_t, unsigned int>> keyed(n);
-      for (unsigned int k = 0; k < n; ++k)
-        {
-          long c[3];
-          cell_of(X + 3 * node[k], c);
-          keyed[k] = {cell_key(c[0], c[1], c[2]), k};
-        }
-      std::sort(keyed.begin(), keyed.end());
+      dealii::parallel::apply_to_subranges(
+        0u,
+        n,
+        [&](const unsigned int b, const unsigned int e) {
+          for (unsigned int q = b; q < e; ++q)
+            {
+              const unsigned int k = had_slots ? order[q] : q;
+              long               c[3];
+              cell_of(X + 3 * node[k], c);
+              keyed[q] = {cell_key(c[0], c[1], c[2]), k};
+            }
+        },
+        4096);
+      if (!std::is_sorted(keyed.begin(), keyed.end()))
+        tbb::parallel_sort(keyed.begin(), keyed.end());
       order.resize(n);
       slot_of.resize(n);
       slot_node.resize(n);
@@ -328,20 +342,27 @@ namespace shatter
       s_pressure.resize(n);
       s_volume.resize(n);
       s_fresh.resize(n);
-      for (unsigned int q = 0; q < n; ++q)
-        {
-          const unsigned int k = keyed[q].second;
-          order[q]             = k;
-          slot_of[k]           = q;
-          slot_node[q]         = node[k];
-          s_reach[q]           = reach[k];
-          s_bulk[q]            = bulk[k];
-          s_inv_mass[q]        = inv_mass[k];
-          s_mass[q]            = mass[k];
-          s_pressure[q]        = std::max(pressure[k], 0.);
-          s_volume[q]          = volume[k];
-          s_fresh[q]           = fresh[k];
-        }
+      dealii::parallel::apply_to_subranges(
+        0u,
+        n,
+        [&](const unsigned int b, const unsigned int e) {
+          for (unsigned int q = b; q < e; ++q)
+            {
+              const unsigned int k = keyed[q].second;
+              order[q]             = k;
+              slot_of[k]           = q;
+              slot_node[q]         = node[k];
+              s_reach[q]           = reach[k];
+              s_bulk[q]            = bulk[k];
+              s_inv_mass[q]        = inv_mass[k];
+              s_mass[q]            = mass[k];
+              s_pressure[q]        = std::max(pressure[k], 0.);
+              s_volume[q]          = volume[k];
+              s_fresh[q]           = fresh[k];
+            }
+        },
+        4096);
+      x_build.clear(); // no move to measure against the new slots
       pack(state);
       x_build.resize(3 * n);
       for (unsigned int q = 0; q < n; ++q)
@@ -352,124 +373,190 @@ namespace shatter
       // lattice).
       pair_chunk = std::clamp((n + 15) / 16, 256u, 4096u);
 
-      // Open-addressing table from a cell key to its slot range.
-      std::vector<std::uint64_t> table_key;
-      std::vector<unsigned int>  table_begin, table_end;
-      {
-        std::size_t size = 16;
-        while (size < 2 * n)
-          size *= 2;
-        table_key.assign(size, ~0ULL);
-        table_begin.assign(size, 0);
-        table_end.assign(size, 0);
-        for (unsigned int q = 0; q < n;)
-          {
-            const std::uint64_t key = keyed[q].first;
-            unsigned int        e   = q;
-            while (e < n && keyed[e].first == key)
-              ++e;
-            std::size_t h = (key * 0x9E3779B97F4A7C15ULL) >> 20 & (size - 1);
-            while (table_key[h] != ~0ULL)
-              h = (h + 1) & (size - 1);
-            table_key[h]   = key;
-            table_begin[h] = q;
-            table_end[h]   = e;
-            q              = e;
-          }
-      }
-      const std::size_t mask = table_key.size() - 1;
-      auto              find = [&](const std::uint64_t key, unsigned int &b, unsigned int &e) {
-        std::size_t h = (key * 0x9E3779B97F4A7C15ULL) >> 20 & mask;
-        while (table_key[h] != ~0ULL)
-          {
-            if (table_key[h] == key)
-              {
-                b = table_begin[h];
-                e = table_end[h];
-                return;
-              }
+      // The occupied cells in slot order (each a contiguous slot range),
+      // and an open-addressing table from a cell key to its index.
+      std::vector<std::uint64_t> cell_key_of;
+      std::vector<unsigned int>  cell_begin, cell_of_slot(n);
+      for (unsigned int q = 0; q < n; ++q)
+        {
+          if (q == 0 || keyed[q].first != keyed[q - 1].first)
+            {
+              cell_key_of.push_back(keyed[q].first);
+              cell_begin.push_back(q);
+            }
+          cell_of_slot[q] = cell_begin.size() - 1;
+        }
+      const unsigned int n_cells = cell_begin.size();
+      cell_begin.push_back(n);
+      std::vector<unsigned int> table;
+      std::size_t               size = 16;
+      while (size < 2 * n_cells)
+        size *= 2;
+      table.assign(size, ~0u);
+      const std::size_t mask = size - 1;
+      auto hash = [mask](const std::uint64_t key) {
+        return std::size_t((key * 0x9E3779B97F4A7C15ULL) >> 20) & mask;
+      };
+      for (unsigned int c = 0; c < n_cells; ++c)
+        {
+          std::size_t h = hash(cell_key_of[c]);
+          while (table[h] != ~0u)
             h = (h + 1) & mask;
-          }
-        b = e = 0;
+          table[h] = c;
+        }
+      // The cell of a key, or ~0u if empty.
+      auto find = [&](const std::uint64_t key) {
+        for (std::size_t h = hash(key); table[h] != ~0u; h = (h + 1) & mask)
+          if (cell_key_of[table[h]] == key)
+            return table[h];
+        return ~0u;
       };
 
       // The lists, chunk by chunk in parallel: each chunk scans the 27
       // cells around each of its cells once (consecutive slots share their
-      // cell) and keeps its rows in its own buffer.
+      // cell) and keeps its rows in its own buffer.  The occupied cells
+      // around are visited in ascending slot ranges, so every row comes out
+      // in ascending slots (deterministic, and the pair loop walks memory
+      // forwards) with no sort.
       const unsigned int n_chunks = (n + pair_chunk - 1) / pair_chunk;
-      std::vector<std::vector<unsigned int>> chunk_entries(n_chunks);
-      std::vector<unsigned int>              row_half(n), row_cross(n);
+      chunk_entries.resize(n_chunks);
+      row_half.resize(n);
+      row_cross.resize(n);
       const double                           rc = params.cutoff_ratio;
       dealii::parallel::apply_to_subranges(
         0u,
         n_chunks,
         [&](const unsigned int c_begin, const unsigned int c_end) {
-          std::vector<unsigned int> half, cross;
+          using B = Simd::Batch;
+          constexpr unsigned int W = Simd::width;
+          std::vector<unsigned int> cross, cand_slot;
+          std::vector<double>       cand; // x, y, z, reach: 4 rows of stride
+          B                         lane_index;
+          for (unsigned int l = 0; l < W; ++l)
+            lane_index[l] = l;
           for (unsigned int c = c_begin; c < c_end; ++c)
             {
               const unsigned int b = c * pair_chunk, e = std::min(n, b + pair_chunk);
-              auto &             out      = chunk_entries[c];
-              std::uint64_t      last_key = ~0ULL;
-              unsigned int       range[27][2];
+              auto &             out = chunk_entries[c];
+              out.clear();
+              out.reserve(16 * (e - b));
+              unsigned int last_cell = ~0u, n_cand = 0, stride = 0;
               for (unsigned int k = b; k < e; ++k)
                 {
-                  if (keyed[k].first != last_key)
+                  if (cell_of_slot[k] != last_cell)
                     {
-                      last_key = keyed[k].first;
+                      // The candidates of this cell's particles: the
+                      // slots of the occupied cells around, in ascending
+                      // order (each cell a contiguous range; the ranges
+                      // sorted by their first slot), gathered once per
+                      // cell into rows of positions and radii.
+                      last_cell = cell_of_slot[k];
                       long cc[3];
                       cell_of(&xv[8 * k], cc);
-                      unsigned int r = 0;
+                      unsigned int range[27][2], n_ranges = 0;
                       for (long i = -1; i <= 1; ++i)
                         for (long j = -1; j <= 1; ++j)
-                          for (long l = -1; l <= 1; ++l, ++r)
-                            find(cell_key(cc[0] + i, cc[1] + j, cc[2] + l), range[r][0],
-                                 range[r][1]);
+                          for (long l = -1; l <= 1; ++l)
+                            {
+                              const unsigned int m =
+                                find(cell_key(cc[0] + i, cc[1] + j, cc[2] + l));
+                              if (m == ~0u)
+                                continue;
+                              unsigned int p = n_ranges++;
+                              for (; p > 0 && range[p - 1][0] > cell_begin[m]; --p)
+                                {
+                                  range[p][0] = range[p - 1][0];
+                                  range[p][1] = range[p - 1][1];
+                                }
+                              range[p][0] = cell_begin[m];
+                              range[p][1] = cell_begin[m + 1];
+                            }
+                      n_cand = 0;
+                      for (unsigned int r = 0; r < n_ranges; ++r)
+                        n_cand += range[r][1] - range[r][0];
+                      stride = (n_cand + W - 1) / W * W;
+                      if (cand.size() < 4 * stride)
+                        cand.resize(4 * stride);
+                      if (cand_slot.size() < stride)
+                        cand_slot.resize(stride);
+                      unsigned int q = 0;
+                      for (unsigned int r = 0; r < n_ranges; ++r)
+                        for (unsigned int j = range[r][0]; j < range[r][1]; ++j, ++q)
+                          {
+                            cand[q]              = xv[8 * j];
+                            cand[stride + q]     = xv[8 * j + 1];
+                            cand[2 * stride + q] = xv[8 * j + 2];
+                            cand[3 * stride + q] = xv[8 * j + 7];
+                            cand_slot[q]         = j;
+                          }
+                      for (; q < stride; ++q)
+                        {
+                          for (unsigned int d = 0; d < 4; ++d)
+                            cand[d * stride + q] = 0;
+                          cand_slot[q] = k;
+                        }
                     }
-                  half.clear();
                   cross.clear();
-                  const double *xk = &xv[8 * k];
-                  for (unsigned int r = 0; r < 27; ++r)
-                    for (unsigned int j = range[r][0]; j < range[r][1]; ++j)
-                      {
-                        const bool inside = j >= b && j < e;
-                        if (j == k || (inside && j < k))
-                          continue;
-                        const double dx = xk[0] - xv[8 * j], dy = xk[1] - xv[8 * j + 1],
-                                     dz = xk[2] - xv[8 * j + 2];
-                        const double rl = rc * 0.5 * (s_reach[k] + s_reach[j]) + skin_length;
-                        if (dx * dx + dy * dy + dz * dz < rl * rl)
-                          (inside ? half : cross).push_back(j);
-                      }
-                  // Ascending slots: the same rows for any thread count.
-                  std::sort(half.begin(), half.end());
-                  std::sort(cross.begin(), cross.end());
-                  row_half[k]  = half.size();
+                  const double *    xk  = &xv[8 * k];
+                  const std::size_t row = out.size();
+                  // Eight candidates at a time; in-chunk pairs once (only
+                  // with later slots).
+                  for (unsigned int q0 = 0; q0 < n_cand; q0 += W)
+                    {
+                      B cx, cy, cz, cr;
+                      std::memcpy(&cx, &cand[q0], sizeof(B));
+                      std::memcpy(&cy, &cand[stride + q0], sizeof(B));
+                      std::memcpy(&cz, &cand[2 * stride + q0], sizeof(B));
+                      std::memcpy(&cr, &cand[3 * stride + q0], sizeof(B));
+                      const B    dx = xk[0] - cx, dy = xk[1] - cy, dz = xk[2] - cz;
+                      const B    rl  = rc * 0.5 * (xk[7] + cr) + skin_length;
+                      const auto hit = (dx * dx + dy * dy + dz * dz < rl * rl) &
+                                       (lane_index < double(n_cand - q0));
+                      unsigned int bits = Simd::bits(hit);
+                      for (; bits != 0; bits &= bits - 1)
+                        {
+                          const unsigned int j      = cand_slot[q0 + __builtin_ctz(bits)];
+                          const bool         inside = j >= b && j < e;
+                          if (inside && j <= k)
+                            continue;
+                          (inside ? out : cross).push_back(j);
+                        }
+                    }
+                  row_half[k]  = out.size() - row;
                   row_cross[k] = cross.size();
-                  out.insert(out.end(), half.begin(), half.end());
                   out.insert(out.end(), cross.begin(), cross.end());
                 }
             }
         },
         1);
-      list_offset.assign(n + 1, 0);
+      list_offset.resize(n + 1);
       list_split.resize(n);
+      list_offset[0] = 0;
       for (unsigned int k = 0; k < n; ++k)
         {
           list_split[k]      = list_offset[k] + row_half[k];
           list_offset[k + 1] = list_split[k] + row_cross[k];
         }
       // W padding entries: the pair loop reads whole batches of a row.
-      list.assign(list_offset[n] + Simd::width, 0);
-      for (unsigned int c = 0; c < n_chunks; ++c)
-        std::copy(chunk_entries[c].begin(),
-                  chunk_entries[c].end(),
-                  list.begin() + list_offset[c * pair_chunk]);
-      chunk_force.assign(3 * n, 0.);
-      chunk_damping.assign(3 * n, 0.);
+      list.resize(list_offset[n] + Simd::width);
+      std::fill(list.end() - Simd::width, list.end(), 0u);
+      dealii::parallel::apply_to_subranges(
+        0u,
+        n_chunks,
+        [&](const unsigned int c_begin, const unsigned int c_end) {
+          for (unsigned int c = c_begin; c < c_end; ++c)
+            {
+              std::copy(chunk_entries[c].begin(),
+                        chunk_entries[c].end(),
+                        list.begin() + list_offset[c * pair_chunk]);
+            }
+        },
+        1);
 
       // The length of each pair: the mean interaction radius, or the
-      // pair's own (smaller) length when it was born overlapping.
-      list_sigma.assign(list.size(), 1.);
+      // pair's own (smaller) length when it was born overlapping
+      // (pair_sigma; the pair loop reads list_sigma only while there are
+      // such pairs).
       auto pair_key = [&](const unsigned int a, const unsigned int b) {
         const unsigned int pa = order[a], pb = order[b];
         return (std::uint64_t(std::min(pa, pb)) << 32) | std::max(pa, pb);
@@ -483,44 +570,30 @@ namespace shatter
           }
         return std::sqrt(d2);
       };
-      auto set_sigma = [&](const unsigned int k, const unsigned int q) {
-        const unsigned int j = list[q];
-        list_sigma[q]        = 0.5 * (s_reach[k] + s_reach[j]);
+      auto sigma_of = [&](const unsigned int k, const unsigned int j) {
         if (!pair_sigma.empty())
           {
             const auto it = pair_sigma.find(pair_key(k, j));
             if (it != pair_sigma.end())
-              list_sigma[q] = it->second;
+              return it->second;
           }
+        return 0.5 * (s_reach[k] + s_reach[j]);
       };
-      for (unsigned int k = 0; k < n; ++k)
-        for (unsigned int q = list_offset[k]; q < list_offset[k + 1]; ++q)
-          set_sigma(k, q);
       // A particle born within the cutoff of another (a node that sat on a
       // fragment's surface next to a particle, two sides of a closed
       // crack): the pair starts at its cutoff, so the birth stores no
       // energy (theory section 9).  Every entry of the pair changes.
-      if (relax_fresh)
-        {
-          bool changed = false;
-          for (unsigned int k = 0; k < n; ++k)
-            for (unsigned int q = list_offset[k]; q < list_offset[k + 1]; ++q)
-              {
-                const unsigned int j = list[q];
-                if (!(s_fresh[k] || s_fresh[j]))
-                  continue;
-                const double d = distance(k, j);
-                if (d >= rc * list_sigma[q])
-                  continue;
+      if (relax_fresh && std::find(s_fresh.begin(), s_fresh.end(), 1) != s_fresh.end())
+        for (unsigned int k = 0; k < n; ++k)
+          for (unsigned int q = list_offset[k]; q < list_offset[k + 1]; ++q)
+            {
+              const unsigned int j = list[q];
+              if (!(s_fresh[k] || s_fresh[j]))
+                continue;
+              const double d = distance(k, j);
+              if (d < rc * sigma_of(k, j))
                 pair_sigma[pair_key(k, j)] = d / rc;
-                changed                    = true;
-              }
-          if (changed)
-            for (unsigned int k = 0; k < n; ++k)
-              for (unsigned int q = list_offset[k]; q < list_offset[k + 1]; ++q)
-                if (s_fresh[k] || s_fresh[list[q]])
-                  set_sigma(k, q);
-        }
+            }
       // Forget the pairs that have separated beyond their normal cutoff
       // (neither potential acts there, so nothing jumps).
       for (auto it = pair_sigma.begin(); it != pair_sigma.end();)
@@ -532,14 +605,32 @@ namespace shatter
           else
             ++it;
         }
+      if (pair_sigma.empty())
+        list_sigma.clear();
+      else
+        {
+          list_sigma.resize(list.size());
+          std::fill(list_sigma.end() - Simd::width, list_sigma.end(), 1.);
+          dealii::parallel::apply_to_subranges(
+            0u,
+            n,
+            [&](const unsigned int b, const unsigned int e) {
+              for (unsigned int k = b; k < e; ++k)
+                for (unsigned int q = list_offset[k]; q < list_offset[k + 1]; ++q)
+                  list_sigma[q] = sigma_of(k, list[q]);
+            },
+            1024);
+        }
     }
 
     void
     ParticleSystem::pack(const State::State &state)
     {
       const unsigned int n = order.size();
-      if (xv_storage.size() != 8 * n + 8)
-        xv_storage.resize(8 * n + 8);
+      // A batch of padding records (the list build reads whole batches of
+      // consecutive slots), and the alignment.
+      if (xv_storage.size() != 8 * (n + Simd::width) + 8)
+        xv_storage.assign(8 * (n + Simd::width) + 8, 0.);
       const auto misalignment = reinterpret_cast<std::uintptr_t>(xv_storage.data()) % 64;
       xv = xv_storage.data() + (misalignment == 0 ? 0 : (64 - misalignment) / 8);
       const double *x = state.nodes.x.data(), *v = state.nodes.v.data();
@@ -559,7 +650,8 @@ namespace shatter
       max_move2               = Parallel::chunked_reduce(
                     0u,
                     n,
-                    [&](const unsigned int b, const unsigned int e, Move &r) {
+                    [&](const unsigned int b, const unsigned int e, Move &result) {
+                      Move r; // in a register, not reloaded per slot
                       for (unsigned int q = b; q < e; ++q)
                         {
                           double *      p  = xv + 8 * q;
@@ -580,6 +672,7 @@ namespace shatter
                               r.max2 = std::max(r.max2, d0 * d0 + d1 * d1 + d2 * d2);
                             }
                         }
+                      result = r;
                     },
                     partials)
                     .max2;
@@ -601,7 +694,12 @@ namespace shatter
           rebuild = 4 * max_move2 > skin_length * skin_length;
         }
       if (rebuild)
-        build_lists(state);
+        {
+          const auto start = std::chrono::steady_clock::now();
+          build_lists(state);
+          build_seconds +=
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        }
       // Scratch of the pair loop (not in checkpoints).
       chunk_force.resize(3 * n);
       chunk_damping.resize(3 * n);
@@ -825,9 +923,7 @@ namespace shatter
                           // branch per lane would be mispredicted half the
                           // time: about half the pairs are in the cutoff).
                           const auto   hit  = w & (once_l > 0);
-                          unsigned int bits = 0;
-                          for (unsigned int l = 0; l < W; ++l)
-                            bits |= unsigned(hit[l] & 1) << l;
+                          unsigned int bits = Simd::bits(hit);
                           for (; bits != 0; bits &= bits - 1)
                               {
                                 const unsigned int l = __builtin_ctz(bits);

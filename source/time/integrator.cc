@@ -132,7 +132,11 @@ namespace shatter
       return Parallel::chunked_reduce(
         0u,
         nodes.n,
-        [&](const unsigned int b, const unsigned int e, NodeResult &r) {
+        [&](const unsigned int b, const unsigned int e, NodeResult &result) {
+          // The sums in a local (registers: the partial in memory would be
+          // stored and reloaded in every iteration, as it could alias the
+          // nodal arrays).
+          NodeResult r;
           for (unsigned int i = b; i < e; ++i)
             {
               const double m = nodes.mass[i];
@@ -144,9 +148,11 @@ namespace shatter
               fi[0] = fi[1] = fi[2] = 0;
               double *     v = &nodes.v[3 * i];
               const double v_old[3] = {v[0], v[1], v[2]};
+              // One division per node (three were most of the pass).
+              const double dt_m = dt_avg / m;
               double       v_new[3];
               for (unsigned int d = 0; d < 3; ++d)
-                v_new[d] = v_old[d] + dt_avg * f[d] / m;
+                v_new[d] = v_old[d] + dt_m * f[d];
 
               const int c = nodes.constraint[i];
               double    v_free[3] = {v_new[0], v_new[1], v_new[2]};
@@ -205,6 +211,7 @@ namespace shatter
                 }
               r.mass += m;
             }
+          result = r;
         },
         node_partials);
     }

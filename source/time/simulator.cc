@@ -941,6 +941,7 @@ namespace shatter
       if (particles)
         j << "  \"particles\": {\"count\": " << particles->n_particles()
           << ", \"neighbour_builds\": " << particles->n_neighbour_builds()
+          << ", \"neighbour_build_seconds\": " << particles->neighbour_build_seconds()
           << ", \"mean_neighbours\": " << particles->mean_neighbours()
           << ", \"potential\": " << particle_potential
           << ", \"damping_dissipation\": " << particle_dissipation

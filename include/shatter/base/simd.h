@@ -25,6 +25,10 @@
 #include <cstdint>
 #include <limits>
 
+#if defined(__AVX512DQ__)
+#  include <immintrin.h>
+#endif
+
 // No deal.II needed here: the batches are plain vector types.
 #define SHATTER_SIMD_INLINE __attribute__((always_inline)) inline
 
@@ -83,23 +87,33 @@ namespace shatter
       return a < 0 ? -a : a;
     }
 
+    /** The lanes of @p m as the bits of an integer, lane 0 lowest (with
+     *  AVX-512 one instruction, vpmovq2m; the compilers' lane-by-lane
+     *  extraction costs a dozen). */
+    SHATTER_SIMD_INLINE unsigned int
+    bits(const Mask m)
+    {
+#if defined(__AVX512DQ__)
+      return _mm512_movepi64_mask(reinterpret_cast<__m512i>(m));
+#else
+      unsigned int r = 0;
+      for (unsigned int l = 0; l < width; ++l)
+        r |= unsigned(m[l] & 1) << l;
+      return r;
+#endif
+    }
+
     /** Whether any / every lane of @p m is set. */
     SHATTER_SIMD_INLINE bool
     any(const Mask m)
     {
-      std::int64_t r = 0;
-      for (unsigned int l = 0; l < width; ++l)
-        r |= m[l];
-      return r != 0;
+      return bits(m) != 0;
     }
 
     SHATTER_SIMD_INLINE bool
     all(const Mask m)
     {
-      std::int64_t r = -1;
-      for (unsigned int l = 0; l < width; ++l)
-        r &= m[l];
-      return r != 0;
+      return bits(m) == (1u << width) - 1;
     }
 
     /** Sum of the lanes, lane 0 first (a fixed order: bitwise the same

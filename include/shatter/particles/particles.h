@@ -133,6 +133,12 @@ namespace shatter
       {
         return builds;
       }
+      /** Wall time spent in the list builds [s]. */
+      double
+      neighbour_build_seconds() const
+      {
+        return build_seconds;
+      }
       /** Mean neighbours within the cutoff per particle at the last pass. */
       double
       mean_neighbours() const
@@ -208,6 +214,9 @@ namespace shatter
        * takes its own force, so no chunk writes another's).
        */
       std::vector<unsigned int> list_offset, list_split, list;
+      /** Scratch of the list build (kept: no page faults per build). */
+      std::vector<std::vector<unsigned int>> chunk_entries;
+      std::vector<unsigned int>              row_half, row_cross;
       /** Per list entry: the pair's length sigma_ij [m]. */
       std::vector<double> list_sigma;
       /** Per chunk: accumulators of its slots (pair force, damping force,
@@ -218,6 +227,7 @@ namespace shatter
       bool                      build_needed = true;
       double                    skin_length  = 0;
       unsigned int              builds       = 0;
+      double                    build_seconds = 0;
       double                    neighbours_in_cutoff = 0;
 
     public:
