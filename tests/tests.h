@@ -96,6 +96,39 @@ namespace shatter_tests
     return options;
   }
 
+  /**
+   * A cloud of 11^3 particles in free space: a body that starts as
+   * particles (the nodes of a 1 cm box of 10^3 bricks, 1.6 mean radii
+   * apart; rock: 2600 kg/m^3, E = 1e8 Pa, nu = 0.25), no gravity, no
+   * planes.  The lattice starts with its pairs inside the cutoff (@p cutoff
+   * mean radii) and expands.  @p velocity is the initial velocity ("vx,
+   * vy, vz" [m/s]), @p damping the pair damping [-], @p steps the number
+   * of steps.
+   */
+  inline std::string
+  particle_cloud_prm(const std::string &velocity,
+                     const double       damping,
+                     const unsigned int steps,
+                     const double       cutoff = 2.4)
+  {
+    std::ostringstream s;
+    s << "subsection Simulation\n  set End time = 1\n  set Maximum number of steps = "
+      << steps << "\n  set Output directory = out\nend\n"
+      << "subsection Output\n  set Write frames = false\n  set History interval = 100\nend\n"
+      << "subsection Scene\n  set Bodies = cloud\n  set Materials = rock\nend\n"
+      << "subsection Particles\n  set Cutoff ratio = " << cutoff
+      << "\n  set Pair damping = " << damping
+      << "\nend\n"
+      << "subsection Material rock\n  set Model = hypoelastic\n  set Density = 2600\n"
+      << "  set Young's modulus = 1e8\n  set Poisson's ratio = 0.25\nend\n"
+      << "subsection Body cloud\n  set Material = rock\n  set Start as particles = true\n"
+      << "  set Initial velocity = " << velocity << "\n  subsection Mesh\n"
+      << "    set Shape = box\n    set Lower corner = 0, 0, 0\n"
+      << "    set Upper corner = 0.01, 0.01, 0.01\n    set Subdivisions = 10, 10, 10\n"
+      << "  end\nend\n";
+    return s.str();
+  }
+
   /** Parameters from a parameter text (kept alive by the caller). */
   inline shatter::AllParameters
   parameters(const std::string &text, const std::string &name = "test.prm")

@@ -634,48 +634,71 @@ namespace shatter
       const auto misalignment = reinterpret_cast<std::uintptr_t>(xv_storage.data()) % 64;
       xv = xv_storage.data() + (misalignment == 0 ? 0 : (64 - misalignment) / 8);
       const double *x = state.nodes.x.data(), *v = state.nodes.v.data();
-      // With the largest move since the last build (squared), for the
-      // rebuild criterion (a maximum: the same for any thread count).
+      // With the moves since the last build, for the rebuild criterion:
+      // the largest (squared) and their bounding box (maxima and minima:
+      // the same for any thread count).
+      static constexpr double big = std::numeric_limits<double>::max();
       struct Move
       {
         double max2 = 0;
+        double lo[3] = {big, big, big}, hi[3] = {-big, -big, -big};
         void
         merge(const Move &o)
         {
           max2 = std::max(max2, o.max2);
+          for (unsigned int d = 0; d < 3; ++d)
+            {
+              lo[d] = std::min(lo[d], o.lo[d]);
+              hi[d] = std::max(hi[d], o.hi[d]);
+            }
         }
       };
       std::vector<Move> partials;
       const bool        built = x_build.size() == 3 * n;
-      max_move2               = Parallel::chunked_reduce(
-                    0u,
-                    n,
-                    [&](const unsigned int b, const unsigned int e, Move &result) {
-                      Move r; // in a register, not reloaded per slot
-                      for (unsigned int q = b; q < e; ++q)
-                        {
-                          double *      p  = xv + 8 * q;
-                          const double *xn = x + 3 * slot_node[q], *vn = v + 3 * slot_node[q];
-                          p[0]             = xn[0];
-                          p[1]             = xn[1];
-                          p[2]             = xn[2];
-                          p[3]             = vn[0];
-                          p[4]             = vn[1];
-                          p[5]             = vn[2];
-                          p[6]             = s_bulk[q];
-                          p[7]             = s_reach[q];
-                          if (built)
-                            {
-                              const double *xb = &x_build[3 * q];
-                              const double  d0 = p[0] - xb[0], d1 = p[1] - xb[1],
-                                           d2 = p[2] - xb[2];
-                              r.max2 = std::max(r.max2, d0 * d0 + d1 * d1 + d2 * d2);
-                            }
-                        }
-                      result = r;
-                    },
-                    partials)
-                    .max2;
+      const Move        move  = Parallel::chunked_reduce(
+        0u,
+        n,
+        [&](const unsigned int b, const unsigned int e, Move &result) {
+          Move r; // in registers, not reloaded per slot
+          for (unsigned int q = b; q < e; ++q)
+            {
+              double *      p  = xv + 8 * q;
+              const double *xn = x + 3 * slot_node[q], *vn = v + 3 * slot_node[q];
+              p[0]             = xn[0];
+              p[1]             = xn[1];
+              p[2]             = xn[2];
+              p[3]             = vn[0];
+              p[4]             = vn[1];
+              p[5]             = vn[2];
+              p[6]             = s_bulk[q];
+              p[7]             = s_reach[q];
+              if (built)
+                {
+                  const double *xb = &x_build[3 * q];
+                  double        m2 = 0;
+                  for (unsigned int d = 0; d < 3; ++d)
+                    {
+                      const double dd = p[d] - xb[d];
+                      m2 += dd * dd;
+                      r.lo[d] = std::min(r.lo[d], dd);
+                      r.hi[d] = std::max(r.hi[d], dd);
+                    }
+                  r.max2 = std::max(r.max2, m2);
+                }
+            }
+          result = r;
+        },
+        partials);
+      // A pair's distance changes by at most |u_i - u_j| <= 2 max_i |u_i - c|
+      // for the moves u and any vector c: the lists are as good as new
+      // after a common translation.  With c the centre of the moves'
+      // bounding box, max |u_i - c|^2 <= sum_d (half its extent)^2; the
+      // smaller of that and max |u_i|^2 is the criterion (a debris cloud
+      // or a falling body that moves as a whole keeps its lists).
+      double box2 = 0;
+      for (unsigned int d = 0; d < 3 && built && n > 0; ++d)
+        box2 += 0.25 * (move.hi[d] - move.lo[d]) * (move.hi[d] - move.lo[d]);
+      max_move2 = std::min(move.max2, box2);
     }
 
     ParticleResult

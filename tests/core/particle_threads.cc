@@ -30,51 +30,12 @@ using namespace shatter;
 using namespace shatter_tests;
 using namespace dealii;
 
-namespace
-{
-  const std::string prm = R"(
-subsection Simulation
-  set End time = 1
-  set Maximum number of steps = 2000
-  set Output directory = out
-end
-subsection Output
-  set Write frames = false
-  set History interval = 100
-end
-subsection Scene
-  set Bodies = cloud
-  set Materials = rock
-end
-subsection Particles
-  set Cutoff ratio = 2.4
-  set Pair damping = 0.05
-end
-subsection Material rock
-  set Model = hypoelastic
-  set Density = 2600
-  set Young's modulus = 1e8
-  set Poisson's ratio = 0.25
-end
-subsection Body cloud
-  set Material = rock
-  set Start as particles = true
-  set Initial velocity = 3, -1, 2
-  subsection Mesh
-    set Shape = box
-    set Lower corner = 0, 0, 0
-    set Upper corner = 0.01, 0.01, 0.01
-    set Subdivisions = 10, 10, 10
-  end
-end
-)";
-} // namespace
-
 int
 main()
 {
   initlog();
   MultithreadInfo::set_thread_limit(2);
+  const std::string   prm    = particle_cloud_prm("3, -1, 2", 0.05, 2000);
   const AllParameters params = parameters(prm);
   Time::Simulator     sim(params, quiet_run());
   sim.setup();
