@@ -37,7 +37,8 @@ namespace shatter
       {
         if (g >= 0)
           {
-            g0 = g_last = 0;
+            if (g0 != 0 || g_last != 0) // no write when already clear
+              g0 = g_last = 0;
             return g;
           }
         g0                   = std::max(g0, g);
@@ -150,6 +151,7 @@ namespace shatter
 
       struct ContactPartial
       {
+        /** (speed: the largest squared slave speed.) */
         double       power = 0, friction = 0, omega2 = 0, omega2_mesh = 0, speed = 0;
         double       vlo[3] = {1e300, 1e300, 1e300}, vhi[3] = {-1e300, -1e300, -1e300};
         unsigned int n_active = 0;
@@ -781,9 +783,9 @@ namespace shatter
               const unsigned int i  = slaves[k];
               const double *     xi = x + 3 * i;
               const double *     vi = v + 3 * i;
-              const double       sp = std::sqrt(dot(vi, vi));
               best[k]               = -1;
-              r.speed               = std::max(r.speed, sp);
+              // The squared speed (its root after the reduction).
+              r.speed = std::max(r.speed, dot(vi, vi));
               for (unsigned int d = 0; d < 3; ++d)
                 {
                   r.vlo[d] = std::min(r.vlo[d], vi[d]);
@@ -812,7 +814,10 @@ namespace shatter
                     gp, g0, last_plane[np * i + p], dot(vi, n), dt);
                   if (g >= 0)
                     {
-                      ft[0] = ft[1] = ft[2] = 0;
+                      // (Written only if set: most slaves are far from
+                      // most planes, and a write costs memory traffic.)
+                      if (ft[0] != 0 || ft[1] != 0 || ft[2] != 0)
+                        ft[0] = ft[1] = ft[2] = 0;
                       continue;
                     }
                   touching  = true;
@@ -1044,12 +1049,12 @@ namespace shatter
             s2 += (sum.vhi[d] - sum.vlo[d]) * (sum.vhi[d] - sum.vlo[d]);
           span = std::sqrt(s2);
           if (np > 0)
-            span = std::max(span, sum.speed);
+            span = std::max(span, std::sqrt(sum.speed));
         }
       if (span > 0 && h_min > 0)
         result.dt_motion = params.motion_limit * h_min / span;
       last_span = span;
-      travel += dt * sum.speed;
+      travel += dt * std::sqrt(sum.speed);
       return result;
     }
   } // namespace Contact

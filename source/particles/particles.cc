@@ -56,8 +56,9 @@ namespace shatter
                         "0.3",
                         Patterns::Double(0),
                         "Verlet skin of the neighbour lists over the mean "
-                        "particle diameter [-]; the lists are rebuilt when a "
-                        "particle has moved half of it.");
+                        "particle diameter [-]; the lists are rebuilt when the "
+                        "particles have moved half of it relative to each "
+                        "other.");
       prm.leave_subsection();
     }
 
@@ -316,7 +317,7 @@ namespace shatter
       // keys in the last build's slot order, which is nearly sorted; the
       // pairs (key, particle) are distinct, so the order is unique).
       const bool had_slots = order.size() == n;
-      std::vector<std::pair<std::uint64_t, unsigned int>> keyed(n);
+      keyed.resize(n);
       dealii::parallel::apply_to_subranges(
         0u,
         n,
@@ -375,8 +376,9 @@ namespace shatter
 
       // The occupied cells in slot order (each a contiguous slot range),
       // and an open-addressing table from a cell key to its index.
-      std::vector<std::uint64_t> cell_key_of;
-      std::vector<unsigned int>  cell_begin, cell_of_slot(n);
+      cell_key_of.clear();
+      cell_begin.clear();
+      cell_of_slot.resize(n);
       for (unsigned int q = 0; q < n; ++q)
         {
           if (q == 0 || keyed[q].first != keyed[q - 1].first)
@@ -388,8 +390,8 @@ namespace shatter
         }
       const unsigned int n_cells = cell_begin.size();
       cell_begin.push_back(n);
-      std::vector<unsigned int> table;
-      std::size_t               size = 16;
+      auto &      table = cell_table;
+      std::size_t size  = 16;
       while (size < 2 * n_cells)
         size *= 2;
       table.assign(size, ~0u);

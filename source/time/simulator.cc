@@ -680,7 +680,8 @@ namespace shatter
       }
 
       constexpr char          checkpoint_magic[9] = "SHTRCKPT";
-      // 2: the elements' plastic strain rate (the return's first guess).
+      // 2: the elements' plastic strain rate (the return's first guess);
+      // 3: the particle system's slots, chunks and lists.
       constexpr std::uint32_t checkpoint_version  = 3;
     } // namespace
 

@@ -214,7 +214,14 @@ namespace shatter
        * takes its own force, so no chunk writes another's).
        */
       std::vector<unsigned int> list_offset, list_split, list;
-      /** Scratch of the list build (kept: no page faults per build). */
+      /** Scratch of the list build, kept between builds (no allocation
+       *  and no page faults per build: the paper's scenes rebuild every
+       *  few steps): cell keys of the slots, the occupied cells (key,
+       *  first slot), each slot's cell, the hash table of the cells, the
+       *  chunks' rows. */
+      std::vector<std::pair<std::uint64_t, unsigned int>> keyed;
+      std::vector<std::uint64_t>                          cell_key_of;
+      std::vector<unsigned int>              cell_begin, cell_of_slot, cell_table;
       std::vector<std::vector<unsigned int>> chunk_entries;
       std::vector<unsigned int>              row_half, row_cross;
       /** Per list entry: the pair's length sigma_ij [m]. */
