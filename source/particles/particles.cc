@@ -424,6 +424,8 @@ namespace shatter
       chunk_entries.resize(n_chunks);
       row_half.resize(n);
       row_cross.resize(n);
+      row_half_skin.resize(n);
+      row_cross_skin.resize(n);
       const double                           rc = params.cutoff_ratio;
       dealii::parallel::apply_to_subranges(
         0u,
@@ -431,7 +433,7 @@ namespace shatter
         [&](const unsigned int c_begin, const unsigned int c_end) {
           using B = Simd::Batch;
           constexpr unsigned int W = Simd::width;
-          std::vector<unsigned int> cross, cand_slot;
+          std::vector<unsigned int> cross, half_skin, cross_skin, cand_slot;
           std::vector<double>       cand; // x, y, z, reach: 4 rows of stride
           B                         lane_index;
           for (unsigned int l = 0; l < W; ++l)
@@ -502,7 +504,13 @@ namespace shatter
                   const double *    xk  = &xv[8 * k];
                   const std::size_t row = out.size();
                   // Eight candidates at a time; in-chunk pairs once (only
-                  // with later slots).
+                  // with later slots).  A row is [in-chunk pairs within
+                  // the cutoff, other pairs within the cutoff, in-chunk
+                  // pairs in the skin, other pairs in the skin], each part
+                  // in ascending slots: the pair loop skips its batches
+                  // of the skin with no pair inside the cutoff.
+                  half_skin.clear();
+                  cross_skin.clear();
                   for (unsigned int q0 = 0; q0 < n_cand; q0 += W)
                     {
                       B cx, cy, cz, cr;
@@ -511,33 +519,45 @@ namespace shatter
                       std::memcpy(&cz, &cand[2 * stride + q0], sizeof(B));
                       std::memcpy(&cr, &cand[3 * stride + q0], sizeof(B));
                       const B    dx = xk[0] - cx, dy = xk[1] - cy, dz = xk[2] - cz;
-                      const B    rl  = rc * 0.5 * (xk[7] + cr) + skin_length;
-                      const auto hit = (dx * dx + dy * dy + dz * dz < rl * rl) &
-                                       (lane_index < double(n_cand - q0));
-                      unsigned int bits = Simd::bits(hit);
+                      const B    r2  = dx * dx + dy * dy + dz * dz;
+                      const B    rcut = rc * 0.5 * (xk[7] + cr);
+                      const B    rl  = rcut + skin_length;
+                      const auto hit = (r2 < rl * rl) & (lane_index < double(n_cand - q0));
+                      const unsigned int near = Simd::bits(r2 < rcut * rcut);
+                      unsigned int       bits = Simd::bits(hit);
                       for (; bits != 0; bits &= bits - 1)
                         {
-                          const unsigned int j      = cand_slot[q0 + __builtin_ctz(bits)];
+                          const unsigned int l      = __builtin_ctz(bits);
+                          const unsigned int j      = cand_slot[q0 + l];
                           const bool         inside = j >= b && j < e;
                           if (inside && j <= k)
                             continue;
-                          (inside ? out : cross).push_back(j);
+                          if (near >> l & 1)
+                            (inside ? out : cross).push_back(j);
+                          else
+                            (inside ? half_skin : cross_skin).push_back(j);
                         }
                     }
                   row_half[k]  = out.size() - row;
                   row_cross[k] = cross.size();
+                  row_half_skin[k]  = half_skin.size();
+                  row_cross_skin[k] = cross_skin.size();
                   out.insert(out.end(), cross.begin(), cross.end());
+                  out.insert(out.end(), half_skin.begin(), half_skin.end());
+                  out.insert(out.end(), cross_skin.begin(), cross_skin.end());
                 }
             }
         },
         1);
       list_offset.resize(n + 1);
-      list_split.resize(n);
+      list_split.resize(3 * n);
       list_offset[0] = 0;
       for (unsigned int k = 0; k < n; ++k)
         {
-          list_split[k]      = list_offset[k] + row_half[k];
-          list_offset[k + 1] = list_split[k] + row_cross[k];
+          list_split[3 * k]     = list_offset[k] + row_half[k];
+          list_split[3 * k + 1] = list_split[3 * k] + row_cross[k];
+          list_split[3 * k + 2] = list_split[3 * k + 1] + row_half_skin[k];
+          list_offset[k + 1]    = list_split[3 * k + 2] + row_cross_skin[k];
         }
       // W padding entries: the pair loop reads whole batches of a row.
       list.resize(list_offset[n] + Simd::width);
@@ -799,11 +819,15 @@ namespace shatter
               // Row by row, eight list entries at a time (SIMD lanes): the
               // neighbours' records (one cache line each) are loaded whole
               // and transposed, so the lanes need no gathers; every lane
-              // is computed and those outside the cutoff (about half of a
-              // list is skin) are weighted out.  In-chunk pairs (before
-              // list_split) are listed once: the pair's energy and count
-              // are whole, and j gets the opposite force; the other pairs
-              // are seen from both chunks, each taking half the energy.
+              // is computed and those outside the cutoff are weighted out;
+              // a batch with none inside (the row's skin part: the pairs
+              // that were outside the cutoff at the build) stops after the
+              // motion limit.  In-chunk pairs (the parts of a row before
+              // list_split[3 k] and from list_split[3 k + 1] to
+              // list_split[3 k + 2]) are listed once: the pair's energy
+              // and count are whole, and j gets the opposite force; the
+              // other pairs are seen from both chunks, each taking half
+              // the energy.
               using B = Simd::Batch;
               B closing2_b = B{}, potential_b = B{}, created_b = B{},
                 neighbours_b = B{};
@@ -814,8 +838,12 @@ namespace shatter
                 {
                   const double *xk = X + 8 * k, *vk = V + 8 * k;
                   const double  Kk = K[8 * k];
-                  const unsigned int q_begin = list_offset[k], split = list_split[k],
-                                     q_end = list_offset[k + 1];
+                  const unsigned int q_begin = list_offset[k], q_end = list_offset[k + 1];
+                  // The once-listed lanes: positions in the row in [0, h1)
+                  // and [s0, h2).
+                  const double h1 = list_split[3 * k] - q_begin,
+                               s0 = list_split[3 * k + 1] - q_begin,
+                               h2 = list_split[3 * k + 2] - q_begin;
                   B fk[3] = {B{}, B{}, B{}}, fdk[3] = {B{}, B{}, B{}}, ksk = B{}, csk = B{};
                   // The neighbours' records of a later row on their way
                   // into the cache (the loop waits on them otherwise).
@@ -846,7 +874,8 @@ namespace shatter
                       // be 0, and 0 * inf is no zero).
                       const B    pos    = lane_index + (q0 - q_begin);
                       const auto valid  = pos < double(q_end - q_begin);
-                      const B    once_l = Simd::select(pos < double(split - q_begin), 1., B{});
+                      const B    once_l =
+                        Simd::select((pos < h1) | ((pos >= s0) & (pos < h2)), 1., B{});
                       const B d[3]   = {xk[0] - c[0], xk[1] - c[1], xk[2] - c[2]};
                       const B r2     = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
                       const B sigma2 = sigma * sigma;
@@ -860,6 +889,8 @@ namespace shatter
                       closing2_b =
                         Simd::max(closing2_b, Simd::select(valid, dv * dv / (r2 * sigma2), 0.));
                       const auto w     = valid & (r2 < rc2 * sigma2);
+                      if (!Simd::any(w))
+                        continue; // nothing inside the cutoff: no force
                       const B    share = 0.5 + 0.5 * once_l;
                       neighbours_b += Simd::select(w, 1 + once_l, 0.);
                       const B inv_r2 = 1 / r2;
@@ -941,31 +972,26 @@ namespace shatter
                             }
                         }
                       // The opposite forces on the in-chunk neighbours
-                      // within the cutoff, lane by lane.
-                      if (q0 < split)
+                      // within the cutoff, lane by lane: the lanes as bits,
+                      // visited lowest first (a branch per lane would be
+                      // mispredicted half the time).
+                      for (unsigned int bits = Simd::bits(w & (once_l > 0)); bits != 0;
+                           bits &= bits - 1)
                         {
-                          // The lanes as bits, visited lowest first (a
-                          // branch per lane would be mispredicted half the
-                          // time: about half the pairs are in the cutoff).
-                          const auto   hit  = w & (once_l > 0);
-                          unsigned int bits = Simd::bits(hit);
-                          for (; bits != 0; bits &= bits - 1)
-                              {
-                                const unsigned int l = __builtin_ctz(bits);
-                                double *Fj = F + 3 * jj[l];
-                                KS[jj[l]] += k2w[l];
-                                Fj[0] -= fj[0][l];
-                                Fj[1] -= fj[1][l];
-                                Fj[2] -= fj[2][l];
-                                if (damping > 0)
-                                  {
-                                    double *FDj = FD + 3 * jj[l];
-                                    CS[jj[l]] += cdw[l];
-                                    FDj[0] -= fdj[0][l];
-                                    FDj[1] -= fdj[1][l];
-                                    FDj[2] -= fdj[2][l];
-                                  }
-                              }
+                          const unsigned int l  = __builtin_ctz(bits);
+                          double *           Fj = F + 3 * jj[l];
+                          KS[jj[l]] += k2w[l];
+                          Fj[0] -= fj[0][l];
+                          Fj[1] -= fj[1][l];
+                          Fj[2] -= fj[2][l];
+                          if (damping > 0)
+                            {
+                              double *FDj = FD + 3 * jj[l];
+                              CS[jj[l]] += cdw[l];
+                              FDj[0] -= fdj[0][l];
+                              FDj[1] -= fdj[1][l];
+                              FDj[2] -= fdj[2][l];
+                            }
                         }
                     }
                   for (unsigned int i = 0; i < 3; ++i)

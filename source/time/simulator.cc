@@ -681,8 +681,9 @@ namespace shatter
 
       constexpr char          checkpoint_magic[9] = "SHTRCKPT";
       // 2: the elements' plastic strain rate (the return's first guess);
-      // 3: the particle system's slots, chunks and lists.
-      constexpr std::uint32_t checkpoint_version  = 3;
+      // 3: the particle system's slots, chunks and lists; 4: the lists'
+      // rows in parts within the cutoff and in the skin.
+      constexpr std::uint32_t checkpoint_version  = 4;
     } // namespace
 
     template <class Archive>

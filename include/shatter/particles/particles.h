@@ -207,11 +207,14 @@ namespace shatter
       /** Damping force on each particle in the last pass (per particle). */
       std::vector<double> damping_force;
       /**
-       * Verlet lists per slot k (CSR over slots): first the pairs with a
-       * later slot of the same chunk, each pair once (Newton's third law:
-       * both forces from one evaluation), to list_split[k]; then the pairs
-       * with slots of other chunks, which both chunks list (each side
-       * takes its own force, so no chunk writes another's).
+       * Verlet lists per slot k (CSR over slots), in two parts: the pairs
+       * within the cutoff at the build, then those in the skin.  In each
+       * part first the pairs with a later slot of the same chunk, each
+       * pair once (Newton's third law: both forces from one evaluation),
+       * then the pairs with slots of other chunks, which both chunks list
+       * (each side takes its own force, so no chunk writes another's).
+       * list_split[3 k + i] (i = 0, 1, 2) are the ends of the first three
+       * of the four ranges; every range in ascending slots.
        */
       std::vector<unsigned int> list_offset, list_split, list;
       /** Scratch of the list build, kept between builds (no allocation
@@ -223,7 +226,7 @@ namespace shatter
       std::vector<std::uint64_t>                          cell_key_of;
       std::vector<unsigned int>              cell_begin, cell_of_slot, cell_table;
       std::vector<std::vector<unsigned int>> chunk_entries;
-      std::vector<unsigned int>              row_half, row_cross;
+      std::vector<unsigned int> row_half, row_cross, row_half_skin, row_cross_skin;
       /** Per list entry: the pair's length sigma_ij [m]. */
       std::vector<double> list_sigma;
       /** Per chunk: accumulators of its slots (pair force, damping force,
