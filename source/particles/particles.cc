@@ -734,7 +734,8 @@ namespace shatter
       if (!rebuild)
         {
           // Positions and velocities gathered in slot order (locality in
-          // the pair loop); a list build when a particle moved half the skin.
+          // the pair loop); a list build when the particles moved half the
+          // skin relative to a common translation.
           pack(state);
           rebuild = 4 * max_move2 > skin_length * skin_length;
         }

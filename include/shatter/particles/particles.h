@@ -202,7 +202,10 @@ namespace shatter
       /** Gather the packed slot data (aligned), and max_move2. */
       void
       pack(const State::State &state);
-      /** Largest squared move of a particle since the last build [m^2]. */
+      /** Bound on max_i |u_i - c|^2 for the moves u_i since the last
+       *  build and some common vector c (c = 0 or the centre of the moves'
+       *  box) [m^2]: the lists hold while twice its root is below the
+       *  skin. */
       double max_move2 = 0;
       /** Damping force on each particle in the last pass (per particle). */
       std::vector<double> damping_force;
