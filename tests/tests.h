@@ -12,11 +12,13 @@
 #include <shatter/time/simulator.h>
 #include <shatter/verification/cases.h>
 
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace shatter_tests
 {
@@ -127,6 +129,52 @@ namespace shatter_tests
       << "    set Upper corner = 0.01, 0.01, 0.01\n    set Subdivisions = 10, 10, 10\n"
       << "  end\nend\n";
     return s.str();
+  }
+
+  /** Total linear momentum sum_i m_i v_i of the nodes [kg m/s]. */
+  inline std::array<double, 3>
+  total_momentum(const shatter::State::Nodes &nodes)
+  {
+    std::array<double, 3> p{};
+    for (unsigned int i = 0; i < nodes.n; ++i)
+      for (unsigned int d = 0; d < 3; ++d)
+        p[d] += nodes.mass[i] * nodes.v[3 * i + d];
+    return p;
+  }
+
+  /** |p1 - p0| / |p0|. */
+  inline double
+  relative_change(const std::array<double, 3> &p0, const std::array<double, 3> &p1)
+  {
+    double err = 0, ref = 0;
+    for (unsigned int d = 0; d < 3; ++d)
+      {
+        err += (p1[d] - p0[d]) * (p1[d] - p0[d]);
+        ref += p0[d] * p0[d];
+      }
+    return std::sqrt(err / ref);
+  }
+
+  /**
+   * The nodal pair forces of a particle system built afresh on the state
+   * of @p sim, whose one body starts as particles (every node a particle,
+   * its radius kept); @p params are the simulator's parameters.
+   */
+  inline std::vector<double>
+  fresh_pair_forces(shatter::Time::Simulator &     sim,
+                    const shatter::AllParameters &  params)
+  {
+    const auto &         material = params.scene.materials[0];
+    shatter::State::State state   = sim.state();
+    std::fill(state.elements.failed.begin(), state.elements.failed.end(), 1);
+    shatter::Particles::ParticleSystem system(params.particles,
+                                              state,
+                                              {material.bulk_modulus()},
+                                              {material.density});
+    system.update(state, false);
+    std::fill(state.nodes.force.begin(), state.nodes.force.end(), 0.);
+    system.compute(state, 1e-7);
+    return state.nodes.force;
   }
 
   /** Parameters from a parameter text (kept alive by the caller). */

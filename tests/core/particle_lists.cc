@@ -42,19 +42,9 @@ main()
   const AllParameters params     = parameters(prm_moving);
   Time::Simulator     sim(params, quiet_run());
   sim.setup();
-  const auto &nodes    = sim.state().nodes;
-  auto        momentum = [&](double (&p)[3]) {
-    p[0] = p[1] = p[2] = 0;
-    for (unsigned int i = 0; i < nodes.n; ++i)
-      for (unsigned int d = 0; d < 3; ++d)
-        p[d] += nodes.mass[i] * nodes.v[3 * i + d];
-  };
-  double p0[3], p1[3];
-  momentum(p0);
+  const auto p0 = total_momentum(sim.state().nodes);
 
   // (1) the kept lists against fresh ones on the same state.
-  const double K = params.scene.materials[0].bulk_modulus(),
-               rho = params.scene.materials[0].density;
   double       worst         = 0;
   unsigned int on_kept_lists = 0;
   for (unsigned int n = 1; n <= steps; ++n)
@@ -62,19 +52,13 @@ main()
       sim.step();
       if (n % 400 != 0)
         continue;
-      auto pair_forces = [&](Particles::ParticleSystem &system) {
-        State::State state = sim.state();
-        std::fill(state.nodes.force.begin(), state.nodes.force.end(), 0.);
-        system.compute(state, 1e-7);
-        return state.nodes.force;
-      };
-      Particles::ParticleSystem kept = *sim.particle_system();
-      State::State              state = sim.state();
-      std::fill(state.elements.failed.begin(), state.elements.failed.end(), 1);
-      Particles::ParticleSystem fresh(params.particles, state, {K}, {rho});
-      fresh.update(state, false);
+      Particles::ParticleSystem kept          = *sim.particle_system();
       const unsigned int        builds_before = kept.n_neighbour_builds();
-      const std::vector<double> fk = pair_forces(kept), ff = pair_forces(fresh);
+      State::State              state         = sim.state();
+      std::fill(state.nodes.force.begin(), state.nodes.force.end(), 0.);
+      kept.compute(state, 1e-7);
+      const std::vector<double> &fk = state.nodes.force;
+      const std::vector<double>  ff = fresh_pair_forces(sim, params);
       // (A comparison right at a build compares fresh lists with fresh.)
       if (kept.n_neighbour_builds() == builds_before)
         ++on_kept_lists;
@@ -95,14 +79,8 @@ main()
               1e-12);
 
   // (2) the balances of the moving run.
-  momentum(p1);
-  double err = 0, ref = 0;
-  for (unsigned int d = 0; d < 3; ++d)
-    {
-      err += (p1[d] - p0[d]) * (p1[d] - p0[d]);
-      ref += p0[d] * p0[d];
-    }
-  check_below("moving: total momentum change / initial", std::sqrt(err / ref), 1e-13);
+  const auto p1 = total_momentum(sim.state().nodes);
+  check_below("moving: total momentum change / initial", relative_change(p0, p1), 1e-13);
   check_below("moving: relative energy error", sim.energy().error(), 1e-4);
 
   // (3) the builds.

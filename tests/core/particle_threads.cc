@@ -39,31 +39,18 @@ main()
   const AllParameters params = parameters(prm);
   Time::Simulator     sim(params, quiet_run());
   sim.setup();
-  const auto &nodes    = sim.state().nodes;
-  auto        momentum = [&](double (&p)[3]) {
-    p[0] = p[1] = p[2] = 0;
-    for (unsigned int i = 0; i < nodes.n; ++i)
-      for (unsigned int d = 0; d < 3; ++d)
-        p[d] += nodes.mass[i] * nodes.v[3 * i + d];
-  };
-  double p0[3], p1[3];
-  momentum(p0);
+  const auto &nodes = sim.state().nodes;
+  const auto  p0    = total_momentum(nodes);
   sim.step(); // the first pair pass
   const double potential0 = sim.energy().particle_potential;
   sim.run();
-  momentum(p1);
-  double err = 0, ref = 0;
-  for (unsigned int d = 0; d < 3; ++d)
-    {
-      err += (p1[d] - p0[d]) * (p1[d] - p0[d]);
-      ref += p0[d] * p0[d];
-    }
+  const auto p1 = total_momentum(nodes);
   const auto *ps = sim.particle_system();
   AssertThrow(ps && ps->n_particles() == 1331, ExcMessage("1331 particles"));
   deallog << "particles: " << ps->n_particles() << ", list builds: "
           << (ps->n_neighbour_builds() >= 3 ? "at least 3" : "fewer than 3") << std::endl;
   AssertThrow(ps->n_neighbour_builds() >= 3, ExcMessage("the lists were not rebuilt"));
-  check_below("total momentum change / initial", std::sqrt(err / ref), 1e-13);
+  check_below("total momentum change / initial", relative_change(p0, p1), 1e-13);
   check_below("relative energy error", sim.energy().error(), 1e-4);
   const double potential = sim.energy().particle_potential;
   deallog << "pair potential released: more than 0.1 %: "
@@ -72,18 +59,9 @@ main()
               ExcMessage("the cloud did not interact: the test tests nothing"));
 
   // (4) the pair forces on the final state, with 1 and 2 threads.
-  const double K = params.scene.materials[0].bulk_modulus(),
-               rho = params.scene.materials[0].density;
   auto forces = [&](const unsigned int threads) {
     MultithreadInfo::set_thread_limit(threads);
-    State::State state = sim.state();
-    // As a body that starts as particles: every node, its radius kept.
-    std::fill(state.elements.failed.begin(), state.elements.failed.end(), 1);
-    Particles::ParticleSystem system(params.particles, state, {K}, {rho});
-    system.update(state, false);
-    std::fill(state.nodes.force.begin(), state.nodes.force.end(), 0.);
-    system.compute(state, 1e-7);
-    return state.nodes.force;
+    return fresh_pair_forces(sim, params);
   };
   const std::vector<double> f1 = forces(1), f2 = forces(2);
   double sum[3] = {0, 0, 0}, magnitude = 0;
