@@ -364,6 +364,7 @@ namespace shatter
         },
         4096);
       x_build.clear(); // no move to measure against the new slots
+      slot_of_node.clear(); // the node pass's map, derived anew
       pack(state);
       x_build.resize(3 * n);
       for (unsigned int q = 0; q < n; ++q)
@@ -646,7 +647,7 @@ namespace shatter
     }
 
     void
-    ParticleSystem::pack(const State::State &state)
+    ParticleSystem::align_xv()
     {
       const unsigned int n = order.size();
       // A batch of padding records (the list build reads whole batches of
@@ -655,33 +656,22 @@ namespace shatter
         xv_storage.assign(8 * (n + Simd::width) + 8, 0.);
       const auto misalignment = reinterpret_cast<std::uintptr_t>(xv_storage.data()) % 64;
       xv = xv_storage.data() + (misalignment == 0 ? 0 : (64 - misalignment) / 8);
+    }
+
+    void
+    ParticleSystem::pack(const State::State &state)
+    {
+      const unsigned int n = order.size();
+      align_xv();
       const double *x = state.nodes.x.data(), *v = state.nodes.v.data();
-      // With the moves since the last build, for the rebuild criterion:
-      // the largest (squared) and their bounding box (maxima and minima:
-      // the same for any thread count).
-      static constexpr double big = std::numeric_limits<double>::max();
-      struct Move
-      {
-        double max2 = 0;
-        double lo[3] = {big, big, big}, hi[3] = {-big, -big, -big};
-        void
-        merge(const Move &o)
-        {
-          max2 = std::max(max2, o.max2);
-          for (unsigned int d = 0; d < 3; ++d)
-            {
-              lo[d] = std::min(lo[d], o.lo[d]);
-              hi[d] = std::max(hi[d], o.hi[d]);
-            }
-        }
-      };
-      std::vector<Move> partials;
+      // With the moves since the last build, for the rebuild criterion.
+      std::vector<Moves> partials;
       const bool        built = x_build.size() == 3 * n;
-      const Move        move  = Parallel::chunked_reduce(
+      const Moves       move  = Parallel::chunked_reduce(
         0u,
         n,
-        [&](const unsigned int b, const unsigned int e, Move &result) {
-          Move r; // in registers, not reloaded per slot
+        [&](const unsigned int b, const unsigned int e, Moves &result) {
+          Moves r; // in registers, not reloaded per slot
           for (unsigned int q = b; q < e; ++q)
             {
               double *      p  = xv + 8 * q;
@@ -695,32 +685,40 @@ namespace shatter
               p[6]             = s_bulk[q];
               p[7]             = s_reach[q];
               if (built)
-                {
-                  const double *xb = &x_build[3 * q];
-                  double        m2 = 0;
-                  for (unsigned int d = 0; d < 3; ++d)
-                    {
-                      const double dd = p[d] - xb[d];
-                      m2 += dd * dd;
-                      r.lo[d] = std::min(r.lo[d], dd);
-                      r.hi[d] = std::max(r.hi[d], dd);
-                    }
-                  r.max2 = std::max(r.max2, m2);
-                }
+                r.add(p, &x_build[3 * q]);
             }
           result = r;
         },
         partials);
-      // A pair's distance changes by at most |u_i - u_j| <= 2 max_i |u_i - c|
-      // for the moves u and any vector c: the lists are as good as new
-      // after a common translation.  With c the centre of the moves'
-      // bounding box, max |u_i - c|^2 <= sum_d (half its extent)^2; the
-      // smaller of that and max |u_i|^2 is the criterion (a debris cloud
-      // or a falling body that moves as a whole keeps its lists).
-      double box2 = 0;
-      for (unsigned int d = 0; d < 3 && built && n > 0; ++d)
-        box2 += 0.25 * (move.hi[d] - move.lo[d]) * (move.hi[d] - move.lo[d]);
-      max_move2 = std::min(move.max2, box2);
+      max_move2 = built && n > 0 ? move.bound2() : 0;
+      xv_shift  = xv - xv_storage.data();
+    }
+
+    ParticleSystem::NodeRecords
+    ParticleSystem::node_records(const unsigned int n_nodes)
+    {
+      Assert(owns_node_update(), ExcInternalError());
+      if (slot_of_node.size() != n_nodes)
+        {
+          // Derived from the slots (not in checkpoints): per node, its
+          // slot and its position at the last build.
+          slot_of_node.assign(n_nodes, ~0u);
+          x_build_node.assign(3 * n_nodes, 0.);
+          for (unsigned int q = 0; q < order.size(); ++q)
+            {
+              slot_of_node[slot_node[q]] = q;
+              for (unsigned int d = 0; d < 3; ++d)
+                x_build_node[3 * slot_node[q] + d] = x_build[3 * q + d];
+            }
+        }
+      return NodeRecords{slot_of_node.data(), xv, x_build_node.data()};
+    }
+
+    void
+    ParticleSystem::nodes_recorded(const Moves &moves)
+    {
+      max_move2  = moves.bound2();
+      xv_current = true;
     }
 
     ParticleResult
@@ -734,9 +732,11 @@ namespace shatter
       if (!rebuild)
         {
           // Positions and velocities gathered in slot order (locality in
-          // the pair loop); a list build when the particles moved half the
-          // skin relative to a common translation.
-          pack(state);
+          // the pair loop; by advance() if it updated the particles); a
+          // list build when the particles moved half the skin relative to
+          // a common translation.
+          if (!xv_current)
+            pack(state);
           rebuild = 4 * max_move2 > skin_length * skin_length;
         }
       if (rebuild)
@@ -751,6 +751,7 @@ namespace shatter
       chunk_damping.resize(3 * n);
       chunk_stiffness.resize(n);
       chunk_viscosity.resize(n);
+      xv_current = false; // consumed
       const Power power(params.exponent);
       return power.half == 6 ? pair_forces<6>(state, dt) : pair_forces<0>(state, dt);
     }

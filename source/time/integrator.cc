@@ -112,108 +112,78 @@ namespace shatter
       return result;
     }
 
-    NodeResult
-    Integrator::node_pass(const double dt_old,
-                          const double dt_new,
-                          const double t_half)
+    namespace
     {
-      State::Nodes &      nodes       = state.nodes;
-      const auto &        constraints = state.constraints;
-      double *            force       = nodes.force.data();
-      const double        dt_avg      = 0.5 * (dt_old + dt_new);
-      // Weight of v_{n+1/2} in the synchronous velocity v_n.
-      const double w = dt_avg > 0 ? 0.5 * dt_old / dt_avg : 0;
-      const double g[3] = {gravity[0], gravity[1], gravity[2]};
-      // The velocity functions keep their time: set it once, outside the
-      // threaded loop.
-      for (const auto &fn : setup.velocity_functions)
-        fn->set_time(t_half);
+      /** The node pass's sums with the particles' moves. */
+      struct NodeAndMoves
+      {
+        NodeResult       nodes;
+        Particles::Moves moves;
+        void
+        merge(const NodeAndMoves &o)
+        {
+          nodes.merge(o.nodes);
+          moves.merge(o.moves);
+        }
+      };
+    } // namespace
 
-      return Parallel::chunked_reduce(
+    NodeResult
+    Integrator::node_pass(const double               dt_old,
+                          const double               dt_new,
+                          const double               t_half,
+                          Particles::ParticleSystem *particles)
+    {
+      const NodeKick update(state, setup, gravity, dt_old, dt_new, t_half);
+      if (particles == nullptr || !particles->owns_node_update())
+        return Parallel::chunked_reduce(
+          0u,
+          state.nodes.n,
+          [&](const unsigned int b, const unsigned int e, NodeResult &result) {
+            // The sums in a local (registers: the partial in memory would
+            // be stored and reloaded in every iteration, as it could alias
+            // the nodal arrays).
+            NodeResult r;
+            for (unsigned int i = b; i < e; ++i)
+              update(i, r);
+            result = r;
+          },
+          node_partials);
+
+      // The particles' records written here, in node order (the gather
+      // of the pair loop's positions and velocities in slot order read
+      // the nodes a second time, out of order).
+      const auto    records = particles->node_records(state.nodes.n);
+      const double *x = state.nodes.x.data(), *v = state.nodes.v.data();
+      std::vector<NodeAndMoves> partials;
+      const NodeAndMoves        sums = Parallel::chunked_reduce(
         0u,
-        nodes.n,
-        [&](const unsigned int b, const unsigned int e, NodeResult &result) {
-          // The sums in a local (registers: the partial in memory would be
-          // stored and reloaded in every iteration, as it could alias the
-          // nodal arrays).
-          NodeResult r;
+        state.nodes.n,
+        [&](const unsigned int b, const unsigned int e, NodeAndMoves &result) {
+          NodeAndMoves r;
           for (unsigned int i = b; i < e; ++i)
             {
-              const double m = nodes.mass[i];
-              double *     fi   = force + 3 * i;
-              const double f[3] = {m * g[0] - fi[0],
-                                   m * g[1] - fi[1],
-                                   m * g[2] - fi[2]};
-              // Consumed: the next element pass accumulates afresh.
-              fi[0] = fi[1] = fi[2] = 0;
-              double *     v = &nodes.v[3 * i];
-              const double v_old[3] = {v[0], v[1], v[2]};
-              // One division per node (three were most of the pass).
-              const double dt_m = dt_avg / m;
-              double       v_new[3];
-              for (unsigned int d = 0; d < 3; ++d)
-                v_new[d] = v_old[d] + dt_m * f[d];
-
-              const int c = nodes.constraint[i];
-              double    v_free[3] = {v_new[0], v_new[1], v_new[2]};
-              if (c >= 0)
-                {
-                  const auto &k = constraints[c];
-                  if (k.type == State::Constraint::Type::fixed)
-                    v_new[0] = v_new[1] = v_new[2] = 0;
-                  else if (k.type == State::Constraint::Type::slide)
-                    for (unsigned int j = 0; j < k.n_normals; ++j)
-                      {
-                        const auto & nj = k.normals[j];
-                        const double vn =
-                          v_new[0] * nj[0] + v_new[1] * nj[1] + v_new[2] * nj[2];
-                        for (unsigned int d = 0; d < 3; ++d)
-                          v_new[d] -= vn * nj[d];
-                      }
-                  else
-                    {
-                      const Point<3> x0(nodes.x0[3 * i],
-                                        nodes.x0[3 * i + 1],
-                                        nodes.x0[3 * i + 2]);
-                      const auto &fn = *setup.velocity_functions[k.function];
-                      for (unsigned int d = 0; d < 3; ++d)
-                        v_new[d] = fn.value(x0, d);
-                    }
-                }
-
-              double vn[3];
-              for (unsigned int d = 0; d < 3; ++d)
-                vn[d] = v_old[d] + w * (v_new[d] - v_old[d]);
-              if (c >= 0)
-                // Reaction R = m (v_new - v_free) / dt_avg acting over dt_avg
-                // on a node moving at v_{n-1/2} for the first half of the
-                // kick and at v_{n+1/2} for the second.
-                for (unsigned int d = 0; d < 3; ++d)
-                  {
-                    r.constraint_work_first +=
-                      0.5 * m * (v_new[d] - v_free[d]) * v_old[d];
-                    r.constraint_work_second +=
-                      0.5 * m * (v_new[d] - v_free[d]) * v_new[d];
-                  }
-
-              // Kinetic energy at t_n: 1/2 m v_{n-1/2} . v_{n+1/2}, the form
-              // that leapfrog conserves exactly together with the
-              // (trapezoidal) strain energy of a linear system; at the end of
-              // a run (dt_new = 0) v_new is the synchronous v_n.
-              double *x = &nodes.x[3 * i];
+              // A later node's record on its way (slot order is not node
+              // order: the writes land anywhere in the records).
+              if (i + 8 < e && records.slot[i + 8] != ~0u)
+                __builtin_prefetch(records.xv + 8 * records.slot[i + 8], 1);
+              update(i, r.nodes);
+              const unsigned int q = records.slot[i];
+              if (q == ~0u)
+                continue;
+              double *p = records.xv + 8 * q;
               for (unsigned int d = 0; d < 3; ++d)
                 {
-                  r.kinetic += 0.5 * m * (dt_new > 0 ? v_old[d] : v_new[d]) * v_new[d];
-                  r.gravitational -= m * g[d] * (x[d] - nodes.x0[3 * i + d]);
-                  r.momentum[d] += m * vn[d];
-                  v[d] = v_new[d];
-                  x[d] += dt_new * v_new[d];
+                  p[d]     = x[3 * i + d];
+                  p[3 + d] = v[3 * i + d];
                 }
-              r.mass += m;
+              r.moves.add(p, records.x_build + 3 * i);
             }
           result = r;
         },
-        node_partials);
+        partials);
+      particles->nodes_recorded(sums.moves);
+      return sums.nodes;
     }
   } // namespace Time
 } // namespace shatter

@@ -530,7 +530,7 @@ namespace shatter
         initial_velocity = state_.nodes.v;
       {
         const double start = now();
-        n                  = integrator->node_pass(dt_old, dt_new, t + 0.5 * dt_new);
+        n = integrator->node_pass(dt_old, dt_new, t + 0.5 * dt_new, particles.get());
         wall_nodes += now() - start;
       }
       record_energy(n, false);

@@ -16,6 +16,8 @@
 
 #include <shatter/base/parameters.h>
 #include <shatter/state/state.h>
+#include <shatter/base/simd.h>
+
 
 #include <cstdint>
 #include <limits>
@@ -66,6 +68,59 @@ namespace shatter
       double dt_motion = std::numeric_limits<double>::max();
     };
 
+    /**
+     * The moves since the last list build, for the rebuild criterion:
+     * the largest (squared) and their bounding box (maxima and minima:
+     * the same for any chunking and thread count).
+     */
+    struct Moves
+    {
+      static constexpr double big = std::numeric_limits<double>::max();
+      double max2 = 0;
+      double lo[3] = {big, big, big}, hi[3] = {-big, -big, -big};
+      /** Add the move from @p xb to @p x. */
+      void
+      add(const double *x, const double *xb)
+      {
+        double m2 = 0;
+        for (unsigned int d = 0; d < 3; ++d)
+          {
+            const double dd = x[d] - xb[d];
+            m2 += dd * dd;
+            lo[d] = std::min(lo[d], dd);
+            hi[d] = std::max(hi[d], dd);
+          }
+        max2 = std::max(max2, m2);
+      }
+      void
+      merge(const Moves &o)
+      {
+        max2 = std::max(max2, o.max2);
+        for (unsigned int d = 0; d < 3; ++d)
+          {
+            lo[d] = std::min(lo[d], o.lo[d]);
+            hi[d] = std::max(hi[d], o.hi[d]);
+          }
+      }
+      /**
+       * A pair's distance changes by at most |u_i - u_j| <= 2 max_i
+       * |u_i - c| for the moves u and any vector c: the lists are as
+       * good as new after a common translation.  With c the centre of
+       * the moves' bounding box, max |u_i - c|^2 <= sum_d (half its
+       * extent)^2; the smaller of that and max |u_i|^2 is the criterion
+       * (a debris cloud or a falling body that moves as a whole keeps
+       * its lists).
+       */
+      double
+      bound2() const
+      {
+        double box2 = 0;
+        for (unsigned int d = 0; d < 3; ++d)
+          box2 += 0.25 * (hi[d] - lo[d]) * (hi[d] - lo[d]);
+        return std::min(max2, box2);
+      }
+    };
+
     class ParticleSystem
     {
     public:
@@ -89,6 +144,40 @@ namespace shatter
        *  step @p dt), added to the nodal forces. */
       ParticleResult
       compute(State::State &state, const double dt);
+
+      /**
+       * Whether the node pass gathers the particles' records for the next
+       * pair loop (node_records()): between a pass and the next
+       * conversion, while the slots hold every particle and the records
+       * are where the last gather put them.
+       */
+      bool
+      owns_node_update() const
+      {
+        const unsigned int n = node.size();
+        return !build_needed && n > 0 && order.size() == n && x_build.size() == 3 * n &&
+               xv_storage.size() == 8 * (n + Simd::width) + 8 &&
+               xv_shift == aligned_shift();
+      }
+
+      /**
+       * What the node pass writes for the particles: per node its slot
+       * (~0u: no particle), where the slot's position and velocity go in
+       * the packed records (xv + 8 slot: x, y, z, vx, vy, vz), and per
+       * node the position at the last list build (3 values).
+       */
+      struct NodeRecords
+      {
+        const unsigned int *slot;
+        double *            xv;
+        const double *      x_build;
+      };
+      NodeRecords
+      node_records(const unsigned int n_nodes);
+
+      /** The node pass wrote the records: the moves since the last build. */
+      void
+      nodes_recorded(const Moves &moves);
 
       unsigned int
       n_particles() const
@@ -202,6 +291,27 @@ namespace shatter
       /** Gather the packed slot data (aligned), and max_move2. */
       void
       pack(const State::State &state);
+      /** Point xv into xv_storage at a 64-byte boundary (sized for the
+       * slots and a padding batch). */
+      void
+      align_xv();
+      /** The records' offset in xv_storage for its 64-byte alignment. */
+      std::size_t
+      aligned_shift() const
+      {
+        const auto misalignment = reinterpret_cast<std::uintptr_t>(xv_storage.data()) % 64;
+        return misalignment == 0 ? 0 : (64 - misalignment) / 8;
+      }
+      /** aligned_shift() at the last pack() (a copy of the system may
+       * have moved the storage: its records are then out of place). */
+      std::size_t xv_shift = ~std::size_t(0);
+      /** The node pass gathered the records after the nodes' update
+       * (pack() has nothing to do). */
+      bool xv_current = false;
+      /** Per node: its slot, and its position at the last build (derived
+       * from slot_node and x_build by node_records()). */
+      std::vector<unsigned int> slot_of_node;
+      std::vector<double>       x_build_node;
       /** Bound on max_i |u_i - c|^2 for the moves u_i since the last
        *  build and some common vector c (c = 0 or the centre of the moves'
        *  box) [m^2]: the lists hold while twice its root is below the

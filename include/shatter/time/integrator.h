@@ -10,9 +10,11 @@
 #include <deal.II/base/function_parser.h>
 #include <deal.II/base/tensor.h>
 
+#include <shatter/particles/particles.h>
 #include <shatter/state/setup.h>
 #include <shatter/state/state.h>
 #include <shatter/time/element_kernel.h>
+#include <shatter/time/node_kick.h>
 
 #include <functional>
 #include <memory>
@@ -23,40 +25,6 @@ namespace shatter
 {
   namespace Time
   {
-    /** Sums of the node pass over the nodes. */
-    struct NodeResult
-    {
-      /** Kinetic energy at t_n [J]. */
-      double kinetic = 0;
-      /** Gravitational potential energy -sum m g.(x_n - x_0) [J]. */
-      double gravitational = 0;
-      /**
-       * Work done by the kinematic constraints in the kick at t_n [J]: the
-       * part done at v_{n-1/2} (first half) and at v_{n+1/2} (second
-       * half).  With the kinetic energy 1/2 m v_{n-1/2} . v_{n+1/2}, the
-       * first half belongs to the energy balance at t_n and the second to
-       * that at t_{n+1}.
-       */
-      double constraint_work_first  = 0;
-      double constraint_work_second = 0;
-      /** Linear momentum at t_n [kg m/s]. */
-      double momentum[3] = {0, 0, 0};
-      /** Total mass [kg]. */
-      double mass = 0;
-
-      void
-      merge(const NodeResult &o)
-      {
-        kinetic += o.kinetic;
-        gravitational += o.gravitational;
-        constraint_work_first += o.constraint_work_first;
-        constraint_work_second += o.constraint_work_second;
-        for (unsigned int d = 0; d < 3; ++d)
-          momentum[d] += o.momentum[d];
-        mass += o.mass;
-      }
-    };
-
     /**
      * One element-pass variant over a contiguous element range: made once
      * by the kernel factory from the material model of the range.
@@ -105,10 +73,17 @@ namespace shatter
        * v_{n+1/2} = v_{n-1/2} + (dt_old + dt_new)/2 a_n with the constraints
        * evaluated at @p t_half = t_n + dt_new/2, x_{n+1} = x_n + dt_new
        * v_{n+1/2}.  With dt_new = 0 only the half kick to v_n is made (the
-       * synchronous velocity at the end of a run).
+       * synchronous velocity at the end of a run).  With @p particles
+       * that own the node update (ParticleSystem::owns_node_update()), the
+       * pass also writes the particles' packed records for the next pair
+       * loop and their moves since the last list build (no second pass
+       * over the particles' nodes in slot order).
        */
       NodeResult
-      node_pass(const double dt_old, const double dt_new, const double t_half);
+      node_pass(const double                  dt_old,
+                const double                  dt_new,
+                const double                  t_half,
+                Particles::ParticleSystem *   particles = nullptr);
 
       const std::vector<ElementRange> &
       element_ranges() const

@@ -1,0 +1,169 @@
+/**
+ * @file
+ * The kick and drift of one node (leapfrog): the update of the node pass,
+ * shared by the integrator's pass over the mesh nodes (node order) and the
+ * particle system's pass over its particles (slot order, on the threads
+ * that computed their pair forces).
+ */
+#ifndef shatter_time_node_kick_h
+#define shatter_time_node_kick_h
+
+#include <deal.II/base/function_parser.h>
+#include <deal.II/base/point.h>
+#include <deal.II/base/tensor.h>
+
+#include <shatter/state/setup.h>
+#include <shatter/state/state.h>
+
+namespace shatter
+{
+  namespace Time
+  {
+    /** Sums of the node pass over the nodes. */
+    struct NodeResult
+    {
+      /** Kinetic energy at t_n [J]. */
+      double kinetic = 0;
+      /** Gravitational potential energy -sum m g.(x_n - x_0) [J]. */
+      double gravitational = 0;
+      /**
+       * Work done by the kinematic constraints in the kick at t_n [J]: the
+       * part done at v_{n-1/2} (first half) and at v_{n+1/2} (second
+       * half).  With the kinetic energy 1/2 m v_{n-1/2} . v_{n+1/2}, the
+       * first half belongs to the energy balance at t_n and the second to
+       * that at t_{n+1}.
+       */
+      double constraint_work_first  = 0;
+      double constraint_work_second = 0;
+      /** Linear momentum at t_n [kg m/s]. */
+      double momentum[3] = {0, 0, 0};
+      /** Total mass [kg]. */
+      double mass = 0;
+
+      void
+      merge(const NodeResult &o)
+      {
+        kinetic += o.kinetic;
+        gravitational += o.gravitational;
+        constraint_work_first += o.constraint_work_first;
+        constraint_work_second += o.constraint_work_second;
+        for (unsigned int d = 0; d < 3; ++d)
+          momentum[d] += o.momentum[d];
+        mass += o.mass;
+      }
+    };
+
+    /**
+     * The node update of one step from t_{n-1/2} to t_{n+1/2}: the force
+     * (with gravity) consumed, the velocity kicked over the mean step and
+     * constrained, the position drifted over the new step, and the node's
+     * kinetic and gravitational energy, momentum and mass added to a
+     * NodeResult.  Made once per pass (it sets the velocity functions'
+     * time, which must not happen inside a threaded loop).
+     */
+    class NodeKick
+    {
+    public:
+      NodeKick(State::State &      state,
+               const State::Setup &setup,
+               const Tensor<1, 3> &gravity,
+               const double        dt_old,
+               const double        dt_new,
+               const double        t_half)
+        : nodes(state.nodes)
+        , constraints(state.constraints)
+        , setup(setup)
+        , dt_avg(0.5 * (dt_old + dt_new))
+        // Weight of v_{n+1/2} in the synchronous velocity v_n.
+        , w(dt_avg > 0 ? 0.5 * dt_old / dt_avg : 0)
+        , dt_new(dt_new)
+        , g{gravity[0], gravity[1], gravity[2]}
+      {
+        // The velocity functions keep their time: set it once, outside
+        // the threaded loop.
+        for (const auto &fn : setup.velocity_functions)
+          fn->set_time(t_half);
+      }
+
+      /** Update node @p i and add its sums to @p r (inlined into the
+       * loops: a call per node costs more than the update). */
+      DEAL_II_ALWAYS_INLINE void
+      operator()(const unsigned int i, NodeResult &r) const
+      {
+        const double m    = nodes.mass[i];
+        double *     fi   = nodes.force.data() + 3 * i;
+        const double f[3] = {m * g[0] - fi[0], m * g[1] - fi[1], m * g[2] - fi[2]};
+        // Consumed: the next element pass accumulates afresh.
+        fi[0] = fi[1] = fi[2] = 0;
+        double *     v        = &nodes.v[3 * i];
+        const double v_old[3] = {v[0], v[1], v[2]};
+        // One division per node (three were most of the pass).
+        const double dt_m = dt_avg / m;
+        double       v_new[3];
+        for (unsigned int d = 0; d < 3; ++d)
+          v_new[d] = v_old[d] + dt_m * f[d];
+
+        const int c         = nodes.constraint[i];
+        double    v_free[3] = {v_new[0], v_new[1], v_new[2]};
+        if (c >= 0)
+          {
+            const auto &k = constraints[c];
+            if (k.type == State::Constraint::Type::fixed)
+              v_new[0] = v_new[1] = v_new[2] = 0;
+            else if (k.type == State::Constraint::Type::slide)
+              for (unsigned int j = 0; j < k.n_normals; ++j)
+                {
+                  const auto & nj = k.normals[j];
+                  const double vn = v_new[0] * nj[0] + v_new[1] * nj[1] + v_new[2] * nj[2];
+                  for (unsigned int d = 0; d < 3; ++d)
+                    v_new[d] -= vn * nj[d];
+                }
+            else
+              {
+                const Point<3> x0(nodes.x0[3 * i], nodes.x0[3 * i + 1], nodes.x0[3 * i + 2]);
+                const auto &   fn = *setup.velocity_functions[k.function];
+                for (unsigned int d = 0; d < 3; ++d)
+                  v_new[d] = fn.value(x0, d);
+              }
+          }
+
+        double vn[3];
+        for (unsigned int d = 0; d < 3; ++d)
+          vn[d] = v_old[d] + w * (v_new[d] - v_old[d]);
+        if (c >= 0)
+          // Reaction R = m (v_new - v_free) / dt_avg acting over dt_avg on
+          // a node moving at v_{n-1/2} for the first half of the kick and
+          // at v_{n+1/2} for the second.
+          for (unsigned int d = 0; d < 3; ++d)
+            {
+              r.constraint_work_first += 0.5 * m * (v_new[d] - v_free[d]) * v_old[d];
+              r.constraint_work_second += 0.5 * m * (v_new[d] - v_free[d]) * v_new[d];
+            }
+
+        // Kinetic energy at t_n: 1/2 m v_{n-1/2} . v_{n+1/2}, the form that
+        // leapfrog conserves exactly together with the (trapezoidal)
+        // strain energy of a linear system; at the end of a run
+        // (dt_new = 0) v_new is the synchronous v_n.
+        double *x = &nodes.x[3 * i];
+        for (unsigned int d = 0; d < 3; ++d)
+          {
+            r.kinetic += 0.5 * m * (dt_new > 0 ? v_old[d] : v_new[d]) * v_new[d];
+            r.gravitational -= m * g[d] * (x[d] - nodes.x0[3 * i + d]);
+            r.momentum[d] += m * vn[d];
+            v[d] = v_new[d];
+            x[d] += dt_new * v_new[d];
+          }
+        r.mass += m;
+      }
+
+    private:
+      State::Nodes &                        nodes;
+      const std::vector<State::Constraint> &constraints;
+      const State::Setup &                  setup;
+      const double                          dt_avg, w, dt_new;
+      const double                          g[3];
+    };
+  } // namespace Time
+} // namespace shatter
+
+#endif
