@@ -1035,18 +1035,24 @@ namespace shatter
                     }
                   else
                     omega2 = std::max(omega2, w2);
-                  double *fp = &damping_force[3 * order[k]];
                   double *fi = force + 3 * slot_node[k];
-                  for (unsigned int i = 0; i < 3; ++i)
+                  if (damping > 0)
                     {
-                      const double fd = damping > 0 ? FD[3 * k + i] : 0.;
-                      // Damping work over the step, trapezoidal as the
-                      // contact's: last step's and this step's damping
-                      // forces at v_{n+1/2}.
-                      r.dissipation -= 0.5 * dt * (fp[i] + fd) * V[8 * k + i];
-                      fp[i] = fd;
-                      fi[i] -= F[3 * k + i] + fd;
+                      double *fp = &damping_force[3 * order[k]];
+                      for (unsigned int i = 0; i < 3; ++i)
+                        {
+                          const double fd = FD[3 * k + i];
+                          // Damping work over the step, trapezoidal as the
+                          // contact's: last step's and this step's damping
+                          // forces at v_{n+1/2}.
+                          r.dissipation -= 0.5 * dt * (fp[i] + fd) * V[8 * k + i];
+                          fp[i] = fd;
+                          fi[i] -= F[3 * k + i] + fd;
+                        }
                     }
+                  else // no damping force, no work (damping_force stays 0)
+                    for (unsigned int i = 0; i < 3; ++i)
+                      fi[i] -= F[3 * k + i];
                 }
               r.closing2   = closing2;
               r.omega2     = omega2;
