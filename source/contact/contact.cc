@@ -768,6 +768,15 @@ namespace shatter
       plane_f.resize(ns * planes.size());
       double *                           force = nodes.force.data();
       const unsigned int                 np    = planes.size();
+      if (state_plane.size() != offset_plane.size())
+        {
+          // (After a restart.)
+          state_plane.resize(offset_plane.size());
+          for (std::size_t q = 0; q < offset_plane.size(); ++q)
+            state_plane[q] = offset_plane[q] != 0 || last_plane[q] != 0 ||
+                             friction_plane[3 * q] != 0 || friction_plane[3 * q + 1] != 0 ||
+                             friction_plane[3 * q + 2] != 0;
+        }
 
       std::vector<ContactPartial> contact_partials;
       const ContactPartial sum = Parallel::chunked_reduce(
@@ -791,8 +800,10 @@ namespace shatter
                   r.vlo[d] = std::min(r.vlo[d], vi[d]);
                   r.vhi[d] = std::max(r.vhi[d], vi[d]);
                 }
-              const double k_plane =
-                soft ? soft_factor * mass[i] : slave_stiffness[k];
+              // (Read only for a slave near a plane.)
+              auto k_plane_of = [&]() {
+                return soft ? soft_factor * mass[i] : slave_stiffness[k];
+              };
               bool touching = false;
               for (unsigned int p = 0; p < np; ++p)
                 {
@@ -805,21 +816,34 @@ namespace shatter
                   // Stiffness bound of the pairs that can touch in the
                   // next step.
                   if (g < reach)
-                    r.omega2 = std::max(r.omega2, k_plane / mass[i]);
-                  double *     ft = &friction_plane[3 * (np * i + p)];
-                  double &     g0 = offset_plane[np * i + p];
+                    r.omega2 = std::max(r.omega2, k_plane_of() / mass[i]);
                   on_plane[np * k + p] = 0;
-                  const double gp = g;
-                  g = penetration_with_offset(
-                    gp, g0, last_plane[np * i + p], dot(vi, n), dt);
+                  const unsigned int ip = np * i + p;
+                  double *           ft = &friction_plane[3 * ip];
                   if (g >= 0)
                     {
-                      // (Written only if set: most slaves are far from
-                      // most planes, and a write costs memory traffic.)
+                      // Clear: friction, offset and last penetration
+                      // reset (written and read only if set: most slaves
+                      // are far from most planes, and memory traffic is
+                      // most of this loop).
+                      if (state_plane[ip])
+                        {
+                          ft[0] = ft[1] = ft[2] = 0;
+                          offset_plane[ip] = last_plane[ip] = 0;
+                          state_plane[ip]                   = 0;
+                        }
+                      continue;
+                    }
+                  state_plane[ip]    = 1;
+                  const double gp    = g;
+                  g = penetration_with_offset(gp, offset_plane[ip], last_plane[ip], dot(vi, n), dt);
+                  if (g >= 0)
+                    {
                       if (ft[0] != 0 || ft[1] != 0 || ft[2] != 0)
                         ft[0] = ft[1] = ft[2] = 0;
                       continue;
                     }
+                  const double k_plane = k_plane_of();
                   touching  = true;
                   double fn = -k_plane * g;
                   if (params.damping > 0)

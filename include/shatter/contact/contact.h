@@ -201,6 +201,13 @@ namespace shatter
       std::vector<double> offset_mesh, offset_plane;
       /** Per node (and plane): the penetration g_eff of the last step. */
       std::vector<double> last_mesh, last_plane;
+      /**
+       * Per node and plane: 0 if its friction force, offset and last
+       * penetration are all zero (a slave clear of the plane then reads
+       * one byte instead of five values).  Derived from them (not in
+       * checkpoints).
+       */
+      std::vector<std::uint8_t> state_plane;
 
       /** Candidate segments of each slave (CSR over the slaves). */
       std::vector<unsigned int> candidate_offset, candidates;
