@@ -287,7 +287,8 @@ namespace shatter
         }
       if (n_new > 0)
         {
-          build_needed = true;
+          build_needed   = true;
+          fresh_in_slots = true;
           double d = 0;
           for (const auto r : reach)
             d += 2 * r;
@@ -301,6 +302,8 @@ namespace shatter
     {
       ++builds;
       build_needed         = false;
+      pressure_in_slots    = -1; // the slots' pressures are copied anew
+      fresh_in_slots       = true;
       const unsigned int n = node.size();
       const double *     X = state.nodes.x.data();
       double             r_max = 0;
@@ -762,13 +765,17 @@ namespace shatter
     {
       ParticleResult     result;
       const unsigned int n = node.size();
-      bool any_pressure = false;
-      if (params.pressure_potential)
-        for (const auto p : s_pressure)
-          any_pressure = any_pressure || p > 0;
-      bool any_fresh = false;
-      for (const auto f : s_fresh)
-        any_fresh = any_fresh || f;
+      // Whether any slot has a compressive pressure (known from the last
+      // build on) or a particle created in the last update (until this
+      // pass clears them): no scan of the slots in other passes.
+      if (params.pressure_potential && pressure_in_slots < 0)
+        pressure_in_slots =
+          std::any_of(s_pressure.begin(), s_pressure.end(), [](const double p) {
+            return p > 0;
+          });
+      const bool any_pressure = params.pressure_potential && pressure_in_slots > 0;
+      const bool any_fresh =
+        fresh_in_slots && std::find(s_fresh.begin(), s_fresh.end(), 1) != s_fresh.end();
       const Power  power(params.exponent);
       const double gamma        = params.exponent;
       const double rc           = params.cutoff_ratio;
@@ -1065,8 +1072,12 @@ namespace shatter
       Partial sum;
       for (const auto &p : partials)
         sum.merge(p);
-      std::fill(fresh.begin(), fresh.end(), 0);
-      std::fill(s_fresh.begin(), s_fresh.end(), 0);
+      if (fresh_in_slots)
+        {
+          std::fill(fresh.begin(), fresh.end(), 0);
+          std::fill(s_fresh.begin(), s_fresh.end(), 0);
+          fresh_in_slots = false;
+        }
       result.potential     = sum.potential;
       result.dissipation   = sum.dissipation;
       result.created       = sum.created;

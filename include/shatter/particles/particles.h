@@ -347,6 +347,12 @@ namespace shatter
       std::vector<double> chunk_force, chunk_damping, chunk_stiffness, chunk_viscosity;
       /** Pairs born within their cutoff: their own length d_0 / r_c [m]. */
       std::unordered_map<std::uint64_t, double> pair_sigma;
+      /** Whether a slot has a compressive pressure: -1 not known (since
+       * the last build), 0 or 1. */
+      int pressure_in_slots = -1;
+      /** Whether fresh or s_fresh may hold a flag (cleared by the pair
+       * loop; true after a restart). */
+      bool                      fresh_in_slots = true;
       bool                      build_needed = true;
       double                    skin_length  = 0;
       unsigned int              builds       = 0;

@@ -1,9 +1,8 @@
 /**
  * @file
  * The kick and drift of one node (leapfrog): the update of the node pass,
- * shared by the integrator's pass over the mesh nodes (node order) and the
- * particle system's pass over its particles (slot order, on the threads
- * that computed their pair forces).
+ * inlined into its loops (the plain one, and the one that also writes the
+ * particles' records for the pair loop).
  */
 #ifndef shatter_time_node_kick_h
 #define shatter_time_node_kick_h
