@@ -701,6 +701,7 @@ namespace shatter
     ParticleSystem::node_records(const unsigned int n_nodes)
     {
       Assert(owns_node_update(), ExcInternalError());
+      align_xv(); // (the records where the last pack() put them)
       if (slot_of_node.size() != n_nodes)
         {
           // Derived from the slots (not in checkpoints): per node, its
@@ -735,9 +736,16 @@ namespace shatter
       if (!rebuild)
         {
           // Positions and velocities gathered in slot order (locality in
-          // the pair loop; by advance() if it updated the particles); a
-          // list build when the particles moved half the skin relative to
-          // a common translation.
+          // the pair loop), unless the node pass wrote them; a list build
+          // when the particles moved half the skin relative to a common
+          // translation.  (xv is re-pointed into this object's storage: a
+          // copy of the system keeps the records only where the copy's
+          // alignment put them in the same place.)
+          if (xv_current)
+            {
+              align_xv();
+              xv_current = std::size_t(xv - xv_storage.data()) == xv_shift;
+            }
           if (!xv_current)
             pack(state);
           rebuild = 4 * max_move2 > skin_length * skin_length;

@@ -7,7 +7,10 @@
 //  (1) every 400 steps of the moving run, the pair forces from its kept
 //      lists equal those of a particle system built afresh on the same
 //      state to 1e-12 of the largest force (no pair was missed; at least
-//      3 of the 5 comparisons fall between builds);
+//      3 of the 5 comparisons fall between builds), and so do the forces
+//      of the run's own pass, which reads the positions and velocities
+//      that the node pass wrote into the slots' records (at least 3 of
+//      the comparisons);
 //  (2) the moving run's energy balance closes to 1e-4 and its momentum
 //      stays M v_0 to 1e-13 relative;
 //  (3) the lists were rebuilt (the cloud expands), and the moving run
@@ -45,13 +48,21 @@ main()
   const auto p0 = total_momentum(sim.state().nodes);
 
   // (1) the kept lists against fresh ones on the same state.
-  double       worst         = 0;
-  unsigned int on_kept_lists = 0;
+  double       worst         = 0, worst_own = 0;
+  unsigned int on_kept_lists = 0, on_records = 0;
   for (unsigned int n = 1; n <= steps; ++n)
     {
+      const unsigned int builds_step = sim.particle_system()->n_neighbour_builds();
+      const bool by_node_pass = sim.particle_system()->owns_node_update();
       sim.step();
       if (n % 400 != 0)
         continue;
+      // The run's own pair forces (no gravity, planes or elements: the
+      // nodal forces are the pair forces), from the node pass's records
+      // if it wrote them and the step kept the lists.
+      const std::vector<double> own = sim.state().nodes.force;
+      const bool                from_records =
+        by_node_pass && sim.particle_system()->n_neighbour_builds() == builds_step;
       Particles::ParticleSystem kept          = *sim.particle_system();
       const unsigned int        builds_before = kept.n_neighbour_builds();
       State::State              state         = sim.state();
@@ -70,12 +81,28 @@ main()
         }
       AssertThrow(largest > 0, ExcMessage("no pair forces"));
       worst = std::max(worst, diff / largest);
+      if (from_records)
+        {
+          ++on_records;
+          double diff_own = 0;
+          for (unsigned int i = 0; i < own.size(); ++i)
+            diff_own = std::max(diff_own, std::abs(own[i] - ff[i]));
+          worst_own = std::max(worst_own, diff_own / largest);
+        }
     }
   deallog << "comparisons on kept lists: " << (on_kept_lists >= 3 ? "at least 3 of 5" : "FEWER")
           << std::endl;
   AssertThrow(on_kept_lists >= 3, ExcMessage("the lists were rebuilt at the comparisons"));
   check_below("kept lists against fresh ones: largest force difference / largest force",
               worst,
+              1e-12);
+  deallog << "comparisons of the run's own pass on the node pass's records: "
+          << (on_records >= 3 ? "at least 3 of 5" : "FEWER") << std::endl;
+  AssertThrow(on_records >= 3,
+              ExcMessage("the node pass wrote the records at " + std::to_string(on_records) +
+                         " of the comparisons"));
+  check_below("own pass against fresh lists: largest force difference / largest force",
+              worst_own,
               1e-12);
 
   // (2) the balances of the moving run.
