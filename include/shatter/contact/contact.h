@@ -249,6 +249,10 @@ namespace shatter
           last_plane &candidate_offset &candidates &search_needed &travel &skin_length &
           last_span &h_min &searches &search_time &previous_pairs &
           previous_segment_nodes &previous_plane_contacts &best &found &on_plane &plane_f;
+        // Derived from the plane arrays: anew after a checkpoint is
+        // written or read (a restart reads into a solver that setup() has
+        // already used).
+        state_plane.clear();
       }
     };
   } // namespace Contact

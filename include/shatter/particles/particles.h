@@ -370,6 +370,17 @@ namespace shatter
           s_reach &s_bulk &s_inv_mass &s_mass &s_pressure &s_volume &s_fresh &pair_chunk &
           x_build &damping_force &list_offset &list_split &list &list_sigma &
           pair_sigma &build_needed &skin_length &builds &neighbours_in_cutoff;
+        // What is derived from the above, anew after a checkpoint is
+        // written or read (a restart reads it into a system that setup()
+        // has already run once, whose derived data would be stale): the
+        // records are gathered again, the node pass's map rebuilt, the
+        // slots' flags scanned again.  The results are the same.
+        xv_current        = false;
+        xv_shift          = ~std::size_t(0);
+        pressure_in_slots = -1;
+        fresh_in_slots    = true;
+        slot_of_node.clear();
+        x_build_node.clear();
       }
     };
   } // namespace Particles
