@@ -1,5 +1,7 @@
 #include "reconstruction.h"
 
+#include <shatter/state/state.h>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -13,10 +15,7 @@ namespace shatter
   {
     namespace
     {
-      constexpr unsigned int face_vertices[4][3] = {{1, 2, 3},
-                                                     {0, 3, 2},
-                                                     {0, 1, 3},
-                                                     {0, 2, 1}};
+      using State::face_vertices; // (shatter/state/state.h)
       using P = std::array<double, 3>;
 
       /** Sort a few vertex numbers (an entity's). */

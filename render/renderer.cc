@@ -1,4 +1,5 @@
 #include <shatter/output/state_file.h>
+#include <shatter/state/state.h>
 
 #include "cleanup.h"
 #include "reconstruction.h"
@@ -40,10 +41,7 @@ namespace shatter
       /** Towards the key light (world coordinates). */
       constexpr float light_direction[3] = {-0.4f, -0.3f, 1.0f};
 
-      constexpr unsigned int face_vertices[4][3] = {{1, 2, 3},
-                                                     {0, 3, 2},
-                                                     {0, 1, 3},
-                                                     {0, 2, 1}};
+      using State::face_vertices; // (shatter/state/state.h)
 
       /** Body colours (porcelain white, granite grey, aluminium, ...). */
       std::array<float, 3>

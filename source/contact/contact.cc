@@ -73,11 +73,7 @@ namespace shatter
         r[2] = a[0] * b[1] - a[1] * b[0];
       }
 
-      /** Local vertices of the face opposite vertex f of a tetrahedron. */
-      constexpr unsigned int face_vertices[4][3] = {{1, 2, 3},
-                                                    {0, 3, 2},
-                                                    {0, 1, 3},
-                                                    {0, 2, 1}};
+      using State::face_vertices; // (shatter/state/state.h)
 
       /** Cell of the search grid and its hash. */
       inline std::uint64_t
