@@ -161,23 +161,79 @@ namespace shatter
       prm.declare_entry("Tensile strength",
                         "0",
                         Patterns::Double(0),
-                        "Failure at this maximum principal stress [Pa] (the "
-                        "median strength with Weibull scatter); 0: no "
-                        "principal-stress criterion (spall only, for metals).");
+                        "Median tensile strength sigma_t [Pa] of the "
+                        "smeared-crack model (doc/theory.md section 7.6): a "
+                        "crack starts where the maximum principal effective "
+                        "stress (or the Mohr-Coulomb stress, with a "
+                        "'Compressive strength') reaches the element's "
+                        "strength, softens with the fracture energy and "
+                        "leaves cracked material that carries compression "
+                        "and friction; 0: no crack model (spall only, for "
+                        "metals).");
       prm.declare_entry("Spall pressure",
                         "0",
                         Patterns::Double(0),
-                        "Failure when the pressure falls below minus this "
-                        "[Pa]; 0: no spall criterion.");
+                        "Only without a 'Tensile strength': the element fails "
+                        "at once when the pressure falls below minus this "
+                        "[Pa] (spall of metals); 0: no spall criterion.");
       prm.declare_entry("Weibull modulus",
                         "0",
                         Patterns::Double(0),
-                        "Weibull modulus of the per-element strength; 0: the "
-                        "same strength everywhere [-].");
+                        "Weibull modulus m_w of the per-element strength; 0: "
+                        "the same strength everywhere [-].");
+      prm.declare_entry("Weibull volume",
+                        "0",
+                        Patterns::Double(0),
+                        "Volume V_0 at which 'Tensile strength' is the median "
+                        "[m^3]: an element of volume V_e gets the median "
+                        "sigma_t (V_0/V_e)^(1/m_w) (weakest-link size "
+                        "effect); 0: no size effect.");
       prm.declare_entry("Seed",
                         "1",
                         Patterns::Integer(0),
                         "Seed of the per-element strengths.");
+      prm.declare_entry("Fracture energy",
+                        "0",
+                        Patterns::Double(0),
+                        "G_f [J/m^2]: energy dissipated per unit crack area "
+                        "(crack band: the softening strain is 2 G_f / (h "
+                        "sigma_e), h the element's width across the crack). "
+                        "0: from 'Fracture toughness'. One of the two is "
+                        "required with a tensile strength.");
+      prm.declare_entry("Fracture toughness",
+                        "0",
+                        Patterns::Double(0),
+                        "K_IC [Pa m^0.5]; G_f = K_IC^2 (1 - nu^2) / E when "
+                        "'Fracture energy' is 0.");
+      prm.declare_entry("Compressive strength",
+                        "0",
+                        Patterns::Double(0),
+                        "Uniaxial compressive strength f_c [Pa]: cracks also "
+                        "start where sigma_1 - (sigma_t/f_c) sigma_3 reaches "
+                        "the strength (Mohr-Coulomb with a tension cut-off); "
+                        "0: tension only.");
+      prm.declare_entry("Crack speed ratio",
+                        "0.4",
+                        Patterns::Double(0, 1),
+                        "Cracks cross an element at this fraction of the "
+                        "Rayleigh wave speed: the damage rate is at most "
+                        "v_c / h (the rate effect of dynamic fragmentation); "
+                        "0: no limit [-].");
+      prm.declare_entry("Friction coefficient",
+                        "0.6",
+                        Patterns::Double(0),
+                        "Coulomb friction mu of closed cracks: the deviatoric "
+                        "stress of cracked material in compression is at most "
+                        "M p, M = 6 sin(phi) / (3 - sin(phi)), phi = atan(mu) "
+                        "[-].");
+      prm.declare_entry("Erosion strain",
+                        "1",
+                        Patterns::Double(0),
+                        "A fully cracked element is eroded (removed; its nodes "
+                        "become particles when all their elements are) when "
+                        "its largest principal strain reaches this, i.e. when "
+                        "its crack has opened by this fraction of its width; "
+                        "also when it inverts [-].");
       prm.leave_subsection();
     }
 
@@ -340,14 +396,61 @@ namespace shatter
                             prm.get_double("Spall pressure"),
                             prm.get_double("Weibull modulus"),
                             static_cast<unsigned int>(prm.get_integer("Seed"))};
+      auto &b            = brittle_parameters;
+      b.weibull_volume   = prm.get_double("Weibull volume");
+      b.fracture_energy  = prm.get_double("Fracture energy");
+      const double K_IC  = prm.get_double("Fracture toughness");
+      b.compressive_strength = prm.get_double("Compressive strength");
+      b.crack_speed_ratio    = prm.get_double("Crack speed ratio");
+      b.friction             = prm.get_double("Friction coefficient");
+      b.erosion_strain       = prm.get_double("Erosion strain");
       prm.leave_subsection();
-      if (brittle && !(brittle_parameters.tensile_strength > 0) &&
-          !(brittle_parameters.spall_pressure > 0))
+      if (b.fracture_energy == 0 && K_IC > 0)
+        b.fracture_energy =
+          K_IC * K_IC * (1 - poissons_ratio * poissons_ratio) / youngs_modulus;
+      if (brittle && !(b.tensile_strength > 0) && !(b.spall_pressure > 0))
         Parameters::throw_entry_error(input,
                                       path + "/Brittle",
                                       "Tensile strength",
                                       "Damage = brittle needs a 'Tensile strength' > 0 "
-                                      "or a 'Spall pressure' > 0 [Pa] (or both)");
+                                      "(crack model) or a 'Spall pressure' > 0 [Pa] "
+                                      "(instant spall failure)");
+      if (brittle && b.cracking())
+        {
+          if (!(b.fracture_energy > 0))
+            Parameters::throw_entry_error(input,
+                                          path + "/Brittle",
+                                          "Fracture energy",
+                                          "a tensile strength needs the fracture "
+                                          "energy: 'Fracture energy' G_f > 0 [J/m^2] "
+                                          "or 'Fracture toughness' K_IC > 0 [Pa m^0.5]");
+          if (b.spall_pressure > 0)
+            Parameters::throw_entry_error(input,
+                                          path + "/Brittle",
+                                          "Spall pressure",
+                                          "with a 'Tensile strength' the crack model "
+                                          "takes hydrostatic tension too; accepted: 0 "
+                                          "(or no tensile strength, for spall alone)");
+          if (b.compressive_strength > 0 &&
+              !(b.compressive_strength > b.tensile_strength))
+            Parameters::throw_entry_error(input,
+                                          path + "/Brittle",
+                                          "Compressive strength",
+                                          "must exceed the tensile strength, or 0 "
+                                          "(tension only) [Pa]");
+          if (!(b.erosion_strain > 0))
+            Parameters::throw_entry_error(input,
+                                          path + "/Brittle",
+                                          "Erosion strain",
+                                          "must be > 0 [-]");
+          if (plasticity)
+            Parameters::throw_entry_error(input,
+                                          path,
+                                          "Plasticity",
+                                          "the crack model (Brittle/Tensile strength "
+                                          "> 0) is for elastic-brittle materials; "
+                                          "accepted: none");
+        }
       if ((lemaitre || jc_fracture) && !plasticity)
         Parameters::throw_entry_error(input,
                                       path,

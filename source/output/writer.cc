@@ -239,9 +239,11 @@ namespace shatter
       s.add("step", std::vector<std::uint32_t>{step});
       s.add("x", nodes.x);
       s.add("v", nodes.v);
+      // The renderer splits broken elements: failed (eroded) and fully
+      // cracked ones (a fragment boundary that still carries compression).
       std::vector<std::uint8_t> failed(el.n, 0);
-      if (!el.failed.empty())
-        failed = el.failed;
+      for (unsigned int e = 0; e < el.n; ++e)
+        failed[e] = el.broken(e);
       s.add("failed", failed);
       std::vector<std::uint8_t> p(nodes.n, 0);
       std::vector<double>       r(nodes.n, 0.);
@@ -249,6 +251,27 @@ namespace shatter
         p[i] = particle[i];
       for (unsigned int i = 0; i < nodes.n && i < radius.size(); ++i)
         r[i] = radius[i];
+      // Loose nodes (every element around them broken, not all eroded) are
+      // debris pieces of their own: drawn as particles, with the radius of
+      // their share of the volume.
+      if (!el.cracked.empty())
+        for (unsigned int i = 0; i < nodes.n; ++i)
+          if (!p[i] && nodes.slot_offset[i] < nodes.slot_offset[i + 1])
+            {
+              bool   loose  = true;
+              double volume = 0;
+              for (unsigned int q = nodes.slot_offset[i]; q < nodes.slot_offset[i + 1]; ++q)
+                {
+                  const unsigned int e = nodes.slots[q] / 4;
+                  loose  = loose && failed[e];
+                  volume += 0.25 * el.volume0[e];
+                }
+              if (loose)
+                {
+                  p[i] = 1;
+                  r[i] = std::cbrt(3 * volume / (4 * M_PI));
+                }
+            }
       s.add("particle", p);
       s.add("radius", r);
       // Nodal damage: the volume-weighted mean of the elements' damage (1
@@ -256,7 +279,9 @@ namespace shatter
       std::vector<double> damage(nodes.n, 0.), w(nodes.n, 0.);
       for (unsigned int e = 0; e < el.n; ++e)
         {
-          const double d = failed[e] ? 1. : (el.damage.empty() ? 0. : el.damage[e]);
+          const double d = failed[e] ? 1. :
+                           !el.crack_damage.empty() ? el.crack_damage[e] :
+                           (el.damage.empty() ? 0. : el.damage[e]);
           for (const auto i : el.nodes[e])
             {
               damage[i] += el.volume0[e] * d;
@@ -367,6 +392,13 @@ namespace shatter
               for (unsigned int c = 0; c < n_cells; ++c)
                 failed[c] = el.failed[body.cell_to_element[c]];
               hydro.emplace_back("failed", failed);
+              if (!el.crack_damage.empty())
+                {
+                  Vector<double> d(n_cells);
+                  for (unsigned int c = 0; c < n_cells; ++c)
+                    d[c] = el.crack_damage[body.cell_to_element[c]];
+                  hydro.emplace_back("crack_damage", d);
+                }
             }
           for (const auto &[name, v] : hydro)
             data_out.add_data_vector(v, name, DataOut<3>::type_cell_data);
@@ -402,24 +434,27 @@ namespace shatter
     }
 
     void
-    Writer::write_fragments(const double       t,
-                            const unsigned int step,
-                            const unsigned int fragments,
-                            const unsigned int mesh_fragments,
-                            const unsigned int particles,
-                            const double       largest_fraction,
-                            const double       exponent)
+    Writer::write_fragments(const double t, const unsigned int step,
+                            const Particles::FragmentStatistics &f)
     {
       if (!fragments_file.is_open())
         {
           fragments_file.open(dir + "/fragments.csv");
           AssertThrow(fragments_file, ExcInput("cannot write in '" + dir + "'"));
-          fragments_file << "time,step,fragments,mesh_fragments,particles,"
-                            "largest_mass_fraction,cumulative_mass_exponent\n";
+          fragments_file << "time,step,fragments,mesh_fragments,particles,loose_nodes,"
+                            "particle_fraction,largest_mass_fraction,"
+                            "cumulative_mass_exponent";
+          for (unsigned int k = 1; k <= 10; ++k)
+            fragments_file << ",fraction_" << k;
+          fragments_file << '\n';
         }
-      fragments_file << std::setprecision(10) << t << ',' << step << ',' << fragments
-                     << ',' << mesh_fragments << ',' << particles << ','
-                     << largest_fraction << ',' << exponent << '\n';
+      fragments_file << std::setprecision(10) << t << ',' << step << ',' << f.n_fragments
+                     << ',' << f.n_mesh_fragments << ',' << f.n_particles << ','
+                     << f.n_loose_nodes << ',' << f.particle_fraction() << ','
+                     << f.largest_fraction << ',' << f.exponent;
+      for (unsigned int k = 0; k < 10; ++k)
+        fragments_file << ',' << f.fraction(k);
+      fragments_file << '\n';
       fragments_file.flush();
     }
 

@@ -20,9 +20,7 @@ namespace shatter
     {
       const auto &el    = state.elements;
       const auto &nodes = state.nodes;
-      auto        active = [&](const unsigned int e) {
-        return el.failed.empty() || el.failed[e] == 0;
-      };
+      auto        active = [&](const unsigned int e) { return !el.broken(e); };
       // Union-find over the unfailed elements through shared faces.
       std::vector<unsigned int> parent(el.n);
       std::iota(parent.begin(), parent.end(), 0u);
@@ -44,6 +42,7 @@ namespace shatter
                 }
             }
       FragmentStatistics s;
+      s.n_nodes = nodes.n;
       std::vector<double> mass_of_root(el.n, 0.);
       for (unsigned int i = 0; i < nodes.n; ++i)
         {
@@ -66,9 +65,10 @@ namespace shatter
             mass_of_root[find(owner)] += m;
           else if (m > 0)
             {
-              // A node without elements (not in a mesh): its own piece.
+              // A node whose elements are all broken (or without elements):
+              // its own piece.
               s.masses.push_back(m);
-              ++s.n_particles;
+              ++s.n_loose_nodes;
             }
         }
       for (unsigned int e = 0; e < el.n; ++e)

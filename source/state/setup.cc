@@ -379,15 +379,34 @@ namespace shatter
                     {
                       if (b.weibull_modulus > 0)
                         {
+                          // Weakest link: the median of an element of
+                          // volume V_e is sigma_t (V_0 / V_e)^(1/m_w).
                           const double u = std::max(uniform(random), 1e-300);
+                          const double size =
+                            b.weibull_volume > 0 ?
+                              std::pow(b.weibull_volume / elements.volume0[e],
+                                       1 / b.weibull_modulus) :
+                              1.;
                           elements.strength[e] =
-                            b.tensile_strength *
+                            b.tensile_strength * size *
                             std::pow(-std::log(u) / std::log(2.), 1 / b.weibull_modulus);
                         }
                       else
                         elements.strength[e] = b.tensile_strength;
                     }
                 }
+            }
+          bool cracking = false;
+          for (const auto &body : setup.bodies)
+            cracking = cracking || scene.materials[body.material].cracking();
+          if (cracking)
+            {
+              elements.crack_damage.assign(n, 0.);
+              elements.crack_kappa.assign(n, 0.);
+              elements.crack_strain.assign(n, 0.);
+              elements.crack_rate.assign(n, 0.);
+              elements.crack_energy.assign(n, 0.);
+              elements.cracked.assign(n, 0);
             }
         }
 

@@ -48,7 +48,7 @@ namespace shatter
             }
           else
             {
-              const Material::HydroState hs{el.deviator.data(),
+              Material::HydroState hs{el.deviator.data(),
                                             el.pressure.data(),
                                             el.energy.data(),
                                             el.plastic_strain.data(),
@@ -70,6 +70,15 @@ namespace shatter
                                               state.nodes.average_changed.data() :
                                               nullptr,
                                             el.nodes.data()};
+              if (m.cracking())
+                {
+                  hs.crack_damage = el.crack_damage.data();
+                  hs.crack_kappa  = el.crack_kappa.data();
+                  hs.crack_strain = el.crack_strain.data();
+                  hs.crack_rate   = el.crack_rate.data();
+                  hs.crack_energy = el.crack_energy.data();
+                  hs.cracked      = el.cracked.data();
+                }
               std::string parts = m.plasticity ? "Johnson-Cook plasticity" : "elastic deviator";
               parts += m.eos ? ", Mie-Gruneisen EOS" : ", p = -K ln J";
               if (m.thermal)
@@ -80,13 +89,20 @@ namespace shatter
                 parts += ", Lemaitre damage";
               if (m.jc_fracture)
                 parts += ", Johnson-Cook fracture";
-              if (m.brittle)
-                parts += ", brittle failure";
+              if (m.cracking())
+                parts += ", smeared cracks (crack band, G_f = " +
+                         std::to_string(m.brittle_parameters.fracture_energy) + " J/m^2)";
+              else if (m.brittle)
+                parts += ", spall failure";
               parts += body.nodal_pressure ? "; averaged nodal pressure" :
                                              "; constant-strain tetrahedra";
               r.description = "body " + body.name + ": hydrodynamic (" + parts + ")";
               // The kernel variants: plasticity and EOS are compile-time.
-              if (m.plasticity && m.eos)
+              if (m.cracking() && m.eos)
+                make(Material::Hydrodynamic<false, true, true>(m, hs));
+              else if (m.cracking())
+                make(Material::Hydrodynamic<false, false, true>(m, hs));
+              else if (m.plasticity && m.eos)
                 make(Material::Hydrodynamic<true, true>(m, hs));
               else if (m.plasticity)
                 make(Material::Hydrodynamic<true, false>(m, hs));

@@ -632,14 +632,7 @@ namespace shatter
       if (fragments)
         {
           last_fragments = fragments->compute(state_, particles->is_particle());
-          const auto &f  = last_fragments;
-          writer_->write_fragments(t,
-                                   n_step,
-                                   f.n_fragments,
-                                   f.n_mesh_fragments,
-                                   f.n_particles,
-                                   f.largest_fraction,
-                                   f.exponent);
+          writer_->write_fragments(t, n_step, last_fragments);
         }
     }
 
@@ -683,7 +676,7 @@ namespace shatter
       // 2: the elements' plastic strain rate (the return's first guess);
       // 3: the particle system's slots, chunks and lists; 4: the lists'
       // rows in parts within the cutoff and in the skin.
-      constexpr std::uint32_t checkpoint_version  = 4;
+      constexpr std::uint32_t checkpoint_version  = 5;
     } // namespace
 
     template <class Archive>
@@ -949,10 +942,34 @@ namespace shatter
           << ", \"damping_dissipation\": " << particle_dissipation
           << ", \"creation_energy\": " << particle_creation << "},\n";
       if (fragments)
-        j << "  \"fragments\": {\"count\": " << last_fragments.n_fragments
-          << ", \"mesh_fragments\": " << last_fragments.n_mesh_fragments
-          << ", \"largest_mass_fraction\": " << last_fragments.largest_fraction
-          << ", \"cumulative_mass_exponent\": " << last_fragments.exponent << "},\n";
+        {
+          const auto &f = last_fragments;
+          j << "  \"fragments\": {\"count\": " << f.n_fragments
+            << ", \"mesh_fragments\": " << f.n_mesh_fragments
+            << ", \"particles\": " << f.n_particles
+            << ", \"loose_nodes\": " << f.n_loose_nodes
+            << ", \"particle_fraction_of_nodes\": " << f.particle_fraction()
+            << ", \"fragments_above_5_percent\": " << f.count_above(0.05)
+            << ", \"fragments_above_1_percent\": " << f.count_above(0.01)
+            << ", \"largest_mass_fraction\": " << f.largest_fraction
+            << ", \"ten_largest_mass_fractions\": [";
+          for (unsigned int k = 0; k < 10; ++k)
+            j << (k ? ", " : "") << f.fraction(k);
+          j << "], \"cumulative_mass_exponent\": " << f.exponent << "},\n";
+        }
+      if (!el.crack_energy.empty())
+        {
+          double       energy = 0;
+          unsigned int cracked = 0, started = 0;
+          for (unsigned int e = 0; e < el.n; ++e)
+            {
+              energy += el.crack_energy[e];
+              cracked += el.cracked[e];
+              started += el.crack_strain[e] > 0;
+            }
+          j << "  \"cracks\": {\"started\": " << started << ", \"fully_cracked\": " << cracked
+            << ", \"dissipated_energy\": " << energy << "},\n";
+        }
       if (contact)
         j << "  \"contact\": {\"segments\": " << contact->n_segments()
           << ", \"slaves\": " << contact->n_slaves()

@@ -53,6 +53,13 @@ namespace shatter
       /** Per node: its set of unfailed elements changed (nodal pressure). */
       const std::uint8_t *                nodal_changed;
       const std::array<unsigned int, 4> * nodes;
+      /** Smeared-crack model (State::Elements::crack_*), or nullptr. */
+      double *       crack_damage = nullptr;
+      double *       crack_kappa  = nullptr;
+      double *       crack_strain = nullptr;
+      double *       crack_rate   = nullptr;
+      double *       crack_energy = nullptr;
+      std::uint8_t * cracked      = nullptr;
     };
 
     /** What the element kernel gets back from the law after a step. */
@@ -66,10 +73,11 @@ namespace shatter
 
     /**
      * The hydrodynamic law; the template flags are the kernel variants
-     * (plasticity, Mie-Grueneisen EOS), the rest are run-time switches whose
-     * branches are the same for every element of a body.
+     * (plasticity, Mie-Grueneisen EOS, the smeared-crack brittle model),
+     * the rest are run-time switches whose branches are the same for every
+     * element of a body.
      */
-    template <bool plastic, bool mie_gruneisen>
+    template <bool plastic, bool mie_gruneisen, bool cracking = false>
     class Hydrodynamic
     {
     public:
@@ -95,7 +103,14 @@ namespace shatter
         , lemaitre(p.lemaitre)
         , jc_fracture(p.jc_fracture)
         , brittle(p.brittle)
-      {}
+      {
+        const double phi = std::atan(brit.friction);
+        crack_friction   = 6 * std::sin(phi) / (3 - std::sin(phi));
+        crack_ratio      = brit.compressive_strength > 0 ?
+                             brit.tensile_strength / brit.compressive_strength :
+                             0.;
+        crack_speed      = brit.crack_speed_ratio * p.rayleigh_speed();
+      }
 
       /** The tensor the Truesdell push-forward transports: s_bar. */
       DEAL_II_ALWAYS_INLINE double *
@@ -397,10 +412,12 @@ namespace shatter
              const Batch J,
              const Batch six_V,
              const Batch trD,
-             const double,
+             const double dt,
              Batch (&force_stress)[6],
              Batch &  work,
-             double & eroded) const
+             double & eroded,
+             const Batch *D6 = nullptr,
+             const Batch (*grad)[3] = nullptr) const
       {
         {
           Batch s[6];
@@ -489,6 +506,45 @@ namespace shatter
           force_stress[k] = (1 - phi) * t[k];
         for (unsigned int k = 0; k < 3; ++k)
           force_stress[k] -= p;
+        if constexpr (cracking)
+          {
+            // Only lanes with a crack, or whose stress may reach their
+            // strength, take the spectral path: sigma_1 <= m + sqrt(2/3)|s|
+            // and -sigma_3 <= -m + sqrt(2/3)|s| bound sigma_eq from above.
+            const Batch r = Simd::sqrt((2. / 3) * contract(t, t));
+            const Batch bound =
+              -p + r + crack_ratio * Simd::max(p + r, Batch{});
+            for (unsigned int l = 0; l < W; ++l)
+              if (good[l] &&
+                  (st.crack_strain[idx[l]] > 0 || bound[l] >= st.strength[idx[l]]))
+                {
+                  double sl[6], Dl[6], cl[3][3], fl[6], tl[6];
+                  for (unsigned int k = 0; k < 6; ++k)
+                    {
+                      fl[k] = force_stress[k][l];
+                      tl[k] = t[k][l];
+                      Dl[k] = D6 ? D6[k][l] : (k < 3 ? trD[l] / 3 : 0.);
+                    }
+                  for (unsigned int a = 0; a < 3; ++a)
+                    for (unsigned int i = 0; i < 3; ++i)
+                      cl[a][i] = grad ? grad[a][i][l] : 0.;
+                  (void)sl;
+                  const double W_c = crack_point(idx[l], dt, six_V[l] / 6, Dl, cl, fl, tl);
+                  if (W_c == 0 && st.crack_strain[idx[l]] == 0)
+                    continue;
+                  for (unsigned int k = 0; k < 6; ++k)
+                    {
+                      force_stress[k][l] = fl[k];
+                      t[k][l]            = tl[k];
+                    }
+                  // The work of the carried stress, not the effective one.
+                  work[l]           = W_c - q[l] * dV[l];
+                  const double e_c  = e_old[l] + work[l] / M[l];
+                  st.energy[idx[l]] = e_c;
+                  if (st.failed[idx[l]])
+                    eroded += M[l] * e_c;
+                }
+          }
         for (unsigned int l = 0; l < W; ++l)
           if (good[l])
             for (unsigned int k = 0; k < 6; ++k)
@@ -498,9 +554,9 @@ namespace shatter
 
         // A failed element still gives the forces of this step (whose work
         // is in its energy) and is out of the continuum from the next one.
-        if (lemaitre || jc_fracture || brittle)
+        if (lemaitre || jc_fracture || (brittle && !cracking))
           for (unsigned int l = 0; l < W; ++l)
-            if (good[l])
+            if (good[l] && !st.failed[idx[l]])
               {
                 double sf[6];
                 for (unsigned int k = 0; k < 6; ++k)
@@ -597,7 +653,7 @@ namespace shatter
           return true;
         if (jc_fracture && st.fracture[e] >= 1)
           return true;
-        if (brittle)
+        if (brittle && !cracking)
           {
             if (brit.spall_pressure > 0 && p < -brit.spall_pressure)
               return true;
@@ -622,6 +678,226 @@ namespace shatter
                            s[4] * (s[3] * s[5] - b * s[4]);
         const double r = std::clamp(det / (2 * p * p * p), -1., 1.);
         return m + 2 * p * std::cos(std::acos(r) / 3);
+      }
+
+      /**
+       * The smeared rotating-crack model at one element (doc/theory.md
+       * 7.6): on entry @p sigma is the effective stress sigma_bar =
+       * s_bar - p I and @p sdev the effective deviator s_bar; on exit
+       * @p sigma is the stress the element carries, and @p sdev is
+       * returned to the friction cone where the element is fully cracked.
+       * Crack initiation (sigma_eq = sigma_1 - (sigma_t/f_c) min(sigma_3, 0)
+       * reaching the element's strength) fixes the crack band width h
+       * (the element's extent along the principal direction) and the
+       * softening strain eps_f = 2 G_f / (h sigma_e); the
+       * damage follows linear softening of the history kappa = max
+       * sigma_eq / E, no faster than v_c / h.  The carried stress is
+       *   sigma = sigma_bar - d sum_i <lambda_i>_+ v_i v_i
+       *           - d x dev(sigma_bar^-),
+       * tension removed along every principal direction and the
+       * compressive part's deviator beyond M p^- removed (x its fraction
+       * above the cone).  Returns the work of the carried stress over the
+       * step (trapezoidal) [J].
+       */
+      double
+      crack_point(const unsigned int e,
+                  const double       dt,
+                  const double       V,
+                  const double (&D)[6],
+                  const double (&c)[3][3],
+                  double (&sigma)[6],
+                  double (&sdev)[6]) const
+      {
+        SymmetricTensor<2, 3> S;
+        for (unsigned int k = 0; k < 6; ++k)
+          S.access_raw_entry(k) = sigma[k];
+        const auto   ev  = eigenvectors(S, SymmetricTensorEigenvectorMethod::hybrid);
+        const double E_  = E;
+        const double seq = ev[0].first - crack_ratio * std::min(ev[2].first, 0.);
+        double &     eps_f = st.crack_strain[e];
+        // The equivalent strain of the softening law from the tensile
+        // energy psi+ = sigma_bar+ : eps / 2 (eps = C^-1 : sigma_bar), so
+        // that the dissipation Y dd, Y = E kappa^2 / 2, is that of the
+        // carried stress whatever the lateral constraint (sigma_1 / E in
+        // uniaxial stress, sigma_1 / sqrt(E E') in uniaxial strain); scaled
+        // by sigma_eq / sigma_1 for the Mohr-Coulomb part.
+        double kappa_now = seq / E_;
+        {
+          const double l0 = ev[0].first, l1 = ev[1].first, l2 = ev[2].first;
+          const double tr = l0 + l1 + l2;
+          double       psi = 0;
+          for (const double l : {l0, l1, l2})
+            if (l > 0)
+              psi += 0.5 * l * ((1 + nu) * l - nu * tr) / E_;
+          if (l0 > 0 && psi > 0)
+            kappa_now = seq / l0 * std::sqrt(2 * psi / E_);
+        }
+        if (eps_f == 0)
+          {
+            if (!(seq >= st.strength[e]))
+              return 0;
+            // Crack band width across the principal direction: the
+            // element's extent along n.  The scaled gradients c_k = 6 V
+            // grad N_k are the rows of 6 V E^-1, E the edge matrix, so the
+            // edges' components y_k = n . e_k solve (c^T / 6V) y = n.
+            const Tensor<1, 3> &n = ev[0].second;
+            double              G[3][3], Gi[3][3];
+            for (unsigned int i = 0; i < 3; ++i)
+              for (unsigned int k = 0; k < 3; ++k)
+                G[i][k] = c[k][i] / (6 * V);
+            const double det =
+              G[0][0] * (G[1][1] * G[2][2] - G[1][2] * G[2][1]) -
+              G[0][1] * (G[1][0] * G[2][2] - G[1][2] * G[2][0]) +
+              G[0][2] * (G[1][0] * G[2][1] - G[1][1] * G[2][0]);
+            double h = std::cbrt(6 * V);
+            if (std::abs(det) > 0 && std::isfinite(1 / det))
+              {
+                Gi[0][0] = G[1][1] * G[2][2] - G[1][2] * G[2][1];
+                Gi[0][1] = G[0][2] * G[2][1] - G[0][1] * G[2][2];
+                Gi[0][2] = G[0][1] * G[1][2] - G[0][2] * G[1][1];
+                Gi[1][0] = G[1][2] * G[2][0] - G[1][0] * G[2][2];
+                Gi[1][1] = G[0][0] * G[2][2] - G[0][2] * G[2][0];
+                Gi[1][2] = G[0][2] * G[1][0] - G[0][0] * G[1][2];
+                Gi[2][0] = G[1][0] * G[2][1] - G[1][1] * G[2][0];
+                Gi[2][1] = G[0][1] * G[2][0] - G[0][0] * G[2][1];
+                Gi[2][2] = G[0][0] * G[1][1] - G[0][1] * G[1][0];
+                double lo = 0, hi = 0;
+                for (unsigned int k = 0; k < 3; ++k)
+                  {
+                    const double y =
+                      (Gi[k][0] * n[0] + Gi[k][1] * n[1] + Gi[k][2] * n[2]) / det;
+                    lo = std::min(lo, y);
+                    hi = std::max(hi, y);
+                  }
+                if (hi - lo > 0)
+                  h = hi - lo;
+              }
+            // From here on the strength holds E kappa_0, the equivalent
+            // strain at initiation in stress units.
+            double f  = E_ * std::max(kappa_now, 1e-300);
+            double ef = 2 * brit.fracture_energy / (h * f);
+            if (ef < f / E_)
+              {
+                // Snap-back: an element wider than 2 E G_f / f^2 would
+                // dissipate more than G_f per area at its strength; its
+                // strength is lowered to sqrt(2 E G_f / h) (Bazant-Oh).
+                f  = std::sqrt(2 * E_ * brit.fracture_energy / h);
+                ef = f / E_;
+              }
+            st.strength[e] = f;
+            eps_f            = ef;
+            st.crack_rate[e] = crack_speed > 0 ? crack_speed / h : 0.;
+          }
+        const double eps0  = st.strength[e] / E_;
+        double &     kappa = st.crack_kappa[e];
+        kappa              = std::max(kappa, kappa_now);
+        const double d_old = st.crack_damage[e];
+        double       target = 0;
+        if (kappa >= eps_f)
+          target = 1;
+        else if (kappa > eps0)
+          target = 1 - eps0 / kappa * (eps_f - kappa) / (eps_f - eps0);
+        double d = target;
+        if (st.crack_rate[e] > 0)
+          d = std::min(target, d_old + dt * st.crack_rate[e]);
+        d = std::max(d, d_old);
+        if (d >= 1 - 1e-12)
+          d = 1;
+        // The crack's dissipation: that of the softening curve up to the
+        // damage d (G_f / h per volume at d = 1); what a crack-speed
+        // limited crack dissipates beyond it is in the internal energy.
+        if (d > d_old)
+          {
+            const double f = st.strength[e];
+            double       D = 0.5 * f * eps0 * d;
+            if (eps_f > eps0 * (1 + 1e-9))
+              {
+                const double k = eps0 * eps_f / ((1 - d) * (eps_f - eps0) + eps0);
+                const double s_k = f * (eps_f - k) / (eps_f - eps0);
+                D = 0.5 * f * eps0 +
+                    f / (eps_f - eps0) * (eps_f * (k - eps0) - 0.5 * (k * k - eps0 * eps0)) -
+                    0.5 * s_k * k;
+              }
+            st.crack_energy[e] = V * D;
+          }
+        st.crack_damage[e] = d;
+        if (d == 1)
+          st.cracked[e] = 1;
+
+        double R[6] = {0, 0, 0, 0, 0, 0}, F[6] = {0, 0, 0, 0, 0, 0};
+        auto   add  = [](double (&T)[6], const double a, const Tensor<1, 3> &v) {
+          T[0] += a * v[0] * v[0];
+          T[1] += a * v[1] * v[1];
+          T[2] += a * v[2] * v[2];
+          T[3] += a * v[0] * v[1];
+          T[4] += a * v[0] * v[2];
+          T[5] += a * v[1] * v[2];
+        };
+        double m[3];
+        for (unsigned int i = 0; i < 3; ++i)
+          {
+            const double lambda = ev[i].first;
+            if (lambda > 0)
+              add(R, d * lambda, ev[i].second);
+            m[i] = std::min(lambda, 0.);
+          }
+        // Closed cracks: Coulomb friction on the compressive part.
+        const double p_m = -(m[0] + m[1] + m[2]) / 3;
+        const double q_m = std::sqrt(0.5 * ((m[0] - m[1]) * (m[0] - m[1]) +
+                                            (m[1] - m[2]) * (m[1] - m[2]) +
+                                            (m[2] - m[0]) * (m[2] - m[0])));
+        if (d > 0 && q_m > crack_friction * p_m)
+          {
+            const double x = 1 - crack_friction * p_m / q_m;
+            for (unsigned int i = 0; i < 3; ++i)
+              add(F, d * x * (m[i] + p_m), ev[i].second);
+          }
+        // Kinematic erosion of a fully cracked element: its crack has
+        // opened by 'Erosion strain' times its width.
+        if (d == 1 && ev[0].first >= brit.erosion_strain * E_)
+          st.failed[e] = 1;
+        // The carried stress's work over the step, trapezoidal from the
+        // last step's carried stress (State::Elements::stress).
+        double W = 0;
+        for (unsigned int k = 0; k < 6; ++k)
+          {
+            const double R_new = R[k] + F[k];
+            sigma[k] -= R_new;
+            const double w = (k < 3 ? 1. : 2.) * D[k];
+            W += 0.5 * dt * V * (st.stress[6 * e + k] + sigma[k]) * w;
+            // A fully cracked element slides: its effective deviator is
+            // returned to the cone (friction dissipates); otherwise the
+            // friction relief is secant like the rest.
+            if (d == 1)
+              sdev[k] -= F[k];
+          }
+        return W;
+      }
+
+      /** The element is cracked (its inversion erodes it). */
+      DEAL_II_ALWAYS_INLINE bool
+      cracked_element(const unsigned int e) const
+      {
+        if constexpr (cracking)
+          return st.crack_damage[e] > 0;
+        else
+          {
+            (void)e;
+            return false;
+          }
+      }
+
+      /** Fully cracked: eroded when its step falls below the limit. */
+      DEAL_II_ALWAYS_INLINE bool
+      fully_cracked(const unsigned int e) const
+      {
+        if constexpr (cracking)
+          return st.cracked[e] != 0;
+        else
+          {
+            (void)e;
+            return false;
+          }
       }
 
     private:
@@ -655,6 +931,8 @@ namespace shatter
       JohnsonCookFractureParameters jcf;
       BrittleParameters             brit;
       bool thermal, viscous, lemaitre, jc_fracture, brittle;
+      /** Friction slope M, sigma_t / f_c and crack speed v_c [m/s]. */
+      double crack_friction = 0, crack_ratio = 0, crack_speed = 0;
     };
   } // namespace Material
 } // namespace shatter

@@ -74,6 +74,18 @@ namespace shatter
        * The stress of the internal forces is the stress itself; lambda+/rho
        * and 2G/rho with rho = rho_0 / J [m^2/s^2] for the time step.
        */
+      /** No crack model. */
+      DEAL_II_ALWAYS_INLINE bool
+      cracked_element(const unsigned int) const
+      {
+        return false;
+      }
+      DEAL_II_ALWAYS_INLINE bool
+      fully_cracked(const unsigned int) const
+      {
+        return false;
+      }
+
       /** Hypoelastic elements cannot fail. */
       DEAL_II_ALWAYS_INLINE bool
       erode(const unsigned int, double &) const

@@ -9,6 +9,7 @@
 
 #include <shatter/base/parameters.h>
 
+#include <cmath>
 #include <string>
 
 namespace shatter
@@ -64,13 +65,32 @@ namespace shatter
       double D[5];
     };
 
-    /** Brittle tensile failure with optional Weibull scatter. */
+    /**
+     * Brittle failure (subsection "Brittle"): with a tensile strength, the
+     * smeared rotating-crack model of material/hydrodynamic.h (crack band
+     * softening with the fracture energy, crack-speed limited damage,
+     * unilateral and frictional cracked material, kinematic erosion); with
+     * only a spall pressure, instant failure in hydrostatic tension.
+     */
     struct BrittleParameters
     {
-      double       tensile_strength;  ///< sigma_t: max principal stress [Pa]
+      double       tensile_strength;  ///< sigma_t: median strength [Pa]
       double       spall_pressure;    ///< p_min > 0: fail when p < -p_min [Pa]
       double       weibull_modulus;   ///< m_w; 0: no scatter
       unsigned int seed;
+      /** V_0 of sigma_e = sigma_t (V_0 / V_e)^(1/m_w); 0: no size effect [m^3]. */
+      double weibull_volume = 0;
+      double fracture_energy = 0;      ///< G_f [J/m^2] (from K_IC if 0)
+      double compressive_strength = 0; ///< f_c of the Mohr-Coulomb part [Pa]; 0: none
+      double crack_speed_ratio = 0;    ///< v_c / c_R; 0: no limit [-]
+      double friction = 0;             ///< Coulomb friction of closed cracks [-]
+      double erosion_strain = 1;       ///< kinematic erosion of cracked material [-]
+      /** The smeared-crack model is on (a tensile strength is given). */
+      bool
+      cracking() const
+      {
+        return tensile_strength > 0;
+      }
     };
 
     struct MaterialParameters
@@ -100,6 +120,19 @@ namespace shatter
       can_fail() const
       {
         return lemaitre || jc_fracture || brittle;
+      }
+      /** The smeared-crack brittle model (a kernel variant). */
+      bool
+      cracking() const
+      {
+        return brittle && brittle_parameters.cracking();
+      }
+      /** Rayleigh wave speed c_R (Viktorov's approximation) [m/s]. */
+      double
+      rayleigh_speed() const
+      {
+        const double nu = poissons_ratio;
+        return (0.862 + 1.14 * nu) / (1 + nu) * std::sqrt(shear_modulus() / density);
       }
       /** Anything beyond plain hypoelasticity. */
       bool

@@ -10,6 +10,7 @@
 #define shatter_output_writer_h
 
 #include <shatter/output/output_parameters.h>
+#include <shatter/particles/fragments.h>
 #include <shatter/state/setup.h>
 #include <shatter/state/state.h>
 #include <shatter/time/energy.h>
@@ -104,9 +105,8 @@ namespace shatter
 
       /** Append a row to fragments.csv (opened at the first row). */
       void
-      write_fragments(const double t, const unsigned int step, const unsigned int fragments,
-                      const unsigned int mesh_fragments, const unsigned int particles,
-                      const double largest_fraction, const double exponent);
+      write_fragments(const double t, const unsigned int step,
+                      const Particles::FragmentStatistics &f);
 
       /** Append a row to history.csv. */
       void

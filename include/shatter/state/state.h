@@ -138,6 +138,32 @@ namespace shatter
       /** Volume ratio the EOS used at the last step (nodal average or J) [-]. */
       std::vector<double>       jacobian_eos;
 
+      /**
+       * State of the smeared-crack brittle model (material/hydrodynamic.h,
+       * doc/theory.md 7.6), empty unless some material uses it.
+       */
+      std::vector<double> crack_damage; ///< d in [0, 1] [-]
+      /** Largest equivalent strain sigma_eq / E reached (history) [-]. */
+      std::vector<double> crack_kappa;
+      /** Strain at the end of softening, 2 G_f / (h sigma_e); 0: no crack [-]. */
+      std::vector<double> crack_strain;
+      /** Largest damage rate v_c / h [1/s]. */
+      std::vector<double> crack_rate;
+      /** Energy dissipated by the crack [J]. */
+      std::vector<double> crack_energy;
+      /** 1 once fully cracked (d = 1): a fragment boundary. */
+      std::vector<std::uint8_t> cracked;
+      /** Fully cracked elements whose (omega/2)^2 exceeds this are eroded
+       *  [1/s^2]; infinite: off. */
+      double crack_erosion_rate2 = std::numeric_limits<double>::infinity();
+
+      /** Broken: failed (removed) or fully cracked (a fragment boundary). */
+      bool
+      broken(const unsigned int e) const
+      {
+        return (!failed.empty() && failed[e]) || (!cracked.empty() && cracked[e]);
+      }
+
       /** Checkpoints (shatter/base/archive.h). */
       template <class Archive>
       void
@@ -146,7 +172,8 @@ namespace shatter
         ar &n &nodes &inertia_scale &rate2 &erosion_rate2 &erosion_min_ratio &grad0 &
           volume0 &inverse_six_volume0 &stress &jacobian &body &deviator &pressure &
           energy &plastic_strain &yield_stress &plastic_rate &temperature &damage &fracture &
-          strength &failed &jacobian_eos;
+          strength &failed &jacobian_eos &crack_damage &crack_kappa &crack_strain &
+          crack_rate &crack_energy &cracked &crack_erosion_rate2;
       }
     };
 

@@ -257,9 +257,10 @@ namespace shatter
               // With erosion by time step or by compression, an element
               // that inverts in one step (its step went to zero) or is
               // compressed below 'Erosion volume ratio' is eroded.
+              // Cracked brittle material that inverts is eroded always.
               if (active && !good[l] &&
                   (elements.erosion_rate2 < std::numeric_limits<double>::infinity() ||
-                   elements.erosion_min_ratio > 0) &&
+                   elements.erosion_min_ratio > 0 || law.cracked_element(e0 + l)) &&
                   law.erode(e0 + l, result.eroded_internal))
                 {
                   ++result.eroded_by_time_step;
@@ -330,7 +331,9 @@ namespace shatter
                                         dt,
                                         fs,
                                         work,
-                                        result.eroded_internal);
+                                        result.eroded_internal,
+                                        D,
+                                        cx);
               for (unsigned int l = 0; l < W; ++l)
                 if (good[l])
                   {
@@ -460,7 +463,9 @@ namespace shatter
                 // Erosion by time step (LS-DYNA ERODE/DTMIN): an element
                 // crushed until its step is a small fraction of the initial
                 // one fails (only where the material can fail).
-                if (rate2 > elements.erosion_rate2 && law.erode(e0 + l, result.eroded_internal))
+                if ((rate2 > elements.erosion_rate2 ||
+                     (rate2 > elements.crack_erosion_rate2 && law.fully_cracked(e0 + l))) &&
+                    law.erode(e0 + l, result.eroded_internal))
                   {
                     ++result.eroded_by_time_step;
                     continue;
