@@ -219,6 +219,21 @@ namespace shatter
               "falls below " +
               fmt(dt_erode) + " s fail");
         }
+      // The soft penalty's reference step: the elements' step, but never
+      // longer than at the start (with no element left the elements' step
+      // is unbounded, and a penalty scaled by it would vanish: debris fell
+      // through the ground).
+      // A scene whose bodies all start as particles has no element step:
+      // then the mesh's shortest edge over the fastest wave speed.
+      {
+        double c_max = 0;
+        for (const auto &b : setup_.bodies)
+          c_max = std::max(c_max, params.scene.materials[b.material].p_wave_speed());
+        dt_contact_reference = dt_critical;
+        if (c_max > 0 && setup_.quality.min_edge > 0)
+          dt_contact_reference =
+            std::min(dt_contact_reference, setup_.quality.min_edge / c_max);
+      }
       failure_and_particle_pass(0);
       log("stable time step " + fmt(dt_critical) + " s limited by " +
           describe_element(dt_element));
@@ -643,7 +658,7 @@ namespace shatter
         return;
       const double start = now();
       const Contact::ContactResult c =
-        contact->compute(state_, dt, dt_critical);
+        contact->compute(state_, dt, std::min(dt_critical, dt_contact_reference));
       last_contact = c;
       contact_energy -= c.work;
       friction_dissipation += c.friction;
@@ -683,7 +698,7 @@ namespace shatter
     void
     Simulator::serialize(Archive &ar)
     {
-      ar &limit_counts &current_limit &dt_critical_elements &stiffness_from_particles &
+      ar &limit_counts &current_limit &dt_critical_elements &dt_contact_reference &stiffness_from_particles &
         motion_from_particles &added_mass_fraction &eroded_by_time_step &t &n_step &
         dt_old &dt_critical &dt_element &dt_min_seen &dt_max_seen &internal &eroded &
         external &pending_constraint_work &have_initial &initial_velocity &energy_ &
