@@ -689,8 +689,8 @@ namespace shatter
       const double *v     = nodes.v.data();
       const double *mass  = nodes.mass.data();
       const bool    soft  = params.stiffness == ContactParameters::Stiffness::soft;
-      const double  soft_factor =
-        params.penalty_scale / (dt_element * dt_element);
+      const double  dt_soft = std::min(dt_element, soft_reference_step);
+      const double  soft_factor = params.penalty_scale / (dt_soft * dt_soft);
       // Gap within which a pair can close in the next step: twice the
       // relative speed bound of the last step over the element step (all
       // pairs in the first step).

@@ -222,18 +222,25 @@ namespace shatter
       prm.declare_entry("Friction coefficient",
                         "0.6",
                         Patterns::Double(0),
-                        "Coulomb friction mu of closed cracks: the deviatoric "
-                        "stress of cracked material in compression is at most "
-                        "M p, M = 6 sin(phi) / (3 - sin(phi)), phi = atan(mu) "
-                        "[-].");
+                        "Coulomb friction mu of closed cracks: on the crack "
+                        "plane of a cracked element the shear traction of "
+                        "its compressive stress is at most mu times the "
+                        "normal pressure [-].");
       prm.declare_entry("Erosion strain",
-                        "1",
+                        "0.2",
                         Patterns::Double(0),
                         "A fully cracked element is eroded (removed; its nodes "
-                        "become particles when all their elements are) when "
-                        "its largest principal strain reaches this, i.e. when "
-                        "its crack has opened by this fraction of its width; "
-                        "also when it inverts [-].");
+                        "become particles when all their elements are) when a "
+                        "principal strain of its elastic-equivalent strain "
+                        "reaches this in magnitude: its crack has opened by "
+                        "this fraction of its width, or the rubble is crushed "
+                        "by it; also when it inverts [-].");
+      prm.declare_entry("Erosion time step ratio",
+                        "0.1",
+                        Patterns::Double(0, 1),
+                        "A fully cracked element whose stable step falls below "
+                        "this fraction of the scene's initial step is eroded "
+                        "(crushed rubble); 0: off [-].");
       prm.leave_subsection();
     }
 
@@ -404,6 +411,7 @@ namespace shatter
       b.crack_speed_ratio    = prm.get_double("Crack speed ratio");
       b.friction             = prm.get_double("Friction coefficient");
       b.erosion_strain       = prm.get_double("Erosion strain");
+      b.erosion_time_step_ratio = prm.get_double("Erosion time step ratio");
       prm.leave_subsection();
       if (b.fracture_energy == 0 && K_IC > 0)
         b.fracture_energy =

@@ -406,6 +406,7 @@ namespace shatter
               elements.crack_strain.assign(n, 0.);
               elements.crack_rate.assign(n, 0.);
               elements.crack_energy.assign(n, 0.);
+              elements.crack_normal.assign(3 * n, 0.);
               elements.cracked.assign(n, 0);
             }
         }

@@ -77,6 +77,7 @@ namespace shatter
                   hs.crack_strain = el.crack_strain.data();
                   hs.crack_rate   = el.crack_rate.data();
                   hs.crack_energy = el.crack_energy.data();
+                  hs.crack_normal = el.crack_normal.data();
                   hs.cracked      = el.cracked.data();
                 }
               std::string parts = m.plasticity ? "Johnson-Cook plasticity" : "elastic deviator";

@@ -233,6 +233,25 @@ namespace shatter
         if (c_max > 0 && setup_.quality.min_edge > 0)
           dt_contact_reference =
             std::min(dt_contact_reference, setup_.quality.min_edge / c_max);
+        if (contact)
+          contact->set_soft_reference_step(dt_contact_reference);
+      }
+      {
+        // Erosion of crushed cracked material by its time step.
+        double ratio = 0;
+        for (const auto &b : setup_.bodies)
+          {
+            const auto &m = params.scene.materials[b.material];
+            if (m.cracking())
+              ratio = std::max(ratio, m.brittle_parameters.erosion_time_step_ratio);
+          }
+        if (ratio > 0 && dt_critical < std::numeric_limits<double>::max())
+          {
+            const double dt_erode = ratio * dt_critical;
+            state_.elements.crack_erosion_rate2 = 1 / (dt_erode * dt_erode);
+            log("active: erosion of fully cracked elements whose stable step falls below " +
+                fmt(dt_erode) + " s, or whose strain reaches the 'Erosion strain'");
+          }
       }
       failure_and_particle_pass(0);
       log("stable time step " + fmt(dt_critical) + " s limited by " +
@@ -658,7 +677,7 @@ namespace shatter
         return;
       const double start = now();
       const Contact::ContactResult c =
-        contact->compute(state_, dt, std::min(dt_critical, dt_contact_reference));
+        contact->compute(state_, dt, dt_critical);
       last_contact = c;
       contact_energy -= c.work;
       friction_dissipation += c.friction;

@@ -1,8 +1,9 @@
-// Element failure and erosion: a porcelain bar (brittle, Weibull strengths)
+// Element failure: a porcelain bar (smeared cracks, Weibull strengths)
 // stretched by an initial velocity field v_z = v0 (2 z / L - 1) fractures
-// where its strength is lowest; failed elements
-// leave the continuum while their mass stays on the nodes.  Checks: some
-// elements fail and the bar separates; total mass is unchanged to round-off;
+// where its strength is lowest; fully cracked elements are fragment
+// boundaries, eroded ones leave the continuum while their mass stays on the
+// nodes.  Checks: elements break and the bar separates into more than one
+// fragment; total mass is unchanged to round-off;
 // linear momentum (zero at start) stays zero to 1e-12 of M v0; the energy
 // balance including the eroded internal energy holds within 1 %.
 
@@ -58,14 +59,17 @@ end
     }
   sim.run();
   unsigned int failed = 0;
-  for (const auto f : sim.state().elements.failed)
-    failed += f;
+  for (unsigned int e = 0; e < sim.state().elements.n; ++e)
+    failed += sim.state().elements.broken(e);
   double M_end = 0;
   for (const double m : nodes.mass)
     M_end += m;
   const auto &e = sim.energy();
-  deallog << "failed elements: " << (failed > 10 ? "more than 10" : "few") << std::endl;
+  deallog << "broken elements: " << (failed > 10 ? "more than 10" : "few") << std::endl;
   AssertThrow(failed > 10, ExcMessage("the bar did not fracture"));
+  const auto &f = sim.fragment_statistics();
+  deallog << "the bar separates: " << (f.n_mesh_fragments > 1 ? "yes" : "NO") << std::endl;
+  AssertThrow(f.n_mesh_fragments > 1, ExcMessage("the bar did not separate"));
   check_relative("total mass [kg]", M_end, M, 1e-14);
   check_below("|momentum - momentum_0| / (M v0)",
               std::sqrt(e.momentum[0] * e.momentum[0] + e.momentum[1] * e.momentum[1] +

@@ -42,6 +42,7 @@ subsection Material glass
   set Damage = brittle
   subsection Brittle
     set Tensile strength = 1e30
+    set Fracture energy = 50
   end
 end
 subsection Body block

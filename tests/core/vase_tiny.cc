@@ -43,7 +43,7 @@ subsection Material porcelain
   set Artificial viscosity = true
   subsection Brittle
     set Tensile strength = 40e6
-    set Spall pressure = 40e6
+    set Fracture toughness = 2e6
     set Weibull modulus = 10
     set Seed = 1
   end

@@ -89,6 +89,17 @@ namespace shatter
       ContactResult
       compute(State::State &state, const double dt, const double dt_element);
 
+      /**
+       * Upper bound of the step the soft penalty scales with [s]: with no
+       * element left the element step is unbounded, and a penalty scaled
+       * by it would vanish (debris of the vase fell through the ground).
+       */
+      void
+      set_soft_reference_step(const double dt)
+      {
+        soft_reference_step = dt;
+      }
+
       unsigned int
       n_segments() const
       {
@@ -125,6 +136,7 @@ namespace shatter
       }
 
     private:
+      double soft_reference_step = std::numeric_limits<double>::max();
       struct Segment
       {
         std::array<unsigned int, 3> nodes; ///< outward orientation

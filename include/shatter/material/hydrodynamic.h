@@ -59,6 +59,7 @@ namespace shatter
       double *       crack_strain = nullptr;
       double *       crack_rate   = nullptr;
       double *       crack_energy = nullptr;
+      double *       crack_normal = nullptr;
       std::uint8_t * cracked      = nullptr;
     };
 
@@ -104,8 +105,6 @@ namespace shatter
         , jc_fracture(p.jc_fracture)
         , brittle(p.brittle)
       {
-        const double phi = std::atan(brit.friction);
-        crack_friction   = 6 * std::sin(phi) / (3 - std::sin(phi));
         crack_ratio      = brit.compressive_strength > 0 ?
                              brit.tensile_strength / brit.compressive_strength :
                              0.;
@@ -416,7 +415,7 @@ namespace shatter
              Batch (&force_stress)[6],
              Batch &  work,
              double & eroded,
-             const Batch *D6 = nullptr,
+             const Batch (*Lv)[3]   = nullptr,
              const Batch (*grad)[3] = nullptr) const
       {
         {
@@ -518,18 +517,19 @@ namespace shatter
               if (good[l] &&
                   (st.crack_strain[idx[l]] > 0 || bound[l] >= st.strength[idx[l]]))
                 {
-                  double sl[6], Dl[6], cl[3][3], fl[6], tl[6];
+                  double Ll[3][3], cl[3][3], fl[6], tl[6];
                   for (unsigned int k = 0; k < 6; ++k)
                     {
                       fl[k] = force_stress[k][l];
                       tl[k] = t[k][l];
-                      Dl[k] = D6 ? D6[k][l] : (k < 3 ? trD[l] / 3 : 0.);
                     }
                   for (unsigned int a = 0; a < 3; ++a)
                     for (unsigned int i = 0; i < 3; ++i)
-                      cl[a][i] = grad ? grad[a][i][l] : 0.;
-                  (void)sl;
-                  const double W_c = crack_point(idx[l], dt, six_V[l] / 6, Dl, cl, fl, tl);
+                      {
+                        cl[a][i] = grad ? grad[a][i][l] : 0.;
+                        Ll[a][i] = Lv ? Lv[a][i][l] : (a == i ? trD[l] / 3 : 0.);
+                      }
+                  const double W_c = crack_point(idx[l], dt, six_V[l] / 6, Ll, cl, fl, tl);
                   if (W_c == 0 && st.crack_strain[idx[l]] == 0)
                     continue;
                   for (unsigned int k = 0; k < 6; ++k)
@@ -693,21 +693,28 @@ namespace shatter
        * damage follows linear softening of the history kappa = max
        * sigma_eq / E, no faster than v_c / h.  The carried stress is
        *   sigma = sigma_bar - d sum_i <lambda_i>_+ v_i v_i
-       *           - d x dev(sigma_bar^-),
-       * tension removed along every principal direction and the
-       * compressive part's deviator beyond M p^- removed (x its fraction
-       * above the cone).  Returns the work of the carried stress over the
+       *           - d x (tau (x) n + n (x) tau),
+       * tension removed along every principal direction, and the shear
+       * traction tau of the compressive part on the crack plane (normal n,
+       * fixed at initiation and moving with the material) beyond Coulomb
+       * friction mu |sigma_nn| removed (x its fraction above).  Returns the work of the carried stress over the
        * step (trapezoidal) [J].
        */
       double
       crack_point(const unsigned int e,
                   const double       dt,
                   const double       V,
-                  const double (&D)[6],
+                  const double (&L)[3][3],
                   const double (&c)[3][3],
                   double (&sigma)[6],
                   double (&sdev)[6]) const
       {
+        const double D[6] = {L[0][0],
+                             L[1][1],
+                             L[2][2],
+                             0.5 * (L[0][1] + L[1][0]),
+                             0.5 * (L[0][2] + L[2][0]),
+                             0.5 * (L[1][2] + L[2][1])};
         SymmetricTensor<2, 3> S;
         for (unsigned int k = 0; k < 6; ++k)
           S.access_raw_entry(k) = sigma[k];
@@ -787,6 +794,29 @@ namespace shatter
             st.strength[e] = f;
             eps_f            = ef;
             st.crack_rate[e] = crack_speed > 0 ? crack_speed / h : 0.;
+            for (unsigned int i = 0; i < 3; ++i)
+              st.crack_normal[3 * e + i] = n[i];
+          }
+        else
+          {
+            // The crack plane moves with the material: a material plane's
+            // normal follows n' = -L^T n + (n . L n) n.
+            double *     n  = &st.crack_normal[3 * e];
+            double       m[3];
+            double       nLn = 0;
+            for (unsigned int i = 0; i < 3; ++i)
+              for (unsigned int j = 0; j < 3; ++j)
+                nLn += n[i] * L[i][j] * n[j];
+            double norm = 0;
+            for (unsigned int i = 0; i < 3; ++i)
+              {
+                m[i] = n[i] + dt * (nLn * n[i] - (L[0][i] * n[0] + L[1][i] * n[1] +
+                                                   L[2][i] * n[2]));
+                norm += m[i] * m[i];
+              }
+            norm = 1 / std::sqrt(norm);
+            for (unsigned int i = 0; i < 3; ++i)
+              n[i] = m[i] * norm;
           }
         const double eps0  = st.strength[e] / E_;
         double &     kappa = st.crack_kappa[e];
@@ -841,21 +871,50 @@ namespace shatter
               add(R, d * lambda, ev[i].second);
             m[i] = std::min(lambda, 0.);
           }
-        // Closed cracks: Coulomb friction on the compressive part.
-        const double p_m = -(m[0] + m[1] + m[2]) / 3;
-        const double q_m = std::sqrt(0.5 * ((m[0] - m[1]) * (m[0] - m[1]) +
-                                            (m[1] - m[2]) * (m[1] - m[2]) +
-                                            (m[2] - m[0]) * (m[2] - m[0])));
-        if (d > 0 && q_m > crack_friction * p_m)
+        // Closed cracks: Coulomb friction on the crack plane.  The shear
+        // traction tau of the compressive part on the plane of normal n is
+        // at most mu |sigma_nn|; its excess is removed (compression along
+        // and across the crack is carried in full).
+        if (d > 0)
           {
-            const double x = 1 - crack_friction * p_m / q_m;
+            double Sm[6] = {0, 0, 0, 0, 0, 0};
             for (unsigned int i = 0; i < 3; ++i)
-              add(F, d * x * (m[i] + p_m), ev[i].second);
+              add(Sm, m[i], ev[i].second);
+            const double *n = &st.crack_normal[3 * e];
+            const double  t[3] = {Sm[0] * n[0] + Sm[3] * n[1] + Sm[4] * n[2],
+                                  Sm[3] * n[0] + Sm[1] * n[1] + Sm[5] * n[2],
+                                  Sm[4] * n[0] + Sm[5] * n[1] + Sm[2] * n[2]};
+            const double  snn = t[0] * n[0] + t[1] * n[1] + t[2] * n[2];
+            const double  tau[3] = {t[0] - snn * n[0], t[1] - snn * n[1], t[2] - snn * n[2]};
+            const double  tau_n =
+              std::sqrt(tau[0] * tau[0] + tau[1] * tau[1] + tau[2] * tau[2]);
+            const double limit = brit.friction * std::max(-snn, 0.);
+            if (tau_n > limit)
+              {
+                const double x = d * (1 - limit / tau_n);
+                // Remove x (tau (x) n + n (x) tau).
+                F[0] = 2 * x * tau[0] * n[0];
+                F[1] = 2 * x * tau[1] * n[1];
+                F[2] = 2 * x * tau[2] * n[2];
+                F[3] = x * (tau[0] * n[1] + tau[1] * n[0]);
+                F[4] = x * (tau[0] * n[2] + tau[2] * n[0]);
+                F[5] = x * (tau[1] * n[2] + tau[2] * n[1]);
+              }
           }
-        // Kinematic erosion of a fully cracked element: its crack has
-        // opened by 'Erosion strain' times its width.
-        if (d == 1 && ev[0].first >= brit.erosion_strain * E_)
-          st.failed[e] = 1;
+        // Kinematic erosion of a fully cracked element: a principal strain
+        // of its effective (elastic-equivalent) strain reaches 'Erosion
+        // strain' in magnitude (its crack has opened by that fraction of
+        // its width, or the rubble is crushed by it).
+        if (d == 1)
+          {
+            const double tr = ev[0].first + ev[1].first + ev[2].first;
+            double       strain = 0;
+            for (unsigned int i = 0; i < 3; ++i)
+              strain = std::max(strain,
+                                std::abs((1 + nu) * ev[i].first - nu * tr) / E_);
+            if (strain >= brit.erosion_strain)
+              st.failed[e] = 1;
+          }
         // The carried stress's work over the step, trapezoidal from the
         // last step's carried stress (State::Elements::stress).
         double W = 0;
@@ -931,8 +990,8 @@ namespace shatter
       JohnsonCookFractureParameters jcf;
       BrittleParameters             brit;
       bool thermal, viscous, lemaitre, jc_fracture, brittle;
-      /** Friction slope M, sigma_t / f_c and crack speed v_c [m/s]. */
-      double crack_friction = 0, crack_ratio = 0, crack_speed = 0;
+      /** sigma_t / f_c and the crack speed v_c [m/s]. */
+      double crack_ratio = 0, crack_speed = 0;
     };
   } // namespace Material
 } // namespace shatter

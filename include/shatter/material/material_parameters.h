@@ -84,7 +84,8 @@ namespace shatter
       double compressive_strength = 0; ///< f_c of the Mohr-Coulomb part [Pa]; 0: none
       double crack_speed_ratio = 0;    ///< v_c / c_R; 0: no limit [-]
       double friction = 0;             ///< Coulomb friction of closed cracks [-]
-      double erosion_strain = 1;       ///< kinematic erosion of cracked material [-]
+      double erosion_strain = 0.2;     ///< kinematic erosion of cracked material [-]
+      double erosion_time_step_ratio = 0.1; ///< of the initial step, cracked material [-]
       /** The smeared-crack model is on (a tensile strength is given). */
       bool
       cracking() const

@@ -151,6 +151,8 @@ namespace shatter
       std::vector<double> crack_rate;
       /** Energy dissipated by the crack [J]. */
       std::vector<double> crack_energy;
+      /** Unit normal of the crack plane, 3 per element (current frame). */
+      std::vector<double> crack_normal;
       /** 1 once fully cracked (d = 1): a fragment boundary. */
       std::vector<std::uint8_t> cracked;
       /** Fully cracked elements whose (omega/2)^2 exceeds this are eroded
@@ -173,7 +175,7 @@ namespace shatter
           volume0 &inverse_six_volume0 &stress &jacobian &body &deviator &pressure &
           energy &plastic_strain &yield_stress &plastic_rate &temperature &damage &fracture &
           strength &failed &jacobian_eos &crack_damage &crack_kappa &crack_strain &
-          crack_rate &crack_energy &cracked &crack_erosion_rate2;
+          crack_rate &crack_energy &crack_normal &cracked &crack_erosion_rate2;
       }
     };
 

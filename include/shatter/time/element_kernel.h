@@ -332,7 +332,7 @@ namespace shatter
                                         fs,
                                         work,
                                         result.eroded_internal,
-                                        D,
+                                        L,
                                         cx);
               for (unsigned int l = 0; l < W; ++l)
                 if (good[l])
