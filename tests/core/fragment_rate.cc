@@ -5,8 +5,9 @@
 // scatter m = 20, G_c 20.6 J/m^2: s_0 = E G_c / sigma_c^2 = 0.90 mm,
 // eps_dot_0 = c sigma_c^3 / (E^2 G_c) = 3429 /s) is given a uniform
 // expansion v = eps_dot (z - L/2) at five rates over two decades
-// (eps_dot / eps_dot_0 = 0.3 .. 30), with free ends.  The mean length
-// length s = L / (number of fragments) is compared with Zhou, Molinari &
+// (eps_dot / eps_dot_0 = 0.3 .. 30), with free ends.  The mean length s of
+// the interior fragments (the two at the ends are shortened by the free
+// ends: no crack within about s_0 of one) is compared with Zhou, Molinari &
 // Ramesh's fit to cohesive-law simulations, s/s_0 = 4.5 / (1 + 4.5
 // (eps_dot/eps_dot_0)^(2/3)) (Appl. Phys. Lett. 88, 261918, 2006), within
 // 35 %, and must stay below Grady's energy bound s_G = (24 G_c / (rho
