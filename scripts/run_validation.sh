@@ -252,6 +252,12 @@ fi
     echo
     cat "$src/doc/validation-notes.md"
   fi
+  # The brittle-fracture study (hand-written from the tests and scene runs
+  # it names; doc/validation-brittle.md).
+  if [ -f "$src/doc/validation-brittle.md" ]; then
+    echo
+    cat "$src/doc/validation-brittle.md"
+  fi
 } > "$doc.tmp"
 mv "$doc.tmp" "$doc"
 echo "wrote $doc"

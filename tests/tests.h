@@ -41,6 +41,58 @@ namespace shatter_tests
     return s.str();
   }
 
+
+  /**
+   * A rigid ground z = 0 with Coulomb friction @p mu and the soft penalty
+   * of the paper's scenes (LS-DYNA SOFT=1, scale 0.1): subsections Rigid
+   * plane ground and Contact (mesh contact on or off).
+   */
+  inline std::string
+  soft_ground(const double mu, const bool mesh_contact)
+  {
+    return R"(
+subsection Rigid plane ground
+  set Normal = 0, 0, 1
+  set Friction coefficient = )" +
+           fmt(mu, 17) + R"(
+end
+subsection Contact
+  set Mesh contact = )" +
+           std::string(mesh_contact ? "true" : "false") + R"(
+  set Penalty stiffness = soft
+  set Penalty scale = 0.1
+end
+)";
+  }
+
+  /**
+   * The scene blocks of the small porcelain vase of vase_tiny (a few
+   * hundred tetrahedra) dropped at @p speed [m/s] with a tilt onto a rigid
+   * ground with friction, soft penalty contact and, with @p mesh_contact,
+   * contact between its fragments: subsections Body vase, Rigid plane
+   * ground and Contact.
+   */
+  inline std::string
+  tiny_vase_drop(const double speed, const bool mesh_contact = true)
+  {
+    return R"(
+subsection Body vase
+  set Material = porcelain
+  set Rotation axis = 1, 0, 0
+  set Rotation angle = 8
+  set Translation = 0, 0, 0.004
+  set Initial velocity = 0, 0, -)" +
+           fmt(speed, 17) + R"(
+  subsection Mesh
+    set Shape = revolution
+    set Profile = 0,0.003; 0.014,0.003; 0.02,0.008; 0.026,0.025; 0.02,0.045; 0.016,0.06
+    set Wall thickness = 0.006
+    set Element size = 0.008
+  end
+end
+)" + soft_ground(0.3, mesh_contact);
+  }
+
   /**
    * Log "what: computed X, reference Y, relative error < tol" and fail
    * the test if it is not.

@@ -132,6 +132,19 @@ main()
          "factor.prm",
          with_line(2, "  set End time = 1e-5\n  set Time step safety factor = 0"),
          {"factor.prm:3", "Time step safety factor", "> 0"});
+  expect("tensile strength without a fracture energy",
+         "brittle.prm",
+         with_line(13,
+                   "  set Poisson's ratio = 0.3\n  set Damage = brittle\n"
+                   "  subsection Brittle\n    set Tensile strength = 40e6\n  end"),
+         {"brittle.prm", "Brittle", "Fracture energy", "K_IC"});
+  expect("spall pressure with a tensile strength",
+         "spall.prm",
+         with_line(13,
+                   "  set Poisson's ratio = 0.3\n  set Damage = brittle\n"
+                   "  subsection Brittle\n    set Tensile strength = 40e6\n"
+                   "    set Fracture energy = 50\n    set Spall pressure = 40e6\n  end"),
+         {"spall.prm", "Spall pressure", "accepted: 0"});
   expect("unknown model",
          "model.prm",
          with_line(10, "  set Model = elastic"),

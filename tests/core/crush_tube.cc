@@ -49,15 +49,7 @@ subsection Body tube
     set Element size = 0.006
   end
 end
-subsection Rigid plane ground
-  set Normal = 0, 0, 1
-  set Friction coefficient = 0.3
-end
-subsection Contact
-  set Penalty stiffness = soft
-  set Penalty scale = 0.1
-end
-)";
+)" + soft_ground(0.3, false);
   const AllParameters params = parameters(prm);
   Time::Simulator     sim(params, quiet_run());
   sim.setup();

@@ -48,29 +48,7 @@ subsection Material porcelain
     set Seed = 1
   end
 end
-subsection Body vase
-  set Material = porcelain
-  set Rotation axis = 1, 0, 0
-  set Rotation angle = 8
-  set Translation = 0, 0, 0.004
-  set Initial velocity = 0, 0, -25
-  subsection Mesh
-    set Shape = revolution
-    set Profile = 0,0.003; 0.014,0.003; 0.02,0.008; 0.026,0.025; 0.02,0.045; 0.016,0.06
-    set Wall thickness = 0.006
-    set Element size = 0.008
-  end
-end
-subsection Rigid plane ground
-  set Normal = 0, 0, 1
-  set Friction coefficient = 0.3
-end
-subsection Contact
-  set Mesh contact = true
-  set Penalty stiffness = soft
-  set Penalty scale = 0.1
-end
-)";
+)" + tiny_vase_drop(25);
   const AllParameters params = parameters(prm);
   Time::Simulator     sim(params, quiet_run());
   sim.setup();
