@@ -15,8 +15,9 @@ render="${SHATTER_WITH_RENDER:-ON}"
 
 packages=(cmake g++ make perl pkg-config numdiff libdeal.ii-dev)
 if [ "$render" = "ON" ]; then
-  # povray: tests/render/povray_cube ray-traces the scene file it writes.
-  packages+=(libcgal-dev libeigen3-dev libosmesa6-dev libvtk9-dev povray)
+  # povray: tests/render/povray_cube ray-traces the scene file it writes;
+  # ffmpeg: shatter-render's movie.mp4 (the frames are written without it).
+  packages+=(libcgal-dev libeigen3-dev libosmesa6-dev libvtk9-dev povray ffmpeg)
 fi
 
 missing=()
@@ -33,6 +34,11 @@ fi
 
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DSHATTER_WITH_RENDER="$render" >/dev/null
 cmake --build "$build" -j "$jobs" --target shatter_exe
+# The renderer too, so that a scene with 'Render after run' ends in images/
+# and movie.mp4 (the README's main command).
+if [ "$render" = "ON" ]; then
+  cmake --build "$build" -j "$jobs" --target shatter_render_exe
+fi
 
 case "$mode" in
   build) ;;
