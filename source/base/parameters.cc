@@ -4,6 +4,7 @@
 #include <shatter/base/parameters.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -33,11 +34,63 @@ namespace shatter
       : filename(filename)
       , overrides(overrides)
     {
+      std::error_code ec;
+      AssertThrow(!std::filesystem::exists(filename, ec) ||
+                    std::filesystem::is_regular_file(filename, ec),
+                  ExcInput("parameter file '" + filename +
+                           "' is not a regular file (a folder, device or fifo)"));
       std::ifstream in(filename);
       AssertThrow(in, ExcInput("cannot open parameter file '" + filename + "'"));
       std::ostringstream s;
       s << in.rdbuf();
       text = s.str();
+      // A UTF-8 byte-order mark (some editors write one) is not a parse error.
+      if (text.compare(0, 3, "\xEF\xBB\xBF") == 0)
+        text.erase(0, 3);
+      check_includes(filename, text, {});
+    }
+
+    void
+    InputFile::check_includes(const std::string &             file,
+                              const std::string &             content,
+                              const std::vector<std::string> &chain)
+    {
+      // deal.II's ParameterHandler follows 'include FILE' lines by
+      // recursion: a file that includes itself, directly or through
+      // others, overflowed the stack (segmentation fault).
+      std::error_code ec;
+      const auto      here = std::filesystem::weakly_canonical(file, ec).string();
+      std::vector<std::string> next = chain;
+      next.push_back(here);
+      std::istringstream in(content);
+      std::string        line;
+      for (unsigned int number = 1; std::getline(in, line); ++number)
+        {
+          const std::string t = Utilities::trim(line);
+          if (t.compare(0, 8, "include ") != 0 && t.compare(0, 8, "include\t") != 0)
+            continue;
+          const std::string name = Utilities::trim(t.substr(8));
+          const auto target = std::filesystem::weakly_canonical(name, ec).string();
+          for (const auto &c : next)
+            if (c == target)
+              {
+                std::string cycle;
+                for (const auto &d : next)
+                  cycle += d + " -> ";
+                throw ExcInput(file + ":" + std::to_string(number) + ": 'include " + name +
+                               "' makes a cycle (" + cycle + target +
+                               "); accepted: a file that does not include itself");
+              }
+          AssertThrow(next.size() < 32,
+                      ExcInput(file + ":" + std::to_string(number) +
+                               ": includes nested deeper than 32 files"));
+          std::ifstream f(name);
+          if (!f || !std::filesystem::is_regular_file(name, ec))
+            continue; // deal.II names a missing file itself
+          std::ostringstream s;
+          s << f.rdbuf();
+          check_includes(name, s.str(), next);
+        }
     }
 
     InputFile

@@ -71,7 +71,7 @@ namespace shatter
 
     void
     ContactParameters::parse_parameters(ParameterHandler &prm,
-                                        const Parameters::InputFile &)
+                                        const Parameters::InputFile &input)
     {
       prm.enter_subsection("Contact");
       mesh_contact = prm.get_bool("Mesh contact");
@@ -79,6 +79,13 @@ namespace shatter
       stiffness    = prm.get("Penalty stiffness") == "soft" ? Stiffness::soft :
                                                               Stiffness::segment;
       penalty_scale    = prm.get_double("Penalty scale");
+      if (!(penalty_scale > 0))
+        Parameters::throw_entry_error(input,
+                                      "Contact",
+                                      "Penalty scale",
+                                      "0 would switch off all contact, the rigid "
+                                      "planes included; accepted: a scale > 0 (0.1 "
+                                      "to 1)");
       friction         = prm.get_double("Friction coefficient");
       damping          = prm.get_double("Normal damping");
       tangential_ratio = prm.get_double("Tangential stiffness ratio");

@@ -13,6 +13,7 @@
 
 #include <cmath>
 #include <set>
+#include <filesystem>
 #include <fstream>
 #include <array>
 #include <sstream>
@@ -228,6 +229,16 @@ namespace shatter
                                           mpath,
                                           "File name",
                                           "required for Shape = gmsh");
+          // A device or a fifo would hang or be read without end.
+          std::error_code ec;
+          if (std::filesystem::exists(file_name, ec) &&
+              !std::filesystem::is_regular_file(file_name, ec))
+            Parameters::throw_entry_error(input,
+                                          mpath,
+                                          "File name",
+                                          "'" + file_name +
+                                            "' is not a regular file; accepted: a "
+                                            "gmsh .msh file");
           std::ifstream f(file_name);
           if (!f)
             Parameters::throw_entry_error(input,

@@ -1,5 +1,8 @@
 #include <shatter/time/simulation_parameters.h>
 
+#include <cmath>
+#include <cstdlib>
+
 namespace shatter
 {
   namespace Time
@@ -76,11 +79,11 @@ namespace shatter
         {
           end_time = -1;
         }
-      if (!(end_time > 0))
+      if (!(end_time > 0) || !std::isfinite(end_time))
         Parameters::throw_entry_error(input,
                                       "Simulation",
                                       "End time",
-                                      "required; accepted: a time > 0 [s]");
+                                      "required; accepted: a finite time > 0 [s]");
       time_step_factor = prm.get_double("Time step safety factor");
       if (!(time_step_factor > 0))
         Parameters::throw_entry_error(input,
@@ -93,7 +96,23 @@ namespace shatter
       erosion_time_step_ratio = prm.get_double("Erosion time step ratio");
       erosion_volume_ratio    = prm.get_double("Erosion volume ratio");
       maximum_steps        = prm.get_integer("Maximum number of steps");
-      output_directory     = prm.get("Output directory");
+      output_directory     = Utilities::trim(prm.get("Output directory"));
+      // An empty name wrote history.csv, log.txt and probes.csv into '/'.
+      {
+        std::string d = output_directory;
+        while (d.size() > 1 && d.back() == '/')
+          d.pop_back();
+        const char *home = std::getenv("HOME");
+        if (d.empty() || d == "/" ||
+            (home && (d == home || d == std::string(home) + "/")))
+          Parameters::throw_entry_error(input,
+                                        "Simulation",
+                                        "Output directory",
+                                        "'" + output_directory +
+                                          "' is empty, the root or the home folder; "
+                                          "accepted: a folder of its own for this run's "
+                                          "outputs, e.g. output/NAME");
+      }
       maximum_energy_error = prm.get_double("Maximum energy error");
       prm.leave_subsection();
     }

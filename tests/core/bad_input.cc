@@ -1,8 +1,15 @@
 // Bad input stops the run before it starts, with a message that names the
 // file, the line and what is accepted, and a non-zero exit status: unknown
 // entry, wrong type, out-of-range value, missing mesh file, unknown names,
-// a missing required entry, a missing parameter file, a bad command line.
+// a missing required entry, a missing parameter file, a bad command line;
+// an empty output folder, an infinite end time, a zero penalty scale, an
+// include cycle and a fifo as the mesh file (issue 19: each wrote into /,
+// never ended, switched contact off, crashed or hung); a byte-order mark is
+// read.
 #include <shatter/time/simulator.h>
+
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <cstdlib>
 
@@ -145,6 +152,37 @@ main()
                    "  subsection Brittle\n    set Tensile strength = 40e6\n"
                    "    set Fracture energy = 50\n    set Spall pressure = 40e6\n  end"),
          {"spall.prm", "Spall pressure", "accepted: 0"});
+  expect("empty output directory (wrote into /)",
+         "outdir.prm",
+         with_line(3, "  set Output directory ="),
+         {"outdir.prm:3", "Output directory", "accepted: a folder of its own"});
+  expect("infinite end time (never ended)",
+         "inf.prm",
+         with_line(2, "  set End time = inf"),
+         {"inf.prm:2", "End time", "finite"});
+  expect("zero penalty scale (switched all contact off)",
+         "penalty.prm",
+         good + "subsection Contact\n  set Penalty scale = 0\nend\n",
+         {"penalty.prm", "Penalty scale", "rigid planes", "> 0"});
+  std::ofstream("self.prm") << "include self.prm\n";
+  expect("a file that includes itself (crashed the parser)",
+         "includer.prm",
+         "include self.prm\n" + good,
+         {"self.prm:1", "include self.prm", "cycle"});
+  {
+    ::unlink("fifo.msh");
+    AssertThrow(::mkfifo("fifo.msh", 0600) == 0, ExcMessage("mkfifo"));
+    expect("a fifo as the mesh file (hung)",
+           "fifo.prm",
+           with_line(20, "    set Element size = 0.005\n    set Shape = gmsh\n"
+                         "    set File name = fifo.msh"),
+           {"fifo.prm", "File name", "not a regular file"});
+    ::unlink("fifo.msh");
+  }
+  deallog << "a UTF-8 byte-order mark is read: "
+          << (error_of("bom.prm", "\xEF\xBB\xBF" + good).empty() ? "yes" : "NO") << std::endl;
+  AssertThrow(error_of("bom.prm", "\xEF\xBB\xBF" + good).empty(),
+              ExcMessage("a byte-order mark is a parse error"));
   expect("unknown model",
          "model.prm",
          with_line(10, "  set Model = elastic"),

@@ -68,6 +68,14 @@ namespace shatter
       directory() const;
 
     private:
+      /** Refuse include cycles (deal.II recurses into them until the stack
+       *  overflows); @p chain holds the canonical names of the including
+       *  files. */
+      static void
+      check_includes(const std::string &             file,
+                     const std::string &             content,
+                     const std::vector<std::string> &chain);
+
       InputFile() = default;
 
       std::string              filename;
