@@ -570,8 +570,10 @@ namespace shatter
       record_energy(n, false);
       if (n_step % params.output.history_interval == 0)
         {
+          const double start = now();
           writer_->write_history(energy_);
           writer_->write_probes(state_, t, n_step);
+          wall_output += now() - start;
         }
 
       t += dt_new;
@@ -721,7 +723,7 @@ namespace shatter
         motion_from_particles &added_mass_fraction &eroded_by_time_step &t &n_step &
         dt_old &dt_critical &dt_element &dt_min_seen &dt_max_seen &internal &eroded &
         external &pending_constraint_work &have_initial &initial_velocity &energy_ &
-        next_frame &max_energy_error &wall_elements &wall_nodes &wall_contact &
+        next_frame &max_energy_error &wall_elements &wall_nodes &wall_contact &wall_output &
         contact_energy &friction_dissipation &dt_motion &n_failed &particle_potential &
         particle_creation &particle_dissipation &wall_particles &max_contacts &
         max_mesh_pairs &plane_force &last_contact &last_fragments &state_;
@@ -844,7 +846,9 @@ namespace shatter
             if (params.output.frame_interval > 0 && t >= next_frame)
               {
                 TimerOutput::Scope out(timer, "output");
+                const double       start = now();
                 write_frame();
+                wall_output += now() - start;
                 while (next_frame <= t)
                   next_frame += params.output.frame_interval;
               }
@@ -872,7 +876,9 @@ namespace shatter
               if (by_steps || by_wall)
                 {
                   TimerOutput::Scope out(timer, "checkpoint");
+                  const double       start = now();
                   write_checkpoint();
+                  wall_output += now() - start;
                 }
             }
             const double w = now();
@@ -901,10 +907,13 @@ namespace shatter
       if (writer_->last_frame_time() < t)
         write_frame();
 
+      // Throughput without output (frames, render states, history,
+      // checkpoints): what the physics costs.
       log("done: " + std::to_string(n_step) + " steps to t = " + fmt(t) +
-          " s in " + fmt(wall_loop) + " s wall, " +
-          fmt(double(state_.elements.n) * n_step / std::max(wall_loop, 1e-9)) +
-          " element-cycles/s, energy error " + fmt(energy_.error(), 3) +
+          " s in " + fmt(wall_loop) + " s wall (output " + fmt(wall_output) + " s), " +
+          fmt(double(state_.elements.n) * n_step /
+              std::max(wall_loop - wall_output, 1e-9)) +
+          " element-cycles/s without output, energy error " + fmt(energy_.error(), 3) +
           " (max " + fmt(max_energy_error, 3) + ")");
       {
         // The paper's Table 1 line.
@@ -962,7 +971,8 @@ namespace shatter
       j << "  \"cells\": " << el.n << ",\n";
       j << "  \"vertices\": " << nodes.n << ",\n";
       j << "  \"element_cycles_per_second\": "
-        << double(el.n) * n_step / std::max(wall_loop, 1e-9) << ",\n";
+        << double(el.n) * n_step / std::max(wall_loop - wall_output, 1e-9) << ",\n";
+      j << "  \"output_seconds\": " << wall_output << ",\n";
       j << "  \"element_pass_seconds\": " << wall_elements << ",\n";
       j << "  \"node_pass_seconds\": " << wall_nodes << ",\n";
       j << "  \"contact_seconds\": " << wall_contact << ",\n";

@@ -212,6 +212,8 @@ namespace shatter
       double        next_frame = 0;
       double        max_energy_error = 0;
       double        wall_elements = 0, wall_nodes = 0, wall_contact = 0;
+      /** Wall time of frames, render states, history and checkpoints [s]. */
+      double        wall_output = 0;
       /** Contact: energy, dissipation, motion limit of the time step. */
       double        contact_energy = 0, friction_dissipation = 0;
       double        dt_motion      = std::numeric_limits<double>::max();
