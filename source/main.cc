@@ -5,6 +5,7 @@
 #include <shatter/scene/all_parameters.h>
 #include <shatter/time/simulator.h>
 
+#include <cerrno>
 #include <cstring>
 #include <iostream>
 
@@ -82,10 +83,13 @@ main(int argc, char **argv)
         {
           const std::string n = need("a number");
           char *            end = nullptr;
+          errno                 = 0;
           const long        k   = std::strtol(n.c_str(), &end, 10);
-          if (*end != '\0' || k < 1)
+          // strtol saturates an overflow to LONG_MAX (a huge count became 2
+          // threads silently): a count beyond 4096 is refused.
+          if (n.empty() || *end != '\0' || k < 1 || errno == ERANGE || k > 4096)
             {
-              std::cerr << "shatter: --threads needs a positive integer, got '"
+              std::cerr << "shatter: --threads needs an integer from 1 to 4096, got '"
                         << n << "'\n";
               return 2;
             }

@@ -132,8 +132,11 @@ namespace shatter
           const auto path =
             Utilities::split_string_list(o.substr(0, eq), '/');
           const std::string value = Utilities::trim(o.substr(eq + 1));
-          AssertThrow(!path.empty(),
-                      ExcInput("--set '" + o + "': no entry named"));
+          AssertThrow(!path.empty() && !Utilities::trim(path.back()).empty(),
+                      ExcInput("--set '" + o +
+                               "': no entry before '='; expected "
+                               "\"Subsection/Entry=value\", e.g. "
+                               "\"Simulation/End time=0.01\""));
           unsigned int depth = 0;
           try
             {

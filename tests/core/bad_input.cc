@@ -219,6 +219,11 @@ main()
   std::ofstream("typo.prm") << with_line(2, "  set End tme = 1e-5");
   expect_exit("shatter typo.prm", "typo.prm", 1, "End tme");
   expect_exit("shatter --threads x", "--threads x good.prm", 2, "--threads");
+  expect_exit("shatter --threads 99999999999999999999 (was silently 2)",
+              "--threads 99999999999999999999 good.prm",
+              2,
+              "from 1 to 4096");
+  expect_exit("shatter --set \"=5\"", "--set \"=5\" good.prm", 1, "no entry before '='");
   expect_exit("shatter --set with an unknown entry",
               "--set \"Simulation/Nope=1\" good.prm",
               1,
