@@ -531,6 +531,39 @@ namespace shatter
                   throw ExcInput(input_name + ": Boundary condition " +
                                  bc.name + "/Velocity: " + message_of(e));
                 }
+              // muparser parses at the first evaluation: a syntax error
+              // came as "internal error: Parsing Error at Column 2" and 1/0
+              // as a blown-up time step.  Evaluate now, at t = 0 at the
+              // first node the condition selects.
+              {
+                const unsigned int i0 = selected.front();
+                const Point<3>     x0(nodes.x0[3 * i0], nodes.x0[3 * i0 + 1],
+                                  nodes.x0[3 * i0 + 2]);
+                for (unsigned int c = 0; c < 3; ++c)
+                  {
+                    double value = 0;
+                    try
+                      {
+                        f->set_time(0);
+                        value = f->value(x0, c);
+                      }
+                    catch (const std::exception &e)
+                      {
+                        throw ExcInput(input_name + ": Boundary condition " + bc.name +
+                                       "/Velocity '" + bc.velocity + "': " +
+                                       message_of(e) +
+                                       "; accepted: three expressions \"vx; vy; vz\" "
+                                       "in x, y, z, t");
+                      }
+                    if (!std::isfinite(value))
+                      throw ExcInput(input_name + ": Boundary condition " + bc.name +
+                                     "/Velocity '" + bc.velocity + "': component " +
+                                     std::to_string(c + 1) + " is " + std::to_string(value) +
+                                     " at t = 0 at (" + std::to_string(x0[0]) + ", " +
+                                     std::to_string(x0[1]) + ", " + std::to_string(x0[2]) +
+                                     "); accepted: finite velocities [m/s]");
+                  }
+              }
               bc_function[k] = setup.velocity_functions.size();
               setup.velocity_functions.push_back(std::move(f));
             }

@@ -183,6 +183,23 @@ main()
           << (error_of("bom.prm", "\xEF\xBB\xBF" + good).empty() ? "yes" : "NO") << std::endl;
   AssertThrow(error_of("bom.prm", "\xEF\xBB\xBF" + good).empty(),
               ExcMessage("a byte-order mark is a parse error"));
+  {
+    auto bc = [](const std::string &velocity) {
+      return with_line(7, "  set Materials = steel\n  set Boundary conditions = pull") +
+             "subsection Boundary condition pull\n  set Body = bar\n"
+             "  set Type = velocity\n  set Selector = boundary id\n"
+             "  set Boundary ids = 5\n  set Velocity = " +
+             velocity + "\nend\n";
+    };
+    expect("a velocity expression with a syntax error (was an internal error)",
+           "bc_syntax.prm",
+           bc("0; 0; 2*"),
+           {"bc_syntax.prm", "Boundary condition pull/Velocity", "2*", "vx; vy; vz"});
+    expect("a velocity of 1/0 (was a blown-up time step)",
+           "bc_inf.prm",
+           bc("0; 0; 1/0"),
+           {"bc_inf.prm", "Boundary condition pull/Velocity", "inf", "finite"});
+  }
   expect("unknown model",
          "model.prm",
          with_line(10, "  set Model = elastic"),
