@@ -723,7 +723,7 @@ namespace shatter
         motion_from_particles &added_mass_fraction &eroded_by_time_step &t &n_step &
         dt_old &dt_critical &dt_element &dt_min_seen &dt_max_seen &internal &eroded &
         external &pending_constraint_work &have_initial &initial_velocity &energy_ &
-        next_frame &max_energy_error &wall_elements &wall_nodes &wall_contact &wall_output &
+        next_frame &max_energy_error &wall_elements &wall_nodes &wall_contact &
         contact_energy &friction_dissipation &dt_motion &n_failed &particle_potential &
         particle_creation &particle_dissipation &wall_particles &max_contacts &
         max_mesh_pairs &plane_force &last_contact &last_fragments &state_;
@@ -809,6 +809,13 @@ namespace shatter
       serialize(ar);
       AssertThrow(ar.remaining() == 0,
                   ExcInput("--restart: '" + name + "' does not match this scene"));
+      // An end time before the checkpoint ran nothing, silently.
+      AssertThrow(params.simulation.end_time > t * (1 + 1e-12),
+                  ExcInput("--restart: the checkpoint in '" + name + "' is at t = " + fmt(t) +
+                           " s, not before 'Simulation/End time' = " +
+                           fmt(params.simulation.end_time) +
+                           " s; accepted: an end time after the checkpoint (--set "
+                           "\"Simulation/End time=...\")"));
       log("restart: from the checkpoint at step " + std::to_string(n_step) +
           ", t = " + fmt(t) + " s");
       for (const auto &w : setup_.warnings)
@@ -821,6 +828,9 @@ namespace shatter
     {
       const auto & sim        = params.simulation;
       const double wall_start = now();
+      // The throughput is that of this run's loop (after a restart too).
+      wall_output         = 0;
+      steps_at_run_start  = n_step;
       double       last_print = wall_start;
       last_checkpoint_wall    = wall_start;
       // SIGINT and SIGTERM end the run after the current step, with a
@@ -911,7 +921,7 @@ namespace shatter
       // checkpoints): what the physics costs.
       log("done: " + std::to_string(n_step) + " steps to t = " + fmt(t) +
           " s in " + fmt(wall_loop) + " s wall (output " + fmt(wall_output) + " s), " +
-          fmt(double(state_.elements.n) * n_step /
+          fmt(double(state_.elements.n) * (n_step - steps_at_run_start) /
               std::max(wall_loop - wall_output, 1e-9)) +
           " element-cycles/s without output, energy error " + fmt(energy_.error(), 3) +
           " (max " + fmt(max_energy_error, 3) + ")");
@@ -971,7 +981,9 @@ namespace shatter
       j << "  \"cells\": " << el.n << ",\n";
       j << "  \"vertices\": " << nodes.n << ",\n";
       j << "  \"element_cycles_per_second\": "
-        << double(el.n) * n_step / std::max(wall_loop - wall_output, 1e-9) << ",\n";
+        << double(el.n) * (n_step - steps_at_run_start) /
+             std::max(wall_loop - wall_output, 1e-9)
+        << ",\n";
       j << "  \"output_seconds\": " << wall_output << ",\n";
       j << "  \"element_pass_seconds\": " << wall_elements << ",\n";
       j << "  \"node_pass_seconds\": " << wall_nodes << ",\n";

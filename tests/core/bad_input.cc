@@ -235,6 +235,14 @@ main()
   // The executable: exit status 1 for bad input, 2 for a bad command line.
   std::ofstream("typo.prm") << with_line(2, "  set End tme = 1e-5");
   expect_exit("shatter typo.prm", "typo.prm", 1, "End tme");
+  expect_exit("shatter good.prm with checkpoints",
+              "good.prm --overwrite --set \"Output/Checkpoint interval=5\"",
+              0,
+              "done:");
+  expect_exit("shatter --restart with an end time before the checkpoint (ran nothing)",
+              "good.prm --restart out_bad --set \"Simulation/End time=1e-9\"",
+              1,
+              "not before 'Simulation/End time'");
   expect_exit("shatter --threads x", "--threads x good.prm", 2, "--threads");
   expect_exit("shatter --threads 99999999999999999999 (was silently 2)",
               "--threads 99999999999999999999 good.prm",

@@ -214,6 +214,8 @@ namespace shatter
       double        wall_elements = 0, wall_nodes = 0, wall_contact = 0;
       /** Wall time of frames, render states, history and checkpoints [s]. */
       double        wall_output = 0;
+      /** n_step when run() started (a restart continues the count). */
+      unsigned int  steps_at_run_start = 0;
       /** Contact: energy, dissipation, motion limit of the time step. */
       double        contact_energy = 0, friction_dissipation = 0;
       double        dt_motion      = std::numeric_limits<double>::max();
