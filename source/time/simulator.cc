@@ -229,12 +229,11 @@ namespace shatter
         double c_max = 0;
         for (const auto &b : setup_.bodies)
           c_max = std::max(c_max, params.scene.materials[b.material].p_wave_speed());
-        dt_contact_reference = dt_critical;
+        double reference = dt_critical;
         if (c_max > 0 && setup_.quality.min_edge > 0)
-          dt_contact_reference =
-            std::min(dt_contact_reference, setup_.quality.min_edge / c_max);
+          reference = std::min(reference, setup_.quality.min_edge / c_max);
         if (contact)
-          contact->set_soft_reference_step(dt_contact_reference);
+          contact->set_soft_reference_step(reference);
       }
       {
         // Erosion of crushed cracked material by its time step.
@@ -719,7 +718,7 @@ namespace shatter
     void
     Simulator::serialize(Archive &ar)
     {
-      ar &limit_counts &current_limit &dt_critical_elements &dt_contact_reference &stiffness_from_particles &
+      ar &limit_counts &current_limit &dt_critical_elements &stiffness_from_particles &
         motion_from_particles &added_mass_fraction &eroded_by_time_step &t &n_step &
         dt_old &dt_critical &dt_element &dt_min_seen &dt_max_seen &internal &eroded &
         external &pending_constraint_work &have_initial &initial_velocity &energy_ &

@@ -61,7 +61,7 @@ end
   Time::Simulator     sim(params, quiet_run());
   sim.setup();
   const auto &nodes = sim.state().nodes;
-  double      worst = 0, lowest_v = 0;
+  double      worst = 0;
   while (sim.time() < params.simulation.end_time * (1 - 1e-12))
     {
       sim.step();
@@ -70,7 +70,6 @@ end
         {
           const unsigned int i = ps->nodes()[k];
           worst    = std::max(worst, -nodes.x[3 * i + 2] / ps->radii()[k]);
-          lowest_v = std::min(lowest_v, nodes.x[3 * i + 2]);
         }
     }
   sim.run();
@@ -78,14 +77,11 @@ end
   AssertThrow(ps && ps->n_particles() == 50, ExcMessage("50 particles"));
   deallog << "particles: " << ps->n_particles() << std::endl;
   check_below("deepest particle below the plane over the run / its radius", worst, 1.);
-  double mv = 0, M = 0;
+  double M = 0;
   for (unsigned int i = 0; i < nodes.n; ++i)
-    {
-      mv = std::max({mv,
-                     std::abs(sim.energy().momentum[0]),
-                     std::abs(sim.energy().momentum[1])});
-      M += nodes.mass[i];
-    }
+    M += nodes.mass[i];
+  const double mv =
+    std::max(std::abs(sim.energy().momentum[0]), std::abs(sim.energy().momentum[1]));
   check_below("tangential momentum / (M v0)", mv / (M * 25), 1e-10);
   check_below("relative energy error", std::abs(sim.energy().error()), 0.02);
   deallog << "OK" << std::endl;

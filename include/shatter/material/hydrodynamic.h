@@ -689,16 +689,16 @@ namespace shatter
        * Crack initiation (sigma_eq = sigma_1 - (sigma_t/f_c) min(sigma_3, 0)
        * reaching the element's strength) fixes the crack band width h
        * (the element's extent along the principal direction) and the
-       * softening strain eps_f = 2 G_f / (h sigma_e); the
-       * damage follows linear softening of the history kappa = max
-       * sigma_eq / E, no faster than v_c / h.  The carried stress is
+       * softening strain eps_f = 2 G_f / (h E kappa_0); the damage
+       * follows linear softening of the history kappa of the equivalent
+       * strain (from the tensile elastic energy), no faster than v_c / h.  The carried stress is
        *   sigma = sigma_bar - d sum_i <lambda_i>_+ v_i v_i
        *           - d x (tau (x) n + n (x) tau),
        * tension removed along every principal direction, and the shear
        * traction tau of the compressive part on the crack plane (normal n,
        * fixed at initiation and moving with the material) beyond Coulomb
-       * friction mu |sigma_nn| removed (x its fraction above).  Returns the work of the carried stress over the
-       * step (trapezoidal) [J].
+       * friction mu |sigma_nn| removed (x its fraction above).  Returns the
+       * work of the carried stress over the step (trapezoidal) [J].
        */
       double
       crack_point(const unsigned int e,

@@ -204,8 +204,6 @@ namespace shatter
       double        eroded      = 0;
       double        external    = 0;
       double        pending_constraint_work = 0;
-      /** Upper bound of the step the soft contact penalty scales with [s]. */
-      double dt_contact_reference = std::numeric_limits<double>::max();
       bool          have_initial = false;
       std::vector<double> initial_velocity;
       EnergyBalance energy_;
