@@ -8,6 +8,8 @@
 #define GL_GLEXT_PROTOTYPES
 #include <GL/gl.h>
 #include <GL/osmesa.h>
+#include "mesh_export.h"
+
 #include <vtkCellArray.h>
 #include <vtkFloatArray.h>
 #include <vtkImageData.h>
@@ -703,6 +705,15 @@ namespace shatter
       cleanup_options.feature_angle        = params.feature_angle;
       if (params.povray_interval > 0)
         fs::create_directories(fs::path(output_dir) / "pov");
+      if (params.mesh_export != "none")
+        {
+          if (params.shapes != "reconstructed")
+            throw std::runtime_error("Render/Mesh export = " + params.mesh_export +
+                                     " writes the reconstructed fragment and "
+                                     "debris surfaces: it needs Render/Shapes = "
+                                     "reconstructed (it is " + params.shapes + ")");
+          fs::create_directories(fs::path(output_dir) / "meshes");
+        }
       std::size_t particle_triangles = 0, particle_triangles_clean = 0, particle_count = 0;
       double      seconds_reconstruction = 0, seconds_cleanup = 0, seconds_drawing = 0;
       std::size_t particles_built = 0, particles_reused = 0;
@@ -716,6 +727,9 @@ namespace shatter
           const auto &x = state.f64("x");
           const bool  reconstructed = params.shapes == "reconstructed";
           TriangleSoup surface;
+          ExportFrame  exported;
+          exported.index = f;
+          exported.time  = state.f64("time").empty() ? 0. : state.f64("time")[0];
           if (reconstructed)
             {
               // Fragment and particle shapes (paper section 4), as CGAL
@@ -759,6 +773,32 @@ namespace shatter
                                                          body_colour(mesh.node_body[o - r.n_fragments]);
                   const SurfaceMesh &sm = *m.mesh;
                   const auto &       tr = m.translation;
+                  if (params.mesh_export != "none")
+                    {
+                      // An indexed copy of the closed piece.
+                      ExportPiece piece;
+                      piece.particle = o >= r.n_fragments;
+                      piece.id       = o;
+                      piece.body     = piece.particle ? mesh.node_body[o - r.n_fragments] :
+                                                        r.fragment_body[o];
+                      piece.colour   = body_colour(piece.body);
+                      std::vector<std::uint32_t> index(sm.number_of_vertices() +
+                                                         sm.number_of_removed_vertices(),
+                                                       0);
+                      std::uint32_t k = 0;
+                      for (const auto v : sm.vertices())
+                        {
+                          index[v.idx()] = k++;
+                          const auto &q  = sm.point(v);
+                          piece.x.push_back(static_cast<float>(q.x() + tr[0]));
+                          piece.x.push_back(static_cast<float>(q.y() + tr[1]));
+                          piece.x.push_back(static_cast<float>(q.z() + tr[2]));
+                        }
+                      for (const auto face : sm.faces())
+                        for (const auto v : CGAL::vertices_around_face(sm.halfedge(face), sm))
+                          piece.triangles.push_back(index[v.idx()]);
+                      exported.pieces.push_back(std::move(piece));
+                    }
                   for (const auto f : sm.faces())
                     {
                       std::array<std::array<double, 3>, 3> p;
@@ -809,6 +849,16 @@ namespace shatter
               std::snprintf(name, sizeof(name), "frame_%04zu.pov", f);
               renderer.write_povray(surface, px, pr, pc,
                                     (fs::path(output_dir) / "pov" / name).string());
+            }
+          if (params.mesh_export != "none")
+            {
+              std::snprintf(name, sizeof(name), "frame_%04zu.%s", f,
+                            params.mesh_export.c_str());
+              const std::string file = (fs::path(output_dir) / "meshes" / name).string();
+              if (params.mesh_export == "ply")
+                write_ply(exported, file);
+              else
+                write_obj(exported, file);
             }
           if (params.write_vtp)
             {

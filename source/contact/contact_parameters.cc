@@ -1,5 +1,9 @@
 #include <shatter/contact/contact_parameters.h>
 
+#include <deal.II/base/utilities.h>
+
+#include <cmath>
+
 namespace shatter
 {
   namespace Contact
@@ -30,13 +34,14 @@ namespace shatter
                         "way the contact stiffness enters the stable time "
                         "step.");
       prm.declare_entry("Penalty scale",
-                        "0.5",
-                        Patterns::Double(0),
-                        "Scale of the penalty stiffness [-] (LS-DYNA's "
-                        "defaults are SLSFAC = SOFSCL = 0.1). Larger: less "
-                        "penetration, smaller time step. The Hertz study in "
-                        "doc/validation.md: contact time +23 % at 0.1, +4 % "
-                        "at 0.5, -0.7 % at 1.");
+                        "auto",
+                        Patterns::Anything(),
+                        "Scale of the penalty stiffness [-], > 0, or auto: 1 "
+                        "for Penalty stiffness = segment, 0.1 for soft (LS-DYNA's "
+                        "SOFSCL). Larger: less penetration, smaller time step. "
+                        "The Hertz study in doc/validation.md (segment): contact "
+                        "time +23 % at 0.1, +4 % at 0.5, -0.7 % at 1; soft at "
+                        "0.1: -2 %.");
       prm.declare_entry("Friction coefficient",
                         "0",
                         Patterns::Double(0),
@@ -78,14 +83,33 @@ namespace shatter
       self_contact = prm.get_bool("Self contact");
       stiffness    = prm.get("Penalty stiffness") == "soft" ? Stiffness::soft :
                                                               Stiffness::segment;
-      penalty_scale    = prm.get_double("Penalty scale");
-      if (!(penalty_scale > 0))
+      const std::string scale = Utilities::trim(prm.get("Penalty scale"));
+      if (scale == "auto")
+        penalty_scale = stiffness == Stiffness::soft ? 0.1 : 1.;
+      else
+        {
+          penalty_scale = -1;
+          try
+            {
+              penalty_scale = Utilities::string_to_double(scale);
+            }
+          catch (...)
+            {
+              Parameters::throw_entry_error(input,
+                                            "Contact",
+                                            "Penalty scale",
+                                            "'" + scale +
+                                              "' is not a number; accepted: auto "
+                                              "(1 segment, 0.1 soft) or a scale > 0");
+            }
+        }
+      if (!(penalty_scale > 0) || !std::isfinite(penalty_scale))
         Parameters::throw_entry_error(input,
                                       "Contact",
                                       "Penalty scale",
                                       "0 would switch off all contact, the rigid "
                                       "planes included; accepted: a scale > 0 (0.1 "
-                                      "to 1)");
+                                      "to 1), or auto");
       friction         = prm.get_double("Friction coefficient");
       damping          = prm.get_double("Normal damping");
       tangential_ratio = prm.get_double("Tangential stiffness ratio");

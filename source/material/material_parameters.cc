@@ -27,14 +27,27 @@ namespace shatter
                         "",
                         Patterns::Anything(),
                         "Reference density rho_0 [kg/m^3], > 0. Required.");
+      prm.declare_entry("Strength",
+                        "elastic",
+                        Patterns::Selection("elastic|none"),
+                        "elastic: a solid, whose deviatoric stress follows the "
+                        "shear modulus from Young's modulus and Poisson's ratio "
+                        "(and the plasticity and damage chosen). none: a "
+                        "strength-free (hydrodynamic) material, a fluid under "
+                        "shock: no deviatoric stress, the pressure from the "
+                        "equation of state alone; needs Equation of state = "
+                        "mie-gruneisen, and neither the elastic constants nor "
+                        "Plasticity nor Damage.");
       prm.declare_entry("Young's modulus",
                         "",
                         Patterns::Anything(),
-                        "Young's modulus E [Pa], > 0. Required.");
+                        "Young's modulus E [Pa], > 0. Required with Strength "
+                        "= elastic.");
       prm.declare_entry("Poisson's ratio",
                         "",
                         Patterns::Anything(),
-                        "Poisson's ratio nu [-], -1 < nu < 0.5. Required.");
+                        "Poisson's ratio nu [-], -1 < nu < 0.5. Required with "
+                        "Strength = elastic.");
       prm.declare_entry("Plasticity",
                         "none",
                         Patterns::Selection("none|johnson-cook"),
@@ -295,15 +308,30 @@ namespace shatter
       const double inf = std::numeric_limits<double>::infinity();
       density          = required_double(
         prm, input, path, "Density", 0, inf, "a density > 0 [kg/m^3]");
-      youngs_modulus = required_double(
-        prm, input, path, "Young's modulus", 0, inf, "a modulus > 0 [Pa]");
-      poissons_ratio = required_double(prm,
-                                       input,
-                                       path,
-                                       "Poisson's ratio",
-                                       -1,
-                                       0.5,
-                                       "-1 < nu < 0.5");
+      strength = prm.get("Strength") == "elastic";
+      if (strength)
+        {
+          youngs_modulus = required_double(
+            prm, input, path, "Young's modulus", 0, inf, "a modulus > 0 [Pa]");
+          poissons_ratio = required_double(prm,
+                                           input,
+                                           path,
+                                           "Poisson's ratio",
+                                           -1,
+                                           0.5,
+                                           "-1 < nu < 0.5");
+        }
+      else
+        for (const std::string entry : {"Young's modulus", "Poisson's ratio"})
+          if (!prm.get(entry).empty())
+            Parameters::throw_entry_error(input,
+                                          path,
+                                          entry,
+                                          "a strength-free material (Strength = "
+                                          "none) has no elastic constants: its "
+                                          "pressure comes from the equation of "
+                                          "state; remove the entry, or set "
+                                          "Strength = elastic");
 
       plasticity  = prm.get("Plasticity") == "johnson-cook";
       eos         = prm.get("Equation of state") == "mie-gruneisen";
@@ -458,6 +486,32 @@ namespace shatter
                                           "the crack model (Brittle/Tensile strength "
                                           "> 0) is for elastic-brittle materials; "
                                           "accepted: none");
+        }
+      if (!strength)
+        {
+          if (!eos)
+            Parameters::throw_entry_error(input,
+                                          path,
+                                          "Equation of state",
+                                          "Strength = none takes its pressure from "
+                                          "the equation of state; accepted: "
+                                          "mie-gruneisen");
+          if (plasticity)
+            Parameters::throw_entry_error(input,
+                                          path,
+                                          "Plasticity",
+                                          "a strength-free material (Strength = none) "
+                                          "has no yield stress; accepted: none");
+          if (can_fail())
+            Parameters::throw_entry_error(input,
+                                          path,
+                                          "Damage",
+                                          "a strength-free material (Strength = none) "
+                                          "has no damage or failure criteria; "
+                                          "accepted: empty");
+          // The reference state of the EOS: K = rho_0 c_0^2, G = 0.
+          youngs_modulus = 0;
+          poissons_ratio = 0.5;
         }
       if ((lemaitre || jc_fracture) && !plasticity)
         Parameters::throw_entry_error(input,

@@ -57,6 +57,14 @@ namespace shatter
                         "(render/surface_NNNN.vtp, zlib-compressed) for "
                         "ParaView; several MB per frame for a shattered "
                         "scene.");
+      prm.declare_entry("Mesh export", "none", Patterns::Selection("none|ply|obj"),
+                        "The reconstructed surfaces of fragments and debris of "
+                        "every frame for Blender, Houdini and the like (needs "
+                        "Shapes = reconstructed): ply, binary with normals, "
+                        "material colour and a piece id per face "
+                        "(meshes/frame_NNNN.ply; scripts/blender_import.py "
+                        "loads the sequence), or obj with one object per piece "
+                        "and an .mtl (meshes/frame_NNNN.obj). Metres, z up.");
       prm.declare_entry("Split points", "damage", Patterns::Selection("damage|midpoint"),
                         "Where a failed tetrahedron is split (paper section 4.2): "
                         "damage: on an edge whose nodal damages lie on either side "
@@ -131,6 +139,7 @@ namespace shatter
       const auto bg = list(prm.get("Background"));
       background    = {{bg[0], bg[1], bg[2]}};
       write_vtp     = prm.get_bool("Write surfaces");
+      mesh_export   = prm.get("Mesh export");
       render_after_run = prm.get_bool("Render after run");
       split_points     = prm.get("Split points");
       damage_threshold = prm.get_double("Damage threshold");
@@ -178,6 +187,7 @@ namespace shatter
         << "  set Background      = " << v3(background) << "\n"
         << "  set Render after run = " << (render_after_run ? "true" : "false") << "\n"
         << "  set Write surfaces  = " << (write_vtp ? "true" : "false") << "\n"
+        << "  set Mesh export     = " << mesh_export << "\n"
         << "  set Split points    = " << split_points << "\n"
         << "  set Damage threshold = " << damage_threshold << "\n"
         << "  set Virtual tetrahedra = " << (rotate_virtual_tetrahedra ? "rotating" : "translating")

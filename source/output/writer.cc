@@ -23,6 +23,67 @@ namespace shatter
 {
   namespace Output
   {
+    namespace
+    {
+      /** ParaView at once: open_in_paraview.py next to frames.pvd. */
+      const char *paraview_script = R"py(# Open this shatter run in ParaView:
+#   paraview --script=open_in_paraview.py
+#   pvpython open_in_paraview.py --screenshot frame.png [--time T]
+# The bodies (frames.pvd) without their failed elements, coloured by the
+# crack damage (brittle), the damage (ductile) or the von Mises stress; the
+# debris particles (particles.pvd) as spheres of their radius.  SI units.
+import os
+import sys
+
+from paraview.simple import *
+
+here = os.path.dirname(os.path.abspath(__file__))
+view = GetActiveViewOrCreate("RenderView")
+reader = PVDReader(registrationName="frames.pvd", FileName=os.path.join(here, "frames.pvd"))
+# One block per body; deal.II writes the element fields per cell vertex
+# (point data, constant over each element).
+mesh = MergeBlocks(registrationName="bodies", Input=reader)
+mesh.UpdatePipeline(reader.TimestepValues[0] if reader.TimestepValues else 0.0)
+arrays = mesh.PointData.keys()
+shown = mesh
+if "failed" in arrays:
+    shown = Threshold(registrationName="unfailed", Input=mesh)
+    shown.Scalars = ["POINTS", "failed"]
+    if hasattr(shown, "LowerThreshold"):  # ParaView 5.10 and later
+        shown.LowerThreshold, shown.UpperThreshold = 0.0, 0.5
+    else:
+        shown.ThresholdRange = [0.0, 0.5]
+display = Show(shown, view)
+colour = next((a for a in ("crack_damage", "damage", "von_mises") if a in arrays), None)
+if colour:
+    ColorBy(display, ("POINTS", colour))
+    if colour != "von_mises":
+        GetColorTransferFunction(colour).RescaleTransferFunction(0.0, 1.0)
+    display.SetScalarBarVisibility(view, True)
+if os.path.exists(os.path.join(here, "particles.pvd")):
+    debris = PVDReader(registrationName="particles.pvd",
+                       FileName=os.path.join(here, "particles.pvd"))
+    glyph = Glyph(registrationName="debris", Input=debris, GlyphType="Sphere")
+    glyph.ScaleArray = ["POINTS", "radius"]
+    glyph.ScaleFactor = 2.0  # the sphere glyph has radius 1/2
+    glyph.GlyphMode = "All Points"
+    glyph.OrientationArray = ["POINTS", "No orientation array"]
+    Show(glyph, view)
+scene = GetAnimationScene()
+scene.UpdateAnimationUsingDataTimeSteps()
+view.CameraPosition = [1, -1.6, 0.9]
+view.CameraFocalPoint = [0, 0, 0]
+view.CameraViewUp = [0, 0, 1]
+view.ResetCamera()
+if "--time" in sys.argv:
+    scene.AnimationTime = float(sys.argv[sys.argv.index("--time") + 1])
+Render()
+if "--screenshot" in sys.argv:
+    SaveScreenshot(sys.argv[sys.argv.index("--screenshot") + 1], view,
+                   ImageResolution=[1280, 720])
+)py";
+    } // namespace
+
     void
     write_atomically(const std::string &file, const std::string &text)
     {
@@ -92,7 +153,9 @@ namespace shatter
         for (const auto &f : {"frames", "history.csv", "probes.csv",
                               "summary.json", "frames.pvd", "log.txt",
                               "fragments.csv", "diagnostic.txt", "checkpoint.bin",
-                              "checkpoint.bin.tmp", "render", "images"})
+                              "checkpoint.bin.tmp", "render", "images",
+                              "particles.pvd", "open_in_paraview.py", "meshes",
+                              "movie.mp4"})
           fs::remove_all(fs::path(dir) / f);
       fs::create_directories(fs::path(dir) / "frames");
 
@@ -111,7 +174,7 @@ namespace shatter
       const auto &el    = state.elements;
       for (const auto &p : params.probe_points)
         {
-          Probe  probe{p, numbers::invalid_unsigned_int, {{0, 0, 0, 0}}};
+          Probe  probe{p, numbers::invalid_unsigned_int, {{0, 0, 0, 0}}, Point<3>()};
           double best = -std::numeric_limits<double>::max();
           for (unsigned int e = 0; e < el.n; ++e)
             {
@@ -138,6 +201,9 @@ namespace shatter
               if (lmin >= 0)
                 break;
             }
+          for (unsigned int a = 0; a < 4; ++a)
+            for (unsigned int d = 0; d < 3; ++d)
+              probe.centroid[d] += 0.25 * nodes.x0[3 * el.nodes[probe.element][a] + d];
           AssertThrow(best > -1e-6,
                       ExcInput("Output/Probe points: the point " +
                                Utilities::to_string(p[0]) + ", " +
@@ -149,6 +215,9 @@ namespace shatter
       if (!probe_list.empty() && !resume)
         {
           probes_file.open(dir + "/probes.csv");
+          // x, y, z and vx, vy, vz: the centroid of the probe's element,
+          // where its (constant) fields live; summary.json lists each
+          // probe's requested point, element and centroid at t = 0.
           probes_file << "time,step,probe,element,x,y,z,vx,vy,vz,sxx,syy,szz,"
                          "sxy,sxz,syz,von_mises,pressure,J"
                       << (state.elements.plastic_strain.empty() ?
@@ -157,6 +226,8 @@ namespace shatter
                       << "\n";
         }
 
+      if (params.write_frames && !resume)
+        write_atomically(dir + "/open_in_paraview.py", paraview_script);
       if (params.write_frames)
         for (const auto &body : setup.bodies)
           {
@@ -173,6 +244,7 @@ namespace shatter
             frame_data->dof_node.push_back(std::move(map));
           }
     }
+
 
     void
     Writer::resume_file(std::ofstream &file, const std::string &name, const std::uint64_t size)
@@ -200,6 +272,14 @@ namespace shatter
     }
 
     Writer::~Writer() = default;
+
+    void
+    Writer::flush()
+    {
+      for (std::ofstream *f : {&history, &probes_file, &fragments_file})
+        if (f->is_open())
+          f->flush();
+    }
 
     void
     Writer::write_render_state(const State::State &             state,
@@ -294,6 +374,100 @@ namespace shatter
       char name[32];
       std::snprintf(name, sizeof(name), "/state_%04u.bin", n_render_states++);
       s.write(rd + name);
+    }
+
+    void
+    Writer::write_particles(const State::State &              state,
+                            const std::vector<unsigned int> &particle_nodes,
+                            const std::vector<double> &       radii)
+    {
+      if (!params.write_frames || frame_times.empty())
+        return;
+      const unsigned int frame = frame_times.size() - 1;
+      const auto &       nodes = state.nodes;
+      const std::size_t  n     = particle_nodes.size();
+      // VTK XML PolyData, raw appended binary (UInt64 block headers).
+      std::vector<float>         x(3 * n), v(3 * n), r(n);
+      std::vector<std::uint32_t> node(n), body(n);
+      std::vector<std::int64_t>  conn(n), offs(n);
+      for (std::size_t k = 0; k < n; ++k)
+        {
+          const unsigned int i = particle_nodes[k];
+          for (unsigned int d = 0; d < 3; ++d)
+            {
+              x[3 * k + d] = static_cast<float>(nodes.x[3 * i + d]);
+              v[3 * k + d] = static_cast<float>(nodes.v[3 * i + d]);
+            }
+          r[k]    = static_cast<float>(radii[k]);
+          node[k] = i;
+          body[k] = nodes.body.empty() ? 0 : nodes.body[i];
+          conn[k] = static_cast<std::int64_t>(k);
+          offs[k] = static_cast<std::int64_t>(k + 1);
+        }
+      struct Block
+      {
+        const char *       name, *type;
+        unsigned int       components;
+        const void *       data;
+        std::uint64_t      bytes;
+      };
+      const std::vector<Block> point_data = {
+        {"radius", "Float32", 1, r.data(), 4 * n},
+        {"velocity", "Float32", 3, v.data(), 12 * n},
+        {"node", "UInt32", 1, node.data(), 4 * n},
+        {"body", "UInt32", 1, body.data(), 4 * n}};
+      std::ostringstream head;
+      std::uint64_t      offset = 0;
+      auto array = [&](const Block &b) {
+        head << "<DataArray type=\"" << b.type << "\" Name=\"" << b.name
+             << "\" NumberOfComponents=\"" << b.components
+             << "\" format=\"appended\" offset=\"" << offset << "\"/>\n";
+        offset += 8 + b.bytes;
+      };
+      head << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" "
+              "byte_order=\"LittleEndian\" header_type=\"UInt64\">\n<PolyData>\n"
+           << "<FieldData><DataArray type=\"Float64\" Name=\"TIME\" NumberOfTuples=\"1\" "
+              "format=\"ascii\">"
+           << std::setprecision(17) << frame_times.back() << "</DataArray></FieldData>\n"
+           << "<Piece NumberOfPoints=\"" << n << "\" NumberOfVerts=\"" << n
+           << "\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n"
+           << "<PointData Scalars=\"radius\" Vectors=\"velocity\">\n";
+      for (const auto &b : point_data)
+        array(b);
+      head << "</PointData>\n<Points>\n";
+      const Block points{"Points", "Float32", 3, x.data(), 12 * n};
+      array(points);
+      head << "</Points>\n<Verts>\n";
+      const Block connectivity{"connectivity", "Int64", 1, conn.data(), 8 * n};
+      const Block offsets{"offsets", "Int64", 1, offs.data(), 8 * n};
+      array(connectivity);
+      array(offsets);
+      head << "</Verts>\n</Piece>\n</PolyData>\n<AppendedData encoding=\"raw\">\n_";
+      std::string text = head.str();
+      for (const Block *b : {&point_data[0], &point_data[1], &point_data[2], &point_data[3],
+                             &points, &connectivity, &offsets})
+        {
+          text.append(reinterpret_cast<const char *>(&b->bytes), 8);
+          text.append(static_cast<const char *>(b->data), b->bytes);
+        }
+      text += "\n</AppendedData>\n</VTKFile>\n";
+      std::ostringstream name;
+      name << "frames/particles_" << std::setw(5) << std::setfill('0') << frame << ".vtp";
+      write_atomically(dir + "/" + name.str(), text);
+      particle_frames.push_back(frame);
+
+      std::ostringstream pvd;
+      pvd << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" "
+             "version=\"0.1\">\n<Collection>\n";
+      for (const unsigned int f : particle_frames)
+        {
+          std::ostringstream file;
+          file << "frames/particles_" << std::setw(5) << std::setfill('0') << f << ".vtp";
+          pvd << "  <DataSet timestep=\"" << std::setprecision(12) << frame_times[f]
+              << "\" file=\"" << file.str() << "\"/>\n";
+        }
+      pvd << "</Collection>\n</VTKFile>\n";
+      write_atomically(dir + "/particles.pvd", pvd.str());
     }
 
     void
@@ -504,8 +678,8 @@ namespace shatter
           for (unsigned int a = 0; a < 4; ++a)
             for (unsigned int d = 0; d < 3; ++d)
               {
-                x[d] += pr.barycentric[a] * nodes.x[3 * n[a] + d];
-                v[d] += pr.barycentric[a] * nodes.v[3 * n[a] + d];
+                x[d] += 0.25 * nodes.x[3 * n[a] + d];
+                v[d] += 0.25 * nodes.v[3 * n[a] + d];
               }
           const double *s = &el.stress[6 * pr.element];
           probes_file << std::setprecision(10) << t << ',' << step << ',' << k
@@ -527,3 +701,4 @@ namespace shatter
     }
   } // namespace Output
 } // namespace shatter
+

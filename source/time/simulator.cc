@@ -558,6 +558,15 @@ namespace shatter
       }
       energy_.dt = dt_new;
 
+      // Probes before the step: positions and stresses at t (the state the
+      // last element pass saw; at step 0 the initial state), velocities at
+      // t - dt/2 (leapfrog's; the initial ones at step 0).
+      if (n_step % params.output.history_interval == 0)
+        {
+          const double start = now();
+          writer_->write_probes(state_, t, n_step);
+          wall_output += now() - start;
+        }
       NodeResult n;
       if (!have_initial)
         initial_velocity = state_.nodes.v;
@@ -571,7 +580,6 @@ namespace shatter
         {
           const double start = now();
           writer_->write_history(energy_);
-          writer_->write_probes(state_, t, n_step);
           wall_output += now() - start;
         }
 
@@ -647,6 +655,8 @@ namespace shatter
     Simulator::write_frame()
     {
       writer_->write_frame(state_, t, n_step);
+      if (particles)
+        writer_->write_particles(state_, particles->nodes(), particles->radii());
       if (params.output.write_render_states)
         {
           // Particle flags and radii per node for the renderer.
@@ -711,7 +721,7 @@ namespace shatter
       // 2: the elements' plastic strain rate (the return's first guess);
       // 3: the particle system's slots, chunks and lists; 4: the lists'
       // rows in parts within the cutoff and in the skin.
-      constexpr std::uint32_t checkpoint_version  = 5;
+      constexpr std::uint32_t checkpoint_version  = 6;
     } // namespace
 
     template <class Archive>
@@ -915,6 +925,7 @@ namespace shatter
       writer_->write_probes(state_, t, n_step);
       if (writer_->last_frame_time() < t)
         write_frame();
+      writer_->flush();
 
       // Throughput without output (frames, render states, history,
       // checkpoints): what the physics costs.
@@ -1052,6 +1063,16 @@ namespace shatter
           for (const char c : setup_.warnings[w])
             text += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
           j << (w ? ", " : "") << "\"" << text << "\"";
+        }
+      j << "],\n";
+      j << "  \"probes\": [";
+      for (unsigned int k = 0; k < writer_->probes().size(); ++k)
+        {
+          const auto &pr = writer_->probes()[k];
+          j << (k ? ", " : "") << "{\"point\": [" << pr.point[0] << ", " << pr.point[1]
+            << ", " << pr.point[2] << "], \"element\": " << pr.element
+            << ", \"centroid\": [" << pr.centroid[0] << ", " << pr.centroid[1] << ", "
+            << pr.centroid[2] << "]}";
         }
       j << "],\n";
       j << "  \"added_mass_fraction\": " << added_mass_fraction << ",\n";

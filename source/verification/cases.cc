@@ -297,9 +297,6 @@ subsection Body ball
     set Element size = 0.003
   end
 end
-subsection Contact
-  set Penalty scale = 1
-end
 )";
       std::string text;
       if (!block)
@@ -319,7 +316,6 @@ end
 )" + sphere + (variant == "soft" ? R"(
 subsection Contact
   set Penalty stiffness = soft
-  set Penalty scale = 0.1
 end
 )" :
                                    "");
@@ -391,7 +387,7 @@ end
                                                    "rigid plane";
       r.notes.push_back(what + ": Hertz delta_max = " + str(delta) + " m");
       r.quantities.push_back(relative(what + ": contact time [s]", t_last - t_first, tc, 0.05));
-      r.quantities.push_back(relative(what + ": peak force [N]", peak_force, F, 0.10));
+      r.quantities.push_back(relative(what + ": peak force [N]", peak_force, F, 0.05));
       r.quantities.push_back(bound(what + ": max relative energy error", r.max_energy_error, 0.01));
       if (block)
         r.quantities.push_back(bound("block: |sum of the contact forces on the bodies| / force",
@@ -418,9 +414,7 @@ end
 subsection Material copper
   set Model = hypoelastic
   set Density = 8930
-  # strength-free: a shear modulus of 0.4 MPa against 21 GPa of pressure
-  set Young's modulus = 1e6
-  set Poisson's ratio = 0.3
+  set Strength = none          # hydrodynamic: the pressure of the EOS alone
   set Equation of state = mie-gruneisen
   set Artificial viscosity = true
   subsection Mie-Gruneisen

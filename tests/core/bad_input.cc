@@ -164,6 +164,20 @@ main()
          "penalty.prm",
          good + "subsection Contact\n  set Penalty scale = 0\nend\n",
          {"penalty.prm", "Penalty scale", "rigid planes", "> 0"});
+  expect("a penalty scale that is not a number",
+         "penalty_word.prm",
+         good + "subsection Contact\n  set Penalty scale = stiff\nend\n",
+         {"penalty_word.prm", "Penalty scale", "'stiff'", "auto"});
+  std::string fluid = with_line(12, "  set Strength = none");
+  fluid.erase(fluid.find("  set Poisson's ratio = 0.3\n"), 28);
+  expect("a strength-free material without an equation of state",
+         "no_eos.prm",
+         fluid,
+         {"no_eos.prm", "Equation of state", "mie-gruneisen"});
+  expect("a strength-free material with elastic constants",
+         "fluid_E.prm",
+         with_line(13, "  set Strength = none"),
+         {"fluid_E.prm", "Young's modulus", "Strength = none", "remove the entry"});
   std::ofstream("self.prm") << "include self.prm\n";
   expect("a file that includes itself (crashed the parser)",
          "includer.prm",

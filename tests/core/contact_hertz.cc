@@ -1,9 +1,10 @@
 // Hertz impact of a glass sphere (validation case 2, Chung & Ooi 2011:
 // R = 10 mm, E = 48 GPa, nu = 0.2, rho = 2800, v = 10 m/s), meshed by CGAL
-// with elements graded towards the contact point:
-//  (a) on a rigid plane: contact time within 5 % and peak force within
-//      10 % of Hertz with E* = E/(1 - nu^2);
-//  (a') the same with the soft penalty (LS-DYNA SOFT=1, scale 0.1);
+// with elements graded towards the contact point, all with the default
+// contact settings (Penalty scale = auto: 1 segment, 0.1 soft):
+//  (a) on a rigid plane: contact time and peak force within 5 % of Hertz
+//      with E* = E/(1 - nu^2);
+//  (a') the same with the soft penalty (LS-DYNA SOFT=1);
 //  (b) on a thick free block of the same glass: Hertz with the combined
 //      modulus E* = E/(2 (1 - nu^2)) and the reduced mass of the two bodies.
 // Both: the total energy error (contact energy included) below 1 %, and in

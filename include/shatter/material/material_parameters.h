@@ -141,31 +141,41 @@ namespace shatter
       {
         return plasticity || thermal || eos || viscosity || can_fail();
       }
+      /**
+       * A solid (Strength = elastic), or a strength-free material
+       * (Strength = none): no shear modulus, the bulk modulus that of the
+       * equation of state's reference state, rho_0 c_0^2.
+       */
+      bool strength = true;
       /** Reference density rho_0 [kg/m^3]. */
       double density;
-      /** Young's modulus E [Pa]. */
+      /** Young's modulus E [Pa] (0 without strength). */
       double youngs_modulus;
-      /** Poisson's ratio nu [-], -1 < nu < 0.5. */
+      /** Poisson's ratio nu [-], -1 < nu < 0.5 (0.5 without strength). */
       double poissons_ratio;
 
-      /** Shear modulus G = E / (2 (1 + nu)) [Pa]. */
+      /** Shear modulus G = E / (2 (1 + nu)) [Pa] (0 without strength). */
       double
       shear_modulus() const
       {
-        return youngs_modulus / (2 * (1 + poissons_ratio));
+        return strength ? youngs_modulus / (2 * (1 + poissons_ratio)) : 0.;
       }
-      /** Lame's first parameter lambda = E nu / ((1 + nu)(1 - 2 nu)) [Pa]. */
+      /** Lame's first parameter lambda = E nu / ((1 + nu)(1 - 2 nu)) [Pa]
+       *  (K without strength). */
       double
       lambda() const
       {
-        return youngs_modulus * poissons_ratio /
-               ((1 + poissons_ratio) * (1 - 2 * poissons_ratio));
+        return strength ? youngs_modulus * poissons_ratio /
+                            ((1 + poissons_ratio) * (1 - 2 * poissons_ratio)) :
+                          bulk_modulus();
       }
-      /** Bulk modulus K = E / (3 (1 - 2 nu)) [Pa]. */
+      /** Bulk modulus K = E / (3 (1 - 2 nu)) [Pa] (rho_0 c_0^2 without
+       *  strength). */
       double
       bulk_modulus() const
       {
-        return youngs_modulus / (3 * (1 - 2 * poissons_ratio));
+        return strength ? youngs_modulus / (3 * (1 - 2 * poissons_ratio)) :
+                          density * mie_gruneisen.c0 * mie_gruneisen.c0;
       }
       /** Dilatational wave speed c_p = sqrt((lambda + 2G)/rho_0) [m/s]. */
       double

@@ -44,6 +44,9 @@ namespace shatter
       double                ground_height = std::numeric_limits<double>::quiet_NaN();
       std::array<double, 3> background{{0.16, 0.18, 0.22}};
       bool                  write_vtp = false;
+      /** Fragment and debris surfaces for DCC tools, every frame: none,
+       *  ply or obj (OUTPUT_DIR/meshes/frame_NNNN.ply|.obj). */
+      std::string mesh_export = "none";
 
       /** Split points: damage (from the nodal damage against
        *  damage_threshold, paper section 4.2) or midpoint. */

@@ -32,9 +32,14 @@ namespace shatter
     /** A probe: the element holding a point at t = 0, followed in time. */
     struct Probe
     {
+      /** The requested point (placed coordinates at t = 0) [m]. */
       Point<3>              point;
+      /** The element holding it, whose fields the probe writes. */
       unsigned int          element;
       std::array<double, 4> barycentric;
+      /** The element's centroid at t = 0: the point the probe follows
+       *  (the fields of a linear tetrahedron are constant over it) [m]. */
+      Point<3> centroid;
     };
 
     class Writer
@@ -66,8 +71,8 @@ namespace shatter
                                   file_size(probes_file),
                                   file_size(log_file),
                                   file_size(fragments_file)};
-        ar &frame_times &n_render_states &render_mesh_written &history_header_written &
-          sizes;
+        ar &frame_times &particle_frames &n_render_states &render_mesh_written &
+          history_header_written &sizes;
         if constexpr (Archive::loading)
           {
             resume_file(history, "history.csv", sizes[0]);
@@ -111,6 +116,22 @@ namespace shatter
       /** Append a row to history.csv. */
       void
       write_history(const Time::EnergyBalance &e);
+
+      /**
+       * The particles of the frame just written (Output/Write frames, in
+       * scenes that can fail) as frames/particles_NNNNN.vtp -- points with
+       * radius, velocity, node and body -- and their collection
+       * particles.pvd, for ParaView's sphere glyphs (open_in_paraview.py).
+       */
+      void
+      write_particles(const State::State &              state,
+                      const std::vector<unsigned int> &nodes,
+                      const std::vector<double> &       radii);
+
+      /** Flush history.csv, probes.csv and fragments.csv (the end of a
+       *  run: complete files for whoever reads them next). */
+      void
+      flush();
 
       /** Append the probe rows to probes.csv. */
       void
@@ -162,6 +183,8 @@ namespace shatter
       std::ofstream           fragments_file;
       std::vector<std::string> plane_names;
       std::vector<double>     frame_times;
+      /** Frames with a particles_NNNNN.vtp (particles.pvd). */
+      std::vector<unsigned int> particle_frames;
       std::vector<Probe>      probe_list;
       struct FrameData;
       std::unique_ptr<FrameData> frame_data;

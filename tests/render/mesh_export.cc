@@ -1,0 +1,242 @@
+// Fragment meshes for DCC tools (Render/Mesh export): a small fractured
+// mesh (a unit box of 4 x 4 x 4 x 6 tetrahedra with a failed slab and
+// scattered failed elements; nodes whose elements have all failed are
+// particles, flown off) is written as render states and rendered by
+// shatter-render's own loop with Mesh export = ply, then obj.  Each file
+// is read back with VTK's readers (vtkPLYReader, vtkOBJReader: readers
+// independent of the writer) and checked:
+//  - closed: every edge of the triangles is shared by exactly two of them;
+//  - the enclosed volume (divergence theorem on the read-back triangles)
+//    is that of the reconstructed pieces (CGAL's PMP::volume of the
+//    renderer's surfaces, no clean-up): within 1e-5 (float coordinates;
+//    the issue asks 1 %); those pieces hold the mesh volume, 1 m^3,
+//    within 3 % (exactly in the reference configuration; the virtual
+//    tetrahedra of moved fragments stretch with their base triangles);
+//  - the PLY's piece ids (read from its binary face records) and the OBJ's
+//    objects are one per reconstructed owner (fragments + particles).
+
+#include <deal.II/grid/grid_generator.h>
+#include <deal.II/grid/tria.h>
+
+#include <shatter/output/state_file.h>
+
+#include "../tests.h"
+#include <CGAL/Polygon_mesh_processing/measure.h>
+
+#include "cleanup.h"
+#include "reconstruction.h"
+#include "renderer.h"
+
+#include <vtkCellArray.h>
+#include <vtkNew.h>
+#include <vtkOBJReader.h>
+#include <vtkPLYReader.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+
+#include <filesystem>
+#include <fstream>
+#include <cstring>
+#include <map>
+#include <set>
+
+using namespace shatter;
+using namespace shatter_tests;
+
+namespace
+{
+  /** Closedness and enclosed volume of the triangles of @p poly. */
+  std::pair<bool, double>
+  closed_and_volume(vtkPolyData *poly)
+  {
+    std::map<std::pair<vtkIdType, vtkIdType>, int> edges;
+    double                                         V = 0;
+    vtkCellArray *                                 polys = poly->GetPolys();
+    polys->InitTraversal();
+    vtkIdType        n;
+    const vtkIdType *ids;
+    bool             triangles = true;
+    while (polys->GetNextCell(n, ids))
+      {
+        triangles = triangles && n == 3;
+        if (n != 3)
+          continue;
+        double p[3][3];
+        for (unsigned int k = 0; k < 3; ++k)
+          {
+            poly->GetPoints()->GetPoint(ids[k], p[k]);
+            const vtkIdType a = ids[k], b = ids[(k + 1) % 3];
+            ++edges[{std::min(a, b), std::max(a, b)}];
+          }
+        V += (p[0][0] * (p[1][1] * p[2][2] - p[1][2] * p[2][1]) -
+              p[0][1] * (p[1][0] * p[2][2] - p[1][2] * p[2][0]) +
+              p[0][2] * (p[1][0] * p[2][1] - p[1][1] * p[2][0])) /
+             6;
+      }
+    bool closed = triangles && !edges.empty();
+    for (const auto &[e, count] : edges)
+      closed = closed && count == 2;
+    return {closed, V};
+  }
+} // namespace
+
+int
+main()
+{
+  initlog();
+  namespace fs = std::filesystem;
+  Triangulation<3> tria;
+  GridGenerator::subdivided_hyper_rectangle_with_simplices(tria, {4, 4, 4}, Point<3>(),
+                                                           Point<3>(1, 1, 1));
+  std::vector<double>        x0(3 * tria.n_vertices());
+  std::vector<std::uint32_t> tets;
+  for (unsigned int v = 0; v < tria.n_vertices(); ++v)
+    for (unsigned int d = 0; d < 3; ++d)
+      x0[3 * v + d] = tria.get_vertices()[v][d];
+  std::vector<std::uint8_t> failed;
+  unsigned int              seed = 12345;
+  for (const auto &cell : tria.active_cell_iterators())
+    {
+      std::array<unsigned int, 4> t;
+      for (unsigned int a = 0; a < 4; ++a)
+        t[a] = cell->vertex_index(a);
+      const auto e1 = cell->vertex(1) - cell->vertex(0), e2 = cell->vertex(2) - cell->vertex(0),
+                 e3 = cell->vertex(3) - cell->vertex(0);
+      if (e1 * cross_product_3d(e2, e3) < 0)
+        std::swap(t[2], t[3]);
+      tets.insert(tets.end(), t.begin(), t.end());
+      seed           = seed * 1103515245u + 12345u;
+      const double c = cell->center()[0];
+      failed.push_back((c > 0.4 && c < 0.6) || (seed >> 16) % 5 == 0);
+    }
+  const unsigned int n_el = failed.size(), n_nodes = tria.n_vertices();
+  const fs::path     run = "run";
+  fs::remove_all(run);
+  fs::create_directories(run / "render");
+  Output::StateFile m;
+  m.add("x0", x0);
+  m.add("tets", tets);
+  m.add("element_body", std::vector<std::uint32_t>(n_el, 0));
+  m.add("node_body", std::vector<std::uint32_t>(n_nodes, 0));
+  m.write((run / "render" / "mesh.bin").string());
+  const auto mesh = Render::RenderMesh::read((run / "render" / "mesh.bin").string());
+
+  // The paper's rule, and the particles flown off.
+  std::vector<std::uint8_t> particle(n_nodes, 1);
+  for (unsigned int e = 0; e < n_el; ++e)
+    if (!failed[e])
+      for (const auto v : mesh.tets[e])
+        particle[v] = 0;
+  auto                x = x0;
+  std::vector<double> radius(n_nodes, 0.), damage(n_nodes, 0.);
+  for (unsigned int v = 0; v < n_nodes; ++v)
+    if (particle[v])
+      {
+        radius[v] = damage[v] = 1;
+        for (unsigned int d = 0; d < 3; ++d)
+          {
+            seed = seed * 1103515245u + 12345u;
+            x[3 * v + d] += 0.3 * (((seed >> 16) % 1000) / 1000. - 0.5);
+          }
+      }
+  Output::StateFile s;
+  s.add("time", std::vector<double>{1e-3});
+  s.add("x", x);
+  s.add("failed", failed);
+  s.add("particle", particle);
+  s.add("radius", radius);
+  s.add("damage", damage);
+  s.write((run / "render" / "state_0000.bin").string());
+
+  // The owners the renderer draws (fragments and particle pieces) and
+  // their volume, as shatter-render builds them (split points from the
+  // damage, rotating virtual tetrahedra, no clean-up).
+  Render::ReconstructionHistory history;
+  Render::ReconstructionOptions ro;
+  ro.damage_threshold = 0.5;
+  ro.rotate           = true;
+  const auto r      = Render::reconstruct(mesh, x, failed, particle, &history, &damage, ro);
+  const auto meshes = Render::surface_meshes(r);
+  const std::size_t owners = meshes.size();
+  double            pieces_volume = 0;
+  for (const auto &sm : meshes)
+    pieces_volume += CGAL::Polygon_mesh_processing::volume(*sm.mesh);
+  check_relative("reconstructed pieces' volume [m^3] against the mesh's (the "
+                 "virtual tetrahedra of moved pieces stretch)",
+                 pieces_volume,
+                 1.,
+                 0.03);
+
+  Render::RenderParameters params;
+  params.width          = 64;
+  params.height         = 36;
+  params.supersampling  = 1;
+  params.simplification = "none";
+  for (const std::string format : {"ply", "obj"})
+    {
+      params.mesh_export = format;
+      Render::render_run(run.string(), params);
+      const std::string file = (run / "meshes" / ("frame_0000." + format)).string();
+      vtkPolyData *     poly = nullptr;
+      vtkNew<vtkPLYReader> ply;
+      vtkNew<vtkOBJReader> obj;
+      if (format == "ply")
+        {
+          ply->SetFileName(file.c_str());
+          ply->Update();
+          poly = ply->GetOutput();
+        }
+      else
+        {
+          obj->SetFileName(file.c_str());
+          obj->Update();
+          poly = obj->GetOutput();
+        }
+      const auto [closed, volume] = closed_and_volume(poly);
+      deallog << format << ": read back by VTK, closed: " << (closed ? "yes" : "NO")
+              << std::endl;
+      AssertThrow(closed, ExcMessage(format + ": the surface is not closed"));
+      check_relative(format + ": enclosed volume [m^3] against the pieces'", volume,
+                     pieces_volume, 1e-5);
+
+      // Pieces: PLY face records (uchar 3, 3 x int, int piece, uchar
+      // particle) after the vertices (6 floats, 3 uchar); OBJ objects.
+      std::set<std::int32_t> pieces;
+      std::ifstream          in(file, std::ios::binary);
+      std::string            line;
+      if (format == "ply")
+        {
+          std::size_t n_v = 0, n_f = 0;
+          while (std::getline(in, line) && line != "end_header")
+            {
+              if (line.rfind("element vertex ", 0) == 0)
+                n_v = std::stoul(line.substr(15));
+              if (line.rfind("element face ", 0) == 0)
+                n_f = std::stoul(line.substr(13));
+            }
+          in.seekg(27 * n_v, std::ios::cur);
+          for (std::size_t f = 0; f < n_f; ++f)
+            {
+              char rec[18];
+              in.read(rec, 18);
+              std::int32_t id;
+              std::memcpy(&id, rec + 13, 4);
+              pieces.insert(id);
+            }
+          AssertThrow(in, ExcMessage("ply: short file"));
+        }
+      else
+        {
+          std::int32_t k = 0;
+          while (std::getline(in, line))
+            if (line.rfind("o ", 0) == 0)
+              pieces.insert(k++);
+        }
+      deallog << format << ": one piece per fragment and particle: "
+              << (pieces.size() == owners ? "yes" : "NO") << std::endl;
+      AssertThrow(pieces.size() == owners,
+                  ExcMessage(format + ": " + std::to_string(pieces.size()) + " pieces, " +
+                             std::to_string(owners) + " owners"));
+    }
+  deallog << "OK" << std::endl;
+}
