@@ -8,7 +8,10 @@
 #include <shatter/mesh/implicit_mesher.h>
 #include <shatter/mesh/mesh_generator.h>
 #include <shatter/mesh/revolution.h>
+#include <shatter/mesh/volume_check.h>
 
+#include <chrono>
+#include <iomanip>
 #include <memory>
 
 #include <cmath>
@@ -112,6 +115,14 @@ namespace shatter
                         Patterns::Bool(),
                         "implicit: remove slivers after meshing (CGAL "
                         "perturbation and exudation).");
+      prm.declare_entry("Facet distance ratio",
+                        "0.1",
+                        Patterns::Double(0),
+                        "implicit and revolution: how far a boundary facet "
+                        "may lie from the true surface, over the element size "
+                        "(CGAL's facet_distance) [-]; smaller: a finer boundary "
+                        "and a mesh volume closer to the body's (the log "
+                        "reports both).");
       prm.declare_entry("Interior point",
                         "0, 0, 0",
                         Parameters::vector_pattern(),
@@ -183,6 +194,12 @@ namespace shatter
         }
       size_function   = prm.get("Size function");
       optimise        = prm.get_bool("Optimise");
+      facet_distance_ratio = prm.get_double("Facet distance ratio");
+      if (!(facet_distance_ratio > 0))
+        Parameters::throw_entry_error(input,
+                                      path,
+                                      "Facet distance ratio",
+                                      "must be > 0 (0.01 to 0.2) [-]");
       interior_point  = Parameters::parse_point(prm.get("Interior point"),
                                                mpath + "/Interior point");
       bounding_radius = prm.get_double("Bounding radius");
@@ -376,7 +393,8 @@ namespace shatter
     create_mesh(const MeshParameters &    p,
                 Triangulation<3> &        tria,
                 const std::string &       where,
-                std::vector<std::string> &warnings)
+                std::vector<std::string> &warnings,
+                MeshVolume *              volume)
     {
       tria.clear();
       const double h = p.element_size * p.size_factor;
@@ -574,7 +592,36 @@ namespace shatter
               data.size_field   = size.get();
               data.size_scale   = p.size_factor;
               data.optimise     = p.optimise;
+              data.facet_distance_ratio = p.facet_distance_ratio;
               mesh_implicit_function(*f, interior, radius, data, tria);
+              if (volume != nullptr)
+                {
+                  // The body's volume: {f < 0} within the meshing ball,
+                  // sampled over the mesh's box widened by two elements.
+                  Point<3> lo = tria.get_vertices()[0], hi = lo;
+                  for (const auto &v : tria.get_vertices())
+                    for (unsigned int d = 0; d < 3; ++d)
+                      {
+                        lo[d] = std::min(lo[d], v[d]);
+                        hi[d] = std::max(hi[d], v[d]);
+                      }
+                  for (unsigned int d = 0; d < 3; ++d)
+                    {
+                      lo[d] = std::max(lo[d] - 2 * h, interior[d] - radius);
+                      hi[d] = std::min(hi[d] + 2 * h, interior[d] + radius);
+                    }
+                  const ScalarFunctionFromFunctionObject<3> in_ball(
+                    [&](const Point<3> &q) {
+                      return q.distance(interior) < radius ? f->value(q) : 1.;
+                    });
+                  const auto          start = std::chrono::steady_clock::now();
+                  const SampledVolume sv    = sampled_volume(in_ball, lo, hi);
+                  volume->seconds = std::chrono::duration<double>(
+                                      std::chrono::steady_clock::now() - start)
+                                      .count();
+                  volume->exact          = sv.volume;
+                  volume->standard_error = sv.standard_error;
+                }
             }
           else
             throw ExcInput(where + ": unknown mesh shape '" + p.shape + "'");
@@ -594,6 +641,42 @@ namespace shatter
 
       AssertThrow(tria.n_active_cells() > 0,
                   ExcInput(where + ": the " + p.shape + " mesh has no cells"));
+      if (volume != nullptr)
+        {
+          volume->meshed = 0;
+          for (const auto &cell : tria.active_cell_iterators())
+            {
+              const Tensor<1, 3> a = cell->vertex(1) - cell->vertex(0),
+                                 b = cell->vertex(2) - cell->vertex(0),
+                                 c = cell->vertex(3) - cell->vertex(0);
+              volume->meshed += std::abs(a * cross_product_3d(b, c)) / 6;
+            }
+          if (p.shape == "box" || p.shape == "plate")
+            {
+              const Tensor<1, 3> size = p.upper_corner - p.lower_corner;
+              volume->exact           = std::abs(size[0] * size[1] * size[2]);
+            }
+          // A deficit larger than 1 % and than twice the sampling error:
+          // the body is that much light.
+          const double deficit = volume->exact - volume->meshed;
+          auto         num     = [](const double x, const int digits) {
+            std::ostringstream o;
+            o << std::setprecision(digits) << x;
+            return o.str();
+          };
+          if (volume->exact > 0 && deficit > 0.01 * volume->exact &&
+              deficit > 2 * volume->standard_error)
+            warnings.push_back(
+              where + ": the mesh holds " +
+              num(100 * volume->meshed / volume->exact, 3) +
+              " % of the body's volume (" + num(volume->meshed, 4) + " of " +
+              num(volume->exact, 4) +
+              " m^3): its mass is short by as much; for a finer boundary lower "
+              "'Facet distance ratio' (now " +
+              num(p.facet_distance_ratio, 3) + "; the deficit shrinks with it, "
+              "e.g. " + num(p.facet_distance_ratio / 4, 3) +
+              ") or the 'Element size'");
+        }
       for (const auto &cell : tria.active_cell_iterators())
         AssertThrow(cell->reference_cell() == ReferenceCells::Tetrahedron,
                     ExcInput(where + ": the mesh contains a cell that is not a "

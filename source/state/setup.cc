@@ -122,7 +122,7 @@ namespace shatter
       {
         const std::string where = input_name + ": Body " + p.name + "/Mesh";
         body.tria = std::make_unique<Triangulation<3>>();
-        Mesh::create_mesh(p.mesh, *body.tria, where, warnings);
+        Mesh::create_mesh(p.mesh, *body.tria, where, warnings, &body.volume);
         Triangulation<3> &tria = *body.tria;
 
         // Placement: rotate about the mesh origin, then translate.

@@ -148,6 +148,15 @@ namespace shatter
           " .. " + fmt(q.max_edge) + " m, min dihedral angle " +
           fmt(q.min_dihedral_angle) + " deg at " +
           describe_element(q.min_dihedral_element));
+      for (const auto &b : setup_.bodies)
+        if (b.volume.exact > 0)
+          log("mesh volume of Body " + b.name + ": " + fmt(b.volume.meshed) +
+              " m^3 of the body's " + fmt(b.volume.exact) +
+              (b.volume.standard_error > 0 ?
+                 " +- " + fmt(b.volume.standard_error) + " m^3 (sampled in " +
+                   fmt(b.volume.seconds) + " s)" :
+                 std::string(" m^3")) +
+              ", " + fmt(100 * b.volume.meshed / b.volume.exact) + " %");
       for (const auto &w : setup_.warnings)
         log("warning: " + w);
       if (params.simulation.time_step_factor > 1)
@@ -1155,7 +1164,10 @@ namespace shatter
             }
           else
             state_max << "}, \"min\": {";
-          j << "    {\"name\": \"" << body.name << "\", \"bounding_box\": {"
+          j << "    {\"name\": \"" << body.name << "\", \"volume\": {\"meshed\": "
+            << body.volume.meshed << ", \"exact\": " << body.volume.exact
+            << ", \"exact_standard_error\": " << body.volume.standard_error
+            << "}, \"bounding_box\": {"
             << "\"min\": [" << lo[0] << ", " << lo[1] << ", " << lo[2]
             << "], \"max\": [" << hi[0] << ", " << hi[1] << ", " << hi[2]
             << "]}, \"max\": {\"speed\": " << vmax << ", \"von_mises\": " << vm

@@ -47,6 +47,9 @@ namespace shatter
       /** revolution: profile points (r, z) of the mid-surface [m]. */
       std::vector<std::array<double, 2>> profile;
       bool        optimise = true;
+      /** implicit and revolution: CGAL's facet distance (how far a boundary
+       *  facet may lie from the surface) over the element size [-]. */
+      double      facet_distance_ratio = 0.1;
       /** Scene/Resolutions factor on element size and size field [-]. */
       double      size_factor = 1;
       Point<3>    interior_point;
@@ -69,11 +72,30 @@ namespace shatter
      * repaired (gmsh tetrahedra with a negative volume, which deal.II's
      * GridIn re-orients) is appended to @p warnings.
      */
+    /** The meshed volume against the body's, where it is known. */
+    struct MeshVolume
+    {
+      double meshed = 0; ///< sum of the tetrahedra [m^3]
+      /** The body's volume (implicit, revolution: sampled from the
+       *  function; box, plate: exact; 0: not known) and its standard
+       *  error [m^3]. */
+      double exact = 0, standard_error = 0;
+      /** Wall time of the sampling [s]. */
+      double seconds = 0;
+    };
+
+    /**
+     * ... and, for implicit and revolution shapes, the meshed volume
+     * against the body's (@p volume, when given): a deficit above 1 %
+     * (the body's mass that much short) is appended to @p warnings with
+     * the finer boundary setting that recovers it.
+     */
     void
     create_mesh(const MeshParameters &    p,
                 Triangulation<3> &        tria,
                 const std::string &       where,
-                std::vector<std::string> &warnings);
+                std::vector<std::string> &warnings,
+                MeshVolume *              volume = nullptr);
 
     /**
      * The tetrahedra (type 4) of the gmsh 2.2 ASCII file @p file_name whose

@@ -10,6 +10,7 @@
 #include <deal.II/base/function_parser.h>
 #include <deal.II/grid/tria.h>
 
+#include <shatter/mesh/mesh_generator.h>
 #include <shatter/scene/scene_parameters.h>
 #include <shatter/state/state.h>
 
@@ -48,6 +49,8 @@ namespace shatter
       bool nodal_pressure = false;
       /** The body starts as particles: its elements are failed. */
       bool particles = false;
+      /** Its meshed volume against its exact one (where known). */
+      Mesh::MeshVolume volume;
     };
 
     /**
