@@ -208,6 +208,7 @@ namespace shatter
       offset_plane.assign(nodes.n * planes.size(), 0);
       last_mesh.assign(nodes.n, 0);
       last_plane.assign(nodes.n * planes.size(), 0);
+      stiffness_mesh.assign(nodes.n, 0);
       update_surfaces(state);
     }
 
@@ -956,6 +957,7 @@ namespace shatter
                   if (best[k] < 0)
                     {
                       ft[0] = ft[1] = ft[2] = 0;
+                      stiffness_mesh[i]     = 0;
                     }
                   else
                     {
@@ -967,9 +969,20 @@ namespace shatter
                       double inv_mm = 0;
                       for (unsigned int a = 0; a < 3; ++a)
                         inv_mm += best_l[a] * best_l[a] / mass[s.nodes[a]];
-                      const double kp =
+                      // The pair's stiffness, latched when the contact
+                      // began and never raised while it lasts: a slave
+                      // crossing onto a stiffer segment (a graded mesh, or
+                      // heavier nodes under the soft penalty) would raise
+                      // 1/2 k g^2 while penetrated.  Two mirror-image
+                      // sphere meshes head on, node facing node, gained
+                      // 18 % of the impact energy so; with the latch the
+                      // contact only ever loses energy (issue 23).
+                      const double kp_now =
                         soft ? soft_factor / (1 / mass[i] + inv_mm) :
                                std::min(s.stiffness, slave_stiffness[k]);
+                      double &latched = stiffness_mesh[i];
+                      latched         = latched > 0 ? std::min(latched, kp_now) : kp_now;
+                      const double kp = latched;
                       double vr[3];
                       for (unsigned int c = 0; c < 3; ++c)
                         vr[c] = vi[c] - best_l[0] * v[3 * s.nodes[0] + c] -

@@ -274,10 +274,12 @@ end
       // Chung & Ooi 2011: R = 10 mm, E = 48 GPa, nu = 0.2, rho = 2800,
       // v = 10 m/s; elements graded towards the contact point.
       const double R = 0.01, E = 48e9, nu = 0.2, rho = 2800, v0 = 10;
-      AssertThrow(variant == "plane" || variant == "soft" || variant == "block",
+      AssertThrow(variant == "plane" || variant == "soft" || variant == "block" ||
+                    variant == "spheres",
                   ExcMessage("hertz: unknown variant '" + variant +
-                             "' (accepted: plane, soft, block)"));
-      const bool        block  = variant == "block";
+                             "' (accepted: plane, soft, block, spheres)"));
+      const bool        block   = variant == "block";
+      const bool        spheres = variant == "spheres";
       const std::string sphere = R"(
 subsection Material glass
   set Model = hypoelastic
@@ -299,7 +301,42 @@ subsection Body ball
 end
 )";
       std::string text;
-      if (!block)
+      if (spheres)
+        {
+          // Two equal balls head-on at -+10 m/s, each graded towards the
+          // contact point, with a fine boundary (Facet distance ratio
+          // 0.025: the balls 1 % light instead of 4 %).
+          std::string upper = sphere, lower = sphere;
+          const auto  put   = [](std::string &t, const std::string &a, const std::string &b) {
+            const auto at = t.find(a);
+            t.replace(at, a.size(), b);
+          };
+          put(upper, "Body ball", "Body upper");
+          put(lower, "Body ball", "Body lower");
+          put(lower, "Initial velocity = 0, 0, -10", "Initial velocity = 0, 0, 10");
+          put(lower, "(z - 0.010001)", "(z + 0.010001)");
+          put(lower, "Interior point = 0, 0, 0.01", "Interior point = 0, 0, -0.01");
+          for (std::string *t : {&upper, &lower})
+            put(*t,
+                "    set Element size = 0.003\n",
+                "    set Element size = 0.003\n    set Facet distance ratio = 0.025\n");
+          // Both material blocks are the same: keep one.
+          const auto m_end = lower.find("subsection Body");
+          lower            = lower.substr(m_end);
+          text             = R"(
+subsection Simulation
+  set End time = 7e-5
+end
+subsection Scene
+  set Bodies = upper, lower
+  set Materials = glass
+end
+subsection Contact
+  set Mesh contact = true
+end
+)" + upper + lower;
+        }
+      else if (!block)
         text = R"(
 subsection Simulation
   set End time = 6e-5
@@ -349,6 +386,10 @@ end
       r.case_name    = "hertz_" + variant;
       double masses[2] = {0, 0};
       double t_first = -1, t_last = -1, peak_force = 0, max_force_sum = 0;
+      // Two spheres: the smallest energy stored in the contact (negative:
+      // the contact has done net work on the bodies) and their final
+      // velocities.
+      double min_stored = 0, kinetic0 = 0, v_final[2] = {0, 0};
       run_scene(
         text,
         "hertz_" + variant + ".prm",
@@ -357,11 +398,14 @@ end
         [&](Time::Simulator &sim) {
           const auto &nodes = sim.state().nodes;
           for (unsigned int i = 0; i < nodes.n; ++i)
-            masses[nodes.body[i]] += nodes.mass[i];
+            {
+              masses[nodes.body[i]] += nodes.mass[i];
+              kinetic0 += 0.5 * nodes.mass[i] * v0 * v0;
+            }
         },
         [&](Time::Simulator &sim) {
           const auto & c = sim.contact_result();
-          const double f = block ? c.body_force[0][2] : c.plane_force[0][2];
+          const double f = block || spheres ? c.body_force[0][2] : c.plane_force[0][2];
           if (f > 0)
             {
               if (t_first < 0)
@@ -369,6 +413,16 @@ end
               t_last = sim.time();
             }
           peak_force = std::max(peak_force, f);
+          if (spheres)
+            {
+              min_stored = std::min(min_stored, sim.energy().contact - sim.energy().friction);
+              const auto &nodes = sim.state().nodes;
+              double      p[2]  = {0, 0};
+              for (unsigned int i = 0; i < nodes.n; ++i)
+                p[nodes.body[i]] += nodes.mass[i] * nodes.v[3 * i + 2];
+              for (unsigned int b = 0; b < 2; ++b)
+                v_final[b] = p[b] / masses[b];
+            }
           if (block)
             max_force_sum =
               std::max(max_force_sum,
@@ -376,19 +430,40 @@ end
         });
       // Hertz: E* = E/(1 - nu^2) on the rigid plane, E/(2(1 - nu^2)) for
       // two equal bodies, with the reduced mass of the two.
-      const double Estar = block ? E / (2 * (1 - nu * nu)) : E / (1 - nu * nu);
-      const double m     = block ? masses[0] * masses[1] / (masses[0] + masses[1]) :
-                                   rho * 4. / 3 * M_PI * R * R * R;
-      const double delta = std::pow(15 * m * v0 * v0 / (16 * Estar * std::sqrt(R)), 0.4);
-      const double F     = 4. / 3 * Estar * std::sqrt(R) * std::pow(delta, 1.5);
-      const double tc    = 2.9433 * delta / v0;
-      const std::string what = block ? "deformable block" :
+      // Two spheres: the relative speed 2 v0, the effective radius R/2.
+      const double Estar = block || spheres ? E / (2 * (1 - nu * nu)) : E / (1 - nu * nu);
+      const double m     = block || spheres ? masses[0] * masses[1] / (masses[0] + masses[1]) :
+                                              rho * 4. / 3 * M_PI * R * R * R;
+      const double Rs    = spheres ? R / 2 : R;
+      const double vr    = spheres ? 2 * v0 : v0;
+      const double delta = std::pow(15 * m * vr * vr / (16 * Estar * std::sqrt(Rs)), 0.4);
+      const double F     = 4. / 3 * Estar * std::sqrt(Rs) * std::pow(delta, 1.5);
+      const double tc    = 2.9433 * delta / vr;
+      const std::string what = spheres ? "two spheres" :
+                               block   ? "deformable block" :
                                variant == "soft" ? "rigid plane, soft penalty" :
                                                    "rigid plane";
       r.notes.push_back(what + ": Hertz delta_max = " + str(delta) + " m");
       r.quantities.push_back(relative(what + ": contact time [s]", t_last - t_first, tc, 0.05));
-      r.quantities.push_back(relative(what + ": peak force [N]", peak_force, F, 0.05));
+      // Two faceted curved surfaces on linear tetrahedra: the peak force is
+      // the more mesh-sensitive figure there (+5.7 % at this mesh).
+      r.quantities.push_back(
+        relative(what + ": peak force [N]", peak_force, F, spheres ? 0.10 : 0.05));
       r.quantities.push_back(bound(what + ": max relative energy error", r.max_energy_error, 0.01));
+      if (spheres)
+        {
+          // Restitution (v_upper - v_lower after / (2 v0) before) at most 1,
+          // and the contact never gives back more than it was given.
+          const double e = (v_final[0] - v_final[1]) / (2 * v0);
+          r.notes.push_back(what + ": restitution " + str(e, 4) +
+                            ", the least energy stored in the contact / impact energy " +
+                            str(min_stored / kinetic0, 2));
+          r.quantities.push_back(
+            bound(what + ": restitution above 1", std::max(e - 1, 0.), 1e-4));
+          r.quantities.push_back(bound(what + ": energy the contact created / impact energy",
+                                       std::max(-min_stored, 0.) / kinetic0,
+                                       1e-3));
+        }
       if (block)
         r.quantities.push_back(bound("block: |sum of the contact forces on the bodies| / force",
                                      max_force_sum,
@@ -595,6 +670,7 @@ end
               "hertz_plane",
               "hertz_soft",
               "hertz_block",
+              "hertz_spheres",
               "flyer_plate",
               "taylor_bar",
               "free_vibration"};
@@ -611,6 +687,8 @@ end
         return hertz(settings, "soft");
       if (name == "hertz_block")
         return hertz(settings, "block");
+      if (name == "hertz_spheres")
+        return hertz(settings, "spheres");
       if (name == "flyer_plate")
         return flyer_plate(settings);
       if (name == "taylor_bar")

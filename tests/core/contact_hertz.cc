@@ -6,7 +6,14 @@
 //      with E* = E/(1 - nu^2);
 //  (a') the same with the soft penalty (LS-DYNA SOFT=1);
 //  (b) on a thick free block of the same glass: Hertz with the combined
-//      modulus E* = E/(2 (1 - nu^2)) and the reduced mass of the two bodies.
+//      modulus E* = E/(2 (1 - nu^2)) and the reduced mass of the two bodies;
+//  (c) two such spheres head-on at -+10 m/s (mirror-image meshes, node
+//      facing node: the case that gained 18 % of the impact energy before
+//      the contact stiffness was latched, issue 23): contact time within
+//      5 % of two-sphere Hertz (R* = R/2, relative speed 20 m/s), peak
+//      force within 10 %, restitution at most 1 (+1e-4), the energy the
+//      contact ever gave back beyond what it took below 0.1 % of the
+//      impact energy.
 // Both: the total energy error (contact energy included) below 1 %, and in
 // (b) the contact forces on the two bodies cancel (momentum exact).  The
 // cases are Verification::hertz (doc/validation.md has their study).
@@ -19,7 +26,7 @@ int
 main()
 {
   initlog();
-  for (const std::string variant : {"plane", "soft", "block"})
+  for (const std::string variant : {"plane", "soft", "block", "spheres"})
     check(Verification::hertz(Verification::Settings(), variant));
   deallog << "OK" << std::endl;
 }

@@ -214,6 +214,14 @@ namespace shatter
       /** Per node (and plane): the penetration g_eff of the last step. */
       std::vector<double> last_mesh, last_plane;
       /**
+       * Per node: the penalty stiffness of its mesh contact, latched when
+       * the contact begins and never raised while it lasts (0: open).  A
+       * slave moving over segments of different stiffness (graded meshes,
+       * soft penalty from different masses) would otherwise change
+       * 1/2 k g^2 while penetrated; raising k creates energy.
+       */
+      std::vector<double> stiffness_mesh;
+      /**
        * Per node and plane: 0 if its friction force, offset and last
        * penetration are all zero (a slave clear of the plane then reads
        * one byte instead of five values).  Derived from them (not in
@@ -258,7 +266,7 @@ namespace shatter
           node_volume &n_bodies &segments &slaves &slave_stiffness &segment_geometry &
           geometry_segments &normal_slaves &slave_segment_offset &slave_segments &
           normal &friction_mesh &friction_plane &offset_mesh &offset_plane &last_mesh &
-          last_plane &candidate_offset &candidates &search_needed &travel &skin_length &
+          last_plane &stiffness_mesh &candidate_offset &candidates &search_needed &travel &skin_length &
           last_span &h_min &searches &search_time &previous_pairs &
           previous_segment_nodes &previous_plane_contacts &best &found &on_plane &plane_f;
         // Derived from the plane arrays: anew after a checkpoint is

@@ -87,9 +87,12 @@ namespace shatter
     /**
      * Case 2: Hertz impact of a glass sphere at 10 m/s on a rigid plane
      * (@p variant "plane"), the same with the soft penalty ("soft"), or on
-     * a deformable block of the same glass ("block"): contact time and
-     * peak force against Hertz, energy error, and for the block the
-     * balance of the contact forces.
+     * a deformable block of the same glass ("block"), or two such spheres
+     * head-on at -+10 m/s ("spheres", mesh contact between two curved
+     * surfaces): contact time and peak force against Hertz, energy
+     * error, for the block the balance of the contact forces, for the
+     * spheres the restitution (at most 1) and the energy the contact
+     * created (below 0.1 % of the impact energy).
      */
     Result
     hertz(const Settings &settings, const std::string &variant);
