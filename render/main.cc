@@ -20,7 +20,8 @@ main(int argc, char **argv)
                    "Renders OUTPUT_DIR/render/state_*.bin (written with 'set Write render\n"
                    "states = true' in subsection Output) into OUTPUT_DIR/images/frame_NNNN.png,\n"
                    "OUTPUT_DIR/render/surface_NNNN.vtp (Write surfaces), OUTPUT_DIR/meshes/\n"
-                   "frame_NNNN.ply or .obj (Mesh export), OUTPUT_DIR/pov/\n"
+                   "frame_NNNN.ply or .obj (Mesh export), OUTPUT_DIR/images/contact_sheet.png\n"
+                   "(Contact sheet times), OUTPUT_DIR/pov/\n"
                    "frame_NNNN.pov (POV-Ray interval) and OUTPUT_DIR/movie.mp4 (with ffmpeg).\n"
                    "Settings: subsection Render of render.prm, or of OUTPUT_DIR/render/render.prm.\n";
       return argc < 2 ? 2 : 0;

@@ -27,6 +27,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <iomanip>
 #include <iostream>
 #include <map>
@@ -668,6 +669,29 @@ namespace shatter
       std::filesystem::rename(tmp, file);
     }
 
+    Image
+    downscale(const Image &image, const unsigned int factor)
+    {
+      Image out;
+      out.width  = image.width / factor;
+      out.height = image.height / factor;
+      out.rgb.resize(3 * std::size_t(out.width) * out.height);
+      for (unsigned int j = 0; j < out.height; ++j)
+        for (unsigned int i = 0; i < out.width; ++i)
+          for (unsigned int c = 0; c < 3; ++c)
+            {
+              unsigned int sum = 0;
+              for (unsigned int b = 0; b < factor; ++b)
+                for (unsigned int a = 0; a < factor; ++a)
+                  sum += image.rgb[3 * ((std::size_t(j) * factor + b) * image.width +
+                                        i * factor + a) +
+                                   c];
+              out.rgb[3 * (std::size_t(j) * out.width + i) + c] =
+                static_cast<unsigned char>((sum + factor * factor / 2) / (factor * factor));
+            }
+      return out;
+    }
+
     void
     render_run(const std::string &output_dir, const RenderParameters &params)
     {
@@ -717,6 +741,12 @@ namespace shatter
       std::size_t particle_triangles = 0, particle_triangles_clean = 0, particle_count = 0;
       double      seconds_reconstruction = 0, seconds_cleanup = 0, seconds_drawing = 0;
       std::size_t particles_built = 0, particles_reused = 0;
+      struct SheetTile
+      {
+        double distance = std::numeric_limits<double>::infinity();
+        Image  tile;
+      };
+      std::vector<SheetTile> sheet(params.contact_sheet_times.size());
       std::size_t surfaces_built = 0, surfaces_open = 0;
       const auto start = std::chrono::steady_clock::now();
       for (std::size_t f = 0; f < states.size(); ++f)
@@ -839,6 +869,17 @@ namespace shatter
               }
           const auto  t_draw = std::chrono::steady_clock::now();
           const Image img = renderer.render(surface, px, pr, pc);
+          // Contact sheet: this frame replaces a tile's if it is nearer
+          // to the tile's time.
+          for (std::size_t k = 0; k < sheet.size(); ++k)
+            {
+              const double d = std::abs(exported.time - params.contact_sheet_times[k]);
+              if (d < sheet[k].distance)
+                {
+                  sheet[k].distance = d;
+                  sheet[k].tile     = downscale(img, params.contact_sheet_columns);
+                }
+            }
           char name[64];
           std::snprintf(name, sizeof(name), "frame_%04zu.png", f);
           Renderer::write_png(img, (fs::path(output_dir) / "images" / name).string());
@@ -875,6 +916,26 @@ namespace shatter
                     << static_cast<int>(eta) << " s   " << std::flush;
         }
       std::cout << std::endl;
+      if (!sheet.empty())
+        {
+          const unsigned int columns = params.contact_sheet_columns;
+          const unsigned int rows    = (sheet.size() + columns - 1) / columns;
+          const unsigned int tw = sheet[0].tile.width, th = sheet[0].tile.height;
+          Image              out;
+          out.width  = std::min<std::size_t>(columns, sheet.size()) * tw;
+          out.height = rows * th;
+          out.rgb.assign(3 * std::size_t(out.width) * out.height, 255);
+          // Row by row from the top (image rows are bottom-up).
+          for (std::size_t k = 0; k < sheet.size(); ++k)
+            {
+              const unsigned int c = k % columns, r = rows - 1 - k / columns;
+              for (unsigned int j = 0; j < th; ++j)
+                std::copy_n(&sheet[k].tile.rgb[3 * std::size_t(j) * tw],
+                            3 * tw,
+                            &out.rgb[3 * ((std::size_t(r) * th + j) * out.width + c * tw)]);
+            }
+          Renderer::write_png(out, (fs::path(output_dir) / "images" / "contact_sheet.png").string());
+        }
       {
         // What the paper reports: the seconds per frame and the triangles
         // a particle brings (about 100 before simplification).

@@ -104,6 +104,10 @@ namespace shatter
       double                ground_z = 0, scene_radius = 1;
     };
 
+    /** @p image reduced by an integer @p factor (box filter). */
+    Image
+    downscale(const Image &image, const unsigned int factor);
+
     /** Write @p surface as VTK PolyData (.vtp). */
     void
     write_vtp(const TriangleSoup &surface, const std::string &file);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <iomanip>
 #include <sstream>
+#include <stdexcept>
 
 namespace shatter
 {
@@ -65,6 +66,14 @@ namespace shatter
                         "(meshes/frame_NNNN.ply; scripts/blender_import.py "
                         "loads the sequence), or obj with one object per piece "
                         "and an .mtl (meshes/frame_NNNN.obj). Metres, z up.");
+      prm.declare_entry("Contact sheet times", "",
+                        Patterns::List(Patterns::Double(0), 0, 1000, ","),
+                        "Times [s] of the frames of a contact sheet, "
+                        "images/contact_sheet.png, to judge a run at a glance "
+                        "(the frame nearest each time, tiled row by row, each "
+                        "tile 1/columns of a frame); empty: none.");
+      prm.declare_entry("Contact sheet columns", "4", Patterns::Integer(1, 16),
+                        "Tiles per row of the contact sheet.");
       prm.declare_entry("Split points", "damage", Patterns::Selection("damage|midpoint"),
                         "Where a failed tetrahedron is split (paper section 4.2): "
                         "damage: on an edge whose nodal damages lie on either side "
@@ -140,6 +149,12 @@ namespace shatter
       background    = {{bg[0], bg[1], bg[2]}};
       write_vtp     = prm.get_bool("Write surfaces");
       mesh_export   = prm.get("Mesh export");
+      contact_sheet_times.clear();
+      for (const auto &t : Utilities::split_string_list(prm.get("Contact sheet times"), ','))
+        {
+          contact_sheet_times.push_back(Utilities::string_to_double(t));
+        }
+      contact_sheet_columns = prm.get_integer("Contact sheet columns");
       render_after_run = prm.get_bool("Render after run");
       split_points     = prm.get("Split points");
       damage_threshold = prm.get_double("Damage threshold");
@@ -188,6 +203,11 @@ namespace shatter
         << "  set Render after run = " << (render_after_run ? "true" : "false") << "\n"
         << "  set Write surfaces  = " << (write_vtp ? "true" : "false") << "\n"
         << "  set Mesh export     = " << mesh_export << "\n"
+        << "  set Contact sheet times = ";
+      for (std::size_t k = 0; k < contact_sheet_times.size(); ++k)
+        o << (k ? ", " : "") << contact_sheet_times[k];
+      o << "\n"
+        << "  set Contact sheet columns = " << contact_sheet_columns << "\n"
         << "  set Split points    = " << split_points << "\n"
         << "  set Damage threshold = " << damage_threshold << "\n"
         << "  set Virtual tetrahedra = " << (rotate_virtual_tetrahedra ? "rotating" : "translating")

@@ -13,6 +13,7 @@
 #include <array>
 #include <limits>
 #include <string>
+#include <vector>
 
 namespace shatter
 {
@@ -47,6 +48,11 @@ namespace shatter
       /** Fragment and debris surfaces for DCC tools, every frame: none,
        *  ply or obj (OUTPUT_DIR/meshes/frame_NNNN.ply|.obj). */
       std::string mesh_export = "none";
+      /** A contact sheet (images/contact_sheet.png): the frames nearest
+       *  these times [s], tiled row by row; empty: none. */
+      std::vector<double> contact_sheet_times;
+      /** Tiles per row of the contact sheet (each 1/columns of a frame). */
+      unsigned int contact_sheet_columns = 4;
 
       /** Split points: damage (from the nodal damage against
        *  damage_threshold, paper section 4.2) or midpoint. */
