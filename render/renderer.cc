@@ -729,6 +729,10 @@ namespace shatter
       cleanup_options.feature_angle        = params.feature_angle;
       if (params.povray_interval > 0)
         fs::create_directories(fs::path(output_dir) / "pov");
+      if (params.comparison && params.shapes != "reconstructed")
+        throw std::runtime_error("Render/Comparison = true draws the reconstructed "
+                                 "shapes under the spheres: it needs Render/Shapes = "
+                                 "reconstructed (it is " + params.shapes + ")");
       if (params.mesh_export != "none")
         {
           if (params.shapes != "reconstructed")
@@ -868,7 +872,30 @@ namespace shatter
                 pc.insert(pc.end(), c.begin(), c.end());
               }
           const auto  t_draw = std::chrono::steady_clock::now();
-          const Image img = renderer.render(surface, px, pr, pc);
+          Image       img = renderer.render(surface, px, pr, pc);
+          if (params.comparison)
+            {
+              // The paper's Fig. 8: the remaining mesh with the particles
+              // as spheres (top) over the reconstructed shapes (bottom).
+              const TriangleSoup  mesh_surface = boundary_surface(mesh, state, params);
+              std::vector<double> sx, sr;
+              std::vector<float>  sc;
+              for (std::size_t i = 0; i < flag.size(); ++i)
+                if (flag[i])
+                  {
+                    for (unsigned d = 0; d < 3; ++d)
+                      sx.push_back(x[3 * i + d]);
+                    sr.push_back(radius[i]);
+                    const auto c = params.colour_mode == "damage" ?
+                                     damage_colour(damage[i]) :
+                                     body_colour(mesh.node_body[i]);
+                    sc.insert(sc.end(), c.begin(), c.end());
+                  }
+              const Image top = renderer.render(mesh_surface, sx, sr, sc);
+              // Rows are bottom-up: the reconstructed image first.
+              img.rgb.insert(img.rgb.end(), top.rgb.begin(), top.rgb.end());
+              img.height += top.height;
+            }
           // Contact sheet: this frame replaces a tile's if it is nearer
           // to the tile's time.
           for (std::size_t k = 0; k < sheet.size(); ++k)

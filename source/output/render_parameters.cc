@@ -74,6 +74,11 @@ namespace shatter
                         "tile 1/columns of a frame); empty: none.");
       prm.declare_entry("Contact sheet columns", "4", Patterns::Integer(1, 16),
                         "Tiles per row of the contact sheet.");
+      prm.declare_entry("Comparison", "false", Patterns::Bool(),
+                        "Every frame as the paper's Fig. 8: the remaining mesh "
+                        "with the particles as spheres (top) over the "
+                        "reconstructed shapes (bottom), one image of twice the "
+                        "height (needs Shapes = reconstructed).");
       prm.declare_entry("Split points", "damage", Patterns::Selection("damage|midpoint"),
                         "Where a failed tetrahedron is split (paper section 4.2): "
                         "damage: on an edge whose nodal damages lie on either side "
@@ -155,6 +160,7 @@ namespace shatter
           contact_sheet_times.push_back(Utilities::string_to_double(t));
         }
       contact_sheet_columns = prm.get_integer("Contact sheet columns");
+      comparison            = prm.get_bool("Comparison");
       render_after_run = prm.get_bool("Render after run");
       split_points     = prm.get("Split points");
       damage_threshold = prm.get_double("Damage threshold");
@@ -208,6 +214,7 @@ namespace shatter
         o << (k ? ", " : "") << contact_sheet_times[k];
       o << "\n"
         << "  set Contact sheet columns = " << contact_sheet_columns << "\n"
+        << "  set Comparison      = " << (comparison ? "true" : "false") << "\n"
         << "  set Split points    = " << split_points << "\n"
         << "  set Damage threshold = " << damage_threshold << "\n"
         << "  set Virtual tetrahedra = " << (rotate_virtual_tetrahedra ? "rotating" : "translating")

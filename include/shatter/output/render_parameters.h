@@ -51,6 +51,9 @@ namespace shatter
       /** A contact sheet (images/contact_sheet.png): the frames nearest
        *  these times [s], tiled row by row; empty: none. */
       std::vector<double> contact_sheet_times;
+      /** Each frame as the paper's Fig. 8: the mesh with the particles as
+       *  spheres over the reconstructed shapes (twice the height). */
+      bool comparison = false;
       /** Tiles per row of the contact sheet (each 1/columns of a frame). */
       unsigned int contact_sheet_columns = 4;
 
