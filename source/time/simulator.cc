@@ -378,6 +378,18 @@ namespace shatter
       log("active: mass scaling to a step of " + fmt(target) + " s: " +
           std::to_string(scaled) + " element(s) scaled, added mass " +
           fmt(100 * added_mass_fraction) + " % of " + fmt(m0) + " kg");
+      // More than 1 % changes the physics, not only the slivers (issue 19).
+      if (added_mass_fraction > 0.01)
+        {
+          setup_.warnings.push_back(
+            params.file_name + ": 'Simulation/Mass scaling time step' = " + fmt(target) +
+            " s adds " + fmt(100 * added_mass_fraction) + " % to the mass (" +
+            std::to_string(scaled) +
+            " elements scaled): inertia, wave speeds and impact energies are off by "
+            "about that much. Accepted without warning: a step that adds at most 1 % "
+            "(the slivers only), or 0 (no mass scaling).");
+          log("warning: " + setup_.warnings.back());
+        }
     }
 
     void
