@@ -21,6 +21,7 @@
 #include <shatter/output/state_file.h>
 
 #include "../tests.h"
+#include "fractured_box.h"
 #include <CGAL/Polygon_mesh_processing/measure.h>
 
 #include "cleanup.h"
@@ -85,68 +86,12 @@ main()
 {
   initlog();
   namespace fs = std::filesystem;
-  Triangulation<3> tria;
-  GridGenerator::subdivided_hyper_rectangle_with_simplices(tria, {4, 4, 4}, Point<3>(),
-                                                           Point<3>(1, 1, 1));
-  std::vector<double>        x0(3 * tria.n_vertices());
-  std::vector<std::uint32_t> tets;
-  for (unsigned int v = 0; v < tria.n_vertices(); ++v)
-    for (unsigned int d = 0; d < 3; ++d)
-      x0[3 * v + d] = tria.get_vertices()[v][d];
-  std::vector<std::uint8_t> failed;
-  unsigned int              seed = 12345;
-  for (const auto &cell : tria.active_cell_iterators())
-    {
-      std::array<unsigned int, 4> t;
-      for (unsigned int a = 0; a < 4; ++a)
-        t[a] = cell->vertex_index(a);
-      const auto e1 = cell->vertex(1) - cell->vertex(0), e2 = cell->vertex(2) - cell->vertex(0),
-                 e3 = cell->vertex(3) - cell->vertex(0);
-      if (e1 * cross_product_3d(e2, e3) < 0)
-        std::swap(t[2], t[3]);
-      tets.insert(tets.end(), t.begin(), t.end());
-      seed           = seed * 1103515245u + 12345u;
-      const double c = cell->center()[0];
-      failed.push_back((c > 0.4 && c < 0.6) || (seed >> 16) % 5 == 0);
-    }
-  const unsigned int n_el = failed.size(), n_nodes = tria.n_vertices();
-  const fs::path     run = "run";
-  fs::remove_all(run);
-  fs::create_directories(run / "render");
-  Output::StateFile m;
-  m.add("x0", x0);
-  m.add("tets", tets);
-  m.add("element_body", std::vector<std::uint32_t>(n_el, 0));
-  m.add("node_body", std::vector<std::uint32_t>(n_nodes, 0));
-  m.write((run / "render" / "mesh.bin").string());
-  const auto mesh = Render::RenderMesh::read((run / "render" / "mesh.bin").string());
-
-  // The paper's rule, and the particles flown off.
-  std::vector<std::uint8_t> particle(n_nodes, 1);
-  for (unsigned int e = 0; e < n_el; ++e)
-    if (!failed[e])
-      for (const auto v : mesh.tets[e])
-        particle[v] = 0;
-  auto                x = x0;
-  std::vector<double> radius(n_nodes, 0.), damage(n_nodes, 0.);
-  for (unsigned int v = 0; v < n_nodes; ++v)
-    if (particle[v])
-      {
-        radius[v] = damage[v] = 1;
-        for (unsigned int d = 0; d < 3; ++d)
-          {
-            seed = seed * 1103515245u + 12345u;
-            x[3 * v + d] += 0.3 * (((seed >> 16) % 1000) / 1000. - 0.5);
-          }
-      }
-  Output::StateFile s;
-  s.add("time", std::vector<double>{1e-3});
-  s.add("x", x);
-  s.add("failed", failed);
-  s.add("particle", particle);
-  s.add("radius", radius);
-  s.add("damage", damage);
-  s.write((run / "render" / "state_0000.bin").string());
+  const fs::path run = "run";
+  const auto     box = fractured_box(run);
+  const auto &mesh = box.mesh;
+  const auto &x = box.x, &damage = box.damage;
+  const auto &failed = box.failed, &particle = box.particle;
+  write_state(box, x, 1e-3, (run / "render" / "state_0000.bin").string());
 
   // The owners the renderer draws (fragments and particle pieces) and
   // their volume, as shatter-render builds them (split points from the
