@@ -357,6 +357,86 @@ namespace shatter
         }
     }
 
+    void
+    Renderer::set_camera(const CameraPose &pose)
+    {
+      eye           = pose.eye;
+      target        = pose.target;
+      scene_radius  = pose.radius;
+      near_distance = pose.near;
+    }
+
+    std::pair<std::array<double, 3>, double>
+    robust_extent(const std::vector<double> &x, const double keep)
+    {
+      const std::size_t n = x.size() / 3;
+      if (n == 0)
+        return {{{0, 0, 0}}, 1.};
+      std::array<double, 3> c{{0, 0, 0}};
+      std::vector<double>   v(n);
+      for (unsigned int d = 0; d < 3; ++d)
+        {
+          for (std::size_t i = 0; i < n; ++i)
+            v[i] = x[3 * i + d];
+          std::nth_element(v.begin(), v.begin() + n / 2, v.end());
+          c[d] = v[n / 2];
+        }
+      for (std::size_t i = 0; i < n; ++i)
+        v[i] = std::sqrt((x[3 * i] - c[0]) * (x[3 * i] - c[0]) +
+                         (x[3 * i + 1] - c[1]) * (x[3 * i + 1] - c[1]) +
+                         (x[3 * i + 2] - c[2]) * (x[3 * i + 2] - c[2]));
+      const std::size_t k =
+        std::min(n - 1, static_cast<std::size_t>(std::ceil(keep * n)) - (keep * n >= 1 ? 1 : 0));
+      std::nth_element(v.begin(), v.begin() + k, v.end());
+      return {c, std::max(v[k], 1e-9)};
+    }
+
+    std::vector<CameraPose>
+    follow_camera(const std::vector<std::array<double, 3>> &centres,
+                  const std::vector<double> &               radii,
+                  const double                              azimuth,
+                  const double                              elevation,
+                  const double                              fov)
+    {
+      const std::size_t n = radii.size();
+      const long        w = static_cast<long>(std::max<std::size_t>(1, n / 20));
+      auto              window = [&](const long f) {
+        return std::make_pair(std::max(0L, f - w), std::min(long(n) - 1, f + w));
+      };
+      std::vector<double> largest(n);
+      for (long f = 0; f < long(n); ++f)
+        {
+          const auto [a, b] = window(f);
+          largest[f]        = *std::max_element(radii.begin() + a, radii.begin() + b + 1);
+        }
+      const double a = azimuth * M_PI / 180, e = elevation * M_PI / 180;
+      const double half = 0.5 * fov * M_PI / 180;
+      std::vector<CameraPose> poses(n);
+      for (long f = 0; f < long(n); ++f)
+        {
+          const auto [lo, hi] = window(f);
+          std::array<double, 3> c{{0, 0, 0}};
+          double                r = 0;
+          for (long g = lo; g <= hi; ++g)
+            {
+              for (unsigned int d = 0; d < 3; ++d)
+                c[d] += centres[g][d] / (hi - lo + 1);
+              r += largest[g] / (hi - lo + 1);
+            }
+          r += std::sqrt((c[0] - centres[f][0]) * (c[0] - centres[f][0]) +
+                         (c[1] - centres[f][1]) * (c[1] - centres[f][1]) +
+                         (c[2] - centres[f][2]) * (c[2] - centres[f][2]));
+          const double dist = 1.15 * r / std::sin(half);
+          CameraPose & p    = poses[f];
+          p.target          = c;
+          p.eye    = {{c[0] + dist * std::cos(e) * std::cos(a), c[1] + dist * std::cos(e) * std::sin(a),
+                    c[2] + dist * std::sin(e)}};
+          p.radius = r;
+          p.near   = 0.5 * (dist - r);
+        }
+      return poses;
+    }
+
     Image
     Renderer::render(const TriangleSoup &       surface,
                      const std::vector<double> &px,
@@ -375,7 +455,9 @@ namespace shatter
       const double dist = std::sqrt((eye[0] - target[0]) * (eye[0] - target[0]) +
                                     (eye[1] - target[1]) * (eye[1] - target[1]) +
                                     (eye[2] - target[2]) * (eye[2] - target[2]));
-      const double zn = std::max(1e-4 * dist, dist - 20 * scene_radius - dist * 0.5),
+      const double zn = near_distance > 0 ?
+                          std::max(1e-4 * dist, near_distance) :
+                          std::max(1e-4 * dist, dist - 20 * scene_radius - dist * 0.5),
                    zf = dist + 40 * scene_radius;
       const double top = zn * std::tan(0.5 * params.field_of_view * M_PI / 180);
       const double right = top * W / H;
@@ -751,6 +833,21 @@ namespace shatter
         Image  tile;
       };
       std::vector<SheetTile> sheet(params.contact_sheet_times.size());
+      // Camera = follow: a pre-pass over the frames' positions.
+      std::vector<CameraPose> follow;
+      if (params.camera == "follow" && !states.empty())
+        {
+          std::vector<std::array<double, 3>> centres;
+          std::vector<double>                radii;
+          for (const auto &file : states)
+            {
+              const auto [c, r] = robust_extent(Output::StateFile::read(file.string()).f64("x"));
+              centres.push_back(c);
+              radii.push_back(r);
+            }
+          follow = follow_camera(centres, radii, params.azimuth, params.elevation,
+                                 params.field_of_view);
+        }
       std::size_t surfaces_built = 0, surfaces_open = 0;
       const auto start = std::chrono::steady_clock::now();
       for (std::size_t f = 0; f < states.size(); ++f)
@@ -758,6 +855,8 @@ namespace shatter
           const auto state = Output::StateFile::read(states[f].string());
           if (f == 0)
             renderer.frame_camera(state.f64("x"));
+          if (!follow.empty())
+            renderer.set_camera(follow[f]);
           const auto &x = state.f64("x");
           const bool  reconstructed = params.shapes == "reconstructed";
           TriangleSoup surface;

@@ -63,15 +63,58 @@ namespace shatter
       std::vector<unsigned char> rgb;
     };
 
+    /** Where the camera is for one frame. */
+    struct CameraPose
+    {
+      std::array<double, 3> eye{{0, 0, 0}}, target{{0, 0, 0}};
+      /** Radius of the ball framed around @p target [m]. */
+      double radius = 1;
+      /** Near clipping distance [m] (0: the renderer's own). */
+      double near = 0;
+    };
+
+    /**
+     * The robust extent of a frame's nodes @p x (x, y, z per node): the
+     * centre is the per-axis median and the radius the distance from it
+     * within which a fraction @p keep of the nodes lie (outliers -- the
+     * fastest debris -- left out).
+     */
+    std::pair<std::array<double, 3>, double>
+    robust_extent(const std::vector<double> &x, const double keep = 0.95);
+
+    /**
+     * Camera = follow: one pose per frame from the frames' robust extents
+     * (@p centres, @p radii; robust_extent()), looking from @p azimuth and
+     * @p elevation [degrees] with the vertical field of view @p fov
+     * [degrees].  The extents are smoothed over a window of about a tenth
+     * of the sequence so that the camera moves and zooms smoothly: the
+     * radius is the window's largest, then averaged, and grown by the
+     * shift of the smoothed centre, so that each frame's ball stays inside
+     * the smoothed one.  The near plane sits halfway between the eye and
+     * the framed ball: a stray piece flying at the camera is clipped
+     * rather than filling the picture.
+     */
+    std::vector<CameraPose>
+    follow_camera(const std::vector<std::array<double, 3>> &centres,
+                  const std::vector<double> &               radii,
+                  const double                              azimuth,
+                  const double                              elevation,
+                  const double                              fov);
+
     class Renderer
     {
     public:
       explicit Renderer(const RenderParameters &params);
       ~Renderer();
 
-      /** Fix the camera (auto: from the bounding box of @p x). */
+      /** Fix the camera (auto: from the bounding box of @p x) and the
+       *  ground height (from the lowest point of @p x). */
       void
       frame_camera(const std::vector<double> &x);
+
+      /** Put the camera at @p pose (Camera = follow, frame by frame). */
+      void
+      set_camera(const CameraPose &pose);
 
       /** Render the surface and the particles (positions, radii). */
       Image
@@ -101,7 +144,7 @@ namespace shatter
       void *                context = nullptr;
       std::vector<unsigned char> buffer;
       std::array<double, 3> eye, target, up{{0, 0, 1}};
-      double                ground_z = 0, scene_radius = 1;
+      double                ground_z = 0, scene_radius = 1, near_distance = 0;
     };
 
     /** @p image reduced by an integer @p factor (box filter). */

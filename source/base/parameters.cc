@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 namespace shatter
@@ -48,6 +49,78 @@ namespace shatter
       if (text.compare(0, 3, "\xEF\xBB\xBF") == 0)
         text.erase(0, 3);
       check_includes(filename, text, {});
+      check_duplicates(filename, text);
+    }
+
+    void
+    InputFile::check_duplicates(const std::string &file, const std::string &content)
+    {
+      auto squeeze = [](const std::string &in) {
+        std::string r;
+        bool        space = false;
+        for (const char c : in)
+          if (c == ' ' || c == '\t')
+            space = true;
+          else
+            {
+              if (space && !r.empty())
+                r += ' ';
+              r += c;
+              space = false;
+            }
+        return r;
+      };
+      std::vector<std::string>                         path;
+      std::map<std::string, unsigned int>              first_line;
+      std::istringstream                               in(content);
+      std::string                                      line;
+      unsigned int                                     number = 0;
+      while (std::getline(in, line))
+        {
+          const unsigned int start = ++number;
+          // A trailing backslash continues the line (deal.II's rule).
+          std::string logical = Utilities::trim(line);
+          while (!logical.empty() && logical.back() == '\\' && std::getline(in, line))
+            {
+              logical.pop_back();
+              logical = Utilities::trim(logical + " " + Utilities::trim(line));
+              ++number;
+            }
+          const auto hash = logical.find('#');
+          if (hash != std::string::npos)
+            logical.erase(hash);
+          const std::string t = squeeze(Utilities::trim(logical));
+          if (t.rfind("subsection ", 0) == 0)
+            path.push_back(t.substr(11));
+          else if (t == "end")
+            {
+              if (!path.empty())
+                path.pop_back();
+            }
+          else if (t.rfind("set ", 0) == 0)
+            {
+              const auto eq = t.find('=');
+              if (eq == std::string::npos)
+                continue; // deal.II reports the malformed line itself
+              std::string key;
+              for (const auto &p : path)
+                key += p + "/";
+              const std::string entry = Utilities::trim(t.substr(4, eq - 4));
+              key += entry;
+              const auto [it, inserted] = first_line.emplace(key, start);
+              AssertThrow(inserted,
+                          ExcInput(file + ":" + std::to_string(start) + ": 'set " + entry +
+                                   "' repeats the entry of line " +
+                                   std::to_string(it->second) +
+                                   (path.empty() ? std::string(" at the top level") :
+                                                   " in subsection '" +
+                                                     key.substr(0, key.size() - entry.size() - 1) +
+                                                     "'") +
+                                   " (deal.II would keep the last silently); accepted: each "
+                                   "entry once per subsection -- delete one of the two, or "
+                                   "override from the command line with --set"));
+            }
+        }
     }
 
     void

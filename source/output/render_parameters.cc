@@ -19,9 +19,13 @@ namespace shatter
                         "Image width, height [pixels].");
       prm.declare_entry("Supersampling", "2", Patterns::Integer(1, 4),
                         "Anti-aliasing: pixels rendered per image pixel and axis [-].");
-      prm.declare_entry("Camera", "auto", Patterns::Selection("auto|fixed"),
-                        "auto: frame the first frame's bounding box from 'Azimuth' "
-                        "and 'Elevation'; fixed: 'Camera position' and 'Camera target'.");
+      prm.declare_entry("Camera", "follow", Patterns::Selection("follow|auto|fixed"),
+                        "follow: from 'Azimuth' and 'Elevation', frame in every frame "
+                        "the ball holding 95 % of the nodes around their median, "
+                        "smoothed over a tenth of the sequence, the near plane halfway "
+                        "to it (stray debris flying at the eye is clipped); auto: frame "
+                        "the first frame's bounding box once; fixed: 'Camera position' "
+                        "and 'Camera target'.");
       prm.declare_entry("Camera position", "1, -1, 1", Patterns::List(Patterns::Double(), 3, 3, ","),
                         "Camera = fixed: eye position [m].");
       prm.declare_entry("Camera target", "0, 0, 0", Patterns::List(Patterns::Double(), 3, 3, ","),
@@ -29,9 +33,9 @@ namespace shatter
       prm.declare_entry("Field of view", "35", Patterns::Double(1, 170),
                         "Vertical field of view [degrees].");
       prm.declare_entry("Azimuth", "-60", Patterns::Double(),
-                        "Camera = auto: direction of the eye about z from x [degrees].");
+                        "Camera = follow or auto: direction of the eye about z from x [degrees].");
       prm.declare_entry("Elevation", "25", Patterns::Double(-89, 89),
-                        "Camera = auto: angle of the eye above the horizontal [degrees].");
+                        "Camera = follow or auto: angle of the eye above the horizontal [degrees].");
       prm.declare_entry("Colour mode", "material", Patterns::Selection("material|damage"),
                         "material: a colour per body; damage: nodal damage through a "
                         "colour map (blue 0 .. red 1, the paper's Fig. 3).");
@@ -135,7 +139,8 @@ namespace shatter
       width          = static_cast<unsigned int>(res[0]);
       height         = static_cast<unsigned int>(res[1]);
       supersampling  = prm.get_integer("Supersampling");
-      auto_camera    = prm.get("Camera") == "auto";
+      camera         = prm.get("Camera");
+      auto_camera    = camera != "fixed";
       const auto cp = list(prm.get("Camera position")), ct = list(prm.get("Camera target"));
       camera_position = {{cp[0], cp[1], cp[2]}};
       camera_target   = {{ct[0], ct[1], ct[2]}};
@@ -188,7 +193,7 @@ namespace shatter
         << "subsection Render\n"
         << "  set Resolution      = " << width << ", " << height << "\n"
         << "  set Supersampling   = " << supersampling << "\n"
-        << "  set Camera          = " << (auto_camera ? "auto" : "fixed") << "\n"
+        << "  set Camera          = " << camera << "\n"
         << "  set Camera position = " << v3(camera_position) << "\n"
         << "  set Camera target   = " << v3(camera_target) << "\n"
         << "  set Field of view   = " << field_of_view << "\n"

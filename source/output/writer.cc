@@ -152,7 +152,7 @@ if "--screenshot" in sys.argv:
       if (overwrite && fs::exists(dir))
         for (const auto &f : {"frames", "history.csv", "probes.csv",
                               "summary.json", "frames.pvd", "log.txt",
-                              "fragments.csv", "diagnostic.txt", "checkpoint.bin",
+                              "fragments.csv", "fragment_masses.csv", "diagnostic.txt", "checkpoint.bin",
                               "checkpoint.bin.tmp", "render", "images",
                               "particles.pvd", "open_in_paraview.py", "meshes",
                               "movie.mp4"})
@@ -630,6 +630,26 @@ if "--screenshot" in sys.argv:
         fragments_file << ',' << f.fraction(k);
       fragments_file << '\n';
       fragments_file.flush();
+    }
+
+    void
+    Writer::write_fragment_masses(const Particles::FragmentStatistics &f) const
+    {
+      std::ostringstream out;
+      out << "rank,mass,mass_fraction,count_at_least,kind\n" << std::setprecision(10);
+      // Equal masses share the count of the last of them: N(>= m).
+      for (unsigned int k = 0; k < f.masses.size(); ++k)
+        {
+          unsigned int last = k;
+          while (last + 1 < f.masses.size() && f.masses[last + 1] == f.masses[k])
+            ++last;
+          const char  kind = k < f.kinds.size() ? f.kinds[k] : '?';
+          out << k + 1 << ',' << f.masses[k] << ',' << f.fraction(k) << ',' << last + 1
+              << ','
+              << (kind == 'm' ? "mesh" : kind == 'p' ? "particle" : kind == 'n' ? "node" : "?")
+              << '\n';
+        }
+      write_atomically(dir + "/fragment_masses.csv", out.str());
     }
 
     void

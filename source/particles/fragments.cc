@@ -51,6 +51,7 @@ namespace shatter
           if (!particle.empty() && particle[i])
             {
               s.masses.push_back(m);
+              s.kinds.push_back('p');
               ++s.n_particles;
               continue;
             }
@@ -68,6 +69,7 @@ namespace shatter
               // A node whose elements are all broken (or without elements):
               // its own piece.
               s.masses.push_back(m);
+              s.kinds.push_back('n');
               ++s.n_loose_nodes;
             }
         }
@@ -75,10 +77,26 @@ namespace shatter
         if (active(e) && find(e) == e)
           {
             s.masses.push_back(mass_of_root[e]);
+            s.kinds.push_back('m');
             ++s.n_mesh_fragments;
           }
       s.n_fragments = s.masses.size();
-      std::sort(s.masses.begin(), s.masses.end(), std::greater<double>());
+      {
+        std::vector<unsigned int> order(s.masses.size());
+        std::iota(order.begin(), order.end(), 0u);
+        std::stable_sort(order.begin(), order.end(), [&](unsigned int a, unsigned int b) {
+          return s.masses[a] > s.masses[b];
+        });
+        std::vector<double> masses(order.size());
+        std::vector<char>   kinds(order.size());
+        for (unsigned int k = 0; k < order.size(); ++k)
+          {
+            masses[k] = s.masses[order[k]];
+            kinds[k]  = s.kinds[order[k]];
+          }
+        s.masses.swap(masses);
+        s.kinds.swap(kinds);
+      }
       if (!s.masses.empty() && s.total_mass > 0)
         s.largest_fraction = s.masses.front() / s.total_mass;
       // Least-squares slope of log N(>= m) against log m.

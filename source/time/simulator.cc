@@ -742,7 +742,7 @@ namespace shatter
       // 2: the elements' plastic strain rate (the return's first guess);
       // 3: the particle system's slots, chunks and lists; 4: the lists'
       // rows in parts within the cutoff and in the skin.
-      constexpr std::uint32_t checkpoint_version  = 6;
+      constexpr std::uint32_t checkpoint_version  = 7;
     } // namespace
 
     template <class Archive>
@@ -970,6 +970,8 @@ namespace shatter
             fmt(wall_loop / std::max(frames, 1u), 3) + " wall s per frame, " +
             std::to_string(MultithreadInfo::n_threads()) + " threads)");
       }
+      if (fragments)
+        writer_->write_fragment_masses(last_fragments);
       write_summary(wall_loop);
       if (params.render.render_after_run && params.output.write_render_states)
         {
@@ -1038,6 +1040,8 @@ namespace shatter
             << ", \"particle_fraction_of_nodes\": " << f.particle_fraction()
             << ", \"fragments_above_5_percent\": " << f.count_above(0.05)
             << ", \"fragments_above_1_percent\": " << f.count_above(0.01)
+            << ", \"mass_fraction_in_fragments_above_1_percent\": "
+            << f.mass_fraction_above(0.01)
             << ", \"largest_mass_fraction\": " << f.largest_fraction
             << ", \"ten_largest_mass_fractions\": [";
           for (unsigned int k = 0; k < 10; ++k)

@@ -4,8 +4,8 @@
 // a missing required entry, a missing parameter file, a bad command line;
 // an empty output folder, an infinite end time, a zero penalty scale, an
 // include cycle and a fifo as the mesh file (issue 19: each wrote into /,
-// never ended, switched contact off, crashed or hung); a byte-order mark is
-// read.
+// never ended, switched contact off, crashed or hung); an entry set twice in
+// a subsection (deal.II keeps the last silently); a byte-order mark is read.
 #include <shatter/time/simulator.h>
 
 #include <sys/stat.h>
@@ -178,6 +178,25 @@ main()
          "fluid_E.prm",
          with_line(13, "  set Strength = none"),
          {"fluid_E.prm", "Young's modulus", "Strength = none", "remove the entry"});
+  expect("an entry set twice in one subsection (the last won silently)",
+         "twice.prm",
+         with_line(11, "  set Density = 7850\n  set Density = 785"),
+         {"twice.prm:12", "Density", "line 11", "Material steel", "once per subsection"});
+  expect("a subsection written twice with the same entry",
+         "twice_block.prm",
+         good + "subsection Material steel\n  set Density = 7800\nend\n",
+         {"twice_block.prm:24", "Density", "line 11", "once per subsection"});
+  {
+    // Continued lines and a subsection opened twice with different entries
+    // are fine.
+    const std::string m =
+      error_of("continued.prm",
+               with_line(11, "  set Density = \\\n     7850") +
+                 "subsection Simulation\n  set Time step safety factor = 0.8\nend\n");
+    deallog << "continued lines and a subsection opened twice with other entries are read: "
+            << (m.empty() ? "yes" : "NO") << std::endl;
+    AssertThrow(m.empty(), ExcMessage(m));
+  }
   std::ofstream("self.prm") << "include self.prm\n";
   expect("a file that includes itself (crashed the parser)",
          "includer.prm",
@@ -188,8 +207,7 @@ main()
     AssertThrow(::mkfifo("fifo.msh", 0600) == 0, ExcMessage("mkfifo"));
     expect("a fifo as the mesh file (hung)",
            "fifo.prm",
-           with_line(20, "    set Element size = 0.005\n    set Shape = gmsh\n"
-                         "    set File name = fifo.msh"),
+           with_line(18, "    set Shape = gmsh\n    set File name = fifo.msh"),
            {"fifo.prm", "File name", "not a regular file"});
     ::unlink("fifo.msh");
   }

@@ -271,8 +271,12 @@ main()
 
   // A checkpoint of another scene is refused with a clear message.
   {
-    std::ofstream("other.prm") << scene << "subsection Body plate\n  subsection Mesh\n"
-                               << "    set Element size = 0.002\n  end\nend\n";
+    // The plate's element size changed (the last of the two equal lines).
+    std::string other = scene;
+    const auto  at    = other.rfind("set Element size = 0.0015");
+    other.replace(at, std::string("set Element size = 0.0015").size(),
+                  "set Element size = 0.002");
+    std::ofstream("other.prm") << other;
     const int status = std::system((std::string(SHATTER_EXECUTABLE) +
                                     " other.prm --quiet --restart B 2> other.stderr")
                                      .c_str());

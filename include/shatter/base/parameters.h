@@ -76,6 +76,12 @@ namespace shatter
                      const std::string &             content,
                      const std::vector<std::string> &chain);
 
+      /** Refuse an entry set twice in one subsection of one file (deal.II
+       *  keeps the last silently), naming both lines; subsections opened
+       *  twice are merged, their entries checked as one. */
+      static void
+      check_duplicates(const std::string &file, const std::string &content);
+
       InputFile() = default;
 
       std::string              filename;

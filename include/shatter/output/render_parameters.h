@@ -28,6 +28,8 @@ namespace shatter
       /** Supersampling factor per axis (anti-aliasing). */
       unsigned int supersampling = 2;
       /** auto: frame the first frame's bounding box from azimuth/elevation. */
+      /** follow, auto or fixed (the entry Camera). */
+      std::string           camera      = "follow";
       bool                  auto_camera = true;
       std::array<double, 3> camera_position{{1, -1, 1}}, camera_target{{0, 0, 0}};
       double                field_of_view = 35; ///< vertical [degrees]

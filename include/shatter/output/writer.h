@@ -113,6 +113,16 @@ namespace shatter
       write_fragments(const double t, const unsigned int step,
                       const Particles::FragmentStatistics &f);
 
+      /**
+       * The fragments at the end of the run, one row each, largest first:
+       * fragment_masses.csv with rank, mass [kg], mass fraction, the
+       * cumulative count N(>= m) and the kind (mesh, particle, node) -- the
+       * cumulative fragment-mass distribution
+       * (scripts/plot_fragment_masses.sh draws it).
+       */
+      void
+      write_fragment_masses(const Particles::FragmentStatistics &f) const;
+
       /** Append a row to history.csv. */
       void
       write_history(const Time::EnergyBalance &e);

@@ -40,6 +40,9 @@ namespace shatter
       double exponent = 0;
       /** Fragment masses, largest first [kg]. */
       std::vector<double> masses;
+      /** What each of @p masses is: 'm' a mesh fragment, 'p' a particle,
+       *  'n' a loose node (its elements all broken). */
+      std::vector<char> kinds;
 
       /** Mass fraction of the k-th largest fragment (0 past the last). */
       double
@@ -52,6 +55,17 @@ namespace shatter
       particle_fraction() const
       {
         return n_nodes > 0 ? double(n_particles) / n_nodes : 0.;
+      }
+      /** Mass fraction in the fragments of at least @p f of the total
+       *  mass [-]. */
+      double
+      mass_fraction_above(const double f) const
+      {
+        double m_above = 0;
+        for (const double m : masses)
+          if (m >= f * total_mass)
+            m_above += m;
+        return total_mass > 0 ? m_above / total_mass : 0.;
       }
       /** Fragments of at least @p f of the total mass. */
       unsigned int
@@ -69,7 +83,7 @@ namespace shatter
       serialize(Archive &ar)
       {
         ar &n_fragments &n_mesh_fragments &n_particles &n_loose_nodes &n_nodes &total_mass &
-          largest_fraction &exponent &masses;
+          largest_fraction &exponent &masses &kinds;
       }
     };
 
