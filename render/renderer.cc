@@ -158,6 +158,174 @@ namespace shatter
         m[13] = -(u[0] * eye[0] + u[1] * eye[1] + u[2] * eye[2]);
         m[14] = f[0] * eye[0] + f[1] * eye[1] + f[2] * eye[2];
       }
+      /** Towards the sky fill light (world coordinates). */
+      constexpr float fill_direction[3] = {0.55f, 0.65f, 0.55f};
+
+      /** The frame buffer holds 1/headroom of the radiance (no clipping
+       *  in GL's fixed-point colours below headroom x white). */
+      constexpr double headroom = 2.;
+
+      /** The tone curve: radiance (1 = a white face lit head-on by the key
+       *  light) to display value; 0.80 at 1, 0.96 at the headroom, never 1. */
+      double
+      tone(const double v)
+      {
+        return 1 - std::exp(-1.6 * v);
+      }
+      double
+      inverse_tone(const double y)
+      {
+        return -std::log(1 - std::min(y, 0.95)) / 1.6;
+      }
+
+      /** How much of the light a full shadow takes from the ground [-]. */
+      constexpr float shadow_darkness = 0.5f;
+
+      /** A surface finish: specular reflectance [-] and Blinn-Phong
+       *  exponent (from the roughness r: 2 / r^2 - 2). */
+      struct Finish
+      {
+        float specular, shininess;
+      };
+      constexpr std::array<const char *, 3> finish_names = {{"glazed", "stone", "matte"}};
+      /** glazed: specular 0.55, roughness 0.15; stone: 0.07, 0.45; matte: 0. */
+      const std::array<Finish, 3> finishes = {{{0.55f, 2 / (0.15f * 0.15f) - 2},
+                                               {0.07f, 2 / (0.45f * 0.45f) - 2},
+                                               {0.f, 1.f}}};
+
+      /** In-place box blur of radius @p r of a W x H image (rows), edges
+       *  clamped: a running sum per row, then per column. */
+      void
+      box_blur(std::vector<float> &m, const unsigned int W, const unsigned int H, const int r)
+      {
+        std::vector<float> line(std::max(W, H));
+        auto               blur = [&](const std::size_t start, const std::size_t stride,
+                        const unsigned int n) {
+          for (unsigned int k = 0; k < n; ++k)
+            line[k] = m[start + k * stride];
+          double sum = 0;
+          for (int k = -r; k <= r; ++k)
+            sum += line[std::clamp(k, 0, int(n) - 1)];
+          for (unsigned int k = 0; k < n; ++k)
+            {
+              m[start + k * stride] = static_cast<float>(sum / (2 * r + 1));
+              sum += line[std::min<int>(k + r + 1, n - 1)] - line[std::max<int>(int(k) - r, 0)];
+            }
+        };
+        for (unsigned int j = 0; j < H; ++j)
+          blur(std::size_t(j) * W, 1, W);
+        for (unsigned int i = 0; i < W; ++i)
+          blur(i, W, H);
+      }
+
+      /**
+       * Screen-space ambient occlusion from the linear depth @p z (inf:
+       * background) of a w x h image with vertical field of view @p fov
+       * [degrees]: per pixel, 12 samples on a spiral in the disc that a
+       * ball of @p radius [m] covers on the screen; a sample occludes by
+       * the sine of its elevation above the pixel's tangent plane (normal
+       * from the depth), fading with its distance to zero at @p radius
+       * (the estimator of McGuire et al., "The Alchemy screen-space
+       * ambient obscurance algorithm", HPG 2011); then a depth-aware 5 x 5
+       * blur.  1: open sky, smaller: occluded.
+       */
+      std::vector<float>
+      ambient_occlusion(const std::vector<float> &z,
+                        const unsigned int        w,
+                        const unsigned int        h,
+                        const double              fov,
+                        const double              radius)
+      {
+        std::vector<float> ao(z.size(), 1.f);
+        if (!(radius > 0) || w < 3 || h < 3)
+          return ao;
+        const double ty = std::tan(0.5 * fov * M_PI / 180), tx = ty * w / h;
+        const double focal = 0.5 * h / ty, r2 = radius * radius;
+        auto         pos   = [&](const int i, const int j, const double zz) {
+          return std::array<double, 3>{{(2 * (i + 0.5) / w - 1) * tx * zz,
+                                        (2 * (j + 0.5) / h - 1) * ty * zz,
+                                        zz}};
+        };
+        constexpr int n_samples = 12;
+        std::vector<float> raw(z.size(), 1.f);
+        for (unsigned int j = 0; j < h; ++j)
+          for (unsigned int i = 0; i < w; ++i)
+            {
+              const std::size_t q  = std::size_t(j) * w + i;
+              const double      zq = z[q];
+              if (!std::isfinite(zq))
+                continue;
+              const double r_px = std::min(64., radius * focal / zq);
+              if (r_px < 1.5)
+                continue;
+              const auto P = pos(i, j, zq);
+              // Tangents towards the neighbour with the smaller depth jump.
+              auto tangent = [&](const int di, const int dj) {
+                const int  i1 = int(i) + di, j1 = int(j) + dj, i0 = int(i) - di, j0 = int(j) - dj;
+                const bool a = i1 >= 0 && i1 < int(w) && j1 >= 0 && j1 < int(h) &&
+                               std::isfinite(z[std::size_t(j1) * w + i1]);
+                const bool b = i0 >= 0 && i0 < int(w) && j0 >= 0 && j0 < int(h) &&
+                               std::isfinite(z[std::size_t(j0) * w + i0]);
+                if (!a && !b)
+                  return std::array<double, 3>{{0, 0, 0}};
+                const double za = a ? z[std::size_t(j1) * w + i1] : 0,
+                             zb = b ? z[std::size_t(j0) * w + i0] : 0;
+                if (a && (!b || std::abs(za - zq) <= std::abs(zb - zq)))
+                  return sub(pos(i1, j1, za), P);
+                return sub(P, pos(i0, j0, zb));
+              };
+              auto n = normalise(cross(tangent(1, 0), tangent(0, 1)));
+              if (n[0] == 0 && n[1] == 0 && n[2] == 0)
+                continue;
+              if (n[0] * P[0] + n[1] * P[1] + n[2] * P[2] > 0)
+                n = {{-n[0], -n[1], -n[2]}};
+              // A rotation per pixel of a 4 x 4 pattern (the blur removes it).
+              const double rot = ((i & 3) * 4 + (j & 3)) * (2 * M_PI / 16);
+              double       sum = 0;
+              for (int k = 0; k < n_samples; ++k)
+                {
+                  const double a   = (k + 0.5) / n_samples;
+                  const double ang = rot + 2.399963 * k;
+                  const int    si  = int(i) + int(std::lround(a * r_px * std::cos(ang))),
+                            sj  = int(j) + int(std::lround(a * r_px * std::sin(ang)));
+                  if (si < 0 || si >= int(w) || sj < 0 || sj >= int(h))
+                    continue;
+                  const double zs = z[std::size_t(sj) * w + si];
+                  if (!std::isfinite(zs))
+                    continue;
+                  const auto   v  = sub(pos(si, sj, zs), P);
+                  const double vv = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+                  if (vv >= r2 || vv <= 0)
+                    continue;
+                  const double s = (v[0] * n[0] + v[1] * n[1] + v[2] * n[2]) / std::sqrt(vv);
+                  sum += std::max(0., s - 0.1) * (1 - vv / r2);
+                }
+              raw[q] = static_cast<float>(std::max(0., 1 - 3 * sum / n_samples));
+            }
+        for (unsigned int j = 0; j < h; ++j)
+          for (unsigned int i = 0; i < w; ++i)
+            {
+              const std::size_t q = std::size_t(j) * w + i;
+              if (!std::isfinite(z[q]))
+                continue;
+              double sum = 0, weight = 0;
+              for (int dj = -2; dj <= 2; ++dj)
+                for (int di = -2; di <= 2; ++di)
+                  {
+                    const int si = int(i) + di, sj = int(j) + dj;
+                    if (si < 0 || si >= int(w) || sj < 0 || sj >= int(h))
+                      continue;
+                    const std::size_t s = std::size_t(sj) * w + si;
+                    if (std::isfinite(z[s]) && std::abs(z[s] - z[q]) < 0.5 * radius)
+                      {
+                        sum += raw[s];
+                        weight += 1;
+                      }
+                  }
+              ao[q] = static_cast<float>(sum / weight);
+            }
+        return ao;
+      }
     } // namespace
 
     RenderMesh
@@ -184,6 +352,8 @@ namespace shatter
           }
       m.element_body.assign(eb.begin(), eb.end());
       m.node_body.assign(nb.begin(), nb.end());
+      if (s.has("scene_hash") && !s.u32("scene_hash").empty())
+        m.scene_hash = s.u32("scene_hash")[0];
       // Face neighbours by sorting the faces' sorted vertex triples.
       std::vector<std::pair<std::array<unsigned int, 3>, unsigned int>> faces;
       faces.reserve(4 * std::size_t(n));
@@ -278,6 +448,7 @@ namespace shatter
       s.colour.reserve(9 * faces.size());
       for (const auto &fc : faces)
         {
+          s.body.push_back(mesh.element_body[fc.element]);
           const auto nf = normalise(fc.n);
           for (unsigned a = 0; a < 3; ++a)
             {
@@ -317,6 +488,16 @@ namespace shatter
       buffer.resize(std::size_t(W) * H * 4);
       if (!OSMesaMakeCurrent(ctx, buffer.data(), GL_UNSIGNED_BYTE, W, H))
         throw std::runtime_error("OSMesa: cannot make the context current");
+      for (const auto &f : params.finish)
+        {
+          unsigned int k = 0;
+          while (k < finish_names.size() && f != finish_names[k])
+            ++k;
+          if (k == finish_names.size())
+            throw std::runtime_error("Render/Finish: '" + f +
+                                     "' is not a finish; accepted: glazed, stone, matte");
+          body_finish.push_back(k);
+        }
     }
 
     Renderer::~Renderer()
@@ -341,6 +522,7 @@ namespace shatter
       scene_radius = 0.5 * std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) +
                                      (hi[1] - lo[1]) * (hi[1] - lo[1]) +
                                      (hi[2] - lo[2]) * (hi[2] - lo[2]));
+      tile_size = std::pow(10., std::round(std::log10(0.5 * std::max(scene_radius, 1e-12))));
       if (params.auto_camera)
         {
           const double a = params.azimuth * M_PI / 180, e = params.elevation * M_PI / 180;
@@ -438,15 +620,21 @@ namespace shatter
     }
 
     Image
-    Renderer::render(const TriangleSoup &       surface,
-                     const std::vector<double> &px,
-                     const std::vector<double> &pr,
-                     const std::vector<float> & pc)
+    Renderer::render(const TriangleSoup &              surface,
+                     const std::vector<double> &       px,
+                     const std::vector<double> &       pr,
+                     const std::vector<float> &        pc,
+                     const std::vector<unsigned int> & pb)
     {
+      if (tile_size == 0)
+        tile_size = std::pow(10., std::round(std::log10(0.5 * scene_radius)));
       const unsigned int S = params.supersampling;
       const unsigned int W = params.width * S, H = params.height * S;
       glViewport(0, 0, W, H);
-      glClearColor(params.background[0], params.background[1], params.background[2], 1);
+      glClearColor(inverse_tone(params.background[0]) / headroom,
+                   inverse_tone(params.background[1]) / headroom,
+                   inverse_tone(params.background[2]) / headroom,
+                   1);
       glClearStencil(0);
       glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
       glEnable(GL_DEPTH_TEST);
@@ -472,21 +660,58 @@ namespace shatter
       look_at(eye, target, up_, view);
       glLoadMatrixd(view);
 
-      // A key light from above, behind the camera's left; ambient fill.
+      // Light (doc/render.md, "Light and material"): a warm key light from
+      // above behind the camera's left, a cool sky fill from the other side
+      // and a sky ambient.  The frame buffer holds half the radiance; the
+      // read-back maps it through the tone curve, which never reaches
+      // white, so a lit face is never clipped to flat 255.
       const float light_dir[4] = {light_direction[0], light_direction[1], light_direction[2], 0.0f};
-      const float ambient[4] = {0.28f, 0.28f, 0.30f, 1}, diffuse[4] = {0.85f, 0.83f, 0.8f, 1};
-      const float specular[4] = {0.25f, 0.25f, 0.25f, 1};
+      const float fill_dir[4]  = {fill_direction[0], fill_direction[1], fill_direction[2], 0.0f};
+      const float h            = 1.f / headroom;
+      const float key[4]  = {h * 0.95f, h * 0.92f, h * 0.86f, 1};
+      const float fill[4] = {h * 0.20f, h * 0.23f, h * 0.28f, 1};
+      const float sky[4]  = {h * 0.20f, h * 0.21f, h * 0.24f, 1};
+      const float zero[4] = {0, 0, 0, 1}, white[4] = {h, h, h, 1};
+      glLightModelfv(GL_LIGHT_MODEL_AMBIENT, sky);
       glEnable(GL_LIGHT0);
       glLightfv(GL_LIGHT0, GL_POSITION, light_dir);
-      glLightfv(GL_LIGHT0, GL_AMBIENT, ambient);
-      glLightfv(GL_LIGHT0, GL_DIFFUSE, diffuse);
-      glLightfv(GL_LIGHT0, GL_SPECULAR, specular);
-      glMaterialfv(GL_FRONT_AND_BACK, GL_SPECULAR, specular);
-      glMateriali(GL_FRONT_AND_BACK, GL_SHININESS, 24);
+      glLightfv(GL_LIGHT0, GL_AMBIENT, zero);
+      glLightfv(GL_LIGHT0, GL_DIFFUSE, key);
+      glLightfv(GL_LIGHT0, GL_SPECULAR, white);
+      glEnable(GL_LIGHT1);
+      glLightfv(GL_LIGHT1, GL_POSITION, fill_dir);
+      glLightfv(GL_LIGHT1, GL_AMBIENT, zero);
+      glLightfv(GL_LIGHT1, GL_DIFFUSE, fill);
+      glLightfv(GL_LIGHT1, GL_SPECULAR, zero);
       glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);
       glEnable(GL_COLOR_MATERIAL);
       glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
       glShadeModel(GL_SMOOTH);
+      auto use_finish = [&](const unsigned int k) {
+        const Finish &f           = finishes[k];
+        const float   spec[4]     = {h * f.specular, h * f.specular, h * f.specular, 1};
+        glMaterialfv(GL_FRONT_AND_BACK, GL_SPECULAR, spec);
+        glMaterialf(GL_FRONT_AND_BACK, GL_SHININESS, f.shininess);
+      };
+      auto finish_index = [&](const unsigned int body) {
+        return body_finish.empty() ? 0u : body_finish[std::min<std::size_t>(body, body_finish.size() - 1)];
+      };
+
+      // The surface's triangles grouped by finish (one draw when all share one).
+      std::array<std::vector<unsigned int>, 3> by_finish;
+      bool                                     one_finish = true;
+      if (surface.body.size() == surface.n_triangles())
+        {
+          const unsigned int k0 = surface.n_triangles() ? finish_index(surface.body[0]) : 0;
+          for (std::size_t t = 0; t < surface.n_triangles(); ++t)
+            one_finish = one_finish && finish_index(surface.body[t]) == k0;
+          if (!one_finish)
+            for (std::size_t t = 0; t < surface.n_triangles(); ++t)
+              for (unsigned int a = 0; a < 3; ++a)
+                by_finish[finish_index(surface.body[t])].push_back(3 * t + a);
+        }
+      const unsigned int surface_finish =
+        surface.body.empty() ? 0u : finish_index(surface.body[0]);
 
       static const std::vector<float> sphere = icosphere();
       auto draw_scene = [&](const bool colours) {
@@ -501,7 +726,20 @@ namespace shatter
                 glEnableClientState(GL_COLOR_ARRAY);
                 glColorPointer(3, GL_FLOAT, 0, surface.colour.data());
               }
-            glDrawArrays(GL_TRIANGLES, 0, surface.n_triangles() * 3);
+            if (one_finish || !colours)
+              {
+                if (colours)
+                  use_finish(surface_finish);
+                glDrawArrays(GL_TRIANGLES, 0, surface.n_triangles() * 3);
+              }
+            else
+              for (unsigned int k = 0; k < 3; ++k)
+                if (!by_finish[k].empty())
+                  {
+                    use_finish(k);
+                    glDrawElements(GL_TRIANGLES, by_finish[k].size(), GL_UNSIGNED_INT,
+                                   by_finish[k].data());
+                  }
             glDisableClientState(GL_COLOR_ARRAY);
           }
         if (params.particles == "spheres" && !pr.empty())
@@ -510,10 +748,16 @@ namespace shatter
             glEnableClientState(GL_NORMAL_ARRAY);
             glVertexPointer(3, GL_FLOAT, 0, sphere.data());
             glNormalPointer(GL_FLOAT, 0, sphere.data());
+            unsigned int current = 99;
             for (std::size_t k = 0; k < pr.size(); ++k)
               {
                 if (colours)
-                  glColor3f(pc[3 * k], pc[3 * k + 1], pc[3 * k + 2]);
+                  {
+                    const unsigned int f = finish_index(k < pb.size() ? pb[k] : 0);
+                    if (f != current)
+                      use_finish(current = f);
+                    glColor3f(pc[3 * k], pc[3 * k + 1], pc[3 * k + 2]);
+                  }
                 glPushMatrix();
                 glTranslated(px[3 * k], px[3 * k + 1], px[3 * k + 2]);
                 glScaled(pr[k], pr[k], pr[k]);
@@ -525,70 +769,166 @@ namespace shatter
         glDisableClientState(GL_NORMAL_ARRAY);
       };
 
+      glPixelStorei(GL_PACK_ALIGNMENT, 1);
+      std::vector<unsigned char> shadow_mask;
       if (params.ground)
         {
-          // The ground, marked in the stencil buffer for the shadows.
+          // The ground, a floor of square tiles (a power of ten metres,
+          // fixed in the world: it gives scale and motion), marked 1 in the
+          // stencil buffer; far from the scene it is one plain quad.
           const double g = 40 * scene_radius;
           glEnable(GL_STENCIL_TEST);
           glStencilFunc(GL_ALWAYS, 1, 0xff);
           glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
           glEnable(GL_LIGHTING);
-          glColor3f(0.52f, 0.50f, 0.47f);
+          const float matte[4] = {0, 0, 0, 1};
+          glMaterialfv(GL_FRONT_AND_BACK, GL_SPECULAR, matte);
+          const float c0[3] = {0.50f, 0.48f, 0.45f}, c1[3] = {0.43f, 0.41f, 0.39f};
+          const int   n_tiles = 30;
+          const double t      = tile_size;
+          const long   i0 = static_cast<long>(std::floor(target[0] / t)) - n_tiles / 2,
+                     j0 = static_cast<long>(std::floor(target[1] / t)) - n_tiles / 2;
           glBegin(GL_QUADS);
           glNormal3f(0, 0, 1);
-          glVertex3d(target[0] - g, target[1] - g, ground_z);
-          glVertex3d(target[0] + g, target[1] - g, ground_z);
-          glVertex3d(target[0] + g, target[1] + g, ground_z);
-          glVertex3d(target[0] - g, target[1] + g, ground_z);
+          glColor3f(0.5f * (c0[0] + c1[0]), 0.5f * (c0[1] + c1[1]), 0.5f * (c0[2] + c1[2]));
+          // The plain outside, as four quads round the tiled square.
+          const double x0 = i0 * t, x1 = (i0 + n_tiles) * t, y0 = j0 * t, y1 = (j0 + n_tiles) * t;
+          const double X0 = std::min(x0, target[0] - g), X1 = std::max(x1, target[0] + g),
+                       Y0 = std::min(y0, target[1] - g), Y1 = std::max(y1, target[1] + g);
+          const double quads[4][4] = {{X0, x0, Y0, Y1}, {x1, X1, Y0, Y1}, {x0, x1, Y0, y0},
+                                      {x0, x1, y1, Y1}};
+          for (const auto &q : quads)
+            {
+              glVertex3d(q[0], q[2], ground_z);
+              glVertex3d(q[1], q[2], ground_z);
+              glVertex3d(q[1], q[3], ground_z);
+              glVertex3d(q[0], q[3], ground_z);
+            }
+          for (long i = i0; i < i0 + n_tiles; ++i)
+            for (long j = j0; j < j0 + n_tiles; ++j)
+              {
+                const float *c = ((i + j) % 2 + 2) % 2 ? c1 : c0;
+                glColor3f(c[0], c[1], c[2]);
+                glVertex3d(i * t, j * t, ground_z);
+                glVertex3d((i + 1) * t, j * t, ground_z);
+                glVertex3d((i + 1) * t, (j + 1) * t, ground_z);
+                glVertex3d(i * t, (j + 1) * t, ground_z);
+              }
           glEnd();
           if (params.shadows)
             {
-              // Planar projected shadows from the directional light: drawn
-              // once per ground pixel (stencil), darkening by blending.
+              // Planar projected shadows from the key light, into the
+              // stencil buffer only (2 on the ground where a body's
+              // shadow falls); read back, blurred for the penumbra and
+              // applied to the ground pixels after the bodies are drawn.
               const double L[3] = {light_dir[0], light_dir[1], light_dir[2]};
-              // Project x along -L onto z = ground_z.
               double M[16] = {1, 0, 0, 0, 0, 1, 0, 0, -L[0] / L[2], -L[1] / L[2], 0, 0,
                               L[0] / L[2] * ground_z, L[1] / L[2] * ground_z, ground_z, 1};
-              // No depth test (the shadow lies in the ground: it would
-              // fight it) and no depth writes (the bodies come after).
               glStencilFunc(GL_EQUAL, 1, 0xff);
               glStencilOp(GL_KEEP, GL_KEEP, GL_INCR);
               glDisable(GL_LIGHTING);
               glDisable(GL_DEPTH_TEST);
               glDepthMask(GL_FALSE);
-              glEnable(GL_BLEND);
-              glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-              glColor4f(0, 0, 0, 0.45f);
+              glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
               glPushMatrix();
               glMultMatrixd(M);
               draw_scene(false);
               glPopMatrix();
-              glDisable(GL_BLEND);
+              glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
               glDepthMask(GL_TRUE);
               glEnable(GL_DEPTH_TEST);
+              shadow_mask.resize(std::size_t(W) * H);
+              glReadPixels(0, 0, W, H, GL_STENCIL_INDEX, GL_UNSIGNED_BYTE, shadow_mask.data());
             }
-          glDisable(GL_STENCIL_TEST);
+          // The bodies clear the stencil where they cover the ground.
+          glStencilFunc(GL_ALWAYS, 0, 0xff);
+          glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
         }
       glEnable(GL_LIGHTING);
       draw_scene(true);
       glFinish();
+      glDisable(GL_STENCIL_TEST);
 
-      // Box filter down to the image resolution.
+      if (!shadow_mask.empty())
+        {
+          std::vector<unsigned char> ground(std::size_t(W) * H);
+          glReadPixels(0, 0, W, H, GL_STENCIL_INDEX, GL_UNSIGNED_BYTE, ground.data());
+          std::vector<float> m(shadow_mask.size());
+          for (std::size_t p = 0; p < m.size(); ++p)
+            m[p] = shadow_mask[p] >= 2 ? 1.f : 0.f;
+          // Penumbra: two box blurs (a tent) of the projected width.
+          const double focal = 0.5 * H / std::tan(0.5 * params.field_of_view * M_PI / 180);
+          const int    r     = static_cast<int>(
+            std::lround(0.5 * params.shadow_softness * scene_radius * focal / dist));
+          if (r > 0)
+            for (unsigned int pass = 0; pass < 2; ++pass)
+              {
+                box_blur(m, W, H, r);
+              }
+          for (std::size_t p = 0; p < m.size(); ++p)
+            if (ground[p] >= 1 && m[p] > 0)
+              {
+                const float s = 1.f - shadow_darkness * m[p];
+                for (unsigned int c = 0; c < 3; ++c)
+                  buffer[4 * p + c] = static_cast<unsigned char>(buffer[4 * p + c] * s + 0.5f);
+              }
+        }
+
+      // Depth, for the background test and the ambient occlusion.
+      std::vector<float> depth(std::size_t(W) * H);
+      glReadPixels(0, 0, W, H, GL_DEPTH_COMPONENT, GL_FLOAT, depth.data());
       Image img;
       img.width  = params.width;
       img.height = params.height;
       img.rgb.resize(std::size_t(img.width) * img.height * 3);
-      for (unsigned int j = 0; j < img.height; ++j)
-        for (unsigned int i = 0; i < img.width; ++i)
-          for (unsigned int c = 0; c < 3; ++c)
-            {
-              unsigned int sum = 0;
-              for (unsigned int b = 0; b < S; ++b)
-                for (unsigned int a = 0; a < S; ++a)
-                  sum += buffer[4 * ((std::size_t(j) * S + b) * W + i * S + a) + c];
-              img.rgb[3 * (std::size_t(j) * img.width + i) + c] =
-                static_cast<unsigned char>((sum + S * S / 2) / (S * S));
-            }
+      const unsigned int w = img.width, hgt = img.height;
+      // Linear depth of the nearest sample per image pixel (inf: background).
+      std::vector<float> z(std::size_t(w) * hgt, std::numeric_limits<float>::infinity());
+      const double       zn_ = std::max(zn, 1e-6);
+      for (unsigned int j = 0; j < hgt; ++j)
+        for (unsigned int i = 0; i < w; ++i)
+          for (unsigned int b = 0; b < S; ++b)
+            for (unsigned int a = 0; a < S; ++a)
+              {
+                const float d = depth[(std::size_t(j) * S + b) * W + i * S + a];
+                if (d < 1.f)
+                  z[std::size_t(j) * w + i] =
+                    std::min<float>(z[std::size_t(j) * w + i],
+                                    zn_ * zf / (zf - d * (zf - zn_)));
+              }
+      std::vector<float> ao;
+      if (params.ambient_occlusion)
+        ao = ambient_occlusion(z, w, hgt, params.field_of_view, params.ambient_occlusion_radius * scene_radius);
+      // Box filter, occlusion, tone curve; background pixels exactly the
+      // background colour.
+      const unsigned int       n_levels = 255 * S * S;
+      std::vector<unsigned char> lut(n_levels + 1);
+      for (unsigned int k = 0; k <= n_levels; ++k)
+        lut[k] = static_cast<unsigned char>(
+          std::lround(255 * tone(headroom * double(k) / n_levels)));
+      unsigned char bg[3];
+      for (unsigned int c = 0; c < 3; ++c)
+        bg[c] = static_cast<unsigned char>(std::lround(255 * params.background[c]));
+      for (unsigned int j = 0; j < hgt; ++j)
+        for (unsigned int i = 0; i < w; ++i)
+          {
+            const std::size_t q = std::size_t(j) * w + i;
+            if (!std::isfinite(z[q]))
+              {
+                for (unsigned int c = 0; c < 3; ++c)
+                  img.rgb[3 * q + c] = bg[c];
+                continue;
+              }
+            const float o = ao.empty() ? 1.f : ao[q];
+            for (unsigned int c = 0; c < 3; ++c)
+              {
+                unsigned int sum = 0;
+                for (unsigned int b = 0; b < S; ++b)
+                  for (unsigned int a = 0; a < S; ++a)
+                    sum += buffer[4 * ((std::size_t(j) * S + b) * W + i * S + a) + c];
+                img.rgb[3 * q + c] = lut[std::min<unsigned int>(n_levels, std::lround(o * sum))];
+              }
+          }
       return img;
     }
 
@@ -853,6 +1193,13 @@ namespace shatter
       for (std::size_t f = 0; f < states.size(); ++f)
         {
           const auto state = Output::StateFile::read(states[f].string());
+          if (state.has("scene_hash") && !state.u32("scene_hash").empty() &&
+              mesh.scene_hash != 0 && state.u32("scene_hash")[0] != mesh.scene_hash)
+            throw std::runtime_error(
+              "'" + states[f].string() + "' was written by another run than '" +
+              (rd / "mesh.bin").string() +
+              "' (the CRC-32 of their physics entries differ): a folder holds the "
+              "render states of one run; run the scene again with --overwrite");
           if (f == 0)
             renderer.frame_camera(state.f64("x"));
           if (!follow.empty())
@@ -899,6 +1246,8 @@ namespace shatter
                       particle_triangles_clean += m.mesh->number_of_faces();
                     }
                   std::array<float, 3> c;
+                  const unsigned int   body =
+                    o < r.n_fragments ? r.fragment_body[o] : mesh.node_body[o - r.n_fragments];
                   if (o < r.n_fragments)
                     c = body_colour(r.fragment_body[o]);
                   else
@@ -942,6 +1291,7 @@ namespace shatter
                           p[k++]        = {{q.x() + tr[0], q.y() + tr[1], q.z() + tr[2]}};
                         }
                       const auto n = normalise(cross(sub(p[1], p[0]), sub(p[2], p[0])));
+                      surface.body.push_back(body);
                       for (unsigned int v = 0; v < 3; ++v)
                         for (unsigned int d = 0; d < 3; ++d)
                           {
@@ -957,40 +1307,44 @@ namespace shatter
           const auto &flag = state.u8("particle");
           const auto &radius = state.f64("radius");
           const auto &damage = state.f64("damage");
-          std::vector<double> px, pr;
-          std::vector<float>  pc;
+          std::vector<double>       px, pr;
+          std::vector<float>        pc;
+          std::vector<unsigned int> pb;
           for (std::size_t i = 0; i < flag.size(); ++i)
             if (flag[i] && !reconstructed)
               {
                 for (unsigned d = 0; d < 3; ++d)
                   px.push_back(x[3 * i + d]);
                 pr.push_back(radius[i]);
+                pb.push_back(mesh.node_body[i]);
                 const auto c = params.colour_mode == "damage" ?
                                  damage_colour(damage[i]) :
                                  body_colour(mesh.node_body[i]);
                 pc.insert(pc.end(), c.begin(), c.end());
               }
           const auto  t_draw = std::chrono::steady_clock::now();
-          Image       img = renderer.render(surface, px, pr, pc);
+          Image       img = renderer.render(surface, px, pr, pc, pb);
           if (params.comparison)
             {
               // The paper's Fig. 8: the remaining mesh with the particles
               // as spheres (top) over the reconstructed shapes (bottom).
               const TriangleSoup  mesh_surface = boundary_surface(mesh, state, params);
-              std::vector<double> sx, sr;
-              std::vector<float>  sc;
+              std::vector<double>       sx, sr;
+              std::vector<float>        sc;
+              std::vector<unsigned int> sb;
               for (std::size_t i = 0; i < flag.size(); ++i)
                 if (flag[i])
                   {
                     for (unsigned d = 0; d < 3; ++d)
                       sx.push_back(x[3 * i + d]);
                     sr.push_back(radius[i]);
+                    sb.push_back(mesh.node_body[i]);
                     const auto c = params.colour_mode == "damage" ?
                                      damage_colour(damage[i]) :
                                      body_colour(mesh.node_body[i]);
                     sc.insert(sc.end(), c.begin(), c.end());
                   }
-              const Image top = renderer.render(mesh_surface, sx, sr, sc);
+              const Image top = renderer.render(mesh_surface, sx, sr, sc, sb);
               // Rows are bottom-up: the reconstructed image first.
               img.rgb.insert(img.rgb.end(), top.rgb.begin(), top.rgb.end());
               img.height += top.height;

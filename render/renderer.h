@@ -29,6 +29,8 @@ namespace shatter
       std::vector<double>                      x0;
       std::vector<std::array<unsigned int, 4>> tets;
       std::vector<unsigned int>                element_body, node_body;
+      /** CRC-32 of the writing run's physics entries (0: not recorded). */
+      std::uint32_t                            scene_hash = 0;
       /** Per element face 4 e + f: the element across it, or -1. */
       std::vector<int> neighbour;
 
@@ -40,6 +42,8 @@ namespace shatter
     struct TriangleSoup
     {
       std::vector<float> position, normal, colour;
+      /** The body of each triangle (its finish; may be empty: body 0). */
+      std::vector<unsigned int> body;
       std::size_t
       n_triangles() const
       {
@@ -116,12 +120,14 @@ namespace shatter
       void
       set_camera(const CameraPose &pose);
 
-      /** Render the surface and the particles (positions, radii). */
+      /** Render the surface and the particles (positions, radii, colours
+       *  and bodies, for their finish; no bodies: body 0). */
       Image
-      render(const TriangleSoup &         surface,
-             const std::vector<double> &  particle_x,
-             const std::vector<double> &  particle_r,
-             const std::vector<float> &   particle_colour);
+      render(const TriangleSoup &               surface,
+             const std::vector<double> &        particle_x,
+             const std::vector<double> &        particle_r,
+             const std::vector<float> &         particle_colour,
+             const std::vector<unsigned int> &  particle_body = {});
 
       static void
       write_png(const Image &image, const std::string &file);
@@ -145,6 +151,11 @@ namespace shatter
       std::vector<unsigned char> buffer;
       std::array<double, 3> eye, target, up{{0, 0, 1}};
       double                ground_z = 0, scene_radius = 1, near_distance = 0;
+      /** The floor's tiles [m]: the power of ten nearest half the first
+       *  framed radius. */
+      double tile_size = 0;
+      /** Index of each body's finish (Render/Finish). */
+      std::vector<unsigned int> body_finish;
     };
 
     /** @p image reduced by an integer @p factor (box filter). */

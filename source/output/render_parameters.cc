@@ -50,6 +50,23 @@ namespace shatter
       prm.declare_entry("Ground", "true", Patterns::Bool(), "Draw the ground plane.");
       prm.declare_entry("Shadows", "true", Patterns::Bool(),
                         "Shadows of the bodies and particles on the ground.");
+      prm.declare_entry("Finish", "glazed",
+                        Patterns::List(Patterns::Selection("glazed|stone|matte"), 1, 64, ","),
+                        "Surface finish per body, in the order of Scene/Bodies (one "
+                        "value: every body): glazed (a glazed ceramic: a tight, "
+                        "bright highlight), stone (a wide, faint sheen) or matte "
+                        "(none).  The particles of a body take its finish.");
+      prm.declare_entry("Ambient occlusion", "true", Patterns::Bool(),
+                        "Screen-space ambient occlusion: creases, the insides of "
+                        "shards and the ground under piles of debris darken as "
+                        "the sky light they see shrinks.");
+      prm.declare_entry("Ambient occlusion radius", "0.05", Patterns::Double(0.001, 1),
+                        "Reach of the ambient occlusion as a fraction of the framed "
+                        "radius [-]: about the size of the pieces whose piles and "
+                        "creases it should darken.");
+      prm.declare_entry("Shadow softness", "0.02", Patterns::Double(0, 0.5),
+                        "Width of the shadows' penumbra as a fraction of the "
+                        "framed radius [-] (0: hard shadows).");
       prm.declare_entry("Ground height", "auto", Patterns::Anything(),
                         "z of the ground [m]; auto: the lowest point of the first frame.");
       prm.declare_entry("Background", "0.16, 0.18, 0.22", Patterns::List(Patterns::Double(0, 1), 3, 3, ","),
@@ -152,6 +169,10 @@ namespace shatter
       shapes          = prm.get("Shapes");
       ground          = prm.get_bool("Ground");
       shadows         = prm.get_bool("Shadows");
+      finish          = Utilities::split_string_list(prm.get("Finish"), ',');
+      ambient_occlusion = prm.get_bool("Ambient occlusion");
+      shadow_softness   = prm.get_double("Shadow softness");
+      ambient_occlusion_radius = prm.get_double("Ambient occlusion radius");
       const std::string gh = prm.get("Ground height");
       ground_height = gh == "auto" ? std::numeric_limits<double>::quiet_NaN() :
                                      Utilities::string_to_double(gh);
@@ -204,6 +225,13 @@ namespace shatter
         << "  set Shapes          = " << shapes << "\n"
         << "  set Ground          = " << (ground ? "true" : "false") << "\n"
         << "  set Shadows         = " << (shadows ? "true" : "false") << "\n"
+        << "  set Finish          = ";
+      for (std::size_t k = 0; k < finish.size(); ++k)
+        o << (k ? ", " : "") << finish[k];
+      o << "\n"
+        << "  set Ambient occlusion = " << (ambient_occlusion ? "true" : "false") << "\n"
+        << "  set Shadow softness = " << shadow_softness << "\n"
+        << "  set Ambient occlusion radius = " << ambient_occlusion_radius << "\n"
         << "  set Ground height   = ";
       if (std::isnan(ground_height))
         o << "auto";

@@ -1,5 +1,7 @@
 #include <shatter/output/state_file.h>
 
+#include <zlib.h>
+
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -82,6 +84,10 @@ namespace shatter
           put(out, count);
           out.append(static_cast<const char *>(data), size);
         }
+      put(out,
+          std::uint32_t(crc32_z(crc32(0L, Z_NULL, 0),
+                              reinterpret_cast<const Bytef *>(out.data()),
+                              static_cast<z_size_t>(out.size()))));
       out.append(end_magic, 8);
       put(out, std::uint64_t(out.size() + sizeof(std::uint64_t)));
 
@@ -117,17 +123,35 @@ namespace shatter
           stated != in.size())
         fail("it is truncated (" + std::to_string(in.size()) + " bytes; the end "
              "marker is missing or states another size)");
+      // The CRC-32 of everything before it (format version 2 on).
+      std::uint32_t v0 = 0;
+      std::memcpy(&v0, in.data() + 8, 4);
+      std::size_t data_end = in.size() - 16;
+      if (v0 >= 2)
+        {
+          if (in.size() < 8 + 8 + 16 + 4)
+            fail("it is too short for its checksum");
+          data_end -= 4;
+          std::uint32_t stored = 0;
+          std::memcpy(&stored, in.data() + data_end, 4);
+          const auto computed = std::uint32_t(crc32_z(crc32(0L, Z_NULL, 0),
+                                                    reinterpret_cast<const Bytef *>(in.data()),
+                                                    static_cast<z_size_t>(data_end)));
+          if (stored != computed)
+            fail("its CRC-32 does not match its contents (the file is corrupt: "
+                 "written by a failing disk, or changed after the run)");
+        }
       std::size_t pos  = 8;
       auto        take = [&](void *dst, const std::size_t n) {
-        if (pos + n > in.size() - 16)
+        if (pos + n > data_end)
           fail("an array runs past the end of the data");
         std::memcpy(dst, in.data() + pos, n);
         pos += n;
       };
       std::uint32_t v = 0, n_arrays = 0;
       take(&v, 4);
-      if (v != version)
-        fail("format version " + std::to_string(v) + ", this reader knows " +
+      if (v != version && v != 1)
+        fail("format version " + std::to_string(v) + ", this reader knows 1 and " +
              std::to_string(version));
       take(&n_arrays, 4);
       StateFile s;

@@ -311,12 +311,14 @@ if "--screenshot" in sys.argv:
           m.add("tets", tets);
           m.add("element_body", body);
           m.add("node_body", node_body);
+          m.add("scene_hash", std::vector<std::uint32_t>{scene_hash});
           m.write(rd + "/mesh.bin");
           render_mesh_written = true;
         }
       StateFile s;
       s.add("time", std::vector<double>{t});
       s.add("step", std::vector<std::uint32_t>{step});
+      s.add("scene_hash", std::vector<std::uint32_t>{scene_hash});
       s.add("x", nodes.x);
       s.add("v", nodes.v);
       // The renderer splits broken elements: failed (eroded) and fully

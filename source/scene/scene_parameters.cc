@@ -3,6 +3,9 @@
 #include <shatter/base/exceptions.h>
 #include <shatter/scene/all_parameters.h>
 
+#include <algorithm>
+#include <sstream>
+
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -598,6 +601,42 @@ namespace shatter
     }
     p.render.parse_parameters(prm);
     p.scene.parse_parameters(prm, input);
+    {
+      // The physics entries, for the restart check (ShortPRM: every entry,
+      // "subsection"/"set"/"end" lines, no comments).
+      std::ostringstream out;
+      prm.print_parameters(out, ParameterHandler::ShortPRM);
+      std::istringstream       in(out.str());
+      std::string              line;
+      std::vector<std::string> path;
+      while (std::getline(in, line))
+        {
+          const std::string t = Utilities::trim(line);
+          if (t.rfind("subsection ", 0) == 0)
+            path.push_back(Utilities::trim(t.substr(11)));
+          else if (t == "end")
+            {
+              if (!path.empty())
+                path.pop_back();
+            }
+          else if (t.rfind("set ", 0) == 0)
+            {
+              const auto  eq    = t.find('=');
+              const auto  entry = Utilities::trim(t.substr(4, eq - 4));
+              std::string key;
+              for (const auto &q : path)
+                key += q + "/";
+              key += entry;
+              if (!path.empty() && (path[0] == "Output" || path[0] == "Render"))
+                continue;
+              if (key == "Simulation/End time" || key == "Simulation/Output directory")
+                continue;
+              p.physics_entries.push_back(
+                key + " = " + (eq == std::string::npos ? "" : Utilities::trim(t.substr(eq + 1))));
+            }
+        }
+      std::sort(p.physics_entries.begin(), p.physics_entries.end());
+    }
     return p;
   }
 

@@ -8,6 +8,8 @@
 #include <shatter/base/exceptions.h>
 #include <shatter/time/simulator.h>
 
+#include <zlib.h>
+
 #include <csignal>
 #include <cstring>
 
@@ -16,6 +18,7 @@
 #include <cmath>
 #include <iomanip>
 #include <sstream>
+#include <map>
 
 namespace shatter
 {
@@ -114,6 +117,15 @@ namespace shatter
                                                  setup_,
                                                  state_,
                                                  options.restart);
+      {
+        std::string entries;
+        for (const auto &e : params.physics_entries)
+          entries += e + "\n";
+        writer_->set_scene_hash(static_cast<std::uint32_t>(
+          crc32_z(crc32(0L, Z_NULL, 0),
+                  reinterpret_cast<const Bytef *>(entries.data()),
+                  static_cast<z_size_t>(entries.size()))));
+      }
       integrator = std::make_unique<Integrator>(
         state_,
         setup_,
@@ -742,7 +754,8 @@ namespace shatter
       // 2: the elements' plastic strain rate (the return's first guess);
       // 3: the particle system's slots, chunks and lists; 4: the lists'
       // rows in parts within the cutoff and in the skin.
-      constexpr std::uint32_t checkpoint_version  = 7;
+      // 8: the scene's physics entries and a CRC-32.
+      constexpr std::uint32_t checkpoint_version  = 8;
     } // namespace
 
     template <class Archive>
@@ -786,15 +799,24 @@ namespace shatter
       Checkpoint::OArchive ar;
       serialize(ar);
       const std::string &payload = ar.bytes();
-      std::string        file(checkpoint_magic, 8);
-      auto               put   = [&](const auto &x) {
+      std::string        entries;
+      for (const auto &e : params.physics_entries)
+        entries += e + "\n";
+      std::string file(checkpoint_magic, 8);
+      auto        put = [&](const auto &x) {
         file.append(reinterpret_cast<const char *>(&x), sizeof(x));
       };
       put(checkpoint_version);
       put(mesh_checksum());
       put(static_cast<std::uint32_t>(MultithreadInfo::n_threads()));
+      put(static_cast<std::uint64_t>(entries.size()));
+      file += entries;
       put(static_cast<std::uint64_t>(payload.size()));
       file += payload;
+      // zlib's CRC-32 of everything before it.
+      put(static_cast<std::uint32_t>(crc32_z(crc32(0L, Z_NULL, 0),
+                                           reinterpret_cast<const Bytef *>(file.data()),
+                                           static_cast<z_size_t>(file.size()))));
       file.append(checkpoint_magic, 8);
       Output::write_atomically(writer_->directory() + "/checkpoint.bin", file);
       last_checkpoint_wall = now();
@@ -808,23 +830,91 @@ namespace shatter
       AssertThrow(in, ExcInput("--restart: cannot read '" + name + "'"));
       const std::string file((std::istreambuf_iterator<char>(in)),
                              std::istreambuf_iterator<char>());
-      const std::size_t header = 8 + 4 + 8 + 4 + 8;
-      AssertThrow(file.size() >= header + 8 && file.compare(0, 8, checkpoint_magic) == 0,
+      AssertThrow(file.size() >= 8 + 4 && file.compare(0, 8, checkpoint_magic) == 0,
                   ExcInput("--restart: '" + name + "' is not a shatter checkpoint"));
-      std::uint32_t version = 0, threads = 0;
-      std::uint64_t checksum = 0, size = 0;
+      std::uint32_t version = 0;
       std::memcpy(&version, file.data() + 8, 4);
-      std::memcpy(&checksum, file.data() + 12, 8);
-      std::memcpy(&threads, file.data() + 20, 4);
-      std::memcpy(&size, file.data() + 24, 8);
       AssertThrow(version == checkpoint_version,
                   ExcInput("--restart: '" + name + "' has version " +
                            std::to_string(version) + "; this shatter reads " +
                            std::to_string(checkpoint_version)));
-      AssertThrow(file.size() == header + size + 8 &&
-                    file.compare(header + size, 8, checkpoint_magic) == 0,
+      const auto truncated = ExcInput("--restart: '" + name +
+                                      "' is truncated (the run stopped while writing it?)");
+      std::size_t pos  = 12;
+      auto        take = [&](void *dst, const std::size_t n) {
+        AssertThrow(n <= file.size() && pos <= file.size() - n, truncated);
+        std::memcpy(dst, file.data() + pos, n);
+        pos += n;
+      };
+      std::uint32_t threads = 0, crc = 0;
+      std::uint64_t checksum = 0, n_entries = 0, size = 0;
+      take(&checksum, 8);
+      take(&threads, 4);
+      take(&n_entries, 8);
+      AssertThrow(n_entries <= file.size() - pos, truncated);
+      const std::string entries = file.substr(pos, n_entries);
+      pos += n_entries;
+      take(&size, 8);
+      AssertThrow(size <= file.size() - pos, truncated);
+      const std::size_t header = pos;
+      pos += size;
+      const std::size_t crc_at = pos;
+      take(&crc, 4);
+      AssertThrow(file.size() == pos + 8 && file.compare(pos, 8, checkpoint_magic) == 0,
+                  truncated);
+      AssertThrow(crc == static_cast<std::uint32_t>(
+                           crc32_z(crc32(0L, Z_NULL, 0),
+                                 reinterpret_cast<const Bytef *>(file.data()),
+                                 static_cast<z_size_t>(crc_at))),
                   ExcInput("--restart: '" + name +
-                           "' is truncated (the run stopped while writing it?)"));
+                           "' is corrupt: its CRC-32 does not match its contents "
+                           "(changed after it was written, or a failing disk); "
+                           "restart from an intact copy or run again"));
+      {
+        // The physics entries of the scene against the run that wrote it.
+        std::map<std::string, std::string> then, now_;
+        auto split = [](const std::string &line) {
+          const auto eq = line.find(" = ");
+          return eq == std::string::npos ?
+                   std::make_pair(line, std::string()) :
+                   std::make_pair(line.substr(0, eq), line.substr(eq + 3));
+        };
+        std::istringstream es(entries);
+        std::string        line;
+        while (std::getline(es, line))
+          if (!line.empty())
+            then.insert(split(line));
+        for (const auto &e : params.physics_entries)
+          now_.insert(split(e));
+        std::vector<std::string> changes;
+        for (const auto &[k, v] : now_)
+          {
+            const auto it = then.find(k);
+            if (it == then.end())
+              changes.push_back(k + ": new, '" + v + "'");
+            else if (it->second != v)
+              changes.push_back(k + ": '" + it->second + "' -> '" + v + "'");
+          }
+        for (const auto &[k, v] : then)
+          if (!now_.count(k))
+            changes.push_back(k + ": '" + v + "', gone");
+        if (!changes.empty())
+          {
+            std::string list;
+            for (unsigned int i = 0; i < changes.size() && i < 12; ++i)
+              list += "\n  " + changes[i];
+            if (changes.size() > 12)
+              list += "\n  ... and " + std::to_string(changes.size() - 12) + " more";
+            throw ExcInput("--restart: the scene (" + params.file_name +
+                           " and its --set options) changes " +
+                           std::to_string(changes.size()) +
+                           " physics entr" + (changes.size() == 1 ? "y" : "ies") +
+                           " of the run that wrote '" + name + "':" + list +
+                           "\naccepted changes on a restart: Simulation/End time, "
+                           "Simulation/Output directory and the subsections Output and "
+                           "Render; run again without --restart for the others");
+          }
+      }
       AssertThrow(checksum == mesh_checksum(),
                   ExcInput("--restart: '" + name +
                            "' belongs to another mesh: the scene (" + params.file_name +

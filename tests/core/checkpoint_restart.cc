@@ -281,9 +281,48 @@ main()
                                     " other.prm --quiet --restart B 2> other.stderr")
                                      .c_str());
     AssertThrow(WIFEXITED(status) && WEXITSTATUS(status) == 1 &&
-                  read("other.stderr").find("another mesh") != std::string::npos,
-                dealii::ExcMessage("a checkpoint of another mesh was not refused"));
-    deallog << "checkpoint of another mesh refused (status 1): yes" << std::endl;
+                  read("other.stderr").find("Body plate/Mesh/Element size: '0.0015' -> "
+                                            "'0.002'") != std::string::npos,
+                dealii::ExcMessage("a checkpoint of another mesh was not refused: " +
+                                   read("other.stderr")));
+    deallog << "checkpoint of another scene refused (status 1), the changed entry named: yes"
+            << std::endl;
+  }
+  // A changed density (same mesh) is refused too; End time may change.
+  {
+    std::string other = scene;
+    const auto  at    = other.find("subsection Material porcelain\n");
+    other.insert(at + std::string("subsection Material porcelain\n").size(),
+                 "  set Density = 2500\n");
+    std::ofstream("density.prm") << other;
+    const int status = std::system((std::string(SHATTER_EXECUTABLE) +
+                                    " density.prm --quiet --restart B 2> density.stderr")
+                                     .c_str());
+    const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 1 &&
+                    read("density.stderr").find("Material porcelain/Density") !=
+                      std::string::npos &&
+                    read("density.stderr").find("accepted changes") != std::string::npos;
+    deallog << "restart with a changed density refused, the entry named: "
+            << (ok ? "yes" : "NO") << std::endl;
+    AssertThrow(ok, dealii::ExcMessage(read("density.stderr")));
+  }
+  // A checkpoint with one byte flipped is refused (it was read and the run
+  // continued with other results).
+  {
+    fs::remove_all("D");
+    fs::copy("B", "D", fs::copy_options::recursive);
+    std::string data = read("D/checkpoint.bin");
+    data[data.size() / 2] ^= 0x01;
+    std::ofstream("D/checkpoint.bin", std::ios::binary).write(data.data(), data.size());
+    const int status = std::system(
+      (std::string(SHATTER_EXECUTABLE) + " scene.prm --quiet --restart D 2> corrupt.stderr")
+        .c_str());
+    const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 1 &&
+                    read("corrupt.stderr").find("corrupt") != std::string::npos &&
+                    read("corrupt.stderr").find("CRC-32") != std::string::npos;
+    deallog << "a checkpoint with a flipped byte refused (CRC-32): " << (ok ? "yes" : "NO")
+            << std::endl;
+    AssertThrow(ok, dealii::ExcMessage(read("corrupt.stderr")));
   }
   deallog << "OK" << std::endl;
 }

@@ -7,7 +7,9 @@
 // the top, are the written frames nearest the times -- frame_0001.png
 // (0.5 ms), frame_0002.png (1 ms), frame_0004.png (2 ms) -- each read back
 // and reduced 2 x 2 by a box filter here: every pixel within 1 of a level;
-// and they differ from each other (the particles move).
+// and they differ from each other (the particles move).  A folder whose
+// render states were written by two runs (their scene hashes differ) is
+// refused with the foreign state's name.
 
 #include "../tests.h"
 #include "fractured_box.h"
@@ -81,5 +83,28 @@ main()
       blank = std::min<int>(blank, sheet.rgb[3 * (j * 128 + 64) + i]);
   deallog << "the fourth tile is white: " << (blank == 255 ? "yes" : "NO") << std::endl;
   AssertThrow(blank == 255, ExcMessage("the empty tile is not white"));
+
+  // A folder whose states come from two runs (a state of another scene
+  // copied in) is refused, naming the foreign state.
+  {
+    const fs::path mixed = "mixed";
+    const auto     b     = fractured_box(mixed, 0x1234u);
+    write_state(b, b.x0, 0., (mixed / "render" / "state_0000.bin").string(), 0x1234u);
+    write_state(b, b.x, 5e-4, (mixed / "render" / "state_0001.bin").string(), 0x5678u);
+    std::string message;
+    try
+      {
+        Render::render_run(mixed.string(), params);
+      }
+    catch (const std::exception &e)
+      {
+        message = e.what();
+      }
+    const bool refused = message.find("state_0001.bin") != std::string::npos &&
+                         message.find("another run") != std::string::npos;
+    deallog << "states of two runs in one folder refused, naming the foreign one: "
+            << (refused ? "yes" : "NO") << std::endl;
+    AssertThrow(refused, ExcMessage("mixed states accepted: '" + message + "'"));
+  }
   deallog << "OK" << std::endl;
 }

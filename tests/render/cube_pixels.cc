@@ -2,8 +2,8 @@
 // fixed perspective camera covers the fraction of the pixels that the
 // projection of its front face gives, within 2 %; a blank (background
 // only) image would cover none, and a white one all.  Also: a state file
-// written and read back is the same, and a truncated or foreign file is
-// rejected with its name.
+// written and read back is the same, and a truncated, foreign or corrupt
+// (one byte flipped: its CRC-32) file is rejected with its name.
 
 #include <shatter/output/state_file.h>
 
@@ -71,8 +71,13 @@ main()
     std::string   data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     std::ofstream("truncated.bin", std::ios::binary).write(data.data(), data.size() - 5);
     std::ofstream("foreign.bin") << "solid cube\nendsolid\n" << std::string(40, ' ');
+    // One byte flipped in the middle of the data (rendered spikes before
+    // the CRC-32).
+    std::string corrupt = data;
+    corrupt[corrupt.size() / 2] ^= 0x10;
+    std::ofstream("corrupt.bin", std::ios::binary).write(corrupt.data(), corrupt.size());
   }
-  for (const std::string f : {"truncated.bin", "foreign.bin"})
+  for (const std::string f : {"truncated.bin", "foreign.bin", "corrupt.bin"})
     {
       bool rejected = false;
       try
@@ -81,7 +86,8 @@ main()
         }
       catch (const std::exception &e)
         {
-          rejected = std::string(e.what()).find(f) != std::string::npos;
+          rejected = std::string(e.what()).find(f) != std::string::npos &&
+                     (f != "corrupt.bin" || std::string(e.what()).find("CRC-32") != std::string::npos);
         }
       deallog << f << " rejected with its name: " << (rejected ? "yes" : "NO") << std::endl;
       AssertThrow(rejected, ExcMessage(f + " accepted"));

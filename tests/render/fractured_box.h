@@ -32,9 +32,10 @@ namespace shatter_tests
     std::vector<std::uint8_t>   failed, particle;
   };
 
-  /** Write RUN/render/mesh.bin (RUN emptied first) and return the box. */
+  /** Write RUN/render/mesh.bin (RUN emptied first) and return the box;
+   *  a nonzero @p scene_hash is recorded as the writing run's. */
   inline FracturedBox
-  fractured_box(const std::filesystem::path &run)
+  fractured_box(const std::filesystem::path &run, const std::uint32_t scene_hash = 0)
   {
     using namespace dealii;
     namespace fs = std::filesystem;
@@ -71,6 +72,8 @@ namespace shatter_tests
     m.add("tets", tets);
     m.add("element_body", std::vector<std::uint32_t>(n_el, 0));
     m.add("node_body", std::vector<std::uint32_t>(b.n_nodes, 0));
+    if (scene_hash != 0)
+      m.add("scene_hash", std::vector<std::uint32_t>{scene_hash});
     m.write((run / "render" / "mesh.bin").string());
     b.mesh = shatter::Render::RenderMesh::read((run / "render" / "mesh.bin").string());
 
@@ -95,14 +98,18 @@ namespace shatter_tests
     return b;
   }
 
-  /** Write a render state of @p b at time @p t with positions @p x. */
+  /** Write a render state of @p b at time @p t with positions @p x (and
+   *  the writing run's @p scene_hash if nonzero). */
   inline void
   write_state(const FracturedBox &        b,
               const std::vector<double> &x,
               const double                t,
-              const std::string &         file)
+              const std::string &         file,
+              const std::uint32_t         scene_hash = 0)
   {
     shatter::Output::StateFile s;
+    if (scene_hash != 0)
+      s.add("scene_hash", std::vector<std::uint32_t>{scene_hash});
     s.add("time", std::vector<double>{t});
     s.add("x", x);
     s.add("failed", b.failed);

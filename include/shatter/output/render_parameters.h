@@ -43,6 +43,15 @@ namespace shatter
        *  surface with the particles as 'Particles' says. */
       std::string shapes = "reconstructed";
       bool        ground = true, shadows = true;
+      /** Surface finish per body (glazed, stone or matte); the last value
+       *  applies to the bodies after it. */
+      std::vector<std::string> finish{"glazed"};
+      /** Screen-space ambient occlusion. */
+      bool ambient_occlusion = true;
+      /** Its reach as a fraction of the framed radius [-]. */
+      double ambient_occlusion_radius = 0.05;
+      /** Penumbra width as a fraction of the framed radius [-]. */
+      double shadow_softness = 0.02;
       /** Ground height [m]; nan: the lowest point of the first frame. */
       double                ground_height = std::numeric_limits<double>::quiet_NaN();
       std::array<double, 3> background{{0.16, 0.18, 0.22}};

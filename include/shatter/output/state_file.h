@@ -7,9 +7,11 @@
  * Layout (little-endian): the magic "SHTRSTAT", a uint32 format version, a
  * uint32 number of arrays, then per array a uint32 name length, the name,
  * a uint8 type (0: float64, 1: uint32, 2: uint8), a uint64 count and the
- * data; at the end the magic "SHTREND!" and the uint64 size of the file.
- * A truncated file (the end magic or the size do not match) or a foreign
- * one (the start magic) is rejected with a message naming the file.
+ * data; then the uint32 CRC-32 (zlib's) of everything before it; at the end
+ * the magic "SHTREND!" and the uint64 size of the file.  A truncated file
+ * (the end magic or the size do not match), a corrupt one (the CRC-32) or a
+ * foreign one (the start magic) is rejected with a message naming the
+ * file.
  */
 #ifndef shatter_output_state_file_h
 #define shatter_output_state_file_h
@@ -26,7 +28,7 @@ namespace shatter
     class StateFile
     {
     public:
-      static constexpr std::uint32_t version = 1;
+      static constexpr std::uint32_t version = 2;
 
       void
       add(const std::string &name, const std::vector<double> &data);

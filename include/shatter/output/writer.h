@@ -175,11 +175,24 @@ namespace shatter
         return probe_list;
       }
 
+      /**
+       * The CRC-32 of the scene's physics entries
+       * (AllParameters::physics_entries), written into render/mesh.bin and
+       * every render state as the array "scene_hash", so that the renderer
+       * refuses states of another run mixed into one folder.
+       */
+      void
+      set_scene_hash(const std::uint32_t hash)
+      {
+        scene_hash = hash;
+      }
+
     private:
       const OutputParameters &params;
       std::string             dir;
       bool                    render_mesh_written = false;
       unsigned int            n_render_states     = 0;
+      std::uint32_t           scene_hash          = 0;
       State::Setup &          setup;
       std::ofstream           history, probes_file, log_file;
       bool                    history_header_written = false;

@@ -24,6 +24,14 @@ namespace shatter
     Scene::SceneParameters     scene;
     /** The file they came from (for messages). */
     std::string file_name;
+    /**
+     * Every entry that decides the physics, "Subsection/Entry = value",
+     * sorted: all but subsections Output and Render and the entries
+     * Simulation/End time and Simulation/Output directory.  A checkpoint
+     * stores them; a restart with any of them changed is refused with the
+     * list of changes.
+     */
+    std::vector<std::string> physics_entries;
 
     /** Declare every entry for a scene with the given named lists. */
     static void
