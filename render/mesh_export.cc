@@ -1,3 +1,4 @@
+#include <shatter/output/manifest.h>
 #include "mesh_export.h"
 
 #include <cmath>
@@ -58,6 +59,7 @@ namespace shatter
         if (!out)
           throw std::runtime_error("cannot write '" + file + "'");
         std::filesystem::rename(tmp, file);
+        Output::Manifest::note(file);
       }
 
       template <class T>

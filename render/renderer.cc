@@ -1,3 +1,4 @@
+#include <shatter/output/manifest.h>
 #include <shatter/output/state_file.h>
 #include <shatter/state/state.h>
 
@@ -947,6 +948,7 @@ namespace shatter
       w->SetInputData(data);
       w->Write();
       std::filesystem::rename(tmp, file);
+      Output::Manifest::note(file);
     }
 
     void
@@ -1054,6 +1056,7 @@ namespace shatter
       if (!o)
         throw std::runtime_error("cannot write '" + file + "'");
       std::filesystem::rename(tmp, file);
+      Output::Manifest::note(file);
     }
 
     void
@@ -1089,6 +1092,7 @@ namespace shatter
       w->SetDataModeToBinary();
       w->Write();
       std::filesystem::rename(tmp, file);
+      Output::Manifest::note(file);
     }
 
     Image
@@ -1119,6 +1123,23 @@ namespace shatter
     {
       namespace fs = std::filesystem;
       const fs::path rd = fs::path(output_dir) / "render";
+      // The output folder contract (shatter/output/manifest.h): the
+      // renderer's files go into the run's manifest, under its lock.
+      struct Hold
+      {
+        std::string dir;
+        bool        took;
+        ~Hold()
+        {
+          Output::Manifest::close(dir);
+          if (took)
+            Output::Manifest::release(dir);
+        }
+      };
+      if (!fs::is_directory(output_dir))
+        throw std::runtime_error("'" + output_dir + "' is not a folder");
+      const Hold hold{output_dir, Output::Manifest::lock(output_dir)};
+      Output::Manifest::open(output_dir, true);
       if (!fs::exists(rd / "mesh.bin"))
         throw std::runtime_error("'" + (rd / "mesh.bin").string() +
                                  "' does not exist: run the scene with 'set Write "
@@ -1435,6 +1456,7 @@ namespace shatter
                   << particles_built << " times, moved " << particles_reused
                   << " times; " << surfaces_open << " of " << surfaces_built
                   << " surfaces built not closed" << std::endl;
+        Output::Manifest::note((rd / "summary.json").string());
         std::ofstream j(rd / "summary.json");
         j << "{\n  \"frames\": " << states.size() << ",\n  \"seconds_per_frame\": "
           << el / nf << ",\n  \"reconstruction_seconds_per_frame\": "
@@ -1458,6 +1480,8 @@ namespace shatter
                                   (fs::path(output_dir) / "movie.mp4").string() + "'";
           if (std::system(cmd.c_str()) != 0)
             std::cerr << "shatter-render: ffmpeg failed; the PNG frames are in images/" << std::endl;
+          else
+            Output::Manifest::note((fs::path(output_dir) / "movie.mp4").string());
         }
     }
   } // namespace Render

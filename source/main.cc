@@ -141,6 +141,13 @@ main(int argc, char **argv)
           std::cerr << usage;
           return 2;
         }
+      if (options.restart && options.overwrite)
+        {
+          std::cerr << "shatter: --restart continues the run in its output folder and "
+                       "--overwrite would remove that run's files, its checkpoint "
+                       "among them; give one of the two\n";
+          return 2;
+        }
       const Parameters::InputFile input(scene, overrides);
       const AllParameters         params = AllParameters::read(input);
       Time::Simulator             simulator(params, options);

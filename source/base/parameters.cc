@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <cmath>
+#include <cstdlib>
 #include <map>
 #include <sstream>
 
@@ -50,6 +52,14 @@ namespace shatter
         text.erase(0, 3);
       check_includes(filename, text, {});
       check_duplicates(filename, text);
+      for (const auto &o : overrides)
+        {
+          const auto eq = o.find('=');
+          if (eq != std::string::npos)
+            check_value("--set '" + o.substr(0, std::min<std::size_t>(eq, 200)) + "=...'",
+                        Utilities::trim(o.substr(0, eq)),
+                        Utilities::trim(o.substr(eq + 1)));
+        }
     }
 
     void
@@ -106,6 +116,8 @@ namespace shatter
               for (const auto &p : path)
                 key += p + "/";
               const std::string entry = Utilities::trim(t.substr(4, eq - 4));
+              check_value(file + ":" + std::to_string(start), entry,
+                          Utilities::trim(t.substr(eq + 1)));
               key += entry;
               const auto [it, inserted] = first_line.emplace(key, start);
               AssertThrow(inserted,
@@ -121,6 +133,42 @@ namespace shatter
                                    "override from the command line with --set"));
             }
         }
+    }
+
+    void
+    InputFile::check_value(const std::string &where,
+                           const std::string &entry,
+                           const std::string &value)
+    {
+      // A 10 MB value was echoed whole into the error deal.II gives.
+      constexpr std::size_t longest = 65536;
+      AssertThrow(value.size() <= longest,
+                  ExcInput(where + ": the value of '" + entry + "' is " +
+                           std::to_string(value.size()) + " characters long ('" +
+                           value.substr(0, 40) + "...'); accepted: at most " +
+                           std::to_string(longest) +
+                           " characters (long data belong in a mesh or data file)"));
+      // inf, nan or 1e999 as a number: no entry accepts it.
+      std::string token;
+      auto        check = [&](const std::string &t) {
+        if (t.empty())
+          return;
+        char *       end = nullptr;
+        const double d   = std::strtod(t.c_str(), &end);
+        AssertThrow(end == nullptr || *end != '\0' || std::isfinite(d),
+                    ExcInput(where + ": '" + entry + "' = '" + value + "': '" + t +
+                             "' is not a finite number; accepted: finite numbers (an "
+                             "end time, a size, a speed)"));
+      };
+      for (const char c : value)
+        if (c == ',' || c == ';' || c == ' ' || c == '\t' || c == ':')
+          {
+            check(token);
+            token.clear();
+          }
+        else
+          token += c;
+      check(token);
     }
 
     void
@@ -193,7 +241,12 @@ namespace shatter
         }
       catch (const std::exception &e)
         {
-          throw ExcInput("error in parameter file: " + message_of(e));
+          // Never echo more than a screenful of a value.
+          std::string m = message_of(e);
+          if (m.size() > 2000)
+            m = m.substr(0, 2000) + "... (" + std::to_string(m.size() - 2000) +
+                " more characters)";
+          throw ExcInput("error in parameter file: " + m);
         }
 
       for (const auto &o : overrides)

@@ -319,6 +319,120 @@ namespace shatter
       }
     } // namespace
 
+    void
+    check_gmsh_counts(const std::string &file_name)
+    {
+      std::error_code ec;
+      const auto      size = std::filesystem::file_size(file_name, ec);
+      if (ec)
+        return;
+      std::ifstream in(file_name);
+      std::string   line, format = "2";
+      while (std::getline(in, line))
+        {
+          if (line.rfind("$MeshFormat", 0) == 0 && std::getline(in, line))
+            format = line.substr(0, line.find(' '));
+          const bool nodes = line.rfind("$Nodes", 0) == 0;
+          if (!nodes && line.rfind("$Elements", 0) != 0)
+            continue;
+          if (!std::getline(in, line))
+            break;
+          std::istringstream s(line);
+          double             first = 0, count = 0;
+          s >> first;
+          // gmsh 4: "blocks count min max"; gmsh 2: "count".
+          count = format.rfind("4", 0) == 0 ? (s >> count ? count : first) : first;
+          if (!(count >= 0) || count * 8 > double(size))
+            throw ExcInput("mesh file '" + file_name + "': its $" +
+                           (nodes ? "Nodes" : "Elements") + " header claims " +
+                           line.substr(0, 60) + " -> " +
+                           Utilities::to_string(count) + " entries, which need at least " +
+                           Utilities::to_string(8 * count) + " bytes, but the file has " +
+                           std::to_string(size) + " (a corrupt or truncated file)");
+        }
+    }
+
+    double
+    estimated_tetrahedra(const MeshParameters &p, bool *upper_bound)
+    {
+      if (upper_bound)
+        *upper_bound = false;
+      const double h = p.element_size * p.size_factor;
+      if (!(h > 0))
+        return 0;
+      // A regular tetrahedron of edge h has the volume h^3 / (6 sqrt 2).
+      const double per_volume = 6 * std::sqrt(2.) / (h * h * h);
+      auto         along      = [&](const double l) {
+        return std::max(1., std::round(l / h));
+      };
+      const Tensor<1, 3> size = p.upper_corner - p.lower_corner;
+      if (p.shape == "box" || p.shape == "plate")
+        {
+          double n = 5; // tetrahedra per hexahedron
+          for (unsigned int d = 0; d < 3; ++d)
+            n *= p.subdivisions.size() == 3 ? std::max(1., std::round(p.subdivisions[d] / p.size_factor)) :
+                                              std::max(p.shape == "plate" ? 2. : 1., along(size[d]));
+          return n;
+        }
+      if (p.shape == "hollow box")
+        {
+          double all = 24, inner = 24;
+          for (unsigned int d = 0; d < 3; ++d)
+            {
+              const double t = p.wall_thickness, in = size[d] - 2 * t;
+              all *= 2 * along(t) + along(in);
+              inner *= along(in);
+            }
+          return all - inner;
+        }
+      if (p.shape == "cylinder" || p.shape == "sphere")
+        {
+          double refinements = 0;
+          while (p.radius / std::pow(2.0, refinements) > 1.5 * h && refinements < 6)
+            ++refinements;
+          const double fine = std::pow(8., refinements);
+          if (p.shape == "sphere")
+            return 7 * fine * 24;
+          const double cell_length = p.radius / std::pow(2.0, refinements);
+          return 5 * std::max(1., std::round(p.length / cell_length / std::pow(2.0, refinements))) *
+                 fine * 24;
+        }
+      if (p.shape == "revolution")
+        {
+          double v = 0;
+          for (std::size_t k = 0; k + 1 < p.profile.size(); ++k)
+            {
+              const double dr = p.profile[k + 1][0] - p.profile[k][0],
+                           dz = p.profile[k + 1][1] - p.profile[k][1];
+              v += 2 * M_PI * 0.5 * (p.profile[k][0] + p.profile[k + 1][0]) *
+                   std::sqrt(dr * dr + dz * dz) * p.wall_thickness;
+            }
+          return v * per_volume;
+        }
+      if (p.shape == "gmsh")
+        {
+          std::ifstream in(p.file_name);
+          std::string   line, format = "2";
+          while (std::getline(in, line))
+            {
+              if (line.rfind("$MeshFormat", 0) == 0 && std::getline(in, line))
+                format = line.substr(0, line.find(' '));
+              if (line.rfind("$Elements", 0) == 0 && std::getline(in, line))
+                {
+                  std::istringstream s(line);
+                  double             a = 0, b = 0;
+                  s >> a;
+                  return format.rfind("4", 0) == 0 && (s >> b) ? b : a;
+                }
+            }
+          return 0;
+        }
+      if (upper_bound)
+        *upper_bound = true;
+      const double r = p.bounding_radius;
+      return 4. / 3 * M_PI * r * r * r * per_volume;
+    }
+
     std::pair<unsigned int, unsigned int>
     inverted_gmsh_tetrahedra(const std::string &file_name)
     {
@@ -508,6 +622,7 @@ namespace shatter
             }
           else if (p.shape == "gmsh")
             {
+              check_gmsh_counts(p.file_name);
               const auto inverted = inverted_gmsh_tetrahedra(p.file_name);
               if (inverted.first > 0)
                 warnings.push_back(

@@ -1,3 +1,4 @@
+#include <shatter/output/manifest.h>
 #include <shatter/output/state_file.h>
 
 #include <zlib.h>
@@ -100,6 +101,7 @@ namespace shatter
       }
       if (std::rename(tmp.c_str(), file.c_str()) != 0)
         throw std::runtime_error("cannot rename '" + tmp + "' to '" + file + "'");
+      Manifest::note(file);
     }
 
     StateFile

@@ -8,6 +8,7 @@
 
 #include <shatter/base/exceptions.h>
 #include <shatter/output/state_file.h>
+#include <shatter/output/manifest.h>
 #include <shatter/output/writer.h>
 
 #include <cstdio>
@@ -97,6 +98,7 @@ if "--screenshot" in sys.argv:
       }
       AssertThrow(std::rename(tmp.c_str(), file.c_str()) == 0,
                   ExcInput("cannot rename '" + tmp + "' to '" + file + "'"));
+      Manifest::note(file);
     }
 
     double
@@ -137,6 +139,35 @@ if "--screenshot" in sys.argv:
       , frame_data(std::make_unique<FrameData>())
     {
       namespace fs = std::filesystem;
+      // The output folder contract (shatter/output/manifest.h): checked
+      // and locked here; nothing is removed or written before start().
+      {
+        std::error_code ec;
+        if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
+          throw ExcInput("Simulation/Output directory '" + dir +
+                         "' is a file, not a folder; accepted: a folder (new or "
+                         "written by an earlier shatter run)");
+        fs::create_directories(dir, ec);
+        if (ec)
+          throw ExcInput("Simulation/Output directory '" + dir +
+                         "': cannot create it (" + ec.message() + ")");
+        try
+          {
+            Manifest::lock(dir);
+          }
+        catch (const std::exception &e)
+          {
+            throw ExcInput(e.what());
+          }
+      }
+      // What the folder holds besides the manifest and the lock.
+      std::vector<std::string> held;
+      for (const auto &e : fs::directory_iterator(dir))
+        {
+          const auto n = e.path().filename().string();
+          if (n != Manifest::file_name && n != Manifest::lock_name)
+            held.push_back(n);
+        }
       if (resume)
         {
           AssertThrow(fs::exists(fs::path(dir) / "checkpoint.bin"),
@@ -144,30 +175,27 @@ if "--screenshot" in sys.argv:
                                "' (checkpoint.bin; see 'Output/Checkpoint "
                                "interval')"));
         }
-      else if (fs::exists(dir) && !fs::is_empty(dir) && !overwrite)
+      else if (!held.empty() && !overwrite)
         throw ExcInput("output directory '" + dir +
                        "' exists and is not empty; use --overwrite to "
-                       "replace its contents, or set Simulation/Output "
-                       "directory");
-      if (overwrite && fs::exists(dir))
-        for (const auto &f : {"frames", "history.csv", "probes.csv",
-                              "summary.json", "frames.pvd", "log.txt",
-                              "fragments.csv", "fragment_masses.csv", "diagnostic.txt", "checkpoint.bin",
-                              "checkpoint.bin.tmp", "render", "images",
-                              "particles.pvd", "open_in_paraview.py", "meshes",
-                              "movie.mp4"})
-          fs::remove_all(fs::path(dir) / f);
-      fs::create_directories(fs::path(dir) / "frames");
-
-      // On a restart the files are opened by serialize(), after they were
-      // cut back to their length at the checkpoint.
-      if (!resume)
+                       "replace what an earlier run wrote there, or set "
+                       "Simulation/Output directory");
+      else if (!held.empty())
         {
-          history.open(dir + "/history.csv");
-          AssertThrow(history, ExcInput("cannot write in '" + dir + "'"));
-          log_file.open(dir + "/log.txt");
+          AssertThrow(Manifest::exists(dir),
+                      ExcInput("--overwrite: '" + dir + "' holds " +
+                               std::to_string(held.size()) + " entr" +
+                               (held.size() == 1 ? "y" : "ies") + " (" + held[0] +
+                               (held.size() > 1 ? ", ..." : "") + ") but no " +
+                               Manifest::file_name +
+                               ": it was not written by a shatter run (or by one "
+                               "older than the manifest), and --overwrite removes "
+                               "only what a run recorded; empty the folder yourself "
+                               "or choose another Simulation/Output directory"));
+          remove_on_start = true;
         }
 
+      hydrodynamic = !state.elements.plastic_strain.empty();
       // Probes: find the element holding each point (barycentric
       // coordinates in the reference configuration).
       const auto &nodes = state.nodes;
@@ -212,22 +240,6 @@ if "--screenshot" in sys.argv:
                                " is not inside any body"));
           probe_list.push_back(probe);
         }
-      if (!probe_list.empty() && !resume)
-        {
-          probes_file.open(dir + "/probes.csv");
-          // x, y, z and vx, vy, vz: the centroid of the probe's element,
-          // where its (constant) fields live; summary.json lists each
-          // probe's requested point, element and centroid at t = 0.
-          probes_file << "time,step,probe,element,x,y,z,vx,vy,vz,sxx,syy,szz,"
-                         "sxy,sxz,syz,von_mises,pressure,J"
-                      << (state.elements.plastic_strain.empty() ?
-                            "" :
-                            ",plastic_strain,temperature,damage,failed")
-                      << "\n";
-        }
-
-      if (params.write_frames && !resume)
-        write_atomically(dir + "/open_in_paraview.py", paraview_script);
       if (params.write_frames)
         for (const auto &body : setup.bodies)
           {
@@ -245,6 +257,45 @@ if "--screenshot" in sys.argv:
           }
     }
 
+    void
+    Writer::start()
+    {
+      namespace fs = std::filesystem;
+      if (remove_on_start)
+        Manifest::remove_listed(dir);
+      remove_on_start = false;
+      Manifest::open(dir, resuming);
+      started = true;
+      fs::create_directories(fs::path(dir) / "frames");
+      // On a restart the files are opened by serialize(), after they were
+      // cut back to their length at the checkpoint.
+      if (!resuming)
+        {
+          history.open(dir + "/history.csv");
+          AssertThrow(history, ExcInput("cannot write in '" + dir + "'"));
+          Manifest::note(dir + "/history.csv");
+          log_file.open(dir + "/log.txt");
+          Manifest::note(dir + "/log.txt");
+          log_file << pending_log << std::flush;
+        }
+      pending_log.clear();
+      const bool resume = resuming;
+      if (!probe_list.empty() && !resume)
+        {
+          probes_file.open(dir + "/probes.csv");
+          Manifest::note(dir + "/probes.csv");
+          // x, y, z and vx, vy, vz: the centroid of the probe's element,
+          // where its (constant) fields live; summary.json lists each
+          // probe's requested point, element and centroid at t = 0.
+          probes_file << "time,step,probe,element,x,y,z,vx,vy,vz,sxx,syy,szz,"
+                         "sxy,sxz,syz,von_mises,pressure,J"
+                      << (hydrodynamic ? ",plastic_strain,temperature,damage,failed" : "")
+                      << "\n";
+        }
+
+      if (params.write_frames && !resume)
+        write_atomically(dir + "/open_in_paraview.py", paraview_script);
+    }
 
     void
     Writer::resume_file(std::ofstream &file, const std::string &name, const std::uint64_t size)
@@ -271,7 +322,14 @@ if "--screenshot" in sys.argv:
       return static_cast<std::uint64_t>(file.tellp());
     }
 
-    Writer::~Writer() = default;
+    Writer::~Writer()
+    {
+      for (std::ofstream *f : {&history, &probes_file, &fragments_file, &log_file})
+        if (f->is_open())
+          f->close();
+      Manifest::close(dir);
+      Manifest::release(dir);
+    }
 
     void
     Writer::flush()
@@ -475,7 +533,13 @@ if "--screenshot" in sys.argv:
     void
     Writer::log(const std::string &line)
     {
-      if (log_file)
+      if (!started)
+        {
+          // Before start() nothing is written: the lines wait.
+          if (!resuming)
+            pending_log += line + '\n';
+        }
+      else if (log_file)
         log_file << line << '\n' << std::flush;
     }
 
@@ -616,6 +680,7 @@ if "--screenshot" in sys.argv:
       if (!fragments_file.is_open())
         {
           fragments_file.open(dir + "/fragments.csv");
+          Manifest::note(dir + "/fragments.csv");
           AssertThrow(fragments_file, ExcInput("cannot write in '" + dir + "'"));
           fragments_file << "time,step,fragments,mesh_fragments,particles,loose_nodes,"
                             "particle_fraction,largest_mass_fraction,"

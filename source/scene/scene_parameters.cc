@@ -4,6 +4,7 @@
 #include <shatter/scene/all_parameters.h>
 
 #include <algorithm>
+#include <iomanip>
 #include <sstream>
 
 #include <cmath>
@@ -553,6 +554,91 @@ namespace shatter
     }
   } // namespace
 
+  namespace
+  {
+    /** Bytes per tetrahedron of a run (meshes, state, contact surfaces,
+     *  particles, frames and render states): the vase preview peaks at
+     *  209 MB for 9 829 tetrahedra, 155 MB without them (doc/user-guide.md,
+     *  "Pre-flight"). */
+    constexpr double bytes_per_tetrahedron = 6000;
+    /** What a run takes before its first element (libraries) [bytes]. */
+    constexpr double base_bytes = 200e6;
+
+    /** MemAvailable of /proc/meminfo [bytes]; 0 if unknown. */
+    double
+    available_memory()
+    {
+      std::ifstream in("/proc/meminfo");
+      std::string   key, unit;
+      double        kb = 0;
+      while (in >> key >> kb >> unit)
+        if (key == "MemAvailable:")
+          return 1024 * kb;
+      return 0;
+    }
+
+    /**
+     * Issue 19 item 3: before meshing, the tetrahedra the scene's mesh
+     * settings will make and the memory they need, against
+     * Simulation/Memory limit or the machine's available memory.
+     */
+    void
+    preflight(const AllParameters &p, const Parameters::InputFile &input)
+    {
+      double      total = 0, largest = -1;
+      std::string body;
+      bool        bound = false;
+      for (const auto &b : p.scene.bodies)
+        {
+          bool         ub = false;
+          const double n  = Mesh::estimated_tetrahedra(b.mesh, &ub);
+          total += n;
+          if (n > largest)
+            {
+              largest = n;
+              body    = b.name;
+              bound   = ub;
+            }
+        }
+      const bool   set_limit = p.simulation.memory_limit > 0;
+      const double limit     = set_limit ? p.simulation.memory_limit : available_memory();
+      const double bytes     = base_bytes + bytes_per_tetrahedron * total;
+      // An upper bound (an implicit shape) refuses only far beyond the limit.
+      if (!(limit > 0) || bytes <= (bound ? 100 : 1) * limit)
+        return;
+      auto gb = [](const double b) {
+        std::ostringstream s;
+        s << std::setprecision(3) << b / 1e9 << " GB";
+        return s.str();
+      };
+      std::ostringstream n;
+      n << std::setprecision(3) << total;
+      std::ostringstream nb;
+      nb << std::setprecision(3) << largest;
+      const auto &mesh  = std::find_if(p.scene.bodies.begin(), p.scene.bodies.end(),
+                                      [&](const auto &b) { return b.name == body; })->mesh;
+      const double factor = std::cbrt(bytes / ((bound ? 100 : 1) * limit)) * 1.1;
+      std::ostringstream h;
+      h << std::setprecision(3) << mesh.element_size * factor;
+      Parameters::throw_entry_error(
+        input,
+        "Body " + body + "/Mesh",
+        mesh.shape == "gmsh" ? "File name" : "Element size",
+        "the scene's meshes come to about " + n.str() + " tetrahedra (Body " + body + ": " +
+          nb.str() + (bound ? ", an upper bound from its bounding ball" : "") +
+          "), which need about " + gb(bytes) + " of memory; the limit is " + gb(limit) + " (" +
+          (set_limit ? std::string("Simulation/Memory limit") :
+                       std::string("the memory available on this machine")) +
+          "); accepted: " +
+          (base_bytes >= limit ?
+             "a 'Simulation/Memory limit' above " + gb(base_bytes) +
+               " (what a run takes before its first element)" :
+             (mesh.shape == "gmsh" ? std::string("a smaller mesh") :
+                                     "an element size of about " + h.str() + " m or larger") +
+               ", or a larger 'Simulation/Memory limit' [bytes]"));
+    }
+  } // namespace
+
   AllParameters
   AllParameters::read(const Parameters::InputFile &input)
   {
@@ -601,6 +687,7 @@ namespace shatter
     }
     p.render.parse_parameters(prm);
     p.scene.parse_parameters(prm, input);
+    preflight(p, input);
     {
       // The physics entries, for the restart check (ShortPRM: every entry,
       // "subsection"/"set"/"end" lines, no comments).

@@ -57,6 +57,13 @@ namespace shatter
                         "output",
                         Patterns::FileName(),
                         "Directory for frames, history, probes and summary.");
+      prm.declare_entry("Memory limit",
+                        "0",
+                        Patterns::Double(0),
+                        "Refuse, before meshing, a scene whose meshes are "
+                        "estimated to need more memory than this [bytes]; 0: the "
+                        "memory available on this machine (MemAvailable in "
+                        "/proc/meminfo).");
       prm.declare_entry("Maximum energy error",
                         "0.5",
                         Patterns::Double(0),
@@ -114,6 +121,7 @@ namespace shatter
                                           "outputs, e.g. output/NAME");
       }
       maximum_energy_error = prm.get_double("Maximum energy error");
+      memory_limit         = prm.get_double("Memory limit");
       prm.leave_subsection();
     }
   } // namespace Time

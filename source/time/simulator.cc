@@ -210,12 +210,6 @@ namespace shatter
                 fmt(p.friction));
         }
 
-      if (params.output.write_render_states)
-        {
-          std::filesystem::create_directories(writer_->directory() + "/render");
-          Output::write_atomically(writer_->directory() + "/render/render.prm",
-                                   params.render.to_prm());
-        }
       // First element pass at t = 0 (dt = 0): forces of the initial stress
       // and the first stable time step.
       state_.elements.erosion_min_ratio = params.simulation.erosion_volume_ratio;
@@ -276,13 +270,51 @@ namespace shatter
       failure_and_particle_pass(0);
       log("stable time step " + fmt(dt_critical) + " s limited by " +
           describe_element(dt_element));
+      {
+        // Issue 19 item 5: an end time that would take more than a day,
+        // at a speed above any measured (doc/benchmarks.md: at most about
+        // 1.6e7 element-cycles/s per thread), is a warning with the figures.
+        const double fastest = 5e7 * MultithreadInfo::n_threads();
+        const double dt      = dt_critical * params.simulation.time_step_factor;
+        const double steps   = dt > 0 ? (params.simulation.end_time - t) / dt : 0;
+        const double seconds = steps * state_.elements.n / fastest;
+        const bool   capped  = params.simulation.maximum_steps > 0 &&
+                            params.simulation.maximum_steps < steps;
+        if (seconds > 86400)
+          {
+            setup_.warnings.push_back(
+              params.file_name + ": 'Simulation/End time' = " + fmt(params.simulation.end_time) +
+              " s needs about " + fmt(steps, 3) + " steps of " + fmt(dt, 3) + " s for " +
+              std::to_string(state_.elements.n) + " elements: at least " +
+              fmt(seconds / 86400, 3) + " days even at " + fmt(fastest, 2) +
+              " element-cycles/s (faster than any measured); check the end time, the "
+              "element sizes and 'Simulation/Time step safety factor'" +
+              (capped ? " ('Simulation/Maximum number of steps' = " +
+                          std::to_string(params.simulation.maximum_steps) + " ends it earlier)" :
+                        std::string()));
+            log("warning: " + setup_.warnings.back());
+          }
+      }
+      // The scene is read, checked and meshed: from here on the run
+      // writes (and --overwrite removes the previous run's files).
+      writer_->start();
+      auto write_render_prm = [&] {
+        if (params.output.write_render_states)
+          {
+            std::filesystem::create_directories(writer_->directory() + "/render");
+            Output::write_atomically(writer_->directory() + "/render/render.prm",
+                                     params.render.to_prm());
+          }
+      };
       if (options.restart)
         {
           // Everything above rebuilt what the checkpoint does not hold
           // (meshes, kernels, contact surfaces); the state comes from it.
           read_checkpoint();
+          write_render_prm();
           return;
         }
+      write_render_prm();
       write_frame();
       next_frame = params.output.frame_interval;
     }
@@ -1078,8 +1110,10 @@ namespace shatter
           else
             {
               log("render: " + renderer.string() + " " + writer_->directory());
+              // exec: the renderer's parent is this process, which holds
+              // the folder's lock (Output::Manifest::lock).
               const std::string cmd =
-                "'" + renderer.string() + "' '" + writer_->directory() + "'";
+                "exec '" + renderer.string() + "' '" + writer_->directory() + "'";
               if (std::system(cmd.c_str()) != 0)
                 log("warning: shatter-render failed on " + writer_->directory());
             }

@@ -8,12 +8,19 @@
 // truncated and corrupt gmsh files (zero volume, a missing node, a
 // hexahedron).  Each must exit with status 1 and a message naming the file
 // (and the entry where there is one), never with a signal or a sanitizer
-// report.  A non-manifold mesh (two tetrahedra sharing one vertex) must run
+// report.  Then the cases of bad_input_corpus/cases.txt (issue 19: non-
+// finite numbers, over-long values, duplicates, includes, a byte-order
+// mark, the output folder's contract, corrupt and missing checkpoints, the
+// pre-flight memory estimate, gmsh headers that claim more than the file
+// holds, devices and folders as files, a zero penalty, an end time of
+// days, bad command lines), each with its exit status and the words of its
+// message.  A non-manifold mesh (two tetrahedra sharing one vertex) must run
 // or be refused cleanly, and a valid scene with every component (contact,
 // erosion, particles, checkpoints) must run to the end with no report.
 #include <sys/wait.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -65,6 +72,51 @@ namespace
            log.find("LeakSanitizer") != std::string::npos;
   }
 
+  /** A case of cases.txt: run @p file with @p extra, expect @p status
+   *  and every word of @p words (';'-separated) in the output. */
+  void
+  expect_case(const unsigned int number,
+              const std::string &file,
+              const std::string &extra,
+              const int          status,
+              const std::string &words)
+  {
+    std::string path = file;
+    if (file[0] != '/')
+      path = std::ifstream(corpus + file) ? corpus + file : file;
+    const std::string log = "case_" + std::to_string(number) + ".log";
+    const std::string cmd = "ASAN_OPTIONS=detect_leaks=0:abort_on_error=0 "
+                            "UBSAN_OPTIONS=print_stacktrace=1 " +
+                            executable + " '" + path + "' --quiet --threads 2 --set " +
+                            "'Simulation/Output directory=out_case_" +
+                            std::to_string(number) + "' " + extra + " > " + log + " 2>&1";
+    const int   s  = std::system(cmd.c_str());
+    const int   rc = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
+    std::ifstream      in(log);
+    std::ostringstream text;
+    text << in.rdbuf();
+    bool ok = rc == status && !sanitizer_report(text.str());
+    std::vector<std::string> pieces;
+    std::istringstream       w(words);
+    std::string              piece;
+    while (std::getline(w, piece, ';'))
+      {
+        const auto a = piece.find_first_not_of(' '), b = piece.find_last_not_of(' ');
+        if (a != std::string::npos)
+          pieces.push_back(piece.substr(a, b - a + 1));
+      }
+    for (const auto &p : pieces)
+      ok = ok && text.str().find(p) != std::string::npos;
+    deallog << "case " << number << " (" << file << (extra.empty() ? "" : " " + extra.substr(0, 60))
+            << "): exit status " << status << ", message names";
+    for (const auto &p : pieces)
+      deallog << " [" << p.substr(0, 40) << "]";
+    deallog << ": " << (ok ? "yes" : "NO") << std::endl;
+    AssertThrow(ok,
+                dealii::ExcMessage("case " + std::to_string(number) + ": exit status " +
+                                   std::to_string(rc) + ", output:\n" + text.str()));
+  }
+
   void
   expect_refused(const std::string &name, const std::vector<std::string> &pieces)
   {
@@ -108,6 +160,56 @@ main()
                "report: "
             << (ok ? "yes" : "NO") << std::endl;
     AssertThrow(ok, dealii::ExcMessage("bowtie_msh.prm: " + o.log));
+  }
+  {
+    // The files the cases need that the corpus cannot hold.
+    std::ofstream("a_file") << "not a folder\n";
+    std::filesystem::remove_all("foreign_dir");
+    std::filesystem::create_directories("foreign_dir");
+    std::ofstream("foreign_dir/thesis.tex") << "\\documentclass{article}\n";
+    std::filesystem::remove_all("random_checkpoint");
+    std::filesystem::create_directories("random_checkpoint");
+    {
+      std::ofstream out("random_checkpoint/checkpoint.bin", std::ios::binary);
+      unsigned int  seed = 7;
+      for (unsigned int k = 0; k < 100000; ++k)
+        {
+          seed = seed * 1103515245u + 12345u;
+          out.put(static_cast<char>(seed >> 16));
+        }
+    }
+    std::filesystem::remove_all("no_checkpoint_dir");
+    // deal.II opens an include relative to the working folder: the
+    // self-including file must be there to include itself.
+    std::filesystem::copy_file(corpus + "include_self.prm",
+                               "include_self.prm",
+                               std::filesystem::copy_options::overwrite_existing);
+    std::ofstream("long_value.prm") << "subsection Simulation\n  set End time = 1"
+                                    << std::string(100000, '0') << "\nend\n";
+    for (unsigned int k = 0; k < 100; ++k)
+      std::filesystem::remove_all("out_case_" + std::to_string(k));
+    std::ifstream cases(corpus + "cases.txt");
+    std::string   line;
+    unsigned int  number = 0;
+    while (std::getline(cases, line))
+      {
+        if (line.empty() || line[0] == '#')
+          continue;
+        std::vector<std::string> f;
+        std::istringstream       l(line);
+        std::string              field;
+        while (std::getline(l, field, '|'))
+          {
+            const auto a = field.find_first_not_of(' '), b = field.find_last_not_of(' ');
+            f.push_back(a == std::string::npos ? "" : field.substr(a, b - a + 1));
+          }
+        if (f.size() == 3 && line.back() == '|')
+          f.emplace_back(); // no words: the exit status alone
+        AssertThrow(f.size() == 4, dealii::ExcMessage("cases.txt: malformed line '" + line + "'"));
+        expect_case(++number, f[0], f[1], std::stoi(f[2]), f[3]);
+      }
+    deallog << number << " corpus cases" << std::endl;
+    AssertThrow(number >= 35, dealii::ExcMessage("cases.txt: too few cases"));
   }
   {
     const Outcome o  = run("good_scene.prm");

@@ -81,6 +81,13 @@ namespace shatter
        *  twice are merged, their entries checked as one. */
       static void
       check_duplicates(const std::string &file, const std::string &content);
+      /** A value longer than 64 KiB, or a token of it that is a
+       *  non-finite number (inf, nan, 1e999), is an ExcInput naming
+       *  @p where (file:line or the --set option) and @p entry. */
+      static void
+      check_value(const std::string &where,
+                  const std::string &entry,
+                  const std::string &value);
 
       InputFile() = default;
 

@@ -72,6 +72,26 @@ namespace shatter
      * repaired (gmsh tetrahedra with a negative volume, which deal.II's
      * GridIn re-orients) is appended to @p warnings.
      */
+    /**
+     * Pre-flight: the number of tetrahedra create_mesh() will make from
+     * @p p, computed from the same subdivisions (box, plate, hollow box,
+     * cylinder, sphere), from the volume (revolution: about 8.5 V / h^3,
+     * regular tetrahedra of edge h), from the file's element count (gmsh)
+     * or, for an implicit shape, from its bounding ball (an upper bound;
+     * @p upper_bound is then set).
+     */
+    double
+    estimated_tetrahedra(const MeshParameters &p, bool *upper_bound = nullptr);
+
+    /**
+     * Check the counts in a gmsh file's $Nodes and $Elements headers
+     * against the file's size (each entry takes at least 8 bytes): a
+     * header claiming more than the file holds is an ExcInput naming the
+     * file, the count and the size, before anything is allocated.
+     */
+    void
+    check_gmsh_counts(const std::string &file_name);
+
     /** The meshed volume against the body's, where it is known. */
     struct MeshVolume
     {

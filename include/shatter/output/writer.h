@@ -58,6 +58,15 @@ namespace shatter
       ~Writer();
 
       /**
+       * Begin writing, once the scene is read, checked and meshed: with
+       * --overwrite remove what the previous run's manifest lists, open
+       * the manifest, history, log (with the lines logged so far) and
+       * probes.  Nothing is written into the folder before.
+       */
+      void
+      start();
+
+      /**
        * Checkpoints (shatter/base/archive.h): the frame counters and the
        * lengths of the csv files and the log; reading cuts those files back
        * to them and opens them for appending, so a restarted run writes
@@ -197,6 +206,12 @@ namespace shatter
       std::ofstream           history, probes_file, log_file;
       bool                    history_header_written = false;
       bool                    resuming               = false;
+      /** --overwrite: remove the previous run's files in start(). */
+      bool                    remove_on_start        = false;
+      bool                    started                = false;
+      bool                    hydrodynamic           = false;
+      /** Log lines before start(). */
+      std::string             pending_log;
       /** Flush @p file and return its length (0 when not open). */
       static std::uint64_t
       file_size(std::ofstream &file);

@@ -33,6 +33,8 @@ namespace shatter
       std::string output_directory;
       /** Largest relative energy error before the run is stopped. */
       double maximum_energy_error;
+      /** Pre-flight memory limit [bytes]; 0: MemAvailable. */
+      double memory_limit = 0;
 
       static void
       declare_parameters(ParameterHandler &prm);
