@@ -1,3 +1,5 @@
+#include <deal.II/base/parallel.h>
+
 #include <shatter/output/manifest.h>
 #include <shatter/output/state_file.h>
 #include <shatter/state/state.h>
@@ -47,10 +49,19 @@ namespace shatter
 
       using State::face_vertices; // (shatter/state/state.h)
 
-      /** Body colours (porcelain white, granite grey, aluminium, ...). */
+      /** Render/Body colours, set by the Renderer (empty: the palette). */
+      std::vector<std::array<double, 3>> custom_colours;
+
+      /** Body colours: Render/Body colours, else a palette (porcelain
+       *  white, a blue grey, copper, green, mauve, grey). */
       std::array<float, 3>
       body_colour(const unsigned int b)
       {
+        if (!custom_colours.empty())
+          {
+            const auto &c = custom_colours[std::min<std::size_t>(b, custom_colours.size() - 1)];
+            return {{float(c[0]), float(c[1]), float(c[2])}};
+          }
         static const float palette[6][3] = {{0.93f, 0.91f, 0.86f},
                                             {0.62f, 0.66f, 0.74f},
                                             {0.80f, 0.55f, 0.35f},
@@ -167,16 +178,16 @@ namespace shatter
       constexpr double headroom = 2.;
 
       /** The tone curve: radiance (1 = a white face lit head-on by the key
-       *  light) to display value; 0.80 at 1, 0.96 at the headroom, never 1. */
+       *  light) to display value; 0.86 at 1, 0.98 at the headroom, never 1. */
       double
       tone(const double v)
       {
-        return 1 - std::exp(-1.6 * v);
+        return 1 - std::exp(-2.0 * v);
       }
       double
       inverse_tone(const double y)
       {
-        return -std::log(1 - std::min(y, 0.95)) / 1.6;
+        return -std::log(1 - std::min(y, 0.95)) / 2.0;
       }
 
       /** How much of the light a full shadow takes from the ground [-]. */
@@ -249,7 +260,8 @@ namespace shatter
         };
         constexpr int n_samples = 12;
         std::vector<float> raw(z.size(), 1.f);
-        for (unsigned int j = 0; j < h; ++j)
+        parallel::apply_to_subranges(0u, h, [&](const unsigned int j_begin, const unsigned int j_end) {
+        for (unsigned int j = j_begin; j < j_end; ++j)
           for (unsigned int i = 0; i < w; ++i)
             {
               const std::size_t q  = std::size_t(j) * w + i;
@@ -303,7 +315,9 @@ namespace shatter
                 }
               raw[q] = static_cast<float>(std::max(0., 1 - 3 * sum / n_samples));
             }
-        for (unsigned int j = 0; j < h; ++j)
+        }, 8);
+        parallel::apply_to_subranges(0u, h, [&](const unsigned int j_begin, const unsigned int j_end) {
+        for (unsigned int j = j_begin; j < j_end; ++j)
           for (unsigned int i = 0; i < w; ++i)
             {
               const std::size_t q = std::size_t(j) * w + i;
@@ -325,6 +339,7 @@ namespace shatter
                   }
               ao[q] = static_cast<float>(sum / weight);
             }
+        }, 8);
         return ao;
       }
     } // namespace
@@ -383,6 +398,7 @@ namespace shatter
                      const Output::StateFile &state,
                      const RenderParameters & params)
     {
+      custom_colours = params.body_colours;
       const auto &x      = state.f64("x");
       const auto &failed = state.u8("failed");
       const auto &damage = state.f64("damage");
@@ -489,6 +505,7 @@ namespace shatter
       buffer.resize(std::size_t(W) * H * 4);
       if (!OSMesaMakeCurrent(ctx, buffer.data(), GL_UNSIGNED_BYTE, W, H))
         throw std::runtime_error("OSMesa: cannot make the context current");
+      custom_colours = params.body_colours;
       for (const auto &f : params.finish)
         {
           unsigned int k = 0;
@@ -784,7 +801,9 @@ namespace shatter
           glEnable(GL_LIGHTING);
           const float matte[4] = {0, 0, 0, 1};
           glMaterialfv(GL_FRONT_AND_BACK, GL_SPECULAR, matte);
-          const float c0[3] = {0.50f, 0.48f, 0.45f}, c1[3] = {0.43f, 0.41f, 0.39f};
+          // Darker than the porcelain and of low contrast: the pieces,
+          // not the tiles, catch the eye.
+          const float c0[3] = {0.34f, 0.33f, 0.315f}, c1[3] = {0.30f, 0.29f, 0.28f};
           const int   n_tiles = 30;
           const double t      = tile_size;
           const long   i0 = static_cast<long>(std::floor(target[0] / t)) - n_tiles / 2,
@@ -1122,6 +1141,7 @@ namespace shatter
     render_run(const std::string &output_dir, const RenderParameters &params)
     {
       namespace fs = std::filesystem;
+      custom_colours = params.body_colours;
       const fs::path rd = fs::path(output_dir) / "render";
       // The output folder contract (shatter/output/manifest.h): the
       // renderer's files go into the run's manifest, under its lock.
@@ -1302,22 +1322,64 @@ namespace shatter
                           piece.triangles.push_back(index[v.idx()]);
                       exported.pieces.push_back(std::move(piece));
                     }
+                  // Fragments are shaded smooth where the body is smooth: a
+                  // vertex normal per face corner from the faces round the
+                  // vertex within 'Feature angle' of the face (area
+                  // weighted); fracture edges and corners stay sharp.
+                  // Debris particles stay faceted.
+                  const bool smooth = o < r.n_fragments;
+                  std::vector<std::array<double, 3>> area_normal;
+                  if (smooth)
+                    {
+                      area_normal.assign(sm.num_faces(), {{0, 0, 0}});
+                      for (const auto f : sm.faces())
+                        {
+                          std::array<std::array<double, 3>, 3> p;
+                          unsigned int                          k = 0;
+                          for (const auto v : CGAL::vertices_around_face(sm.halfedge(f), sm))
+                            {
+                              const auto &q = sm.point(v);
+                              p[k++]        = {{q.x(), q.y(), q.z()}};
+                            }
+                          area_normal[f.idx()] = cross(sub(p[1], p[0]), sub(p[2], p[0]));
+                        }
+                    }
+                  const double cos_feature = std::cos(params.feature_angle * M_PI / 180);
                   for (const auto f : sm.faces())
                     {
-                      std::array<std::array<double, 3>, 3> p;
+                      std::array<std::array<double, 3>, 3> p, vn;
                       unsigned int                          k = 0;
                       for (const auto v : CGAL::vertices_around_face(sm.halfedge(f), sm))
                         {
                           const auto &q = sm.point(v);
-                          p[k++]        = {{q.x() + tr[0], q.y() + tr[1], q.z() + tr[2]}};
+                          p[k]          = {{q.x() + tr[0], q.y() + tr[1], q.z() + tr[2]}};
+                          if (smooth)
+                            {
+                              const auto nf = normalise(area_normal[f.idx()]);
+                              std::array<double, 3> sum{{0, 0, 0}};
+                              for (const auto g : CGAL::faces_around_target(sm.halfedge(v), sm))
+                                {
+                                  if (g == SurfaceMesh::null_face())
+                                    continue;
+                                  const auto &a  = area_normal[g.idx()];
+                                  const auto  ng = normalise(a);
+                                  if (ng[0] * nf[0] + ng[1] * nf[1] + ng[2] * nf[2] >= cos_feature)
+                                    for (unsigned int d = 0; d < 3; ++d)
+                                      sum[d] += a[d];
+                                }
+                              vn[k] = normalise(sum);
+                            }
+                          ++k;
                         }
                       const auto n = normalise(cross(sub(p[1], p[0]), sub(p[2], p[0])));
+                      if (!smooth)
+                        vn = {{n, n, n}};
                       surface.body.push_back(body);
                       for (unsigned int v = 0; v < 3; ++v)
                         for (unsigned int d = 0; d < 3; ++d)
                           {
                             surface.position.push_back(static_cast<float>(p[v][d]));
-                            surface.normal.push_back(static_cast<float>(n[d]));
+                            surface.normal.push_back(static_cast<float>(vn[v][d]));
                             surface.colour.push_back(c[d]);
                           }
                     }

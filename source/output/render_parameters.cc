@@ -56,6 +56,11 @@ namespace shatter
                         "value: every body): glazed (a glazed ceramic: a tight, "
                         "bright highlight), stone (a wide, faint sheen) or matte "
                         "(none).  The particles of a body take its finish.");
+      prm.declare_entry("Body colours", "",
+                        Patterns::List(Patterns::List(Patterns::Double(0, 1), 3, 3, ","), 0, 64, ";"),
+                        "Colour per body, in the order of Scene/Bodies, as 'r, g, b' "
+                        "(0..1) separated by ';' (the last for the bodies after "
+                        "it); empty: a palette (porcelain white for the first body).");
       prm.declare_entry("Ambient occlusion", "true", Patterns::Bool(),
                         "Screen-space ambient occlusion: creases, the insides of "
                         "shards and the ground under piles of debris darken as "
@@ -170,6 +175,12 @@ namespace shatter
       ground          = prm.get_bool("Ground");
       shadows         = prm.get_bool("Shadows");
       finish          = Utilities::split_string_list(prm.get("Finish"), ',');
+      body_colours.clear();
+      for (const auto &c : Utilities::split_string_list(prm.get("Body colours"), ';'))
+        {
+          const auto v = list(c);
+          body_colours.push_back({{v[0], v[1], v[2]}});
+        }
       ambient_occlusion = prm.get_bool("Ambient occlusion");
       shadow_softness   = prm.get_double("Shadow softness");
       ambient_occlusion_radius = prm.get_double("Ambient occlusion radius");
@@ -228,6 +239,10 @@ namespace shatter
         << "  set Finish          = ";
       for (std::size_t k = 0; k < finish.size(); ++k)
         o << (k ? ", " : "") << finish[k];
+      o << "\n"
+        << "  set Body colours    = ";
+      for (std::size_t k = 0; k < body_colours.size(); ++k)
+        o << (k ? "; " : "") << v3(body_colours[k]);
       o << "\n"
         << "  set Ambient occlusion = " << (ambient_occlusion ? "true" : "false") << "\n"
         << "  set Shadow softness = " << shadow_softness << "\n"

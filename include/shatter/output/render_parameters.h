@@ -46,6 +46,9 @@ namespace shatter
       /** Surface finish per body (glazed, stone or matte); the last value
        *  applies to the bodies after it. */
       std::vector<std::string> finish{"glazed"};
+      /** Colour per body (RGB in 0..1; the last for the rest); empty: the
+       *  palette. */
+      std::vector<std::array<double, 3>> body_colours;
       /** Screen-space ambient occlusion. */
       bool ambient_occlusion = true;
       /** Its reach as a fraction of the framed radius [-]. */
