@@ -114,9 +114,9 @@ main()
         brightest = std::max(brightest, luminance(img, k));
         darkest   = std::min(darkest, luminance(img, k));
       }
-    deallog << "sphere pixels " << covered << ", clipped to white " << clipped
-            << ", brightest luminance " << brightest << ", darkest / brightest "
-            << darkest / brightest << std::endl;
+    deallog << "sphere pixels " << fmt(covered, 2) << ", clipped to white " << clipped
+            << ", brightest luminance " << fmt(brightest, 2) << ", darkest / brightest "
+            << fmt(darkest / brightest, 1) << std::endl;
     AssertThrow(covered > n / 20, ExcMessage("the sphere is not in view"));
     AssertThrow(clipped == 0, ExcMessage("lit pixels clipped to white"));
     AssertThrow(brightest >= 220, ExcMessage("no bright highlight"));
@@ -152,9 +152,9 @@ main()
             penumbra += darkening[k] < 0.8 * full;
           }
       const double fraction = double(penumbra) / std::max(1u, in_shadow);
-      deallog << "Shadow softness " << softness << ": full shadow darkens by " << full
-              << ", shadowed pixels " << in_shadow << ", penumbra fraction " << fraction
-              << std::endl;
+      deallog << "Shadow softness " << softness << ": full shadow darkens by " << fmt(full, 1)
+              << ", shadowed pixels " << fmt(in_shadow, 1) << ", penumbra fraction "
+              << fmt(fraction, 1) << std::endl;
       AssertThrow(in_shadow > n / 100 && full > 0.3, ExcMessage("no shadow"));
       if (softness > 0)
         {
@@ -197,9 +197,10 @@ main()
     int top_change = 0;
     for (unsigned int c = 0; c < 3; ++c)
       top_change = std::max(top_change, std::abs(int(with.rgb[3 * top + c]) - int(without.rgb[3 * top + c])));
-    deallog << "ambient occlusion: largest darkening " << most << ", largest brightening "
-            << brightened << " levels, corners changed by " << corners
-            << " levels, the sphere's top by " << top_change << std::endl;
+    deallog << "ambient occlusion: largest darkening " << fmt(most, 1)
+            << ", largest brightening <= 1 level: " << (brightened <= 1 ? "yes" : "NO")
+            << ", corners and the sphere's top within 2 levels: "
+            << (corners <= 2 && top_change <= 2 ? "yes" : "NO") << std::endl;
     AssertThrow(brightened <= 1, ExcMessage("ambient occlusion brightens"));
     AssertThrow(most > 0.08, ExcMessage("no occlusion at the sphere's foot"));
     AssertThrow(corners <= 2 && top_change <= 2, ExcMessage("open surfaces occluded"));

@@ -150,8 +150,9 @@ main()
       const auto img       = read_png((run / "images" / "frame_0000.png").string());
       const auto [s, r]    = largest_step(img, p.background);
       const double bound   = 4 * 255 / r;
-      deallog << "Feature angle " << angle << ": disc radius " << r << " px, largest step "
-              << s << " levels, smooth-shading bound " << bound << std::endl;
+      deallog << "Feature angle " << angle << ": disc radius " << fmt(r, 2)
+              << " px, largest step " << fmt(s, 1) << " levels, smooth-shading bound "
+              << fmt(bound, 2) << std::endl;
       if (angle > 10)
         {
           smooth = s;
