@@ -918,7 +918,46 @@ namespace shatter
               }
       std::vector<float> ao;
       if (params.ambient_occlusion)
-        ao = ambient_occlusion(z, w, hgt, params.field_of_view, params.ambient_occlusion_radius * scene_radius);
+        {
+          // At half the image resolution (the occlusion is a smooth field;
+          // a quarter of the cost): the nearest depth of each 2 x 2 block,
+          // then per pixel the half-resolution value of the 3 x 3 blocks
+          // round it whose depth is nearest its own (no halo at edges).
+          const unsigned int w2 = (w + 1) / 2, h2 = (hgt + 1) / 2;
+          std::vector<float> z2(std::size_t(w2) * h2, std::numeric_limits<float>::infinity());
+          for (unsigned int j = 0; j < hgt; ++j)
+            for (unsigned int i = 0; i < w; ++i)
+              {
+                float &t = z2[std::size_t(j / 2) * w2 + i / 2];
+                t        = std::min(t, z[std::size_t(j) * w + i]);
+              }
+          const auto ao2 = ambient_occlusion(z2, w2, h2, params.field_of_view,
+                                             params.ambient_occlusion_radius * scene_radius);
+          ao.assign(std::size_t(w) * hgt, 1.f);
+          for (unsigned int j = 0; j < hgt; ++j)
+            for (unsigned int i = 0; i < w; ++i)
+              {
+                const float zq = z[std::size_t(j) * w + i];
+                if (!std::isfinite(zq))
+                  continue;
+                float best = std::numeric_limits<float>::infinity(), value = 1.f;
+                for (int b = -1; b <= 1; ++b)
+                  for (int a = -1; a <= 1; ++a)
+                    {
+                      const int I = int(i / 2) + a, J = int(j / 2) + b;
+                      if (I < 0 || J < 0 || I >= int(w2) || J >= int(h2))
+                        continue;
+                      const std::size_t k = std::size_t(J) * w2 + I;
+                      const float       d = std::abs(z2[k] - zq) + (a != 0 || b != 0 ? 1e-6f * zq : 0.f);
+                      if (d < best)
+                        {
+                          best  = d;
+                          value = ao2[k];
+                        }
+                    }
+                ao[std::size_t(j) * w + i] = value;
+              }
+        }
       // Box filter, occlusion, tone curve; background pixels exactly the
       // background colour.
       const unsigned int       n_levels = 255 * S * S;
