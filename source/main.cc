@@ -31,8 +31,11 @@ options:
                            --set "Scene/Resolution=paper"
                            --set "Body bar/Mesh/Element size=0.002"
   --threads N              number of threads (default: all cores)
-  --overwrite              replace the contents of an existing output directory
+  --overwrite              remove what the previous run wrote into the output
+                           directory (its .shatter-manifest), once the scene
+                           is checked and meshed; the user's own files stay
   --restart OUTPUT_DIR     continue the run of OUTPUT_DIR from its checkpoint
+                           (not with --overwrite)
                            (OUTPUT_DIR/checkpoint.bin, written every
                            'Output/Checkpoint interval' steps or 'Output/
                            Checkpoint wall interval' seconds and on SIGINT or
