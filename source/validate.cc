@@ -85,6 +85,12 @@ options:
         {0.9},
         1,
         "as hertz_block, two curved surfaces meshed on both sides"}},
+      {"hertz_wall",
+       {{2, 1.41, 1, 0.71},
+        {0.9},
+        1,
+        "as hertz_plane without a penalty gap: the faceted sphere on a "
+        "kinematic wall, O(h/a)"}},
       {"flyer_plate",
        {{2, 1, 0.5, 0.25},
         {0.9},

@@ -280,6 +280,7 @@ namespace shatter
       // Slaves: the vertices of the segments and the particles (nodes all
       // of whose elements have failed), in node order.
       slaves.clear();
+      slave_particle.clear();
       slave_stiffness.clear();
       h_min        = std::numeric_limits<double>::max();
       double edges = 0;
@@ -308,6 +309,7 @@ namespace shatter
               edges += 6 * r;
             }
           slaves.push_back(i);
+          slave_particle.push_back(particle);
           slave_stiffness.push_back(params.penalty_scale * node_bulk[i] * A * A / V);
         }
       if (h_min == std::numeric_limits<double>::max())
@@ -677,6 +679,28 @@ namespace shatter
         256);
     }
 
+    std::vector<std::string>
+    ContactSolver::interface_names(const std::vector<std::string> &bodies,
+                                   const std::vector<std::string> &planes,
+                                   const bool                      mesh_contact)
+    {
+      std::vector<std::string> names;
+      for (const auto &p : planes)
+        for (const auto &b : bodies)
+          {
+            names.push_back("plane " + p + " / " + b);
+            names.push_back("plane " + p + " / " + b + " particles");
+          }
+      if (mesh_contact)
+        for (const auto &a : bodies)
+          for (const auto &b : bodies)
+            {
+              names.push_back(a + " / " + b);
+              names.push_back(a + " particles / " + b);
+            }
+      return names;
+    }
+
     ContactResult
     ContactSolver::compute(State::State &state, const double dt, const double dt_element)
     {
@@ -685,6 +709,13 @@ namespace shatter
       result.body_force.assign(n_bodies, Tensor<1, 3>());
       if (!enabled())
         return result;
+      // The interfaces (interface_names()): plane p against the mesh
+      // nodes or particles of body b, then slaves of body a against the
+      // surface of body b.
+      const unsigned int nb = n_bodies;
+      result.interface_force.assign(
+        3 * (2 * planes.size() * nb + (params.mesh_contact ? 2 * nb * nb : 0)), 0.);
+
       auto &        nodes = state.nodes;
       const double *x     = nodes.x.data();
       const double *v     = nodes.v.data();
@@ -805,6 +836,12 @@ namespace shatter
               for (unsigned int p = 0; p < np; ++p)
                 {
                   const auto & pl = planes[p];
+                  // Kinematic walls act in the node pass.
+                  if (pl.enforcement == RigidPlaneParameters::Enforcement::kinematic)
+                    {
+                      on_plane[np * k + p] = 0;
+                      continue;
+                    }
                   const double n[3] = {pl.normal[0], pl.normal[1], pl.normal[2]};
                   double       d[3];
                   for (unsigned int c = 0; c < 3; ++c)
@@ -1026,6 +1063,13 @@ namespace shatter
 
       // Scatter the mesh pairs in slave order: deterministic, and the
       // segment nodes may be slaves of other pairs.
+      auto plane_interface = [&](const unsigned int p, const unsigned int k) {
+        return 3 * (2 * (p * nb + nodes.body[slaves[k]]) + slave_particle[k]);
+      };
+      auto mesh_interface = [&](const unsigned int k, const unsigned int master) {
+        return 3 * (2 * np * nb + 2 * (nodes.body[slaves[k]] * nb + master) +
+                    slave_particle[k]);
+      };
       previous_pairs.clear();
       previous_segment_nodes.clear();
       for (unsigned int k = 0; k < found.size(); ++k)
@@ -1033,8 +1077,10 @@ namespace shatter
           {
             const Pair &   p = found[k];
             const Segment &s = segments[p.segment];
+            double *       fi = &result.interface_force[mesh_interface(k, s.body)];
             for (unsigned int c = 0; c < 3; ++c)
               {
+                fi[c] += p.force[c];
                 force[3 * p.slave + c] -= p.force[c];
                 result.body_force[nodes.body[p.slave]][c] += p.force[c];
                 for (unsigned int a = 0; a < 3; ++a)
@@ -1054,9 +1100,11 @@ namespace shatter
           if (on_plane[np * k + p])
             {
               PlaneContact c{slaves[k], p, {0, 0, 0}};
+              double *     fi = &result.interface_force[plane_interface(p, k)];
               for (unsigned int d = 0; d < 3; ++d)
                 {
                   c.force[d] = plane_f[np * k + p][d];
+                  fi[d] += c.force[d];
                   result.body_force[nodes.body[c.node]][d] += c.force[d];
                 }
               previous_plane_contacts.push_back(c);

@@ -134,6 +134,23 @@ namespace shatter
                         "0",
                         Patterns::Double(0),
                         "Coulomb friction coefficient against this plane [-].");
+      prm.declare_entry("Enforcement",
+                        "penalty",
+                        Patterns::Selection("penalty|kinematic"),
+                        "How the plane stops the nodes and particles. "
+                        "kinematic: a node that would cross the plane in a "
+                        "step is put on it, its normal velocity relative to "
+                        "the plane removed and its tangential velocity "
+                        "reduced by Coulomb friction on that impulse (LS-DYNA "
+                        "*RIGIDWALL_PLANAR, OpenRadioss /RWALL): no stiffness "
+                        "and no limit on the time step; the kinetic energy "
+                        "it takes is booked as external work. penalty: a "
+                        "spring and dashpot (subsection Contact).");
+      prm.declare_entry("Velocity",
+                        "0, 0, 0",
+                        Parameters::vector_pattern(),
+                        "Velocity of the plane [m/s] (kinematic only): its "
+                        "point moves as Point + Velocity t.");
     }
 
     void
@@ -152,6 +169,17 @@ namespace shatter
         Parameters::throw_entry_error(input, path, "Normal", "must be a non-zero vector");
       normal /= normal.norm();
       friction = prm.get_double("Friction coefficient");
+      enforcement = prm.get("Enforcement") == "kinematic" ? Enforcement::kinematic :
+                                                              Enforcement::penalty;
+      const auto w = Parameters::parse_point(prm.get("Velocity"), path + "/Velocity");
+      for (unsigned int d = 0; d < 3; ++d)
+        velocity[d] = w[d];
+      if (enforcement == Enforcement::penalty && velocity.norm() > 0)
+        Parameters::throw_entry_error(input,
+                                      path,
+                                      "Velocity",
+                                      "is only for 'Enforcement = kinematic' (a "
+                                      "penalty plane is fixed)");
     }
   } // namespace Contact
 } // namespace shatter

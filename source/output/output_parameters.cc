@@ -11,12 +11,23 @@ namespace shatter
       prm.declare_entry("Frame interval",
                         "0",
                         Patterns::Double(0),
-                        "Simulated time between .vtu frames [s]; 0: only the "
+                        "Simulated time between frames [s]: render states "
+                        "and fragments.csv rows at every frame, .vtu/.vtp "
+                        "files every 'Field output interval'; 0: only the "
                         "first and the last frame.");
       prm.declare_entry("Write frames",
                         "true",
                         Patterns::Bool(),
-                        "Write ParaView frames (frames.pvd + .vtu files).");
+                        "Write ParaView frames (frames.pvd + .vtu files, "
+                        "particles.pvd + .vtp files).");
+      prm.declare_entry("Field output interval",
+                        "0",
+                        Patterns::Double(0),
+                        "Simulated time between the frames that also get "
+                        "ParaView files (.vtu of every body, .vtp of the "
+                        "particles) [s], like LS-DYNA's d3plot interval "
+                        "next to a finer animation; the first and the last "
+                        "frame always get them. 0: every frame.");
       prm.declare_entry("Write render states",
                         "false",
                         Patterns::Bool(),
@@ -62,6 +73,7 @@ namespace shatter
       prm.enter_subsection("Output");
       frame_interval    = prm.get_double("Frame interval");
       write_frames      = prm.get_bool("Write frames");
+      field_output_interval = prm.get_double("Field output interval");
       write_render_states = prm.get_bool("Write render states");
       history_interval  = prm.get_integer("History interval");
       probe_points      = Parameters::parse_point_list(prm.get("Probe points"),

@@ -24,6 +24,29 @@ namespace shatter
       {
         out.append(reinterpret_cast<const char *>(&v), sizeof(T));
       }
+
+      /**
+       * Byte planes of @p n values of @p width bytes (all first bytes, then
+       * all second bytes, ...): the exponents and high mantissa bytes of
+       * neighbouring nodes' coordinates repeat, and deflate finds them.
+       */
+      std::string
+      shuffle(const char *data, const std::size_t n, const std::size_t width)
+      {
+        std::string out(n * width, '\0');
+        for (std::size_t b = 0; b < width; ++b)
+          for (std::size_t i = 0; i < n; ++i)
+            out[b * n + i] = data[i * width + b];
+        return out;
+      }
+
+      void
+      unshuffle(const std::string &in, char *data, const std::size_t n, const std::size_t width)
+      {
+        for (std::size_t b = 0; b < width; ++b)
+          for (std::size_t i = 0; i < n; ++i)
+            data[i * width + b] = in[b * n + i];
+      }
     } // namespace
 
     void
@@ -83,7 +106,25 @@ namespace shatter
               size          = count;
             }
           put(out, count);
-          out.append(static_cast<const char *>(data), size);
+          // Version 3: the byte planes, deflated (zlib's fastest level).
+          if (count == 0)
+            {
+              put(out, std::uint64_t(0));
+              continue;
+            }
+          const std::string planes =
+            shuffle(static_cast<const char *>(data), count, size / count);
+          uLongf      packed_size = compressBound(planes.size());
+          std::string packed(packed_size, '\0');
+          if (compress2(reinterpret_cast<Bytef *>(packed.data()),
+                        &packed_size,
+                        reinterpret_cast<const Bytef *>(planes.data()),
+                        planes.size(),
+                        Z_BEST_SPEED) != Z_OK)
+            throw std::runtime_error("zlib could not compress the array '" + name +
+                                     "' of the state file '" + file + "'");
+          put(out, std::uint64_t(packed_size));
+          out.append(packed.data(), packed_size);
         }
       put(out,
           std::uint32_t(crc32_z(crc32(0L, Z_NULL, 0),
@@ -152,8 +193,8 @@ namespace shatter
       };
       std::uint32_t v = 0, n_arrays = 0;
       take(&v, 4);
-      if (v != version && v != 1)
-        fail("format version " + std::to_string(v) + ", this reader knows 1 and " +
+      if (v < 1 || v > version)
+        fail("format version " + std::to_string(v) + ", this reader knows 1 to " +
              std::to_string(version));
       take(&n_arrays, 4);
       StateFile s;
@@ -173,25 +214,57 @@ namespace shatter
           const std::size_t width = type == 0 ? 8 : type == 1 ? 4 : type == 2 ? 1 : 0;
           if (width == 0)
             fail("array '" + name + "' has the unknown type " + std::to_string(type));
-          if (count > (in.size() - pos) / width)
-            fail("array '" + name + "' states more data than the file holds");
-          if (type == 0)
+          // The array's bytes: raw up to version 2, deflated byte planes
+          // from version 3 on.
+          char *dst = nullptr;
+          auto  target = [&]() -> char * {
+            if (count > std::uint64_t(1) << 40)
+              fail("array '" + name + "' states " + std::to_string(count) + " values");
+            if (type == 0)
+              {
+                s.doubles[name].resize(count);
+                return reinterpret_cast<char *>(s.doubles[name].data());
+              }
+            if (type == 1)
+              {
+                s.words[name].resize(count);
+                return reinterpret_cast<char *>(s.words[name].data());
+              }
+            s.bytes[name].resize(count);
+            return reinterpret_cast<char *>(s.bytes[name].data());
+          };
+          if (v < 3)
             {
-              std::vector<double> d(count);
-              take(d.data(), count * 8);
-              s.doubles[name] = std::move(d);
-            }
-          else if (type == 1)
-            {
-              std::vector<std::uint32_t> d(count);
-              take(d.data(), count * 4);
-              s.words[name] = std::move(d);
+              if (count > (in.size() - pos) / width)
+                fail("array '" + name + "' states more data than the file holds");
+              dst = target();
+              take(dst, count * width);
             }
           else
             {
-              std::vector<std::uint8_t> d(count);
-              take(d.data(), count);
-              s.bytes[name] = std::move(d);
+              std::uint64_t packed = 0;
+              take(&packed, 8);
+              // Deflate packs at most about 1032:1.
+              if (packed > data_end - pos || count > (packed + 64) * 1100 / width)
+                fail("array '" + name + "' states more data than the file holds");
+              dst = target();
+              if (count == 0)
+                {
+                  pos += packed;
+                  s.order.emplace_back(name, type);
+                  continue;
+                }
+              std::string planes(count * width, '\0');
+              uLongf      unpacked = planes.size();
+              if (uncompress(reinterpret_cast<Bytef *>(planes.data()),
+                             &unpacked,
+                             reinterpret_cast<const Bytef *>(in.data() + pos),
+                             packed) != Z_OK ||
+                  unpacked != planes.size())
+                fail("array '" + name + "' does not inflate to its " +
+                     std::to_string(count) + " values");
+              pos += packed;
+              unshuffle(planes, dst, count, width);
             }
           s.order.emplace_back(name, type);
         }

@@ -334,7 +334,7 @@ if "--screenshot" in sys.argv:
     void
     Writer::flush()
     {
-      for (std::ofstream *f : {&history, &probes_file, &fragments_file})
+      for (std::ofstream *f : {&history, &probes_file, &fragments_file, &bodies_file, &contact_file})
         if (f->is_open())
           f->flush();
     }
@@ -543,15 +543,22 @@ if "--screenshot" in sys.argv:
         log_file << line << '\n' << std::flush;
     }
 
-    void
+    bool
     Writer::write_frame(const State::State &state,
                         const double        t,
-                        const unsigned int  step)
+                        const unsigned int  step,
+                        const bool          last)
     {
-      frame_times.push_back(t);
-      if (!params.write_frames)
-        return;
+      if (frame_times.empty() || frame_times.back() != t)
+        frame_times.push_back(t);
       const unsigned int frame = frame_times.size() - 1;
+      if (!params.write_frames || (!field_frames.empty() && field_frames.back() == frame))
+        return false;
+      const double interval = params.field_output_interval;
+      if (!(last || interval == 0 || field_frames.empty() ||
+            t >= frame_times[field_frames.back()] + interval * (1 - 1e-9)))
+        return false;
+      field_frames.push_back(frame);
       const auto &       nodes = state.nodes;
       const auto &       el    = state.elements;
 
@@ -659,7 +666,7 @@ if "--screenshot" in sys.argv:
       // The collection of all frames so far, one part per body.
       pvd << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" "
              "version=\"0.1\">\n<Collection>\n";
-      for (unsigned int f = 0; f < frame_times.size(); ++f)
+      for (const unsigned int f : field_frames)
         for (unsigned int b = 0; b < setup.bodies.size(); ++b)
           {
             std::ostringstream name;
@@ -671,6 +678,7 @@ if "--screenshot" in sys.argv:
           }
       pvd << "</Collection>\n</VTKFile>\n";
       write_atomically(dir + "/frames.pvd", pvd.str());
+      return true;
     }
 
     void
@@ -746,6 +754,58 @@ if "--screenshot" in sys.argv:
       for (unsigned int k = 0; k < 3 * plane_names.size(); ++k)
         history << ',' << (k < e.plane_force.size() ? e.plane_force[k] : 0.);
       history << '\n';
+    }
+
+    void
+    Writer::write_bodies(const double t, const unsigned int step, const std::vector<BodySums> &sums)
+    {
+      if (!bodies_file.is_open())
+        {
+          bodies_file.open(dir + "/bodies.csv");
+          Manifest::note(dir + "/bodies.csv");
+          AssertThrow(bodies_file, ExcInput("cannot write in '" + dir + "'"));
+          bodies_file << "time,step,body,mass,momentum_x,momentum_y,momentum_z,kinetic,"
+                         "internal,eroded_internal,particles\n";
+        }
+      bodies_file << std::setprecision(10);
+      for (unsigned int b = 0; b < sums.size() && b < setup.bodies.size(); ++b)
+        {
+          const auto &s = sums[b];
+          bodies_file << t << ',' << step << ',' << setup.bodies[b].name << ',' << s.mass
+                      << ',' << s.momentum[0] << ',' << s.momentum[1] << ','
+                      << s.momentum[2] << ',' << s.kinetic << ',' << s.internal << ','
+                      << s.eroded << ',' << s.particles << '\n';
+        }
+    }
+
+    void
+    Writer::write_contact_forces(const double                    t,
+                                 const unsigned int              step,
+                                 const std::vector<std::string> &names,
+                                 const std::vector<double> &     force)
+    {
+      if (!contact_file.is_open())
+        {
+          contact_file.open(dir + "/contact_forces.csv");
+          Manifest::note(dir + "/contact_forces.csv");
+          AssertThrow(contact_file, ExcInput("cannot write in '" + dir + "'"));
+          contact_file << "time,step,interface,fx,fy,fz,magnitude\n";
+        }
+      contact_was_active.resize(names.size(), 0);
+      contact_file << std::setprecision(10);
+      for (unsigned int k = 0; k < names.size(); ++k)
+        {
+          const double *f      = 3 * k + 2 < force.size() ? &force[3 * k] : nullptr;
+          const bool    active = f && (f[0] != 0 || f[1] != 0 || f[2] != 0);
+          if (active || contact_was_active[k])
+            {
+              const double fx = f ? f[0] : 0, fy = f ? f[1] : 0, fz = f ? f[2] : 0;
+              contact_file << t << ',' << step << ",\"" << names[k] << "\"," << fx << ','
+                           << fy << ',' << fz << ',' << std::sqrt(fx * fx + fy * fy + fz * fz)
+                           << '\n';
+            }
+          contact_was_active[k] = active;
+        }
     }
 
     void

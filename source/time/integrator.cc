@@ -85,9 +85,11 @@ namespace shatter
       // Colour by colour; the blocks of one colour share no node and run in
       // parallel, each accumulating into the nodal forces.  Partials are
       // merged in block order: the result does not depend on the threads.
-      for (const auto &r : ranges)
-        for (unsigned int c = 0; c + 1 < r.colour_offsets.size(); ++c)
+      last_range_results.assign(ranges.size(), ElementResult());
+      for (unsigned int ri = 0; ri < ranges.size(); ++ri)
+        for (unsigned int c = 0; c + 1 < ranges[ri].colour_offsets.size(); ++c)
           {
+            const auto &       r  = ranges[ri];
             const unsigned int b0 = r.colour_offsets[c];
             const unsigned int b1 = r.colour_offsets[c + 1];
             element_partials.assign(b1 - b0, ElementResult());
@@ -107,8 +109,10 @@ namespace shatter
               },
               1);
             for (const auto &p : element_partials)
-              result.merge(p);
+              last_range_results[ri].merge(p);
           }
+      for (const auto &p : last_range_results)
+        result.merge(p);
       return result;
     }
 
@@ -134,7 +138,7 @@ namespace shatter
                           const double               t_half,
                           Particles::ParticleSystem *particles)
     {
-      const NodeKick update(state, setup, gravity, dt_old, dt_new, t_half);
+      const NodeKick update(state, setup, gravity, dt_old, dt_new, t_half, walls);
       if (particles == nullptr || !particles->owns_node_update())
         return Parallel::chunked_reduce(
           0u,

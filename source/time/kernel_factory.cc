@@ -24,6 +24,7 @@ namespace shatter
           const auto & m = materials[body.material];
           ElementRange r;
           r.begin = body.element_begin;
+          r.body  = &body - setup.bodies.data();
           r.end   = body.element_end;
           r.block_offsets  = body.block_offsets;
           r.colour_offsets = body.colour_offsets;

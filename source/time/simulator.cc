@@ -145,12 +145,54 @@ namespace shatter
             params.particles, state_, bulk, density);
           fragments = std::make_unique<Particles::FragmentAnalysis>(state_);
         }
-      if (params.contact.mesh_contact || !params.scene.rigid_planes.empty())
-        {
+      // Kinematic walls act in the node pass; the contact solver has the
+      // penalty planes and the meshes (and is not made without them).
+      {
+        KinematicWalls walls;
+        walls.n_planes = params.scene.rigid_planes.size();
+        walls.n_bodies = setup_.bodies.size();
+        walls.particle = particles ? &particles->is_particle() : nullptr;
+        bool penalty_planes = false;
+        for (unsigned int p = 0; p < params.scene.rigid_planes.size(); ++p)
+          {
+            const auto &pl = params.scene.rigid_planes[p];
+            if (pl.enforcement != Contact::RigidPlaneParameters::Enforcement::kinematic)
+              {
+                penalty_planes = true;
+                continue;
+              }
+            KinematicWall w;
+            w.plane    = p;
+            w.friction = pl.friction;
+            for (unsigned int d = 0; d < 3; ++d)
+              {
+                w.point[d]    = pl.point[d];
+                w.normal[d]   = pl.normal[d];
+                w.velocity[d] = pl.velocity[d];
+              }
+            walls.walls.push_back(w);
+          }
+        if (!walls.walls.empty())
+          {
+            integrator->set_kinematic_walls(walls);
+            log("active: " + std::to_string(walls.walls.size()) +
+                " kinematic rigid wall(s) in the node pass");
+          }
+        if (params.contact.mesh_contact || penalty_planes)
           contact = std::make_unique<Contact::ContactSolver>(
             params.contact, params.scene.rigid_planes, state_, bulk, density);
+      }
+      if (params.contact.mesh_contact || !params.scene.rigid_planes.empty())
+        {
           writer_->set_rigid_planes(params.scene.names.rigid_planes);
+          std::vector<std::string> body_names;
+          for (const auto &b : setup_.bodies)
+            body_names.push_back(b.name);
+          contact_interfaces = Contact::ContactSolver::interface_names(
+            body_names, params.scene.names.rigid_planes, params.contact.mesh_contact);
         }
+      body_internal.assign(setup_.bodies.size(), 0.);
+      body_eroded.assign(setup_.bodies.size(), 0.);
 
       log("shatter: scene " + params.file_name + ", " +
           std::to_string(MultithreadInfo::n_threads()) + " thread(s)");
@@ -487,7 +529,22 @@ namespace shatter
       energy_.gravitational = n.gravitational;
       energy_.contact       = contact_energy;
       energy_.friction      = friction_dissipation;
-      energy_.plane_force   = plane_force;
+      // The planes' forces: the penalty planes' from the contact pass at
+      // x_n, the kinematic walls' from this kick (the last real one at the
+      // end of a run).
+      if (!final_half_kick)
+        last_wall_force = n.wall_force;
+      energy_.plane_force = plane_force;
+      if (!last_wall_force.empty())
+        {
+          const unsigned int np = params.scene.rigid_planes.size();
+          const unsigned int nb = setup_.bodies.size();
+          energy_.plane_force.resize(3 * np, 0.);
+          for (unsigned int p = 0; p < np; ++p)
+            for (unsigned int k = 0; k < 2 * nb; ++k)
+              for (unsigned int d = 0; d < 3; ++d)
+                energy_.plane_force[3 * p + d] += last_wall_force[3 * (2 * p * nb + k) + d];
+        }
       energy_.particle_potential = particle_potential + particle_dissipation;
       energy_.particle_creation  = particle_creation;
       energy_.particles          = particles ? particles->n_particles() : 0;
@@ -644,7 +701,7 @@ namespace shatter
       if (n_step % params.output.history_interval == 0)
         {
           const double start = now();
-          writer_->write_history(energy_);
+          write_history();
           wall_output += now() - start;
         }
 
@@ -661,6 +718,13 @@ namespace shatter
         check_element_result(r);
         internal += r.internal_work;
         eroded += r.eroded_internal;
+        const auto &ranges = integrator->element_ranges();
+        const auto &rr     = integrator->range_results();
+        for (unsigned int k = 0; k < rr.size(); ++k)
+          {
+            body_internal[ranges[k].body] += rr[k].internal_work;
+            body_eroded[ranges[k].body] += rr[k].eroded_internal;
+          }
         eroded_by_time_step += r.eroded_by_time_step;
         dt_critical = r.dt_min;
         dt_element  = r.dt_element;
@@ -717,11 +781,55 @@ namespace shatter
     }
 
     void
-    Simulator::write_frame()
+    Simulator::write_history()
     {
-      writer_->write_frame(state_, t, n_step);
-      if (particles)
+      writer_->write_history(energy_);
+      // bodies.csv: the velocities are leapfrog's v_{n+1/2} (at the end of
+      // a run the synchronous v_n), the energies those of history.csv's row.
+      const auto &                             nodes = state_.nodes;
+      std::vector<Output::Writer::BodySums>    sums(setup_.bodies.size());
+      const std::vector<std::uint8_t> *particle =
+        particles ? &particles->is_particle() : nullptr;
+      for (unsigned int b = 0; b < setup_.bodies.size(); ++b)
+        {
+          const auto &body = setup_.bodies[b];
+          auto &      s    = sums[b];
+          for (unsigned int i = body.node_begin; i < body.node_end; ++i)
+            {
+              const double m = nodes.mass[i];
+              s.mass += m;
+              for (unsigned int d = 0; d < 3; ++d)
+                {
+                  s.momentum[d] += m * nodes.v[3 * i + d];
+                  s.kinetic += 0.5 * m * nodes.v[3 * i + d] * nodes.v[3 * i + d];
+                }
+              if (particle && i < particle->size())
+                s.particles += (*particle)[i];
+            }
+          s.internal = body_internal[b] - body_eroded[b];
+          s.eroded   = body_eroded[b];
+        }
+      writer_->write_bodies(t, n_step, sums);
+      if (!contact_interfaces.empty())
+        {
+          std::vector<double> f(3 * contact_interfaces.size(), 0.);
+          if (contact)
+            for (std::size_t k = 0; k < f.size() && k < last_contact.interface_force.size(); ++k)
+              f[k] += last_contact.interface_force[k];
+          for (std::size_t k = 0; k < f.size() && k < last_wall_force.size(); ++k)
+            f[k] += last_wall_force[k];
+          writer_->write_contact_forces(t, n_step, contact_interfaces, f);
+        }
+    }
+
+    void
+    Simulator::write_frame(const bool last)
+    {
+      const bool new_frame = writer_->last_frame_time() < t;
+      if (writer_->write_frame(state_, t, n_step, last) && particles)
         writer_->write_particles(state_, particles->nodes(), particles->radii());
+      if (!new_frame)
+        return;
       if (params.output.write_render_states)
         {
           // Particle flags and radii per node for the renderer.
@@ -787,7 +895,7 @@ namespace shatter
       // 3: the particle system's slots, chunks and lists; 4: the lists'
       // rows in parts within the cutoff and in the skin.
       // 8: the scene's physics entries and a CRC-32.
-      constexpr std::uint32_t checkpoint_version  = 8;
+      constexpr std::uint32_t checkpoint_version  = 9;
     } // namespace
 
     template <class Archive>
@@ -801,7 +909,8 @@ namespace shatter
         next_frame &max_energy_error &wall_elements &wall_nodes &wall_contact &
         contact_energy &friction_dissipation &dt_motion &n_failed &particle_potential &
         particle_creation &particle_dissipation &wall_particles &max_contacts &
-        max_mesh_pairs &plane_force &last_contact &last_fragments &state_;
+        max_mesh_pairs &plane_force &last_contact &last_fragments &body_internal &body_eroded &
+        last_wall_force &state_;
       if (contact)
         ar &*contact;
       if (particles)
@@ -1000,17 +1109,43 @@ namespace shatter
         }
       } restore{old_int, old_term};
       {
-        TimerOutput::Scope scope(timer, "time steps");
+        // The timer's sections do not overlap: "time steps" is left while
+        // frames and checkpoints are written (only then, not every step).
+        struct Section
+        {
+          TimerOutput &timer;
+          bool         active = true;
+          Section(TimerOutput &timer)
+            : timer(timer)
+          {
+            timer.enter_subsection("time steps");
+          }
+          ~Section()
+          {
+            if (active)
+              timer.leave_subsection("time steps");
+          }
+        } physics(timer);
+        // Another section while the step's is paused.
+        auto pause = [&](const std::string &name, const auto &work) {
+          timer.leave_subsection("time steps");
+          physics.active = false;
+          {
+            TimerOutput::Scope out(timer, name);
+            const double       start = now();
+            work();
+            wall_output += now() - start;
+          }
+          timer.enter_subsection("time steps");
+          physics.active = true;
+        };
         while (t < sim.end_time * (1 - 1e-12) &&
                (sim.maximum_steps == 0 || n_step < sim.maximum_steps))
           {
             step();
             if (params.output.frame_interval > 0 && t >= next_frame)
               {
-                TimerOutput::Scope out(timer, "output");
-                const double       start = now();
-                write_frame();
-                wall_output += now() - start;
+                pause("output", [&]() { write_frame(); });
                 while (next_frame <= t)
                   next_frame += params.output.frame_interval;
               }
@@ -1036,12 +1171,7 @@ namespace shatter
               const bool by_wall = o.checkpoint_wall_interval > 0 &&
                                    now() - last_checkpoint_wall > o.checkpoint_wall_interval;
               if (by_steps || by_wall)
-                {
-                  TimerOutput::Scope out(timer, "checkpoint");
-                  const double       start = now();
-                  write_checkpoint();
-                  wall_output += now() - start;
-                }
+                pause("checkpoint", [&]() { write_checkpoint(); });
             }
             const double w = now();
             if (w - last_print > params.output.progress_interval)
@@ -1064,10 +1194,9 @@ namespace shatter
       const NodeResult n = integrator->node_pass(dt_old, 0, t);
       energy_.dt         = 0;
       record_energy(n, true);
-      writer_->write_history(energy_);
+      write_history();
       writer_->write_probes(state_, t, n_step);
-      if (writer_->last_frame_time() < t)
-        write_frame();
+      write_frame(true);
       writer_->flush();
 
       // Throughput without output (frames, render states, history,

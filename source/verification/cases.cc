@@ -275,9 +275,10 @@ end
       // v = 10 m/s; elements graded towards the contact point.
       const double R = 0.01, E = 48e9, nu = 0.2, rho = 2800, v0 = 10;
       AssertThrow(variant == "plane" || variant == "soft" || variant == "block" ||
-                    variant == "spheres",
+                    variant == "spheres" || variant == "wall",
                   ExcMessage("hertz: unknown variant '" + variant +
-                             "' (accepted: plane, soft, block, spheres)"));
+                             "' (accepted: plane, soft, block, spheres, wall)"));
+      const bool        wall    = variant == "wall";
       const bool        block   = variant == "block";
       const bool        spheres = variant == "spheres";
       const std::string sphere = R"(
@@ -349,7 +350,7 @@ end
 subsection Rigid plane ground
   set Point = 0, 0, 0
   set Normal = 0, 0, 1
-end
+)" + std::string(wall ? "  set Enforcement = kinematic\n" : "") + R"(end
 )" + sphere + (variant == "soft" ? R"(
 subsection Contact
   set Penalty stiffness = soft
@@ -390,6 +391,10 @@ end
       // the contact has done net work on the bodies) and their final
       // velocities.
       double min_stored = 0, kinetic0 = 0, v_final[2] = {0, 0};
+      // Kinematic wall: the impulse of its reported force over the kicks
+      // (each over the mean of the steps around it), the momentum at the
+      // end.
+      double impulse = 0, dt_previous = 0, momentum_end = 0, mass_total = 0;
       run_scene(
         text,
         "hertz_" + variant + ".prm",
@@ -405,7 +410,24 @@ end
         },
         [&](Time::Simulator &sim) {
           const auto & c = sim.contact_result();
-          const double f = block || spheres ? c.body_force[0][2] : c.plane_force[0][2];
+          const double f = wall ? (sim.energy().plane_force.size() >= 3 ?
+                                     sim.energy().plane_force[2] :
+                                     0.) :
+                           block || spheres ? c.body_force[0][2] :
+                                              c.plane_force[0][2];
+          if (wall)
+            {
+              const double dt = sim.energy().dt;
+              impulse += f * 0.5 * (dt_previous + dt);
+              dt_previous       = dt;
+              const auto &nodes = sim.state().nodes;
+              momentum_end = mass_total = 0;
+              for (unsigned int i = 0; i < nodes.n; ++i)
+                {
+                  momentum_end += nodes.mass[i] * nodes.v[3 * i + 2];
+                  mass_total += nodes.mass[i];
+                }
+            }
           if (f > 0)
             {
               if (t_first < 0)
@@ -442,6 +464,7 @@ end
       const std::string what = spheres ? "two spheres" :
                                block   ? "deformable block" :
                                variant == "soft" ? "rigid plane, soft penalty" :
+                               wall              ? "kinematic rigid wall" :
                                                    "rigid plane";
       r.notes.push_back(what + ": Hertz delta_max = " + str(delta) + " m");
       r.quantities.push_back(relative(what + ": contact time [s]", t_last - t_first, tc, 0.05));
@@ -463,6 +486,18 @@ end
           r.quantities.push_back(bound(what + ": energy the contact created / impact energy",
                                        std::max(-min_stored, 0.) / kinetic0,
                                        1e-3));
+        }
+      if (wall)
+        {
+          // Momentum: the internal forces cancel, so the wall's impulse is
+          // the change of the ball's momentum (from -m v0).
+          const double dp = momentum_end + mass_total * v0;
+          r.notes.push_back(what + ": rebound speed / impact speed " +
+                            str(momentum_end / (mass_total * v0), 3));
+          r.quantities.push_back(relative(what + ": impulse of the reported force / momentum change",
+                                          impulse,
+                                          dp,
+                                          1e-9));
         }
       if (block)
         r.quantities.push_back(bound("block: |sum of the contact forces on the bodies| / force",
@@ -671,6 +706,7 @@ end
               "hertz_soft",
               "hertz_block",
               "hertz_spheres",
+              "hertz_wall",
               "flyer_plate",
               "taylor_bar",
               "free_vibration"};
@@ -689,6 +725,8 @@ end
         return hertz(settings, "block");
       if (name == "hertz_spheres")
         return hertz(settings, "spheres");
+      if (name == "hertz_wall")
+        return hertz(settings, "wall");
       if (name == "flyer_plate")
         return flyer_plate(settings);
       if (name == "taylor_bar")

@@ -14,6 +14,11 @@
 //      force within 10 %, restitution at most 1 (+1e-4), the energy the
 //      contact ever gave back beyond what it took below 0.1 % of the
 //      impact energy.
+//  (d) on a kinematic rigid wall (Enforcement = kinematic, issue 23):
+//      contact time and peak force within 5 % of Hertz as (a) on a mesh
+//      0.6 times the size (it converges at first order), and the
+//      impulse of the wall force the run reports equals the ball's
+//      momentum change (the internal forces cancel) to 1e-9.
 // Both: the total energy error (contact energy included) below 1 %, and in
 // (b) the contact forces on the two bodies cancel (momentum exact).  The
 // cases are Verification::hertz (doc/validation.md has their study).
@@ -28,5 +33,11 @@ main()
   initlog();
   for (const std::string variant : {"plane", "soft", "block", "spheres"})
     check(Verification::hertz(Verification::Settings(), variant));
+  // Without a penalty's compliance the faceted sphere's own stiffness
+  // shows: the contact time converges at first order in h (doc/validation.md:
+  // -11, -6.8, -4.8 % at the size factors 2, 1, 0.71); the test runs 0.6.
+  Verification::Settings fine;
+  fine.size_factor = 0.6;
+  check(Verification::hertz(fine, "wall"));
   deallog << "OK" << std::endl;
 }

@@ -17,6 +17,7 @@
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <string>
 #include <vector>
 
 namespace shatter
@@ -42,6 +43,12 @@ namespace shatter
       std::vector<Tensor<1, 3>> plane_force;
       /** Contact force on each body (planes and meshes) [N]. */
       std::vector<Tensor<1, 3>> body_force;
+      /**
+       * Force of each contact interface on its first side [N], three
+       * components per interface in the order of
+       * ContactSolver::interface_names() (contact_forces.csv).
+       */
+      std::vector<double> interface_force;
 
       /** Checkpoints (shatter/base/archive.h). */
       template <class Archive>
@@ -49,7 +56,7 @@ namespace shatter
       serialize(Archive &ar)
       {
         ar &work &friction &omega2 &dt_motion &n_active &n_mesh_pairs &plane_force &
-          body_force;
+          body_force &interface_force;
       }
     };
 
@@ -65,6 +72,21 @@ namespace shatter
                     const State::State &                     state,
                     const std::vector<double> &              bulk_modulus,
                     const std::vector<double> &              density);
+
+      /**
+       * The contact interfaces, each named "FIRST / SECOND": a rigid plane
+       * against a body's mesh nodes ("plane ground / vase") or its
+       * particles ("plane ground / vase particles"), then, with mesh
+       * contact, a body's mesh nodes or particles (the slaves) against a
+       * body's surface ("vase particles / vase"; the same body twice:
+       * fragments of one body against each other).  The force is the one
+       * on the first side's nodes... for planes the plane's force on the
+       * body, for mesh pairs the force on the slaves.
+       */
+      static std::vector<std::string>
+      interface_names(const std::vector<std::string> &bodies,
+                      const std::vector<std::string> &planes,
+                      const bool                      mesh_contact);
 
       /** Any contact at all in this scene? */
       bool
@@ -195,6 +217,8 @@ namespace shatter
 
       std::vector<Segment>      segments;
       std::vector<unsigned int> slaves;
+      /** Per slave: 1 if it is a particle (all its elements failed). */
+      std::vector<std::uint8_t> slave_particle;
       /** Per slave: penalty stiffness against a plane (segment mode). */
       std::vector<double> slave_stiffness;
       /** Per segment: current unit normal and doubled area. */
@@ -263,7 +287,7 @@ namespace shatter
       serialize(Archive &ar)
       {
         ar &face_segment &incremental_updates &face_neighbour &node_bulk &node_density &
-          node_volume &n_bodies &segments &slaves &slave_stiffness &segment_geometry &
+          node_volume &n_bodies &segments &slaves &slave_particle &slave_stiffness &segment_geometry &
           geometry_segments &normal_slaves &slave_segment_offset &slave_segments &
           normal &friction_mesh &friction_plane &offset_mesh &offset_plane &last_mesh &
           last_plane &stiffness_mesh &candidate_offset &candidates &search_needed &travel &skin_length &

@@ -50,14 +50,33 @@ namespace shatter
       parse_parameters(ParameterHandler &prm, const Parameters::InputFile &input);
     };
 
-    /** A rigid, fixed half-space {(x - point) . normal < 0} (ground, wall). */
+    /**
+     * A rigid half-space {(x - point(t)) . normal < 0} (ground, wall), fixed
+     * or (kinematic walls) moving at a prescribed velocity.
+     */
     struct RigidPlaneParameters
     {
       std::string  name;
+      /** A point of the plane at t = 0 [m]. */
       Tensor<1, 3> point;
       /** Unit normal pointing out of the rigid half-space. */
       Tensor<1, 3> normal;
       double       friction;
+      /**
+       * kinematic: a node that would cross the plane in a step is put on it
+       * with its normal velocity (relative to the wall) removed and its
+       * tangential velocity reduced by Coulomb friction on that impulse
+       * (LS-DYNA *RIGIDWALL_PLANAR, OpenRadioss /RWALL); no stiffness, so
+       * no limit on the time step.  penalty: a spring-dashpot
+       * (Contact/Penalty stiffness and scale).
+       */
+      enum class Enforcement
+      {
+        penalty,
+        kinematic
+      } enforcement = Enforcement::penalty;
+      /** Velocity of a kinematic wall [m/s]. */
+      Tensor<1, 3> velocity;
 
       static void
       declare_parameters(ParameterHandler &prm);

@@ -22,6 +22,9 @@ namespace shatter
       double frame_interval;
       /** Write .vtu/.pvd frames at all. */
       bool write_frames;
+      /** Simulated time between the frames that get .vtu/.vtp files [s];
+       *  0: every frame. */
+      double field_output_interval = 0;
       /** Render state files at every frame (render/). */
       bool write_render_states = false;
       /** Steps between rows of history.csv and probes.csv. */

@@ -76,12 +76,14 @@ namespace shatter
       void
       serialize(Archive &ar)
       {
-        std::uint64_t sizes[4] = {file_size(history),
+        std::uint64_t sizes[6] = {file_size(history),
                                   file_size(probes_file),
                                   file_size(log_file),
-                                  file_size(fragments_file)};
-        ar &frame_times &particle_frames &n_render_states &render_mesh_written &
-          history_header_written &sizes;
+                                  file_size(fragments_file),
+                                  file_size(bodies_file),
+                                  file_size(contact_file)};
+        ar &frame_times &field_frames &particle_frames &n_render_states &render_mesh_written &
+          history_header_written &contact_was_active &sizes;
         if constexpr (Archive::loading)
           {
             resume_file(history, "history.csv", sizes[0]);
@@ -89,12 +91,24 @@ namespace shatter
               resume_file(probes_file, "probes.csv", sizes[1]);
             resume_file(log_file, "log.txt", sizes[2]);
             resume_file(fragments_file, "fragments.csv", sizes[3]);
+            resume_file(bodies_file, "bodies.csv", sizes[4]);
+            resume_file(contact_file, "contact_forces.csv", sizes[5]);
           }
       }
 
-      /** Write one frame of all bodies at time @p t. */
-      void
-      write_frame(const State::State &state, const double t, const unsigned int step);
+      /**
+       * Frame at time @p t: counted (Table 1's frames, render states), and
+       * the .vtu files of all bodies written when it is a field frame
+       * (Output/Field output interval; the first, and with @p last the
+       * final one, always).  A second call at the same time only adds the
+       * files if they are due.  Returns whether the files were written
+       * (then the particles' .vtp follows).
+       */
+      bool
+      write_frame(const State::State &state,
+                  const double        t,
+                  const unsigned int  step,
+                  const bool          last = false);
 
       /**
        * The renderer's state file of the frame just written (Output/Write
@@ -135,6 +149,37 @@ namespace shatter
       /** Append a row to history.csv. */
       void
       write_history(const Time::EnergyBalance &e);
+
+      /** One body's sums at a history row (bodies.csv). */
+      struct BodySums
+      {
+        double       mass        = 0; ///< [kg], particles and added mass included
+        double       momentum[3] = {0, 0, 0}; ///< [kg m/s]
+        double       kinetic     = 0; ///< [J]
+        double       internal    = 0; ///< stored in the body's elements [J]
+        double       eroded      = 0; ///< internal energy of its failed elements [J]
+        unsigned int particles   = 0;
+      };
+
+      /**
+       * Append one row per body to bodies.csv (LS-DYNA's matsum): @p sums
+       * in the order of the bodies.
+       */
+      void
+      write_bodies(const double t, const unsigned int step, const std::vector<BodySums> &sums);
+
+      /**
+       * Append to contact_forces.csv (LS-DYNA's rwforc and rcforc) one row
+       * per contact interface that carries a force now or did at the last
+       * row (so that each curve returns to zero): @p names and
+       * @p force (three components each) as in
+       * Contact::ContactSolver::interface_names().
+       */
+      void
+      write_contact_forces(const double                    t,
+                           const unsigned int              step,
+                           const std::vector<std::string> &names,
+                           const std::vector<double> &     force);
 
       /**
        * The particles of the frame just written (Output/Write frames, in
@@ -218,9 +263,13 @@ namespace shatter
       /** Cut @p name back to @p size and open it for appending. */
       void
       resume_file(std::ofstream &file, const std::string &name, const std::uint64_t size);
-      std::ofstream           fragments_file;
+      std::ofstream           fragments_file, bodies_file, contact_file;
+      /** Per contact interface: carried a force at the last row. */
+      std::vector<std::uint8_t> contact_was_active;
       std::vector<std::string> plane_names;
       std::vector<double>     frame_times;
+      /** Frames with .vtu files (frames.pvd). */
+      std::vector<unsigned int> field_frames;
       /** Frames with a particles_NNNNN.vtp (particles.pvd). */
       std::vector<unsigned int> particle_frames;
       std::vector<Probe>      probe_list;

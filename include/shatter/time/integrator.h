@@ -32,6 +32,8 @@ namespace shatter
     struct ElementRange
     {
       unsigned int begin, end;
+      /** The body whose elements these are. */
+      unsigned int body = 0;
       /** Element blocks and their colours (see State::Body). */
       std::vector<unsigned int> block_offsets, colour_offsets;
       /** The law reads nodal volume ratios (averaged nodal pressure). */
@@ -91,6 +93,22 @@ namespace shatter
         return ranges;
       }
 
+      /** The kinematic rigid walls the node pass applies (none: it costs
+       *  one test per node). */
+      void
+      set_kinematic_walls(const KinematicWalls &w)
+      {
+        walls = w;
+      }
+
+      /** The last element pass's result of each range (element_ranges()),
+       *  for the per-body sums of bodies.csv. */
+      const std::vector<ElementResult> &
+      range_results() const
+      {
+        return last_range_results;
+      }
+
     private:
       /** Nodal volume ratios at x_{n+1} for averaged nodal pressure. */
       void
@@ -101,6 +119,8 @@ namespace shatter
       std::vector<ElementRange>        ranges;
       Tensor<1, 3>                     gravity;
       std::vector<ElementResult>       element_partials;
+      std::vector<ElementResult>       last_range_results;
+      KinematicWalls                   walls;
       std::vector<NodeResult>          node_partials;
       /** Scratch of nodal_volumes(): reference volumes of this pass. */
       std::vector<double> volume0_new;

@@ -14,6 +14,11 @@
 #include <shatter/state/setup.h>
 #include <shatter/state/state.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
 namespace shatter
 {
   namespace Time
@@ -38,10 +43,25 @@ namespace shatter
       double momentum[3] = {0, 0, 0};
       /** Total mass [kg]. */
       double mass = 0;
+      /**
+       * Force of the kinematic walls on the nodes over the kick [N]: three
+       * components per (wall's plane p, body b, particle or not) at
+       * 3 (2 (p n_bodies + b) + particle), the layout of
+       * Contact::ContactSolver::interface_names(); empty if no wall acted.
+       */
+      std::vector<double> wall_force;
 
       void
       merge(const NodeResult &o)
       {
+        if (!o.wall_force.empty())
+          {
+            if (wall_force.empty())
+              wall_force = o.wall_force;
+            else
+              for (std::size_t k = 0; k < wall_force.size(); ++k)
+                wall_force[k] += o.wall_force[k];
+          }
         kinetic += o.kinetic;
         gravitational += o.gravitational;
         constraint_work_first += o.constraint_work_first;
@@ -50,6 +70,26 @@ namespace shatter
           momentum[d] += o.momentum[d];
         mass += o.mass;
       }
+    };
+
+    /** A kinematic rigid wall (Contact::RigidPlaneParameters). */
+    struct KinematicWall
+    {
+      /** The scene's plane index (Scene/Rigid planes). */
+      unsigned int plane;
+      /** Point at t = 0 [m], unit normal out of the wall, velocity [m/s]. */
+      double point[3], normal[3], velocity[3];
+      double friction;
+    };
+
+    /** The kinematic walls of a scene and what the node pass reports. */
+    struct KinematicWalls
+    {
+      std::vector<KinematicWall> walls;
+      /** Planes and bodies of the scene (the wall_force layout). */
+      unsigned int n_planes = 0, n_bodies = 0;
+      /** Per node: 1 if a particle (null: none). */
+      const std::vector<std::uint8_t> *particle = nullptr;
     };
 
     /**
@@ -63,12 +103,13 @@ namespace shatter
     class NodeKick
     {
     public:
-      NodeKick(State::State &      state,
-               const State::Setup &setup,
-               const Tensor<1, 3> &gravity,
-               const double        dt_old,
-               const double        dt_new,
-               const double        t_half)
+      NodeKick(State::State &        state,
+               const State::Setup &  setup,
+               const Tensor<1, 3> &  gravity,
+               const double          dt_old,
+               const double          dt_new,
+               const double          t_half,
+               const KinematicWalls &walls)
         : nodes(state.nodes)
         , constraints(state.constraints)
         , setup(setup)
@@ -76,7 +117,10 @@ namespace shatter
         // Weight of v_{n+1/2} in the synchronous velocity v_n.
         , w(dt_avg > 0 ? 0.5 * dt_old / dt_avg : 0)
         , dt_new(dt_new)
+        , t_n(t_half - 0.5 * dt_new)
         , g{gravity[0], gravity[1], gravity[2]}
+        , walls(walls)
+        , n_walls(dt_new > 0 ? walls.walls.size() : 0)
       {
         // The velocity functions keep their time: set it once, outside
         // the threaded loop.
@@ -126,10 +170,12 @@ namespace shatter
               }
           }
 
+        const bool walled = n_walls > 0 && kinematic_walls(i, m, v_new, r);
+
         double vn[3];
         for (unsigned int d = 0; d < 3; ++d)
           vn[d] = v_old[d] + w * (v_new[d] - v_old[d]);
-        if (c >= 0)
+        if (c >= 0 || walled)
           // Reaction R = m (v_new - v_free) / dt_avg acting over dt_avg on
           // a node moving at v_{n-1/2} for the first half of the kick and
           // at v_{n+1/2} for the second.
@@ -156,11 +202,71 @@ namespace shatter
       }
 
     private:
+      /**
+       * The kinematic walls on node @p i of mass @p m with the kicked
+       * velocity @p v_new: a node that would end the step behind a wall
+       * (or is behind it and approaching) gets the normal velocity that
+       * puts it on the wall at t_{n+1} (relative to the wall: -gap/dt, 0
+       * when it is already behind), and its tangential velocity is
+       * reduced by at most the friction coefficient times that normal
+       * change (Coulomb on the impulse: it sticks when that suffices).
+       * The wall's force m dv / dt_avg goes to @p r. True if a wall acted.
+       */
+      bool
+      kinematic_walls(const unsigned int i, const double m, double (&v_new)[3], NodeResult &r) const
+      {
+        const double *x   = &nodes.x[3 * i];
+        bool          hit = false;
+        for (unsigned int k = 0; k < n_walls; ++k)
+          {
+            const KinematicWall &W = walls.walls[k];
+            double               gap = 0, vn = 0;
+            for (unsigned int d = 0; d < 3; ++d)
+              {
+                gap += (x[d] - W.point[d] - W.velocity[d] * t_n) * W.normal[d];
+                vn += (v_new[d] - W.velocity[d]) * W.normal[d];
+              }
+            const double target = -std::max(gap, 0.) / dt_new;
+            if (!(vn < target))
+              continue;
+            const double dvn = target - vn;
+            double       dv[3], vt[3], vt2 = 0;
+            for (unsigned int d = 0; d < 3; ++d)
+              {
+                dv[d] = dvn * W.normal[d];
+                vt[d] = v_new[d] + dv[d] - W.velocity[d] - target * W.normal[d];
+                vt2 += vt[d] * vt[d];
+              }
+            if (vt2 > 0 && W.friction > 0)
+              {
+                const double vt_norm = std::sqrt(vt2);
+                const double dvt     = std::min(vt_norm, W.friction * dvn) / vt_norm;
+                for (unsigned int d = 0; d < 3; ++d)
+                  dv[d] -= dvt * vt[d];
+              }
+            if (r.wall_force.empty())
+              r.wall_force.assign(6 * walls.n_planes * walls.n_bodies, 0.);
+            const unsigned int b = nodes.body.empty() ? 0 : nodes.body[i];
+            const unsigned int p =
+              walls.particle != nullptr && i < walls.particle->size() ? (*walls.particle)[i] : 0;
+            double *F = &r.wall_force[3 * (2 * (W.plane * walls.n_bodies + b) + p)];
+            for (unsigned int d = 0; d < 3; ++d)
+              {
+                v_new[d] += dv[d];
+                F[d] += m * dv[d] / dt_avg;
+              }
+            hit = true;
+          }
+        return hit;
+      }
+
       State::Nodes &                        nodes;
       const std::vector<State::Constraint> &constraints;
       const State::Setup &                  setup;
-      const double                          dt_avg, w, dt_new;
+      const double                          dt_avg, w, dt_new, t_n;
       const double                          g[3];
+      const KinematicWalls &                walls;
+      const unsigned int                    n_walls;
     };
   } // namespace Time
 } // namespace shatter

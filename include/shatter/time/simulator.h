@@ -182,9 +182,13 @@ namespace shatter
       /** Fragment statistics at the frames (with the particles). */
       std::unique_ptr<Particles::FragmentAnalysis> fragments;
       Particles::FragmentStatistics                last_fragments;
-      /** Write a frame and, with particles, its fragment statistics. */
+      /** Rows of history.csv, bodies.csv and contact_forces.csv. */
       void
-      write_frame();
+      write_history();
+      /** Write a frame and, with particles, its fragment statistics
+       *  (@p last: the final one, which always gets ParaView files). */
+      void
+      write_frame(const bool last = false);
       /** Particles (null when no element can fail). */
       std::unique_ptr<Particles::ParticleSystem> particles;
       /** Contact (null when the scene has none: it then costs nothing). */
@@ -224,6 +228,13 @@ namespace shatter
       unsigned int  max_contacts   = 0;
       unsigned int  max_mesh_pairs = 0;
       std::vector<double> plane_force;
+      /** Names of the contact interfaces (contact_forces.csv). */
+      std::vector<std::string> contact_interfaces;
+      /** Per body: the internal work of its elements and the internal
+       *  energy of its failed ones since the start [J] (bodies.csv). */
+      std::vector<double> body_internal, body_eroded;
+      /** The kinematic walls' forces of the last kick (NodeResult). */
+      std::vector<double> last_wall_force;
       Contact::ContactResult last_contact;
     public:
       /** What the last contact pass found. */
