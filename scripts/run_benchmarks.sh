@@ -101,6 +101,12 @@ fi
   echo "with about a dozen neighbours within the cutoff) at least 1.5e7 particle-steps/s"
   echo "on 2 threads (LAMMPS: 6.0e6 on one core, 1.48e7 on two MPI ranks)."
 } >> "$out.tmp"
+# The notes of earlier sessions (everything from the heading "## Notes" on)
+# are kept.
+if [ -f "$out" ] && grep -q '^## Notes' "$out"; then
+  echo >> "$out.tmp"
+  sed -n '/^## Notes/,$p' "$out" >> "$out.tmp"
+fi
 mv "$out.tmp" "$out"
 rm -rf "$work"
 echo "wrote $out"

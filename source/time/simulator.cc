@@ -309,6 +309,7 @@ namespace shatter
                 fmt(dt_erode) + " s, or whose strain reaches the 'Erosion strain'");
           }
       }
+      dt_critical_elements = dt_critical;
       failure_and_particle_pass(0);
       log("stable time step " + fmt(dt_critical) + " s limited by " +
           describe_element(dt_element));
@@ -641,14 +642,27 @@ namespace shatter
     Simulator::step()
     {
       const auto & sim    = params.simulation;
-      double       dt_new = std::min(sim.time_step_factor * dt_critical, dt_motion);
+      // The step: the safety factor times the elements' bound, and within
+      // the Weyl bound of elements, contact and particle pairs
+      // (dt_critical), in which a pair's omega^2 counts four times.  That
+      // bound is itself at most 0.93 of the true Weyl bound whatever the
+      // mix (1/sqrt(1 + a) against 1/sqrt(1 + a/4) once it is below 0.9),
+      // and a stiff pair alone runs at omega dt <= 1: it gets no second
+      // safety factor.  A soft penalty (k = 0.1 m / dt_e^2) is then stable
+      // at the elements' step and does not shorten it (LS-DYNA SOFT = 1).
+      // A safety factor above 1 (a stability study) scales both.
+      const double f_elements = sim.time_step_factor;
+      const double f_pairs    = std::max(1., sim.time_step_factor);
+      const double dt_pairs   = f_pairs * dt_critical;
+      double       dt_new =
+        std::min({f_elements * dt_critical_elements, dt_pairs, dt_motion});
       // What limits this step (counted for summary.json).
       {
         unsigned int cause = limit_elements;
-        if (dt_motion < sim.time_step_factor * dt_critical)
+        if (dt_motion < std::min(f_elements * dt_critical_elements, dt_pairs))
           cause = motion_from_particles ? limit_particle_motion :
                                           limit_contact_motion;
-        else if (dt_critical < 0.999 * dt_critical_elements)
+        else if (dt_pairs < f_elements * dt_critical_elements)
           cause = stiffness_from_particles ? limit_particle_stiffness :
                                              limit_contact_stiffness;
         ++limit_counts[cause];
