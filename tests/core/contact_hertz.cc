@@ -24,6 +24,10 @@
 // cases are Verification::hertz (doc/validation.md has their study).
 #include "../tests.h"
 
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+
 using namespace shatter;
 using namespace shatter_tests;
 
@@ -39,5 +43,49 @@ main()
   Verification::Settings fine;
   fine.size_factor = 0.6;
   check(Verification::hertz(fine, "wall"));
+  {
+    // The same run's csv files (doc/user-guide.md): the impulse of the
+    // wall's rows of contact_forces.csv, trapezoidal over the history rows,
+    // is the ball's momentum change between the first and the last row of
+    // bodies.csv, within 2 % (the sampling of the force every 10 steps).
+    std::ifstream       forces("out_wall/contact_forces.csv"), bodies("out_wall/bodies.csv");
+    std::string         line;
+    double              impulse = 0, t_old = -1, f_old = 0;
+    unsigned int        rows    = 0;
+    std::getline(forces, line);
+    while (std::getline(forces, line))
+      {
+        AssertThrow(line.find("\"plane ground / ball\"") != std::string::npos,
+                    ExcMessage("contact_forces.csv: an interface other than the wall: " + line));
+        std::replace(line.begin(), line.end(), ',', ' ');
+        std::istringstream in(line);
+        double             t, step, fx, fy, fz;
+        std::string        a, b, c, d;
+        in >> t >> step >> a >> b >> c >> d >> fx >> fy >> fz;
+        if (t_old >= 0)
+          impulse += 0.5 * (f_old + fz) * (t - t_old);
+        t_old = t;
+        f_old = fz;
+        ++rows;
+      }
+    std::vector<double> pz;
+    std::getline(bodies, line);
+    while (std::getline(bodies, line))
+      {
+        std::replace(line.begin(), line.end(), ',', ' ');
+        std::istringstream in(line);
+        double             t, step, m, px, py, p;
+        std::string        name;
+        in >> t >> step >> name >> m >> px >> py >> p;
+        pz.push_back(p);
+      }
+    AssertThrow(rows > 10 && pz.size() > 2, ExcMessage("contact_forces.csv or bodies.csv is empty"));
+    deallog << "contact_forces.csv: " << (rows > 100 ? "more than 100" : "fewer than 100")
+            << " rows of the wall" << std::endl;
+    check_relative("wall impulse from contact_forces.csv / momentum change from bodies.csv",
+                   impulse,
+                   pz.back() - pz.front(),
+                   0.02);
+  }
   deallog << "OK" << std::endl;
 }
