@@ -247,10 +247,13 @@ namespace shatter
                 " self contact), " + std::to_string(contact->n_segments()) +
                 " master segments, " + std::to_string(contact->n_slaves()) +
                 " slave nodes, friction " + fmt(params.contact.friction));
-          for (const auto &p : params.scene.rigid_planes)
-            log("active: rigid plane " + p.name + ", friction " +
-                fmt(p.friction));
         }
+      for (const auto &p : params.scene.rigid_planes)
+        log("active: rigid plane " + p.name + " (" +
+            (p.enforcement == Contact::RigidPlaneParameters::Enforcement::kinematic ?
+               std::string("kinematic wall") + (p.velocity.norm() > 0 ? ", moving" : "") :
+               std::string("penalty")) +
+            "), friction " + fmt(p.friction));
 
       // First element pass at t = 0 (dt = 0): forces of the initial stress
       // and the first stable time step.
