@@ -3,6 +3,8 @@
 #include <shatter/base/exceptions.h>
 #include <shatter/scene/all_parameters.h>
 
+#include <zlib.h>
+
 #include <algorithm>
 #include <iomanip>
 #include <sstream>
@@ -745,5 +747,22 @@ namespace shatter
     if (input)
       input->parse(prm, true);
     prm.print_parameters(out, ParameterHandler::PRM);
+  }
+  std::string
+  AllParameters::physics_text() const
+  {
+    std::string text;
+    for (const auto &e : physics_entries)
+      text += e + "\n";
+    return text;
+  }
+
+  std::uint32_t
+  AllParameters::physics_hash() const
+  {
+    const std::string text = physics_text();
+    return static_cast<std::uint32_t>(crc32_z(crc32(0L, Z_NULL, 0),
+                                              reinterpret_cast<const Bytef *>(text.data()),
+                                              static_cast<z_size_t>(text.size())));
   }
 } // namespace shatter

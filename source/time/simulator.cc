@@ -117,15 +117,7 @@ namespace shatter
                                                  setup_,
                                                  state_,
                                                  options.restart);
-      {
-        std::string entries;
-        for (const auto &e : params.physics_entries)
-          entries += e + "\n";
-        writer_->set_scene_hash(static_cast<std::uint32_t>(
-          crc32_z(crc32(0L, Z_NULL, 0),
-                  reinterpret_cast<const Bytef *>(entries.data()),
-                  static_cast<z_size_t>(entries.size()))));
-      }
+      writer_->set_scene_hash(params.physics_hash());
       integrator = std::make_unique<Integrator>(
         state_,
         setup_,
@@ -957,10 +949,8 @@ namespace shatter
       Checkpoint::OArchive ar;
       serialize(ar);
       const std::string &payload = ar.bytes();
-      std::string        entries;
-      for (const auto &e : params.physics_entries)
-        entries += e + "\n";
-      std::string file(checkpoint_magic, 8);
+      const std::string  entries = params.physics_text();
+      std::string        file(checkpoint_magic, 8);
       auto        put = [&](const auto &x) {
         file.append(reinterpret_cast<const char *>(&x), sizeof(x));
       };

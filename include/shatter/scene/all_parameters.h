@@ -12,6 +12,10 @@
 #include <shatter/scene/scene_parameters.h>
 #include <shatter/time/simulation_parameters.h>
 
+#include <cstdint>
+#include <string>
+#include <vector>
+
 namespace shatter
 {
   struct AllParameters
@@ -32,6 +36,14 @@ namespace shatter
      * list of changes.
      */
     std::vector<std::string> physics_entries;
+
+    /** physics_entries as one text, an entry a line (in checkpoints). */
+    std::string
+    physics_text() const;
+
+    /** zlib's CRC-32 of physics_text() (render states' "scene_hash"). */
+    std::uint32_t
+    physics_hash() const;
 
     /** Declare every entry for a scene with the given named lists. */
     static void
