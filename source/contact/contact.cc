@@ -2,6 +2,7 @@
 
 #include <shatter/base/parallel.h>
 #include <shatter/contact/contact.h>
+#include <shatter/state/contact_interfaces.h>
 #include <shatter/state/setup.h>
 
 #include <algorithm>
@@ -714,7 +715,7 @@ namespace shatter
       // surface of body b.
       const unsigned int nb = n_bodies;
       result.interface_force.assign(
-        3 * (2 * planes.size() * nb + (params.mesh_contact ? 2 * nb * nb : 0)), 0.);
+        State::n_interface_values(planes.size(), nb, params.mesh_contact), 0.);
 
       auto &        nodes = state.nodes;
       const double *x     = nodes.x.data();
@@ -1064,11 +1065,10 @@ namespace shatter
       // Scatter the mesh pairs in slave order: deterministic, and the
       // segment nodes may be slaves of other pairs.
       auto plane_interface = [&](const unsigned int p, const unsigned int k) {
-        return 3 * (2 * (p * nb + nodes.body[slaves[k]]) + slave_particle[k]);
+        return State::plane_interface(p, nodes.body[slaves[k]], slave_particle[k], nb);
       };
       auto mesh_interface = [&](const unsigned int k, const unsigned int master) {
-        return 3 * (2 * np * nb + 2 * (nodes.body[slaves[k]] * nb + master) +
-                    slave_particle[k]);
+        return State::mesh_interface(nodes.body[slaves[k]], master, slave_particle[k], np, nb);
       };
       previous_pairs.clear();
       previous_segment_nodes.clear();

@@ -537,9 +537,11 @@ namespace shatter
           const unsigned int nb = setup_.bodies.size();
           energy_.plane_force.resize(3 * np, 0.);
           for (unsigned int p = 0; p < np; ++p)
-            for (unsigned int k = 0; k < 2 * nb; ++k)
-              for (unsigned int d = 0; d < 3; ++d)
-                energy_.plane_force[3 * p + d] += last_wall_force[3 * (2 * p * nb + k) + d];
+            for (unsigned int b = 0; b < nb; ++b)
+              for (const unsigned int particle : {0u, 1u})
+                for (unsigned int d = 0; d < 3; ++d)
+                  energy_.plane_force[3 * p + d] +=
+                    last_wall_force[State::plane_interface(p, b, particle, nb) + d];
         }
       energy_.particle_potential = particle_potential + particle_dissipation;
       energy_.particle_creation  = particle_creation;

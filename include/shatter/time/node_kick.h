@@ -11,6 +11,7 @@
 #include <deal.II/base/point.h>
 #include <deal.II/base/tensor.h>
 
+#include <shatter/state/contact_interfaces.h>
 #include <shatter/state/setup.h>
 #include <shatter/state/state.h>
 
@@ -245,11 +246,12 @@ namespace shatter
                   dv[d] -= dvt * vt[d];
               }
             if (r.wall_force.empty())
-              r.wall_force.assign(6 * walls.n_planes * walls.n_bodies, 0.);
+              r.wall_force.assign(State::n_interface_values(walls.n_planes, walls.n_bodies, false),
+                                  0.);
             const unsigned int b = nodes.body.empty() ? 0 : nodes.body[i];
             const unsigned int p =
               walls.particle != nullptr && i < walls.particle->size() ? (*walls.particle)[i] : 0;
-            double *F = &r.wall_force[3 * (2 * (W.plane * walls.n_bodies + b) + p)];
+            double *F = &r.wall_force[State::plane_interface(W.plane, b, p, walls.n_bodies)];
             for (unsigned int d = 0; d < 3; ++d)
               {
                 v_new[d] += dv[d];
