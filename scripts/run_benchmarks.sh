@@ -20,12 +20,22 @@ json() { # json FILE KEY: a top-level number of summary.json
   echo "| scene | elements | particles | threads | steps | wall s | element-cycles/s | particle-steps/s | element pass s | node pass s | contact s | contact share | particle s | peak MB |"
   echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
 } > "$out.tmp"
+# A scene may name variants in lines "# benchmark variant: SUFFIX: ENTRY=VALUE"
+# (run as NAME-SUFFIX with --set ENTRY=VALUE, besides the scene as it is).
 for scene in "$src"/prm/benchmarks/*.prm; do
-  name=$(basename "$scene" .prm)
+  base=$(basename "$scene" .prm)
+  variants=("|")
+  while IFS= read -r line; do
+    variants+=("$line")
+  done < <(sed -n 's/^# benchmark variant: \([^:]*\): \(.*\)$/\1|\2/p' "$scene")
+  for variant in "${variants[@]}"; do
+  suffix="${variant%%|*}"; entry="${variant#*|}"
+  name="$base${suffix:+-$suffix}"
+  extra=(); [ -n "$entry" ] && extra=(--set "$entry")
   for threads in 1 2; do
     dir="$work/$name-$threads"
     "$exe" "$scene" --quiet --overwrite --threads "$threads" \
-      --set "Simulation/Output directory=$dir"
+      --set "Simulation/Output directory=$dir" "${extra[@]}"
     s="$dir/summary.json"
     wall=$(json "$s" wall_seconds)
     contact=$(json "$s" contact_seconds)
@@ -40,6 +50,7 @@ for scene in "$src"/prm/benchmarks/*.prm; do
       "$wall" "$ecyc" "$pcyc" "$epass" "$(json "$s" node_pass_seconds)" \
       "$contact" "$(awk -v c="$contact" -v w="$wall" 'BEGIN{print 100*c/w}')" \
       "$(json "$s" particle_seconds)" "$(json "$s" peak_memory_mb)" | tee -a "$out.tmp"
+  done
   done
 done
 # The paper's scenes against its Table 1: simulation CPU time per frame and

@@ -20,6 +20,22 @@ namespace shatter
                         Patterns::Double(),
                         "Factor on the stable (critical) time step, "
                         "0 < factor <= 1 for a stable run (LS-DYNA TSSFAC).");
+      prm.declare_entry("Stable time step",
+                        "global",
+                        Patterns::Selection("element|global"),
+                        "element: the element-by-element bound 2 / max omega_e "
+                        "(Irons' theorem; LS-DYNA, OpenRadioss). global: the "
+                        "assembled mesh's highest frequency, estimated by "
+                        "Lanczos iteration on M^-1 K with the current geometry "
+                        "and tangent (Abaqus/Explicit's global estimator), "
+                        "repeated every 'Global estimate interval' steps; in "
+                        "between it follows the element bound down, and it is "
+                        "never below it (doc/theory.md 5).");
+      prm.declare_entry("Global estimate interval",
+                        "100",
+                        Patterns::Integer(1),
+                        "Steps between two global estimates of the stable "
+                        "step (Stable time step = global) [-].");
       prm.declare_entry("Maximum time step",
                         "0",
                         Patterns::Double(0),
@@ -98,6 +114,8 @@ namespace shatter
                                       "Time step safety factor",
                                       "must be > 0 (accepted: 0 < factor <= "
                                       "1; above 1 the run is unstable)");
+      global_stable_step       = prm.get("Stable time step") == "global";
+      global_estimate_interval = prm.get_integer("Global estimate interval");
       maximum_time_step    = prm.get_double("Maximum time step");
       mass_scaling_time_step = prm.get_double("Mass scaling time step");
       erosion_time_step_ratio = prm.get_double("Erosion time step ratio");

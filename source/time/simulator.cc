@@ -256,6 +256,21 @@ namespace shatter
       const double dt2ms = params.simulation.mass_scaling_time_step;
       if (dt2ms > 0)
         state_.elements.rate2.assign(state_.elements.n, 0.);
+      if (params.simulation.global_stable_step && state_.elements.n > 0)
+        {
+          // The elements' own mass rho_0 V_0 (the mass scaling's addition
+          // is in the nodes' lumped mass).
+          std::vector<double> m(state_.elements.n);
+          for (unsigned int e = 0; e < state_.elements.n; ++e)
+            m[e] = params.scene.materials[setup_.bodies[state_.elements.body[e]].material]
+                     .density *
+                   state_.elements.volume0[e];
+          global_step = std::make_unique<GlobalStableStep>(
+            state_,
+            integrator->element_ranges(),
+            std::move(m),
+            params.simulation.global_estimate_interval);
+        }
       const ElementResult r = integrator->element_pass(0);
       check_element_result(r);
       dt_critical = r.dt_min;
@@ -271,22 +286,6 @@ namespace shatter
               "falls below " +
               fmt(dt_erode) + " s fail");
         }
-      // The soft penalty's reference step: the elements' step, but never
-      // longer than at the start (with no element left the elements' step
-      // is unbounded, and a penalty scaled by it would vanish: debris fell
-      // through the ground).
-      // A scene whose bodies all start as particles has no element step:
-      // then the mesh's shortest edge over the fastest wave speed.
-      {
-        double c_max = 0;
-        for (const auto &b : setup_.bodies)
-          c_max = std::max(c_max, params.scene.materials[b.material].p_wave_speed());
-        double reference = dt_critical;
-        if (c_max > 0 && setup_.quality.min_edge > 0)
-          reference = std::min(reference, setup_.quality.min_edge / c_max);
-        if (contact)
-          contact->set_soft_reference_step(reference);
-      }
       {
         // Erosion of crushed cracked material by its time step.
         double ratio = 0;
@@ -304,10 +303,43 @@ namespace shatter
                 fmt(dt_erode) + " s, or whose strain reaches the 'Erosion strain'");
           }
       }
-      dt_critical_elements = dt_critical;
+      const double dt_bound = dt_critical;
+      apply_global_step();
+      // The soft penalty's reference step: the elements' step, but never
+      // longer than at the start (with no element left the elements' step
+      // is unbounded, and a penalty scaled by it would vanish: debris fell
+      // through the ground).
+      // A scene whose bodies all start as particles has no element step:
+      // then the mesh's shortest edge over the fastest wave speed.
+      {
+        double c_max = 0;
+        for (const auto &b : setup_.bodies)
+          c_max = std::max(c_max, params.scene.materials[b.material].p_wave_speed());
+        // The element bound, also with the global step: the contact's
+        // stiffness (and so its physics: a Hertz contact time) does not
+        // depend on the step estimator.  A soft penalty from the global
+        // step, 2-3 times longer, was up to 9 times softer: a Hertz
+        // contact lasted 28 % longer.
+        double reference = dt_bound;
+        if (c_max > 0 && setup_.quality.min_edge > 0)
+          reference = std::min(reference, setup_.quality.min_edge / c_max);
+        if (contact)
+          contact->set_soft_reference_step(reference);
+      }
       failure_and_particle_pass(0);
-      log("stable time step " + fmt(dt_critical) + " s limited by " +
+      log("stable time step " + fmt(dt_bound) + " s limited by " +
           describe_element(dt_element));
+      if (global_step)
+        {
+          const auto &g = global_step->last_estimate();
+          log("active: global stable time step (Lanczos on M^-1 K every " +
+              std::to_string(params.simulation.global_estimate_interval) +
+              " steps): " + fmt(dt_critical_elements) + " s, " +
+              fmt(dt_critical_elements / dt_bound) + " times the element bound (" +
+              std::to_string(g.iterations) + " Lanczos steps, omega " +
+              fmt(std::sqrt(g.omega2())) + " 1/s, residual " +
+              fmt(g.residual / g.ritz, 2) + " of omega^2)");
+        }
       {
         // Issue 19 item 5: an end time that would take more than a day,
         // at a speed above any measured (doc/benchmarks.md: at most about
@@ -740,8 +772,22 @@ namespace shatter
         dt_critical = r.dt_min;
         dt_element  = r.dt_element;
       }
-      dt_critical_elements = dt_critical;
+      apply_global_step();
       failure_and_particle_pass(dt_new);
+    }
+
+    void
+    Simulator::apply_global_step()
+    {
+      // The elements' part of the step: their bound, or the global
+      // estimate (never below it); contact and particles add to it.
+      if (global_step)
+        {
+          const double start = now();
+          dt_critical        = global_step->stable_step(dt_critical);
+          wall_elements += now() - start;
+        }
+      dt_critical_elements = dt_critical;
     }
 
     void
@@ -906,7 +952,8 @@ namespace shatter
       // 3: the particle system's slots, chunks and lists; 4: the lists'
       // rows in parts within the cutoff and in the skin.
       // 8: the scene's physics entries and a CRC-32.
-      constexpr std::uint32_t checkpoint_version  = 9;
+      // 10: the global stable-step estimator's state.
+      constexpr std::uint32_t checkpoint_version  = 10;
     } // namespace
 
     template <class Archive>
@@ -926,6 +973,8 @@ namespace shatter
         ar &*contact;
       if (particles)
         ar &*particles;
+      if (global_step)
+        ar &*global_step;
       ar &*writer_;
     }
 
@@ -1370,6 +1419,11 @@ namespace shatter
       j << "},\n";
       j << "  \"time_step\": {\"min\": " << dt_min_seen
         << ", \"max\": " << dt_max_seen << "},\n";
+      if (global_step)
+        j << "  \"global_time_step\": {\"estimates\": " << global_step->n_estimates()
+          << ", \"products\": " << global_step->n_products()
+          << ", \"last_step\": " << global_step->last_global_step()
+          << ", \"last_element_bound\": " << global_step->last_element_step() << "},\n";
       j << "  \"mesh\": {\"min_edge\": " << setup_.quality.min_edge
         << ", \"max_edge\": " << setup_.quality.max_edge
         << ", \"min_dihedral_angle\": " << setup_.quality.min_dihedral_angle

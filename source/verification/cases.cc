@@ -40,6 +40,8 @@ namespace shatter
           << "subsection Simulation\n  set Output directory = " << directory << "\n";
         if (settings.time_step_factor > 0)
           s << "  set Time step safety factor = " << settings.time_step_factor << "\n";
+        if (!settings.stable_time_step.empty())
+          s << "  set Stable time step = " << settings.stable_time_step << "\n";
         s << "end\nsubsection Output\n  set Write frames = false\nend\n";
         return s.str();
       }

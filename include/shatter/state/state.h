@@ -95,6 +95,11 @@ namespace shatter
       /** When not empty, the element pass writes each element's
        *  (omega/2)^2 bound here [1/s^2] (mass scaling at the start). */
       std::vector<double> rate2;
+      /** When not empty, the element pass writes each element's tangent
+       *  for the global stable-step estimate (time/global_step.h), 2 per
+       *  element: lambda/rho and 2 mu/rho times the viscosity's factor on
+       *  the squared frequency [m^2/s^2]; 0 for failed elements. */
+      std::vector<double> tangent;
       /** Elements whose (omega/2)^2 exceeds this fail (erosion by time
        *  step) [1/s^2]; infinite: off. */
       double erosion_rate2 = std::numeric_limits<double>::infinity();

@@ -460,6 +460,11 @@ namespace shatter
                   rate2 /= elements.inertia_scale[e0 + l];
                 if (!elements.rate2.empty())
                   elements.rate2[e0 + l] = rate2;
+                if (!elements.tangent.empty())
+                  {
+                    elements.tangent[2 * (e0 + l)]     = mod[l].rate_factor * mod[l].lambda;
+                    elements.tangent[2 * (e0 + l) + 1] = mod[l].rate_factor * mod[l].two_mu;
+                  }
                 // Erosion by time step (LS-DYNA ERODE/DTMIN): an element
                 // crushed until its step is a small fraction of the initial
                 // one fails (only where the material can fail).

@@ -21,6 +21,10 @@ namespace shatter
       double time_step_factor;
       /** Upper bound on the time step [s]; 0: none. */
       double maximum_time_step;
+      /** Stable time step = global: the Lanczos estimate of the mesh's
+       *  highest frequency (time/global_step.h), else the element bound. */
+      bool         global_stable_step       = true;
+      unsigned int global_estimate_interval = 100;
       /** Selective mass scaling target step [s]; 0: none. */
       double mass_scaling_time_step = 0;
       /** Erosion by time step: fraction of the initial step; 0: off. */

@@ -17,6 +17,7 @@
 #include <shatter/state/setup.h>
 #include <shatter/state/state.h>
 #include <shatter/time/energy.h>
+#include <shatter/time/global_step.h>
 #include <shatter/time/integrator.h>
 
 #include <array>
@@ -96,6 +97,13 @@ namespace shatter
       min_time_step() const
       {
         return dt_min_seen;
+      }
+      /** The global stable-step estimator (null with Stable time step =
+       *  element). */
+      const GlobalStableStep *
+      global_stable_step() const
+      {
+        return global_step.get();
       }
       /** The integrator, for tests that drive the kinematics by hand. */
       Integrator &
@@ -179,6 +187,12 @@ namespace shatter
       State::State         state_;
       State::Setup         setup_;
       std::unique_ptr<Integrator>     integrator;
+      /** The global stable-step estimator (null with Stable time step =
+       *  element: it then costs nothing). */
+      std::unique_ptr<GlobalStableStep> global_step;
+      /** With it: the element pass's bound and this step's global step. */
+      void
+      apply_global_step();
       /** Fragment statistics at the frames (with the particles). */
       std::unique_ptr<Particles::FragmentAnalysis> fragments;
       Particles::FragmentStatistics                last_fragments;

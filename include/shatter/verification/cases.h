@@ -29,6 +29,9 @@ namespace shatter
       double size_factor = 1;
       /** Simulation/Time step safety factor; 0: the case's own (0.9). */
       double time_step_factor = 0;
+      /** Simulation/Stable time step (element, global); empty: the
+       *  case's own. */
+      std::string stable_time_step;
       /** Prefix of the output directories of the runs. */
       std::string directory = "out";
       /** Print the simulator's log. */
