@@ -53,6 +53,7 @@ namespace shatter_tests
     return R"(
 subsection Rigid plane ground
   set Normal = 0, 0, 1
+  set Enforcement = penalty
   set Friction coefficient = )" +
            fmt(mu, 17) + R"(
 end

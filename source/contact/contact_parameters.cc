@@ -135,7 +135,7 @@ namespace shatter
                         Patterns::Double(0),
                         "Coulomb friction coefficient against this plane [-].");
       prm.declare_entry("Enforcement",
-                        "penalty",
+                        "kinematic",
                         Patterns::Selection("penalty|kinematic"),
                         "How the plane stops the nodes and particles. "
                         "kinematic: a node that would cross the plane in a "
@@ -144,8 +144,9 @@ namespace shatter
                         "reduced by Coulomb friction on that impulse (LS-DYNA "
                         "*RIGIDWALL_PLANAR, OpenRadioss /RWALL): no stiffness "
                         "and no limit on the time step; the kinetic energy "
-                        "it takes is booked as external work. penalty: a "
-                        "spring and dashpot (subsection Contact).");
+                        "it takes is booked as external work; the default. "
+                        "penalty: a spring and dashpot (subsection Contact): a "
+                        "compliant ground, whose stiffness enters the time step.");
       prm.declare_entry("Velocity",
                         "0, 0, 0",
                         Parameters::vector_pattern(),

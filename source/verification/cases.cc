@@ -352,7 +352,7 @@ end
 subsection Rigid plane ground
   set Point = 0, 0, 0
   set Normal = 0, 0, 1
-)" + std::string(wall ? "  set Enforcement = kinematic\n" : "") + R"(end
+)" + std::string(wall ? "  set Enforcement = kinematic\n" : "  set Enforcement = penalty\n") + R"(end
 )" + sphere + (variant == "soft" ? R"(
 subsection Contact
   set Penalty stiffness = soft

@@ -59,6 +59,7 @@ end
 subsection Rigid plane slope
   set Point = 0, 0, 0
   set Normal = 0, 0, 1
+  set Enforcement = penalty
   set Friction coefficient = )" + std::to_string(mu) + R"(
 end
 subsection Contact

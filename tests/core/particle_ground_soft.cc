@@ -116,7 +116,7 @@ main()
 {
   initlog();
   check_below("soft penalty: deepest particle below the plane over the run / its radius",
-              drop("", 0),
+              drop("  set Enforcement = penalty\n", 0),
               1.);
   // Kinematic walls (issue 23): a particle is never behind the wall, fixed
   // or moving (up at 1 m/s), beyond round-off.

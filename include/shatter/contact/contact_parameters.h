@@ -74,7 +74,7 @@ namespace shatter
       {
         penalty,
         kinematic
-      } enforcement = Enforcement::penalty;
+      } enforcement = Enforcement::kinematic;
       /** Velocity of a kinematic wall [m/s]. */
       Tensor<1, 3> velocity;
 
