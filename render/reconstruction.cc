@@ -347,26 +347,28 @@ namespace shatter
         };
         const P    mean     = mean_of(x);
         const bool rotating = options.rotate && o < r.n_fragments;
+        // Eqs. 12-14 from the reference configuration: the reference point
+        // carried by the owner (turned with a base triangle of a fragment).
+        auto from_reference = [&]() {
+          const P p0 = combine(mesh.x0);
+          if (rotating)
+            {
+              const auto B = find_base(owned, m, o);
+              if (B != no_base)
+                {
+                  const Frame F0 = frame(B, mesh.x0), Ft = frame(B, x);
+                  if (F0.valid && Ft.valid)
+                    return from_local(Ft, to_local(F0, p0));
+                }
+            }
+          const P mean0 = mean_of(mesh.x0);
+          P       q;
+          for (unsigned d = 0; d < 3; ++d)
+            q[d] = mean[d] + p0[d] - mean0[d];
+          return q;
+        };
         if (history == nullptr)
-          {
-            // Eqs. 12-14 from the reference configuration.
-            const P p0 = combine(mesh.x0);
-            if (rotating)
-              {
-                const auto B = find_base(owned, m, o);
-                if (B != no_base)
-                  {
-                    const Frame F0 = frame(B, mesh.x0), Ft = frame(B, x);
-                    if (F0.valid && Ft.valid)
-                      return from_local(Ft, to_local(F0, p0));
-                  }
-              }
-            const P mean0 = mean_of(mesh.x0);
-            P       q;
-            for (unsigned d = 0; d < 3; ++d)
-              q[d] = mean[d] + p0[d] - mean0[d];
-            return q;
-          }
+          return from_reference();
         // Owners by names that last between frames: a particle by its
         // node, a fragment by its lowest element.
         const unsigned int stable =
@@ -389,8 +391,32 @@ namespace shatter
         bool freeze = it == history->offset.end();
         P    at;
         if (freeze)
-          // First split: where the point is now.
-          at = combine(x);
+          {
+            // First split: where the point is now -- unless the entity is
+            // stretched (its vertices have moved apart by more than
+            // 'Stretch limit' times their reference distance: the frame
+            // comes late in the entity's failure, or the sequence starts
+            // late).  The weighted point of stretched vertices would make
+            // the owner's piece a needle reaching half-way to where the
+            // other owners flew; then the piece is rebuilt from the
+            // reference shape (the shards-not-needles rule,
+            // doc/render.md).
+            bool stretched = false;
+            for (unsigned int a = 0; a < n && !stretched; ++a)
+              for (unsigned int b = a + 1; b < n && !stretched; ++b)
+                {
+                  double l2 = 0, L2 = 0;
+                  for (unsigned d = 0; d < 3; ++d)
+                    {
+                      const double dx = x[3 * v[a] + d] - x[3 * v[b] + d];
+                      const double dX = mesh.x0[3 * v[a] + d] - mesh.x0[3 * v[b] + d];
+                      l2 += dx * dx;
+                      L2 += dX * dX;
+                    }
+                  stretched = l2 > options.stretch_limit * options.stretch_limit * L2;
+                }
+            at = stretched ? from_reference() : combine(x);
+          }
         else if (rotating && it->second.base != no_base &&
                  !(belongs(it->second.base[0], o) && belongs(it->second.base[1], o) &&
                    belongs(it->second.base[2], o)))

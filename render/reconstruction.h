@@ -81,6 +81,13 @@ namespace shatter
        * rotational momentum, paper section 4.2).
        */
       bool rotate = true;
+      /**
+       * An entity whose vertices are further apart than this times their
+       * reference distance when it is first split between owners has its
+       * points placed from the reference shape (eqs. 12-14) instead of
+       * where they are: no piece is stretched into a needle [-].
+       */
+      double stretch_limit = 2.0;
     };
 
     /**

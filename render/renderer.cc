@@ -1221,7 +1221,8 @@ namespace shatter
       ReconstructionOptions reconstruction_options;
       reconstruction_options.damage_threshold =
         params.split_points == "damage" ? params.damage_threshold : -1.;
-      reconstruction_options.rotate = params.rotate_virtual_tetrahedra;
+      reconstruction_options.rotate        = params.rotate_virtual_tetrahedra;
+      reconstruction_options.stretch_limit = params.stretch_limit;
       CleanupCache   cleanup_cache;
       CleanupOptions cleanup_options;
       cleanup_options.simplification       = params.simplification;

@@ -121,6 +121,15 @@ namespace shatter
                         "a base triangle on its boundary (paper eqs. 12-14); "
                         "translating: they move with the mean of the fragment's "
                         "vertices.  Particles' pieces translate either way.");
+      prm.declare_entry("Stretch limit", "2", Patterns::Double(1),
+                        "Shards, not needles: where an edge, face or tetrahedron "
+                        "is first split between owners with its vertices further "
+                        "apart than this times their distance in the reference "
+                        "mesh (the frame comes late in the failure, or the "
+                        "sequence starts late), its split points are placed from "
+                        "the reference shape (eqs. 12-14) instead of where they "
+                        "are, so that no piece reaches out towards owners that "
+                        "have flown away [-].");
       prm.declare_entry("Simplification", "edge-collapse", Patterns::Selection("none|edge-collapse"),
                         "Clean-up of every reconstructed surface with CGAL: "
                         "edge-collapse simplification (Lindstrom-Turk) down to "
@@ -202,6 +211,7 @@ namespace shatter
       split_points     = prm.get("Split points");
       damage_threshold = prm.get_double("Damage threshold");
       rotate_virtual_tetrahedra = prm.get("Virtual tetrahedra") == "rotating";
+      stretch_limit             = prm.get_double("Stretch limit");
       simplification       = prm.get("Simplification");
       simplification_ratio = prm.get_double("Simplification ratio");
       smoothing            = prm.get("Smoothing");
@@ -267,6 +277,7 @@ namespace shatter
         << "  set Damage threshold = " << damage_threshold << "\n"
         << "  set Virtual tetrahedra = " << (rotate_virtual_tetrahedra ? "rotating" : "translating")
         << "\n"
+        << "  set Stretch limit   = " << stretch_limit << "\n"
         << "  set Simplification  = " << simplification << "\n"
         << "  set Simplification ratio = " << simplification_ratio << "\n"
         << "  set Smoothing       = " << smoothing << "\n"

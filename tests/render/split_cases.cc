@@ -20,6 +20,8 @@
 // (section 4.2): nodal damage 0 at node 0 and 1 elsewhere, threshold 0.3:
 // the points of edges 01, 02, 03 lie at 0.3 of the edge from node 0 (to
 // 1e-12), the pieces stay closed and add up to the volume (1e-10).
+// Shards, not needles: pieces first seen after their nodes flew apart keep
+// their reference shape (Render/Stretch limit).
 
 #include <shatter/output/state_file.h>
 
@@ -337,6 +339,68 @@ main()
         check_below("split point of edge 0" + std::to_string(b) +
                       " from the point at 0.3 of the edge [m]",
                     best, 1e-12);
+      }
+  }
+  {
+    // Shards, not needles (Render/Stretch limit): the four particles of
+    // case 1-1-1-1 first seen, with the frames' history, after they flew
+    // apart (every node 4 times as far from the centroid as in the
+    // reference).  Each piece keeps its reference shape (the same extent
+    // and volume, 1e-10) and stays closed; with the rule off (a limit of
+    // 1e9) the pieces reach half-way to their neighbours, more than twice
+    // the reference extent.
+    const auto &c = cases[0];
+    auto        x1 = x0;
+    P           centroid{{0, 0, 0}};
+    for (unsigned int v = 0; v < 4; ++v)
+      for (unsigned int k = 0; k < 3; ++k)
+        centroid[k] += 0.25 * x0[3 * v + k];
+    for (unsigned int v = 0; v < x0.size() / 3; ++v)
+      for (unsigned int k = 0; k < 3; ++k)
+        x1[3 * v + k] = centroid[k] + 4 * (x0[3 * v + k] - centroid[k]);
+    auto extent = [](const Render::Reconstruction &r, const unsigned int owner) {
+      double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+      for (std::size_t t = 0; t < r.owner.size(); ++t)
+        if (r.owner[t] == owner)
+          for (unsigned int i = 0; i < 9; ++i)
+            {
+              lo[i % 3] = std::min(lo[i % 3], r.position[9 * t + i]);
+              hi[i % 3] = std::max(hi[i % 3], r.position[9 * t + i]);
+            }
+      return std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+    };
+    const auto r0 = Render::reconstruct(mesh, x0, c.failed, c.particle);
+    for (const double limit : {2., 1e9})
+      {
+        Render::ReconstructionHistory h;
+        Render::ReconstructionOptions o;
+        o.stretch_limit = limit;
+        const auto r1   = Render::reconstruct(mesh, x1, c.failed, c.particle, &h, nullptr, o);
+        double     worst = 0, worst_volume = 0;
+        bool       closed = true;
+        for (unsigned int v = 0; v < 4; ++v)
+          {
+            const unsigned int ow = r0.n_fragments + v;
+            worst = std::max(worst, extent(r1, ow) / extent(r0, ow));
+            worst_volume =
+              std::max(worst_volume,
+                       std::abs(Render::enclosed_volume(r1, ow) / Render::enclosed_volume(r0, ow) - 1));
+            closed = closed && Render::is_closed(r1, ow);
+          }
+        if (limit < 10)
+          {
+            AssertThrow(closed, ExcMessage("stretch rule: a piece is not closed"));
+            check_below("stretch rule on: largest piece extent / its reference extent - 1",
+                        worst - 1, 1e-10);
+            check_below("stretch rule on: piece volume / its reference volume - 1",
+                        worst_volume, 1e-10);
+          }
+        else
+          {
+            deallog << "stretch rule off: largest piece extent / its reference extent > 2: "
+                    << (worst > 2 ? "yes" : "NO") << std::endl;
+            AssertThrow(worst > 2, ExcMessage("without the rule the pieces do not stretch"));
+          }
       }
   }
   deallog << "OK" << std::endl;

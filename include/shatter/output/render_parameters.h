@@ -78,6 +78,10 @@ namespace shatter
       /** Virtual tetrahedra of fragments rotate with a base triangle
        *  (paper eqs. 12-14); false: they translate. */
       bool rotate_virtual_tetrahedra = true;
+      /** Entities first split with their vertices further apart than this
+       *  times the reference distance get points from the reference shape
+       *  (render/reconstruction.h) [-]. */
+      double stretch_limit = 2.0;
       /** Clean-up with CGAL: none or edge-collapse simplification to a
        *  fraction of the edges; none, tangential or shape smoothing with
        *  the edges sharper than feature_angle kept. */
