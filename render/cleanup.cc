@@ -15,6 +15,7 @@
 #include <array>
 #include <cmath>
 #include <numeric>
+#include <sstream>
 #include <stdexcept>
 
 namespace shatter
@@ -31,7 +32,10 @@ namespace shatter
        * closed 2-manifold Surface_mesh.
        */
       SurfaceMesh
-      build_mesh(const Reconstruction &r, const unsigned int *tris, const std::size_t n)
+      build_mesh(const Reconstruction &r,
+                 const unsigned int *  tris,
+                 const std::size_t     n,
+                 std::string *         open_cause = nullptr)
       {
         // Weld the corners by their coordinates: sort them.
         std::vector<std::uint32_t> corner(3 * n);
@@ -245,12 +249,16 @@ namespace shatter
         mesh.reserve(vertex_points.size(), 3 * nt / 2, nt);
         for (const auto &p : vertex_points)
           mesh.add_vertex(p);
-        bool ok = true;
+        bool        ok     = true;
+        std::size_t failed = 0;
         for (std::size_t t = 0; t < nt && ok; ++t)
-          ok = mesh.add_face(SurfaceMesh::Vertex_index(corner_vertex[3 * t]),
-                             SurfaceMesh::Vertex_index(corner_vertex[3 * t + 1]),
-                             SurfaceMesh::Vertex_index(corner_vertex[3 * t + 2])) !=
-               SurfaceMesh::null_face();
+          {
+            ok = mesh.add_face(SurfaceMesh::Vertex_index(corner_vertex[3 * t]),
+                               SurfaceMesh::Vertex_index(corner_vertex[3 * t + 1]),
+                               SurfaceMesh::Vertex_index(corner_vertex[3 * t + 2])) !=
+                 SurfaceMesh::null_face();
+            failed = t;
+          }
         if (!ok)
           {
             // A vertex where pieces of one owner touch along several edges
@@ -264,6 +272,21 @@ namespace shatter
               polygons.push_back({{f[0], f[1], f[2]}});
             PMP::orient_polygon_soup(points, polygons);
             PMP::polygon_soup_to_polygon_mesh(points, polygons, mesh);
+            if (open_cause != nullptr && !CGAL::is_closed(mesh))
+              {
+                std::size_t border = 0;
+                for (const auto h : mesh.halfedges())
+                  border += mesh.is_border(h);
+                const auto &p = vertex_points[corner_vertex[3 * failed]];
+                std::ostringstream s;
+                s.precision(6);
+                s << "pieces of this owner touch along several edges at the vertex ("
+                  << p.x() << ", " << p.y() << ", " << p.z()
+                  << "): the faces round it are not one fan, so no closed 2-manifold "
+                     "holds them all; CGAL's soup repair kept every triangle and left "
+                  << border << " border edges";
+                *open_cause = s.str();
+              }
           }
         return mesh;
       }
@@ -422,7 +445,8 @@ namespace shatter
                         local.element.push_back(r.element[tris[start[i] + t]]);
                       std::vector<unsigned int> ids(n);
                       std::iota(ids.begin(), ids.end(), 0u);
-                      auto m = std::make_shared<SurfaceMesh>(build_mesh(local, ids.data(), n));
+                      auto m = std::make_shared<SurfaceMesh>(
+                        build_mesh(local, ids.data(), n, &out[i].open_cause));
                       clean_up(*m, options);
                       entry[i]->mesh     = m;
                       entry[i]->relative = relative;
@@ -432,7 +456,8 @@ namespace shatter
                   out[i].mesh = entry[i]->mesh;
                   continue;
                 }
-              auto m = std::make_shared<SurfaceMesh>(build_mesh(r, tris.data() + start[i], n));
+              auto m = std::make_shared<SurfaceMesh>(
+                build_mesh(r, tris.data() + start[i], n, &out[i].open_cause));
               clean_up(*m, options);
               out[i].mesh  = m;
               out[i].built = true;

@@ -52,6 +52,8 @@ namespace shatter
       std::size_t n_triangles_reconstructed = 0;
       /** Built in this call (not taken from the cache). */
       bool built = false;
+      /** Why a surface built in this call is not closed (empty: it is). */
+      std::string open_cause;
     };
 
     /**

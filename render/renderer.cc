@@ -1270,6 +1270,8 @@ namespace shatter
                                  params.field_of_view);
         }
       std::size_t surfaces_built = 0, surfaces_open = 0;
+      // Every surface built open, with its cause (render/open_surfaces.csv).
+      std::ostringstream open_rows;
       const auto start = std::chrono::steady_clock::now();
       for (std::size_t f = 0; f < states.size(); ++f)
         {
@@ -1319,7 +1321,24 @@ namespace shatter
                   if (m.built)
                     {
                       ++surfaces_built;
-                      surfaces_open += !CGAL::is_closed(*m.mesh);
+                      if (!CGAL::is_closed(*m.mesh))
+                        {
+                          ++surfaces_open;
+                          const bool particle = o >= r.n_fragments;
+                          const std::string cause =
+                            !m.open_cause.empty() ?
+                              m.open_cause :
+                              "the clean-up (Render/Simplification, Render/Smoothing) opened it";
+                          open_rows << f << ',' << exported.time << ','
+                                    << (particle ? "particle" : "fragment") << ','
+                                    << (particle ? o - r.n_fragments : o) << ",\"" << cause
+                                    << "\"\n";
+                          if (surfaces_open <= 3)
+                            std::cerr << "shatter-render: frame " << f << ": the surface of "
+                                      << (particle ? "the particle of node " : "fragment ")
+                                      << (particle ? o - r.n_fragments : o)
+                                      << " is not closed: " << cause << std::endl;
+                        }
                     }
                   if (o >= r.n_fragments)
                     {
@@ -1557,7 +1576,15 @@ namespace shatter
                   << per_particle_clean << " after the clean-up); particle surfaces built "
                   << particles_built << " times, moved " << particles_reused
                   << " times; " << surfaces_open << " of " << surfaces_built
-                  << " surfaces built not closed" << std::endl;
+                  << " surfaces built not closed"
+                  << (surfaces_open > 0 ? " (each with its cause in render/open_surfaces.csv)" : "")
+                  << std::endl;
+        if (surfaces_open > 0)
+          {
+            Output::Manifest::note((rd / "open_surfaces.csv").string());
+            std::ofstream csv(rd / "open_surfaces.csv");
+            csv << "frame,time,kind,id,cause\n" << open_rows.str();
+          }
         Output::Manifest::note((rd / "summary.json").string());
         std::ofstream j(rd / "summary.json");
         j << "{\n  \"frames\": " << states.size() << ",\n  \"seconds_per_frame\": "
