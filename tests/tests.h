@@ -230,6 +230,61 @@ end
     return state.nodes.force;
   }
 
+  /**
+   * The volume of every tetrahedron from the reference positions and the
+   * connectivity (|e_1 . (e_2 x e_3)| / 6), computed here and not taken
+   * from the set-up's arrays: the independent reference of the mass tests.
+   */
+  inline std::vector<double>
+  reference_volumes(const shatter::State::State &state)
+  {
+    const auto &        x0 = state.nodes.x0;
+    std::vector<double> V(state.elements.n);
+    for (unsigned int e = 0; e < state.elements.n; ++e)
+      {
+        const auto &n = state.elements.nodes[e];
+        double      a[3][3];
+        for (unsigned int k = 0; k < 3; ++k)
+          for (unsigned int d = 0; d < 3; ++d)
+            a[k][d] = x0[3 * n[k + 1] + d] - x0[3 * n[0] + d];
+        V[e] = std::abs(a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) -
+                        a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
+                        a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0])) /
+               6;
+      }
+    return V;
+  }
+
+  /**
+   * Lumped nodal masses of a body of density @p rho from reference_volumes:
+   * a quarter of each element's rho V to each of its nodes, times the
+   * element's mass-scaling factor where the run scaled it.
+   */
+  inline std::vector<double>
+  reference_lumped_masses(const shatter::State::State &state, const double rho)
+  {
+    const auto          V = reference_volumes(state);
+    std::vector<double> m(state.nodes.n, 0.);
+    for (unsigned int e = 0; e < state.elements.n; ++e)
+      {
+        const double s =
+          state.elements.inertia_scale.empty() ? 1. : state.elements.inertia_scale[e];
+        for (const auto i : state.elements.nodes[e])
+          m[i] += 0.25 * rho * V[e] * s;
+      }
+    return m;
+  }
+
+  /** The largest |a_i - b_i| / b_i. */
+  inline double
+  largest_relative_difference(const std::vector<double> &a, const std::vector<double> &b)
+  {
+    double r = 0;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      r = std::max(r, std::abs(a[i] - b[i]) / std::abs(b[i]));
+    return r;
+  }
+
   /** Parameters from a parameter text (kept alive by the caller). */
   inline shatter::AllParameters
   parameters(const std::string &text, const std::string &name = "test.prm")

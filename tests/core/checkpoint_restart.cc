@@ -242,30 +242,28 @@ main()
   }
 
   // (C) SIGINT: a checkpoint, exit status 5, a message naming --restart.
+  // The run is stopped (SIGSTOP) as soon as its first checkpoint (step 200
+  // of about 3 800) is there, given SIGINT, and continued: the signal
+  // arrives during the run, never after its end (which an earlier version
+  // accepted as a pass).
   {
     const pid_t pid = spawn(arguments("C"));
     wait_for_checkpoint("C", pid);
+    kill(pid, SIGSTOP);
     kill(pid, SIGINT);
-    const int  status = wait_for(pid);
-    const bool ended  = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-    // The run may have ended before the signal arrived; otherwise it must
-    // stop with status 5 and say how to resume.
-    if (!ended)
-      {
-        AssertThrow(WIFEXITED(status) && WEXITSTATUS(status) == 5,
-                    dealii::ExcMessage(
-                      "SIGINT: " +
-                      (WIFEXITED(status) ?
-                         "exit status " + std::to_string(WEXITSTATUS(status)) :
-                         "killed by signal " + std::to_string(WTERMSIG(status))) +
-                      ", expected exit status 5"));
-        AssertThrow(read("C.stderr").find("--restart C") != std::string::npos,
-                    dealii::ExcMessage("SIGINT: the message does not say how to resume"));
-        AssertThrow(restart("C") == 0, dealii::ExcMessage("the restart of C failed"));
-      }
-    deallog << "SIGINT: exit status 5 and the --restart command (or the run "
-               "had ended): yes"
-            << std::endl;
+    kill(pid, SIGCONT);
+    const int status = wait_for(pid);
+    AssertThrow(WIFEXITED(status) && WEXITSTATUS(status) == 5,
+                dealii::ExcMessage(
+                  "SIGINT: " +
+                  (WIFEXITED(status) ?
+                     "exit status " + std::to_string(WEXITSTATUS(status)) :
+                     "killed by signal " + std::to_string(WTERMSIG(status))) +
+                  ", expected exit status 5"));
+    AssertThrow(read("C.stderr").find("--restart C") != std::string::npos,
+                dealii::ExcMessage("SIGINT: the message does not say how to resume"));
+    AssertThrow(restart("C") == 0, dealii::ExcMessage("the restart of C failed"));
+    deallog << "SIGINT: exit status 5 and the --restart command: yes" << std::endl;
     compare("stopped with SIGINT, restarted", "C");
   }
 

@@ -2,7 +2,9 @@
 // the tetrahedra against the analytic volume of the shape (box exact; the
 // gmsh Taylor bar of ../shared/reference/meshes against pi r^2 L within 1 %;
 // the CGAL-meshed torus within 3 %), and the lumped masses against rho V to
-// round-off.  Cylinder and sphere (deal.II hexahedra split into tetrahedra)
+// round-off.  The volumes are the tetrahedra's, computed by the test from
+// the positions and the connectivity (not the set-up's own volumes, from
+// which it made the masses).  Cylinder and sphere (deal.II hexahedra split into tetrahedra)
 // are facetted: their volume error must converge at second order (error at
 // element size h/2 at least three times smaller than at h, and below 1.5 %).
 #include <shatter/state/setup.h>
@@ -88,12 +90,15 @@ end
                                2 * M_PI * M_PI * 0.02 * 0.008 * 0.008};
   const double tolerance[5] = {1e-12, 0.05, 0.05, 0.01, 0.03};
   double       error_coarse[5];
+  // The tetrahedra's volumes from the positions and the connectivity,
+  // computed here (not the set-up's volume0, from which it made the mass).
+  const auto V = reference_volumes(state);
   for (unsigned int b = 0; b < setup.bodies.size(); ++b)
     {
       const auto &body   = setup.bodies[b];
       double      volume = 0, mass = 0;
       for (unsigned int e = body.element_begin; e < body.element_end; ++e)
-        volume += state.elements.volume0[e];
+        volume += V[e];
       for (unsigned int i = body.node_begin; i < body.node_end; ++i)
         mass += state.nodes.mass[i];
       deallog << body.name << ": "
@@ -122,9 +127,10 @@ end
     for (const unsigned int b : {1u, 2u})
       {
         const auto &body   = setup_fine.bodies[b];
+        const auto  V_fine = reference_volumes(state_fine);
         double      volume = 0;
         for (unsigned int e = body.element_begin; e < body.element_end; ++e)
-          volume += state_fine.elements.volume0[e];
+          volume += V_fine[e];
         const double error = std::abs(volume - reference[b]) / reference[b];
         check_below(body.name + " volume error at h/2", error, 0.015);
         check_relative(body.name + " volume error ratio h to h/2 above 3",

@@ -2,8 +2,11 @@
 // by hand (the slab of centroids 0.2 L < x < 0.8 L of a box, leaving two
 // end layers); exactly the nodes all
 // of whose elements failed become particles (checked against a brute-force
-// count over all elements), no new vertices appear, and mass and momentum
-// are conserved to round-off over the following steps (no external force).
+// count over all elements), no new vertices appear, the mass stays the
+// cube's rho L^3 (exact for the box mesh) to 1e-12, the particles carry
+// their failed elements' masses (rho V / 4 per element and node, volumes
+// computed by the test), and momentum is conserved to round-off over the
+// following steps (no external force).
 // Eroding contact: the master segments are then exactly the faces of
 // unfailed elements without an unfailed neighbour (brute force over all
 // faces), and the slaves their vertices plus the particles.
@@ -81,13 +84,17 @@ end
   for (unsigned int i = 0; i < nodes.n; ++i)
     n_expected += expected[i];
 
-  double m0 = 0, p0[3] = {0, 0, 0};
+  // The mass of the 1 cm glass cube: rho L^3, exact for the box mesh.
+  const double m0    = 2500 * 1e-6;
+  const auto   m_ref = reference_lumped_masses(state, 2500);
+  double       m_sum = 0, p0[3] = {0, 0, 0};
   for (unsigned int i = 0; i < nodes.n; ++i)
     {
-      m0 += nodes.mass[i];
+      m_sum += nodes.mass[i];
       for (unsigned int d = 0; d < 3; ++d)
         p0[d] += nodes.mass[i] * nodes.v[3 * i + d];
     }
+  check_relative("lumped mass of the cube against rho L^3 [kg]", m_sum, m0, 1e-12);
   sim.run();
   const auto *ps = sim.particle_system();
   AssertThrow(ps != nullptr, ExcMessage("no particle system"));
@@ -101,7 +108,18 @@ end
   check_below("nodes whose particle state differs from the rule", mismatches, 0.5);
   check_below("new vertices", double(nodes.n) - n_nodes, 0.5);
   const auto &E = sim.energy();
-  check_below("relative mass change", (E.mass - m0) / m0, 1e-14);
+  check_below("relative mass change against rho L^3", (E.mass - m0) / m0, 1e-12);
+  double m_particles = 0, m_particles_ref = 0;
+  for (unsigned int i = 0; i < nodes.n; ++i)
+    if (ps->is_particle()[i])
+      {
+        m_particles += nodes.mass[i];
+        m_particles_ref += m_ref[i];
+      }
+  check_relative("particles' mass against their failed elements' rho V / 4 [kg]",
+                 m_particles,
+                 m_particles_ref,
+                 1e-12);
   const double pn = std::sqrt(p0[0] * p0[0] + p0[1] * p0[1] + p0[2] * p0[2]);
   double       dp = 0;
   for (unsigned int d = 0; d < 3; ++d)
@@ -146,9 +164,9 @@ end
   for (unsigned int i = 0; i < nodes.n; ++i)
     {
       if (nodes.x0[3 * i] < 0.0021)
-        m_left += nodes.mass[i];
+        m_left += m_ref[i];
       if (nodes.x0[3 * i] > 0.0079)
-        m_right += nodes.mass[i];
+        m_right += m_ref[i];
     }
   deallog << "fragments: " << fs.n_fragments << " (" << fs.n_mesh_fragments
           << " mesh pieces and " << fs.n_particles << " particles)" << std::endl;
@@ -158,9 +176,9 @@ end
   double sum = 0;
   for (const auto m : fs.masses)
     sum += m;
-  check_below("fragment masses: relative difference of the sum to the total mass",
+  check_below("fragment masses: relative difference of the sum to rho L^3",
               (sum - m0) / m0,
-              1e-14);
+              1e-12);
   check_relative("largest fragment's mass fraction",
                  fs.largest_fraction,
                  std::max(m_left, m_right) / m0,

@@ -1,8 +1,12 @@
 // A tiny porcelain vase (a few hundred tetrahedra, Shape = revolution)
 // dropped at 25 m/s onto a rigid ground: the whole chain of the method --
 // brittle failure, erosion, nodes turned into particles, eroding contact,
-// fragments.  Asserted against conservation laws: the fragments' masses add
-// up to the initial mass to 1e-12, the mass itself is unchanged to 1e-12,
+// fragments.  Asserted against conservation laws and an independent mass:
+// every node's lumped mass is a quarter of its elements' rho V (volumes
+// computed by the test from the positions, times the mass scaling's factor)
+// to 1e-12 at the start and at the end (the particles keep the masses of
+// their failed elements), the fragments' and the particles' masses add up
+// to those references to 1e-12,
 // the energy balance closes within 2 %, and the drop produces particles and
 // more than one fragment (a 25 m/s impact puts about rho c v = 340 MPa into
 // a material with a 40 MPa strength).
@@ -53,9 +57,14 @@ end
   Time::Simulator     sim(params, quiet_run());
   sim.setup();
   const auto &nodes = sim.state().nodes;
-  double      m0    = 0;
-  for (unsigned int i = 0; i < nodes.n; ++i)
-    m0 += nodes.mass[i];
+  // The reference: the elements' own masses from the geometry.
+  const auto m_ref = reference_lumped_masses(sim.state(), 2400);
+  double     m0    = 0;
+  for (const double m : m_ref)
+    m0 += m;
+  check_below("start: largest |nodal mass - reference| / reference",
+              largest_relative_difference(nodes.mass, m_ref),
+              1e-12);
   const unsigned int n_cells = sim.state().elements.n;
   deallog << "a few hundred tetrahedra: " << (n_cells >= 100 && n_cells <= 1500 ? "yes" : "NO")
           << std::endl;
@@ -64,9 +73,13 @@ end
   sim.run(); // writes the last frame: the fragments at the end
   const double max_error = sim.max_relative_energy_error();
   const auto & f         = sim.fragment_statistics();
-  double      m = 0;
+  double      m_particles = 0, m_particles_ref = 0;
   for (unsigned int i = 0; i < nodes.n; ++i)
-    m += nodes.mass[i];
+    if (sim.particle_system()->is_particle()[i])
+      {
+        m_particles += nodes.mass[i];
+        m_particles_ref += m_ref[i];
+      }
   deallog << "particles were created: " << (f.n_particles > 0 ? "yes" : "NO") << std::endl;
   AssertThrow(f.n_particles > 0, ExcMessage("no particle"));
   deallog << "more than one fragment: " << (f.n_fragments > 1 ? "yes" : "NO") << std::endl;
@@ -74,7 +87,12 @@ end
   check_below("|fragment masses - initial mass| / initial mass",
               std::abs(f.total_mass - m0) / m0,
               1e-12);
-  check_below("|final mass - initial mass| / initial mass", std::abs(m - m0) / m0, 1e-12);
+  check_below("end: largest |nodal mass - reference| / reference",
+              largest_relative_difference(nodes.mass, m_ref),
+              1e-12);
+  check_below("|particles' mass - their failed elements' masses| / that",
+              std::abs(m_particles - m_particles_ref) / m_particles_ref,
+              1e-12);
   check_below("max |energy error|", max_error, 0.02);
   deallog << "OK" << std::endl;
 }
