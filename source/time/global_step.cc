@@ -1,4 +1,3 @@
-#include <deal.II/base/parallel.h>
 #include <deal.II/lac/full_matrix.h>
 #include <deal.II/lac/lapack_full_matrix.h>
 #include <deal.II/lac/vector.h>
@@ -36,52 +35,41 @@ namespace shatter
       // share no node, so their sums into y do not race, and the result
       // does not depend on the threads.
       for (const auto &r : ranges)
-        for (unsigned int c = 0; c + 1 < r.colour_offsets.size(); ++c)
-          dealii::parallel::apply_to_subranges(
-            r.colour_offsets[c],
-            r.colour_offsets[c + 1],
-            [&](const unsigned int begin, const unsigned int end) {
-              for (unsigned int b = begin; b < end; ++b)
-                for (unsigned int e = r.block_offsets[b]; e < r.block_offsets[b + 1]; ++e)
-                  {
-                    const double lambda = el.tangent[2 * e], two_mu = el.tangent[2 * e + 1];
-                    if ((failed && failed[e]) || (lambda == 0 && two_mu == 0))
-                      continue;
-                    const auto &n = el.nodes[e];
-                    double      ed[3][3], c6[4][3];
-                    for (unsigned int k = 0; k < 3; ++k)
-                      for (unsigned int i = 0; i < 3; ++i)
-                        ed[k][i] = x[3 * n[k + 1] + i] - x[3 * n[0] + i];
-                    double cx[3][3];
-                    const double six_V = Kernel::scaled_gradients(ed, cx);
-                    // grad N_a, a = 0..3.
-                    const double r = 1 / six_V;
-                    for (unsigned int i = 0; i < 3; ++i)
-                      {
-                        c6[0][i] = -r * (cx[0][i] + cx[1][i] + cx[2][i]);
-                        for (unsigned int k = 0; k < 3; ++k)
-                          c6[k + 1][i] = r * cx[k][i];
-                      }
-                    // Strain of u, stress of the tangent (over rho), and
-                    // the nodal forces m_e sigma grad N_a = V rho sigma/rho grad N_a.
-                    double G[3][3] = {};
-                    for (unsigned int a = 0; a < 4; ++a)
-                      for (unsigned int i = 0; i < 3; ++i)
-                        for (unsigned int j = 0; j < 3; ++j)
-                          G[i][j] += u[3 * n[a] + i] * c6[a][j];
-                    const double tr = G[0][0] + G[1][1] + G[2][2];
-                    double       s[3][3];
-                    for (unsigned int i = 0; i < 3; ++i)
-                      for (unsigned int j = 0; j < 3; ++j)
-                        s[i][j] = element_mass[e] * (0.5 * two_mu * (G[i][j] + G[j][i]) +
-                                                     (i == j ? lambda * tr : 0.));
-                    for (unsigned int a = 0; a < 4; ++a)
-                      for (unsigned int i = 0; i < 3; ++i)
-                        y[3 * n[a] + i] +=
-                          s[i][0] * c6[a][0] + s[i][1] * c6[a][1] + s[i][2] * c6[a][2];
-                  }
-            },
-            1);
+        for_each_element_by_colour(r, [&](const unsigned int e) {
+          const double lambda = el.tangent[2 * e], two_mu = el.tangent[2 * e + 1];
+          if ((failed && failed[e]) || (lambda == 0 && two_mu == 0))
+            return;
+          const auto &n = el.nodes[e];
+          double      ed[3][3], g[4][3];
+          for (unsigned int k = 0; k < 3; ++k)
+            for (unsigned int i = 0; i < 3; ++i)
+              ed[k][i] = x[3 * n[k + 1] + i] - x[3 * n[0] + i];
+          double       cx[3][3];
+          const double r6V = 1 / Kernel::scaled_gradients(ed, cx);
+          // grad N_a, a = 0..3.
+          for (unsigned int i = 0; i < 3; ++i)
+            {
+              g[0][i] = -r6V * (cx[0][i] + cx[1][i] + cx[2][i]);
+              for (unsigned int k = 0; k < 3; ++k)
+                g[k + 1][i] = r6V * cx[k][i];
+            }
+          // Strain of u, stress of the tangent (over rho), and the nodal
+          // forces m_e sigma grad N_a = V rho (sigma / rho) grad N_a.
+          double G[3][3] = {};
+          for (unsigned int a = 0; a < 4; ++a)
+            for (unsigned int i = 0; i < 3; ++i)
+              for (unsigned int j = 0; j < 3; ++j)
+                G[i][j] += u[3 * n[a] + i] * g[a][j];
+          const double tr = G[0][0] + G[1][1] + G[2][2];
+          double       s[3][3];
+          for (unsigned int i = 0; i < 3; ++i)
+            for (unsigned int j = 0; j < 3; ++j)
+              s[i][j] = element_mass[e] *
+                        (0.5 * two_mu * (G[i][j] + G[j][i]) + (i == j ? lambda * tr : 0.));
+          for (unsigned int a = 0; a < 4; ++a)
+            for (unsigned int i = 0; i < 3; ++i)
+              y[3 * n[a] + i] += s[i][0] * g[a][0] + s[i][1] * g[a][1] + s[i][2] * g[a][2];
+        });
     }
 
     EigenEstimate

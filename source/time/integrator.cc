@@ -32,37 +32,27 @@ namespace shatter
       double *V0 = volume0_new.data();
       for (const auto &r : ranges)
         if (r.nodal_pressure)
-          for (unsigned int c = 0; c + 1 < r.colour_offsets.size(); ++c)
-            dealii::parallel::apply_to_subranges(
-              r.colour_offsets[c],
-              r.colour_offsets[c + 1],
-              [&](const unsigned int begin, const unsigned int end) {
-                for (unsigned int b = begin; b < end; ++b)
-                  for (unsigned int e = r.block_offsets[b]; e < r.block_offsets[b + 1];
-                       ++e)
-                    {
-                      if (failed && failed[e])
-                        continue;
-                      const auto &  n  = el.nodes[e];
-                      const double *x0 = x + 3 * n[0];
-                      double        ed[3][3];
-                      for (unsigned int k = 0; k < 3; ++k)
-                        for (unsigned int i = 0; i < 3; ++i)
-                          ed[k][i] = x[3 * n[k + 1] + i] - x0[i];
-                      const double quarter_V =
-                        (ed[0][0] * (ed[1][1] * ed[2][2] - ed[1][2] * ed[2][1]) +
-                         ed[0][1] * (ed[1][2] * ed[2][0] - ed[1][0] * ed[2][2]) +
-                         ed[0][2] * (ed[1][0] * ed[2][1] - ed[1][1] * ed[2][0])) /
-                        24;
-                      const double quarter_V0 = 0.25 * el.volume0[e];
-                      for (const auto i : n)
-                        {
-                          V[i] += quarter_V;
-                          V0[i] += quarter_V0;
-                        }
-                    }
-              },
-              1);
+          for_each_element_by_colour(r, [&](const unsigned int e) {
+            if (failed && failed[e])
+              return;
+            const auto &  n  = el.nodes[e];
+            const double *x0 = x + 3 * n[0];
+            double        ed[3][3];
+            for (unsigned int k = 0; k < 3; ++k)
+              for (unsigned int i = 0; i < 3; ++i)
+                ed[k][i] = x[3 * n[k + 1] + i] - x0[i];
+            const double quarter_V =
+              (ed[0][0] * (ed[1][1] * ed[2][2] - ed[1][2] * ed[2][1]) +
+               ed[0][1] * (ed[1][2] * ed[2][0] - ed[1][0] * ed[2][2]) +
+               ed[0][2] * (ed[1][0] * ed[2][1] - ed[1][1] * ed[2][0])) /
+              24;
+            const double quarter_V0 = 0.25 * el.volume0[e];
+            for (const auto i : n)
+              {
+                V[i] += quarter_V;
+                V0[i] += quarter_V0;
+              }
+          });
       // The same sums in the same order: bitwise equal unless the set of
       // unfailed elements of the node changed.
       for (unsigned int i = 0; i < nodes.n; ++i)

@@ -8,6 +8,7 @@
 #define shatter_time_integrator_h
 
 #include <deal.II/base/function_parser.h>
+#include <deal.II/base/parallel.h>
 #include <deal.II/base/tensor.h>
 
 #include <shatter/particles/particles.h>
@@ -44,6 +45,28 @@ namespace shatter
                          ElementResult &)>
         kernel;
     };
+
+    /**
+     * Call @p f(e) for every element of @p r, colour by colour: the blocks
+     * of one colour share no node and run in parallel, so that sums into
+     * nodal arrays in @p f do not race, and in block order within a block,
+     * so that the result does not depend on the number of threads.
+     */
+    template <class Function>
+    void
+    for_each_element_by_colour(const ElementRange &r, const Function &f)
+    {
+      for (unsigned int c = 0; c + 1 < r.colour_offsets.size(); ++c)
+        dealii::parallel::apply_to_subranges(
+          r.colour_offsets[c],
+          r.colour_offsets[c + 1],
+          [&](const unsigned int begin, const unsigned int end) {
+            for (unsigned int b = begin; b < end; ++b)
+              for (unsigned int e = r.block_offsets[b]; e < r.block_offsets[b + 1]; ++e)
+                f(e);
+          },
+          1);
+    }
 
     /**
      * Make the kernel variants for the bodies of @p setup
