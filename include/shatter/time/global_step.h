@@ -6,9 +6,11 @@
  * and tangent moduli), as Abaqus/Explicit's global estimator does.
  *
  * The element-by-element bound dt_e = 2 / max_e omega_e (Irons' theorem,
- * time/element_kernel.h) is rigorous but pessimistic: the assembled mesh's
- * highest frequency omega_g lies below the stiffest element's, often by a
- * factor 1.5-2 on a mesh of linear tetrahedra (doc/theory.md 5).  The
+ * time/element_kernel.h) is rigorous but pessimistic: each element's bound
+ * counts only its own mass on its nodes, so the assembled mesh's highest
+ * frequency omega_g lies below the stiffest element's, by a factor 1.2-3.7
+ * in the step on the meshes measured, most where slivers or crushed
+ * elements set the element bound (doc/theory.md 5).  The
  * estimate is repeated every 'Global estimate interval' steps; in between,
  * the global step follows the element bound down
  * (dt_g(t) = dt_g * min(1, dt_e(t) / dt_e at the estimate)) and never falls
