@@ -329,7 +329,8 @@ namespace shatter
       failure_and_particle_pass(0);
       log("stable time step " + fmt(dt_bound) + " s limited by " +
           describe_element(dt_element));
-      if (global_step)
+      if (global_step && global_step->n_estimates() > 0 &&
+          global_step->last_estimate().ritz > 0)
         {
           const auto &g = global_step->last_estimate();
           log("active: global stable time step (Lanczos on M^-1 K every " +
