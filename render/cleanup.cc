@@ -11,6 +11,8 @@
 
 #include "cleanup.h"
 
+#include <Eigen/Dense>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -398,8 +400,29 @@ namespace shatter
             if (owners[i] >= r.n_fragments)
               entry[i] = &cache->particle.at(owners[i] - r.n_fragments);
         }
+      // Cached fragments, by name, the same way.
+      std::vector<CleanupCache::FragmentEntry *> fentry(owners.size(), nullptr);
+      if (cache != nullptr && cache->fragment_tolerance > 0)
+        {
+          std::unordered_map<unsigned int, CleanupCache::FragmentEntry> kept;
+          for (unsigned int i = 0; i < owners.size(); ++i)
+            if (owners[i] < r.n_fragments && owners[i] < r.fragment_root.size())
+              {
+                const unsigned int name = r.fragment_root[owners[i]];
+                auto               it   = cache->fragment.find(name);
+                if (it != cache->fragment.end())
+                  kept.emplace(name, std::move(it->second));
+                else
+                  kept.emplace(name, CleanupCache::FragmentEntry());
+              }
+          cache->fragment.swap(kept);
+          for (unsigned int i = 0; i < owners.size(); ++i)
+            if (owners[i] < r.n_fragments && owners[i] < r.fragment_root.size())
+              fentry[i] = &cache->fragment.at(r.fragment_root[owners[i]]);
+        }
       std::vector<OwnerSurface> out(owners.size());
       std::vector<std::uint8_t> built(owners.size(), 0);
+      std::vector<std::uint8_t> moved(owners.size(), 0);
       dealii::parallel::apply_to_subranges(
         0u,
         static_cast<unsigned int>(owners.size()),
@@ -456,19 +479,92 @@ namespace shatter
                   out[i].mesh = entry[i]->mesh;
                   continue;
                 }
+              if (fentry[i] != nullptr && fentry[i]->mesh != nullptr &&
+                  fentry[i]->soup.size() == 9 * n)
+                {
+                  // The best rigid motion from the soup it was built from
+                  // to this one (Kabsch), and the largest misfit.
+                  const auto &   p0 = fentry[i]->soup;
+                  Eigen::Vector3d c0 = Eigen::Vector3d::Zero(), c1 = Eigen::Vector3d::Zero();
+                  for (std::size_t t = 0; t < n; ++t)
+                    for (unsigned int k = 0; k < 3; ++k)
+                      {
+                        const double *q = &r.position[9 * tris[start[i] + t] + 3 * k];
+                        c0 += Eigen::Vector3d(p0[9 * t + 3 * k], p0[9 * t + 3 * k + 1],
+                                              p0[9 * t + 3 * k + 2]);
+                        c1 += Eigen::Vector3d(q[0], q[1], q[2]);
+                      }
+                  c0 /= 3. * n;
+                  c1 /= 3. * n;
+                  Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+                  double          size = 0;
+                  for (std::size_t t = 0; t < n; ++t)
+                    for (unsigned int k = 0; k < 3; ++k)
+                      {
+                        const double *  q = &r.position[9 * tris[start[i] + t] + 3 * k];
+                        Eigen::Vector3d a(p0[9 * t + 3 * k], p0[9 * t + 3 * k + 1],
+                                          p0[9 * t + 3 * k + 2]);
+                        a -= c0;
+                        H += a * (Eigen::Vector3d(q[0], q[1], q[2]) - c1).transpose();
+                        size = std::max(size, a.norm());
+                      }
+                  Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU |
+                                                             Eigen::ComputeFullV);
+                  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
+                  D(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1 : 1;
+                  const Eigen::Matrix3d R = svd.matrixV() * D * svd.matrixU().transpose();
+                  double misfit = 0;
+                  for (std::size_t t = 0; t < n && misfit <= cache->fragment_tolerance * size; ++t)
+                    for (unsigned int k = 0; k < 3; ++k)
+                      {
+                        const double *  q = &r.position[9 * tris[start[i] + t] + 3 * k];
+                        Eigen::Vector3d a(p0[9 * t + 3 * k], p0[9 * t + 3 * k + 1],
+                                          p0[9 * t + 3 * k + 2]);
+                        misfit = std::max(misfit,
+                                          (R * (a - c0) + c1 - Eigen::Vector3d(q[0], q[1], q[2])).norm());
+                      }
+                  if (misfit <= cache->fragment_tolerance * size)
+                    {
+                      auto m = std::make_shared<SurfaceMesh>(*fentry[i]->mesh);
+                      for (const auto v : m->vertices())
+                        {
+                          const auto &    p = m->point(v);
+                          Eigen::Vector3d y = R * (Eigen::Vector3d(p.x(), p.y(), p.z()) - c0) + c1;
+                          m->point(v)       = Kernel::Point_3(y[0], y[1], y[2]);
+                        }
+                      out[i].mesh       = m;
+                      out[i].open_cause = fentry[i]->open_cause;
+                      moved[i]          = 1;
+                      continue;
+                    }
+                }
               auto m = std::make_shared<SurfaceMesh>(
                 build_mesh(r, tris.data() + start[i], n, &out[i].open_cause));
               clean_up(*m, options);
               out[i].mesh  = m;
               out[i].built = true;
               built[i]     = owners[i] >= r.n_fragments;
+              if (fentry[i] != nullptr)
+                {
+                  fentry[i]->soup.resize(9 * n);
+                  for (std::size_t t = 0; t < n; ++t)
+                    for (unsigned int k = 0; k < 9; ++k)
+                      fentry[i]->soup[9 * t + k] = r.position[9 * tris[start[i] + t] + k];
+                  fentry[i]->mesh       = m;
+                  fentry[i]->open_cause = out[i].open_cause;
+                }
             }
         },
         16);
       if (cache != nullptr)
         {
-          cache->n_built  = 0;
-          cache->n_reused = 0;
+          cache->n_built            = 0;
+          cache->n_reused           = 0;
+          cache->n_fragments_built  = 0;
+          cache->n_fragments_reused = 0;
+          for (unsigned int i = 0; i < owners.size(); ++i)
+            if (fentry[i] != nullptr)
+              (moved[i] ? cache->n_fragments_reused : cache->n_fragments_built) += 1;
           for (unsigned int i = 0; i < owners.size(); ++i)
             if (owners[i] >= r.n_fragments)
               (built[i] ? cache->n_built : cache->n_reused) += 1;

@@ -75,6 +75,27 @@ namespace shatter
       std::unordered_map<unsigned int, Entry> particle;
       /** Particle surfaces built in the last call / taken from the cache. */
       std::size_t n_built = 0, n_reused = 0;
+
+      /**
+       * Cleaned fragment surfaces by the fragment's name (its lowest
+       * element).  A fragment's reconstructed triangles that are those it
+       * had when its surface was built, moved rigidly to within
+       * @p fragment_tolerance of its size (the best rigid fit, Kabsch), get
+       * that surface turned and moved the same way instead of a new
+       * clean-up: a fragment of a brittle body moves nearly rigidly between
+       * the frames, and its simplification is the renderer's largest cost.
+       * 0: every fragment is built in every frame.
+       */
+      struct FragmentEntry
+      {
+        std::vector<double>                soup;
+        std::shared_ptr<const SurfaceMesh> mesh;
+        std::string                        open_cause;
+      };
+      std::unordered_map<unsigned int, FragmentEntry> fragment;
+      double                                          fragment_tolerance = 1e-3;
+      /** Fragment surfaces built in the last call / moved from the cache. */
+      std::size_t n_fragments_built = 0, n_fragments_reused = 0;
     };
 
     /**

@@ -69,7 +69,7 @@ namespace shatter
             }
       Reconstruction r;
       std::vector<int>          fragment(n_el, -1);
-      std::vector<unsigned int> fragment_root;
+      auto &                    fragment_root = r.fragment_root;
       {
         std::vector<int> id(n_el, -1);
         for (unsigned int e = 0; e < n_el; ++e)

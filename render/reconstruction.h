@@ -48,6 +48,9 @@ namespace shatter
       unsigned int              n_fragments = 0;
       /** Body of each fragment. */
       std::vector<unsigned int> fragment_body;
+      /** A name of each fragment that lasts between frames while the
+       *  fragment does: its lowest element. */
+      std::vector<unsigned int> fragment_root;
       /** Triangles from the split of failed elements (the rest are faces
        *  of unfailed elements). */
       std::size_t n_split_triangles = 0;

@@ -1230,6 +1230,7 @@ namespace shatter
       cleanup_options.smoothing            = params.smoothing;
       cleanup_options.smoothing_iterations = params.smoothing_iterations;
       cleanup_options.feature_angle        = params.feature_angle;
+      cleanup_cache.fragment_tolerance     = params.fragment_motion_tolerance;
       if (params.povray_interval > 0)
         fs::create_directories(fs::path(output_dir) / "pov");
       if (params.comparison && params.shapes != "reconstructed")
@@ -1248,6 +1249,7 @@ namespace shatter
       std::size_t particle_triangles = 0, particle_triangles_clean = 0, particle_count = 0;
       double      seconds_reconstruction = 0, seconds_cleanup = 0, seconds_drawing = 0;
       std::size_t particles_built = 0, particles_reused = 0;
+      std::size_t fragments_built = 0, fragments_moved = 0;
       struct SheetTile
       {
         double distance = std::numeric_limits<double>::infinity();
@@ -1313,6 +1315,8 @@ namespace shatter
               seconds_cleanup += std::chrono::duration<double>(t2 - t1).count();
               particles_built += cleanup_cache.n_built;
               particles_reused += cleanup_cache.n_reused;
+              fragments_built += cleanup_cache.n_fragments_built;
+              fragments_moved += cleanup_cache.n_fragments_reused;
               for (const auto p : flags)
                 particle_count += p;
               for (const auto &m : meshes)
@@ -1575,7 +1579,8 @@ namespace shatter
                   << "), " << per_particle << " triangles per particle ("
                   << per_particle_clean << " after the clean-up); particle surfaces built "
                   << particles_built << " times, moved " << particles_reused
-                  << " times; " << surfaces_open << " of " << surfaces_built
+                  << " times; fragment surfaces built " << fragments_built << " times, moved "
+                  << fragments_moved << " times; " << surfaces_open << " of " << surfaces_built
                   << " surfaces built not closed"
                   << (surfaces_open > 0 ? " (each with its cause in render/open_surfaces.csv)" : "")
                   << std::endl;

@@ -130,6 +130,12 @@ namespace shatter
                         "the reference shape (eqs. 12-14) instead of where they "
                         "are, so that no piece reaches out towards owners that "
                         "have flown away [-].");
+      prm.declare_entry("Fragment motion tolerance", "1e-3", Patterns::Double(0),
+                        "A fragment whose reconstructed triangles are those of "
+                        "the frame its surface was built in, moved rigidly to "
+                        "within this fraction of its size (best rigid fit), gets "
+                        "that cleaned surface turned and moved instead of a new "
+                        "clean-up; 0: every fragment is built in every frame [-].");
       prm.declare_entry("Simplification", "edge-collapse", Patterns::Selection("none|edge-collapse"),
                         "Clean-up of every reconstructed surface with CGAL: "
                         "edge-collapse simplification (Lindstrom-Turk) down to "
@@ -212,6 +218,7 @@ namespace shatter
       damage_threshold = prm.get_double("Damage threshold");
       rotate_virtual_tetrahedra = prm.get("Virtual tetrahedra") == "rotating";
       stretch_limit             = prm.get_double("Stretch limit");
+      fragment_motion_tolerance = prm.get_double("Fragment motion tolerance");
       simplification       = prm.get("Simplification");
       simplification_ratio = prm.get_double("Simplification ratio");
       smoothing            = prm.get("Smoothing");
@@ -278,6 +285,7 @@ namespace shatter
         << "  set Virtual tetrahedra = " << (rotate_virtual_tetrahedra ? "rotating" : "translating")
         << "\n"
         << "  set Stretch limit   = " << stretch_limit << "\n"
+        << "  set Fragment motion tolerance = " << fragment_motion_tolerance << "\n"
         << "  set Simplification  = " << simplification << "\n"
         << "  set Simplification ratio = " << simplification_ratio << "\n"
         << "  set Smoothing       = " << smoothing << "\n"

@@ -15,6 +15,8 @@
 // still closed and manifold, volume within 1 %.  The particle surfaces
 // taken from the cache in a later frame (with more elements failed) are
 // those built afresh, to 1e-12, and all surfaces closed and manifold.
+// Fragment surfaces turned and moved rigidly come from the cache, equal to
+// those built afresh to 1e-12 m; stretched by 1 % they are built again.
 
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/tria.h>
@@ -252,5 +254,62 @@ main()
   // (New pieces start from the current shape, which the older pieces
   // of the fragments no longer fit exactly: no volume invariant here.)
   cgal_check(cached, "frame 3 with the cache", -1);
+
+  // Fragments moved rigidly come from the cache (CleanupCache::fragment):
+  // the whole box turned by 40 degrees about (1, 2, 3) and moved; every
+  // fragment's surface is the cached one turned and moved, the same as
+  // built afresh (no simplification, so that both are exact) to 1e-12 m;
+  // then stretched by 1 % along x: every fragment is built again.
+  {
+    Render::CleanupOptions none;
+    none.simplification = "none";
+    Render::CleanupCache          fc;
+    Render::ReconstructionHistory h;
+    const auto ra = Render::reconstruct(mesh, x0, failed, particle, &h, &damage, ro);
+    Render::surface_meshes(ra, none, &fc, &x0);
+    const double angle = 40 * M_PI / 180, n = std::sqrt(14.);
+    const double u[3] = {1 / n, 2 / n, 3 / n}, c = std::cos(angle), si = std::sin(angle);
+    auto         xb = x0;
+    for (unsigned int v = 0; v < n_nodes; ++v)
+      {
+        const double *p  = &x0[3 * v];
+        const double  up = u[0] * p[0] + u[1] * p[1] + u[2] * p[2];
+        const double  cr[3] = {u[1] * p[2] - u[2] * p[1], u[2] * p[0] - u[0] * p[2],
+                               u[0] * p[1] - u[1] * p[0]};
+        for (unsigned int d = 0; d < 3; ++d)
+          xb[3 * v + d] = c * p[d] + si * cr[d] + (1 - c) * up * u[d] + 0.3 * (d + 1);
+      }
+    const auto rb    = Render::reconstruct(mesh, xb, failed, particle, &h, &damage, ro);
+    const auto moved = Render::surface_meshes(rb, none, &fc, &xb);
+    deallog << "turned and moved: " << fc.n_fragments_reused << " of " << rb.n_fragments
+            << " fragment surfaces from the cache" << std::endl;
+    AssertThrow(rb.n_fragments > 0 && fc.n_fragments_reused == rb.n_fragments,
+                ExcMessage("rigidly moved fragments were built again"));
+    const auto fresh_b = Render::surface_meshes(rb, none);
+    double     worst_b = 0;
+    for (std::size_t i = 0; i < moved.size(); ++i)
+      if (moved[i].owner < rb.n_fragments)
+        for (const auto v : moved[i].mesh->vertices())
+          {
+            const auto &p    = moved[i].mesh->point(v);
+            double      best = 1e300;
+            for (const auto w : fresh_b[i].mesh->vertices())
+              {
+                const auto &q = fresh_b[i].mesh->point(w);
+                best = std::min(best, std::sqrt(CGAL::squared_distance(p, q)));
+              }
+            worst_b = std::max(worst_b, best);
+          }
+    check_below("fragments from the cache against built afresh [m]", worst_b, 1e-12);
+    auto xc = xb;
+    for (unsigned int v = 0; v < n_nodes; ++v)
+      xc[3 * v] *= 1.01;
+    const auto rc = Render::reconstruct(mesh, xc, failed, particle, &h, &damage, ro);
+    Render::surface_meshes(rc, none, &fc, &xc);
+    deallog << "stretched by 1 %: fragment surfaces from the cache: " << fc.n_fragments_reused
+            << std::endl;
+    AssertThrow(fc.n_fragments_reused == 0,
+                ExcMessage("a fragment stretched by 1 % came from the cache"));
+  }
   deallog << "OK" << std::endl;
 }

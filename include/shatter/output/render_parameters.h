@@ -82,6 +82,9 @@ namespace shatter
        *  times the reference distance get points from the reference shape
        *  (render/reconstruction.h) [-]. */
       double stretch_limit = 2.0;
+      /** Fragments moved rigidly to within this fraction of their size
+       *  reuse their cleaned surface (render/cleanup.h); 0: off [-]. */
+      double fragment_motion_tolerance = 1e-3;
       /** Clean-up with CGAL: none or edge-collapse simplification to a
        *  fraction of the edges; none, tangential or shape smoothing with
        *  the edges sharper than feature_angle kept. */
