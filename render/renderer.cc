@@ -30,6 +30,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <limits>
 #include <iomanip>
 #include <iostream>
@@ -210,8 +211,8 @@ namespace shatter
       void
       box_blur(std::vector<float> &m, const unsigned int W, const unsigned int H, const int r)
       {
-        std::vector<float> line(std::max(W, H));
-        auto               blur = [&](const std::size_t start, const std::size_t stride,
+        // Rows (then columns) are independent: each thread its own line.
+        auto blur = [&](std::vector<float> &line, const std::size_t start, const std::size_t stride,
                         const unsigned int n) {
           for (unsigned int k = 0; k < n; ++k)
             line[k] = m[start + k * stride];
@@ -224,10 +225,16 @@ namespace shatter
               sum += line[std::min<int>(k + r + 1, n - 1)] - line[std::max<int>(int(k) - r, 0)];
             }
         };
-        for (unsigned int j = 0; j < H; ++j)
-          blur(std::size_t(j) * W, 1, W);
-        for (unsigned int i = 0; i < W; ++i)
-          blur(i, W, H);
+        parallel::apply_to_subranges(0u, H, [&](const unsigned int j_begin, const unsigned int j_end) {
+          std::vector<float> line(W);
+          for (unsigned int j = j_begin; j < j_end; ++j)
+            blur(line, std::size_t(j) * W, 1, W);
+        }, 16);
+        parallel::apply_to_subranges(0u, W, [&](const unsigned int i_begin, const unsigned int i_end) {
+          std::vector<float> line(H);
+          for (unsigned int i = i_begin; i < i_end; ++i)
+            blur(line, i, W, H);
+        }, 16);
       }
 
       /**
@@ -259,6 +266,15 @@ namespace shatter
                                         zz}};
         };
         constexpr int n_samples = 12;
+        // The spiral's directions per pixel rotation (16) and sample: the
+        // same angles as computed in the loop, once per image.
+        std::array<std::array<std::array<double, 2>, n_samples>, 16> spiral;
+        for (unsigned int p = 0; p < 16; ++p)
+          for (int k = 0; k < n_samples; ++k)
+            {
+              const double ang = p * (2 * M_PI / 16) + 2.399963 * k;
+              spiral[p][k]     = {{std::cos(ang), std::sin(ang)}};
+            }
         std::vector<float> raw(z.size(), 1.f);
         parallel::apply_to_subranges(0u, h, [&](const unsigned int j_begin, const unsigned int j_end) {
         for (unsigned int j = j_begin; j < j_end; ++j)
@@ -293,14 +309,13 @@ namespace shatter
               if (n[0] * P[0] + n[1] * P[1] + n[2] * P[2] > 0)
                 n = {{-n[0], -n[1], -n[2]}};
               // A rotation per pixel of a 4 x 4 pattern (the blur removes it).
-              const double rot = ((i & 3) * 4 + (j & 3)) * (2 * M_PI / 16);
-              double       sum = 0;
+              const auto &dirs = spiral[(i & 3) * 4 + (j & 3)];
+              double      sum  = 0;
               for (int k = 0; k < n_samples; ++k)
                 {
-                  const double a   = (k + 0.5) / n_samples;
-                  const double ang = rot + 2.399963 * k;
-                  const int    si  = int(i) + int(std::lround(a * r_px * std::cos(ang))),
-                            sj  = int(j) + int(std::lround(a * r_px * std::sin(ang)));
+                  const double a  = (k + 0.5) / n_samples;
+                  const int    si = int(i) + int(std::lround(a * r_px * dirs[k][0])),
+                            sj = int(j) + int(std::lround(a * r_px * dirs[k][1]));
                   if (si < 0 || si >= int(w) || sj < 0 || sj >= int(h))
                     continue;
                   const double zs = z[std::size_t(sj) * w + si];
@@ -874,8 +889,10 @@ namespace shatter
           std::vector<unsigned char> ground(std::size_t(W) * H);
           glReadPixels(0, 0, W, H, GL_STENCIL_INDEX, GL_UNSIGNED_BYTE, ground.data());
           std::vector<float> m(shadow_mask.size());
-          for (std::size_t p = 0; p < m.size(); ++p)
-            m[p] = shadow_mask[p] >= 2 ? 1.f : 0.f;
+          parallel::apply_to_subranges(std::size_t(0), m.size(), [&](const std::size_t b, const std::size_t e) {
+            for (std::size_t p = b; p < e; ++p)
+              m[p] = shadow_mask[p] >= 2 ? 1.f : 0.f;
+          }, 4096);
           // Penumbra: two box blurs (a tent) of the projected width.
           const double focal = 0.5 * H / std::tan(0.5 * params.field_of_view * M_PI / 180);
           const int    r     = static_cast<int>(
@@ -885,13 +902,15 @@ namespace shatter
               {
                 box_blur(m, W, H, r);
               }
-          for (std::size_t p = 0; p < m.size(); ++p)
-            if (ground[p] >= 1 && m[p] > 0)
-              {
-                const float s = 1.f - shadow_darkness * m[p];
-                for (unsigned int c = 0; c < 3; ++c)
-                  buffer[4 * p + c] = static_cast<unsigned char>(buffer[4 * p + c] * s + 0.5f);
-              }
+          parallel::apply_to_subranges(std::size_t(0), m.size(), [&](const std::size_t b, const std::size_t e) {
+            for (std::size_t p = b; p < e; ++p)
+              if (ground[p] >= 1 && m[p] > 0)
+                {
+                  const float s = 1.f - shadow_darkness * m[p];
+                  for (unsigned int c = 0; c < 3; ++c)
+                    buffer[4 * p + c] = static_cast<unsigned char>(buffer[4 * p + c] * s + 0.5f);
+                }
+          }, 4096);
         }
 
       // Depth, for the background test and the ambient occlusion.
@@ -905,7 +924,8 @@ namespace shatter
       // Linear depth of the nearest sample per image pixel (inf: background).
       std::vector<float> z(std::size_t(w) * hgt, std::numeric_limits<float>::infinity());
       const double       zn_ = std::max(zn, 1e-6);
-      for (unsigned int j = 0; j < hgt; ++j)
+      parallel::apply_to_subranges(0u, hgt, [&](const unsigned int j_begin, const unsigned int j_end) {
+      for (unsigned int j = j_begin; j < j_end; ++j)
         for (unsigned int i = 0; i < w; ++i)
           for (unsigned int b = 0; b < S; ++b)
             for (unsigned int a = 0; a < S; ++a)
@@ -916,6 +936,7 @@ namespace shatter
                     std::min<float>(z[std::size_t(j) * w + i],
                                     zn_ * zf / (zf - d * (zf - zn_)));
               }
+      }, 8);
       std::vector<float> ao;
       if (params.ambient_occlusion)
         {
@@ -968,7 +989,8 @@ namespace shatter
       unsigned char bg[3];
       for (unsigned int c = 0; c < 3; ++c)
         bg[c] = static_cast<unsigned char>(std::lround(255 * params.background[c]));
-      for (unsigned int j = 0; j < hgt; ++j)
+      parallel::apply_to_subranges(0u, hgt, [&](const unsigned int j_begin, const unsigned int j_end) {
+      for (unsigned int j = j_begin; j < j_end; ++j)
         for (unsigned int i = 0; i < w; ++i)
           {
             const std::size_t q = std::size_t(j) * w + i;
@@ -988,6 +1010,7 @@ namespace shatter
                 img.rgb[3 * q + c] = lut[std::min<unsigned int>(n_levels, std::lround(o * sum))];
               }
           }
+      }, 8);
       return img;
     }
 
@@ -1256,6 +1279,7 @@ namespace shatter
         Image  tile;
       };
       std::vector<SheetTile> sheet(params.contact_sheet_times.size());
+      std::future<void>      png_writing;
       // Camera = follow: a pre-pass over the frames' positions.
       std::vector<CameraPose> follow;
       if (params.camera == "follow" && !states.empty())
@@ -1508,7 +1532,16 @@ namespace shatter
             }
           char name[64];
           std::snprintf(name, sizeof(name), "frame_%04zu.png", f);
-          Renderer::write_png(img, (fs::path(output_dir) / "images" / name).string());
+          // The PNG is compressed and written while the next frame is
+          // reconstructed (one frame in flight; its errors surface here or
+          // after the loop).
+          if (png_writing.valid())
+            png_writing.get();
+          png_writing = std::async(std::launch::async,
+                                   [image = std::move(img),
+                                    file  = (fs::path(output_dir) / "images" / name).string()]() {
+                                     Renderer::write_png(image, file);
+                                   });
           seconds_drawing +=
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t_draw).count();
           if (params.povray_interval > 0 && f % params.povray_interval == 0)
@@ -1541,6 +1574,8 @@ namespace shatter
                     << static_cast<int>(el / (f + 1) * 1000) << " ms/frame, ETA "
                     << static_cast<int>(eta) << " s   " << std::flush;
         }
+      if (png_writing.valid())
+        png_writing.get();
       std::cout << std::endl;
       if (!sheet.empty())
         {
