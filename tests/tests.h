@@ -222,8 +222,7 @@ end
     std::fill(state.elements.failed.begin(), state.elements.failed.end(), 1);
     shatter::Particles::ParticleSystem system(params.particles,
                                               state,
-                                              {material.bulk_modulus()},
-                                              {material.density});
+                                              {material.bulk_modulus()});
     system.update(state, false);
     std::fill(state.nodes.force.begin(), state.nodes.force.end(), 0.);
     system.compute(state, 1e-7);

@@ -179,25 +179,18 @@ namespace shatter
     ContactSolver::ContactSolver(const ContactParameters &                params,
                                  const std::vector<RigidPlaneParameters> &planes,
                                  const State::State &                     state,
-                                 const std::vector<double> &              bulk_modulus,
-                                 const std::vector<double> &              density)
+                                 const std::vector<double> &              bulk_modulus)
       : params(params)
       , planes(planes)
     {
       const auto &nodes = state.nodes;
       const auto &el    = state.elements;
       node_bulk.assign(nodes.n, 0);
-      node_density.assign(nodes.n, 0);
-      node_volume.assign(nodes.n, 0);
       for (unsigned int i = 0; i < nodes.n; ++i)
         {
-          node_bulk[i]    = bulk_modulus[nodes.body[i]];
-          node_density[i] = density[nodes.body[i]];
-          n_bodies        = std::max(n_bodies, nodes.body[i] + 1);
+          node_bulk[i] = bulk_modulus[nodes.body[i]];
+          n_bodies     = std::max(n_bodies, nodes.body[i] + 1);
         }
-      for (unsigned int e = 0; e < el.n; ++e)
-        for (const auto i : el.nodes[e])
-          node_volume[i] += el.volume0[e] / 4;
 
       face_neighbour = State::face_neighbours(el);
 
@@ -297,10 +290,10 @@ namespace shatter
         }
       for (unsigned int i = 0; i < nodes.n; ++i)
         {
-          const bool particle = n_active[i] == 0 && node_volume[i] > 0;
+          const bool particle = n_active[i] == 0 && nodes.lumped_volume[i] > 0;
           if (area[i] == 0 && !particle)
             continue;
-          double A = area[i], V = node_volume[i];
+          double A = area[i], V = nodes.lumped_volume[i];
           if (particle)
             {
               // The sphere of the particle's volume.

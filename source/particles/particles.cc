@@ -199,18 +199,13 @@ namespace shatter
 
     ParticleSystem::ParticleSystem(const ParticleParameters & params,
                                    const State::State &       state,
-                                   const std::vector<double> &bulk_modulus,
-                                   const std::vector<double> &density)
+                                   const std::vector<double> &bulk_modulus)
       : params(params)
     {
       const auto &nodes = state.nodes;
       node_bulk.resize(nodes.n);
-      node_density.resize(nodes.n);
       for (unsigned int i = 0; i < nodes.n; ++i)
-        {
-          node_bulk[i]    = bulk_modulus[nodes.body[i]];
-          node_density[i] = density[nodes.body[i]];
-        }
+        node_bulk[i] = bulk_modulus[nodes.body[i]];
       particle.assign(nodes.n, 0);
     }
 
@@ -251,7 +246,9 @@ namespace shatter
             }
           particle[i] = 1;
           node.push_back(i);
-          const double V = nodes.mass[i] / node_density[i];
+          // The node's share of the reference volume (not mass / rho:
+          // mass scaling adds mass, not volume).
+          const double V = nodes.lumped_volume[i];
           volume.push_back(V);
           radius.push_back(std::cbrt(3 * V / (4 * M_PI)));
           // Interaction radius: no pair of neighbours starts inside the

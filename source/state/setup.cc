@@ -167,6 +167,7 @@ namespace shatter
           }
         body.node_end = nodes.n;
         nodes.mass.resize(nodes.n, 0.);
+        nodes.lumped_volume.resize(nodes.n, 0.);
 
         // Elements in Morton order of their centres as well.
         std::vector<typename Triangulation<3>::active_cell_iterator> cells;
@@ -246,6 +247,7 @@ namespace shatter
             for (unsigned int a = 0; a < 4; ++a)
               {
                 nodes.mass[n[a]] += rho * volume / 4;
+                nodes.lumped_volume[n[a]] += volume / 4;
                 const Tensor<1, 3> g = fe_values.shape_grad(a, 0);
                 for (unsigned int d = 0; d < 3; ++d)
                   elements.grad0.push_back(g[d]);

@@ -124,17 +124,13 @@ namespace shatter
         make_element_ranges(setup_, params.scene.materials, state_),
         params.scene.gravity);
 
-      std::vector<double> bulk, density;
+      std::vector<double> bulk;
       for (const auto &b : setup_.bodies)
-        {
-          const auto &m = params.scene.materials[b.material];
-          bulk.push_back(m.bulk_modulus());
-          density.push_back(m.density);
-        }
+        bulk.push_back(params.scene.materials[b.material].bulk_modulus());
       if (!state_.elements.failed.empty())
         {
           particles = std::make_unique<Particles::ParticleSystem>(
-            params.particles, state_, bulk, density);
+            params.particles, state_, bulk);
           fragments = std::make_unique<Particles::FragmentAnalysis>(state_);
         }
       // Kinematic walls act in the node pass; the contact solver has the
@@ -172,7 +168,7 @@ namespace shatter
           }
         if (params.contact.mesh_contact || penalty_planes)
           contact = std::make_unique<Contact::ContactSolver>(
-            params.contact, params.scene.rigid_planes, state_, bulk, density);
+            params.contact, params.scene.rigid_planes, state_, bulk);
       }
       if (params.contact.mesh_contact || !params.scene.rigid_planes.empty())
         {
@@ -954,7 +950,7 @@ namespace shatter
       // rows in parts within the cutoff and in the skin.
       // 8: the scene's physics entries and a CRC-32.
       // 10: the global stable-step estimator's state.
-      constexpr std::uint32_t checkpoint_version  = 10;
+      constexpr std::uint32_t checkpoint_version  = 11;
     } // namespace
 
     template <class Archive>

@@ -64,14 +64,13 @@ namespace shatter
     {
     public:
       /**
-       * @p bulk_modulus and @p density per body (for the penalty stiffness
-       * and the particle radius).
+       * @p bulk_modulus per body (for the penalty stiffness; the nodal
+       * volume is State::Nodes::lumped_volume).
        */
       ContactSolver(const ContactParameters &                params,
                     const std::vector<RigidPlaneParameters> &planes,
                     const State::State &                     state,
-                    const std::vector<double> &              bulk_modulus,
-                    const std::vector<double> &              density);
+                    const std::vector<double> &              bulk_modulus);
 
       /**
        * The contact interfaces, each named "FIRST / SECOND": a rigid plane
@@ -211,8 +210,8 @@ namespace shatter
 
       /** Per element face (4 e + f): the element across it, or -1. */
       std::vector<int> face_neighbour;
-      /** Per node: bulk modulus, density, nodal reference volume. */
-      std::vector<double> node_bulk, node_density, node_volume;
+      /** Per node: bulk modulus of its body. */
+      std::vector<double> node_bulk;
       unsigned int        n_bodies = 0;
 
       std::vector<Segment>      segments;
@@ -286,8 +285,7 @@ namespace shatter
       void
       serialize(Archive &ar)
       {
-        ar &face_segment &incremental_updates &face_neighbour &node_bulk &node_density &
-          node_volume &n_bodies &segments &slaves &slave_particle &slave_stiffness &segment_geometry &
+        ar &face_segment &incremental_updates &face_neighbour &node_bulk &n_bodies &segments &slaves &slave_particle &slave_stiffness &segment_geometry &
           geometry_segments &normal_slaves &slave_segment_offset &slave_segments &
           normal &friction_mesh &friction_plane &offset_mesh &offset_plane &last_mesh &
           last_plane &stiffness_mesh &candidate_offset &candidates &search_needed &travel &skin_length &

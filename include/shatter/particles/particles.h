@@ -124,11 +124,11 @@ namespace shatter
     class ParticleSystem
     {
     public:
-      /** @p bulk_modulus and @p density per body. */
+      /** @p bulk_modulus per body (a particle's volume is its node's
+       *  State::Nodes::lumped_volume). */
       ParticleSystem(const ParticleParameters &  params,
                      const State::State &        state,
-                     const std::vector<double> & bulk_modulus,
-                     const std::vector<double> & density);
+                     const std::vector<double> & bulk_modulus);
 
       /**
        * Convert the nodes all of whose elements have failed into particles
@@ -245,8 +245,8 @@ namespace shatter
       pair_forces(State::State &state, const double dt);
 
       const ParticleParameters params;
-      /** Per node: bulk modulus and density of its body. */
-      std::vector<double>       node_bulk, node_density;
+      /** Per node: bulk modulus of its body. */
+      std::vector<double>       node_bulk;
       std::vector<std::uint8_t> particle;
 
       /** Per particle (structure of arrays). */
@@ -365,7 +365,7 @@ namespace shatter
       void
       serialize(Archive &ar)
       {
-        ar &node_bulk &node_density &particle &node &radius &volume &pressure &damage &
+        ar &node_bulk &particle &node &radius &volume &pressure &damage &
           bulk &mass &inv_mass &reach &fresh &relax_fresh &order &slot_of &slot_node &
           s_reach &s_bulk &s_inv_mass &s_mass &s_pressure &s_volume &s_fresh &pair_chunk &
           x_build &damping_force &list_offset &list_split &list &list_sigma &

@@ -43,6 +43,12 @@ namespace shatter
       /** Lumped (row-sum) mass [kg]. */
       std::vector<double> mass;
       /**
+       * Reference nodal volume sum_e V_0/4 over all the node's elements
+       * [m^3], fixed at set-up: the one nodal volume (a particle's volume
+       * and radius, the contact penalty's), independent of mass scaling.
+       */
+      std::vector<double> lumped_volume;
+      /**
        * Averaged nodal pressure elements (empty unless a body uses them):
        * nodal reference volume sum_e V_0/4 and current volume ratio [-].
        */
@@ -76,7 +82,7 @@ namespace shatter
       void
       serialize(Archive &ar)
       {
-        ar &n &x0 &x &v &mass &volume0 &volume_ratio &average_changed &constraint &body &force &
+        ar &n &x0 &x &v &mass &lumped_volume &volume0 &volume_ratio &average_changed &constraint &body &force &
           slot_offset &slots;
       }
     };
