@@ -1,7 +1,7 @@
 # shatter-render: the off-screen renderer (OSMesa, VTK for the files).
 # Eigen for CGAL's shape smoothing (CGAL::Eigen3_support).
 include(CGAL_Eigen3_support)
-add_library(shatter_render SHARED renderer.cc reconstruction.cc cleanup.cc mesh_export.cc)
+add_library(shatter_render SHARED renderer.cc render_mesh.cc reconstruction.cc cleanup.cc mesh_export.cc)
 target_include_directories(shatter_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 deal_ii_setup_target(shatter_render)
 target_link_libraries(shatter_render shatter CGAL::CGAL CGAL::Eigen3_support PkgConfig::OSMESA ${VTK_LIBRARIES})

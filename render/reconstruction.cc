@@ -1,6 +1,6 @@
 #include "reconstruction.h"
 
-#include <shatter/state/state.h>
+#include <shatter/state/tetrahedron.h>
 
 #include <algorithm>
 #include <cmath>
@@ -15,7 +15,7 @@ namespace shatter
   {
     namespace
     {
-      using State::face_vertices; // (shatter/state/state.h)
+      using State::face_vertices; // (shatter/state/tetrahedron.h)
       using P = std::array<double, 3>;
 
       /** Sort a few vertex numbers (an entity's). */

@@ -27,7 +27,7 @@
 #ifndef shatter_render_reconstruction_h
 #define shatter_render_reconstruction_h
 
-#include "renderer.h"
+#include "render_mesh.h"
 
 #include <unordered_map>
 

@@ -13,6 +13,8 @@
 #include <shatter/output/render_parameters.h>
 #include <shatter/output/state_file.h>
 
+#include "render_mesh.h"
+
 #include <array>
 #include <string>
 #include <vector>
@@ -22,21 +24,6 @@ namespace shatter
   namespace Render
   {
     using namespace dealii;
-
-    /** The reference mesh and its boundary faces (from render/mesh.bin). */
-    struct RenderMesh
-    {
-      std::vector<double>                      x0;
-      std::vector<std::array<unsigned int, 4>> tets;
-      std::vector<unsigned int>                element_body, node_body;
-      /** CRC-32 of the writing run's physics entries (0: not recorded). */
-      std::uint32_t                            scene_hash = 0;
-      /** Per element face 4 e + f: the element across it, or -1. */
-      std::vector<int> neighbour;
-
-      static RenderMesh
-      read(const std::string &file);
-    };
 
     /** Triangles of one frame, with per-vertex normals and colours. */
     struct TriangleSoup

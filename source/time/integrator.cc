@@ -128,7 +128,7 @@ namespace shatter
                           const double               t_half,
                           Particles::ParticleSystem *particles)
     {
-      const NodeKick update(state, setup, gravity, dt_old, dt_new, t_half, walls);
+      const NodeKick update(state, setup.velocity_functions, gravity, dt_old, dt_new, t_half, walls);
       if (particles == nullptr || !particles->owns_node_update())
         return Parallel::chunked_reduce(
           0u,

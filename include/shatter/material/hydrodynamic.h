@@ -18,7 +18,6 @@
 
 #include <shatter/base/simd.h>
 #include <shatter/material/material_parameters.h>
-#include <shatter/state/state.h>
 
 #include <algorithm>
 #include <array>

@@ -14,10 +14,9 @@
 
 #include <deal.II/base/parameter_handler.h>
 
-#include <shatter/base/parameters.h>
-#include <shatter/state/state.h>
 #include <shatter/base/simd.h>
-
+#include <shatter/particles/particle_parameters.h>
+#include <shatter/state/state.h>
 
 #include <cstdint>
 #include <limits>
@@ -30,28 +29,6 @@ namespace shatter
 
   namespace Particles
   {
-    /** Subsection "Particles". */
-    struct ParticleParameters
-    {
-      /** Repulsion exponent gamma of eq. 9 [-]. */
-      double exponent;
-      /** Pair stiffness at r = r_ij = (r_i + r_j)/2 over K r_ij [-]. */
-      double stiffness;
-      /** Cutoff distance over the mean radius r_ij [-]. */
-      double cutoff_ratio;
-      /** The pressure potential of eqs. 10-11. */
-      bool pressure_potential;
-      /** Verlet skin over the mean particle diameter [-]. */
-      double skin;
-      /** Pair damping as a fraction of critical [-]. */
-      double damping;
-
-      static void
-      declare_parameters(ParameterHandler &prm);
-      void
-      parse_parameters(ParameterHandler &prm, const Parameters::InputFile &input);
-    };
-
     /** What a particle force pass reports. */
     struct ParticleResult
     {

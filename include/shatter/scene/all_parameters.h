@@ -8,7 +8,7 @@
 #include <shatter/base/parameters.h>
 #include <shatter/output/output_parameters.h>
 #include <shatter/output/render_parameters.h>
-#include <shatter/particles/particles.h>
+#include <shatter/particles/particle_parameters.h>
 #include <shatter/scene/scene_parameters.h>
 #include <shatter/time/simulation_parameters.h>
 

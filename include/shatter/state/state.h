@@ -7,6 +7,8 @@
 #ifndef shatter_state_state_h
 #define shatter_state_state_h
 
+#include <shatter/state/tetrahedron.h>
+
 #include <array>
 #include <cstdint>
 #include <string>
@@ -17,17 +19,6 @@ namespace shatter
 {
   namespace State
   {
-    /**
-     * Local vertices of the face opposite vertex f of a tetrahedron, in
-     * the order whose normal (v1 - v0) x (v2 - v0) points out of a
-     * positively oriented tetrahedron (contact segments, the renderer's
-     * boundary faces and pieces).
-     */
-    inline constexpr unsigned int face_vertices[4][3] = {{1, 2, 3},
-                                                         {0, 3, 2},
-                                                         {0, 1, 3},
-                                                         {0, 2, 1}};
-
     /**
      * Node arrays, 3 doubles per node for vectors (x0, y0, z0, x1, ...).
      */

@@ -12,12 +12,12 @@
 #include <deal.II/base/tensor.h>
 
 #include <shatter/state/contact_interfaces.h>
-#include <shatter/state/setup.h>
 #include <shatter/state/state.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace shatter
@@ -104,16 +104,18 @@ namespace shatter
     class NodeKick
     {
     public:
-      NodeKick(State::State &        state,
-               const State::Setup &  setup,
-               const Tensor<1, 3> &  gravity,
+      /** @p velocity_functions: the prescribed velocities of the
+       *  constraints (State::Setup::velocity_functions). */
+      NodeKick(State::State &                                        state,
+               const std::vector<std::unique_ptr<FunctionParser<3>>> &velocity_functions,
+               const Tensor<1, 3> &                                  gravity,
                const double          dt_old,
                const double          dt_new,
                const double          t_half,
                const KinematicWalls &walls)
         : nodes(state.nodes)
         , constraints(state.constraints)
-        , setup(setup)
+        , velocity_functions(velocity_functions)
         , dt_avg(0.5 * (dt_old + dt_new))
         // Weight of v_{n+1/2} in the synchronous velocity v_n.
         , w(dt_avg > 0 ? 0.5 * dt_old / dt_avg : 0)
@@ -125,7 +127,7 @@ namespace shatter
       {
         // The velocity functions keep their time: set it once, outside
         // the threaded loop.
-        for (const auto &fn : setup.velocity_functions)
+        for (const auto &fn : velocity_functions)
           fn->set_time(t_half);
       }
 
@@ -165,7 +167,7 @@ namespace shatter
             else
               {
                 const Point<3> x0(nodes.x0[3 * i], nodes.x0[3 * i + 1], nodes.x0[3 * i + 2]);
-                const auto &   fn = *setup.velocity_functions[k.function];
+                const auto &   fn = *velocity_functions[k.function];
                 for (unsigned int d = 0; d < 3; ++d)
                   v_new[d] = fn.value(x0, d);
               }
@@ -264,7 +266,7 @@ namespace shatter
 
       State::Nodes &                        nodes;
       const std::vector<State::Constraint> &constraints;
-      const State::Setup &                  setup;
+      const std::vector<std::unique_ptr<FunctionParser<3>>> &velocity_functions;
       const double                          dt_avg, w, dt_new, t_n;
       const double                          g[3];
       const KinematicWalls &                walls;
