@@ -6,7 +6,8 @@
 // cube's rho L^3 (exact for the box mesh) to 1e-12, the particles carry
 // their failed elements' masses (rho V / 4 per element and node, volumes
 // computed by the test), and momentum is conserved to round-off over the
-// following steps (no external force).
+// following steps (no external force).  With every element mass-scaled,
+// the particles still have their nodes' reference volume (not mass / rho).
 // Eroding contact: the master segments are then exactly the faces of
 // unfailed elements without an unfailed neighbour (brute force over all
 // faces), and the slaves their vertices plus the particles.
@@ -183,5 +184,47 @@ end
                  fs.largest_fraction,
                  std::max(m_left, m_right) / m0,
                  1e-12);
+
+  // Mass scaling adds mass, not volume: the same conversion with every
+  // element's mass scaled up gives particles of their nodes' reference
+  // volume (a quarter of each failed element's V, from the test's own
+  // volumes), not of mass / rho.
+  {
+    std::string prm_scaled = prm;
+    prm_scaled.replace(prm_scaled.find("  set End time = 1"),
+                       std::string("  set End time = 1").size(),
+                       "  set End time = 1\n  set Mass scaling time step = 1e-6");
+    const AllParameters params_scaled = parameters(prm_scaled);
+    Time::Simulator     scaled(params_scaled, quiet_run());
+    scaled.setup();
+    auto &s_el = scaled.state().elements;
+    for (unsigned int e = 0; e < s_el.n; ++e)
+      s_el.failed[e] = el.failed[e];
+    const auto V_ref = reference_volumes(scaled.state());
+    scaled.run();
+    const auto *sp = scaled.particle_system();
+    AssertThrow(sp != nullptr && sp->n_particles() == n_expected,
+                ExcMessage("wrong number of particles with mass scaling"));
+    std::vector<double> V_node(nodes.n, 0.);
+    for (unsigned int e = 0; e < s_el.n; ++e)
+      for (const auto i : s_el.nodes[e])
+        V_node[i] += 0.25 * V_ref[e];
+    double V_particles = 0, V_expected = 0, m_scaled = 0;
+    for (unsigned int k = 0; k < sp->n_particles(); ++k)
+      {
+        const double r = sp->radii()[k];
+        V_particles += 4 * M_PI / 3 * r * r * r;
+        V_expected += V_node[sp->nodes()[k]];
+        m_scaled += scaled.state().nodes.mass[sp->nodes()[k]];
+      }
+    const bool scaled_up = m_scaled > 2 * 2500 * V_expected;
+    deallog << "mass scaling made the particles' mass more than 2 rho V: "
+            << (scaled_up ? "yes" : "NO") << std::endl;
+    AssertThrow(scaled_up, ExcMessage("the mass scaling did not act"));
+    check_relative("particles' volume with mass scaling against their nodes' V/4 [m^3]",
+                   V_particles,
+                   V_expected,
+                   1e-12);
+  }
   deallog << "OK" << std::endl;
 }
