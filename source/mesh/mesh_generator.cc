@@ -49,8 +49,11 @@ namespace shatter
       prm.declare_entry("Element size",
                         "0.001",
                         Patterns::Double(0),
-                        "Target edge length of the tetrahedra [m]. Not used "
-                        "for gmsh meshes.");
+                        "Target edge length of the tetrahedra [m] (times the "
+                        "Scene/Resolutions factor). Not used for gmsh meshes. "
+                        "revolution: at most the 'Wall thickness' (a larger "
+                        "size leaves the wall less than one element thick and "
+                        "its surface notched).");
       prm.declare_entry("Lower corner",
                         "0, 0, 0",
                         Parameters::vector_pattern(),
@@ -353,11 +356,23 @@ namespace shatter
     }
 
     double
+    MeshParameters::element_size_used() const
+    {
+      const double h = element_size * size_factor;
+      // Mesh_3 on a wall thinner than the element leaves surface facets
+      // that reach from one face of the wall towards the other: notches
+      // that smooth shading shows as pits (doc/render.md).
+      if (shape == "revolution" && wall_thickness > 0)
+        return std::min(h, wall_thickness);
+      return h;
+    }
+
+    double
     estimated_tetrahedra(const MeshParameters &p, bool *upper_bound)
     {
       if (upper_bound)
         *upper_bound = false;
-      const double h = p.element_size * p.size_factor;
+      const double h = p.element_size_used();
       if (!(h > 0))
         return 0;
       // A regular tetrahedron of edge h has the volume h^3 / (6 sqrt 2).
@@ -511,7 +526,7 @@ namespace shatter
                 MeshVolume *              volume)
     {
       tria.clear();
-      const double h = p.element_size * p.size_factor;
+      const double h = p.element_size_used();
       try
         {
           if (p.shape == "box" || p.shape == "plate")

@@ -55,6 +55,11 @@ namespace shatter
       Point<3>    interior_point;
       double      bounding_radius;
 
+      /** The element size the mesher uses [m]: 'Element size' times the
+       *  resolution factor, for a revolution at most the wall thickness. */
+      double
+      element_size_used() const;
+
       static void
       declare_parameters(ParameterHandler &prm);
       void
