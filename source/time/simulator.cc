@@ -537,70 +537,23 @@ namespace shatter
     void
     Simulator::record_energy(const NodeResult &n, const bool final_half_kick)
     {
-      // See NodeResult: the constraint work of a kick is split between the
-      // balances at t_n and t_{n+1}; the final half kick is booked whole.
-      external += pending_constraint_work + n.constraint_work_first;
-      pending_constraint_work = n.constraint_work_second;
-      if (final_half_kick)
-        {
-          external += pending_constraint_work;
-          pending_constraint_work = 0;
-        }
-      energy_.time          = t;
-      energy_.step          = n_step;
-      energy_.kinetic       = n.kinetic;
-      energy_.internal      = internal - eroded;
-      energy_.eroded        = eroded;
-      energy_.gravitational = n.gravitational;
-      energy_.contact       = contact_energy;
-      energy_.friction      = friction_dissipation;
-      // The planes' forces: the penalty planes' from the contact pass at
-      // x_n, the kinematic walls' from this kick (the last real one at the
-      // end of a run).
-      if (!final_half_kick)
-        last_wall_force = n.wall_force;
-      energy_.plane_force = plane_force;
-      if (!last_wall_force.empty())
-        {
-          const unsigned int np = params.scene.rigid_planes.size();
-          const unsigned int nb = setup_.bodies.size();
-          energy_.plane_force.resize(3 * np, 0.);
-          for (unsigned int p = 0; p < np; ++p)
-            for (unsigned int b = 0; b < nb; ++b)
-              for (const unsigned int particle : {0u, 1u})
-                for (unsigned int d = 0; d < 3; ++d)
-                  energy_.plane_force[3 * p + d] +=
-                    last_wall_force[State::plane_interface(p, b, particle, nb) + d];
-        }
-      energy_.particle_potential = particle_potential + particle_dissipation;
-      energy_.particle_creation  = particle_creation;
-      energy_.particles          = particles ? particles->n_particles() : 0;
-      energy_.external_work = external;
-      energy_.mass          = n.mass;
-      for (unsigned int d = 0; d < 3; ++d)
-        energy_.momentum[d] = n.momentum[d];
-      if (!have_initial)
-        {
-          // The energy before the first kick: 1/2 m v_0^2 (the kinetic
-          // energy of step 0 already holds the first kick and its
-          // constraint work).
-          double kinetic0 = 0;
-          const auto &nodes = state_.nodes;
-          for (unsigned int i = 0; i < nodes.n; ++i)
-            for (unsigned int d = 0; d < 3; ++d)
-              kinetic0 += 0.5 * nodes.mass[i] * initial_velocity[3 * i + d] *
-                          initial_velocity[3 * i + d];
-          energy_.initial_total = kinetic0 + internal;
-          energy_.scale         = kinetic0 + internal;
-          have_initial          = true;
-          initial_velocity.clear();
-        }
-      energy_.scale =
-        std::max(energy_.scale, std::abs(energy_.kinetic) + std::abs(energy_.internal));
-      const double err = energy_.error();
+      EnergySources src;
+      src.time               = t;
+      src.step               = n_step;
+      src.internal           = internal;
+      src.eroded             = eroded;
+      src.contact            = contact_energy;
+      src.friction           = friction_dissipation;
+      src.plane_force        = &plane_force;
+      src.particle_potential = particle_potential + particle_dissipation;
+      src.particle_creation  = particle_creation;
+      src.particles          = particles ? particles->n_particles() : 0;
+      src.n_planes           = params.scene.rigid_planes.size();
+      src.n_bodies           = setup_.bodies.size();
+      const EnergyBalance &energy = energy_account.book(n, final_half_kick, src, state_.nodes.mass);
+      const double err = energy.error();
       if (!std::isfinite(err) || !std::isfinite(n.kinetic))
         check_element_result(ElementResult{0, 0, std::nan(""), 0, 0});
-      max_energy_error = std::max(max_energy_error, std::abs(err));
       if (std::abs(err) > params.simulation.maximum_energy_error)
         {
           std::ostringstream m;
@@ -718,7 +671,7 @@ namespace shatter
         if (remaining < 20 * dt_new)
           dt_new = remaining / std::max(1., std::ceil(remaining / dt_new - 1e-9));
       }
-      energy_.dt = dt_new;
+      energy_account.set_dt(dt_new);
 
       // Probes before the step: positions and stresses at t (the state the
       // last element pass saw; at step 0 the initial state), velocities at
@@ -730,8 +683,7 @@ namespace shatter
           wall_output += now() - start;
         }
       NodeResult n;
-      if (!have_initial)
-        initial_velocity = state_.nodes.v;
+      energy_account.remember_initial_velocities(state_.nodes.v);
       {
         const double start = now();
         n = integrator->node_pass(dt_old, dt_new, t + 0.5 * dt_new, particles.get());
@@ -837,7 +789,7 @@ namespace shatter
     void
     Simulator::write_history()
     {
-      writer_->write_history(energy_);
+      writer_->write_history(energy_account.balance());
       // bodies.csv: the velocities are leapfrog's v_{n+1/2} (at the end of
       // a run the synchronous v_n), the energies those of history.csv's row.
       const auto &                             nodes = state_.nodes;
@@ -870,8 +822,9 @@ namespace shatter
           if (contact)
             for (std::size_t k = 0; k < f.size() && k < last_contact.interface_force.size(); ++k)
               f[k] += last_contact.interface_force[k];
-          for (std::size_t k = 0; k < f.size() && k < last_wall_force.size(); ++k)
-            f[k] += last_wall_force[k];
+          const auto &wall = energy_account.wall_force();
+          for (std::size_t k = 0; k < f.size() && k < wall.size(); ++k)
+            f[k] += wall[k];
           writer_->write_contact_forces(t, n_step, contact_interfaces, f);
         }
     }
@@ -950,7 +903,7 @@ namespace shatter
       // rows in parts within the cutoff and in the skin.
       // 8: the scene's physics entries and a CRC-32.
       // 10: the global stable-step estimator's state.
-      constexpr std::uint32_t checkpoint_version  = 11;
+      constexpr std::uint32_t checkpoint_version  = 12;
     } // namespace
 
     template <class Archive>
@@ -960,12 +913,11 @@ namespace shatter
       ar &limit_counts &current_limit &dt_critical_elements &stiffness_from_particles &
         motion_from_particles &added_mass_fraction &eroded_by_time_step &t &n_step &
         dt_old &dt_critical &dt_element &dt_min_seen &dt_max_seen &internal &eroded &
-        external &pending_constraint_work &have_initial &initial_velocity &energy_ &
-        next_frame &max_energy_error &wall_elements &wall_nodes &wall_contact &
+        energy_account &next_frame &wall_elements &wall_nodes &wall_contact &
         contact_energy &friction_dissipation &dt_motion &n_failed &particle_potential &
         particle_creation &particle_dissipation &wall_particles &max_contacts &
         max_mesh_pairs &plane_force &last_contact &last_fragments &body_internal &body_eroded &
-        last_wall_force &state_;
+        state_;
       if (contact)
         ar &*contact;
       if (particles)
@@ -1208,7 +1160,7 @@ namespace shatter
               {
                 const int signal = interrupt_signal;
                 write_checkpoint();
-                writer_->write_history(energy_);
+                writer_->write_history(energy_account.balance());
                 write_summary(now() - wall_start);
                 throw ExcInterrupted(
                   std::string(signal == SIGINT ? "SIGINT" : "SIGTERM") +
@@ -1235,9 +1187,9 @@ namespace shatter
                 const double rate = t / (w - wall_start);
                 std::ostringstream s;
                 s << "step " << n_step << "  t = " << std::setprecision(4) << t
-                  << " s  dt = " << energy_.dt << " s ("
+                  << " s  dt = " << energy_account.balance().dt << " s ("
                   << limit_names[current_limit] << ")  energy error "
-                  << std::setprecision(2) << energy_.error() << "  ETA "
+                  << std::setprecision(2) << energy_account.balance().error() << "  ETA "
                   << std::setprecision(3) << (sim.end_time - t) / rate << " s";
                 log(s.str());
               }
@@ -1247,7 +1199,7 @@ namespace shatter
 
       // Synchronous velocities and the final energies at t_end.
       const NodeResult n = integrator->node_pass(dt_old, 0, t);
-      energy_.dt         = 0;
+      energy_account.set_dt(0);
       record_energy(n, true);
       write_history();
       writer_->write_probes(state_, t, n_step);
@@ -1260,8 +1212,8 @@ namespace shatter
           " s in " + fmt(wall_loop) + " s wall (output " + fmt(wall_output) + " s), " +
           fmt(double(state_.elements.n) * (n_step - steps_at_run_start) /
               std::max(wall_loop - wall_output, 1e-9)) +
-          " element-cycles/s without output, energy error " + fmt(energy_.error(), 3) +
-          " (max " + fmt(max_energy_error, 3) + ")");
+          " element-cycles/s without output, energy error " + fmt(energy_account.balance().error(), 3) +
+          " (max " + fmt(energy_account.max_relative_error(), 3) + ")");
       {
         // The paper's Table 1 line.
         const unsigned int frames = writer_->n_frames();
@@ -1425,19 +1377,19 @@ namespace shatter
         << ", \"max_edge\": " << setup_.quality.max_edge
         << ", \"min_dihedral_angle\": " << setup_.quality.min_dihedral_angle
         << "},\n";
-      j << "  \"energy\": {\"kinetic\": " << energy_.kinetic
-        << ", \"internal\": " << energy_.internal
-        << ", \"eroded_internal\": " << energy_.eroded
-        << ", \"gravitational\": " << energy_.gravitational
-        << ", \"external_work\": " << energy_.external_work
-        << ", \"total\": " << energy_.total()
-        << ", \"initial_total\": " << energy_.initial_total
-        << ", \"relative_error\": " << energy_.error()
-        << ", \"max_relative_error\": " << max_energy_error << "},\n";
+      j << "  \"energy\": {\"kinetic\": " << energy_account.balance().kinetic
+        << ", \"internal\": " << energy_account.balance().internal
+        << ", \"eroded_internal\": " << energy_account.balance().eroded
+        << ", \"gravitational\": " << energy_account.balance().gravitational
+        << ", \"external_work\": " << energy_account.balance().external_work
+        << ", \"total\": " << energy_account.balance().total()
+        << ", \"initial_total\": " << energy_account.balance().initial_total
+        << ", \"relative_error\": " << energy_account.balance().error()
+        << ", \"max_relative_error\": " << energy_account.max_relative_error() << "},\n";
       double m0 = 0;
       for (const auto m : nodes.mass)
         m0 += m;
-      j << "  \"mass\": {\"initial\": " << m0 << ", \"final\": " << energy_.mass
+      j << "  \"mass\": {\"initial\": " << m0 << ", \"final\": " << energy_account.balance().mass
         << "},\n";
       j << "  \"frames\": " << writer_->n_frames() << ",\n";
       j << "  \"peak_memory_mb\": " << peak_memory_mb() << ",\n";

@@ -80,7 +80,7 @@ namespace shatter
       const EnergyBalance &
       energy() const
       {
-        return energy_;
+        return energy_account.balance();
       }
       double
       time() const
@@ -220,13 +220,8 @@ namespace shatter
       double        dt_max_seen = 0;
       double        internal    = 0;
       double        eroded      = 0;
-      double        external    = 0;
-      double        pending_constraint_work = 0;
-      bool          have_initial = false;
-      std::vector<double> initial_velocity;
-      EnergyBalance energy_;
+      EnergyAccount energy_account;
       double        next_frame = 0;
-      double        max_energy_error = 0;
       double        wall_elements = 0, wall_nodes = 0, wall_contact = 0;
       /** Wall time of frames, render states, history and checkpoints [s]. */
       double        wall_output = 0;
@@ -247,8 +242,6 @@ namespace shatter
       /** Per body: the internal work of its elements and the internal
        *  energy of its failed ones since the start [J] (bodies.csv). */
       std::vector<double> body_internal, body_eroded;
-      /** The kinematic walls' forces of the last kick (NodeResult). */
-      std::vector<double> last_wall_force;
       Contact::ContactResult last_contact;
     public:
       /** What the last contact pass found. */
@@ -267,7 +260,7 @@ namespace shatter
       double
       max_relative_energy_error() const
       {
-        return max_energy_error;
+        return energy_account.max_relative_error();
       }
       /** Fragment statistics at the last frame. */
       const Particles::FragmentStatistics &
