@@ -269,14 +269,14 @@ namespace shatter
         }
       const ElementResult r = integrator->element_pass(0);
       check_element_result(r);
-      dt_critical = r.dt_min;
-      dt_element  = r.dt_element;
+      time_step.dt_critical = r.dt_min;
+      time_step.dt_element  = r.dt_element;
       if (dt2ms > 0)
         apply_mass_scaling(dt2ms);
       if (params.simulation.erosion_time_step_ratio > 0)
         {
           const double dt_erode =
-            params.simulation.erosion_time_step_ratio * dt_critical;
+            params.simulation.erosion_time_step_ratio * time_step.dt_critical;
           state_.elements.erosion_rate2 = 1 / (dt_erode * dt_erode);
           log("active: erosion by time step: elements whose stable step "
               "falls below " +
@@ -291,15 +291,15 @@ namespace shatter
             if (m.cracking())
               ratio = std::max(ratio, m.brittle_parameters.erosion_time_step_ratio);
           }
-        if (ratio > 0 && dt_critical < std::numeric_limits<double>::max())
+        if (ratio > 0 && time_step.dt_critical < std::numeric_limits<double>::max())
           {
-            const double dt_erode = ratio * dt_critical;
+            const double dt_erode = ratio * time_step.dt_critical;
             state_.elements.crack_erosion_rate2 = 1 / (dt_erode * dt_erode);
             log("active: erosion of fully cracked elements whose stable step falls below " +
                 fmt(dt_erode) + " s, or whose strain reaches the 'Erosion strain'");
           }
       }
-      const double dt_bound = dt_critical;
+      const double dt_bound = time_step.dt_critical;
       apply_global_step();
       // The soft penalty's reference step: the elements' step, but never
       // longer than at the start (with no element left the elements' step
@@ -324,15 +324,15 @@ namespace shatter
       }
       failure_and_particle_pass(0);
       log("stable time step " + fmt(dt_bound) + " s limited by " +
-          describe_element(dt_element));
+          describe_element(time_step.dt_element));
       if (global_step && global_step->n_estimates() > 0 &&
           global_step->last_estimate().ritz > 0)
         {
           const auto &g = global_step->last_estimate();
           log("active: global stable time step (Lanczos on M^-1 K every " +
               std::to_string(params.simulation.global_estimate_interval) +
-              " steps): " + fmt(dt_critical_elements) + " s, " +
-              fmt(dt_critical_elements / dt_bound) + " times the element bound (" +
+              " steps): " + fmt(time_step.dt_critical_elements) + " s, " +
+              fmt(time_step.dt_critical_elements / dt_bound) + " times the element bound (" +
               std::to_string(g.iterations) + " Lanczos steps, omega " +
               fmt(std::sqrt(g.omega2())) + " 1/s, residual " +
               fmt(g.residual / g.ritz, 2) + " of omega^2)");
@@ -342,7 +342,7 @@ namespace shatter
         // at a speed above any measured (doc/benchmarks.md: at most about
         // 1.6e7 element-cycles/s per thread), is a warning with the figures.
         const double fastest = 5e7 * MultithreadInfo::n_threads();
-        const double dt      = dt_critical * params.simulation.time_step_factor;
+        const double dt      = time_step.dt_critical * params.simulation.time_step_factor;
         const double steps   = dt > 0 ? (params.simulation.end_time - t) / dt : 0;
         const double seconds = steps * state_.elements.n / fastest;
         const bool   capped  = params.simulation.maximum_steps > 0 &&
@@ -482,8 +482,8 @@ namespace shatter
       el.rate2.clear();
       if (rate2_max > 0)
         {
-          dt_critical = 1 / std::sqrt(rate2_max);
-          dt_element  = rate2_element;
+          time_step.dt_critical = 1 / std::sqrt(rate2_max);
+          time_step.dt_element  = rate2_element;
         }
       added_mass_fraction = added / m0;
       log("active: mass scaling to a step of " + fmt(target) + " s: " +
@@ -566,7 +566,7 @@ namespace shatter
             << "step safety factor' (now " << params.simulation.time_step_factor
             << (params.simulation.time_step_factor > 1 ? ", above 1: unstable" :
                                                           "")
-            << "); the time step was limited by " << describe_element(dt_element)
+            << "); the time step was limited by " << describe_element(time_step.dt_element)
             << ".";
           // Where it happened: the fastest node and the element of the
           // largest internal energy density.
@@ -620,57 +620,7 @@ namespace shatter
     void
     Simulator::step()
     {
-      const auto & sim    = params.simulation;
-      // The step: the safety factor times the elements' bound, and within
-      // the Weyl bound of elements, contact and particle pairs
-      // (dt_critical), in which a pair's omega^2 counts four times.  That
-      // bound is itself at most 0.93 of the true Weyl bound whatever the
-      // mix (1/sqrt(1 + a) against 1/sqrt(1 + a/4) once it is below 0.9),
-      // and a stiff pair alone runs at omega dt <= 1: it gets no second
-      // safety factor.  A soft penalty (k = 0.1 m / dt_e^2) is then stable
-      // at the elements' step and does not shorten it (LS-DYNA SOFT = 1).
-      // A safety factor above 1 (a stability study) scales both.
-      const double f_elements = sim.time_step_factor;
-      const double f_pairs    = std::max(1., sim.time_step_factor);
-      const double dt_pairs   = f_pairs * dt_critical;
-      double       dt_new =
-        std::min({f_elements * dt_critical_elements, dt_pairs, dt_motion});
-      // What limits this step (counted for summary.json).
-      {
-        unsigned int cause = limit_elements;
-        if (dt_motion < std::min(f_elements * dt_critical_elements, dt_pairs))
-          cause = motion_from_particles ? limit_particle_motion :
-                                          limit_contact_motion;
-        else if (dt_pairs < f_elements * dt_critical_elements)
-          cause = stiffness_from_particles ? limit_particle_stiffness :
-                                             limit_contact_stiffness;
-        ++limit_counts[cause];
-        current_limit = cause;
-      }
-      // Nothing limits the step (no element, no contact or particle pair
-      // within reach): a ballistic flight, resolved in 1000 steps.
-      if (!(dt_new < 1e300))
-        dt_new = 1e-3 * sim.end_time;
-      // The step grows by at most 5 % per step: leapfrog with abrupt changes
-      // of the step is not time-reversible, and a pair collision whose step
-      // jumped between its motion and stiffness limits lost 1.8 % of its
-      // kinetic energy (0.1 % with the limit).  It shrinks at once.
-      if (dt_old > 0)
-        dt_new = std::min(dt_new, 1.05 * dt_old);
-      if (sim.maximum_time_step > 0)
-        dt_new = std::min(dt_new, sim.maximum_time_step);
-      // The end time is reached in equal steps: over its last 20 steps the
-      // run divides the remaining time evenly (one shrink of at most 5 %,
-      // as the growth limit), instead of clipping the last step.  A clipped
-      // step makes the kick's average step differ from both half steps:
-      // the kinetic energy 1/2 m v_{n-1/2}.v_{n+1/2} is then no longer the
-      // form leapfrog conserves, and a free vibration showed an energy
-      // "error" of 1e-3 at that step alone (5e-7 on all others).
-      {
-        const double remaining = sim.end_time - t;
-        if (remaining < 20 * dt_new)
-          dt_new = remaining / std::max(1., std::ceil(remaining / dt_new - 1e-9));
-      }
+      const double dt_new = time_step.next(params.simulation, t);
       energy_account.set_dt(dt_new);
 
       // Probes before the step: positions and stresses at t (the state the
@@ -686,7 +636,7 @@ namespace shatter
       energy_account.remember_initial_velocities(state_.nodes.v);
       {
         const double start = now();
-        n = integrator->node_pass(dt_old, dt_new, t + 0.5 * dt_new, particles.get());
+        n = integrator->node_pass(time_step.dt_old, dt_new, t + 0.5 * dt_new, particles.get());
         wall_nodes += now() - start;
       }
       record_energy(n, false);
@@ -699,9 +649,7 @@ namespace shatter
 
       t += dt_new;
       ++n_step;
-      dt_old      = dt_new;
-      dt_min_seen = std::min(dt_min_seen, dt_new);
-      dt_max_seen = std::max(dt_max_seen, dt_new);
+      time_step.accept(dt_new);
 
       {
         const double        start = now();
@@ -718,8 +666,8 @@ namespace shatter
             body_eroded[ranges[k].body] += rr[k].eroded_internal;
           }
         eroded_by_time_step += r.eroded_by_time_step;
-        dt_critical = r.dt_min;
-        dt_element  = r.dt_element;
+        time_step.dt_critical = r.dt_min;
+        time_step.dt_element  = r.dt_element;
       }
       apply_global_step();
       failure_and_particle_pass(dt_new);
@@ -733,17 +681,17 @@ namespace shatter
       if (global_step)
         {
           const double start = now();
-          dt_critical        = global_step->stable_step(dt_critical);
+          time_step.dt_critical        = global_step->stable_step(time_step.dt_critical);
           wall_elements += now() - start;
         }
-      dt_critical_elements = dt_critical;
+      time_step.dt_critical_elements = time_step.dt_critical;
     }
 
     void
     Simulator::failure_and_particle_pass(const double dt)
     {
-      dt_motion = std::numeric_limits<double>::max();
-      stiffness_from_particles = motion_from_particles = false;
+      time_step.dt_motion = std::numeric_limits<double>::max();
+      time_step.stiffness_from_particles = time_step.motion_from_particles = false;
       const auto &failed = state_.elements.failed;
       if (!failed.empty())
         {
@@ -776,12 +724,12 @@ namespace shatter
           // The pair stiffness grows steeply (r^-(gamma+2)) while a pair
           // closes within a step: its omega^2 counts four times, as the
           // contact's (the pair alone runs at omega dt <= 1).
-          const double dt_contact = dt_critical;
-          dt_critical = 1 / std::sqrt(1 / (dt_critical * dt_critical) + r.omega2);
-          stiffness_from_particles =
-            dt_contact - dt_critical > dt_critical_elements - dt_contact;
-          motion_from_particles = r.dt_motion < dt_motion;
-          dt_motion   = std::min(dt_motion, r.dt_motion);
+          const double dt_contact = time_step.dt_critical;
+          time_step.dt_critical = 1 / std::sqrt(1 / (time_step.dt_critical * time_step.dt_critical) + r.omega2);
+          time_step.stiffness_from_particles =
+            dt_contact - time_step.dt_critical > time_step.dt_critical_elements - dt_contact;
+          time_step.motion_from_particles = r.dt_motion < time_step.dt_motion;
+          time_step.dt_motion   = std::min(time_step.dt_motion, r.dt_motion);
           wall_particles += now() - start;
         }
     }
@@ -868,7 +816,7 @@ namespace shatter
         return;
       const double start = now();
       const Contact::ContactResult c =
-        contact->compute(state_, dt, dt_critical);
+        contact->compute(state_, dt, time_step.dt_critical);
       last_contact = c;
       contact_energy -= c.work;
       friction_dissipation += c.friction;
@@ -878,8 +826,8 @@ namespace shatter
       // and off, which can pump energy into a stiff penalty spring near
       // its linear stability limit: its omega^2 counts four times (the
       // spring alone then runs at omega dt <= 1).
-      dt_critical = 1 / std::sqrt(1 / (dt_critical * dt_critical) + c.omega2);
-      dt_motion   = c.dt_motion;
+      time_step.dt_critical = 1 / std::sqrt(1 / (time_step.dt_critical * time_step.dt_critical) + c.omega2);
+      time_step.dt_motion   = c.dt_motion;
       plane_force.resize(3 * c.plane_force.size());
       for (unsigned int p = 0; p < c.plane_force.size(); ++p)
         for (unsigned int d = 0; d < 3; ++d)
@@ -910,11 +858,9 @@ namespace shatter
     void
     Simulator::serialize(Archive &ar)
     {
-      ar &limit_counts &current_limit &dt_critical_elements &stiffness_from_particles &
-        motion_from_particles &added_mass_fraction &eroded_by_time_step &t &n_step &
-        dt_old &dt_critical &dt_element &dt_min_seen &dt_max_seen &internal &eroded &
+      ar &time_step &added_mass_fraction &eroded_by_time_step &t &n_step &internal &eroded &
         energy_account &next_frame &wall_elements &wall_nodes &wall_contact &
-        contact_energy &friction_dissipation &dt_motion &n_failed &particle_potential &
+        contact_energy &friction_dissipation &n_failed &particle_potential &
         particle_creation &particle_dissipation &wall_particles &max_contacts &
         max_mesh_pairs &plane_force &last_contact &last_fragments &body_internal &body_eroded &
         state_;
@@ -1188,7 +1134,7 @@ namespace shatter
                 std::ostringstream s;
                 s << "step " << n_step << "  t = " << std::setprecision(4) << t
                   << " s  dt = " << energy_account.balance().dt << " s ("
-                  << limit_names[current_limit] << ")  energy error "
+                  << TimeStepControl::limit_names[time_step.current_limit] << ")  energy error "
                   << std::setprecision(2) << energy_account.balance().error() << "  ETA "
                   << std::setprecision(3) << (sim.end_time - t) / rate << " s";
                 log(s.str());
@@ -1198,7 +1144,7 @@ namespace shatter
       const double wall_loop = now() - wall_start;
 
       // Synchronous velocities and the final energies at t_end.
-      const NodeResult n = integrator->node_pass(dt_old, 0, t);
+      const NodeResult n = integrator->node_pass(time_step.dt_old, 0, t);
       energy_account.set_dt(0);
       record_energy(n, true);
       write_history();
@@ -1363,11 +1309,11 @@ namespace shatter
       j << "  \"added_mass_fraction\": " << added_mass_fraction << ",\n";
       j << "  \"eroded_by_time_step\": " << eroded_by_time_step << ",\n";
       j << "  \"steps_limited_by\": {";
-      for (unsigned int c = 0; c < n_limits; ++c)
-        j << (c ? ", " : "") << "\"" << limit_names[c] << "\": " << limit_counts[c];
+      for (unsigned int c = 0; c < TimeStepControl::n_limits; ++c)
+        j << (c ? ", " : "") << "\"" << TimeStepControl::limit_names[c] << "\": " << time_step.limit_counts[c];
       j << "},\n";
-      j << "  \"time_step\": {\"min\": " << dt_min_seen
-        << ", \"max\": " << dt_max_seen << "},\n";
+      j << "  \"time_step\": {\"min\": " << time_step.dt_min_seen
+        << ", \"max\": " << time_step.dt_max_seen << "},\n";
       if (global_step)
         j << "  \"global_time_step\": {\"estimates\": " << global_step->n_estimates()
           << ", \"products\": " << global_step->n_products()

@@ -17,6 +17,7 @@
 #include <shatter/state/setup.h>
 #include <shatter/state/state.h>
 #include <shatter/time/energy.h>
+#include <shatter/time/time_step.h>
 #include <shatter/time/global_step.h>
 #include <shatter/time/integrator.h>
 
@@ -96,7 +97,7 @@ namespace shatter
       double
       min_time_step() const
       {
-        return dt_min_seen;
+        return time_step.dt_min_seen;
       }
       /** The global stable-step estimator (null with Stable time step =
        *  element). */
@@ -138,26 +139,8 @@ namespace shatter
       /** Selective mass scaling at the start (Simulation/Mass scaling). */
       void
       apply_mass_scaling(const double target);
-      /** What limits the time step: causes, names, steps per cause. */
-      enum : unsigned int
-      {
-        limit_elements,
-        limit_contact_stiffness,
-        limit_particle_stiffness,
-        limit_contact_motion,
-        limit_particle_motion,
-        n_limits
-      };
-      static constexpr const char *limit_names[n_limits] = {
-        "elements",
-        "contact_stiffness",
-        "particle_stiffness",
-        "contact_motion",
-        "particle_motion"};
-      std::array<std::uint64_t, n_limits> limit_counts{};
-      unsigned int                        current_limit = limit_elements;
-      double dt_critical_elements = std::numeric_limits<double>::max();
-      bool   stiffness_from_particles = false, motion_from_particles = false;
+      /** The time step's bounds, choice and causes. */
+      TimeStepControl time_step;
       /** Added mass of the mass scaling over the initial mass [-]. */
       double added_mass_fraction = 0;
       /** Elements failed by the erosion time-step criterion. */
@@ -213,11 +196,6 @@ namespace shatter
 
       double        t           = 0;
       unsigned int  n_step      = 0;
-      double        dt_old      = 0;
-      double        dt_critical = 0;
-      unsigned int  dt_element  = 0;
-      double        dt_min_seen = std::numeric_limits<double>::max();
-      double        dt_max_seen = 0;
       double        internal    = 0;
       double        eroded      = 0;
       EnergyAccount energy_account;
@@ -229,7 +207,6 @@ namespace shatter
       unsigned int  steps_at_run_start = 0;
       /** Contact: energy, dissipation, motion limit of the time step. */
       double        contact_energy = 0, friction_dissipation = 0;
-      double        dt_motion      = std::numeric_limits<double>::max();
       std::size_t   n_failed       = 0;
       double        particle_potential = 0, particle_creation = 0;
       double        particle_dissipation = 0;
