@@ -851,7 +851,7 @@ namespace shatter
       // rows in parts within the cutoff and in the skin.
       // 8: the scene's physics entries and a CRC-32.
       // 10: the global stable-step estimator's state.
-      constexpr std::uint32_t checkpoint_version  = 12;
+      constexpr std::uint32_t checkpoint_version  = 13;
     } // namespace
 
     template <class Archive>
