@@ -36,9 +36,11 @@ target_precompile_headers(shatter_cgal_mesher PRIVATE ${CMAKE_SOURCE_DIR}/includ
 # zlib (a dependency of Debian's libdeal.ii-dev): CRC-32 of checkpoints and
 # render state files.
 find_package(ZLIB REQUIRED)
+# jsoncpp (on Debian the JSON library VTK uses): summary.json.
+find_package(jsoncpp CONFIG REQUIRED)
 add_library(shatter SHARED ${SHATTER_SOURCES} $<TARGET_OBJECTS:shatter_cgal_mesher>)
 target_include_directories(shatter PUBLIC ${CMAKE_SOURCE_DIR}/include)
-target_link_libraries(shatter ZLIB::ZLIB)
+target_link_libraries(shatter ZLIB::ZLIB JsonCpp::JsonCpp)
 # The material library of the source tree (prm/materials), the last place a
 # 'Material NAME/Library' entry is looked up.
 target_compile_definitions(shatter PRIVATE SHATTER_MATERIALS_DIR="${CMAKE_SOURCE_DIR}/prm/materials"
@@ -69,7 +71,7 @@ if(SHATTER_SANITIZERS)
   set(SHATTER_SANITIZE_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer)
   add_library(shatter_sanitized SHARED ${SHATTER_SOURCES} $<TARGET_OBJECTS:shatter_cgal_mesher>)
   target_include_directories(shatter_sanitized PUBLIC ${CMAKE_SOURCE_DIR}/include)
-  target_link_libraries(shatter_sanitized ZLIB::ZLIB)
+  target_link_libraries(shatter_sanitized ZLIB::ZLIB JsonCpp::JsonCpp)
   target_compile_definitions(shatter_sanitized PRIVATE
     SHATTER_MATERIALS_DIR="${CMAKE_SOURCE_DIR}/prm/materials"
     SHATTER_PRM_DIR="${CMAKE_SOURCE_DIR}/prm")

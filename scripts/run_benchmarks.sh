@@ -10,6 +10,14 @@ work="$(mktemp -d)"
 json() { # json FILE KEY: a top-level number of summary.json
   grep -o "\"$2\": -\?[0-9][0-9.eE+-]*" "$1" | head -1 | awk '{print $2}'
 }
+# json_in FILE SECTION KEY: the number KEY of the object SECTION (summary.json
+# has its keys in alphabetical order, one per line: "count" is both the
+# fragments' and the particles').
+json_in() {
+  awk -v s="\"$2\":" -v k="\"$3\":" '$1 == s && NF == 1 {inside = 1; next}
+    inside && $1 == k {v = $2; sub(",", "", v); print v; exit}
+    inside && /^  [}]/ {inside = 0}' "$1" 2> /dev/null
+}
 {
   echo "# Benchmarks"
   echo
@@ -40,7 +48,7 @@ for scene in "$src"/prm/benchmarks/*.prm; do
     wall=$(json "$s" wall_seconds)
     contact=$(json "$s" contact_seconds)
     steps=$(json "$s" steps)
-    np=$(json "$s" count || true); np=${np:-0}
+    np=$(json_in "$s" particles count || true); np=${np:-0}
     # A body of particles has no element pass: no element-cycles then.
     epass=$(json "$s" element_pass_seconds)
     ecyc=$(awk -v e="$epass" -v c="$(json "$s" element_cycles_per_second)" 'BEGIN{print (e > 0.001 ? sprintf("%.3g", c) : "-")}')

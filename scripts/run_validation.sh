@@ -36,6 +36,14 @@ command -v gnuplot > /dev/null && have_gnuplot=1
 json() { # json FILE KEY: the first number after "KEY": in FILE
   grep -o "\"$2\": -\?[0-9][0-9.eE+-]*" "$1" 2> /dev/null | head -1 | awk '{print $2}'
 }
+# json_in FILE SECTION KEY: the number KEY of the object SECTION (summary.json
+# has its keys in alphabetical order, one per line: "count" is both the
+# fragments' and the particles').
+json_in() {
+  awk -v s="\"$2\":" -v k="\"$3\":" '$1 == s && NF == 1 {inside = 1; next}
+    inside && $1 == k {v = $2; sub(",", "", v); print v; exit}
+    inside && /^  [}]/ {inside = 0}' "$1" 2> /dev/null
+}
 # history FILE: "max|energy_error| last_energy_error min_dt last_time" from history.csv
 history_figures() {
   awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) col[$i] = i; next }
@@ -87,7 +95,7 @@ if [[ " $parts " == *" scenes "* ]]; then
       read -r emax elast dtmin tend < <(history_figures "$dir/history.csv")
       m0=$(json "$s" initial); m1=$(json "$s" final)
       printf "| %s | %s | %s | %s | %s | %s | %s | %s | %.2g |\n" "$name" "$res" \
-        "$(json "$s" cells)" "$(json "$s" count || echo 0)" "$wall" \
+        "$(json "$s" cells)" "$(json_in "$s" particles count || echo 0)" "$wall" \
         "$(json "$s" relative_error)" "$(json "$s" max_relative_error)" "$dtmin" \
         "$(awk -v a="$m0" -v b="$m1" 'BEGIN{print (b - a) / a}')" >> "$scene_rows"
       [ $first = 1 ] || printf ", " >> "$plot"
@@ -170,7 +178,7 @@ if [[ " $parts " == *" extreme "* ]]; then
     esac
     [ $garbage = 1 ] && outcome="$outcome **FAILED: non-finite numbers written**"
     # Warnings of the run (input repaired, safety factor above 1).
-    warning=$(grep -o '"warnings": \["[^"]*' "$dir/summary.json" 2> /dev/null | sed 's/.*\["//' | sed 's/^[^:]*: //' | cut -c1-200 || true)
+    warning=$(awk '/^  "warnings":/ {w = 1; next} w && /^    "/ {sub(/^    "/, ""); print; exit} w && /^  [\]]/ {exit}' "$dir/summary.json" 2> /dev/null | sed 's/^[^:]*: //' | cut -c1-200 || true)
     [ -n "$warning" ] && outcome="$outcome; warning: $warning"
     outcome="${outcome//|//}"
     printf "| %s | %s | %s | %s | %s | %s |\n" "$title" "$outcome" "$elast" "$emax" \

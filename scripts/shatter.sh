@@ -13,7 +13,7 @@ build="${BUILD_DIR:-build}"
 jobs="${JOBS:-$(nproc)}"
 render="${SHATTER_WITH_RENDER:-ON}"
 
-packages=(cmake g++ make perl pkg-config numdiff zlib1g-dev libdeal.ii-dev)
+packages=(cmake g++ make perl pkg-config numdiff zlib1g-dev libjsoncpp-dev libdeal.ii-dev)
 if [ "$render" = "ON" ]; then
   # povray: tests/render/povray_cube ray-traces the scene file it writes;
   # ffmpeg: shatter-render's movie.mp4 (the frames are written without it).

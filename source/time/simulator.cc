@@ -6,6 +6,7 @@
 
 #include <shatter/base/archive.h>
 #include <shatter/base/exceptions.h>
+#include <shatter/output/json.h>
 #include <shatter/time/simulator.h>
 
 #include <zlib.h>
@@ -1207,52 +1208,58 @@ namespace shatter
     void
     Simulator::write_summary(const double wall_loop)
     {
-      const auto &       nodes = state_.nodes;
-      const auto &       el    = state_.elements;
-      std::ostringstream j;
-      j << std::setprecision(10);
-      j << "{\n";
-      j << "  \"scene\": \"" << params.file_name << "\",\n";
-      j << "  \"threads\": " << MultithreadInfo::n_threads() << ",\n";
-      j << "  \"steps\": " << n_step << ",\n";
-      j << "  \"end_time\": " << t << ",\n";
-      j << "  \"wall_seconds\": " << wall_loop << ",\n";
-      j << "  \"cells\": " << el.n << ",\n";
-      j << "  \"vertices\": " << nodes.n << ",\n";
-      j << "  \"element_cycles_per_second\": "
-        << double(el.n) * (n_step - steps_at_run_start) /
-             std::max(wall_loop - wall_output, 1e-9)
-        << ",\n";
-      j << "  \"output_seconds\": " << wall_output << ",\n";
-      j << "  \"element_pass_seconds\": " << wall_elements << ",\n";
-      j << "  \"node_pass_seconds\": " << wall_nodes << ",\n";
-      j << "  \"contact_seconds\": " << wall_contact << ",\n";
-      j << "  \"particle_seconds\": " << wall_particles << ",\n";
+      const auto &nodes = state_.nodes;
+      const auto &el    = state_.elements;
+      auto        array = [](const auto &values) {
+        Json::Value a(Json::arrayValue);
+        for (const auto v : values)
+          a.append(v);
+        return a;
+      };
+      Json::Value j(Json::objectValue);
+      j["scene"]        = params.file_name;
+      j["threads"]      = MultithreadInfo::n_threads();
+      j["steps"]        = n_step;
+      j["end_time"]     = t;
+      j["wall_seconds"] = wall_loop;
+      j["cells"]        = el.n;
+      j["vertices"]     = nodes.n;
+      j["element_cycles_per_second"] =
+        double(el.n) * (n_step - steps_at_run_start) / std::max(wall_loop - wall_output, 1e-9);
+      j["output_seconds"]       = wall_output;
+      j["element_pass_seconds"] = wall_elements;
+      j["node_pass_seconds"]    = wall_nodes;
+      j["contact_seconds"]      = wall_contact;
+      j["particle_seconds"]     = wall_particles;
       if (particles)
-        j << "  \"particles\": {\"count\": " << particles->n_particles()
-          << ", \"neighbour_builds\": " << particles->n_neighbour_builds()
-          << ", \"neighbour_build_seconds\": " << particles->neighbour_build_seconds()
-          << ", \"mean_neighbours\": " << particles->mean_neighbours()
-          << ", \"potential\": " << particle_potential
-          << ", \"damping_dissipation\": " << particle_dissipation
-          << ", \"creation_energy\": " << particle_creation << "},\n";
+        {
+          Json::Value &p              = j["particles"];
+          p["count"]                  = particles->n_particles();
+          p["neighbour_builds"]       = particles->n_neighbour_builds();
+          p["neighbour_build_seconds"] = particles->neighbour_build_seconds();
+          p["mean_neighbours"]        = particles->mean_neighbours();
+          p["potential"]              = particle_potential;
+          p["damping_dissipation"]    = particle_dissipation;
+          p["creation_energy"]        = particle_creation;
+        }
       if (fragments)
         {
-          const auto &f = last_fragments;
-          j << "  \"fragments\": {\"count\": " << f.n_fragments
-            << ", \"mesh_fragments\": " << f.n_mesh_fragments
-            << ", \"particles\": " << f.n_particles
-            << ", \"loose_nodes\": " << f.n_loose_nodes
-            << ", \"particle_fraction_of_nodes\": " << f.particle_fraction()
-            << ", \"fragments_above_5_percent\": " << f.count_above(0.05)
-            << ", \"fragments_above_1_percent\": " << f.count_above(0.01)
-            << ", \"mass_fraction_in_fragments_above_1_percent\": "
-            << f.mass_fraction_above(0.01)
-            << ", \"largest_mass_fraction\": " << f.largest_fraction
-            << ", \"ten_largest_mass_fractions\": [";
+          const auto & f                    = last_fragments;
+          Json::Value &g                    = j["fragments"];
+          g["count"]                        = f.n_fragments;
+          g["mesh_fragments"]               = f.n_mesh_fragments;
+          g["particles"]                    = f.n_particles;
+          g["loose_nodes"]                  = f.n_loose_nodes;
+          g["particle_fraction_of_nodes"]   = f.particle_fraction();
+          g["fragments_above_5_percent"]    = f.count_above(0.05);
+          g["fragments_above_1_percent"]    = f.count_above(0.01);
+          g["mass_fraction_in_fragments_above_1_percent"] = f.mass_fraction_above(0.01);
+          g["largest_mass_fraction"]        = f.largest_fraction;
+          std::vector<double> ten;
           for (unsigned int k = 0; k < 10; ++k)
-            j << (k ? ", " : "") << f.fraction(k);
-          j << "], \"cumulative_mass_exponent\": " << f.exponent << "},\n";
+            ten.push_back(f.fraction(k));
+          g["ten_largest_mass_fractions"] = array(ten);
+          g["cumulative_mass_exponent"]   = f.exponent;
         }
       if (!el.crack_energy.empty())
         {
@@ -1264,82 +1271,85 @@ namespace shatter
               cracked += el.cracked[e];
               started += el.crack_strain[e] > 0;
             }
-          j << "  \"cracks\": {\"started\": " << started << ", \"fully_cracked\": " << cracked
-            << ", \"dissipated_energy\": " << energy << "},\n";
+          Json::Value &c        = j["cracks"];
+          c["started"]          = started;
+          c["fully_cracked"]    = cracked;
+          c["dissipated_energy"] = energy;
         }
       if (contact)
-        j << "  \"contact\": {\"segments\": " << contact->n_segments()
-          << ", \"slaves\": " << contact->n_slaves()
-          << ", \"searches\": " << contact->n_searches()
-          << ", \"incremental_updates\": " << contact->n_incremental_updates()
-          << ", \"search_seconds\": " << contact->search_seconds()
-          << ", \"max_active\": " << max_contacts
-          << ", \"max_mesh_pairs\": " << max_mesh_pairs
-          << ", \"energy\": " << contact_energy
-          << ", \"friction_dissipation\": " << friction_dissipation << "},\n";
+        {
+          Json::Value &c            = j["contact"];
+          c["segments"]             = contact->n_segments();
+          c["slaves"]               = contact->n_slaves();
+          c["searches"]             = contact->n_searches();
+          c["incremental_updates"]  = contact->n_incremental_updates();
+          c["search_seconds"]       = contact->search_seconds();
+          c["max_active"]           = max_contacts;
+          c["max_mesh_pairs"]       = max_mesh_pairs;
+          c["energy"]               = contact_energy;
+          c["friction_dissipation"] = friction_dissipation;
+        }
       {
         const unsigned int frames = std::max(writer_->n_frames(), 1u);
-        j << "  \"table1\": {\"tets\": " << el.n << ", \"nodes\": " << nodes.n
-          << ", \"particles\": " << (particles ? particles->n_particles() : 0)
-          << ", \"frames\": " << writer_->n_frames()
-          << ", \"frame_interval_us\": " << params.output.frame_interval * 1e6
-          << ", \"cpu_seconds_per_frame\": " << process_cpu_seconds() / frames
-          << ", \"wall_seconds_per_frame\": " << wall_loop / frames
-          << ", \"resolution\": \"" << params.scene.resolution << "\"},\n";
+        Json::Value &      t1     = j["table1"];
+        t1["tets"]                = el.n;
+        t1["nodes"]               = nodes.n;
+        t1["particles"]           = particles ? particles->n_particles() : 0;
+        t1["frames"]              = writer_->n_frames();
+        t1["frame_interval_us"]   = params.output.frame_interval * 1e6;
+        t1["cpu_seconds_per_frame"]  = process_cpu_seconds() / frames;
+        t1["wall_seconds_per_frame"] = wall_loop / frames;
+        t1["resolution"]          = params.scene.resolution;
       }
-      j << "  \"warnings\": [";
-      for (unsigned int w = 0; w < setup_.warnings.size(); ++w)
+      j["warnings"] = array(setup_.warnings);
+      j["probes"]   = Json::Value(Json::arrayValue);
+      for (const auto &pr : writer_->probes())
         {
-          std::string text;
-          for (const char c : setup_.warnings[w])
-            text += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
-          j << (w ? ", " : "") << "\"" << text << "\"";
+          Json::Value p;
+          p["point"]    = array(std::vector<double>{pr.point[0], pr.point[1], pr.point[2]});
+          p["element"]  = pr.element;
+          p["centroid"] = array(std::vector<double>{pr.centroid[0], pr.centroid[1], pr.centroid[2]});
+          j["probes"].append(p);
         }
-      j << "],\n";
-      j << "  \"probes\": [";
-      for (unsigned int k = 0; k < writer_->probes().size(); ++k)
-        {
-          const auto &pr = writer_->probes()[k];
-          j << (k ? ", " : "") << "{\"point\": [" << pr.point[0] << ", " << pr.point[1]
-            << ", " << pr.point[2] << "], \"element\": " << pr.element
-            << ", \"centroid\": [" << pr.centroid[0] << ", " << pr.centroid[1] << ", "
-            << pr.centroid[2] << "]}";
-        }
-      j << "],\n";
-      j << "  \"added_mass_fraction\": " << added_mass_fraction << ",\n";
-      j << "  \"eroded_by_time_step\": " << eroded_by_time_step << ",\n";
-      j << "  \"steps_limited_by\": {";
+      j["added_mass_fraction"] = added_mass_fraction;
+      j["eroded_by_time_step"] = Json::UInt64(eroded_by_time_step);
       for (unsigned int c = 0; c < TimeStepControl::n_limits; ++c)
-        j << (c ? ", " : "") << "\"" << TimeStepControl::limit_names[c] << "\": " << time_step.limit_counts[c];
-      j << "},\n";
-      j << "  \"time_step\": {\"min\": " << time_step.dt_min_seen
-        << ", \"max\": " << time_step.dt_max_seen << "},\n";
+        j["steps_limited_by"][TimeStepControl::limit_names[c]] =
+          Json::UInt64(time_step.limit_counts[c]);
+      j["time_step"]["min"] = time_step.dt_min_seen;
+      j["time_step"]["max"] = time_step.dt_max_seen;
       if (global_step)
-        j << "  \"global_time_step\": {\"estimates\": " << global_step->n_estimates()
-          << ", \"products\": " << global_step->n_products()
-          << ", \"last_step\": " << global_step->last_global_step()
-          << ", \"last_element_bound\": " << global_step->last_element_step() << "},\n";
-      j << "  \"mesh\": {\"min_edge\": " << setup_.quality.min_edge
-        << ", \"max_edge\": " << setup_.quality.max_edge
-        << ", \"min_dihedral_angle\": " << setup_.quality.min_dihedral_angle
-        << "},\n";
-      j << "  \"energy\": {\"kinetic\": " << energy_account.balance().kinetic
-        << ", \"internal\": " << energy_account.balance().internal
-        << ", \"eroded_internal\": " << energy_account.balance().eroded
-        << ", \"gravitational\": " << energy_account.balance().gravitational
-        << ", \"external_work\": " << energy_account.balance().external_work
-        << ", \"total\": " << energy_account.balance().total()
-        << ", \"initial_total\": " << energy_account.balance().initial_total
-        << ", \"relative_error\": " << energy_account.balance().error()
-        << ", \"max_relative_error\": " << energy_account.max_relative_error() << "},\n";
-      double m0 = 0;
-      for (const auto m : nodes.mass)
-        m0 += m;
-      j << "  \"mass\": {\"initial\": " << m0 << ", \"final\": " << energy_account.balance().mass
-        << "},\n";
-      j << "  \"frames\": " << writer_->n_frames() << ",\n";
-      j << "  \"peak_memory_mb\": " << peak_memory_mb() << ",\n";
-      j << "  \"bodies\": [\n";
+        {
+          Json::Value &g        = j["global_time_step"];
+          g["estimates"]        = global_step->n_estimates();
+          g["products"]         = global_step->n_products();
+          g["last_step"]        = global_step->last_global_step();
+          g["last_element_bound"] = global_step->last_element_step();
+        }
+      j["mesh"]["min_edge"]           = setup_.quality.min_edge;
+      j["mesh"]["max_edge"]           = setup_.quality.max_edge;
+      j["mesh"]["min_dihedral_angle"] = setup_.quality.min_dihedral_angle;
+      {
+        const auto & E         = energy_account.balance();
+        Json::Value &e         = j["energy"];
+        e["kinetic"]           = E.kinetic;
+        e["internal"]          = E.internal;
+        e["eroded_internal"]   = E.eroded;
+        e["gravitational"]     = E.gravitational;
+        e["external_work"]     = E.external_work;
+        e["total"]             = E.total();
+        e["initial_total"]     = E.initial_total;
+        e["relative_error"]    = E.error();
+        e["max_relative_error"] = energy_account.max_relative_error();
+        double m0 = 0;
+        for (const auto m : nodes.mass)
+          m0 += m;
+        j["mass"]["initial"] = m0;
+        j["mass"]["final"]   = E.mass;
+      }
+      j["frames"]         = writer_->n_frames();
+      j["peak_memory_mb"] = peak_memory_mb();
+      j["bodies"]         = Json::Value(Json::arrayValue);
       for (unsigned int b = 0; b < setup_.bodies.size(); ++b)
         {
           const auto &body = setup_.bodies[b];
@@ -1361,58 +1371,50 @@ namespace shatter
                 }
               vmax = std::max(vmax, std::sqrt(v2));
             }
-          double vm = 0, pmax = -std::numeric_limits<double>::max(),
-                 pmin = -pmax;
+          double vm = 0, pmax = -std::numeric_limits<double>::max(), pmin = -pmax;
           for (unsigned int e = body.element_begin; e < body.element_end; ++e)
             {
               vm   = std::max(vm, Output::von_mises(&el.stress[6 * e]));
               pmax = std::max(pmax, Output::pressure(&el.stress[6 * e]));
               pmin = std::min(pmin, Output::pressure(&el.stress[6 * e]));
             }
+          Json::Value B;
+          B["name"]                            = body.name;
+          B["volume"]["meshed"]                = body.volume.meshed;
+          B["volume"]["exact"]                 = body.volume.exact;
+          B["volume"]["exact_standard_error"]  = body.volume.standard_error;
+          B["bounding_box"]["min"]             = array(std::vector<double>(lo, lo + 3));
+          B["bounding_box"]["max"]             = array(std::vector<double>(hi, hi + 3));
+          B["max"]["speed"]                    = vmax;
+          B["max"]["von_mises"]                = vm;
+          B["max"]["pressure"]                 = pmax;
           // Maxima of the hydrodynamic state (when the body has it).
-          std::ostringstream state_max;
           if (!el.plastic_strain.empty())
             {
               double       eps = 0, T = 0, phi = 0, D = 0, e_max = 0;
               unsigned int failed = 0;
               for (unsigned int e = body.element_begin; e < body.element_end; ++e)
                 {
-                  eps = std::max(eps, el.plastic_strain[e]);
-                  T   = std::max(T, el.temperature[e]);
-                  phi = std::max(phi, el.damage[e]);
-                  D   = std::max(D, el.fracture[e]);
+                  eps   = std::max(eps, el.plastic_strain[e]);
+                  T     = std::max(T, el.temperature[e]);
+                  phi   = std::max(phi, el.damage[e]);
+                  D     = std::max(D, el.fracture[e]);
                   e_max = std::max(e_max, el.energy[e]);
                   failed += el.failed[e];
                 }
-              state_max << ", \"plastic_strain\": " << eps << ", \"temperature\": " << T
-                        << ", \"damage\": " << phi << ", \"fracture\": " << D
-                        << ", \"specific_internal_energy\": " << e_max;
-              state_max << "}, \"failed_elements\": " << failed << ", \"min\": {";
+              B["max"]["plastic_strain"]           = eps;
+              B["max"]["temperature"]              = T;
+              B["max"]["damage"]                   = phi;
+              B["max"]["fracture"]                 = D;
+              B["max"]["specific_internal_energy"] = e_max;
+              B["failed_elements"]                 = failed;
             }
-          else
-            state_max << "}, \"min\": {";
-          j << "    {\"name\": \"" << body.name << "\", \"volume\": {\"meshed\": "
-            << body.volume.meshed << ", \"exact\": " << body.volume.exact
-            << ", \"exact_standard_error\": " << body.volume.standard_error
-            << "}, \"bounding_box\": {"
-            << "\"min\": [" << lo[0] << ", " << lo[1] << ", " << lo[2]
-            << "], \"max\": [" << hi[0] << ", " << hi[1] << ", " << hi[2]
-            << "]}, \"max\": {\"speed\": " << vmax << ", \"von_mises\": " << vm
-            << ", \"pressure\": " << pmax << state_max.str() << "\"pressure\": "
-            << pmin << "}}" << (b + 1 < setup_.bodies.size() ? "," : "")
-            << "\n";
+          B["min"]["pressure"] = pmin;
+          j["bodies"].append(B);
         }
-      j << "  ],\n";
-      j << "  \"timers\": {";
-      const auto sections = timer.get_summary_data(TimerOutput::total_wall_time);
-      bool       first    = true;
-      for (const auto &[name, seconds] : sections)
-        {
-          j << (first ? "" : ", ") << "\"" << name << "\": " << seconds;
-          first = false;
-        }
-      j << "}\n}\n";
-      Output::write_atomically(writer_->directory() + "/summary.json", j.str());
+      for (const auto &[name, seconds] : timer.get_summary_data(TimerOutput::total_wall_time))
+        j["timers"][name] = seconds;
+      Output::write_atomically(writer_->directory() + "/summary.json", Output::json_text(j));
     }
   } // namespace Time
 } // namespace shatter

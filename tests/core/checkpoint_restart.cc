@@ -22,6 +22,8 @@
 #include <thread>
 #include <unistd.h>
 
+#include <shatter/output/json.h>
+
 #include "../tests.h"
 
 using namespace shatter_tests;
@@ -97,25 +99,40 @@ end
     return s.str();
   }
 
-  /** The lines of summary.json that hold physics, not timings. */
+  /** A JSON value without the members whose names speak of time spent. */
+  Json::Value
+  without_timings(const Json::Value &v)
+  {
+    if (v.isObject())
+      {
+        Json::Value kept(Json::objectValue);
+        for (const auto &name : v.getMemberNames())
+          if (name.find("second") == std::string::npos && name != "timers" &&
+              name != "peak_memory_mb" && name != "threads")
+            kept[name] = without_timings(v[name]);
+        return kept;
+      }
+    if (v.isArray())
+      {
+        Json::Value kept(Json::arrayValue);
+        for (const auto &e : v)
+          kept.append(without_timings(e));
+        return kept;
+      }
+    return v;
+  }
+
+  /** The sections of summary.json that hold physics, without timings. */
   std::string
   physics_of_summary(const fs::path &file)
   {
-    std::istringstream in(read(file));
-    std::string        line, kept;
-    const std::regex   timing("\"[a-z_]*second[a-z_]*\": [-+0-9.eE]*,? ?");
-    for (const char *key : {"\"steps\"", "\"end_time\"", "\"energy\"", "\"mass\"",
-                            "\"fragments\"", "\"particles\"", "\"time_step\"",
-                            "\"name\""})
-      {
-        in.clear();
-        in.seekg(0);
-        while (std::getline(in, line))
-          if (line.find(key) != std::string::npos)
-            // Timing fields share lines with physics (table1, contact).
-            kept += std::regex_replace(line, timing, "") + "\n";
-      }
-    return kept;
+    const Json::Value j = shatter::Output::read_json(file.string());
+    Json::Value       kept(Json::objectValue);
+    for (const char *key : {"steps", "end_time", "energy", "mass", "fragments", "particles",
+                            "time_step", "bodies", "cracks", "contact", "steps_limited_by"})
+      if (j.isMember(key))
+        kept[key] = without_timings(j[key]);
+    return shatter::Output::json_text(kept);
   }
 
   std::vector<std::string>
@@ -224,8 +241,8 @@ main()
   // (A) uninterrupted.
   AssertThrow(wait_for(spawn(arguments("A"))) == 0,
               dealii::ExcMessage("the uninterrupted run failed (A.stderr)"));
-  const std::string summary = read("A/summary.json");
-  AssertThrow(summary.find("\"particles\": {\"count\": 0") == std::string::npos,
+  const Json::Value summary = shatter::Output::read_json("A/summary.json");
+  AssertThrow(summary["particles"]["count"].asUInt() > 0,
               dealii::ExcMessage("the scene made no particles: it tests too little"));
   deallog << "uninterrupted run: particles and fragments made: yes" << std::endl;
 
