@@ -1,5 +1,6 @@
 #include <deal.II/base/parallel.h>
 
+#include <shatter/output/json.h>
 #include <shatter/output/manifest.h>
 #include <shatter/output/state_file.h>
 #include <shatter/state/tetrahedron.h>
@@ -1577,19 +1578,23 @@ namespace shatter
             csv << "frame,time,kind,id,cause\n" << open_rows.str();
           }
         Output::Manifest::note((rd / "summary.json").string());
-        std::ofstream j(rd / "summary.json");
-        j << "{\n  \"frames\": " << states.size() << ",\n  \"seconds_per_frame\": "
-          << el / nf << ",\n  \"reconstruction_seconds_per_frame\": "
-          << seconds_reconstruction / nf << ",\n  \"cleanup_seconds_per_frame\": "
-          << seconds_cleanup / nf << ",\n  \"drawing_seconds_per_frame\": "
-          << seconds_drawing / nf << ",\n  \"triangles_per_particle_after_cleanup\": "
-          << per_particle_clean << ",\n  \"surfaces_built\": " << surfaces_built
-          << ",\n  \"surfaces_not_closed\": " << surfaces_open << ",\n  \"simplification\": \"" << params.simplification
-          << "\",\n  \"smoothing\": \"" << params.smoothing
-          << "\",\n  \"width\": " << params.width
-          << ",\n  \"height\": " << params.height << ",\n  \"supersampling\": "
-          << params.supersampling << ",\n  \"shapes\": \"" << params.shapes
-          << "\",\n  \"triangles_per_particle\": " << per_particle << "\n}\n";
+        Json::Value j(Json::objectValue);
+        j["frames"]                               = Json::UInt64(states.size());
+        j["seconds_per_frame"]                    = el / nf;
+        j["reconstruction_seconds_per_frame"]     = seconds_reconstruction / nf;
+        j["cleanup_seconds_per_frame"]            = seconds_cleanup / nf;
+        j["drawing_seconds_per_frame"]            = seconds_drawing / nf;
+        j["triangles_per_particle"]               = per_particle;
+        j["triangles_per_particle_after_cleanup"] = per_particle_clean;
+        j["surfaces_built"]                       = Json::UInt64(surfaces_built);
+        j["surfaces_not_closed"]                  = Json::UInt64(surfaces_open);
+        j["simplification"]                       = params.simplification;
+        j["smoothing"]                            = params.smoothing;
+        j["width"]                                = params.width;
+        j["height"]                               = params.height;
+        j["supersampling"]                        = params.supersampling;
+        j["shapes"]                               = params.shapes;
+        std::ofstream((rd / "summary.json").string()) << Output::json_text(j);
       }
       // An MP4 when ffmpeg is installed.
       if (std::system("command -v ffmpeg > /dev/null 2>&1") == 0)
