@@ -19,6 +19,8 @@
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
+#include <unordered_map>
 
 namespace shatter
 {
@@ -378,48 +380,40 @@ namespace shatter
         for (unsigned int t = 0; t < r.owner.size(); ++t)
           tris[fill[slot_of[r.owner[t]]]++] = t;
       }
-      // Cached particles: the entries are looked up (and made) here, so
-      // that the parallel loop only reads and writes its own.
+      // Cached particles (by node) and fragments (by name): the entries
+      // are looked up (and made) here, so that the parallel loop only
+      // reads and writes its own; those gone from the frame leave.
+      auto keep_or_create = [&](auto &map, auto key_of) {
+        using Map = std::remove_reference_t<decltype(map)>;
+        std::vector<typename Map::mapped_type *> entries(owners.size(), nullptr);
+        Map                                      kept;
+        for (unsigned int i = 0; i < owners.size(); ++i)
+          if (const auto key = key_of(i); key != dealii::numbers::invalid_unsigned_int)
+            {
+              auto it = map.find(key);
+              kept.emplace(key,
+                           it != map.end() ? std::move(it->second) :
+                                             typename Map::mapped_type());
+            }
+        map.swap(kept);
+        for (unsigned int i = 0; i < owners.size(); ++i)
+          if (const auto key = key_of(i); key != dealii::numbers::invalid_unsigned_int)
+            entries[i] = &map.at(key);
+        return entries;
+      };
       std::vector<CleanupCache::Entry *> entry(owners.size(), nullptr);
       if (cache != nullptr)
-        {
-          std::unordered_map<unsigned int, CleanupCache::Entry> kept;
-          for (unsigned int i = 0; i < owners.size(); ++i)
-            if (owners[i] >= r.n_fragments)
-              {
-                const unsigned int node = owners[i] - r.n_fragments;
-                auto               it   = cache->particle.find(node);
-                if (it != cache->particle.end())
-                  kept.emplace(node, std::move(it->second));
-                else
-                  kept.emplace(node, CleanupCache::Entry());
-              }
-          // Particles gone from the frame leave the cache.
-          cache->particle.swap(kept);
-          for (unsigned int i = 0; i < owners.size(); ++i)
-            if (owners[i] >= r.n_fragments)
-              entry[i] = &cache->particle.at(owners[i] - r.n_fragments);
-        }
-      // Cached fragments, by name, the same way.
+        entry = keep_or_create(cache->particle, [&](const unsigned int i) {
+          return owners[i] >= r.n_fragments ? owners[i] - r.n_fragments :
+                                              dealii::numbers::invalid_unsigned_int;
+        });
       std::vector<CleanupCache::FragmentEntry *> fentry(owners.size(), nullptr);
       if (cache != nullptr && cache->fragment_tolerance > 0)
-        {
-          std::unordered_map<unsigned int, CleanupCache::FragmentEntry> kept;
-          for (unsigned int i = 0; i < owners.size(); ++i)
-            if (owners[i] < r.n_fragments && owners[i] < r.fragment_root.size())
-              {
-                const unsigned int name = r.fragment_root[owners[i]];
-                auto               it   = cache->fragment.find(name);
-                if (it != cache->fragment.end())
-                  kept.emplace(name, std::move(it->second));
-                else
-                  kept.emplace(name, CleanupCache::FragmentEntry());
-              }
-          cache->fragment.swap(kept);
-          for (unsigned int i = 0; i < owners.size(); ++i)
-            if (owners[i] < r.n_fragments && owners[i] < r.fragment_root.size())
-              fentry[i] = &cache->fragment.at(r.fragment_root[owners[i]]);
-        }
+        fentry = keep_or_create(cache->fragment, [&](const unsigned int i) {
+          return owners[i] < r.n_fragments && owners[i] < r.fragment_root.size() ?
+                   r.fragment_root[owners[i]] :
+                   dealii::numbers::invalid_unsigned_int;
+        });
       std::vector<OwnerSurface> out(owners.size());
       std::vector<std::uint8_t> built(owners.size(), 0);
       std::vector<std::uint8_t> moved(owners.size(), 0);
