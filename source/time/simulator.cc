@@ -1212,7 +1212,7 @@ namespace shatter
       const auto &el    = state_.elements;
       auto        array = [](const auto &values) {
         Json::Value a(Json::arrayValue);
-        for (const auto v : values)
+        for (const auto &v : values)
           a.append(v);
         return a;
       };
