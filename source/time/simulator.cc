@@ -125,52 +125,20 @@ namespace shatter
         make_element_ranges(setup_, params.scene.materials, state_),
         params.scene.gravity);
 
-      std::vector<double> bulk;
-      for (const auto &b : setup_.bodies)
-        bulk.push_back(params.scene.materials[b.material].bulk_modulus());
-      if (!state_.elements.failed.empty())
+      components = make_step_components(
+        params, state_, setup_, *integrator, [this](const ElementResult &r) {
+          check_element_result(r);
+        });
+      if (components.particles)
         {
-          particles = std::make_unique<Particles::ParticleSystem>(
-            params.particles, state_, bulk);
+          particles = &components.particles->system();
           fragments = std::make_unique<Particles::FragmentAnalysis>(state_);
         }
-      // Kinematic walls act in the node pass; the contact solver has the
-      // penalty planes and the meshes (and is not made without them).
-      {
-        KinematicWalls walls;
-        walls.n_planes = params.scene.rigid_planes.size();
-        walls.n_bodies = setup_.bodies.size();
-        walls.particle = particles ? &particles->is_particle() : nullptr;
-        bool penalty_planes = false;
-        for (unsigned int p = 0; p < params.scene.rigid_planes.size(); ++p)
-          {
-            const auto &pl = params.scene.rigid_planes[p];
-            if (pl.enforcement != Contact::RigidPlaneParameters::Enforcement::kinematic)
-              {
-                penalty_planes = true;
-                continue;
-              }
-            KinematicWall w;
-            w.plane    = p;
-            w.friction = pl.friction;
-            for (unsigned int d = 0; d < 3; ++d)
-              {
-                w.point[d]    = pl.point[d];
-                w.normal[d]   = pl.normal[d];
-                w.velocity[d] = pl.velocity[d];
-              }
-            walls.walls.push_back(w);
-          }
-        if (!walls.walls.empty())
-          {
-            integrator->set_kinematic_walls(walls);
-            log("active: " + std::to_string(walls.walls.size()) +
-                " kinematic rigid wall(s) in the node pass");
-          }
-        if (params.contact.mesh_contact || penalty_planes)
-          contact = std::make_unique<Contact::ContactSolver>(
-            params.contact, params.scene.rigid_planes, state_, bulk);
-      }
+      if (components.contact)
+        contact = &components.contact->solver();
+      if (components.n_kinematic_walls > 0)
+        log("active: " + std::to_string(components.n_kinematic_walls) +
+            " kinematic rigid wall(s) in the node pass");
       if (params.contact.mesh_contact || !params.scene.rigid_planes.empty())
         {
           writer_->set_rigid_planes(params.scene.names.rigid_planes);
@@ -180,9 +148,37 @@ namespace shatter
           contact_interfaces = Contact::ContactSolver::interface_names(
             body_names, params.scene.names.rigid_planes, params.contact.mesh_contact);
         }
-      body_internal.assign(setup_.bodies.size(), 0.);
-      body_eroded.assign(setup_.bodies.size(), 0.);
 
+      log_scene();
+      first_passes();
+      warn_run_length();
+      // The scene is read, checked and meshed: from here on the run
+      // writes (and --overwrite removes the previous run's files).
+      writer_->start();
+      auto write_render_prm = [&] {
+        if (params.output.write_render_states)
+          {
+            std::filesystem::create_directories(writer_->directory() + "/render");
+            Output::write_atomically(writer_->directory() + "/render/render.prm",
+                                     params.render.to_prm());
+          }
+      };
+      if (options.restart)
+        {
+          // Everything above rebuilt what the checkpoint does not hold
+          // (meshes, kernels, contact surfaces); the state comes from it.
+          read_checkpoint();
+          write_render_prm();
+          return;
+        }
+      write_render_prm();
+      write_frame();
+      next_frame = params.output.frame_interval;
+    }
+
+    void
+    Simulator::log_scene()
+    {
       log("shatter: scene " + params.file_name + ", " +
           std::to_string(MultithreadInfo::n_threads()) + " thread(s)");
       const auto &q = setup_.quality;
@@ -243,7 +239,11 @@ namespace shatter
                std::string("kinematic wall") + (p.velocity.norm() > 0 ? ", moving" : "") :
                std::string("penalty")) +
             "), friction " + fmt(p.friction));
+    }
 
+    void
+    Simulator::first_passes()
+    {
       // First element pass at t = 0 (dt = 0): forces of the initial stress
       // and the first stable time step.
       state_.elements.erosion_min_ratio = params.simulation.erosion_volume_ratio;
@@ -253,21 +253,6 @@ namespace shatter
       const double dt2ms = params.simulation.mass_scaling_time_step;
       if (dt2ms > 0)
         state_.elements.rate2.assign(state_.elements.n, 0.);
-      if (params.simulation.global_stable_step && state_.elements.n > 0)
-        {
-          // The elements' own mass rho_0 V_0 (the mass scaling's addition
-          // is in the nodes' lumped mass).
-          std::vector<double> m(state_.elements.n);
-          for (unsigned int e = 0; e < state_.elements.n; ++e)
-            m[e] = params.scene.materials[setup_.bodies[state_.elements.body[e]].material]
-                     .density *
-                   state_.elements.volume0[e];
-          global_step = std::make_unique<GlobalStableStep>(
-            state_,
-            integrator->element_ranges(),
-            std::move(m),
-            params.simulation.global_estimate_interval);
-        }
       const ElementResult r = integrator->element_pass(0);
       check_element_result(r);
       time_step.dt_critical = r.dt_min;
@@ -301,7 +286,15 @@ namespace shatter
           }
       }
       const double dt_bound = time_step.dt_critical;
-      apply_global_step();
+      {
+        // The elements' bound (or the global estimate) begins the bounds of
+        // the first step; the other components add theirs below.
+        StepBounds b;
+        b.dt_stable = components.elements->stable_bound(dt_bound);
+        b.element   = time_step.dt_element;
+        time_step.begin();
+        time_step.add(b, TimeStepControl::limit_elements, TimeStepControl::limit_elements);
+      }
       // The soft penalty's reference step: the elements' step, but never
       // longer than at the start (with no element left the elements' step
       // is unbounded, and a penalty scaled by it would vanish: debris fell
@@ -320,12 +313,18 @@ namespace shatter
         double reference = dt_bound;
         if (c_max > 0 && setup_.quality.min_edge > 0)
           reference = std::min(reference, setup_.quality.min_edge / c_max);
-        if (contact)
-          contact->set_soft_reference_step(reference);
+        for (auto &c : components.list)
+          c->start(reference);
       }
-      failure_and_particle_pass(0);
+      // Bodies that start as particles, then the other components' forces
+      // and bounds at t = 0.
+      if (components.elements->failures_changed())
+        for (auto &c : components.list)
+          c->update_topology(state_, t);
+      component_passes(0, 1);
       log("stable time step " + fmt(dt_bound) + " s limited by " +
           describe_element(time_step.dt_element));
+      const GlobalStableStep *global_step = components.elements->global_stable_step();
       if (global_step && global_step->n_estimates() > 0 &&
           global_step->last_estimate().ritz > 0)
         {
@@ -338,53 +337,34 @@ namespace shatter
               fmt(std::sqrt(g.omega2())) + " 1/s, residual " +
               fmt(g.residual / g.ritz, 2) + " of omega^2)");
         }
-      {
-        // Issue 19 item 5: an end time that would take more than a day,
-        // at a speed above any measured (doc/benchmarks.md: at most about
-        // 1.6e7 element-cycles/s per thread), is a warning with the figures.
-        const double fastest = 5e7 * MultithreadInfo::n_threads();
-        const double dt      = time_step.dt_critical * params.simulation.time_step_factor;
-        const double steps   = dt > 0 ? (params.simulation.end_time - t) / dt : 0;
-        const double seconds = steps * state_.elements.n / fastest;
-        const bool   capped  = params.simulation.maximum_steps > 0 &&
-                            params.simulation.maximum_steps < steps;
-        if (seconds > 86400)
-          {
-            setup_.warnings.push_back(
-              params.file_name + ": 'Simulation/End time' = " + fmt(params.simulation.end_time) +
-              " s needs about " + fmt(steps, 3) + " steps of " + fmt(dt, 3) + " s for " +
-              std::to_string(state_.elements.n) + " elements: at least " +
-              fmt(seconds / 86400, 3) + " days even at " + fmt(fastest, 2) +
-              " element-cycles/s (faster than any measured); check the end time, the "
-              "element sizes and 'Simulation/Time step safety factor'" +
-              (capped ? " ('Simulation/Maximum number of steps' = " +
-                          std::to_string(params.simulation.maximum_steps) + " ends it earlier)" :
-                        std::string()));
-            log("warning: " + setup_.warnings.back());
-          }
-      }
-      // The scene is read, checked and meshed: from here on the run
-      // writes (and --overwrite removes the previous run's files).
-      writer_->start();
-      auto write_render_prm = [&] {
-        if (params.output.write_render_states)
-          {
-            std::filesystem::create_directories(writer_->directory() + "/render");
-            Output::write_atomically(writer_->directory() + "/render/render.prm",
-                                     params.render.to_prm());
-          }
-      };
-      if (options.restart)
+    }
+
+    void
+    Simulator::warn_run_length()
+    {
+      // Issue 19 item 5: an end time that would take more than a day,
+      // at a speed above any measured (doc/benchmarks.md: at most about
+      // 1.6e7 element-cycles/s per thread), is a warning with the figures.
+      const double fastest = 5e7 * MultithreadInfo::n_threads();
+      const double dt      = time_step.dt_critical * params.simulation.time_step_factor;
+      const double steps   = dt > 0 ? (params.simulation.end_time - t) / dt : 0;
+      const double seconds = steps * state_.elements.n / fastest;
+      const bool   capped  = params.simulation.maximum_steps > 0 &&
+                          params.simulation.maximum_steps < steps;
+      if (seconds > 86400)
         {
-          // Everything above rebuilt what the checkpoint does not hold
-          // (meshes, kernels, contact surfaces); the state comes from it.
-          read_checkpoint();
-          write_render_prm();
-          return;
+          setup_.warnings.push_back(
+            params.file_name + ": 'Simulation/End time' = " + fmt(params.simulation.end_time) +
+            " s needs about " + fmt(steps, 3) + " steps of " + fmt(dt, 3) + " s for " +
+            std::to_string(state_.elements.n) + " elements: at least " +
+            fmt(seconds / 86400, 3) + " days even at " + fmt(fastest, 2) +
+            " element-cycles/s (faster than any measured); check the end time, the "
+            "element sizes and 'Simulation/Time step safety factor'" +
+            (capped ? " ('Simulation/Maximum number of steps' = " +
+                        std::to_string(params.simulation.maximum_steps) + " ends it earlier)" :
+                      std::string()));
+          log("warning: " + setup_.warnings.back());
         }
-      write_render_prm();
-      write_frame();
-      next_frame = params.output.frame_interval;
     }
 
     void
@@ -541,14 +521,8 @@ namespace shatter
       EnergySources src;
       src.time               = t;
       src.step               = n_step;
-      src.internal           = internal;
-      src.eroded             = eroded;
-      src.contact            = contact_energy;
-      src.friction           = friction_dissipation;
-      src.plane_force        = &plane_force;
-      src.particle_potential = particle_potential + particle_dissipation;
-      src.particle_creation  = particle_creation;
-      src.particles          = particles ? particles->n_particles() : 0;
+      for (const auto &c : components.list)
+        c->add_energy(src);
       src.n_planes           = params.scene.rigid_planes.size();
       src.n_bodies           = setup_.bodies.size();
       const EnergyBalance &energy = energy_account.book(n, final_half_kick, src, state_.nodes.mass);
@@ -571,51 +545,57 @@ namespace shatter
             << ".";
           // Where it happened: the fastest node and the element of the
           // largest internal energy density.
-          {
-            const auto & nodes = state_.nodes;
-            const auto & el    = state_.elements;
-            unsigned int fast = 0;
-            double       v2   = -1;
-            for (unsigned int i = 0; i < nodes.n; ++i)
-              {
-                const double w = nodes.v[3 * i] * nodes.v[3 * i] +
-                                 nodes.v[3 * i + 1] * nodes.v[3 * i + 1] +
-                                 nodes.v[3 * i + 2] * nodes.v[3 * i + 2];
-                if (w > v2)
-                  {
-                    v2   = w;
-                    fast = i;
-                  }
-              }
-            m << " The fastest node is " << fast << " (body "
-              << setup_.bodies[nodes.body[fast]].name << ", at "
-              << fmt(nodes.x[3 * fast]) << ", " << fmt(nodes.x[3 * fast + 1])
-              << ", " << fmt(nodes.x[3 * fast + 2]) << " m, speed "
-              << fmt(std::sqrt(v2)) << " m/s"
-              << (particles && particles->is_particle()[fast] ? ", a particle" : "")
-              << ").";
-            if (!el.energy.empty())
-              {
-                unsigned int hot = 0;
-                double       e_max = -1;
-                for (unsigned int e = 0; e < el.n; ++e)
-                  if ((el.failed.empty() || !el.failed[e]) &&
-                      std::abs(el.energy[e]) > e_max)
-                    {
-                      e_max = std::abs(el.energy[e]);
-                      hot   = e;
-                    }
-                m << " The largest specific internal energy is " << fmt(el.energy[hot])
-                  << " J/kg in " << describe_element(hot) << ": pressure "
-                  << fmt(el.pressure[hot]) << " Pa, volume ratio "
-                  << fmt(el.jacobian[hot]) << ".";
-              }
-          }
+          m << hot_spots();
           writer_->log("error: " + m.str());
           Output::write_atomically(writer_->directory() + "/diagnostic.txt",
                                    m.str() + "\n");
           throw ExcBlowUp(m.str());
         }
+    }
+
+    std::string
+    Simulator::hot_spots() const
+    {
+      std::ostringstream m;
+      const auto & nodes = state_.nodes;
+      const auto & el    = state_.elements;
+      unsigned int fast = 0;
+      double       v2   = -1;
+      for (unsigned int i = 0; i < nodes.n; ++i)
+        {
+          const double w = nodes.v[3 * i] * nodes.v[3 * i] +
+                           nodes.v[3 * i + 1] * nodes.v[3 * i + 1] +
+                           nodes.v[3 * i + 2] * nodes.v[3 * i + 2];
+          if (w > v2)
+            {
+              v2   = w;
+              fast = i;
+            }
+        }
+      m << " The fastest node is " << fast << " (body "
+        << setup_.bodies[nodes.body[fast]].name << ", at "
+        << fmt(nodes.x[3 * fast]) << ", " << fmt(nodes.x[3 * fast + 1])
+        << ", " << fmt(nodes.x[3 * fast + 2]) << " m, speed "
+        << fmt(std::sqrt(v2)) << " m/s"
+        << (particles && particles->is_particle()[fast] ? ", a particle" : "")
+        << ").";
+      if (!el.energy.empty())
+        {
+          unsigned int hot = 0;
+          double       e_max = -1;
+          for (unsigned int e = 0; e < el.n; ++e)
+            if ((el.failed.empty() || !el.failed[e]) &&
+                std::abs(el.energy[e]) > e_max)
+              {
+                e_max = std::abs(el.energy[e]);
+                hot   = e;
+              }
+          m << " The largest specific internal energy is " << fmt(el.energy[hot])
+            << " J/kg in " << describe_element(hot) << ": pressure "
+            << fmt(el.pressure[hot]) << " Pa, volume ratio "
+            << fmt(el.jacobian[hot]) << ".";
+        }
+      return m.str();
     }
 
     void
@@ -637,7 +617,7 @@ namespace shatter
       energy_account.remember_initial_velocities(state_.nodes.v);
       {
         const double start = now();
-        n = integrator->node_pass(time_step.dt_old, dt_new, t + 0.5 * dt_new, particles.get());
+        n = integrator->node_pass(time_step.dt_old, dt_new, t + 0.5 * dt_new, particles);
         wall_nodes += now() - start;
       }
       record_energy(n, false);
@@ -652,86 +632,25 @@ namespace shatter
       ++n_step;
       time_step.accept(dt_new);
 
-      {
-        const double        start = now();
-        const ElementResult r     = integrator->element_pass(dt_new);
-        wall_elements += now() - start;
-        check_element_result(r);
-        internal += r.internal_work;
-        eroded += r.eroded_internal;
-        const auto &ranges = integrator->element_ranges();
-        const auto &rr     = integrator->range_results();
-        for (unsigned int k = 0; k < rr.size(); ++k)
-          {
-            body_internal[ranges[k].body] += rr[k].internal_work;
-            body_eroded[ranges[k].body] += rr[k].eroded_internal;
-          }
-        eroded_by_time_step += r.eroded_by_time_step;
-        time_step.dt_critical = r.dt_min;
-        time_step.dt_element  = r.dt_element;
-      }
-      apply_global_step();
-      failure_and_particle_pass(dt_new);
+      component_passes(dt_new, 0);
     }
 
     void
-    Simulator::apply_global_step()
+    Simulator::component_passes(const double dt, const unsigned int first)
     {
-      // The elements' part of the step: their bound, or the global
-      // estimate (never below it); contact and particles add to it.
-      if (global_step)
+      if (first == 0)
+        time_step.begin();
+      for (unsigned int k = first; k < components.list.size(); ++k)
         {
-          const double start = now();
-          time_step.dt_critical        = global_step->stable_step(time_step.dt_critical);
-          wall_elements += now() - start;
-        }
-      time_step.dt_critical_elements = time_step.dt_critical;
-    }
-
-    void
-    Simulator::failure_and_particle_pass(const double dt)
-    {
-      time_step.dt_motion = std::numeric_limits<double>::max();
-      time_step.stiffness_from_particles = time_step.motion_from_particles = false;
-      const auto &failed = state_.elements.failed;
-      if (!failed.empty())
-        {
-          const std::size_t n = std::count(failed.begin(), failed.end(), 1);
-          if (n != n_failed)
-            {
-              // Nodes whose elements have all failed become particles;
-              // newly exposed faces become master segments, and the new
-              // particles slaves (eroding contact).
-              n_failed = n;
-              if (particles)
-                {
-                  const double start = now();
-                  // Particles at t = 0 are bodies that start as particles.
-                  particles->update(state_, t > 0);
-                  wall_particles += now() - start;
-                }
-              if (contact)
-                contact->update_surfaces(state_);
-            }
-        }
-      contact_pass(dt);
-      if (particles && particles->n_particles() > 0)
-        {
-          const double start = now();
-          const auto   r     = particles->compute(state_, dt);
-          particle_potential = r.potential;
-          particle_dissipation += r.dissipation;
-          particle_creation += r.created;
-          // The pair stiffness grows steeply (r^-(gamma+2)) while a pair
-          // closes within a step: its omega^2 counts four times, as the
-          // contact's (the pair alone runs at omega dt <= 1).
-          const double dt_contact = time_step.dt_critical;
-          time_step.dt_critical = 1 / std::sqrt(1 / (time_step.dt_critical * time_step.dt_critical) + r.omega2);
-          time_step.stiffness_from_particles =
-            dt_contact - time_step.dt_critical > time_step.dt_critical_elements - dt_contact;
-          time_step.motion_from_particles = r.dt_motion < time_step.dt_motion;
-          time_step.dt_motion   = std::min(time_step.dt_motion, r.dt_motion);
-          wall_particles += now() - start;
+          auto &           c = *components.list[k];
+          const StepBounds b = c.compute(state_, dt, time_step.dt_critical);
+          time_step.add(b, c.stiffness_limit(), c.motion_limit());
+          // Nodes whose elements have all failed become particles; newly
+          // exposed faces become master segments, and the new particles
+          // slaves (eroding contact).
+          if (&c == components.elements && components.elements->failures_changed())
+            for (auto &other : components.list)
+              other->update_topology(state_, t);
         }
     }
 
@@ -761,16 +680,20 @@ namespace shatter
               if (particle && i < particle->size())
                 s.particles += (*particle)[i];
             }
-          s.internal = body_internal[b] - body_eroded[b];
-          s.eroded   = body_eroded[b];
+          s.internal = components.elements->body_internal()[b] -
+                       components.elements->body_eroded()[b];
+          s.eroded   = components.elements->body_eroded()[b];
         }
       writer_->write_bodies(t, n_step, sums);
       if (!contact_interfaces.empty())
         {
           std::vector<double> f(3 * contact_interfaces.size(), 0.);
-          if (contact)
-            for (std::size_t k = 0; k < f.size() && k < last_contact.interface_force.size(); ++k)
-              f[k] += last_contact.interface_force[k];
+          if (components.contact)
+            {
+              const auto &last = components.contact->result();
+              for (std::size_t k = 0; k < f.size() && k < last.interface_force.size(); ++k)
+                f[k] += last.interface_force[k];
+            }
           const auto &wall = energy_account.wall_force();
           for (std::size_t k = 0; k < f.size() && k < wall.size(); ++k)
             f[k] += wall[k];
@@ -810,32 +733,6 @@ namespace shatter
         }
     }
 
-    void
-    Simulator::contact_pass(const double dt)
-    {
-      if (!contact)
-        return;
-      const double start = now();
-      const Contact::ContactResult c =
-        contact->compute(state_, dt, time_step.dt_critical);
-      last_contact = c;
-      contact_energy -= c.work;
-      friction_dissipation += c.friction;
-      max_contacts    = std::max(max_contacts, c.n_active);
-      max_mesh_pairs  = std::max(max_mesh_pairs, c.n_mesh_pairs);
-      // Weyl: omega^2 of elements and contact add up.  Contact switches on
-      // and off, which can pump energy into a stiff penalty spring near
-      // its linear stability limit: its omega^2 counts four times (the
-      // spring alone then runs at omega dt <= 1).
-      time_step.dt_critical = 1 / std::sqrt(1 / (time_step.dt_critical * time_step.dt_critical) + c.omega2);
-      time_step.dt_motion   = c.dt_motion;
-      plane_force.resize(3 * c.plane_force.size());
-      for (unsigned int p = 0; p < c.plane_force.size(); ++p)
-        for (unsigned int d = 0; d < 3; ++d)
-          plane_force[3 * p + d] = c.plane_force[p][d];
-      wall_contact += now() - start;
-    }
-
     namespace
     {
       volatile std::sig_atomic_t interrupt_signal = 0;
@@ -852,25 +749,22 @@ namespace shatter
       // rows in parts within the cutoff and in the skin.
       // 8: the scene's physics entries and a CRC-32.
       // 10: the global stable-step estimator's state.
-      constexpr std::uint32_t checkpoint_version  = 13;
+      // 14: the step's components (time/step_components.h) each with
+      // their own part.
+      constexpr std::uint32_t checkpoint_version  = 14;
     } // namespace
 
     template <class Archive>
     void
     Simulator::serialize(Archive &ar)
     {
-      ar &time_step &added_mass_fraction &eroded_by_time_step &t &n_step &internal &eroded &
-        energy_account &next_frame &wall_elements &wall_nodes &wall_contact &
-        contact_energy &friction_dissipation &n_failed &particle_potential &
-        particle_creation &particle_dissipation &wall_particles &max_contacts &
-        max_mesh_pairs &plane_force &last_contact &last_fragments &body_internal &body_eroded &
-        state_;
-      if (contact)
-        ar &*contact;
-      if (particles)
-        ar &*particles;
-      if (global_step)
-        ar &*global_step;
+      ar &time_step &added_mass_fraction &t &n_step &energy_account &next_frame &wall_nodes &
+        last_fragments &state_;
+      for (auto &c : components.list)
+        if constexpr (Archive::loading)
+          c->load(ar);
+        else
+          c->save(ar);
       ar &*writer_;
     }
 
@@ -1118,28 +1012,9 @@ namespace shatter
                   std::to_string(MultithreadInfo::n_threads()) +
                   " for a bitwise identical result)");
               }
-            {
-              const auto &o = params.output;
-              const bool  by_steps =
-                o.checkpoint_interval > 0 && n_step % o.checkpoint_interval == 0;
-              const bool by_wall = o.checkpoint_wall_interval > 0 &&
-                                   now() - last_checkpoint_wall > o.checkpoint_wall_interval;
-              if (by_steps || by_wall)
-                pause("checkpoint", [&]() { write_checkpoint(); });
-            }
-            const double w = now();
-            if (w - last_print > params.output.progress_interval)
-              {
-                last_print        = w;
-                const double rate = t / (w - wall_start);
-                std::ostringstream s;
-                s << "step " << n_step << "  t = " << std::setprecision(4) << t
-                  << " s  dt = " << energy_account.balance().dt << " s ("
-                  << TimeStepControl::limit_names[time_step.current_limit] << ")  energy error "
-                  << std::setprecision(2) << energy_account.balance().error() << "  ETA "
-                  << std::setprecision(3) << (sim.end_time - t) / rate << " s";
-                log(s.str());
-              }
+            if (checkpoint_due())
+              pause("checkpoint", [&]() { write_checkpoint(); });
+            print_progress(wall_start, last_print);
           }
       }
       const double wall_loop = now() - wall_start;
@@ -1153,6 +1028,46 @@ namespace shatter
       write_frame(true);
       writer_->flush();
 
+      log_table1(wall_loop);
+      if (fragments)
+        writer_->write_fragment_masses(last_fragments);
+      write_summary(wall_loop);
+      if (params.render.render_after_run && params.output.write_render_states)
+        launch_renderer();
+      if (options.verbose)
+        timer.print_summary();
+    }
+
+    void
+    Simulator::print_progress(const double wall_start, double &last_print)
+    {
+      const double w = now();
+      if (w - last_print <= params.output.progress_interval)
+        return;
+      last_print        = w;
+      const double rate = t / (w - wall_start);
+      std::ostringstream s;
+      s << "step " << n_step << "  t = " << std::setprecision(4) << t
+        << " s  dt = " << energy_account.balance().dt << " s ("
+        << TimeStepControl::limit_names[time_step.current_limit] << ")  energy error "
+        << std::setprecision(2) << energy_account.balance().error() << "  ETA "
+        << std::setprecision(3) << (params.simulation.end_time - t) / rate << " s";
+      log(s.str());
+    }
+
+    bool
+    Simulator::checkpoint_due() const
+    {
+      const auto &o        = params.output;
+      const bool  by_steps = o.checkpoint_interval > 0 && n_step % o.checkpoint_interval == 0;
+      const bool  by_wall  = o.checkpoint_wall_interval > 0 &&
+                            now() - last_checkpoint_wall > o.checkpoint_wall_interval;
+      return by_steps || by_wall;
+    }
+
+    void
+    Simulator::log_table1(const double wall_loop)
+    {
       // Throughput without output (frames, render states, history,
       // checkpoints): what the physics costs.
       log("done: " + std::to_string(n_step) + " steps to t = " + fmt(t) +
@@ -1175,34 +1090,31 @@ namespace shatter
             fmt(wall_loop / std::max(frames, 1u), 3) + " wall s per frame, " +
             std::to_string(MultithreadInfo::n_threads()) + " threads)");
       }
-      if (fragments)
-        writer_->write_fragment_masses(last_fragments);
-      write_summary(wall_loop);
-      if (params.render.render_after_run && params.output.write_render_states)
+    }
+
+    void
+    Simulator::launch_renderer()
+    {
+      // The renderer next to this executable (the build directory).
+      namespace fs = std::filesystem;
+      std::error_code ec;
+      const fs::path  exe = fs::read_symlink("/proc/self/exe", ec);
+      const fs::path  renderer = exe.parent_path() / "shatter-render";
+      if (ec || !fs::exists(renderer))
+        log("warning: 'Render/Render after run' is set but shatter-render "
+            "is not next to this executable (built with "
+            "SHATTER_WITH_RENDER=OFF?); run it by hand on " +
+            writer_->directory());
+      else
         {
-          // The renderer next to this executable (the build directory).
-          namespace fs = std::filesystem;
-          std::error_code ec;
-          const fs::path  exe = fs::read_symlink("/proc/self/exe", ec);
-          const fs::path  renderer = exe.parent_path() / "shatter-render";
-          if (ec || !fs::exists(renderer))
-            log("warning: 'Render/Render after run' is set but shatter-render "
-                "is not next to this executable (built with "
-                "SHATTER_WITH_RENDER=OFF?); run it by hand on " +
-                writer_->directory());
-          else
-            {
-              log("render: " + renderer.string() + " " + writer_->directory());
-              // exec: the renderer's parent is this process, which holds
-              // the folder's lock (Output::Manifest::lock).
-              const std::string cmd =
-                "exec '" + renderer.string() + "' '" + writer_->directory() + "'";
-              if (std::system(cmd.c_str()) != 0)
-                log("warning: shatter-render failed on " + writer_->directory());
-            }
+          log("render: " + renderer.string() + " " + writer_->directory());
+          // exec: the renderer's parent is this process, which holds
+          // the folder's lock (Output::Manifest::lock).
+          const std::string cmd =
+            "exec '" + renderer.string() + "' '" + writer_->directory() + "'";
+          if (std::system(cmd.c_str()) != 0)
+            log("warning: shatter-render failed on " + writer_->directory());
         }
-      if (options.verbose)
-        timer.print_summary();
     }
 
     void
@@ -1227,21 +1139,9 @@ namespace shatter
       j["element_cycles_per_second"] =
         double(el.n) * (n_step - steps_at_run_start) / std::max(wall_loop - wall_output, 1e-9);
       j["output_seconds"]       = wall_output;
-      j["element_pass_seconds"] = wall_elements;
       j["node_pass_seconds"]    = wall_nodes;
-      j["contact_seconds"]      = wall_contact;
-      j["particle_seconds"]     = wall_particles;
-      if (particles)
-        {
-          Json::Value &p              = j["particles"];
-          p["count"]                  = particles->n_particles();
-          p["neighbour_builds"]       = particles->n_neighbour_builds();
-          p["neighbour_build_seconds"] = particles->neighbour_build_seconds();
-          p["mean_neighbours"]        = particles->mean_neighbours();
-          p["potential"]              = particle_potential;
-          p["damping_dissipation"]    = particle_dissipation;
-          p["creation_energy"]        = particle_creation;
-        }
+      for (const auto &c : components.list)
+        c->write_summary(j);
       if (fragments)
         {
           const auto & f                    = last_fragments;
@@ -1260,34 +1160,6 @@ namespace shatter
             ten.push_back(f.fraction(k));
           g["ten_largest_mass_fractions"] = array(ten);
           g["cumulative_mass_exponent"]   = f.exponent;
-        }
-      if (!el.crack_energy.empty())
-        {
-          double       energy = 0;
-          unsigned int cracked = 0, started = 0;
-          for (unsigned int e = 0; e < el.n; ++e)
-            {
-              energy += el.crack_energy[e];
-              cracked += el.cracked[e];
-              started += el.crack_strain[e] > 0;
-            }
-          Json::Value &c        = j["cracks"];
-          c["started"]          = started;
-          c["fully_cracked"]    = cracked;
-          c["dissipated_energy"] = energy;
-        }
-      if (contact)
-        {
-          Json::Value &c            = j["contact"];
-          c["segments"]             = contact->n_segments();
-          c["slaves"]               = contact->n_slaves();
-          c["searches"]             = contact->n_searches();
-          c["incremental_updates"]  = contact->n_incremental_updates();
-          c["search_seconds"]       = contact->search_seconds();
-          c["max_active"]           = max_contacts;
-          c["max_mesh_pairs"]       = max_mesh_pairs;
-          c["energy"]               = contact_energy;
-          c["friction_dissipation"] = friction_dissipation;
         }
       {
         const unsigned int frames = std::max(writer_->n_frames(), 1u);
@@ -1312,20 +1184,11 @@ namespace shatter
           j["probes"].append(p);
         }
       j["added_mass_fraction"] = added_mass_fraction;
-      j["eroded_by_time_step"] = Json::UInt64(eroded_by_time_step);
       for (unsigned int c = 0; c < TimeStepControl::n_limits; ++c)
         j["steps_limited_by"][TimeStepControl::limit_names[c]] =
           Json::UInt64(time_step.limit_counts[c]);
       j["time_step"]["min"] = time_step.dt_min_seen;
       j["time_step"]["max"] = time_step.dt_max_seen;
-      if (global_step)
-        {
-          Json::Value &g        = j["global_time_step"];
-          g["estimates"]        = global_step->n_estimates();
-          g["products"]         = global_step->n_products();
-          g["last_step"]        = global_step->last_global_step();
-          g["last_element_bound"] = global_step->last_element_step();
-        }
       j["mesh"]["min_edge"]           = setup_.quality.min_edge;
       j["mesh"]["max_edge"]           = setup_.quality.max_edge;
       j["mesh"]["min_dihedral_angle"] = setup_.quality.min_dihedral_angle;
@@ -1351,70 +1214,82 @@ namespace shatter
       j["peak_memory_mb"] = peak_memory_mb();
       j["bodies"]         = Json::Value(Json::arrayValue);
       for (unsigned int b = 0; b < setup_.bodies.size(); ++b)
-        {
-          const auto &body = setup_.bodies[b];
-          double      lo[3], hi[3];
-          for (unsigned int d = 0; d < 3; ++d)
-            {
-              lo[d] = std::numeric_limits<double>::max();
-              hi[d] = -lo[d];
-            }
-          double vmax = 0;
-          for (unsigned int i = body.node_begin; i < body.node_end; ++i)
-            {
-              double v2 = 0;
-              for (unsigned int d = 0; d < 3; ++d)
-                {
-                  lo[d] = std::min(lo[d], nodes.x[3 * i + d]);
-                  hi[d] = std::max(hi[d], nodes.x[3 * i + d]);
-                  v2 += nodes.v[3 * i + d] * nodes.v[3 * i + d];
-                }
-              vmax = std::max(vmax, std::sqrt(v2));
-            }
-          double vm = 0, pmax = -std::numeric_limits<double>::max(), pmin = -pmax;
-          for (unsigned int e = body.element_begin; e < body.element_end; ++e)
-            {
-              vm   = std::max(vm, Output::von_mises(&el.stress[6 * e]));
-              pmax = std::max(pmax, Output::pressure(&el.stress[6 * e]));
-              pmin = std::min(pmin, Output::pressure(&el.stress[6 * e]));
-            }
-          Json::Value B;
-          B["name"]                            = body.name;
-          B["volume"]["meshed"]                = body.volume.meshed;
-          B["volume"]["exact"]                 = body.volume.exact;
-          B["volume"]["exact_standard_error"]  = body.volume.standard_error;
-          B["bounding_box"]["min"]             = array(std::vector<double>(lo, lo + 3));
-          B["bounding_box"]["max"]             = array(std::vector<double>(hi, hi + 3));
-          B["max"]["speed"]                    = vmax;
-          B["max"]["von_mises"]                = vm;
-          B["max"]["pressure"]                 = pmax;
-          // Maxima of the hydrodynamic state (when the body has it).
-          if (!el.plastic_strain.empty())
-            {
-              double       eps = 0, T = 0, phi = 0, D = 0, e_max = 0;
-              unsigned int failed = 0;
-              for (unsigned int e = body.element_begin; e < body.element_end; ++e)
-                {
-                  eps   = std::max(eps, el.plastic_strain[e]);
-                  T     = std::max(T, el.temperature[e]);
-                  phi   = std::max(phi, el.damage[e]);
-                  D     = std::max(D, el.fracture[e]);
-                  e_max = std::max(e_max, el.energy[e]);
-                  failed += el.failed[e];
-                }
-              B["max"]["plastic_strain"]           = eps;
-              B["max"]["temperature"]              = T;
-              B["max"]["damage"]                   = phi;
-              B["max"]["fracture"]                 = D;
-              B["max"]["specific_internal_energy"] = e_max;
-              B["failed_elements"]                 = failed;
-            }
-          B["min"]["pressure"] = pmin;
-          j["bodies"].append(B);
-        }
+        j["bodies"].append(body_summary(b));
       for (const auto &[name, seconds] : timer.get_summary_data(TimerOutput::total_wall_time))
         j["timers"][name] = seconds;
       Output::write_atomically(writer_->directory() + "/summary.json", Output::json_text(j));
+    }
+
+    Json::Value
+    Simulator::body_summary(const unsigned int b) const
+    {
+      const auto &nodes = state_.nodes;
+      const auto &el    = state_.elements;
+      auto        array = [](const std::vector<double> &values) {
+        Json::Value a(Json::arrayValue);
+        for (const auto &v : values)
+          a.append(v);
+        return a;
+      };
+      const auto &body = setup_.bodies[b];
+      double      lo[3], hi[3];
+      for (unsigned int d = 0; d < 3; ++d)
+        {
+          lo[d] = std::numeric_limits<double>::max();
+          hi[d] = -lo[d];
+        }
+      double vmax = 0;
+      for (unsigned int i = body.node_begin; i < body.node_end; ++i)
+        {
+          double v2 = 0;
+          for (unsigned int d = 0; d < 3; ++d)
+            {
+              lo[d] = std::min(lo[d], nodes.x[3 * i + d]);
+              hi[d] = std::max(hi[d], nodes.x[3 * i + d]);
+              v2 += nodes.v[3 * i + d] * nodes.v[3 * i + d];
+            }
+          vmax = std::max(vmax, std::sqrt(v2));
+        }
+      double vm = 0, pmax = -std::numeric_limits<double>::max(), pmin = -pmax;
+      for (unsigned int e = body.element_begin; e < body.element_end; ++e)
+        {
+          vm   = std::max(vm, Output::von_mises(&el.stress[6 * e]));
+          pmax = std::max(pmax, Output::pressure(&el.stress[6 * e]));
+          pmin = std::min(pmin, Output::pressure(&el.stress[6 * e]));
+        }
+      Json::Value B;
+      B["name"]                            = body.name;
+      B["volume"]["meshed"]                = body.volume.meshed;
+      B["volume"]["exact"]                 = body.volume.exact;
+      B["volume"]["exact_standard_error"]  = body.volume.standard_error;
+      B["bounding_box"]["min"]             = array(std::vector<double>(lo, lo + 3));
+      B["bounding_box"]["max"]             = array(std::vector<double>(hi, hi + 3));
+      B["max"]["speed"]                    = vmax;
+      B["max"]["von_mises"]                = vm;
+      B["max"]["pressure"]                 = pmax;
+      // Maxima of the hydrodynamic state (when the body has it).
+      if (!el.plastic_strain.empty())
+        {
+          double       eps = 0, T = 0, phi = 0, D = 0, e_max = 0;
+          unsigned int failed = 0;
+          for (unsigned int e = body.element_begin; e < body.element_end; ++e)
+            {
+              eps   = std::max(eps, el.plastic_strain[e]);
+              T     = std::max(T, el.temperature[e]);
+              phi   = std::max(phi, el.damage[e]);
+              D     = std::max(D, el.fracture[e]);
+              e_max = std::max(e_max, el.energy[e]);
+              failed += el.failed[e];
+            }
+          B["max"]["plastic_strain"]           = eps;
+          B["max"]["temperature"]              = T;
+          B["max"]["damage"]                   = phi;
+          B["max"]["fracture"]                 = D;
+          B["max"]["specific_internal_energy"] = e_max;
+          B["failed_elements"]                 = failed;
+        }
+      B["min"]["pressure"] = pmin;
+      return B;
     }
   } // namespace Time
 } // namespace shatter

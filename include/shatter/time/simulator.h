@@ -20,6 +20,7 @@
 #include <shatter/time/time_step.h>
 #include <shatter/time/global_step.h>
 #include <shatter/time/integrator.h>
+#include <shatter/time/step_components.h>
 
 #include <array>
 #include <cstdint>
@@ -104,7 +105,7 @@ namespace shatter
       const GlobalStableStep *
       global_stable_step() const
       {
-        return global_step.get();
+        return components.elements->global_stable_step();
       }
       /** The integrator, for tests that drive the kinematics by hand. */
       Integrator &
@@ -133,6 +134,16 @@ namespace shatter
 
       void
       log(const std::string &line);
+      /** setup(): what the run has and does, in the log. */
+      void
+      log_scene();
+      /** setup(): the first element pass (mass scaling, erosion limits),
+       *  then the other components at t = 0: the first step's bounds. */
+      void
+      first_passes();
+      /** setup(): a warning when the end time would take over a day. */
+      void
+      warn_run_length();
       /** A body wholly behind a rigid plane is an input error. */
       void
       check_bodies_against_planes();
@@ -143,8 +154,6 @@ namespace shatter
       TimeStepControl time_step;
       /** Added mass of the mass scaling over the initial mass [-]. */
       double added_mass_fraction = 0;
-      /** Elements failed by the erosion time-step criterion. */
-      std::uint64_t eroded_by_time_step = 0;
 
       void
       check_element_result(const ElementResult &r);
@@ -152,30 +161,45 @@ namespace shatter
       record_energy(const NodeResult &n, const bool final_half_kick);
       void
       write_summary(const double wall_loop);
+      /** run(): a progress line every Output/Progress interval. */
+      void
+      print_progress(const double wall_start, double &last_print);
+      /** run(): whether a checkpoint is due (by steps or wall time). */
+      bool
+      checkpoint_due() const;
+      /** The end of a run: the throughput and the paper's Table 1 line. */
+      void
+      log_table1(const double wall_loop);
+      /** Render/Render after run: shatter-render on the output folder. */
+      void
+      launch_renderer();
+      /** The summary.json entry of body @p b. */
+      Json::Value
+      body_summary(const unsigned int b) const;
       /**
-       * Contact forces at the current positions after an element pass of
-       * length @p dt, and the stable time step with contact.
+       * The components from @p first on (0: the element pass first) for a
+       * step of length @p dt, their bounds collected in time_step (from
+       * those of the components before @p first when it is not 0); a
+       * failure renews every component's topology before the next one
+       * computes.
        */
       void
-      contact_pass(const double dt);
-      /** After an element pass: new failures renew the contact surfaces
-       *  and create particles; then the particle forces. */
-      void
-      failure_and_particle_pass(const double dt);
+      component_passes(const double dt, const unsigned int first);
       std::string
       describe_element(const unsigned int e) const;
+      /** The fastest node and the element of the largest specific
+       *  internal energy, for a blow-up's message. */
+      std::string
+      hot_spots() const;
 
       const AllParameters &params;
       RunOptions           options;
       State::State         state_;
       State::Setup         setup_;
       std::unique_ptr<Integrator>     integrator;
-      /** The global stable-step estimator (null with Stable time step =
-       *  element: it then costs nothing). */
-      std::unique_ptr<GlobalStableStep> global_step;
-      /** With it: the element pass's bound and this step's global step. */
-      void
-      apply_global_step();
+      /** The step's components (time/step_components.h): the element pass,
+       *  contact and particles when the scene has them. */
+      StepComponents components;
       /** Fragment statistics at the frames (with the particles). */
       std::unique_ptr<Particles::FragmentAnalysis> fragments;
       Particles::FragmentStatistics                last_fragments;
@@ -186,52 +210,38 @@ namespace shatter
        *  (@p last: the final one, which always gets ParaView files). */
       void
       write_frame(const bool last = false);
-      /** Particles (null when no element can fail). */
-      std::unique_ptr<Particles::ParticleSystem> particles;
-      /** Contact (null when the scene has none: it then costs nothing). */
-      std::unique_ptr<Contact::ContactSolver> contact;
+      /** The particle system of components.particles (null when no
+       *  element can fail) and the contact solver of components.contact
+       *  (null when the scene has none), for frames and histories. */
+      Particles::ParticleSystem *   particles = nullptr;
+      const Contact::ContactSolver *contact   = nullptr;
       std::unique_ptr<Output::Writer> writer_;
       ConditionalOStream              pcout;
       TimerOutput                     timer;
 
       double        t           = 0;
       unsigned int  n_step      = 0;
-      double        internal    = 0;
-      double        eroded      = 0;
       EnergyAccount energy_account;
       double        next_frame = 0;
-      double        wall_elements = 0, wall_nodes = 0, wall_contact = 0;
+      double        wall_nodes = 0;
       /** Wall time of frames, render states, history and checkpoints [s]. */
       double        wall_output = 0;
       /** n_step when run() started (a restart continues the count). */
       unsigned int  steps_at_run_start = 0;
-      /** Contact: energy, dissipation, motion limit of the time step. */
-      double        contact_energy = 0, friction_dissipation = 0;
-      std::size_t   n_failed       = 0;
-      double        particle_potential = 0, particle_creation = 0;
-      double        particle_dissipation = 0;
-      double        wall_particles = 0;
-      unsigned int  max_contacts   = 0;
-      unsigned int  max_mesh_pairs = 0;
-      std::vector<double> plane_force;
       /** Names of the contact interfaces (contact_forces.csv). */
       std::vector<std::string> contact_interfaces;
-      /** Per body: the internal work of its elements and the internal
-       *  energy of its failed ones since the start [J] (bodies.csv). */
-      std::vector<double> body_internal, body_eroded;
-      Contact::ContactResult last_contact;
     public:
-      /** What the last contact pass found. */
+      /** What the last contact pass found (with contact). */
       const Contact::ContactResult &
       contact_result() const
       {
-        return last_contact;
+        return components.contact->result();
       }
       /** The contact solver (null without contact). */
       const Contact::ContactSolver *
       contact_solver() const
       {
-        return contact.get();
+        return contact;
       }
       /** Largest |relative energy error| seen so far [-]. */
       double
@@ -249,7 +259,7 @@ namespace shatter
       const Particles::ParticleSystem *
       particle_system() const
       {
-        return particles.get();
+        return particles;
       }
     };
   } // namespace Time

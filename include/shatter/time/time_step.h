@@ -7,6 +7,8 @@
 #ifndef shatter_time_time_step_h
 #define shatter_time_time_step_h
 
+#include <deal.II/base/types.h>
+
 #include <shatter/time/simulation_parameters.h>
 
 #include <algorithm>
@@ -52,8 +54,12 @@ namespace shatter
       double dt_motion = std::numeric_limits<double>::max();
       /** The element of the smallest element bound. */
       unsigned int dt_element = 0;
-      /** Whether the pair stiffness and the motion limit are the particles'. */
-      bool stiffness_from_particles = false, motion_from_particles = false;
+      /** The causes (limit_*) of the pair stiffness and of the motion
+       *  limit in dt_critical and dt_motion. */
+      unsigned int stiffness_cause = limit_contact_stiffness,
+                   motion_cause    = limit_contact_motion;
+      /** Components that put a pair (omega^2) bound since begin(). */
+      unsigned int n_pair_bounds = 0;
       /** The last step [s] (0 before the first). */
       double dt_old = 0;
       double dt_min_seen = std::numeric_limits<double>::max(), dt_max_seen = 0;
@@ -82,9 +88,9 @@ namespace shatter
         {
           unsigned int cause = limit_elements;
           if (dt_motion < std::min(f_elements * dt_critical_elements, dt_pairs))
-            cause = motion_from_particles ? limit_particle_motion : limit_contact_motion;
+            cause = motion_cause;
           else if (dt_pairs < f_elements * dt_critical_elements)
-            cause = stiffness_from_particles ? limit_particle_stiffness : limit_contact_stiffness;
+            cause = stiffness_cause;
           ++limit_counts[cause];
           current_limit = cause;
         }
@@ -115,6 +121,50 @@ namespace shatter
         return dt_new;
       }
 
+      /** Start collecting the bounds of a step's components (add()). */
+      void
+      begin()
+      {
+        dt_critical          = std::numeric_limits<double>::max();
+        dt_critical_elements = std::numeric_limits<double>::max();
+        dt_motion            = std::numeric_limits<double>::max();
+        dt_element           = dealii::numbers::invalid_unsigned_int;
+        stiffness_cause      = limit_contact_stiffness;
+        motion_cause         = limit_contact_motion;
+        n_pair_bounds        = 0;
+      }
+      /**
+       * Add the bounds @p b of a component whose omega^2 and motion limit
+       * count as @p stiffness and @p motion: a stable step by the minimum
+       * (the elements', before any pair bound), an omega^2 by Weyl's sum
+       * 1/dt^2 + omega^2, a motion limit by the minimum.  The pair
+       * stiffness is the first pair component's, or a later one's whose
+       * share of the shortening exceeds that of all before it.
+       */
+      template <class Bounds>
+      void
+      add(const Bounds &b, const unsigned int stiffness, const unsigned int motion)
+      {
+        if (b.dt_stable < dt_critical_elements)
+          {
+            dt_critical_elements = b.dt_stable;
+            dt_element           = b.element;
+          }
+        dt_critical = std::min(dt_critical, b.dt_stable);
+        if (b.omega2 >= 0)
+          {
+            const double before = dt_critical;
+            dt_critical = 1 / std::sqrt(1 / (dt_critical * dt_critical) + b.omega2);
+            if (n_pair_bounds == 0 || before - dt_critical > dt_critical_elements - before)
+              stiffness_cause = stiffness;
+            ++n_pair_bounds;
+          }
+        if (b.dt_motion < dt_motion)
+          {
+            dt_motion    = b.dt_motion;
+            motion_cause = motion;
+          }
+      }
       /** Book @p dt as the step taken. */
       void
       accept(const double dt)
@@ -128,8 +178,8 @@ namespace shatter
       void
       serialize(Archive &ar)
       {
-        ar &limit_counts &current_limit &dt_critical_elements &stiffness_from_particles &
-          motion_from_particles &dt_old &dt_critical &dt_element &dt_min_seen &dt_max_seen &
+        ar &limit_counts &current_limit &dt_critical_elements &stiffness_cause &motion_cause &
+          n_pair_bounds &dt_old &dt_critical &dt_element &dt_min_seen &dt_max_seen &
           dt_motion;
       }
     };

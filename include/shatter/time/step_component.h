@@ -1,0 +1,132 @@
+/**
+ * @file
+ * The parts of a time step behind one interface (issue 22 item 1): the
+ * element pass, contact (rigid penalty planes and node-to-surface between
+ * meshes) and the particles each compute their forces for a step, report
+ * the bounds they put on the next step, renew what depends on the mesh's
+ * topology after failures, book their energies in the balance, write
+ * their part of the checkpoint and of summary.json.  The simulator holds a
+ * list of them, made by make_step_components() from the scene's choices:
+ * a component a scene does not enable is not in the list and costs
+ * nothing.
+ */
+#ifndef shatter_time_step_component_h
+#define shatter_time_step_component_h
+
+#include <deal.II/base/exceptions.h>
+
+#include <shatter/base/archive.h>
+#include <shatter/state/state.h>
+#include <shatter/time/energy.h>
+#include <shatter/time/time_step.h>
+
+#include <json/value.h>
+
+#include <limits>
+#include <string>
+
+namespace shatter
+{
+  namespace Time
+  {
+    /** The bounds a component puts on the next step. */
+    struct StepBounds
+    {
+      /** Its own stable step [s], combined with the others' by the
+       *  minimum (the elements'; none: the largest double). */
+      double dt_stable = std::numeric_limits<double>::max();
+      /** The element of dt_stable, when it is an element's bound. */
+      unsigned int element = dealii::numbers::invalid_unsigned_int;
+      /** Its omega^2, added to the others' (Weyl) [1/s^2]; negative: it
+       *  puts no such bound (nothing is combined). */
+      double omega2 = -1;
+      /** The step within which its motion stays below its limit [s]. */
+      double dt_motion = std::numeric_limits<double>::max();
+    };
+
+    /**
+     * One part of the time step.  The simulator calls, in the order of its
+     * list (the element pass first): at the start start(), then every step
+     * compute(); when elements failed in a component's compute, every
+     * component's update_topology() before the next one computes.
+     */
+    class StepComponent
+    {
+    public:
+      virtual ~StepComponent() = default;
+
+      /** Its name in the log ("element pass", "contact", "particles"). */
+      virtual std::string
+      name() const = 0;
+
+      /** The causes (TimeStepControl::limit_*) its omega^2 and its motion
+       *  limit count as when they limit the step. */
+      virtual unsigned int
+      stiffness_limit() const
+      {
+        return TimeStepControl::limit_elements;
+      }
+      virtual unsigned int
+      motion_limit() const
+      {
+        return TimeStepControl::limit_elements;
+      }
+
+      /** Once after the first element pass: the elements' stable step at
+       *  the start [s] (a reference for penalty stiffnesses). */
+      virtual void
+      start(const double /*dt_elements*/)
+      {}
+
+      /** Elements failed: renew what depends on the topology.  @p t is the
+       *  time (0: bodies that start as particles). */
+      virtual void
+      update_topology(const State::State & /*state*/, const double /*t*/)
+      {}
+
+      /**
+       * Its forces at the current positions (added to the nodal forces)
+       * after a step of length @p dt, its energies over the step, and its
+       * bounds.  @p dt_critical is the bound of the components before it.
+       */
+      virtual StepBounds
+      compute(State::State &state, const double dt, const double dt_critical) = 0;
+
+      /** Its terms of the energy balance. */
+      virtual void
+      add_energy(EnergySources &sources) const = 0;
+
+      /** Its part of summary.json (in @p root, under its own keys). */
+      virtual void
+      write_summary(Json::Value &root) const = 0;
+
+      /** Its part of the checkpoint. */
+      virtual void
+      save(Checkpoint::OArchive &ar) = 0;
+      virtual void
+      load(Checkpoint::IArchive &ar) = 0;
+
+      /** Wall time of compute() and update_topology() [s]. */
+      double wall_seconds = 0;
+    };
+
+    /** save() and load() by the class's serialize(Archive &). */
+    template <class Derived>
+    class SerializedStepComponent : public StepComponent
+    {
+    public:
+      void
+      save(Checkpoint::OArchive &ar) override
+      {
+        static_cast<Derived *>(this)->serialize(ar);
+      }
+      void
+      load(Checkpoint::IArchive &ar) override
+      {
+        static_cast<Derived *>(this)->serialize(ar);
+      }
+    };
+  } // namespace Time
+} // namespace shatter
+
+#endif

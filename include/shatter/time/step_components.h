@@ -1,0 +1,286 @@
+/**
+ * @file
+ * The step's components (time/step_component.h): the element pass (with
+ * the global stable-step estimator), contact and the particles, and the
+ * factory that makes the list a scene needs.
+ */
+#ifndef shatter_time_step_components_h
+#define shatter_time_step_components_h
+
+#include <shatter/contact/contact.h>
+#include <shatter/particles/particles.h>
+#include <shatter/scene/all_parameters.h>
+#include <shatter/state/setup.h>
+#include <shatter/time/global_step.h>
+#include <shatter/time/integrator.h>
+#include <shatter/time/step_component.h>
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <vector>
+
+namespace shatter
+{
+  namespace Time
+  {
+    /**
+     * The element pass: stresses, internal forces and the element bound
+     * (Integrator::element_pass), then the global estimate of the stable
+     * step when the scene asks for it.  Counts the failed elements: a new
+     * failure changes the topology for the others.
+     */
+    class ElementStep : public SerializedStepComponent<ElementStep>
+    {
+    public:
+      /**
+       * @p check is called with every pass's result before anything uses
+       * it (the simulator's blow-up detection); @p global may be null
+       * (Simulation/Stable time step = element: it then costs nothing).
+       */
+      ElementStep(Integrator &                                integrator,
+                  const State::State &                        state,
+                  std::unique_ptr<GlobalStableStep>           global,
+                  const unsigned int                          n_bodies,
+                  std::function<void(const ElementResult &)> check);
+
+      std::string
+      name() const override
+      {
+        return "element pass";
+      }
+
+      StepBounds
+      compute(State::State &state, const double dt, const double dt_critical) override;
+
+      void
+      add_energy(EnergySources &sources) const override
+      {
+        sources.internal = internal;
+        sources.eroded   = eroded;
+      }
+
+      void
+      write_summary(Json::Value &root) const override;
+
+      /** The elements' bound for the next step from the element bound
+       *  @p dt_bound: the global estimate (never below it) or itself. */
+      double
+      stable_bound(const double dt_bound);
+
+      /** Whether the number of failed elements changed since the last
+       *  call. */
+      bool
+      failures_changed();
+
+      /** Internal work and eroded energy per body since the start [J]. */
+      const std::vector<double> &
+      body_internal() const
+      {
+        return body_internal_;
+      }
+      const std::vector<double> &
+      body_eroded() const
+      {
+        return body_eroded_;
+      }
+      const GlobalStableStep *
+      global_stable_step() const
+      {
+        return global.get();
+      }
+
+      template <class Archive>
+      void
+      serialize(Archive &ar)
+      {
+        ar &internal &eroded &body_internal_ &body_eroded_ &eroded_by_time_step &n_failed &
+          wall_seconds;
+        if (global)
+          ar &*global;
+      }
+
+    private:
+      Integrator &                               integrator;
+      const State::State &                       state;
+      std::unique_ptr<GlobalStableStep>          global;
+      std::function<void(const ElementResult &)> check;
+      /** Internal work of all elements and energy of the failed ones [J]. */
+      double                                     internal = 0, eroded = 0;
+      std::vector<double>                        body_internal_, body_eroded_;
+      /** Elements failed by the erosion time-step criterion. */
+      std::uint64_t eroded_by_time_step = 0;
+      std::size_t   n_failed            = 0;
+    };
+
+    /**
+     * Contact: the penalty rigid planes and node-to-surface contact between
+     * meshes (Contact::ContactSolver), with its energy and friction.
+     */
+    class ContactStep : public SerializedStepComponent<ContactStep>
+    {
+    public:
+      explicit ContactStep(std::unique_ptr<Contact::ContactSolver> solver);
+
+      std::string
+      name() const override
+      {
+        return "contact";
+      }
+      unsigned int
+      stiffness_limit() const override
+      {
+        return TimeStepControl::limit_contact_stiffness;
+      }
+      unsigned int
+      motion_limit() const override
+      {
+        return TimeStepControl::limit_contact_motion;
+      }
+
+      /** The soft penalty's reference step. */
+      void
+      start(const double dt_elements) override
+      {
+        solver_->set_soft_reference_step(dt_elements);
+      }
+
+      void
+      update_topology(const State::State &state, const double t) override;
+
+      StepBounds
+      compute(State::State &state, const double dt, const double dt_critical) override;
+
+      void
+      add_energy(EnergySources &sources) const override
+      {
+        sources.contact     = energy;
+        sources.friction    = friction;
+        sources.plane_force = &plane_force;
+      }
+
+      void
+      write_summary(Json::Value &root) const override;
+
+      const Contact::ContactSolver &
+      solver() const
+      {
+        return *solver_;
+      }
+      /** What the last pass found. */
+      const Contact::ContactResult &
+      result() const
+      {
+        return last;
+      }
+
+      template <class Archive>
+      void
+      serialize(Archive &ar)
+      {
+        ar &*solver_ &energy &friction &max_active &max_mesh_pairs &plane_force &last &
+          wall_seconds;
+      }
+
+    private:
+      std::unique_ptr<Contact::ContactSolver> solver_;
+      /** Stored and dissipated by contact, and the frictional part [J]. */
+      double                 energy = 0, friction = 0;
+      unsigned int           max_active = 0, max_mesh_pairs = 0;
+      /** The penalty planes' forces on the bodies [N] (x, y, z per plane). */
+      std::vector<double>    plane_force;
+      Contact::ContactResult last;
+    };
+
+    /**
+     * The particles: nodes all of whose elements have failed, moved by the
+     * pair potentials (Particles::ParticleSystem).
+     */
+    class ParticleStep : public SerializedStepComponent<ParticleStep>
+    {
+    public:
+      explicit ParticleStep(std::unique_ptr<Particles::ParticleSystem> system);
+
+      std::string
+      name() const override
+      {
+        return "particles";
+      }
+      unsigned int
+      stiffness_limit() const override
+      {
+        return TimeStepControl::limit_particle_stiffness;
+      }
+      unsigned int
+      motion_limit() const override
+      {
+        return TimeStepControl::limit_particle_motion;
+      }
+
+      /** New particles (relaxed births after the start). */
+      void
+      update_topology(const State::State &state, const double t) override;
+
+      StepBounds
+      compute(State::State &state, const double dt, const double dt_critical) override;
+
+      void
+      add_energy(EnergySources &sources) const override
+      {
+        sources.particle_potential = potential + dissipation;
+        sources.particle_creation  = creation;
+        sources.particles          = system_->n_particles();
+      }
+
+      void
+      write_summary(Json::Value &root) const override;
+
+      Particles::ParticleSystem &
+      system()
+      {
+        return *system_;
+      }
+
+      template <class Archive>
+      void
+      serialize(Archive &ar)
+      {
+        ar &*system_ &potential &dissipation &creation &wall_seconds;
+      }
+
+    private:
+      std::unique_ptr<Particles::ParticleSystem> system_;
+      /** Pair potential now, pair damping and creation since the start [J]. */
+      double potential = 0, dissipation = 0, creation = 0;
+    };
+
+    /** The components of a scene, in the order of the step, and typed
+     *  views of the ones the outputs read (null when not made). */
+    struct StepComponents
+    {
+      std::vector<std::unique_ptr<StepComponent>> list;
+      ElementStep *                               elements  = nullptr;
+      ContactStep *                               contact   = nullptr;
+      ParticleStep *                              particles = nullptr;
+      /** Kinematic rigid walls given to the integrator's node pass. */
+      unsigned int n_kinematic_walls = 0;
+    };
+
+    /**
+     * The one place where the scene's choices become the step's
+     * components: the element pass always (with the global estimator when
+     * Simulation/Stable time step asks for it), particles when an element
+     * can fail, contact with mesh contact or a penalty plane, and the
+     * kinematic walls of the node pass.  @p check is the element pass's
+     * blow-up check.
+     */
+    StepComponents
+    make_step_components(const AllParameters &                      params,
+                         State::State &                             state,
+                         const State::Setup &                       setup,
+                         Integrator &                               integrator,
+                         std::function<void(const ElementResult &)> check);
+  } // namespace Time
+} // namespace shatter
+
+#endif

@@ -1,0 +1,292 @@
+#include <shatter/time/step_components.h>
+
+#include <algorithm>
+#include <chrono>
+
+namespace shatter
+{
+  namespace Time
+  {
+    namespace
+    {
+      double
+      now()
+      {
+        return std::chrono::duration<double>(
+                 std::chrono::steady_clock::now().time_since_epoch())
+          .count();
+      }
+    } // namespace
+
+    ElementStep::ElementStep(Integrator &                                integrator,
+                             const State::State &                        state,
+                             std::unique_ptr<GlobalStableStep>           global,
+                             const unsigned int                          n_bodies,
+                             std::function<void(const ElementResult &)> check)
+      : integrator(integrator)
+      , state(state)
+      , global(std::move(global))
+      , check(std::move(check))
+      , body_internal_(n_bodies, 0.)
+      , body_eroded_(n_bodies, 0.)
+    {}
+
+    StepBounds
+    ElementStep::compute(State::State &, const double dt, const double)
+    {
+      const double        start = now();
+      const ElementResult r     = integrator.element_pass(dt);
+      wall_seconds += now() - start;
+      check(r);
+      internal += r.internal_work;
+      eroded += r.eroded_internal;
+      const auto &ranges = integrator.element_ranges();
+      const auto &rr     = integrator.range_results();
+      for (unsigned int k = 0; k < rr.size(); ++k)
+        {
+          body_internal_[ranges[k].body] += rr[k].internal_work;
+          body_eroded_[ranges[k].body] += rr[k].eroded_internal;
+        }
+      eroded_by_time_step += r.eroded_by_time_step;
+      StepBounds b;
+      b.dt_stable = stable_bound(r.dt_min);
+      b.element   = r.dt_element;
+      return b;
+    }
+
+    double
+    ElementStep::stable_bound(const double dt_bound)
+    {
+      if (!global)
+        return dt_bound;
+      const double start = now();
+      const double dt    = global->stable_step(dt_bound);
+      wall_seconds += now() - start;
+      return dt;
+    }
+
+    bool
+    ElementStep::failures_changed()
+    {
+      const auto &failed = state.elements.failed;
+      if (failed.empty())
+        return false;
+      const std::size_t n = std::count(failed.begin(), failed.end(), 1);
+      if (n == n_failed)
+        return false;
+      n_failed = n;
+      return true;
+    }
+
+    void
+    ElementStep::write_summary(Json::Value &root) const
+    {
+      root["element_pass_seconds"] = wall_seconds;
+      root["eroded_by_time_step"]  = Json::UInt64(eroded_by_time_step);
+      if (global)
+        {
+          Json::Value &g          = root["global_time_step"];
+          g["estimates"]          = global->n_estimates();
+          g["products"]           = global->n_products();
+          g["last_step"]          = global->last_global_step();
+          g["last_element_bound"] = global->last_element_step();
+        }
+      const auto &el = state.elements;
+      if (!el.crack_energy.empty())
+        {
+          double       energy = 0;
+          unsigned int cracked = 0, started = 0;
+          for (unsigned int e = 0; e < el.n; ++e)
+            {
+              energy += el.crack_energy[e];
+              cracked += el.cracked[e];
+              started += el.crack_strain[e] > 0;
+            }
+          Json::Value &c         = root["cracks"];
+          c["started"]           = started;
+          c["fully_cracked"]     = cracked;
+          c["dissipated_energy"] = energy;
+        }
+    }
+
+    ContactStep::ContactStep(std::unique_ptr<Contact::ContactSolver> solver)
+      : solver_(std::move(solver))
+    {}
+
+    void
+    ContactStep::update_topology(const State::State &state, const double)
+    {
+      const double start = now();
+      solver_->update_surfaces(state);
+      wall_seconds += now() - start;
+    }
+
+    StepBounds
+    ContactStep::compute(State::State &state, const double dt, const double dt_critical)
+    {
+      const double start = now();
+      last               = solver_->compute(state, dt, dt_critical);
+      energy -= last.work;
+      friction += last.friction;
+      max_active     = std::max(max_active, last.n_active);
+      max_mesh_pairs = std::max(max_mesh_pairs, last.n_mesh_pairs);
+      plane_force.resize(3 * last.plane_force.size());
+      for (unsigned int p = 0; p < last.plane_force.size(); ++p)
+        for (unsigned int d = 0; d < 3; ++d)
+          plane_force[3 * p + d] = last.plane_force[p][d];
+      StepBounds b;
+      // Weyl: omega^2 of elements and contact add up (TimeStepControl).
+      b.omega2    = last.omega2;
+      b.dt_motion = last.dt_motion;
+      wall_seconds += now() - start;
+      return b;
+    }
+
+    void
+    ContactStep::write_summary(Json::Value &root) const
+    {
+      root["contact_seconds"]   = wall_seconds;
+      Json::Value &c            = root["contact"];
+      c["segments"]             = solver_->n_segments();
+      c["slaves"]               = solver_->n_slaves();
+      c["searches"]             = solver_->n_searches();
+      c["incremental_updates"]  = solver_->n_incremental_updates();
+      c["search_seconds"]       = solver_->search_seconds();
+      c["max_active"]           = max_active;
+      c["max_mesh_pairs"]       = max_mesh_pairs;
+      c["energy"]               = energy;
+      c["friction_dissipation"] = friction;
+    }
+
+    ParticleStep::ParticleStep(std::unique_ptr<Particles::ParticleSystem> system)
+      : system_(std::move(system))
+    {}
+
+    void
+    ParticleStep::update_topology(const State::State &state, const double t)
+    {
+      const double start = now();
+      // Particles at t = 0 are bodies that start as particles: they keep
+      // their radii.
+      system_->update(state, t > 0);
+      wall_seconds += now() - start;
+    }
+
+    StepBounds
+    ParticleStep::compute(State::State &state, const double dt, const double)
+    {
+      StepBounds b;
+      if (system_->n_particles() == 0)
+        return b;
+      const double start = now();
+      const auto   r     = system_->compute(state, dt);
+      potential          = r.potential;
+      dissipation += r.dissipation;
+      creation += r.created;
+      // Weyl, as the contact's: the pairs' omega^2 adds to the others'.
+      b.omega2    = r.omega2;
+      b.dt_motion = r.dt_motion;
+      wall_seconds += now() - start;
+      return b;
+    }
+
+    void
+    ParticleStep::write_summary(Json::Value &root) const
+    {
+      root["particle_seconds"]     = wall_seconds;
+      Json::Value &p               = root["particles"];
+      p["count"]                   = system_->n_particles();
+      p["neighbour_builds"]        = system_->n_neighbour_builds();
+      p["neighbour_build_seconds"] = system_->neighbour_build_seconds();
+      p["mean_neighbours"]         = system_->mean_neighbours();
+      p["potential"]               = potential;
+      p["damping_dissipation"]     = dissipation;
+      p["creation_energy"]         = creation;
+    }
+
+    StepComponents
+    make_step_components(const AllParameters &                      params,
+                         State::State &                             state,
+                         const State::Setup &                       setup,
+                         Integrator &                               integrator,
+                         std::function<void(const ElementResult &)> check)
+    {
+      StepComponents c;
+      {
+        std::unique_ptr<GlobalStableStep> global;
+        if (params.simulation.global_stable_step && state.elements.n > 0)
+          {
+            // The elements' own mass rho_0 V_0 (the mass scaling's addition
+            // is in the nodes' lumped mass).
+            std::vector<double> m(state.elements.n);
+            for (unsigned int e = 0; e < state.elements.n; ++e)
+              m[e] = params.scene.materials[setup.bodies[state.elements.body[e]].material]
+                       .density *
+                     state.elements.volume0[e];
+            global = std::make_unique<GlobalStableStep>(state,
+                                                        integrator.element_ranges(),
+                                                        std::move(m),
+                                                        params.simulation.global_estimate_interval);
+          }
+        auto e     = std::make_unique<ElementStep>(
+          integrator, state, std::move(global), setup.bodies.size(), std::move(check));
+        c.elements = e.get();
+        c.list.push_back(std::move(e));
+      }
+
+      std::vector<double> bulk;
+      for (const auto &b : setup.bodies)
+        bulk.push_back(params.scene.materials[b.material].bulk_modulus());
+      std::unique_ptr<ParticleStep> particles;
+      if (!state.elements.failed.empty())
+        particles = std::make_unique<ParticleStep>(
+          std::make_unique<Particles::ParticleSystem>(params.particles, state, bulk));
+
+      // Kinematic walls act in the node pass; the contact solver has the
+      // penalty planes and the meshes (and is not made without them).
+      KinematicWalls walls;
+      walls.n_planes      = params.scene.rigid_planes.size();
+      walls.n_bodies      = setup.bodies.size();
+      walls.particle      = particles ? &particles->system().is_particle() : nullptr;
+      bool penalty_planes = false;
+      for (unsigned int p = 0; p < params.scene.rigid_planes.size(); ++p)
+        {
+          const auto &pl = params.scene.rigid_planes[p];
+          if (pl.enforcement != Contact::RigidPlaneParameters::Enforcement::kinematic)
+            {
+              penalty_planes = true;
+              continue;
+            }
+          KinematicWall w;
+          w.plane    = p;
+          w.friction = pl.friction;
+          for (unsigned int d = 0; d < 3; ++d)
+            {
+              w.point[d]    = pl.point[d];
+              w.normal[d]   = pl.normal[d];
+              w.velocity[d] = pl.velocity[d];
+            }
+          walls.walls.push_back(w);
+        }
+      c.n_kinematic_walls = walls.walls.size();
+      if (!walls.walls.empty())
+        integrator.set_kinematic_walls(walls);
+
+      // Contact before the particles: the order in which their forces add
+      // up and their bounds combine.
+      if (params.contact.mesh_contact || penalty_planes)
+        {
+          auto contact = std::make_unique<ContactStep>(std::make_unique<Contact::ContactSolver>(
+            params.contact, params.scene.rigid_planes, state, bulk));
+          c.contact = contact.get();
+          c.list.push_back(std::move(contact));
+        }
+      if (particles)
+        {
+          c.particles = particles.get();
+          c.list.push_back(std::move(particles));
+        }
+      return c;
+    }
+  } // namespace Time
+} // namespace shatter
