@@ -19,9 +19,17 @@ namespace shatter
       prm.declare_entry("Model",
                         "",
                         Patterns::Anything(),
-                        "Constitutive model. hypoelastic: isotropic "
-                        "hypoelasticity with the Truesdell stress rate "
-                        "(paper eq. 5 without plasticity and damage). "
+                        "Constitutive model (the element kernel). hypoelastic: "
+                        "isotropic hypoelasticity, the whole stress by the "
+                        "Truesdell rate (paper eq. 5 without plasticity and "
+                        "damage); it takes none of the entries below from "
+                        "Strength on. visco-elasto-plastic: the paper's "
+                        "finite-strain visco-elasto-plastic damage model "
+                        "(section 3.4.2, eqs. 5-8): the deviatoric stress by "
+                        "the Truesdell rate with the Plasticity, Damage and "
+                        "Temperature chosen below, the pressure from the "
+                        "Equation of state (or p = -K ln J), the Artificial "
+                        "viscosity, and Strength = none for a fluid. "
                         "Required, no default.");
       prm.declare_entry("Density",
                         "",
@@ -303,8 +311,8 @@ namespace shatter
                                          const Parameters::InputFile &input,
                                          const std::string &          path)
     {
-      model =
-        Parameters::get_required_selection(prm, input, path, "Model", "hypoelastic");
+      model = Parameters::get_required_selection(
+        prm, input, path, "Model", "hypoelastic|visco-elasto-plastic");
       const double inf = std::numeric_limits<double>::infinity();
       density          = required_double(
         prm, input, path, "Density", 0, inf, "a density > 0 [kg/m^3]");
@@ -512,6 +520,38 @@ namespace shatter
           // The reference state of the EOS: K = rho_0 c_0^2, G = 0.
           youngs_modulus = 0;
           poissons_ratio = 0.5;
+        }
+      if (model == "hypoelastic")
+        {
+          // The hypoelastic kernel has none of the model's parts: a part
+          // asked for would be ignored without a word.
+          std::vector<std::string> parts;
+          if (!strength)
+            parts.emplace_back("Strength = none");
+          if (plasticity)
+            parts.emplace_back("Plasticity = johnson-cook");
+          if (eos)
+            parts.emplace_back("Equation of state = mie-gruneisen");
+          if (can_fail())
+            parts.emplace_back("Damage = " + prm.get("Damage"));
+          if (thermal)
+            parts.emplace_back("Temperature = true");
+          if (viscosity)
+            parts.emplace_back("Artificial viscosity = true");
+          if (!parts.empty())
+            {
+              std::string list;
+              for (const auto &p : parts)
+                list += (list.empty() ? "" : ", ") + p;
+              Parameters::throw_entry_error(
+                input,
+                path,
+                "Model",
+                "'hypoelastic' has no plasticity, equation of state, damage, "
+                "temperature or artificial viscosity, but the material sets " +
+                  list + "; accepted: visco-elasto-plastic (the paper's model, "
+                         "with these parts), or hypoelastic without them");
+            }
         }
       if ((lemaitre || jc_fracture) && !plasticity)
         Parameters::throw_entry_error(input,

@@ -524,7 +524,7 @@ subsection Output
   set Probe points = 0.0005, 0.0005, 0.005; 0.0005, 0.0005, 0.012
 end
 subsection Material copper
-  set Model = hypoelastic
+  set Model = visco-elasto-plastic
   set Density = 8930
   set Strength = none          # hydrodynamic: the pressure of the EOS alone
   set Equation of state = mie-gruneisen

@@ -35,7 +35,7 @@ subsection Scene
   set Boundary conditions = low, high
 end
 subsection Material glass
-  set Model = hypoelastic
+  set Model = visco-elasto-plastic
   set Density = 2500
   set Young's modulus = 72e9
   set Poisson's ratio = 0.22

@@ -55,7 +55,7 @@ subsection Scene
   set Materials = ceramic
 end
 subsection Material ceramic
-  set Model = hypoelastic
+  set Model = visco-elasto-plastic
   set Density = 2400
   set Young's modulus = 70e9
   set Poisson's ratio = 0.17

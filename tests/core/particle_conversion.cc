@@ -39,7 +39,7 @@ subsection Contact
   set Mesh contact = true
 end
 subsection Material glass
-  set Model = hypoelastic
+  set Model = visco-elasto-plastic
   set Density = 2500
   set Young's modulus = 70e9
   set Poisson's ratio = 0.2

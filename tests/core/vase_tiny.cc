@@ -39,7 +39,7 @@ subsection Scene
   set Gravity = 0, 0, -9.81
 end
 subsection Material porcelain
-  set Model = hypoelastic
+  set Model = visco-elasto-plastic
   set Density = 2400
   set Young's modulus = 70e9
   set Poisson's ratio = 0.17

@@ -97,7 +97,9 @@ namespace shatter
     struct MaterialParameters
     {
       std::string name;
-      /** Constitutive model: "hypoelastic" (Truesdell rate, eq. 5). */
+      /** Constitutive model: "hypoelastic" (Truesdell rate, eq. 5) or
+       *  "visco-elasto-plastic" (the paper's model, eqs. 5-8, with the
+       *  parts below). */
       std::string model;
 
       /** Optional parts of the paper's hydrodynamic model (section 3.4.2). */
@@ -135,11 +137,12 @@ namespace shatter
         const double nu = poissons_ratio;
         return (0.862 + 1.14 * nu) / (1 + nu) * std::sqrt(shear_modulus() / density);
       }
-      /** Anything beyond plain hypoelasticity. */
+      /** The paper's visco-elasto-plastic model (the hydrodynamic
+       *  kernel: deviator and pressure apart), not plain hypoelasticity. */
       bool
       hydrodynamic() const
       {
-        return plasticity || thermal || eos || viscosity || can_fail();
+        return model == "visco-elasto-plastic";
       }
       /**
        * A solid (Strength = elastic), or a strength-free material
