@@ -76,21 +76,6 @@ namespace shatter
 
       using State::face_vertices; // (shatter/state/state.h)
 
-      /** Cell of the search grid and its hash. */
-      inline std::uint64_t
-      cell_hash(const long ix, const long iy, const long iz)
-      {
-        // Teschner's hash, then a splitmix64 finaliser: the tables are
-        // masked to their low bits, which the products alone mix poorly.
-        std::uint64_t h = (std::uint64_t(ix) * 73856093ULL) ^
-                          (std::uint64_t(iy) * 19349663ULL) ^
-                          (std::uint64_t(iz) * 83492791ULL);
-        h ^= h >> 30;
-        h *= 0xbf58476d1ce4e5b9ULL;
-        h ^= h >> 27;
-        h *= 0x94d049bb133111ebULL;
-        return h ^ (h >> 31);
-      }
 
       /**
        * Coulomb friction with an elastic stick predictor: update the
@@ -146,34 +131,41 @@ namespace shatter
         return kt > 0 ? limit * std::max(te - limit, 0.) / kt : 0;
       }
 
-      struct ContactPartial
+      /**
+       * The penalty force of one contact (a slave on a plane or a mesh
+       * pair): the normal force -k g (k: @p k, g < 0 the penetration along
+       * the unit normal @p n), less the normal damping 2 zeta sqrt(k m)
+       * (v_r . n) and never pulling, plus Coulomb friction with the
+       * tangential stiffness k_t = ratio k and its damping 2 zeta sqrt(k_t
+       * m).  @p sqrt_km(k) gives sqrt(k m) for the contact's mass.  Writes
+       * the force on the slave into @p f; returns the frictional
+       * dissipation.
+       */
+      template <class SqrtKM>
+      inline double
+      penalty_force(const ContactParameters &params,
+                    const double             k,
+                    const double             g,
+                    const double *           n,
+                    const double *           vr,
+                    double *                 ft,
+                    const double             mu,
+                    const double             dt,
+                    const SqrtKM &           sqrt_km,
+                    double *                 f)
       {
-        /** (speed: the largest squared slave speed.) */
-        double       power = 0, friction = 0, omega2 = 0, omega2_mesh = 0, speed = 0;
-        double       vlo[3] = {1e300, 1e300, 1e300}, vhi[3] = {-1e300, -1e300, -1e300};
-        unsigned int n_active = 0;
-        std::vector<double> plane_force;
+        double fn = -k * g;
+        if (params.damping > 0)
+          fn = std::max(0., fn - 2 * params.damping * sqrt_km(k) * dot(vr, n));
+        double       fa[3];
+        const double kt       = params.tangential_ratio * k;
+        const double friction = coulomb(
+          ft, fa, fn, n, kt, 2 * params.damping * sqrt_km(kt), mu, vr, dt);
+        for (unsigned int c = 0; c < 3; ++c)
+          f[c] = fn * n[c] + fa[c];
+        return friction;
+      }
 
-        void
-        merge(const ContactPartial &o)
-        {
-          power += o.power;
-          friction += o.friction;
-          omega2      = std::max(omega2, o.omega2);
-          omega2_mesh = std::max(omega2_mesh, o.omega2_mesh);
-          speed  = std::max(speed, o.speed);
-          for (unsigned int d = 0; d < 3; ++d)
-            {
-              vlo[d] = std::min(vlo[d], o.vlo[d]);
-              vhi[d] = std::max(vhi[d], o.vhi[d]);
-            }
-          n_active += o.n_active;
-          if (plane_force.size() < o.plane_force.size())
-            plane_force.resize(o.plane_force.size(), 0.);
-          for (unsigned int k = 0; k < o.plane_force.size(); ++k)
-            plane_force[k] += o.plane_force[k];
-        }
-      };
     } // namespace
 
     ContactSolver::ContactSolver(const ContactParameters &                params,
@@ -328,7 +320,7 @@ namespace shatter
       }
       const double mean_edge =
         segments.empty() ? h_min : edges / (3. * segments.size());
-      skin_length   = params.skin * mean_edge;
+      skin.length   = params.skin * mean_edge;
       search_needed = true;
       if (incremental)
         update_candidates(state, old_keys, old_slaves, old_offset, old_candidates);
@@ -375,7 +367,7 @@ namespace shatter
       const unsigned int i = slaves[k];
       const double * xi  = x + 3 * i;
       const Segment &seg = segments[s];
-      const double   m   = 0.6 * seg.height + skin_length;
+      const double   m   = 0.6 * seg.height + skin.length;
       for (unsigned int d = 0; d < 3; ++d)
         {
           const double a = x[3 * seg.nodes[0] + d], b = x[3 * seg.nodes[1] + d],
@@ -395,7 +387,7 @@ namespace shatter
       double ap[3];
       sub(xi, x + 3 * seg.nodes[0], ap);
       const double g = dot(ap, gs);
-      return !(g > skin_length || g < -(0.6 * seg.height + skin_length));
+      return !(g > skin.length || g < -(0.6 * seg.height + skin.length));
     }
 
     void
@@ -545,7 +537,7 @@ namespace shatter
       for (unsigned int s = 0; s < nseg; ++s)
         {
           double *     b = &box[6 * s];
-          const double m = 0.6 * segments[s].height + skin_length;
+          const double m = 0.6 * segments[s].height + skin.length;
           for (unsigned int d = 0; d < 3; ++d)
             {
               b[d]     = std::min({x[3 * segments[s].nodes[0] + d],
@@ -563,22 +555,19 @@ namespace shatter
       // between separating fragments would make every cell hold every
       // segment).  Boxes over many cells are checked against every slave.
       std::nth_element(extent.begin(), extent.begin() + nseg / 2, extent.end());
-      const double cell = extent[nseg / 2];
-      const double inv  = 1 / cell;
+      const Neighbours::Grid    grid(extent[nseg / 2]);
       std::vector<unsigned int> oversized;
 
-      // Hash table of the grid cells each box overlaps.
+      // The grid cells each box overlaps (entries (cell, segment) sorted,
+      // each occupied cell a range of them; Neighbours::CellTable).
       std::vector<std::pair<std::uint64_t, unsigned int>> entries;
       entries.reserve(8 * nseg);
       for (unsigned int s = 0; s < nseg; ++s)
         {
           const double *b = &box[6 * s];
           long          lo[3], hi[3];
-          for (unsigned int d = 0; d < 3; ++d)
-            {
-              lo[d] = long(std::floor(b[d] * inv));
-              hi[d] = long(std::floor(b[3 + d] * inv));
-            }
+          grid.cell(b, lo);
+          grid.cell(b + 3, hi);
           if ((hi[0] - lo[0] + 1) * (hi[1] - lo[1] + 1) * (hi[2] - lo[2] + 1) >
               512)
             {
@@ -588,37 +577,26 @@ namespace shatter
           for (long i = lo[0]; i <= hi[0]; ++i)
             for (long j = lo[1]; j <= hi[1]; ++j)
               for (long k = lo[2]; k <= hi[2]; ++k)
-                entries.emplace_back(cell_hash(i, j, k), s);
+                entries.emplace_back(Neighbours::Grid::key(i, j, k), s);
         }
-      std::size_t table = 1;
-      while (table < 2 * entries.size())
-        table *= 2;
-      for (auto &e : entries)
-        e.first &= (table - 1);
       std::sort(entries.begin(), entries.end());
-      std::vector<unsigned int> bucket(table + 1, 0);
-      for (const auto &e : entries)
-        ++bucket[e.first + 1];
-      for (std::size_t k = 0; k < table; ++k)
-        bucket[k + 1] += bucket[k];
+      cells.build(entries.size(), [&](const unsigned int q) { return entries[q].first; });
 
       // Candidates of each slave: its cell's segments whose box holds it,
       // without its own faces and elements (and other parts of its own
       // body unless self contact).  Two passes: count, then fill.
       auto visit = [&](const unsigned int k, auto &&emit) {
-        const unsigned int i  = slaves[k];
-        const double *     xi = x + 3 * i;
-        const std::size_t  h  = cell_hash(long(std::floor(xi[0] * inv)),
-                                        long(std::floor(xi[1] * inv)),
-                                        long(std::floor(xi[2] * inv))) &
-                              (table - 1);
-        const unsigned int body = state.nodes.body[i];
-        unsigned int       last = numbers::invalid_unsigned_int;
-        const unsigned int n_bucket = bucket[h + 1] - bucket[h];
-        for (unsigned int q = 0; q < n_bucket + oversized.size(); ++q)
+        const unsigned int i    = slaves[k];
+        const double *     xi   = x + 3 * i;
+        const unsigned int cell = cells.find(grid.key_of(xi));
+        const unsigned int first  = cell == ~0u ? 0 : cells.begin(cell);
+        const unsigned int n_cell = cell == ~0u ? 0 : cells.end(cell) - first;
+        const unsigned int body   = state.nodes.body[i];
+        unsigned int       last   = numbers::invalid_unsigned_int;
+        for (unsigned int q = 0; q < n_cell + oversized.size(); ++q)
           {
-            const unsigned int s = q < n_bucket ? entries[bucket[h] + q].second :
-                                                  oversized[q - n_bucket];
+            const unsigned int s = q < n_cell ? entries[first + q].second :
+                                                oversized[q - n_cell];
             if (s == last)
               continue;
             last = s;
@@ -643,7 +621,7 @@ namespace shatter
             double ap[3];
             sub(xi, x + 3 * seg.nodes[0], ap);
             const double g = dot(ap, gs);
-            if (g > skin_length || g < -(0.6 * seg.height + skin_length))
+            if (g > skin.length || g < -(0.6 * seg.height + skin.length))
               continue;
             emit(s);
           }
@@ -695,39 +673,41 @@ namespace shatter
       return names;
     }
 
-    ContactResult
-    ContactSolver::compute(State::State &state, const double dt, const double dt_element)
+  struct ContactSolver::Partial
     {
-      ContactResult result;
-      result.plane_force.assign(planes.size(), Tensor<1, 3>());
-      result.body_force.assign(n_bodies, Tensor<1, 3>());
-      if (!enabled())
-        return result;
-      // The interfaces (interface_names()): plane p against the mesh
-      // nodes or particles of body b, then slaves of body a against the
-      // surface of body b.
-      const unsigned int nb = n_bodies;
-      result.interface_force.assign(
-        State::n_interface_values(planes.size(), nb, params.mesh_contact), 0.);
+      /** (speed: the largest squared slave speed.) */
+      double       power = 0, friction = 0, omega2 = 0, omega2_mesh = 0, speed = 0;
+      double       vlo[3] = {1e300, 1e300, 1e300}, vhi[3] = {-1e300, -1e300, -1e300};
+      unsigned int n_active = 0;
+      std::vector<double> plane_force;
 
-      auto &        nodes = state.nodes;
-      const double *x     = nodes.x.data();
-      const double *v     = nodes.v.data();
-      const double *mass  = nodes.mass.data();
-      const bool    soft  = params.stiffness == ContactParameters::Stiffness::soft;
-      const double  dt_soft = std::min(dt_element, soft_reference_step);
-      const double  soft_factor = params.penalty_scale / (dt_soft * dt_soft);
-      // Gap within which a pair can close in the next step: twice the
-      // relative speed bound of the last step over the element step (all
-      // pairs in the first step).
-      const double reach =
-        last_span < std::numeric_limits<double>::max() ?
-          2 * last_span * dt_element + 1e-3 * h_min :
-          std::numeric_limits<double>::max();
+      void
+      merge(const Partial &o)
+      {
+        power += o.power;
+        friction += o.friction;
+        omega2      = std::max(omega2, o.omega2);
+        omega2_mesh = std::max(omega2_mesh, o.omega2_mesh);
+        speed  = std::max(speed, o.speed);
+        for (unsigned int d = 0; d < 3; ++d)
+          {
+            vlo[d] = std::min(vlo[d], o.vlo[d]);
+            vhi[d] = std::max(vhi[d], o.vhi[d]);
+          }
+        n_active += o.n_active;
+        if (plane_force.size() < o.plane_force.size())
+          plane_force.resize(o.plane_force.size(), 0.);
+        for (unsigned int k = 0; k < o.plane_force.size(); ++k)
+          plane_force[k] += o.plane_force[k];
+      }
+    };
 
+    double
+    ContactSolver::previous_power(const double *v) const
+    {
       // Power of last step's contact forces at v_{n+1/2}: the first half
       // of the trapezoidal work over the step.
-      double power_previous = 0;
+      double power = 0;
       for (std::size_t k = 0; k < previous_pairs.size(); ++k)
         {
           const auto &p  = previous_pairs[k];
@@ -736,19 +716,25 @@ namespace shatter
           for (unsigned int d = 0; d < 3; ++d)
             vr[d] = v[3 * p.slave + d] - p.bary[0] * v[3 * sn[0] + d] -
                     p.bary[1] * v[3 * sn[1] + d] - p.bary[2] * v[3 * sn[2] + d];
-          power_previous += dot(p.force, vr);
+          power += dot(p.force, vr);
         }
       for (const auto &c : previous_plane_contacts)
-        power_previous += dot(c.force, v + 3 * c.node);
+        power += dot(c.force, v + 3 * c.node);
+      return power;
+    }
 
+    void
+    ContactSolver::update_geometry(const State::State &state)
+    {
       // Unit normals and doubled areas of the segments, and the slaves'
       // area-weighted normals (current geometry; mesh contact only): all of
       // them when the candidates are searched, otherwise only those the
       // candidate pairs need.
+      const double *     x    = state.nodes.x.data();
       const unsigned int nseg = segments.size();
       if (params.mesh_contact)
         {
-          const bool full = search_needed || 2 * travel > skin_length;
+          const bool full = search_needed || skin.expired(travel);
           segment_geometry.resize(4 * nseg);
           const unsigned int n_geometry =
             full ? nseg : (unsigned int)geometry_segments.size();
@@ -778,285 +764,240 @@ namespace shatter
         }
       else if (search_needed)
         search(state);
+    }
 
-
-      // Per slave, in parallel: plane contacts (forces straight onto the
-      // slave, which no other slave touches) and the best mesh segment.
-      const unsigned int ns = slaves.size();
-      // Work arrays kept between steps (no allocation in the step).
-      best.resize(ns);
-      found.resize(params.mesh_contact ? ns : 0);
-      on_plane.resize(ns * planes.size());
-      plane_f.resize(ns * planes.size());
-      double *                           force = nodes.force.data();
-      const unsigned int                 np    = planes.size();
-      if (state_plane.size() != offset_plane.size())
+    bool
+    ContactSolver::plane_contacts(const StepContext &c, const unsigned int k, Partial &r)
+    {
+      const unsigned int i    = slaves[k];
+      const double *     xi   = c.x + 3 * i;
+      const double *     vi   = c.v + 3 * i;
+      const double *     mass = c.mass;
+      const unsigned int np   = planes.size();
+      // (Read only for a slave near a plane.)
+      auto k_plane_of = [&]() {
+        return c.soft ? c.soft_factor * mass[i] : slave_stiffness[k];
+      };
+      bool touching = false;
+      for (unsigned int p = 0; p < np; ++p)
         {
-          // (After a restart.)
-          state_plane.resize(offset_plane.size());
-          for (std::size_t q = 0; q < offset_plane.size(); ++q)
-            state_plane[q] = offset_plane[q] != 0 || last_plane[q] != 0 ||
-                             friction_plane[3 * q] != 0 || friction_plane[3 * q + 1] != 0 ||
-                             friction_plane[3 * q + 2] != 0;
-        }
-
-      std::vector<ContactPartial> contact_partials;
-      const ContactPartial sum = Parallel::chunked_reduce(
-        0u,
-        ns,
-        [&](const unsigned int b, const unsigned int e, ContactPartial &result) {
-          // The sums in a local (kept in registers; the partial in memory
-          // could alias the nodal arrays and would be reloaded per slave).
-          ContactPartial r;
-          r.plane_force.assign(3 * np, 0.);
-          for (unsigned int k = b; k < e; ++k)
+          const auto &pl = planes[p];
+          // Kinematic walls act in the node pass.
+          if (pl.enforcement == RigidPlaneParameters::Enforcement::kinematic)
             {
-              const unsigned int i  = slaves[k];
-              const double *     xi = x + 3 * i;
-              const double *     vi = v + 3 * i;
-              best[k]               = -1;
-              // The squared speed (its root after the reduction).
-              r.speed = std::max(r.speed, dot(vi, vi));
-              for (unsigned int d = 0; d < 3; ++d)
-                {
-                  r.vlo[d] = std::min(r.vlo[d], vi[d]);
-                  r.vhi[d] = std::max(r.vhi[d], vi[d]);
-                }
-              // (Read only for a slave near a plane.)
-              auto k_plane_of = [&]() {
-                return soft ? soft_factor * mass[i] : slave_stiffness[k];
-              };
-              bool touching = false;
-              for (unsigned int p = 0; p < np; ++p)
-                {
-                  const auto & pl = planes[p];
-                  // Kinematic walls act in the node pass.
-                  if (pl.enforcement == RigidPlaneParameters::Enforcement::kinematic)
-                    {
-                      on_plane[np * k + p] = 0;
-                      continue;
-                    }
-                  const double n[3] = {pl.normal[0], pl.normal[1], pl.normal[2]};
-                  double       d[3];
-                  for (unsigned int c = 0; c < 3; ++c)
-                    d[c] = xi[c] - pl.point[c];
-                  double       g  = dot(d, n);
-                  // Stiffness bound of the pairs that can touch in the
-                  // next step.
-                  if (g < reach)
-                    r.omega2 = std::max(r.omega2, k_plane_of() / mass[i]);
-                  on_plane[np * k + p] = 0;
-                  const unsigned int ip = np * i + p;
-                  double *           ft = &friction_plane[3 * ip];
-                  if (g >= 0)
-                    {
-                      // Clear: friction, offset and last penetration
-                      // reset (written and read only if set: most slaves
-                      // are far from most planes, and memory traffic is
-                      // most of this loop).
-                      if (state_plane[ip])
-                        {
-                          ft[0] = ft[1] = ft[2] = 0;
-                          offset_plane[ip] = last_plane[ip] = 0;
-                          state_plane[ip]                   = 0;
-                        }
-                      continue;
-                    }
-                  state_plane[ip]    = 1;
-                  const double gp    = g;
-                  g = penetration_with_offset(gp, offset_plane[ip], last_plane[ip], dot(vi, n), dt);
-                  if (g >= 0)
-                    {
-                      if (ft[0] != 0 || ft[1] != 0 || ft[2] != 0)
-                        ft[0] = ft[1] = ft[2] = 0;
-                      continue;
-                    }
-                  const double k_plane = k_plane_of();
-                  touching  = true;
-                  double fn = -k_plane * g;
-                  if (params.damping > 0)
-                    fn = std::max(0.,
-                                  fn - 2 * params.damping *
-                                         std::sqrt(k_plane * mass[i]) *
-                                         dot(vi, n));
-                  double       fa[3];
-                  const double kt = params.tangential_ratio * k_plane;
-                  r.friction += coulomb(ft,
-                                        fa,
-                                        fn,
-                                        n,
-                                        kt,
-                                        2 * params.damping * std::sqrt(kt * mass[i]),
-                                        pl.friction,
-                                        vi,
-                                        dt);
-                  auto &f = plane_f[np * k + p];
-                  for (unsigned int c = 0; c < 3; ++c)
-                    {
-                      f[c] = fn * n[c] + fa[c];
-                      r.plane_force[3 * p + c] += f[c];
-                      force[3 * i + c] -= f[c];
-                    }
-                  on_plane[np * k + p] = 1;
-                  r.power += dot(f.data(), vi);
-                }
-
-              if (params.mesh_contact)
-                {
-                  // The segment the slave penetrates least deeply (the
-                  // nearest surface), its projection inside the triangle.
-                  const double *ni   = &normal[3 * i];
-                  const bool    has_normal = dot(ni, ni) > 0;
-                  double        best_g = -std::numeric_limits<double>::max();
-                  double        best_n[3] = {0, 0, 0}, best_l[3] = {0, 0, 0};
-                  for (unsigned int q = candidate_offset[k];
-                       q < candidate_offset[k + 1];
-                       ++q)
-                    {
-                      const unsigned int sq = candidates[q];
-                      const double *     gq = &segment_geometry[4 * sq];
-                      // Facing surfaces only (not the continuation of an
-                      // adjacent face of the same corner): the cheapest
-                      // test first.
-                      if (has_normal && dot(ni, gq) > -0.1)
-                        continue;
-                      const Segment &s  = segments[sq];
-                      const double * xa = x + 3 * s.nodes[0];
-                      const double   a2 = gq[3];
-                      if (!(a2 > 0))
-                        continue;
-                      double ap[3];
-                      sub(xi, xa, ap);
-                      const double g = dot(ap, gq);
-                      if (g < -0.6 * s.height || g >= reach)
-                        continue;
-                      if (!soft)
-                        r.omega2_mesh = std::max(
-                          r.omega2_mesh,
-                          std::min(s.stiffness, slave_stiffness[k]) *
-                            (1 / mass[i] + 1 / std::min({mass[s.nodes[0]],
-                                                          mass[s.nodes[1]],
-                                                          mass[s.nodes[2]]})));
-                      else
-                        r.omega2_mesh = soft_factor;
-                      if (g >= 0 || g <= best_g)
-                        continue;
-                      double ab[3], ac[3], n[3];
-                      sub(x + 3 * s.nodes[1], xa, ab);
-                      sub(x + 3 * s.nodes[2], xa, ac);
-                      for (unsigned int c = 0; c < 3; ++c)
-                        n[c] = gq[c];
-                      // Barycentric coordinates of the projection.
-                      double p[3], t[3], l[3];
-                      for (unsigned int c = 0; c < 3; ++c)
-                        p[c] = ap[c] - g * n[c];
-                      cross(p, ac, t);
-                      l[1] = dot(t, n) / a2;
-                      cross(ab, p, t);
-                      l[2] = dot(t, n) / a2;
-                      l[0] = 1 - l[1] - l[2];
-                      const double eps = 0.02;
-                      if (l[0] < -eps || l[1] < -eps || l[2] < -eps)
-                        continue;
-                      best_g = g;
-                      best[k] = candidates[q];
-                      for (unsigned int c = 0; c < 3; ++c)
-                        {
-                          best_n[c] = n[c];
-                          best_l[c] = std::max(l[c], 0.);
-                        }
-                    }
-                  double *ft = &friction_mesh[3 * i];
-                  if (best[k] >= 0)
-                    {
-                      double vr0[3];
-                      const Segment &s = segments[best[k]];
-                      for (unsigned int c = 0; c < 3; ++c)
-                        vr0[c] = vi[c] - best_l[0] * v[3 * s.nodes[0] + c] -
-                                 best_l[1] * v[3 * s.nodes[1] + c] -
-                                 best_l[2] * v[3 * s.nodes[2] + c];
-                      best_g = penetration_with_offset(best_g,
-                                                       offset_mesh[i],
-                                                       last_mesh[i],
-                                                       dot(vr0, best_n),
-                                                       dt);
-                      if (!(best_g < 0))
-                        best[k] = -1;
-                    }
-                  else
-                    offset_mesh[i] = last_mesh[i] = 0;
-                  if (best[k] < 0)
-                    {
-                      ft[0] = ft[1] = ft[2] = 0;
-                      stiffness_mesh[i]     = 0;
-                    }
-                  else
-                    {
-                      touching           = true;
-                      const Segment &s   = segments[best[k]];
-                      const double   lsum = best_l[0] + best_l[1] + best_l[2];
-                      for (unsigned int c = 0; c < 3; ++c)
-                        best_l[c] /= lsum;
-                      double inv_mm = 0;
-                      for (unsigned int a = 0; a < 3; ++a)
-                        inv_mm += best_l[a] * best_l[a] / mass[s.nodes[a]];
-                      // The pair's stiffness, latched when the contact
-                      // began and never raised while it lasts: a slave
-                      // crossing onto a stiffer segment (a graded mesh, or
-                      // heavier nodes under the soft penalty) would raise
-                      // 1/2 k g^2 while penetrated.  Two mirror-image
-                      // sphere meshes head on, node facing node, gained
-                      // 18 % of the impact energy so; with the latch the
-                      // contact only ever loses energy (issue 23).
-                      const double kp_now =
-                        soft ? soft_factor / (1 / mass[i] + inv_mm) :
-                               std::min(s.stiffness, slave_stiffness[k]);
-                      double &latched = stiffness_mesh[i];
-                      latched         = latched > 0 ? std::min(latched, kp_now) : kp_now;
-                      const double kp = latched;
-                      double vr[3];
-                      for (unsigned int c = 0; c < 3; ++c)
-                        vr[c] = vi[c] - best_l[0] * v[3 * s.nodes[0] + c] -
-                                best_l[1] * v[3 * s.nodes[1] + c] -
-                                best_l[2] * v[3 * s.nodes[2] + c];
-                      double fn = -kp * best_g;
-                      if (params.damping > 0)
-                        fn = std::max(0.,
-                                      fn - 2 * params.damping *
-                                             std::sqrt(kp / (1 / mass[i] + inv_mm)) *
-                                             dot(vr, best_n));
-                      double       fa[3];
-                      const double kt = params.tangential_ratio * kp;
-                      r.friction += coulomb(
-                        ft,
-                        fa,
-                        fn,
-                        best_n,
-                        kt,
-                        2 * params.damping * std::sqrt(kt / (1 / mass[i] + inv_mm)),
-                        params.friction,
-                        vr,
-                        dt);
-                      Pair &pr   = found[k];
-                      pr.slave   = i;
-                      pr.segment = best[k];
-                      for (unsigned int c = 0; c < 3; ++c)
-                        {
-                          pr.bary[c]  = best_l[c];
-                          pr.force[c] = fn * best_n[c] + fa[c];
-                        }
-                      r.power += dot(pr.force, vr);
-                    }
-                }
-              if (touching)
-                ++r.n_active;
+              on_plane[np * k + p] = 0;
+              continue;
             }
-          result = std::move(r);
-        },
-        contact_partials);
+          const double n[3] = {pl.normal[0], pl.normal[1], pl.normal[2]};
+          double       d[3];
+          for (unsigned int e = 0; e < 3; ++e)
+            d[e] = xi[e] - pl.point[e];
+          double g = dot(d, n);
+          // Stiffness bound of the pairs that can touch in the next step.
+          if (g < c.reach)
+            r.omega2 = std::max(r.omega2, k_plane_of() / mass[i]);
+          on_plane[np * k + p]  = 0;
+          const unsigned int ip = np * i + p;
+          double *           ft = &friction_plane[3 * ip];
+          if (g >= 0)
+            {
+              // Clear: friction, offset and last penetration reset
+              // (written and read only if set: most slaves are far from
+              // most planes, and memory traffic is most of this loop).
+              if (state_plane[ip])
+                {
+                  ft[0] = ft[1] = ft[2] = 0;
+                  offset_plane[ip] = last_plane[ip] = 0;
+                  state_plane[ip]                   = 0;
+                }
+              continue;
+            }
+          state_plane[ip] = 1;
+          g = penetration_with_offset(g, offset_plane[ip], last_plane[ip], dot(vi, n), c.dt);
+          if (g >= 0)
+            {
+              if (ft[0] != 0 || ft[1] != 0 || ft[2] != 0)
+                ft[0] = ft[1] = ft[2] = 0;
+              continue;
+            }
+          touching = true;
+          auto &f  = plane_f[np * k + p];
+          r.friction += penalty_force(
+            params,
+            k_plane_of(),
+            g,
+            n,
+            vi,
+            ft,
+            pl.friction,
+            c.dt,
+            [&](const double kk) { return std::sqrt(kk * mass[i]); },
+            f.data());
+          for (unsigned int e = 0; e < 3; ++e)
+            {
+              r.plane_force[3 * p + e] += f[e];
+              c.force[3 * i + e] -= f[e];
+            }
+          on_plane[np * k + p] = 1;
+          r.power += dot(f.data(), vi);
+        }
+      return touching;
+    }
 
-      // Scatter the mesh pairs in slave order: deterministic, and the
-      // segment nodes may be slaves of other pairs.
+    int
+    ContactSolver::nearest_segment(const StepContext &c,
+                                   const unsigned int k,
+                                   double &           best_g,
+                                   double *           best_n,
+                                   double *           best_l,
+                                   Partial &          r) const
+    {
+      // The segment the slave penetrates least deeply (the nearest
+      // surface), its projection inside the triangle.
+      const unsigned int i          = slaves[k];
+      const double *     xi         = c.x + 3 * i;
+      const double *     x          = c.x;
+      const double *     mass       = c.mass;
+      const double *     ni         = &normal[3 * i];
+      const bool         has_normal = dot(ni, ni) > 0;
+      int                best_q     = -1;
+      best_g                        = -std::numeric_limits<double>::max();
+      for (unsigned int q = candidate_offset[k]; q < candidate_offset[k + 1]; ++q)
+        {
+          const unsigned int sq = candidates[q];
+          const double *     gq = &segment_geometry[4 * sq];
+          // Facing surfaces only (not the continuation of an adjacent face
+          // of the same corner): the cheapest test first.
+          if (has_normal && dot(ni, gq) > -0.1)
+            continue;
+          const Segment &s  = segments[sq];
+          const double * xa = x + 3 * s.nodes[0];
+          const double   a2 = gq[3];
+          if (!(a2 > 0))
+            continue;
+          double ap[3];
+          sub(xi, xa, ap);
+          const double g = dot(ap, gq);
+          if (g < -0.6 * s.height || g >= c.reach)
+            continue;
+          if (!c.soft)
+            r.omega2_mesh = std::max(r.omega2_mesh,
+                                     std::min(s.stiffness, slave_stiffness[k]) *
+                                       (1 / mass[i] + 1 / std::min({mass[s.nodes[0]],
+                                                                     mass[s.nodes[1]],
+                                                                     mass[s.nodes[2]]})));
+          else
+            r.omega2_mesh = c.soft_factor;
+          if (g >= 0 || g <= best_g)
+            continue;
+          double ab[3], ac[3], n[3];
+          sub(x + 3 * s.nodes[1], xa, ab);
+          sub(x + 3 * s.nodes[2], xa, ac);
+          for (unsigned int e = 0; e < 3; ++e)
+            n[e] = gq[e];
+          // Barycentric coordinates of the projection.
+          double p[3], t[3], l[3];
+          for (unsigned int e = 0; e < 3; ++e)
+            p[e] = ap[e] - g * n[e];
+          cross(p, ac, t);
+          l[1] = dot(t, n) / a2;
+          cross(ab, p, t);
+          l[2] = dot(t, n) / a2;
+          l[0] = 1 - l[1] - l[2];
+          const double eps = 0.02;
+          if (l[0] < -eps || l[1] < -eps || l[2] < -eps)
+            continue;
+          best_g = g;
+          best_q = candidates[q];
+          for (unsigned int e = 0; e < 3; ++e)
+            {
+              best_n[e] = n[e];
+              best_l[e] = std::max(l[e], 0.);
+            }
+        }
+      return best_q;
+    }
+
+    bool
+    ContactSolver::mesh_contact(const StepContext &c, const unsigned int k, Partial &r)
+    {
+      const unsigned int i    = slaves[k];
+      const double *     vi   = c.v + 3 * i;
+      const double *     v    = c.v;
+      const double *     mass = c.mass;
+      double             best_g, best_n[3] = {0, 0, 0}, best_l[3] = {0, 0, 0};
+      best[k]    = nearest_segment(c, k, best_g, best_n, best_l, r);
+      double *ft = &friction_mesh[3 * i];
+      if (best[k] >= 0)
+        {
+          double         vr0[3];
+          const Segment &s = segments[best[k]];
+          for (unsigned int e = 0; e < 3; ++e)
+            vr0[e] = vi[e] - best_l[0] * v[3 * s.nodes[0] + e] -
+                     best_l[1] * v[3 * s.nodes[1] + e] - best_l[2] * v[3 * s.nodes[2] + e];
+          best_g =
+            penetration_with_offset(best_g, offset_mesh[i], last_mesh[i], dot(vr0, best_n), c.dt);
+          if (!(best_g < 0))
+            best[k] = -1;
+        }
+      else
+        offset_mesh[i] = last_mesh[i] = 0;
+      if (best[k] < 0)
+        {
+          ft[0] = ft[1] = ft[2] = 0;
+          stiffness_mesh[i]     = 0;
+          return false;
+        }
+      const Segment &s    = segments[best[k]];
+      const double   lsum = best_l[0] + best_l[1] + best_l[2];
+      for (unsigned int e = 0; e < 3; ++e)
+        best_l[e] /= lsum;
+      double inv_mm = 0;
+      for (unsigned int a = 0; a < 3; ++a)
+        inv_mm += best_l[a] * best_l[a] / mass[s.nodes[a]];
+      // The pair's stiffness, latched when the contact began and never
+      // raised while it lasts: a slave crossing onto a stiffer segment (a
+      // graded mesh, or heavier nodes under the soft penalty) would raise
+      // 1/2 k g^2 while penetrated.  Two mirror-image sphere meshes head
+      // on, node facing node, gained 18 % of the impact energy so; with
+      // the latch the contact only ever loses energy (issue 23).
+      const double kp_now = c.soft ? c.soft_factor / (1 / mass[i] + inv_mm) :
+                                     std::min(s.stiffness, slave_stiffness[k]);
+      double &latched = stiffness_mesh[i];
+      latched         = latched > 0 ? std::min(latched, kp_now) : kp_now;
+      double vr[3];
+      for (unsigned int e = 0; e < 3; ++e)
+        vr[e] = vi[e] - best_l[0] * v[3 * s.nodes[0] + e] - best_l[1] * v[3 * s.nodes[1] + e] -
+                best_l[2] * v[3 * s.nodes[2] + e];
+      Pair &pr   = found[k];
+      pr.slave   = i;
+      pr.segment = best[k];
+      r.friction += penalty_force(
+        params,
+        latched,
+        best_g,
+        best_n,
+        vr,
+        ft,
+        params.friction,
+        c.dt,
+        [&](const double kk) { return std::sqrt(kk / (1 / mass[i] + inv_mm)); },
+        pr.force);
+      for (unsigned int e = 0; e < 3; ++e)
+        pr.bary[e] = best_l[e];
+      r.power += dot(pr.force, vr);
+      return true;
+    }
+
+    void
+    ContactSolver::scatter(State::State &state, ContactResult &result)
+    {
+      // The mesh pairs in slave order: deterministic, and the segment
+      // nodes may be slaves of other pairs.
+      auto &             nodes = state.nodes;
+      double *           force = nodes.force.data();
+      const unsigned int np    = planes.size();
+      const unsigned int nb    = n_bodies;
       auto plane_interface = [&](const unsigned int p, const unsigned int k) {
         return State::plane_interface(p, nodes.body[slaves[k]], slave_particle[k], nb);
       };
@@ -1068,8 +1009,8 @@ namespace shatter
       for (unsigned int k = 0; k < found.size(); ++k)
         if (best[k] >= 0)
           {
-            const Pair &   p = found[k];
-            const Segment &s = segments[p.segment];
+            const Pair &   p  = found[k];
+            const Segment &s  = segments[p.segment];
             double *       fi = &result.interface_force[mesh_interface(k, s.body)];
             for (unsigned int c = 0; c < 3; ++c)
               {
@@ -1079,8 +1020,7 @@ namespace shatter
                 for (unsigned int a = 0; a < 3; ++a)
                   {
                     force[3 * s.nodes[a] + c] += p.bary[a] * p.force[c];
-                    result.body_force[nodes.body[s.nodes[a]]][c] -=
-                      p.bary[a] * p.force[c];
+                    result.body_force[nodes.body[s.nodes[a]]][c] -= p.bary[a] * p.force[c];
                   }
               }
             previous_pairs.push_back(p);
@@ -1088,7 +1028,7 @@ namespace shatter
             previous_segment_nodes.push_back(s.nodes);
           }
       previous_plane_contacts.clear();
-      for (unsigned int k = 0; k < ns; ++k)
+      for (unsigned int k = 0; k < slaves.size(); ++k)
         for (unsigned int p = 0; p < np; ++p)
           if (on_plane[np * k + p])
             {
@@ -1102,14 +1042,98 @@ namespace shatter
                 }
               previous_plane_contacts.push_back(c);
             }
+    }
+
+    ContactResult
+    ContactSolver::compute(State::State &state, const double dt, const double dt_element)
+    {
+      ContactResult result;
+      result.plane_force.assign(planes.size(), Tensor<1, 3>());
+      result.body_force.assign(n_bodies, Tensor<1, 3>());
+      if (!enabled())
+        return result;
+      // The interfaces (interface_names()): plane p against the mesh
+      // nodes or particles of body b, then slaves of body a against the
+      // surface of body b.
+      result.interface_force.assign(
+        State::n_interface_values(planes.size(), n_bodies, params.mesh_contact), 0.);
+
+      auto &      nodes = state.nodes;
+      StepContext c;
+      c.x     = nodes.x.data();
+      c.v     = nodes.v.data();
+      c.mass  = nodes.mass.data();
+      c.force = nodes.force.data();
+      c.soft  = params.stiffness == ContactParameters::Stiffness::soft;
+      const double dt_soft = std::min(dt_element, soft_reference_step);
+      c.soft_factor        = params.penalty_scale / (dt_soft * dt_soft);
+      // Gap within which a pair can close in the next step: twice the
+      // relative speed bound of the last step over the element step (all
+      // pairs in the first step).
+      c.reach = last_span < std::numeric_limits<double>::max() ?
+                  2 * last_span * dt_element + 1e-3 * h_min :
+                  std::numeric_limits<double>::max();
+      c.dt = dt;
+
+      const double power_previous = previous_power(c.v);
+      update_geometry(state);
+
+      // Per slave, in parallel: plane contacts (forces straight onto the
+      // slave, which no other slave touches) and the best mesh segment.
+      const unsigned int ns = slaves.size();
+      const unsigned int np = planes.size();
+      // Work arrays kept between steps (no allocation in the step).
+      best.resize(ns);
+      found.resize(params.mesh_contact ? ns : 0);
+      on_plane.resize(ns * np);
+      plane_f.resize(ns * np);
+      if (state_plane.size() != offset_plane.size())
+        {
+          // (After a restart.)
+          state_plane.resize(offset_plane.size());
+          for (std::size_t q = 0; q < offset_plane.size(); ++q)
+            state_plane[q] = offset_plane[q] != 0 || last_plane[q] != 0 ||
+                             friction_plane[3 * q] != 0 || friction_plane[3 * q + 1] != 0 ||
+                             friction_plane[3 * q + 2] != 0;
+        }
+
+      std::vector<Partial> partials;
+      const Partial        sum = Parallel::chunked_reduce(
+        0u,
+        ns,
+        [&](const unsigned int b, const unsigned int e, Partial &partial) {
+          // The sums in a local (kept in registers; the partial in memory
+          // could alias the nodal arrays and would be reloaded per slave).
+          Partial r;
+          r.plane_force.assign(3 * np, 0.);
+          for (unsigned int k = b; k < e; ++k)
+            {
+              const double *vi = c.v + 3 * slaves[k];
+              best[k]          = -1;
+              // The squared speed (its root after the reduction).
+              r.speed = std::max(r.speed, dot(vi, vi));
+              for (unsigned int d = 0; d < 3; ++d)
+                {
+                  r.vlo[d] = std::min(r.vlo[d], vi[d]);
+                  r.vhi[d] = std::max(r.vhi[d], vi[d]);
+                }
+              bool touching = plane_contacts(c, k, r);
+              if (params.mesh_contact)
+                touching = mesh_contact(c, k, r) || touching;
+              if (touching)
+                ++r.n_active;
+            }
+          partial = std::move(r);
+        },
+        partials);
+      scatter(state, result);
 
       result.work     = 0.5 * dt * (power_previous + sum.power);
       result.friction = sum.friction;
       result.n_active = sum.n_active;
       for (unsigned int p = 0; p < np; ++p)
         for (unsigned int d = 0; d < 3; ++d)
-          result.plane_force[p][d] =
-            sum.plane_force.empty() ? 0. : sum.plane_force[3 * p + d];
+          result.plane_force[p][d] = sum.plane_force.empty() ? 0. : sum.plane_force[3 * p + d];
       // Stability: Weyl's bound adds the contact omega^2 of planes and
       // mesh pairs to the elements'.
       result.omega2 = sum.omega2 + sum.omega2_mesh;

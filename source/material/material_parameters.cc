@@ -13,6 +13,193 @@ namespace shatter
       return std::sqrt((lambda() + 2 * shear_modulus()) / density);
     }
 
+    namespace
+    {
+      /** The subsections of the visco-elasto-plastic model's parts:
+       *  Johnson-Cook, Thermal, Mie-Gruneisen, Artificial viscosity,
+       *  Lemaitre, Johnson-Cook fracture. */
+      void
+      declare_model_parts(ParameterHandler &prm)
+      {
+        prm.enter_subsection("Johnson-Cook");
+        prm.declare_entry("A", "0", Patterns::Double(0), "Yield stress A [Pa].");
+        prm.declare_entry("B", "0", Patterns::Double(0), "Hardening modulus B [Pa].");
+        prm.declare_entry("n", "1", Patterns::Double(0), "Hardening exponent n [-].");
+        prm.declare_entry("C", "0", Patterns::Double(0), "Strain-rate coefficient C [-].");
+        prm.declare_entry("Reference strain rate",
+                          "1",
+                          Patterns::Double(0),
+                          "Reference plastic strain rate [1/s].");
+        prm.declare_entry("m", "1", Patterns::Double(0), "Thermal softening exponent m [-].");
+        prm.leave_subsection();
+
+        prm.enter_subsection("Thermal");
+        prm.declare_entry("Specific heat",
+                          "0",
+                          Patterns::Double(0),
+                          "Specific heat c [J/(kg K)].");
+        prm.declare_entry("Taylor-Quinney coefficient",
+                          "0.9",
+                          Patterns::Double(0, 1),
+                          "Fraction eta_e of plastic work turned into heat [-] "
+                          "(0.9, paper eq. 6).");
+        prm.declare_entry("Initial temperature",
+                          "293.15",
+                          Patterns::Double(0),
+                          "Initial and Johnson-Cook reference temperature [K].");
+        prm.declare_entry("Melting temperature",
+                          "1e9",
+                          Patterns::Double(0),
+                          "Melting temperature T_m of Johnson-Cook [K].");
+        prm.leave_subsection();
+
+        prm.enter_subsection("Mie-Gruneisen");
+        prm.declare_entry("Bulk sound speed",
+                          "0",
+                          Patterns::Double(0),
+                          "c0 of the Hugoniot U_s = c0 + s u_p [m/s].");
+        prm.declare_entry("Hugoniot slope",
+                          "0",
+                          Patterns::Double(0),
+                          "s of the Hugoniot U_s = c0 + s u_p [-].");
+        prm.declare_entry("Gruneisen parameter",
+                          "0",
+                          Patterns::Double(0),
+                          "Gamma_0 (Gamma rho = Gamma_0 rho_0) [-].");
+        prm.leave_subsection();
+
+        prm.enter_subsection("Artificial viscosity");
+        prm.declare_entry("Linear coefficient",
+                          "0.06",
+                          Patterns::Double(0),
+                          "Q1 (LS-DYNA default 0.06) [-].");
+        prm.declare_entry("Quadratic coefficient",
+                          "1.5",
+                          Patterns::Double(0),
+                          "Q2 (LS-DYNA default 1.5) [-].");
+        prm.leave_subsection();
+
+        prm.enter_subsection("Lemaitre");
+        prm.declare_entry("Threshold plastic strain",
+                          "0",
+                          Patterns::Double(0),
+                          "epsilon_D: damage grows beyond this plastic strain [-].");
+        prm.declare_entry("Damage strength",
+                          "1e6",
+                          Patterns::Double(0),
+                          "S of dphi = (Y/S)^s depsilon_p [Pa].");
+        prm.declare_entry("Damage exponent",
+                          "1",
+                          Patterns::Double(0),
+                          "s of dphi = (Y/S)^s depsilon_p [-].");
+        prm.declare_entry("Critical damage",
+                          "0.3",
+                          Patterns::Double(0, 1),
+                          "phi_c: the element fails at this damage [-].");
+        prm.leave_subsection();
+
+        prm.enter_subsection("Johnson-Cook fracture");
+        for (unsigned int k = 1; k <= 5; ++k)
+          prm.declare_entry("D" + std::to_string(k),
+                            "0",
+                            Patterns::Double(),
+                            "Johnson-Cook fracture constant D" +
+                              std::to_string(k) + " [-].");
+        prm.leave_subsection();
+      }
+
+      /** The subsection Brittle: the smeared-crack model and spall. */
+      void
+      declare_brittle(ParameterHandler &prm)
+      {
+        prm.enter_subsection("Brittle");
+        prm.declare_entry("Tensile strength",
+                          "0",
+                          Patterns::Double(0),
+                          "Median tensile strength sigma_t [Pa] of the "
+                          "smeared-crack model (doc/theory.md section 7.6): a "
+                          "crack starts where the maximum principal effective "
+                          "stress (or the Mohr-Coulomb stress, with a "
+                          "'Compressive strength') reaches the element's "
+                          "strength, softens with the fracture energy and "
+                          "leaves cracked material that carries compression "
+                          "and friction; 0: no crack model (spall only, for "
+                          "metals).");
+        prm.declare_entry("Spall pressure",
+                          "0",
+                          Patterns::Double(0),
+                          "Only without a 'Tensile strength': the element fails "
+                          "at once when the pressure falls below minus this "
+                          "[Pa] (spall of metals); 0: no spall criterion.");
+        prm.declare_entry("Weibull modulus",
+                          "0",
+                          Patterns::Double(0),
+                          "Weibull modulus m_w of the per-element strength; 0: "
+                          "the same strength everywhere [-].");
+        prm.declare_entry("Weibull volume",
+                          "0",
+                          Patterns::Double(0),
+                          "Volume V_0 at which 'Tensile strength' is the median "
+                          "[m^3]: an element of volume V_e gets the median "
+                          "sigma_t (V_0/V_e)^(1/m_w) (weakest-link size "
+                          "effect); 0: no size effect.");
+        prm.declare_entry("Seed",
+                          "1",
+                          Patterns::Integer(0),
+                          "Seed of the per-element strengths.");
+        prm.declare_entry("Fracture energy",
+                          "0",
+                          Patterns::Double(0),
+                          "G_f [J/m^2]: energy dissipated per unit crack area "
+                          "(crack band: the softening strain is 2 G_f / (h "
+                          "sigma_e), h the element's width across the crack). "
+                          "0: from 'Fracture toughness'. One of the two is "
+                          "required with a tensile strength.");
+        prm.declare_entry("Fracture toughness",
+                          "0",
+                          Patterns::Double(0),
+                          "K_IC [Pa m^0.5]; G_f = K_IC^2 (1 - nu^2) / E when "
+                          "'Fracture energy' is 0.");
+        prm.declare_entry("Compressive strength",
+                          "0",
+                          Patterns::Double(0),
+                          "Uniaxial compressive strength f_c [Pa]: cracks also "
+                          "start where sigma_1 - (sigma_t/f_c) sigma_3 reaches "
+                          "the strength (Mohr-Coulomb with a tension cut-off); "
+                          "0: tension only.");
+        prm.declare_entry("Crack speed ratio",
+                          "0.4",
+                          Patterns::Double(0, 1),
+                          "Cracks cross an element at this fraction of the "
+                          "Rayleigh wave speed: the damage rate is at most "
+                          "v_c / h (the rate effect of dynamic fragmentation); "
+                          "0: no limit [-].");
+        prm.declare_entry("Friction coefficient",
+                          "0.6",
+                          Patterns::Double(0),
+                          "Coulomb friction mu of closed cracks: on the crack "
+                          "plane of a cracked element the shear traction of "
+                          "its compressive stress is at most mu times the "
+                          "normal pressure [-].");
+        prm.declare_entry("Erosion strain",
+                          "0.2",
+                          Patterns::Double(0),
+                          "A fully cracked element is eroded (removed; its nodes "
+                          "become particles when all their elements are) when a "
+                          "principal strain of its elastic-equivalent strain "
+                          "reaches this in magnitude: its crack has opened by "
+                          "this fraction of its width, or the rubble is crushed "
+                          "by it; also when it inverts [-].");
+        prm.declare_entry("Erosion time step ratio",
+                          "0.1",
+                          Patterns::Double(0, 1),
+                          "A fully cracked element whose stable step falls below "
+                          "this fraction of the scene's initial step is eroded "
+                          "(crushed rubble); 0: off [-].");
+        prm.leave_subsection();
+      }
+    } // namespace
+
     void
     MaterialParameters::declare_parameters(ParameterHandler &prm)
     {
@@ -92,177 +279,8 @@ namespace shatter
                         "compression (subsection Artificial viscosity), in "
                         "the stress, the energy and the time step.");
 
-      prm.enter_subsection("Johnson-Cook");
-      prm.declare_entry("A", "0", Patterns::Double(0), "Yield stress A [Pa].");
-      prm.declare_entry("B", "0", Patterns::Double(0), "Hardening modulus B [Pa].");
-      prm.declare_entry("n", "1", Patterns::Double(0), "Hardening exponent n [-].");
-      prm.declare_entry("C", "0", Patterns::Double(0), "Strain-rate coefficient C [-].");
-      prm.declare_entry("Reference strain rate",
-                        "1",
-                        Patterns::Double(0),
-                        "Reference plastic strain rate [1/s].");
-      prm.declare_entry("m", "1", Patterns::Double(0), "Thermal softening exponent m [-].");
-      prm.leave_subsection();
-
-      prm.enter_subsection("Thermal");
-      prm.declare_entry("Specific heat",
-                        "0",
-                        Patterns::Double(0),
-                        "Specific heat c [J/(kg K)].");
-      prm.declare_entry("Taylor-Quinney coefficient",
-                        "0.9",
-                        Patterns::Double(0, 1),
-                        "Fraction eta_e of plastic work turned into heat [-] "
-                        "(0.9, paper eq. 6).");
-      prm.declare_entry("Initial temperature",
-                        "293.15",
-                        Patterns::Double(0),
-                        "Initial and Johnson-Cook reference temperature [K].");
-      prm.declare_entry("Melting temperature",
-                        "1e9",
-                        Patterns::Double(0),
-                        "Melting temperature T_m of Johnson-Cook [K].");
-      prm.leave_subsection();
-
-      prm.enter_subsection("Mie-Gruneisen");
-      prm.declare_entry("Bulk sound speed",
-                        "0",
-                        Patterns::Double(0),
-                        "c0 of the Hugoniot U_s = c0 + s u_p [m/s].");
-      prm.declare_entry("Hugoniot slope",
-                        "0",
-                        Patterns::Double(0),
-                        "s of the Hugoniot U_s = c0 + s u_p [-].");
-      prm.declare_entry("Gruneisen parameter",
-                        "0",
-                        Patterns::Double(0),
-                        "Gamma_0 (Gamma rho = Gamma_0 rho_0) [-].");
-      prm.leave_subsection();
-
-      prm.enter_subsection("Artificial viscosity");
-      prm.declare_entry("Linear coefficient",
-                        "0.06",
-                        Patterns::Double(0),
-                        "Q1 (LS-DYNA default 0.06) [-].");
-      prm.declare_entry("Quadratic coefficient",
-                        "1.5",
-                        Patterns::Double(0),
-                        "Q2 (LS-DYNA default 1.5) [-].");
-      prm.leave_subsection();
-
-      prm.enter_subsection("Lemaitre");
-      prm.declare_entry("Threshold plastic strain",
-                        "0",
-                        Patterns::Double(0),
-                        "epsilon_D: damage grows beyond this plastic strain [-].");
-      prm.declare_entry("Damage strength",
-                        "1e6",
-                        Patterns::Double(0),
-                        "S of dphi = (Y/S)^s depsilon_p [Pa].");
-      prm.declare_entry("Damage exponent",
-                        "1",
-                        Patterns::Double(0),
-                        "s of dphi = (Y/S)^s depsilon_p [-].");
-      prm.declare_entry("Critical damage",
-                        "0.3",
-                        Patterns::Double(0, 1),
-                        "phi_c: the element fails at this damage [-].");
-      prm.leave_subsection();
-
-      prm.enter_subsection("Johnson-Cook fracture");
-      for (unsigned int k = 1; k <= 5; ++k)
-        prm.declare_entry("D" + std::to_string(k),
-                          "0",
-                          Patterns::Double(),
-                          "Johnson-Cook fracture constant D" +
-                            std::to_string(k) + " [-].");
-      prm.leave_subsection();
-
-      prm.enter_subsection("Brittle");
-      prm.declare_entry("Tensile strength",
-                        "0",
-                        Patterns::Double(0),
-                        "Median tensile strength sigma_t [Pa] of the "
-                        "smeared-crack model (doc/theory.md section 7.6): a "
-                        "crack starts where the maximum principal effective "
-                        "stress (or the Mohr-Coulomb stress, with a "
-                        "'Compressive strength') reaches the element's "
-                        "strength, softens with the fracture energy and "
-                        "leaves cracked material that carries compression "
-                        "and friction; 0: no crack model (spall only, for "
-                        "metals).");
-      prm.declare_entry("Spall pressure",
-                        "0",
-                        Patterns::Double(0),
-                        "Only without a 'Tensile strength': the element fails "
-                        "at once when the pressure falls below minus this "
-                        "[Pa] (spall of metals); 0: no spall criterion.");
-      prm.declare_entry("Weibull modulus",
-                        "0",
-                        Patterns::Double(0),
-                        "Weibull modulus m_w of the per-element strength; 0: "
-                        "the same strength everywhere [-].");
-      prm.declare_entry("Weibull volume",
-                        "0",
-                        Patterns::Double(0),
-                        "Volume V_0 at which 'Tensile strength' is the median "
-                        "[m^3]: an element of volume V_e gets the median "
-                        "sigma_t (V_0/V_e)^(1/m_w) (weakest-link size "
-                        "effect); 0: no size effect.");
-      prm.declare_entry("Seed",
-                        "1",
-                        Patterns::Integer(0),
-                        "Seed of the per-element strengths.");
-      prm.declare_entry("Fracture energy",
-                        "0",
-                        Patterns::Double(0),
-                        "G_f [J/m^2]: energy dissipated per unit crack area "
-                        "(crack band: the softening strain is 2 G_f / (h "
-                        "sigma_e), h the element's width across the crack). "
-                        "0: from 'Fracture toughness'. One of the two is "
-                        "required with a tensile strength.");
-      prm.declare_entry("Fracture toughness",
-                        "0",
-                        Patterns::Double(0),
-                        "K_IC [Pa m^0.5]; G_f = K_IC^2 (1 - nu^2) / E when "
-                        "'Fracture energy' is 0.");
-      prm.declare_entry("Compressive strength",
-                        "0",
-                        Patterns::Double(0),
-                        "Uniaxial compressive strength f_c [Pa]: cracks also "
-                        "start where sigma_1 - (sigma_t/f_c) sigma_3 reaches "
-                        "the strength (Mohr-Coulomb with a tension cut-off); "
-                        "0: tension only.");
-      prm.declare_entry("Crack speed ratio",
-                        "0.4",
-                        Patterns::Double(0, 1),
-                        "Cracks cross an element at this fraction of the "
-                        "Rayleigh wave speed: the damage rate is at most "
-                        "v_c / h (the rate effect of dynamic fragmentation); "
-                        "0: no limit [-].");
-      prm.declare_entry("Friction coefficient",
-                        "0.6",
-                        Patterns::Double(0),
-                        "Coulomb friction mu of closed cracks: on the crack "
-                        "plane of a cracked element the shear traction of "
-                        "its compressive stress is at most mu times the "
-                        "normal pressure [-].");
-      prm.declare_entry("Erosion strain",
-                        "0.2",
-                        Patterns::Double(0),
-                        "A fully cracked element is eroded (removed; its nodes "
-                        "become particles when all their elements are) when a "
-                        "principal strain of its elastic-equivalent strain "
-                        "reaches this in magnitude: its crack has opened by "
-                        "this fraction of its width, or the rubble is crushed "
-                        "by it; also when it inverts [-].");
-      prm.declare_entry("Erosion time step ratio",
-                        "0.1",
-                        Patterns::Double(0, 1),
-                        "A fully cracked element whose stable step falls below "
-                        "this fraction of the scene's initial step is eroded "
-                        "(crushed rubble); 0: off [-].");
-      prm.leave_subsection();
+      declare_model_parts(prm);
+      declare_brittle(prm);
     }
 
     namespace
@@ -434,6 +452,15 @@ namespace shatter
         jc_fracture_parameters.D[k] = prm.get_double("D" + std::to_string(k + 1));
       prm.leave_subsection();
 
+      parse_brittle(prm, input, path);
+      check_parts(prm, input, path);
+    }
+
+    void
+    MaterialParameters::parse_brittle(ParameterHandler &           prm,
+                                      const Parameters::InputFile &input,
+                                      const std::string &          path)
+    {
       prm.enter_subsection("Brittle");
       brittle_parameters = {prm.get_double("Tensile strength"),
                             prm.get_double("Spall pressure"),
@@ -495,6 +522,13 @@ namespace shatter
                                           "> 0) is for elastic-brittle materials; "
                                           "accepted: none");
         }
+    }
+
+    void
+    MaterialParameters::check_parts(ParameterHandler &           prm,
+                                    const Parameters::InputFile &input,
+                                    const std::string &          path)
+    {
       if (!strength)
         {
           if (!eos)

@@ -96,28 +96,6 @@ namespace shatter
           }
       }
 
-      /** Spread the low 21 bits of v to every third bit. */
-      inline std::uint64_t
-      spread(std::uint64_t v)
-      {
-        v &= 0x1FFFFF;
-        v = (v | v << 32) & 0x1F00000000FFFFULL;
-        v = (v | v << 16) & 0x1F0000FF0000FFULL;
-        v = (v | v << 8) & 0x100F00F00F00F00FULL;
-        v = (v | v << 4) & 0x10C30C30C30C30C3ULL;
-        v = (v | v << 2) & 0x1249249249249249ULL;
-        return v;
-      }
-
-      /** Morton key of a search cell (21 bits per coordinate, offset). */
-      inline std::uint64_t
-      cell_key(const long i, const long j, const long k)
-      {
-        const std::uint64_t o = 1ULL << 20;
-        return spread(std::uint64_t(i + o)) << 2 | spread(std::uint64_t(j + o)) << 1 |
-               spread(std::uint64_t(k + o));
-      }
-
       struct Partial
       {
         double potential = 0, created = 0, omega2 = 0, neighbours = 0;
@@ -229,7 +207,7 @@ namespace shatter
           double d = 0;
           for (const auto r : reach)
             d += 2 * r;
-          skin_length = params.skin * d / reach.size();
+          skin.length = params.skin * d / reach.size();
         }
       return n_new;
     }
@@ -241,18 +219,23 @@ namespace shatter
       build_needed         = false;
       pressure_in_slots    = -1; // the slots' pressures are copied anew
       fresh_in_slots       = true;
-      const unsigned int n = node.size();
-      const double *     X = state.nodes.x.data();
-      double             r_max = 0;
+      double r_max         = 0;
       for (const auto r : reach)
         r_max = std::max(r_max, r);
-      const double cell = params.cutoff_ratio * r_max + skin_length;
-      const double inv  = 1 / cell;
-      auto         cell_of = [&](const double *x, long (&c)[3]) {
-        for (unsigned int d = 0; d < 3; ++d)
-          c[d] = long(std::floor(x[d] * inv));
-      };
+      // Cells as large as the longest listed pair: its partner is in one
+      // of the 27 cells around.
+      const Neighbours::Grid grid(params.cutoff_ratio * r_max + skin.length);
+      sort_slots(state, grid);
+      const unsigned int n_chunks = list_rows(grid);
+      assemble_lists(n_chunks);
+      pair_lengths();
+    }
 
+    void
+    ParticleSystem::sort_slots(const State::State &state, const Neighbours::Grid &grid)
+    {
+      const unsigned int n = node.size();
+      const double *     X = state.nodes.x.data();
       // Slots: the particles sorted by the Morton key of their cell (the
       // keys in the last build's slot order, which is nearly sorted; the
       // pairs (key, particle) are distinct, so the order is unique).
@@ -265,9 +248,7 @@ namespace shatter
           for (unsigned int q = b; q < e; ++q)
             {
               const unsigned int k = had_slots ? order[q] : q;
-              long               c[3];
-              cell_of(X + 3 * node[k], c);
-              keyed[q] = {cell_key(c[0], c[1], c[2]), k};
+              keyed[q]             = {grid.key_of(X + 3 * node[k]), k};
             }
         },
         4096);
@@ -315,46 +296,15 @@ namespace shatter
       // lattice).
       pair_chunk = std::clamp((n + 15) / 16, 256u, 4096u);
 
-      // The occupied cells in slot order (each a contiguous slot range),
-      // and an open-addressing table from a cell key to its index.
-      cell_key_of.clear();
-      cell_begin.clear();
-      cell_of_slot.resize(n);
-      for (unsigned int q = 0; q < n; ++q)
-        {
-          if (q == 0 || keyed[q].first != keyed[q - 1].first)
-            {
-              cell_key_of.push_back(keyed[q].first);
-              cell_begin.push_back(q);
-            }
-          cell_of_slot[q] = cell_begin.size() - 1;
-        }
-      const unsigned int n_cells = cell_begin.size();
-      cell_begin.push_back(n);
-      auto &      table = cell_table;
-      std::size_t size  = 16;
-      while (size < 2 * n_cells)
-        size *= 2;
-      table.assign(size, ~0u);
-      const std::size_t mask = size - 1;
-      auto hash = [mask](const std::uint64_t key) {
-        return std::size_t((key * 0x9E3779B97F4A7C15ULL) >> 20) & mask;
-      };
-      for (unsigned int c = 0; c < n_cells; ++c)
-        {
-          std::size_t h = hash(cell_key_of[c]);
-          while (table[h] != ~0u)
-            h = (h + 1) & mask;
-          table[h] = c;
-        }
-      // The cell of a key, or ~0u if empty.
-      auto find = [&](const std::uint64_t key) {
-        for (std::size_t h = hash(key); table[h] != ~0u; h = (h + 1) & mask)
-          if (cell_key_of[table[h]] == key)
-            return table[h];
-        return ~0u;
-      };
+      // The occupied cells in slot order (each a contiguous slot range).
+      cells.build(n, [&](const unsigned int q) { return keyed[q].first; });
 
+    }
+
+    unsigned int
+    ParticleSystem::list_rows(const Neighbours::Grid &grid)
+    {
+      const unsigned int n = node.size();
       // The lists, chunk by chunk in parallel: each chunk scans the 27
       // cells around each of its cells once (consecutive slots share their
       // cell) and keeps its rows in its own buffer.  The occupied cells
@@ -388,33 +338,33 @@ namespace shatter
               unsigned int last_cell = ~0u, n_cand = 0, stride = 0;
               for (unsigned int k = b; k < e; ++k)
                 {
-                  if (cell_of_slot[k] != last_cell)
+                  if (cells.cell_of(k) != last_cell)
                     {
                       // The candidates of this cell's particles: the
                       // slots of the occupied cells around, in ascending
                       // order (each cell a contiguous range; the ranges
                       // sorted by their first slot), gathered once per
                       // cell into rows of positions and radii.
-                      last_cell = cell_of_slot[k];
+                      last_cell = cells.cell_of(k);
                       long cc[3];
-                      cell_of(&xv[8 * k], cc);
+                      grid.cell(&xv[8 * k], cc);
                       unsigned int range[27][2], n_ranges = 0;
                       for (long i = -1; i <= 1; ++i)
                         for (long j = -1; j <= 1; ++j)
                           for (long l = -1; l <= 1; ++l)
                             {
-                              const unsigned int m =
-                                find(cell_key(cc[0] + i, cc[1] + j, cc[2] + l));
+                              const unsigned int m = cells.find(
+                                Neighbours::Grid::key(cc[0] + i, cc[1] + j, cc[2] + l));
                               if (m == ~0u)
                                 continue;
                               unsigned int p = n_ranges++;
-                              for (; p > 0 && range[p - 1][0] > cell_begin[m]; --p)
+                              for (; p > 0 && range[p - 1][0] > cells.begin(m); --p)
                                 {
                                   range[p][0] = range[p - 1][0];
                                   range[p][1] = range[p - 1][1];
                                 }
-                              range[p][0] = cell_begin[m];
-                              range[p][1] = cell_begin[m + 1];
+                              range[p][0] = cells.begin(m);
+                              range[p][1] = cells.end(m);
                             }
                       n_cand = 0;
                       for (unsigned int r = 0; r < n_ranges; ++r)
@@ -462,7 +412,7 @@ namespace shatter
                       const B    dx = xk[0] - cx, dy = xk[1] - cy, dz = xk[2] - cz;
                       const B    r2  = dx * dx + dy * dy + dz * dz;
                       const B    rcut = rc * 0.5 * (xk[7] + cr);
-                      const B    rl  = rcut + skin_length;
+                      const B    rl  = rcut + skin.length;
                       const auto hit = (r2 < rl * rl) & (lane_index < double(n_cand - q0));
                       const unsigned int near = Simd::bits(r2 < rcut * rcut);
                       unsigned int       bits = Simd::bits(hit);
@@ -490,6 +440,13 @@ namespace shatter
             }
         },
         1);
+      return n_chunks;
+    }
+
+    void
+    ParticleSystem::assemble_lists(const unsigned int n_chunks)
+    {
+      const unsigned int n = node.size();
       list_offset.resize(n + 1);
       list_split.resize(3 * n);
       list_offset[0] = 0;
@@ -516,6 +473,13 @@ namespace shatter
         },
         1);
 
+    }
+
+    void
+    ParticleSystem::pair_lengths()
+    {
+      const unsigned int n  = node.size();
+      const double       rc = params.cutoff_ratio;
       // The length of each pair: the mean interaction radius, or the
       // pair's own (smaller) length when it was born overlapping
       // (pair_sigma; the pair loop reads list_sigma only while there are
@@ -634,7 +598,7 @@ namespace shatter
       xv_shift  = xv - xv_storage.data();
     }
 
-    ParticleSystem::NodeRecords
+    Neighbours::NodeRecords
     ParticleSystem::node_records(const unsigned int n_nodes)
     {
       Assert(owns_node_update(), ExcInternalError());
@@ -652,7 +616,7 @@ namespace shatter
                 x_build_node[3 * slot_node[q] + d] = x_build[3 * q + d];
             }
         }
-      return NodeRecords{slot_of_node.data(), xv, x_build_node.data()};
+      return Neighbours::NodeRecords{slot_of_node.data(), xv, x_build_node.data()};
     }
 
     void
@@ -685,7 +649,7 @@ namespace shatter
             }
           if (!xv_current)
             pack(state);
-          rebuild = 4 * max_move2 > skin_length * skin_length;
+          rebuild = skin.expired_squared(max_move2);
         }
       if (rebuild)
         {

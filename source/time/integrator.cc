@@ -5,12 +5,13 @@ namespace shatter
 {
   namespace Time
   {
-    Integrator::Integrator(State::State &            state,
-                           const State::Setup &      setup,
-                           std::vector<ElementRange> ranges,
-                           const Tensor<1, 3> &      gravity)
+    Integrator::Integrator(
+      State::State &                                        state,
+      const std::vector<std::unique_ptr<FunctionParser<3>>> &velocity_functions,
+      std::vector<ElementRange>                             ranges,
+      const Tensor<1, 3> &                                  gravity)
       : state(state)
-      , setup(setup)
+      , velocity_functions(velocity_functions)
       , ranges(std::move(ranges))
       , gravity(gravity)
     {}
@@ -111,8 +112,8 @@ namespace shatter
       /** The node pass's sums with the particles' moves. */
       struct NodeAndMoves
       {
-        NodeResult       nodes;
-        Particles::Moves moves;
+        NodeResult        nodes;
+        Neighbours::Moves moves;
         void
         merge(const NodeAndMoves &o)
         {
@@ -126,10 +127,10 @@ namespace shatter
     Integrator::node_pass(const double               dt_old,
                           const double               dt_new,
                           const double               t_half,
-                          Particles::ParticleSystem *particles)
+                          Neighbours::RecordedNodes *recorded)
     {
-      const NodeKick update(state, setup.velocity_functions, gravity, dt_old, dt_new, t_half, walls);
-      if (particles == nullptr || !particles->owns_node_update())
+      const NodeKick update(state, velocity_functions, gravity, dt_old, dt_new, t_half, walls);
+      if (recorded == nullptr || !recorded->owns_node_update())
         return Parallel::chunked_reduce(
           0u,
           state.nodes.n,
@@ -144,10 +145,11 @@ namespace shatter
           },
           node_partials);
 
-      // The particles' records written here, in node order (the gather
-      // of the pair loop's positions and velocities in slot order read
-      // the nodes a second time, out of order).
-      const auto    records = particles->node_records(state.nodes.n);
+      // The neighbour list's records (the particles' pair lists) written
+      // here, in node order (the gather of the pair loop's positions and
+      // velocities in slot order read the nodes a second time, out of
+      // order).
+      const auto    records = recorded->node_records(state.nodes.n);
       const double *x = state.nodes.x.data(), *v = state.nodes.v.data();
       std::vector<NodeAndMoves> partials;
       const NodeAndMoves        sums = Parallel::chunked_reduce(
@@ -176,7 +178,7 @@ namespace shatter
           result = r;
         },
         partials);
-      particles->nodes_recorded(sums.moves);
+      recorded->nodes_recorded(sums.moves);
       return sums.nodes;
     }
   } // namespace Time

@@ -4,6 +4,7 @@
 #include <shatter/base/exceptions.h>
 #include <shatter/material/hydrodynamic.h>
 #include <shatter/material/hypoelastic.h>
+#include <shatter/state/setup.h>
 #include <shatter/time/integrator.h>
 
 namespace shatter

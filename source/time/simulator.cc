@@ -121,7 +121,7 @@ namespace shatter
       writer_->set_scene_hash(params.physics_hash());
       integrator = std::make_unique<Integrator>(
         state_,
-        setup_,
+        setup_.velocity_functions,
         make_element_ranges(setup_, params.scene.materials, state_),
         params.scene.gravity);
 

@@ -11,6 +11,7 @@
 
 #include <deal.II/base/tensor.h>
 
+#include <shatter/base/neighbours.h>
 #include <shatter/contact/contact_parameters.h>
 #include <shatter/state/state.h>
 
@@ -177,6 +178,52 @@ namespace shatter
         double       force[3]; ///< on the slave [N]
       };
 
+      /** The sums of compute() over a range of slaves (contact.cc). */
+      struct Partial;
+      /** What compute() hands to its per-slave parts. */
+      struct StepContext
+      {
+        const double *x, *v, *mass;
+        /** The nodal forces the planes' forces go into (per slave: no
+         *  race). */
+        double *force;
+        /** Soft penalty (k = soft_factor m), or the segment penalty. */
+        bool   soft;
+        double soft_factor;
+        /** Gap within which a pair can close in the next step [m]. */
+        double reach;
+        double dt;
+      };
+      /** Power of the last step's contact forces at the velocities @p v
+       *  [W]: the first half of the trapezoidal work over the step. */
+      double
+      previous_power(const double *v) const;
+      /** Segment and slave normals at the current positions, and the
+       *  candidate search when it is due. */
+      void
+      update_geometry(const State::State &state);
+      /** The penalty planes' forces on slave @p k; whether it touches
+       *  one. */
+      bool
+      plane_contacts(const StepContext &c, const unsigned int k, Partial &r);
+      /** The candidate segment slave @p k penetrates least deeply (-1:
+       *  none), with its penetration, unit normal and barycentric
+       *  coordinates; the pair stiffness bound into @p r. */
+      int
+      nearest_segment(const StepContext &c,
+                      const unsigned int k,
+                      double &           g,
+                      double *           n,
+                      double *           l,
+                      Partial &          r) const;
+      /** Slave @p k's pair with its nearest segment, and the pair force;
+       *  whether it touches. */
+      bool
+      mesh_contact(const StepContext &c, const unsigned int k, Partial &r);
+      /** The pairs' and plane contacts' forces into the nodal forces, the
+       *  body and interface sums, in slave order (deterministic). */
+      void
+      scatter(State::State &state, ContactResult &result);
       void
       search(const State::State &state);
       /** After erosion: the last search's candidates, remapped, plus the
@@ -256,7 +303,10 @@ namespace shatter
       std::vector<unsigned int> candidate_offset, candidates;
       bool                      search_needed = true;
       double                    travel        = 0;
-      double                    skin_length   = 0;
+      /** The candidate lists' skin [m]. */
+      Neighbours::Skin          skin;
+      /** Scratch of search(): the occupied cells of the segments' boxes. */
+      Neighbours::CellTable     cells;
       /** Relative speed bound of contact nodes in the last step [m/s]. */
       double                    last_span = std::numeric_limits<double>::max();
       double                    h_min         = 0;
@@ -288,7 +338,7 @@ namespace shatter
         ar &face_segment &incremental_updates &face_neighbour &node_bulk &n_bodies &segments &slaves &slave_particle &slave_stiffness &segment_geometry &
           geometry_segments &normal_slaves &slave_segment_offset &slave_segments &
           normal &friction_mesh &friction_plane &offset_mesh &offset_plane &last_mesh &
-          last_plane &stiffness_mesh &candidate_offset &candidates &search_needed &travel &skin_length &
+          last_plane &stiffness_mesh &candidate_offset &candidates &search_needed &travel &skin &
           last_span &h_min &searches &search_time &previous_pairs &
           previous_segment_nodes &previous_plane_contacts &best &found &on_plane &plane_f;
         // Derived from the plane arrays: anew after a checkpoint is

@@ -192,6 +192,19 @@ namespace shatter
       parse_parameters(ParameterHandler &           prm,
                        const Parameters::InputFile &input,
                        const std::string &          path);
+
+    private:
+      /** parse_parameters(): the subsection Brittle and its checks. */
+      void
+      parse_brittle(ParameterHandler &           prm,
+                    const Parameters::InputFile &input,
+                    const std::string &          path);
+      /** parse_parameters(): the parts against each other and against
+       *  the Model (a part the kernel would ignore is an error). */
+      void
+      check_parts(ParameterHandler &           prm,
+                  const Parameters::InputFile &input,
+                  const std::string &          path);
     };
   } // namespace Material
 } // namespace shatter

@@ -14,6 +14,7 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <shatter/base/neighbours.h>
 #include <shatter/base/simd.h>
 #include <shatter/particles/particle_parameters.h>
 #include <shatter/state/state.h>
@@ -45,60 +46,10 @@ namespace shatter
       double dt_motion = std::numeric_limits<double>::max();
     };
 
-    /**
-     * The moves since the last list build, for the rebuild criterion:
-     * the largest (squared) and their bounding box (maxima and minima:
-     * the same for any chunking and thread count).
-     */
-    struct Moves
-    {
-      static constexpr double big = std::numeric_limits<double>::max();
-      double max2 = 0;
-      double lo[3] = {big, big, big}, hi[3] = {-big, -big, -big};
-      /** Add the move from @p xb to @p x. */
-      void
-      add(const double *x, const double *xb)
-      {
-        double m2 = 0;
-        for (unsigned int d = 0; d < 3; ++d)
-          {
-            const double dd = x[d] - xb[d];
-            m2 += dd * dd;
-            lo[d] = std::min(lo[d], dd);
-            hi[d] = std::max(hi[d], dd);
-          }
-        max2 = std::max(max2, m2);
-      }
-      void
-      merge(const Moves &o)
-      {
-        max2 = std::max(max2, o.max2);
-        for (unsigned int d = 0; d < 3; ++d)
-          {
-            lo[d] = std::min(lo[d], o.lo[d]);
-            hi[d] = std::max(hi[d], o.hi[d]);
-          }
-      }
-      /**
-       * A pair's distance changes by at most |u_i - u_j| <= 2 max_i
-       * |u_i - c| for the moves u and any vector c: the lists are as
-       * good as new after a common translation.  With c the centre of
-       * the moves' bounding box, max |u_i - c|^2 <= sum_d (half its
-       * extent)^2; the smaller of that and max |u_i|^2 is the criterion
-       * (a debris cloud or a falling body that moves as a whole keeps
-       * its lists).
-       */
-      double
-      bound2() const
-      {
-        double box2 = 0;
-        for (unsigned int d = 0; d < 3; ++d)
-          box2 += 0.25 * (hi[d] - lo[d]) * (hi[d] - lo[d]);
-        return std::min(max2, box2);
-      }
-    };
+    /** The moves since the last list build (base/neighbours.h). */
+    using Moves = Neighbours::Moves;
 
-    class ParticleSystem
+    class ParticleSystem : public Neighbours::RecordedNodes
     {
     public:
       /** @p bulk_modulus per body (a particle's volume is its node's
@@ -129,7 +80,7 @@ namespace shatter
        * are where the last gather put them.
        */
       bool
-      owns_node_update() const
+      owns_node_update() const override
       {
         const unsigned int n = node.size();
         return !build_needed && n > 0 && order.size() == n && x_build.size() == 3 * n &&
@@ -138,23 +89,16 @@ namespace shatter
       }
 
       /**
-       * What the node pass writes for the particles: per node its slot
-       * (~0u: no particle), where the slot's position and velocity go in
-       * the packed records (xv + 8 slot: x, y, z, vx, vy, vz), and per
-       * node the position at the last list build (3 values).
+       * What the node pass writes for the particles (Neighbours::
+       * NodeRecords): per node its slot (~0u: no particle), the slot's
+       * packed position and velocity, the position at the last list build.
        */
-      struct NodeRecords
-      {
-        const unsigned int *slot;
-        double *            xv;
-        const double *      x_build;
-      };
-      NodeRecords
-      node_records(const unsigned int n_nodes);
+      Neighbours::NodeRecords
+      node_records(const unsigned int n_nodes) override;
 
       /** The node pass wrote the records: the moves since the last build. */
       void
-      nodes_recorded(const Moves &moves);
+      nodes_recorded(const Moves &moves) override;
 
       unsigned int
       n_particles() const
@@ -215,6 +159,21 @@ namespace shatter
     private:
       void
       build_lists(const State::State &state);
+      /** build_lists(): the slots sorted by the Morton key of their cell
+       *  on @p grid, their packed records, the occupied cells. */
+      void
+      sort_slots(const State::State &state, const Neighbours::Grid &grid);
+      /** build_lists(): each chunk's rows (the pairs of the 27 cells
+       *  around each slot's cell within cutoff + skin); returns the
+       *  number of chunks. */
+      unsigned int
+      list_rows(const Neighbours::Grid &grid);
+      /** build_lists(): the chunks' rows into the CSR lists. */
+      void
+      assemble_lists(const unsigned int n_chunks);
+      /** build_lists(): each listed pair's length (relaxed births). */
+      void
+      pair_lengths();
 
       /** The pair loop over the chunks, exponent gamma = 2 Half (0: any). */
       template <unsigned int Half>
@@ -309,12 +268,10 @@ namespace shatter
       std::vector<unsigned int> list_offset, list_split, list;
       /** Scratch of the list build, kept between builds (no allocation
        *  and no page faults per build: the paper's scenes rebuild every
-       *  few steps): cell keys of the slots, the occupied cells (key,
-       *  first slot), each slot's cell, the hash table of the cells, the
-       *  chunks' rows. */
+       *  few steps): cell keys of the slots, the occupied cells (each a
+       *  range of slots), the chunks' rows. */
       std::vector<std::pair<std::uint64_t, unsigned int>> keyed;
-      std::vector<std::uint64_t>                          cell_key_of;
-      std::vector<unsigned int>              cell_begin, cell_of_slot, cell_table;
+      Neighbours::CellTable                               cells;
       std::vector<std::vector<unsigned int>> chunk_entries;
       std::vector<unsigned int> row_half, row_cross, row_half_skin, row_cross_skin;
       /** Per list entry: the pair's length sigma_ij [m]. */
@@ -331,7 +288,8 @@ namespace shatter
        * loop; true after a restart). */
       bool                      fresh_in_slots = true;
       bool                      build_needed = true;
-      double                    skin_length  = 0;
+      /** The lists' skin (pairs within cutoff + skin are listed) [m]. */
+      Neighbours::Skin          skin;
       unsigned int              builds       = 0;
       double                    build_seconds = 0;
       double                    neighbours_in_cutoff = 0;
@@ -346,7 +304,7 @@ namespace shatter
           bulk &mass &inv_mass &reach &fresh &relax_fresh &order &slot_of &slot_node &
           s_reach &s_bulk &s_inv_mass &s_mass &s_pressure &s_volume &s_fresh &pair_chunk &
           x_build &damping_force &list_offset &list_split &list &list_sigma &
-          pair_sigma &build_needed &skin_length &builds &neighbours_in_cutoff;
+          pair_sigma &build_needed &skin &builds &neighbours_in_cutoff;
         // What is derived from the above, anew after a checkpoint is
         // written or read (a restart reads it into a system that setup()
         // has already run once, whose derived data would be stale): the

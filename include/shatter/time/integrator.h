@@ -11,8 +11,7 @@
 #include <deal.II/base/parallel.h>
 #include <deal.II/base/tensor.h>
 
-#include <shatter/particles/particles.h>
-#include <shatter/state/setup.h>
+#include <shatter/base/neighbours.h>
 #include <shatter/state/state.h>
 #include <shatter/time/element_kernel.h>
 #include <shatter/time/node_kick.h>
@@ -24,6 +23,15 @@
 
 namespace shatter
 {
+  namespace State
+  {
+    struct Setup;
+  }
+  namespace Material
+  {
+    struct MaterialParameters;
+  }
+
   namespace Time
   {
     /**
@@ -81,10 +89,12 @@ namespace shatter
     class Integrator
     {
     public:
-      Integrator(State::State &                   state,
-                 const State::Setup &             setup,
-                 std::vector<ElementRange>        ranges,
-                 const Tensor<1, 3> &             gravity);
+      /** @p velocity_functions: the prescribed velocities of the
+       *  constraints (State::Setup::velocity_functions). */
+      Integrator(State::State &                                        state,
+                 const std::vector<std::unique_ptr<FunctionParser<3>>> &velocity_functions,
+                 std::vector<ElementRange>                             ranges,
+                 const Tensor<1, 3> &                                  gravity);
 
       /**
        * Element pass at x_{n+1} with v_{n+1/2} over a step of length @p dt:
@@ -98,17 +108,17 @@ namespace shatter
        * v_{n+1/2} = v_{n-1/2} + (dt_old + dt_new)/2 a_n with the constraints
        * evaluated at @p t_half = t_n + dt_new/2, x_{n+1} = x_n + dt_new
        * v_{n+1/2}.  With dt_new = 0 only the half kick to v_n is made (the
-       * synchronous velocity at the end of a run).  With @p particles
-       * that own the node update (ParticleSystem::owns_node_update()), the
-       * pass also writes the particles' packed records for the next pair
-       * loop and their moves since the last list build (no second pass
-       * over the particles' nodes in slot order).
+       * synchronous velocity at the end of a run).  With a neighbour list
+       * @p recorded over nodes that owns the node update (the particles'
+       * pair lists), the pass also writes the list's packed records and
+       * the moves since its build (base/neighbours.h; no second pass over
+       * the list's nodes in its order).
        */
       NodeResult
-      node_pass(const double                  dt_old,
-                const double                  dt_new,
-                const double                  t_half,
-                Particles::ParticleSystem *   particles = nullptr);
+      node_pass(const double               dt_old,
+                const double               dt_new,
+                const double               t_half,
+                Neighbours::RecordedNodes *recorded = nullptr);
 
       const std::vector<ElementRange> &
       element_ranges() const
@@ -137,8 +147,8 @@ namespace shatter
       void
       nodal_volumes();
 
-      State::State &                   state;
-      const State::Setup &             setup;
+      State::State &                                         state;
+      const std::vector<std::unique_ptr<FunctionParser<3>>> &velocity_functions;
       std::vector<ElementRange>        ranges;
       Tensor<1, 3>                     gravity;
       std::vector<ElementResult>       element_partials;
