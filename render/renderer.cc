@@ -615,63 +615,9 @@ namespace shatter
         tile_size = std::pow(10., std::round(std::log10(0.5 * scene_radius)));
       const unsigned int S = params.supersampling;
       const unsigned int W = params.width * S, H = params.height * S;
-      glViewport(0, 0, W, H);
-      glClearColor(inverse_tone(params.background[0]) / headroom,
-                   inverse_tone(params.background[1]) / headroom,
-                   inverse_tone(params.background[2]) / headroom,
-                   1);
-      glClearStencil(0);
-      glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
-      glEnable(GL_DEPTH_TEST);
-      glEnable(GL_NORMALIZE);
-
-      const double dist = std::sqrt((eye[0] - target[0]) * (eye[0] - target[0]) +
-                                    (eye[1] - target[1]) * (eye[1] - target[1]) +
-                                    (eye[2] - target[2]) * (eye[2] - target[2]));
-      const double zn = near_distance > 0 ?
-                          std::max(1e-4 * dist, near_distance) :
-                          std::max(1e-4 * dist, dist - 20 * scene_radius - dist * 0.5),
-                   zf = dist + 40 * scene_radius;
-      const double top = zn * std::tan(0.5 * params.field_of_view * M_PI / 180);
-      const double right = top * W / H;
-      glMatrixMode(GL_PROJECTION);
-      glLoadIdentity();
-      glFrustum(-right, right, -top, top, std::max(zn, 1e-6), zf);
-      glMatrixMode(GL_MODELVIEW);
-      double view[16];
-      const auto dir = normalise(sub(target, eye));
-      const std::array<double, 3> up_ = std::abs(dir[2]) > 0.999 ?
-                                          std::array<double, 3>{{0, 1, 0}} : up;
-      look_at(eye, target, up_, view);
-      glLoadMatrixd(view);
-
-      // Light (doc/render.md, "Light and material"): a warm key light from
-      // above behind the camera's left, a cool sky fill from the other side
-      // and a sky ambient.  The frame buffer holds half the radiance; the
-      // read-back maps it through the tone curve, which never reaches
-      // white, so a lit face is never clipped to flat 255.
-      const float light_dir[4] = {light_direction[0], light_direction[1], light_direction[2], 0.0f};
-      const float fill_dir[4]  = {fill_direction[0], fill_direction[1], fill_direction[2], 0.0f};
-      const float h            = 1.f / headroom;
-      const float key[4]  = {h * 0.95f, h * 0.92f, h * 0.86f, 1};
-      const float fill[4] = {h * 0.20f, h * 0.23f, h * 0.28f, 1};
-      const float sky[4]  = {h * 0.20f, h * 0.21f, h * 0.24f, 1};
-      const float zero[4] = {0, 0, 0, 1}, white[4] = {h, h, h, 1};
-      glLightModelfv(GL_LIGHT_MODEL_AMBIENT, sky);
-      glEnable(GL_LIGHT0);
-      glLightfv(GL_LIGHT0, GL_POSITION, light_dir);
-      glLightfv(GL_LIGHT0, GL_AMBIENT, zero);
-      glLightfv(GL_LIGHT0, GL_DIFFUSE, key);
-      glLightfv(GL_LIGHT0, GL_SPECULAR, white);
-      glEnable(GL_LIGHT1);
-      glLightfv(GL_LIGHT1, GL_POSITION, fill_dir);
-      glLightfv(GL_LIGHT1, GL_AMBIENT, zero);
-      glLightfv(GL_LIGHT1, GL_DIFFUSE, fill);
-      glLightfv(GL_LIGHT1, GL_SPECULAR, zero);
-      glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);
-      glEnable(GL_COLOR_MATERIAL);
-      glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
-      glShadeModel(GL_SMOOTH);
+      const std::array<double, 3> planes = set_view_and_lights(W, H);
+      const double zn = planes[0], zf = planes[1], dist = planes[2];
+      const float h              = 1.f / headroom;
       auto use_finish = [&](const unsigned int k) {
         const Finish &f           = finishes[k];
         const float   spec[4]     = {h * f.specular, h * f.specular, h * f.specular, 1};
@@ -755,116 +701,200 @@ namespace shatter
       };
 
       glPixelStorei(GL_PACK_ALIGNMENT, 1);
-      std::vector<unsigned char> shadow_mask;
-      if (params.ground)
-        {
-          // The ground, a floor of square tiles (a power of ten metres,
-          // fixed in the world: it gives scale and motion), marked 1 in the
-          // stencil buffer; far from the scene it is one plain quad.
-          const double g = 40 * scene_radius;
-          glEnable(GL_STENCIL_TEST);
-          glStencilFunc(GL_ALWAYS, 1, 0xff);
-          glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
-          glEnable(GL_LIGHTING);
-          const float matte[4] = {0, 0, 0, 1};
-          glMaterialfv(GL_FRONT_AND_BACK, GL_SPECULAR, matte);
-          // Darker than the porcelain and of low contrast: the pieces,
-          // not the tiles, catch the eye.
-          const float c0[3] = {0.34f, 0.33f, 0.315f}, c1[3] = {0.30f, 0.29f, 0.28f};
-          const int   n_tiles = 30;
-          const double t      = tile_size;
-          const long   i0 = static_cast<long>(std::floor(target[0] / t)) - n_tiles / 2,
-                     j0 = static_cast<long>(std::floor(target[1] / t)) - n_tiles / 2;
-          glBegin(GL_QUADS);
-          glNormal3f(0, 0, 1);
-          glColor3f(0.5f * (c0[0] + c1[0]), 0.5f * (c0[1] + c1[1]), 0.5f * (c0[2] + c1[2]));
-          // The plain outside, as four quads round the tiled square.
-          const double x0 = i0 * t, x1 = (i0 + n_tiles) * t, y0 = j0 * t, y1 = (j0 + n_tiles) * t;
-          const double X0 = std::min(x0, target[0] - g), X1 = std::max(x1, target[0] + g),
-                       Y0 = std::min(y0, target[1] - g), Y1 = std::max(y1, target[1] + g);
-          const double quads[4][4] = {{X0, x0, Y0, Y1}, {x1, X1, Y0, Y1}, {x0, x1, Y0, y0},
-                                      {x0, x1, y1, Y1}};
-          for (const auto &q : quads)
-            {
-              glVertex3d(q[0], q[2], ground_z);
-              glVertex3d(q[1], q[2], ground_z);
-              glVertex3d(q[1], q[3], ground_z);
-              glVertex3d(q[0], q[3], ground_z);
-            }
-          for (long i = i0; i < i0 + n_tiles; ++i)
-            for (long j = j0; j < j0 + n_tiles; ++j)
-              {
-                const float *c = ((i + j) % 2 + 2) % 2 ? c1 : c0;
-                glColor3f(c[0], c[1], c[2]);
-                glVertex3d(i * t, j * t, ground_z);
-                glVertex3d((i + 1) * t, j * t, ground_z);
-                glVertex3d((i + 1) * t, (j + 1) * t, ground_z);
-                glVertex3d(i * t, (j + 1) * t, ground_z);
-              }
-          glEnd();
-          if (params.shadows)
-            {
-              // Planar projected shadows from the key light, into the
-              // stencil buffer only (2 on the ground where a body's
-              // shadow falls); read back, blurred for the penumbra and
-              // applied to the ground pixels after the bodies are drawn.
-              const double L[3] = {light_dir[0], light_dir[1], light_dir[2]};
-              double M[16] = {1, 0, 0, 0, 0, 1, 0, 0, -L[0] / L[2], -L[1] / L[2], 0, 0,
-                              L[0] / L[2] * ground_z, L[1] / L[2] * ground_z, ground_z, 1};
-              glStencilFunc(GL_EQUAL, 1, 0xff);
-              glStencilOp(GL_KEEP, GL_KEEP, GL_INCR);
-              glDisable(GL_LIGHTING);
-              glDisable(GL_DEPTH_TEST);
-              glDepthMask(GL_FALSE);
-              glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-              glPushMatrix();
-              glMultMatrixd(M);
-              draw_scene(false);
-              glPopMatrix();
-              glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-              glDepthMask(GL_TRUE);
-              glEnable(GL_DEPTH_TEST);
-              shadow_mask.resize(std::size_t(W) * H);
-              glReadPixels(0, 0, W, H, GL_STENCIL_INDEX, GL_UNSIGNED_BYTE, shadow_mask.data());
-            }
-          // The bodies clear the stencil where they cover the ground.
-          glStencilFunc(GL_ALWAYS, 0, 0xff);
-          glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
-        }
+      const std::vector<unsigned char> shadow_mask =
+        params.ground ? draw_ground(W, H, draw_scene) : std::vector<unsigned char>();
       glEnable(GL_LIGHTING);
       draw_scene(true);
       glFinish();
       glDisable(GL_STENCIL_TEST);
 
       if (!shadow_mask.empty())
-        {
-          std::vector<unsigned char> ground(std::size_t(W) * H);
-          glReadPixels(0, 0, W, H, GL_STENCIL_INDEX, GL_UNSIGNED_BYTE, ground.data());
-          std::vector<float> m(shadow_mask.size());
-          parallel::apply_to_subranges(std::size_t(0), m.size(), [&](const std::size_t b, const std::size_t e) {
-            for (std::size_t p = b; p < e; ++p)
-              m[p] = shadow_mask[p] >= 2 ? 1.f : 0.f;
-          }, 4096);
-          // Penumbra: two box blurs (a tent) of the projected width.
-          const double focal = 0.5 * H / std::tan(0.5 * params.field_of_view * M_PI / 180);
-          const int    r     = static_cast<int>(
-            std::lround(0.5 * params.shadow_softness * scene_radius * focal / dist));
-          if (r > 0)
-            for (unsigned int pass = 0; pass < 2; ++pass)
-              {
-                box_blur(m, W, H, r);
-              }
-          parallel::apply_to_subranges(std::size_t(0), m.size(), [&](const std::size_t b, const std::size_t e) {
-            for (std::size_t p = b; p < e; ++p)
-              if (ground[p] >= 1 && m[p] > 0)
-                {
-                  const float s = 1.f - shadow_darkness * m[p];
-                  for (unsigned int c = 0; c < 3; ++c)
-                    buffer[4 * p + c] = static_cast<unsigned char>(buffer[4 * p + c] * s + 0.5f);
-                }
-          }, 4096);
-        }
+        apply_shadows(shadow_mask, W, H, dist);
 
+      return resolve(W, H, zn, zf);
+    }
+
+    std::array<double, 3>
+    Renderer::set_view_and_lights(const unsigned int W, const unsigned int H)
+    {
+      glViewport(0, 0, W, H);
+      glClearColor(inverse_tone(params.background[0]) / headroom,
+                   inverse_tone(params.background[1]) / headroom,
+                   inverse_tone(params.background[2]) / headroom,
+                   1);
+      glClearStencil(0);
+      glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+      glEnable(GL_DEPTH_TEST);
+      glEnable(GL_NORMALIZE);
+
+      const double dist = std::sqrt((eye[0] - target[0]) * (eye[0] - target[0]) +
+                                    (eye[1] - target[1]) * (eye[1] - target[1]) +
+                                    (eye[2] - target[2]) * (eye[2] - target[2]));
+      const double zn = near_distance > 0 ?
+                          std::max(1e-4 * dist, near_distance) :
+                          std::max(1e-4 * dist, dist - 20 * scene_radius - dist * 0.5),
+                   zf = dist + 40 * scene_radius;
+      const double top = zn * std::tan(0.5 * params.field_of_view * M_PI / 180);
+      const double right = top * W / H;
+      glMatrixMode(GL_PROJECTION);
+      glLoadIdentity();
+      glFrustum(-right, right, -top, top, std::max(zn, 1e-6), zf);
+      glMatrixMode(GL_MODELVIEW);
+      double view[16];
+      const auto dir = normalise(sub(target, eye));
+      const std::array<double, 3> up_ = std::abs(dir[2]) > 0.999 ?
+                                          std::array<double, 3>{{0, 1, 0}} : up;
+      look_at(eye, target, up_, view);
+      glLoadMatrixd(view);
+
+      // Light (doc/render.md, "Light and material"): a warm key light from
+      // above behind the camera's left, a cool sky fill from the other side
+      // and a sky ambient.  The frame buffer holds half the radiance; the
+      // read-back maps it through the tone curve, which never reaches
+      // white, so a lit face is never clipped to flat 255.
+      const float light_dir[4] = {light_direction[0], light_direction[1], light_direction[2], 0.0f};
+      const float fill_dir[4]  = {fill_direction[0], fill_direction[1], fill_direction[2], 0.0f};
+      const float h            = 1.f / headroom;
+      const float key[4]  = {h * 0.95f, h * 0.92f, h * 0.86f, 1};
+      const float fill[4] = {h * 0.20f, h * 0.23f, h * 0.28f, 1};
+      const float sky[4]  = {h * 0.20f, h * 0.21f, h * 0.24f, 1};
+      const float zero[4] = {0, 0, 0, 1}, white[4] = {h, h, h, 1};
+      glLightModelfv(GL_LIGHT_MODEL_AMBIENT, sky);
+      glEnable(GL_LIGHT0);
+      glLightfv(GL_LIGHT0, GL_POSITION, light_dir);
+      glLightfv(GL_LIGHT0, GL_AMBIENT, zero);
+      glLightfv(GL_LIGHT0, GL_DIFFUSE, key);
+      glLightfv(GL_LIGHT0, GL_SPECULAR, white);
+      glEnable(GL_LIGHT1);
+      glLightfv(GL_LIGHT1, GL_POSITION, fill_dir);
+      glLightfv(GL_LIGHT1, GL_AMBIENT, zero);
+      glLightfv(GL_LIGHT1, GL_DIFFUSE, fill);
+      glLightfv(GL_LIGHT1, GL_SPECULAR, zero);
+      glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);
+      glEnable(GL_COLOR_MATERIAL);
+      glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
+      glShadeModel(GL_SMOOTH);
+      return {{zn, zf, dist}};
+    }
+
+    std::vector<unsigned char>
+    Renderer::draw_ground(const unsigned int                       W,
+                          const unsigned int                       H,
+                          const std::function<void(const bool)> &draw_scene)
+    {
+      std::vector<unsigned char> shadow_mask;
+      // The ground, a floor of square tiles (a power of ten metres,
+      // fixed in the world: it gives scale and motion), marked 1 in the
+      // stencil buffer; far from the scene it is one plain quad.
+      const double g = 40 * scene_radius;
+      glEnable(GL_STENCIL_TEST);
+      glStencilFunc(GL_ALWAYS, 1, 0xff);
+      glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+      glEnable(GL_LIGHTING);
+      const float matte[4] = {0, 0, 0, 1};
+      glMaterialfv(GL_FRONT_AND_BACK, GL_SPECULAR, matte);
+      // Darker than the porcelain and of low contrast: the pieces,
+      // not the tiles, catch the eye.
+      const float c0[3] = {0.34f, 0.33f, 0.315f}, c1[3] = {0.30f, 0.29f, 0.28f};
+      const int   n_tiles = 30;
+      const double t      = tile_size;
+      const long   i0 = static_cast<long>(std::floor(target[0] / t)) - n_tiles / 2,
+                 j0 = static_cast<long>(std::floor(target[1] / t)) - n_tiles / 2;
+      glBegin(GL_QUADS);
+      glNormal3f(0, 0, 1);
+      glColor3f(0.5f * (c0[0] + c1[0]), 0.5f * (c0[1] + c1[1]), 0.5f * (c0[2] + c1[2]));
+      // The plain outside, as four quads round the tiled square.
+      const double x0 = i0 * t, x1 = (i0 + n_tiles) * t, y0 = j0 * t, y1 = (j0 + n_tiles) * t;
+      const double X0 = std::min(x0, target[0] - g), X1 = std::max(x1, target[0] + g),
+                   Y0 = std::min(y0, target[1] - g), Y1 = std::max(y1, target[1] + g);
+      const double quads[4][4] = {{X0, x0, Y0, Y1}, {x1, X1, Y0, Y1}, {x0, x1, Y0, y0},
+                                  {x0, x1, y1, Y1}};
+      for (const auto &q : quads)
+        {
+          glVertex3d(q[0], q[2], ground_z);
+          glVertex3d(q[1], q[2], ground_z);
+          glVertex3d(q[1], q[3], ground_z);
+          glVertex3d(q[0], q[3], ground_z);
+        }
+      for (long i = i0; i < i0 + n_tiles; ++i)
+        for (long j = j0; j < j0 + n_tiles; ++j)
+          {
+            const float *c = ((i + j) % 2 + 2) % 2 ? c1 : c0;
+            glColor3f(c[0], c[1], c[2]);
+            glVertex3d(i * t, j * t, ground_z);
+            glVertex3d((i + 1) * t, j * t, ground_z);
+            glVertex3d((i + 1) * t, (j + 1) * t, ground_z);
+            glVertex3d(i * t, (j + 1) * t, ground_z);
+          }
+      glEnd();
+      if (params.shadows)
+        {
+          // Planar projected shadows from the key light, into the
+          // stencil buffer only (2 on the ground where a body's
+          // shadow falls); read back, blurred for the penumbra and
+          // applied to the ground pixels after the bodies are drawn.
+          const double L[3] = {light_direction[0], light_direction[1], light_direction[2]};
+          double M[16] = {1, 0, 0, 0, 0, 1, 0, 0, -L[0] / L[2], -L[1] / L[2], 0, 0,
+                          L[0] / L[2] * ground_z, L[1] / L[2] * ground_z, ground_z, 1};
+          glStencilFunc(GL_EQUAL, 1, 0xff);
+          glStencilOp(GL_KEEP, GL_KEEP, GL_INCR);
+          glDisable(GL_LIGHTING);
+          glDisable(GL_DEPTH_TEST);
+          glDepthMask(GL_FALSE);
+          glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+          glPushMatrix();
+          glMultMatrixd(M);
+          draw_scene(false);
+          glPopMatrix();
+          glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+          glDepthMask(GL_TRUE);
+          glEnable(GL_DEPTH_TEST);
+          shadow_mask.resize(std::size_t(W) * H);
+          glReadPixels(0, 0, W, H, GL_STENCIL_INDEX, GL_UNSIGNED_BYTE, shadow_mask.data());
+        }
+      // The bodies clear the stencil where they cover the ground.
+      glStencilFunc(GL_ALWAYS, 0, 0xff);
+      glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+      return shadow_mask;
+    }
+
+    void
+    Renderer::apply_shadows(const std::vector<unsigned char> &shadow_mask,
+                            const unsigned int                W,
+                            const unsigned int                H,
+                            const double                      dist)
+    {
+      std::vector<unsigned char> ground(std::size_t(W) * H);
+      glReadPixels(0, 0, W, H, GL_STENCIL_INDEX, GL_UNSIGNED_BYTE, ground.data());
+      std::vector<float> m(shadow_mask.size());
+      parallel::apply_to_subranges(std::size_t(0), m.size(), [&](const std::size_t b, const std::size_t e) {
+        for (std::size_t p = b; p < e; ++p)
+          m[p] = shadow_mask[p] >= 2 ? 1.f : 0.f;
+      }, 4096);
+      // Penumbra: two box blurs (a tent) of the projected width.
+      const double focal = 0.5 * H / std::tan(0.5 * params.field_of_view * M_PI / 180);
+      const int    r     = static_cast<int>(
+        std::lround(0.5 * params.shadow_softness * scene_radius * focal / dist));
+      if (r > 0)
+        for (unsigned int pass = 0; pass < 2; ++pass)
+          {
+            box_blur(m, W, H, r);
+          }
+      parallel::apply_to_subranges(std::size_t(0), m.size(), [&](const std::size_t b, const std::size_t e) {
+        for (std::size_t p = b; p < e; ++p)
+          if (ground[p] >= 1 && m[p] > 0)
+            {
+              const float s = 1.f - shadow_darkness * m[p];
+              for (unsigned int c = 0; c < 3; ++c)
+                buffer[4 * p + c] = static_cast<unsigned char>(buffer[4 * p + c] * s + 0.5f);
+            }
+      }, 4096);
+    }
+
+    Image
+    Renderer::resolve(const unsigned int W, const unsigned int H, const double zn, const double zf)
+    {
+      const unsigned int S = params.supersampling;
       // Depth, for the background test and the ambient occlusion.
       std::vector<float> depth(std::size_t(W) * H);
       glReadPixels(0, 0, W, H, GL_DEPTH_COMPONENT, GL_FLOAT, depth.data());
@@ -1151,6 +1181,408 @@ namespace shatter
       return out;
     }
 
+    namespace
+    {
+      /** A contact-sheet tile: the frame nearest its time so far. */
+      struct SheetTile
+      {
+        double distance = std::numeric_limits<double>::infinity();
+        Image  tile;
+      };
+
+      /** The particles drawn as spheres: centres, radii, colours, bodies. */
+      struct Spheres
+      {
+        std::vector<double>       x, r;
+        std::vector<float>        c;
+        std::vector<unsigned int> b;
+      };
+
+      /** The particles of @p state as spheres (body or damage colours). */
+      Spheres
+      particle_spheres(const RenderMesh &             mesh,
+                       const Output::StateFile &      state,
+                       const RenderParameters &       params)
+      {
+        const auto &x      = state.f64("x");
+        const auto &flag   = state.u8("particle");
+        const auto &radius = state.f64("radius");
+        const auto &damage = state.f64("damage");
+        Spheres     s;
+        for (std::size_t i = 0; i < flag.size(); ++i)
+          if (flag[i])
+            {
+              for (unsigned d = 0; d < 3; ++d)
+                s.x.push_back(x[3 * i + d]);
+              s.r.push_back(radius[i]);
+              s.b.push_back(mesh.node_body[i]);
+              const auto c = params.colour_mode == "damage" ? damage_colour(damage[i]) :
+                                                             body_colour(mesh.node_body[i]);
+              s.c.insert(s.c.end(), c.begin(), c.end());
+            }
+        return s;
+      }
+
+      /**
+       * The triangles of the closed piece @p sm, moved by @p tr, into
+       * @p surface with colour @p c and @p body.  With @p smooth (the
+       * fragments, shaded smooth where the body is smooth) a vertex normal
+       * per face corner from the faces round the vertex within @p
+       * feature_angle [deg] of the face (area weighted): fracture edges
+       * and corners stay sharp.  Without (debris particles) faceted.
+       */
+      void
+      append_piece(const SurfaceMesh &          sm,
+                   const std::array<double, 3> &tr,
+                   const std::array<float, 3> & c,
+                   const unsigned int           body,
+                   const bool                   smooth,
+                   const double                 feature_angle,
+                   TriangleSoup &               surface)
+      {
+      std::vector<std::array<double, 3>> area_normal;
+      if (smooth)
+        {
+          area_normal.assign(sm.num_faces(), {{0, 0, 0}});
+          for (const auto f : sm.faces())
+            {
+              std::array<std::array<double, 3>, 3> p;
+              unsigned int                          k = 0;
+              for (const auto v : CGAL::vertices_around_face(sm.halfedge(f), sm))
+                {
+                  const auto &q = sm.point(v);
+                  p[k++]        = {{q.x(), q.y(), q.z()}};
+                }
+              area_normal[f.idx()] = cross(sub(p[1], p[0]), sub(p[2], p[0]));
+            }
+        }
+      const double cos_feature = std::cos(feature_angle * M_PI / 180);
+      for (const auto f : sm.faces())
+        {
+          std::array<std::array<double, 3>, 3> p, vn;
+          unsigned int                          k = 0;
+          for (const auto v : CGAL::vertices_around_face(sm.halfedge(f), sm))
+            {
+              const auto &q = sm.point(v);
+              p[k]          = {{q.x() + tr[0], q.y() + tr[1], q.z() + tr[2]}};
+              if (smooth)
+                {
+                  const auto nf = normalise(area_normal[f.idx()]);
+                  std::array<double, 3> sum{{0, 0, 0}};
+                  for (const auto g : CGAL::faces_around_target(sm.halfedge(v), sm))
+                    {
+                      if (g == SurfaceMesh::null_face())
+                        continue;
+                      const auto &a  = area_normal[g.idx()];
+                      const auto  ng = normalise(a);
+                      if (ng[0] * nf[0] + ng[1] * nf[1] + ng[2] * nf[2] >= cos_feature)
+                        for (unsigned int d = 0; d < 3; ++d)
+                          sum[d] += a[d];
+                    }
+                  vn[k] = normalise(sum);
+                }
+              ++k;
+            }
+          const auto n = normalise(cross(sub(p[1], p[0]), sub(p[2], p[0])));
+          if (!smooth)
+            vn = {{n, n, n}};
+          surface.body.push_back(body);
+          for (unsigned int v = 0; v < 3; ++v)
+            for (unsigned int d = 0; d < 3; ++d)
+              {
+                surface.position.push_back(static_cast<float>(p[v][d]));
+                surface.normal.push_back(static_cast<float>(vn[v][d]));
+                surface.colour.push_back(c[d]);
+              }
+        }
+      }
+
+      /** An indexed copy of the closed piece @p sm (moved by @p tr) of
+       *  fragment or particle @p o of @p body, for Render/Mesh export. */
+      ExportPiece
+      export_piece(const SurfaceMesh &          sm,
+                   const std::array<double, 3> &tr,
+                   const unsigned int           o,
+                   const unsigned int           body,
+                   const unsigned int           n_fragments)
+      {
+        ExportPiece piece;
+        piece.particle = o >= n_fragments;
+        piece.id       = o;
+        piece.body     = body;
+        piece.colour   = body_colour(piece.body);
+        std::vector<std::uint32_t> index(sm.number_of_vertices() +
+                                           sm.number_of_removed_vertices(),
+                                         0);
+        std::uint32_t k = 0;
+        for (const auto v : sm.vertices())
+          {
+            index[v.idx()] = k++;
+            const auto &q  = sm.point(v);
+            piece.x.push_back(static_cast<float>(q.x() + tr[0]));
+            piece.x.push_back(static_cast<float>(q.y() + tr[1]));
+            piece.x.push_back(static_cast<float>(q.z() + tr[2]));
+          }
+        for (const auto face : sm.faces())
+          for (const auto v : CGAL::vertices_around_face(sm.halfedge(face), sm))
+            piece.triangles.push_back(index[v.idx()]);
+        return piece;
+      }
+
+      /** The contact sheet: the tiles in @p columns columns, as @p file. */
+      void
+      write_contact_sheet(const std::vector<SheetTile> &sheet,
+                          const unsigned int            columns,
+                          const std::string &           file)
+      {
+        const unsigned int rows = (sheet.size() + columns - 1) / columns;
+        const unsigned int tw = sheet[0].tile.width, th = sheet[0].tile.height;
+        Image              out;
+        out.width  = std::min<std::size_t>(columns, sheet.size()) * tw;
+        out.height = rows * th;
+        out.rgb.assign(3 * std::size_t(out.width) * out.height, 255);
+        // Row by row from the top (image rows are bottom-up).
+        for (std::size_t k = 0; k < sheet.size(); ++k)
+          {
+            const unsigned int c = k % columns, r = rows - 1 - k / columns;
+            for (unsigned int j = 0; j < th; ++j)
+              std::copy_n(&sheet[k].tile.rgb[3 * std::size_t(j) * tw],
+                          3 * tw,
+                          &out.rgb[3 * ((std::size_t(r) * th + j) * out.width + c * tw)]);
+          }
+        Renderer::write_png(out, file);
+      }
+
+      /** OUTPUT_DIR/movie.mp4 from the frames, when ffmpeg is installed. */
+      void
+      make_movie(const std::string &output_dir)
+      {
+        namespace fs = std::filesystem;
+        if (std::system("command -v ffmpeg > /dev/null 2>&1") != 0)
+          return;
+        const std::string cmd = "ffmpeg -loglevel error -y -framerate 25 -i '" +
+                                (fs::path(output_dir) / "images" / "frame_%04d.png").string() +
+                                "' -c:v libx264 -pix_fmt yuv420p -vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' '" +
+                                (fs::path(output_dir) / "movie.mp4").string() + "'";
+        if (std::system(cmd.c_str()) != 0)
+          std::cerr << "shatter-render: ffmpeg failed; the PNG frames are in images/" << std::endl;
+        else
+          Output::Manifest::note((fs::path(output_dir) / "movie.mp4").string());
+      }
+
+      /** Camera = follow: the camera of every frame, from a pre-pass over
+       *  the frames' positions (robust_extent, follow_camera). */
+      std::vector<CameraPose>
+      follow_poses(const std::vector<std::filesystem::path> &states,
+                   const RenderParameters &                  params)
+      {
+        std::vector<std::array<double, 3>> centres;
+        std::vector<double>                radii;
+        for (const auto &file : states)
+          {
+            const auto [c, r] = robust_extent(Output::StateFile::read(file.string()).f64("x"));
+            centres.push_back(c);
+            radii.push_back(r);
+          }
+        return follow_camera(centres, radii, params.azimuth, params.elevation, params.field_of_view);
+      }
+    } // namespace
+
+    namespace
+    {
+      /**
+       * Render/Shapes = reconstructed: the fragment and particle shapes of
+       * the frames (paper section 4), reconstructed in order (the split
+       * points' history), cleaned up with CGAL (surfaces kept between
+       * frames while their piece only moves), as triangles; and what that
+       * cost and found.
+       */
+      struct Pieces
+      {
+        explicit Pieces(const RenderParameters &params)
+          : params(params)
+        {
+          reconstruction.damage_threshold =
+            params.split_points == "damage" ? params.damage_threshold : -1.;
+          reconstruction.rotate        = params.rotate_virtual_tetrahedra;
+          reconstruction.stretch_limit = params.stretch_limit;
+          cleanup.simplification       = params.simplification;
+          cleanup.simplification_ratio = params.simplification_ratio;
+          cleanup.smoothing            = params.smoothing;
+          cleanup.smoothing_iterations = params.smoothing_iterations;
+          cleanup.feature_angle        = params.feature_angle;
+          cache.fragment_tolerance     = params.fragment_motion_tolerance;
+        }
+
+        /** Frame @p f of @p state at @p time: its pieces' triangles into
+         *  @p surface (and @p exported with Render/Mesh export). */
+        void
+        add(const RenderMesh &       mesh,
+            const Output::StateFile &state,
+            const std::size_t        f,
+            const double             time,
+            TriangleSoup &           surface,
+            ExportFrame &            exported)
+        {
+          const auto &x = state.f64("x");
+          // Fragment and particle shapes (paper section 4), as CGAL
+          // surface meshes, cleaned up, flat-shaded.
+          const auto &flags = state.u8("particle");
+          const auto &dmg   = state.f64("damage");
+          auto        t0    = std::chrono::steady_clock::now();
+          // Particles whose surface is cached only move.
+          std::vector<std::uint8_t> skip(flags.size(), 0);
+          for (std::size_t v = 0; v < flags.size(); ++v)
+            skip[v] = flags[v] && cache.particle.count(v) > 0;
+          const auto r = reconstruct(mesh, x, state.u8("failed"), flags, &history, &dmg,
+                                     reconstruction, &skip);
+          auto       t1     = std::chrono::steady_clock::now();
+          const auto meshes = surface_meshes(r, cleanup, &cache, &x, &skip);
+          auto        t2     = std::chrono::steady_clock::now();
+          seconds_reconstruction += std::chrono::duration<double>(t1 - t0).count();
+          seconds_cleanup += std::chrono::duration<double>(t2 - t1).count();
+          particles_built += cache.n_built;
+          particles_reused += cache.n_reused;
+          fragments_built += cache.n_fragments_built;
+          fragments_moved += cache.n_fragments_reused;
+          for (const auto p : flags)
+            particle_count += p;
+          for (const auto &m : meshes)
+            {
+              const unsigned int o = m.owner;
+              if (m.built)
+                {
+                  ++surfaces_built;
+                  if (!CGAL::is_closed(*m.mesh))
+                    {
+                      ++surfaces_open;
+                      const bool particle = o >= r.n_fragments;
+                      const std::string cause =
+                        !m.open_cause.empty() ?
+                          m.open_cause :
+                          "the clean-up (Render/Simplification, Render/Smoothing) opened it";
+                      open_rows << f << ',' << time << ','
+                                << (particle ? "particle" : "fragment") << ','
+                                << (particle ? o - r.n_fragments : o) << ",\"" << cause
+                                << "\"\n";
+                      if (surfaces_open <= 3)
+                        std::cerr << "shatter-render: frame " << f << ": the surface of "
+                                  << (particle ? "the particle of node " : "fragment ")
+                                  << (particle ? o - r.n_fragments : o)
+                                  << " is not closed: " << cause << std::endl;
+                    }
+                }
+              if (o >= r.n_fragments)
+                {
+                  particle_triangles += m.n_triangles_reconstructed;
+                  particle_triangles_clean += m.mesh->number_of_faces();
+                }
+              std::array<float, 3> c;
+              const unsigned int   body =
+                o < r.n_fragments ? r.fragment_body[o] : mesh.node_body[o - r.n_fragments];
+              if (o < r.n_fragments)
+                c = body_colour(r.fragment_body[o]);
+              else
+                c = params.colour_mode == "damage" ? damage_colour(dmg[o - r.n_fragments]) :
+                                                     body_colour(mesh.node_body[o - r.n_fragments]);
+              const SurfaceMesh &sm = *m.mesh;
+              const auto &       tr = m.translation;
+              if (params.mesh_export != "none")
+                exported.pieces.push_back(export_piece(sm, tr, o, body, r.n_fragments));
+              // Fragments are shaded smooth where the body is smooth,
+              // debris particles stay faceted.
+              append_piece(sm, tr, c, body, o < r.n_fragments, params.feature_angle, surface);
+            }
+        }
+
+        const RenderParameters &params;
+        ReconstructionHistory   history;
+        ReconstructionOptions   reconstruction;
+        CleanupCache            cache;
+        CleanupOptions          cleanup;
+        std::size_t particle_triangles = 0, particle_triangles_clean = 0, particle_count = 0;
+        double      seconds_reconstruction = 0, seconds_cleanup = 0;
+        std::size_t particles_built = 0, particles_reused = 0;
+        std::size_t fragments_built = 0, fragments_moved = 0;
+        std::size_t surfaces_built = 0, surfaces_open = 0;
+        /** Every surface built open, with its cause (render/open_surfaces.csv). */
+        std::ostringstream open_rows;
+      };
+    } // namespace
+
+    namespace
+    {
+      /** The run's figures: on standard output, render/summary.json and
+       *  render/open_surfaces.csv (the surfaces built open, with causes). */
+      void
+      write_render_summary(const std::filesystem::path &rd,
+                           const RenderParameters &     params,
+                           const Pieces &               pieces,
+                           const std::size_t            n_frames,
+                           const double                 el,
+                           const double                 seconds_drawing)
+      {
+        // What the paper reports: the seconds per frame and the triangles
+        // a particle brings (about 100 before simplification).
+        const double per_particle =
+          pieces.particle_count > 0 ? double(pieces.particle_triangles) / pieces.particle_count : 0.;
+        const double per_particle_clean =
+          pieces.particle_count > 0 ? double(pieces.particle_triangles_clean) / pieces.particle_count : 0.;
+        const double nf = n_frames;
+        std::cout << "shatter-render: " << n_frames << " frames, " << el / nf
+                  << " s per frame at " << params.width << "x" << params.height
+                  << " (reconstruction " << pieces.seconds_reconstruction / nf << ", clean-up "
+                  << pieces.seconds_cleanup / nf << ", drawing and PNG " << seconds_drawing / nf
+                  << "), " << per_particle << " triangles per particle ("
+                  << per_particle_clean << " after the clean-up); particle surfaces built "
+                  << pieces.particles_built << " times, moved " << pieces.particles_reused
+                  << " times; fragment surfaces built " << pieces.fragments_built << " times, moved "
+                  << pieces.fragments_moved << " times; " << pieces.surfaces_open << " of " << pieces.surfaces_built
+                  << " surfaces built not closed"
+                  << (pieces.surfaces_open > 0 ? " (each with its cause in render/open_surfaces.csv)" : "")
+                  << std::endl;
+        if (pieces.surfaces_open > 0)
+          {
+            Output::Manifest::note((rd / "open_surfaces.csv").string());
+            std::ofstream csv(rd / "open_surfaces.csv");
+            csv << "frame,time,kind,id,cause\n" << pieces.open_rows.str();
+          }
+        Output::Manifest::note((rd / "summary.json").string());
+        Json::Value j(Json::objectValue);
+        j["frames"]                               = Json::UInt64(n_frames);
+        j["seconds_per_frame"]                    = el / nf;
+        j["reconstruction_seconds_per_frame"]     = pieces.seconds_reconstruction / nf;
+        j["cleanup_seconds_per_frame"]            = pieces.seconds_cleanup / nf;
+        j["drawing_seconds_per_frame"]            = seconds_drawing / nf;
+        j["triangles_per_particle"]               = per_particle;
+        j["triangles_per_particle_after_cleanup"] = per_particle_clean;
+        j["surfaces_built"]                       = Json::UInt64(pieces.surfaces_built);
+        j["surfaces_not_closed"]                  = Json::UInt64(pieces.surfaces_open);
+        j["simplification"]                       = params.simplification;
+        j["smoothing"]                            = params.smoothing;
+        j["width"]                                = params.width;
+        j["height"]                               = params.height;
+        j["supersampling"]                        = params.supersampling;
+        j["shapes"]                               = params.shapes;
+        std::ofstream((rd / "summary.json").string()) << Output::json_text(j);
+      }
+
+      /** The options that need others (an input error otherwise). */
+      void
+      check_options(const RenderParameters &params)
+      {
+        if (params.comparison && params.shapes != "reconstructed")
+          throw std::runtime_error("Render/Comparison = true draws the reconstructed "
+                                   "shapes under the spheres: it needs Render/Shapes = "
+                                   "reconstructed (it is " + params.shapes + ")");
+        if (params.mesh_export != "none" && params.shapes != "reconstructed")
+          throw std::runtime_error("Render/Mesh export = " + params.mesh_export +
+                                   " writes the reconstructed fragment and "
+                                   "debris surfaces: it needs Render/Shapes = "
+                                   "reconstructed (it is " + params.shapes + ")");
+      }
+    } // namespace
+
     void
     render_run(const std::string &output_dir, const RenderParameters &params)
     {
@@ -1191,65 +1623,18 @@ namespace shatter
         throw std::runtime_error("no state files in '" + rd.string() + "'");
       fs::create_directories(fs::path(output_dir) / "images");
       Renderer   renderer(params);
-      // The split points' history: the frames are reconstructed in order.
-      ReconstructionHistory history;
-      ReconstructionOptions reconstruction_options;
-      reconstruction_options.damage_threshold =
-        params.split_points == "damage" ? params.damage_threshold : -1.;
-      reconstruction_options.rotate        = params.rotate_virtual_tetrahedra;
-      reconstruction_options.stretch_limit = params.stretch_limit;
-      CleanupCache   cleanup_cache;
-      CleanupOptions cleanup_options;
-      cleanup_options.simplification       = params.simplification;
-      cleanup_options.simplification_ratio = params.simplification_ratio;
-      cleanup_options.smoothing            = params.smoothing;
-      cleanup_options.smoothing_iterations = params.smoothing_iterations;
-      cleanup_options.feature_angle        = params.feature_angle;
-      cleanup_cache.fragment_tolerance     = params.fragment_motion_tolerance;
+      Pieces     pieces(params);
       if (params.povray_interval > 0)
         fs::create_directories(fs::path(output_dir) / "pov");
-      if (params.comparison && params.shapes != "reconstructed")
-        throw std::runtime_error("Render/Comparison = true draws the reconstructed "
-                                 "shapes under the spheres: it needs Render/Shapes = "
-                                 "reconstructed (it is " + params.shapes + ")");
+      check_options(params);
       if (params.mesh_export != "none")
-        {
-          if (params.shapes != "reconstructed")
-            throw std::runtime_error("Render/Mesh export = " + params.mesh_export +
-                                     " writes the reconstructed fragment and "
-                                     "debris surfaces: it needs Render/Shapes = "
-                                     "reconstructed (it is " + params.shapes + ")");
-          fs::create_directories(fs::path(output_dir) / "meshes");
-        }
-      std::size_t particle_triangles = 0, particle_triangles_clean = 0, particle_count = 0;
-      double      seconds_reconstruction = 0, seconds_cleanup = 0, seconds_drawing = 0;
-      std::size_t particles_built = 0, particles_reused = 0;
-      std::size_t fragments_built = 0, fragments_moved = 0;
-      struct SheetTile
-      {
-        double distance = std::numeric_limits<double>::infinity();
-        Image  tile;
-      };
+        fs::create_directories(fs::path(output_dir) / "meshes");
+      double seconds_drawing = 0;
       std::vector<SheetTile> sheet(params.contact_sheet_times.size());
       std::future<void>      png_writing;
       // Camera = follow: a pre-pass over the frames' positions.
-      std::vector<CameraPose> follow;
-      if (params.camera == "follow" && !states.empty())
-        {
-          std::vector<std::array<double, 3>> centres;
-          std::vector<double>                radii;
-          for (const auto &file : states)
-            {
-              const auto [c, r] = robust_extent(Output::StateFile::read(file.string()).f64("x"));
-              centres.push_back(c);
-              radii.push_back(r);
-            }
-          follow = follow_camera(centres, radii, params.azimuth, params.elevation,
-                                 params.field_of_view);
-        }
-      std::size_t surfaces_built = 0, surfaces_open = 0;
-      // Every surface built open, with its cause (render/open_surfaces.csv).
-      std::ostringstream open_rows;
+      const std::vector<CameraPose> follow =
+        params.camera == "follow" ? follow_poses(states, params) : std::vector<CameraPose>();
       const auto start = std::chrono::steady_clock::now();
       for (std::size_t f = 0; f < states.size(); ++f)
         {
@@ -1272,201 +1657,20 @@ namespace shatter
           exported.index = f;
           exported.time  = state.f64("time").empty() ? 0. : state.f64("time")[0];
           if (reconstructed)
-            {
-              // Fragment and particle shapes (paper section 4), as CGAL
-              // surface meshes, cleaned up, flat-shaded.
-              const auto &flags = state.u8("particle");
-              const auto &dmg   = state.f64("damage");
-              auto        t0    = std::chrono::steady_clock::now();
-              // Particles whose surface is cached only move.
-              std::vector<std::uint8_t> skip(flags.size(), 0);
-              for (std::size_t v = 0; v < flags.size(); ++v)
-                skip[v] = flags[v] && cleanup_cache.particle.count(v) > 0;
-              const auto r = reconstruct(mesh, x, state.u8("failed"), flags, &history, &dmg,
-                                         reconstruction_options, &skip);
-              auto       t1     = std::chrono::steady_clock::now();
-              const auto meshes = surface_meshes(r, cleanup_options, &cleanup_cache, &x, &skip);
-              auto        t2     = std::chrono::steady_clock::now();
-              seconds_reconstruction += std::chrono::duration<double>(t1 - t0).count();
-              seconds_cleanup += std::chrono::duration<double>(t2 - t1).count();
-              particles_built += cleanup_cache.n_built;
-              particles_reused += cleanup_cache.n_reused;
-              fragments_built += cleanup_cache.n_fragments_built;
-              fragments_moved += cleanup_cache.n_fragments_reused;
-              for (const auto p : flags)
-                particle_count += p;
-              for (const auto &m : meshes)
-                {
-                  const unsigned int o = m.owner;
-                  if (m.built)
-                    {
-                      ++surfaces_built;
-                      if (!CGAL::is_closed(*m.mesh))
-                        {
-                          ++surfaces_open;
-                          const bool particle = o >= r.n_fragments;
-                          const std::string cause =
-                            !m.open_cause.empty() ?
-                              m.open_cause :
-                              "the clean-up (Render/Simplification, Render/Smoothing) opened it";
-                          open_rows << f << ',' << exported.time << ','
-                                    << (particle ? "particle" : "fragment") << ','
-                                    << (particle ? o - r.n_fragments : o) << ",\"" << cause
-                                    << "\"\n";
-                          if (surfaces_open <= 3)
-                            std::cerr << "shatter-render: frame " << f << ": the surface of "
-                                      << (particle ? "the particle of node " : "fragment ")
-                                      << (particle ? o - r.n_fragments : o)
-                                      << " is not closed: " << cause << std::endl;
-                        }
-                    }
-                  if (o >= r.n_fragments)
-                    {
-                      particle_triangles += m.n_triangles_reconstructed;
-                      particle_triangles_clean += m.mesh->number_of_faces();
-                    }
-                  std::array<float, 3> c;
-                  const unsigned int   body =
-                    o < r.n_fragments ? r.fragment_body[o] : mesh.node_body[o - r.n_fragments];
-                  if (o < r.n_fragments)
-                    c = body_colour(r.fragment_body[o]);
-                  else
-                    c = params.colour_mode == "damage" ? damage_colour(dmg[o - r.n_fragments]) :
-                                                         body_colour(mesh.node_body[o - r.n_fragments]);
-                  const SurfaceMesh &sm = *m.mesh;
-                  const auto &       tr = m.translation;
-                  if (params.mesh_export != "none")
-                    {
-                      // An indexed copy of the closed piece.
-                      ExportPiece piece;
-                      piece.particle = o >= r.n_fragments;
-                      piece.id       = o;
-                      piece.body     = piece.particle ? mesh.node_body[o - r.n_fragments] :
-                                                        r.fragment_body[o];
-                      piece.colour   = body_colour(piece.body);
-                      std::vector<std::uint32_t> index(sm.number_of_vertices() +
-                                                         sm.number_of_removed_vertices(),
-                                                       0);
-                      std::uint32_t k = 0;
-                      for (const auto v : sm.vertices())
-                        {
-                          index[v.idx()] = k++;
-                          const auto &q  = sm.point(v);
-                          piece.x.push_back(static_cast<float>(q.x() + tr[0]));
-                          piece.x.push_back(static_cast<float>(q.y() + tr[1]));
-                          piece.x.push_back(static_cast<float>(q.z() + tr[2]));
-                        }
-                      for (const auto face : sm.faces())
-                        for (const auto v : CGAL::vertices_around_face(sm.halfedge(face), sm))
-                          piece.triangles.push_back(index[v.idx()]);
-                      exported.pieces.push_back(std::move(piece));
-                    }
-                  // Fragments are shaded smooth where the body is smooth: a
-                  // vertex normal per face corner from the faces round the
-                  // vertex within 'Feature angle' of the face (area
-                  // weighted); fracture edges and corners stay sharp.
-                  // Debris particles stay faceted.
-                  const bool smooth = o < r.n_fragments;
-                  std::vector<std::array<double, 3>> area_normal;
-                  if (smooth)
-                    {
-                      area_normal.assign(sm.num_faces(), {{0, 0, 0}});
-                      for (const auto f : sm.faces())
-                        {
-                          std::array<std::array<double, 3>, 3> p;
-                          unsigned int                          k = 0;
-                          for (const auto v : CGAL::vertices_around_face(sm.halfedge(f), sm))
-                            {
-                              const auto &q = sm.point(v);
-                              p[k++]        = {{q.x(), q.y(), q.z()}};
-                            }
-                          area_normal[f.idx()] = cross(sub(p[1], p[0]), sub(p[2], p[0]));
-                        }
-                    }
-                  const double cos_feature = std::cos(params.feature_angle * M_PI / 180);
-                  for (const auto f : sm.faces())
-                    {
-                      std::array<std::array<double, 3>, 3> p, vn;
-                      unsigned int                          k = 0;
-                      for (const auto v : CGAL::vertices_around_face(sm.halfedge(f), sm))
-                        {
-                          const auto &q = sm.point(v);
-                          p[k]          = {{q.x() + tr[0], q.y() + tr[1], q.z() + tr[2]}};
-                          if (smooth)
-                            {
-                              const auto nf = normalise(area_normal[f.idx()]);
-                              std::array<double, 3> sum{{0, 0, 0}};
-                              for (const auto g : CGAL::faces_around_target(sm.halfedge(v), sm))
-                                {
-                                  if (g == SurfaceMesh::null_face())
-                                    continue;
-                                  const auto &a  = area_normal[g.idx()];
-                                  const auto  ng = normalise(a);
-                                  if (ng[0] * nf[0] + ng[1] * nf[1] + ng[2] * nf[2] >= cos_feature)
-                                    for (unsigned int d = 0; d < 3; ++d)
-                                      sum[d] += a[d];
-                                }
-                              vn[k] = normalise(sum);
-                            }
-                          ++k;
-                        }
-                      const auto n = normalise(cross(sub(p[1], p[0]), sub(p[2], p[0])));
-                      if (!smooth)
-                        vn = {{n, n, n}};
-                      surface.body.push_back(body);
-                      for (unsigned int v = 0; v < 3; ++v)
-                        for (unsigned int d = 0; d < 3; ++d)
-                          {
-                            surface.position.push_back(static_cast<float>(p[v][d]));
-                            surface.normal.push_back(static_cast<float>(vn[v][d]));
-                            surface.colour.push_back(c[d]);
-                          }
-                    }
-                }
-            }
+            pieces.add(mesh, state, f, exported.time, surface, exported);
           else
             surface = boundary_surface(mesh, state, params);
-          const auto &flag = state.u8("particle");
-          const auto &radius = state.f64("radius");
-          const auto &damage = state.f64("damage");
-          std::vector<double>       px, pr;
-          std::vector<float>        pc;
-          std::vector<unsigned int> pb;
-          for (std::size_t i = 0; i < flag.size(); ++i)
-            if (flag[i] && !reconstructed)
-              {
-                for (unsigned d = 0; d < 3; ++d)
-                  px.push_back(x[3 * i + d]);
-                pr.push_back(radius[i]);
-                pb.push_back(mesh.node_body[i]);
-                const auto c = params.colour_mode == "damage" ?
-                                 damage_colour(damage[i]) :
-                                 body_colour(mesh.node_body[i]);
-                pc.insert(pc.end(), c.begin(), c.end());
-              }
+          // The particles as spheres (unless reconstructed).
+          const Spheres spheres = reconstructed ? Spheres() : particle_spheres(mesh, state, params);
           const auto  t_draw = std::chrono::steady_clock::now();
-          Image       img = renderer.render(surface, px, pr, pc, pb);
+          Image       img = renderer.render(surface, spheres.x, spheres.r, spheres.c, spheres.b);
           if (params.comparison)
             {
               // The paper's Fig. 8: the remaining mesh with the particles
               // as spheres (top) over the reconstructed shapes (bottom).
               const TriangleSoup  mesh_surface = boundary_surface(mesh, state, params);
-              std::vector<double>       sx, sr;
-              std::vector<float>        sc;
-              std::vector<unsigned int> sb;
-              for (std::size_t i = 0; i < flag.size(); ++i)
-                if (flag[i])
-                  {
-                    for (unsigned d = 0; d < 3; ++d)
-                      sx.push_back(x[3 * i + d]);
-                    sr.push_back(radius[i]);
-                    sb.push_back(mesh.node_body[i]);
-                    const auto c = params.colour_mode == "damage" ?
-                                     damage_colour(damage[i]) :
-                                     body_colour(mesh.node_body[i]);
-                    sc.insert(sc.end(), c.begin(), c.end());
-                  }
-              const Image top = renderer.render(mesh_surface, sx, sr, sc, sb);
+              const Spheres all = particle_spheres(mesh, state, params);
+              const Image top = renderer.render(mesh_surface, all.x, all.r, all.c, all.b);
               // Rows are bottom-up: the reconstructed image first.
               img.rgb.insert(img.rgb.end(), top.rgb.begin(), top.rgb.end());
               img.height += top.height;
@@ -1499,7 +1703,7 @@ namespace shatter
           if (params.povray_interval > 0 && f % params.povray_interval == 0)
             {
               std::snprintf(name, sizeof(name), "frame_%04zu.pov", f);
-              renderer.write_povray(surface, px, pr, pc,
+              renderer.write_povray(surface, spheres.x, spheres.r, spheres.c,
                                     (fs::path(output_dir) / "pov" / name).string());
             }
           if (params.mesh_export != "none")
@@ -1530,84 +1734,19 @@ namespace shatter
         png_writing.get();
       std::cout << std::endl;
       if (!sheet.empty())
-        {
-          const unsigned int columns = params.contact_sheet_columns;
-          const unsigned int rows    = (sheet.size() + columns - 1) / columns;
-          const unsigned int tw = sheet[0].tile.width, th = sheet[0].tile.height;
-          Image              out;
-          out.width  = std::min<std::size_t>(columns, sheet.size()) * tw;
-          out.height = rows * th;
-          out.rgb.assign(3 * std::size_t(out.width) * out.height, 255);
-          // Row by row from the top (image rows are bottom-up).
-          for (std::size_t k = 0; k < sheet.size(); ++k)
-            {
-              const unsigned int c = k % columns, r = rows - 1 - k / columns;
-              for (unsigned int j = 0; j < th; ++j)
-                std::copy_n(&sheet[k].tile.rgb[3 * std::size_t(j) * tw],
-                            3 * tw,
-                            &out.rgb[3 * ((std::size_t(r) * th + j) * out.width + c * tw)]);
-            }
-          Renderer::write_png(out, (fs::path(output_dir) / "images" / "contact_sheet.png").string());
-        }
-      {
-        // What the paper reports: the seconds per frame and the triangles
-        // a particle brings (about 100 before simplification).
-        const double el =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        const double per_particle =
-          particle_count > 0 ? double(particle_triangles) / particle_count : 0.;
-        const double per_particle_clean =
-          particle_count > 0 ? double(particle_triangles_clean) / particle_count : 0.;
-        const double nf = states.size();
-        std::cout << "shatter-render: " << states.size() << " frames, " << el / nf
-                  << " s per frame at " << params.width << "x" << params.height
-                  << " (reconstruction " << seconds_reconstruction / nf << ", clean-up "
-                  << seconds_cleanup / nf << ", drawing and PNG " << seconds_drawing / nf
-                  << "), " << per_particle << " triangles per particle ("
-                  << per_particle_clean << " after the clean-up); particle surfaces built "
-                  << particles_built << " times, moved " << particles_reused
-                  << " times; fragment surfaces built " << fragments_built << " times, moved "
-                  << fragments_moved << " times; " << surfaces_open << " of " << surfaces_built
-                  << " surfaces built not closed"
-                  << (surfaces_open > 0 ? " (each with its cause in render/open_surfaces.csv)" : "")
-                  << std::endl;
-        if (surfaces_open > 0)
-          {
-            Output::Manifest::note((rd / "open_surfaces.csv").string());
-            std::ofstream csv(rd / "open_surfaces.csv");
-            csv << "frame,time,kind,id,cause\n" << open_rows.str();
-          }
-        Output::Manifest::note((rd / "summary.json").string());
-        Json::Value j(Json::objectValue);
-        j["frames"]                               = Json::UInt64(states.size());
-        j["seconds_per_frame"]                    = el / nf;
-        j["reconstruction_seconds_per_frame"]     = seconds_reconstruction / nf;
-        j["cleanup_seconds_per_frame"]            = seconds_cleanup / nf;
-        j["drawing_seconds_per_frame"]            = seconds_drawing / nf;
-        j["triangles_per_particle"]               = per_particle;
-        j["triangles_per_particle_after_cleanup"] = per_particle_clean;
-        j["surfaces_built"]                       = Json::UInt64(surfaces_built);
-        j["surfaces_not_closed"]                  = Json::UInt64(surfaces_open);
-        j["simplification"]                       = params.simplification;
-        j["smoothing"]                            = params.smoothing;
-        j["width"]                                = params.width;
-        j["height"]                               = params.height;
-        j["supersampling"]                        = params.supersampling;
-        j["shapes"]                               = params.shapes;
-        std::ofstream((rd / "summary.json").string()) << Output::json_text(j);
-      }
-      // An MP4 when ffmpeg is installed.
-      if (std::system("command -v ffmpeg > /dev/null 2>&1") == 0)
-        {
-          const std::string cmd = "ffmpeg -loglevel error -y -framerate 25 -i '" +
-                                  (fs::path(output_dir) / "images" / "frame_%04d.png").string() +
-                                  "' -c:v libx264 -pix_fmt yuv420p -vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' '" +
-                                  (fs::path(output_dir) / "movie.mp4").string() + "'";
-          if (std::system(cmd.c_str()) != 0)
-            std::cerr << "shatter-render: ffmpeg failed; the PNG frames are in images/" << std::endl;
-          else
-            Output::Manifest::note((fs::path(output_dir) / "movie.mp4").string());
-        }
+        write_contact_sheet(sheet,
+                            params.contact_sheet_columns,
+                            (fs::path(output_dir) / "images" / "contact_sheet.png").string());
+      // What the paper reports: the seconds per frame and the triangles
+      // a particle brings (about 100 before simplification).
+      write_render_summary(rd,
+                           params,
+                           pieces,
+                           states.size(),
+                           std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+                             .count(),
+                           seconds_drawing);
+      make_movie(output_dir);
     }
   } // namespace Render
 } // namespace shatter

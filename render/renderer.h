@@ -16,6 +16,7 @@
 #include "render_mesh.h"
 
 #include <array>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -133,6 +134,29 @@ namespace shatter
                    const std::string &         file) const;
 
     private:
+      /** render(): the viewport, the projection, the view and the lights;
+       *  returns the near and far planes and the eye's distance [m]. */
+      std::array<double, 3>
+      set_view_and_lights(const unsigned int W, const unsigned int H);
+      /** render(): the tiled ground, marked in the stencil, and with
+       *  shadows the key light's projection of @p draw_scene into it (read
+       *  back: 2 where a shadow falls on the ground). */
+      std::vector<unsigned char>
+      draw_ground(const unsigned int                       W,
+                  const unsigned int                       H,
+                  const std::function<void(const bool)> &draw_scene);
+      /** render(): the shadows of @p shadow_mask, blurred for the
+       *  penumbra, on the ground's pixels. */
+      void
+      apply_shadows(const std::vector<unsigned char> &shadow_mask,
+                    const unsigned int                W,
+                    const unsigned int                H,
+                    const double                      dist);
+      /** render(): the supersampled buffer to the image: depth, ambient
+       *  occlusion, box filter and tone curve. */
+      Image
+      resolve(const unsigned int W, const unsigned int H, const double zn, const double zf);
+
       RenderParameters      params;
       void *                context = nullptr;
       std::vector<unsigned char> buffer;
