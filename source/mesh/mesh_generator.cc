@@ -668,6 +668,7 @@ namespace shatter
               std::unique_ptr<Function<3>> f;
               Point<3>                     interior = p.interior_point;
               double                       radius   = p.bounding_radius;
+              std::vector<std::vector<Point<3>>> features;
               if (p.shape == "implicit")
                 {
                   auto parser = std::make_unique<FunctionParser<3>>(1);
@@ -680,6 +681,9 @@ namespace shatter
                     std::make_unique<RevolutionShell>(p.profile, p.wall_thickness);
                   interior = shell->interior_point();
                   radius   = shell->bounding_radius();
+                  // The lip's rim is followed by a chain of edges (it
+                  // zig-zagged between the inner and the outer wall).
+                  features = shell->rims(h);
                   f        = std::move(shell);
                 }
               // CGAL needs f < 0 at the interior point and the body inside
@@ -723,6 +727,7 @@ namespace shatter
               data.size_scale   = p.size_factor;
               data.optimise     = p.optimise;
               data.facet_distance_ratio = p.facet_distance_ratio;
+              data.features             = features;
               mesh_implicit_function(*f, interior, radius, data, tria);
               if (volume != nullptr)
                 {

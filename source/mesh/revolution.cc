@@ -173,6 +173,35 @@ namespace shatter
       return d - thickness / 2;
     }
 
+    std::vector<std::vector<Point<3>>>
+    RevolutionShell::rims(const double spacing) const
+    {
+      std::vector<std::vector<Point<3>>> result;
+      const unsigned int                 n = samples.size();
+      for (const bool last : {false, true})
+        {
+          const P2 &end  = last ? samples[n - 1] : samples[0];
+          const P2 &prev = last ? samples[n - 2] : samples[1];
+          const P2  d{{end[0] - prev[0], end[1] - prev[1]}};
+          const double l = norm(d);
+          const double r = end[0] + 0.5 * thickness * d[0] / l,
+                       z = end[1] + 0.5 * thickness * d[1] / l;
+          // On (or within a wall of) the axis the wall is closed there.
+          if (end[0] < 1e-9 || r < thickness)
+            continue;
+          const unsigned int m = std::max(
+            12u, static_cast<unsigned int>(std::ceil(2 * M_PI * r / spacing)));
+          std::vector<Point<3>> circle;
+          for (unsigned int k = 0; k <= m; ++k)
+            {
+              const double phi = 2 * M_PI * (k % m) / m;
+              circle.emplace_back(r * std::cos(phi), r * std::sin(phi), z);
+            }
+          result.push_back(std::move(circle));
+        }
+      return result;
+    }
+
     Point<3>
     RevolutionShell::interior_point() const
     {

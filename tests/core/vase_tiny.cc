@@ -66,9 +66,11 @@ end
               largest_relative_difference(nodes.mass, m_ref),
               1e-12);
   const unsigned int n_cells = sim.state().elements.n;
-  deallog << "a few hundred tetrahedra: " << (n_cells >= 100 && n_cells <= 1500 ? "yes" : "NO")
-          << std::endl;
-  AssertThrow(n_cells >= 100 && n_cells <= 1500,
+  // A test-sized mesh (the lip's rim, followed by a chain of edges since
+  // session 16, adds about 400 cells to this 6 mm wall).
+  deallog << "a test-sized mesh (100 to 2000 tetrahedra): "
+          << (n_cells >= 100 && n_cells <= 2000 ? "yes" : "NO") << std::endl;
+  AssertThrow(n_cells >= 100 && n_cells <= 2000,
               ExcMessage("the tiny vase has " + std::to_string(n_cells) + " cells"));
   sim.run(); // writes the last frame: the fragments at the end
   const double max_error = sim.max_relative_energy_error();

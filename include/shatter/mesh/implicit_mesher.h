@@ -11,6 +11,8 @@
 #include <deal.II/base/point.h>
 #include <deal.II/grid/tria.h>
 
+#include <vector>
+
 namespace shatter
 {
   using namespace dealii;
@@ -29,6 +31,14 @@ namespace shatter
       double facet_distance_ratio = 0.1;
       /** Perturb and exude slivers after refinement. */
       bool optimise = true;
+      /**
+       * Curves on the surface the mesh must follow (closed polylines, the
+       * first point repeated at the end): CGAL protects them with balls,
+       * so the mesh has a chain of edges along each, spaced by the element
+       * size (the rim of a revolution's lip, which otherwise zig-zags
+       * between the inner and the outer wall).
+       */
+      std::vector<std::vector<Point<3>>> features;
     };
 
     /**

@@ -55,6 +55,16 @@ namespace shatter
         return samples;
       }
 
+      /**
+       * The rims of the wall's free ends (a lip): per end of the profile
+       * away from the axis, the circle through the apex of its rounded end
+       * (the end point moved by t/2 along the curve), as a closed polyline
+       * of points spaced at most @p spacing [m] (at least 12).  A profile
+       * end on the axis closes the wall and has no rim.
+       */
+      std::vector<std::vector<Point<3>>>
+      rims(const double spacing) const;
+
       /** Exact distance of (r, z) to the sampled curve [m]. */
       double
       curve_distance(const double r, const double z) const;
