@@ -5,11 +5,11 @@
 #include <deal.II/base/utilities.h>
 
 #include <shatter/base/archive.h>
+#include <shatter/base/checkpoint_file.h>
 #include <shatter/base/exceptions.h>
 #include <shatter/output/json.h>
 #include <shatter/time/simulator.h>
 
-#include <zlib.h>
 
 #include <csignal>
 #include <cstring>
@@ -743,7 +743,7 @@ namespace shatter
         interrupt_signal = signal;
       }
 
-      constexpr char          checkpoint_magic[9] = "SHTRCKPT";
+      // The checkpoint's version (the file: base/checkpoint_file.h).
       // 2: the elements' plastic strain rate (the return's first guess);
       // 3: the particle system's slots, chunks and lists; 4: the lists'
       // rows in parts within the cutoff and in the skin.
@@ -789,121 +789,40 @@ namespace shatter
     {
       Checkpoint::OArchive ar;
       serialize(ar);
-      const std::string &payload = ar.bytes();
-      const std::string  entries = params.physics_text();
-      std::string        file(checkpoint_magic, 8);
-      auto        put = [&](const auto &x) {
-        file.append(reinterpret_cast<const char *>(&x), sizeof(x));
-      };
-      put(checkpoint_version);
-      put(mesh_checksum());
-      put(static_cast<std::uint32_t>(MultithreadInfo::n_threads()));
-      put(static_cast<std::uint64_t>(entries.size()));
-      file += entries;
-      put(static_cast<std::uint64_t>(payload.size()));
-      file += payload;
-      // zlib's CRC-32 of everything before it.
-      put(static_cast<std::uint32_t>(crc32_z(crc32(0L, Z_NULL, 0),
-                                           reinterpret_cast<const Bytef *>(file.data()),
-                                           static_cast<z_size_t>(file.size()))));
-      file.append(checkpoint_magic, 8);
-      Output::write_atomically(writer_->directory() + "/checkpoint.bin", file);
+      Checkpoint::FileHeader h;
+      h.version       = checkpoint_version;
+      h.mesh_checksum = mesh_checksum();
+      h.threads       = MultithreadInfo::n_threads();
+      h.entries       = params.physics_text();
+      Output::write_atomically(writer_->directory() + "/checkpoint.bin",
+                               Checkpoint::encode(h, ar.bytes()));
       last_checkpoint_wall = now();
     }
 
     void
     Simulator::read_checkpoint()
     {
-      const std::string name = writer_->directory() + "/checkpoint.bin";
-      std::ifstream     in(name, std::ios::binary);
-      AssertThrow(in, ExcInput("--restart: cannot read '" + name + "'"));
-      const std::string file((std::istreambuf_iterator<char>(in)),
-                             std::istreambuf_iterator<char>());
-      AssertThrow(file.size() >= 8 + 4 && file.compare(0, 8, checkpoint_magic) == 0,
-                  ExcInput("--restart: '" + name + "' is not a shatter checkpoint"));
-      std::uint32_t version = 0;
-      std::memcpy(&version, file.data() + 8, 4);
-      AssertThrow(version == checkpoint_version,
-                  ExcInput("--restart: '" + name + "' has version " +
-                           std::to_string(version) + "; this shatter reads " +
-                           std::to_string(checkpoint_version)));
-      const auto truncated = ExcInput("--restart: '" + name +
-                                      "' is truncated (the run stopped while writing it?)");
-      std::size_t pos  = 12;
-      auto        take = [&](void *dst, const std::size_t n) {
-        AssertThrow(n <= file.size() && pos <= file.size() - n, truncated);
-        std::memcpy(dst, file.data() + pos, n);
-        pos += n;
-      };
-      std::uint32_t threads = 0, crc = 0;
-      std::uint64_t checksum = 0, n_entries = 0, size = 0;
-      take(&checksum, 8);
-      take(&threads, 4);
-      take(&n_entries, 8);
-      AssertThrow(n_entries <= file.size() - pos, truncated);
-      const std::string entries = file.substr(pos, n_entries);
-      pos += n_entries;
-      take(&size, 8);
-      AssertThrow(size <= file.size() - pos, truncated);
-      const std::size_t header = pos;
-      pos += size;
-      const std::size_t crc_at = pos;
-      take(&crc, 4);
-      AssertThrow(file.size() == pos + 8 && file.compare(pos, 8, checkpoint_magic) == 0,
-                  truncated);
-      AssertThrow(crc == static_cast<std::uint32_t>(
-                           crc32_z(crc32(0L, Z_NULL, 0),
-                                 reinterpret_cast<const Bytef *>(file.data()),
-                                 static_cast<z_size_t>(crc_at))),
-                  ExcInput("--restart: '" + name +
-                           "' is corrupt: its CRC-32 does not match its contents "
-                           "(changed after it was written, or a failing disk); "
-                           "restart from an intact copy or run again"));
-      {
-        // The physics entries of the scene against the run that wrote it.
-        std::map<std::string, std::string> then, now_;
-        auto split = [](const std::string &line) {
-          const auto eq = line.find(" = ");
-          return eq == std::string::npos ?
-                   std::make_pair(line, std::string()) :
-                   std::make_pair(line.substr(0, eq), line.substr(eq + 3));
-        };
-        std::istringstream es(entries);
-        std::string        line;
-        while (std::getline(es, line))
-          if (!line.empty())
-            then.insert(split(line));
-        for (const auto &e : params.physics_entries)
-          now_.insert(split(e));
-        std::vector<std::string> changes;
-        for (const auto &[k, v] : now_)
-          {
-            const auto it = then.find(k);
-            if (it == then.end())
-              changes.push_back(k + ": new, '" + v + "'");
-            else if (it->second != v)
-              changes.push_back(k + ": '" + it->second + "' -> '" + v + "'");
-          }
-        for (const auto &[k, v] : then)
-          if (!now_.count(k))
-            changes.push_back(k + ": '" + v + "', gone");
-        if (!changes.empty())
-          {
-            std::string list;
-            for (unsigned int i = 0; i < changes.size() && i < 12; ++i)
-              list += "\n  " + changes[i];
-            if (changes.size() > 12)
-              list += "\n  ... and " + std::to_string(changes.size() - 12) + " more";
-            throw ExcInput("--restart: the scene (" + params.file_name +
-                           " and its --set options) changes " +
-                           std::to_string(changes.size()) +
-                           " physics entr" + (changes.size() == 1 ? "y" : "ies") +
-                           " of the run that wrote '" + name + "':" + list +
-                           "\naccepted changes on a restart: Simulation/End time, "
-                           "Simulation/Output directory and the subsections Output and "
-                           "Render; run again without --restart for the others");
-          }
-      }
+      const std::string name          = writer_->directory() + "/checkpoint.bin";
+      const auto [header, payload]    = Checkpoint::read(name, checkpoint_version);
+      const auto changes = Checkpoint::changed_entries(header.entries, params.physics_entries);
+      if (!changes.empty())
+        {
+          // The physics entries of the scene against the run that wrote it.
+          std::string list;
+          for (unsigned int i = 0; i < changes.size() && i < 12; ++i)
+            list += "\n  " + changes[i];
+          if (changes.size() > 12)
+            list += "\n  ... and " + std::to_string(changes.size() - 12) + " more";
+          throw ExcInput("--restart: the scene (" + params.file_name +
+                         " and its --set options) changes " + std::to_string(changes.size()) +
+                         " physics entr" + (changes.size() == 1 ? "y" : "ies") +
+                         " of the run that wrote '" + name + "':" + list +
+                         "\naccepted changes on a restart: Simulation/End time, "
+                         "Simulation/Output directory and the subsections Output and "
+                         "Render; run again without --restart for the others");
+        }
+      const std::uint64_t checksum = header.mesh_checksum;
+      const std::uint32_t threads  = header.threads;
       AssertThrow(checksum == mesh_checksum(),
                   ExcInput("--restart: '" + name +
                            "' belongs to another mesh: the scene (" + params.file_name +
@@ -913,8 +832,7 @@ namespace shatter
           "--restart: the checkpoint was written with " + std::to_string(threads) +
           " threads, this run has " + std::to_string(MultithreadInfo::n_threads()) +
           ": the continuation is correct but not bitwise identical");
-      const std::string      payload = file.substr(header, size);
-      Checkpoint::IArchive   ar(payload, name);
+      Checkpoint::IArchive ar(payload, name);
       serialize(ar);
       AssertThrow(ar.remaining() == 0,
                   ExcInput("--restart: '" + name + "' does not match this scene"));
