@@ -1650,7 +1650,6 @@ namespace shatter
             renderer.frame_camera(state.f64("x"));
           if (!follow.empty())
             renderer.set_camera(follow[f]);
-          const auto &x = state.f64("x");
           const bool  reconstructed = params.shapes == "reconstructed";
           TriangleSoup surface;
           ExportFrame  exported;
