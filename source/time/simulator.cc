@@ -4,6 +4,7 @@
 #include <deal.II/base/multithread_info.h>
 #include <deal.II/base/utilities.h>
 
+#include <shatter/base/wall_clock.h>
 #include <shatter/base/archive.h>
 #include <shatter/base/checkpoint_file.h>
 #include <shatter/base/exceptions.h>
@@ -57,13 +58,7 @@ namespace shatter
                u.ru_stime.tv_sec + 1e-6 * u.ru_stime.tv_usec;
       }
 
-      double
-      now()
-      {
-        return std::chrono::duration<double>(
-                 std::chrono::steady_clock::now().time_since_epoch())
-          .count();
-      }
+      using WallClock::now;
     } // namespace
 
     Simulator::Simulator(const AllParameters &params, const RunOptions &options)

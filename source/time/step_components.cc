@@ -1,3 +1,4 @@
+#include <shatter/base/wall_clock.h>
 #include <shatter/time/step_components.h>
 
 #include <algorithm>
@@ -9,13 +10,7 @@ namespace shatter
   {
     namespace
     {
-      double
-      now()
-      {
-        return std::chrono::duration<double>(
-                 std::chrono::steady_clock::now().time_since_epoch())
-          .count();
-      }
+      using WallClock::now;
     } // namespace
 
     ElementStep::ElementStep(Integrator &                                integrator,

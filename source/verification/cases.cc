@@ -1,3 +1,4 @@
+#include <shatter/base/wall_clock.h>
 #include <shatter/base/exceptions.h>
 #include <shatter/base/parameters.h>
 #include <shatter/scene/all_parameters.h>
@@ -85,13 +86,7 @@ namespace shatter
         return s.str();
       }
 
-      double
-      now()
-      {
-        return std::chrono::duration<double>(
-                 std::chrono::steady_clock::now().time_since_epoch())
-          .count();
-      }
+      using WallClock::now;
 
       /**
        * Set up and step the scene @p text to its end time, calling
