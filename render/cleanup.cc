@@ -19,7 +19,6 @@
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
-#include <type_traits>
 #include <unordered_map>
 
 namespace shatter
@@ -31,17 +30,24 @@ namespace shatter
 
     namespace
     {
-      /**
-       * The triangles @p tris (indices into r's triangles) of one owner as a
-       * closed 2-manifold Surface_mesh.
-       */
-      SurfaceMesh
-      build_mesh(const Reconstruction &r,
-                 const unsigned int *  tris,
-                 const std::size_t     n,
-                 std::string *         open_cause = nullptr)
+      using Tri = std::array<std::uint32_t, 3>;
+
+      /** One owner's triangles as a soup: welded points, triangles of
+       *  point indices, and the element each comes from. */
+      struct Soup
       {
-        // Weld the corners by their coordinates: sort them.
+        std::vector<Kernel::Point_3> points;
+        std::vector<Tri>             tri;
+        std::vector<std::uint32_t>   tri_element;
+      };
+
+      /** Weld the corners of the triangles @p tris of @p r by their
+       *  coordinates (shared split points are equal to the bit) and drop
+       *  the triangles with two equal corners: they have no area, and
+       *  dropping them keeps every edge's two uses. */
+      Soup
+      weld(const Reconstruction &r, const unsigned int *tris, const std::size_t n)
+      {
         std::vector<std::uint32_t> corner(3 * n);
         std::iota(corner.begin(), corner.end(), 0u);
         auto xyz = [&](const std::uint32_t c) {
@@ -51,178 +57,212 @@ namespace shatter
           const double *p = xyz(a), *q = xyz(b);
           return std::lexicographical_compare(p, p + 3, q, q + 3);
         });
-        std::vector<std::uint32_t>         index(3 * n);
-        std::vector<Kernel::Point_3>       points;
+        Soup                       s;
+        std::vector<std::uint32_t> index(3 * n);
         for (std::size_t i = 0; i < corner.size(); ++i)
           {
             const double *p = xyz(corner[i]);
             if (i == 0 || !std::equal(p, p + 3, xyz(corner[i - 1])))
-              points.emplace_back(p[0], p[1], p[2]);
-            index[corner[i]] = points.size() - 1;
+              s.points.emplace_back(p[0], p[1], p[2]);
+            index[corner[i]] = s.points.size() - 1;
           }
-        std::vector<std::array<std::uint32_t, 3>> tri;
-        std::vector<std::uint32_t>                tri_element;
-        tri.reserve(n);
+        s.tri.reserve(n);
         for (std::size_t t = 0; t < n; ++t)
           {
-            const std::array<std::uint32_t, 3> f{{index[3 * t], index[3 * t + 1], index[3 * t + 2]}};
-            // A triangle with two equal corners has no area; dropping it
-            // keeps every edge's two uses.
+            const Tri f{{index[3 * t], index[3 * t + 1], index[3 * t + 2]}};
             if (f[0] != f[1] && f[1] != f[2] && f[0] != f[2])
               {
-                tri.push_back(f);
-                tri_element.push_back(r.element.empty() ? 0u : r.element[tris[t]]);
+                s.tri.push_back(f);
+                s.tri_element.push_back(r.element.empty() ? 0u : r.element[tris[t]]);
               }
           }
-        {
-          // A triangle and its reverse (two pieces of one owner meeting
-          // face to face) cancel.
-          std::vector<std::pair<std::array<std::uint32_t, 3>, std::uint32_t>> key(tri.size());
-          for (std::uint32_t t = 0; t < tri.size(); ++t)
+        return s;
+      }
+
+      /** A triangle and its reverse (two pieces of one owner meeting face
+       *  to face) cancel. */
+      void
+      cancel_reversed(Soup &s)
+      {
+        auto &tri         = s.tri;
+        auto &tri_element = s.tri_element;
+        std::vector<std::pair<Tri, std::uint32_t>> key(tri.size());
+        for (std::uint32_t t = 0; t < tri.size(); ++t)
+          {
+            auto f = tri[t];
+            // Rotate the smallest first; the reverse then sorts next to it.
+            const auto k = std::min_element(f.begin(), f.end()) - f.begin();
+            std::rotate(f.begin(), f.begin() + k, f.end());
+            key[t] = {f, t};
+          }
+        auto canonical = [](Tri f) {
+          if (f[1] > f[2])
+            std::swap(f[1], f[2]);
+          return f;
+        };
+        std::sort(key.begin(), key.end(), [&](const auto &a, const auto &b) {
+          return canonical(a.first) < canonical(b.first);
+        });
+        std::vector<std::uint8_t> drop(tri.size(), 0);
+        for (std::size_t i = 0; i + 1 < key.size();)
+          {
+            std::size_t j = i;
+            while (j < key.size() && canonical(key[j].first) == canonical(key[i].first))
+              ++j;
+            // Within the group: as many of one orientation cancel as of
+            // the other.
+            std::vector<std::uint32_t> pos, neg;
+            for (std::size_t k = i; k < j; ++k)
+              (key[k].first[1] < key[k].first[2] ? pos : neg).push_back(key[k].second);
+            for (std::size_t k = 0; k < std::min(pos.size(), neg.size()); ++k)
+              drop[pos[k]] = drop[neg[k]] = 1;
+            i = j;
+          }
+        std::size_t w = 0;
+        for (std::size_t t = 0; t < tri.size(); ++t)
+          if (!drop[t])
             {
-              auto f = tri[t];
-              // Rotate the smallest first; the reverse then sorts next to it.
-              const auto k = std::min_element(f.begin(), f.end()) - f.begin();
-              std::rotate(f.begin(), f.begin() + k, f.end());
-              key[t] = {f, t};
+              tri_element[w] = tri_element[t];
+              tri[w++]       = tri[t];
             }
-          auto canonical = [](std::array<std::uint32_t, 3> f) {
-            if (f[1] > f[2])
-              std::swap(f[1], f[2]);
-            return f;
-          };
-          std::sort(key.begin(), key.end(), [&](const auto &a, const auto &b) {
-            return canonical(a.first) < canonical(b.first);
-          });
-          std::vector<std::uint8_t> drop(tri.size(), 0);
-          for (std::size_t i = 0; i + 1 < key.size();)
-            {
-              std::size_t j = i;
-              while (j < key.size() && canonical(key[j].first) == canonical(key[i].first))
-                ++j;
-              // Within the group: as many of one orientation cancel as of
-              // the other.
-              std::vector<std::uint32_t> pos, neg;
-              for (std::size_t k = i; k < j; ++k)
-                (key[k].first[1] < key[k].first[2] ? pos : neg).push_back(key[k].second);
-              for (std::size_t k = 0; k < std::min(pos.size(), neg.size()); ++k)
-                drop[pos[k]] = drop[neg[k]] = 1;
-              i = j;
-            }
-          std::size_t w = 0;
-          for (std::size_t t = 0; t < tri.size(); ++t)
-            if (!drop[t])
+        tri.resize(w);
+        tri_element.resize(w);
+      }
+
+      /** Half-edge h of a soup: face h / 3, from its corner h % 3 to the
+       *  next. */
+      std::uint32_t
+      from(const Soup &s, const std::uint32_t h)
+      {
+        return s.tri[h / 3][h % 3];
+      }
+
+      std::uint32_t
+      to(const Soup &s, const std::uint32_t h)
+      {
+        return s.tri[h / 3][(h % 3 + 1) % 3];
+      }
+
+      /**
+       * The opposites of the half-edges @p group of an edge where pieces
+       * touch (four or more uses): the two faces one element's piece has
+       * at the edge bound that piece; the rest pair with the next face
+       * clockwise about the edge (the outward normal turns the face's third
+       * vertex counter-clockwise, so the piece lies clockwise of it).
+       */
+      void
+      pair_touching_edge(const Soup &                      s,
+                         const std::uint32_t *             group,
+                         const std::size_t                 n_group,
+                         std::vector<std::uint32_t> &      opposite)
+      {
+        // Angles of the third vertices about the axis a -> b.
+        const std::uint32_t ea = std::min(from(s, group[0]), to(s, group[0])),
+                            eb = std::max(from(s, group[0]), to(s, group[0]));
+        const auto &           pa = s.points[ea], &pb = s.points[eb];
+        const Kernel::Vector_3 d = pb - pa;
+        Kernel::Vector_3       u = CGAL::cross_product(d, Kernel::Vector_3(1, 0, 0));
+        if (u.squared_length() < 1e-6 * d.squared_length())
+          u = CGAL::cross_product(d, Kernel::Vector_3(0, 1, 0));
+        const Kernel::Vector_3 w = CGAL::cross_product(d, u);
+        std::vector<std::pair<double, std::uint32_t>> around;
+        for (std::size_t k = 0; k < n_group; ++k)
+          {
+            const std::uint32_t h = group[k];
+            const auto &        c = s.points[s.tri[h / 3][(h % 3 + 2) % 3]];
+            const auto          r = c - pa;
+            around.emplace_back(std::atan2(r * w, r * u), h);
+          }
+        std::sort(around.begin(), around.end());
+        const std::size_t m = around.size();
+        for (std::size_t k = 0; k < m; ++k)
+          {
+            const std::uint32_t h = around[k].second;
+            if (from(s, h) != ea)
+              continue;
+            std::uint32_t match = ~0u, count = 0;
+            for (std::size_t l = 0; l < m; ++l)
               {
-                tri_element[w] = tri_element[t];
-                tri[w++]       = tri[t];
+                const std::uint32_t g = around[l].second;
+                if (s.tri_element[g / 3] == s.tri_element[h / 3])
+                  {
+                    ++count;
+                    if (from(s, g) == eb)
+                      match = g;
+                  }
               }
-          tri.resize(w);
-          tri_element.resize(w);
-        }
-        const std::size_t nt = tri.size();
-        // Half-edges (face, corner k: the edge from corner k to k+1), sorted
-        // by their undirected edge.
+            if (count == 2 && match != ~0u)
+              {
+                opposite[h]     = match;
+                opposite[match] = h;
+              }
+          }
+        for (std::size_t k = 0; k < m; ++k)
+          {
+            const std::uint32_t h = around[k].second;
+            if (from(s, h) != ea || opposite[h] != ~0u)
+              continue;
+            // a -> b: its piece is clockwise (smaller angle).
+            const std::uint32_t g = around[(k + m - 1) % m].second;
+            if (from(s, g) == eb && opposite[g] == ~0u)
+              {
+                opposite[h] = g;
+                opposite[g] = h;
+              }
+          }
+      }
+
+      /** The opposite of every half-edge: its twin on a manifold edge, its
+       *  partner bounding the same piece on an edge where pieces touch;
+       *  ~0u on an open edge. */
+      std::vector<std::uint32_t>
+      opposite_half_edges(const Soup &s)
+      {
+        const std::size_t          nt = s.tri.size();
         std::vector<std::uint32_t> half(3 * nt);
         std::iota(half.begin(), half.end(), 0u);
-        auto from = [&](const std::uint32_t h) { return tri[h / 3][h % 3]; };
-        auto to   = [&](const std::uint32_t h) { return tri[h / 3][(h % 3 + 1) % 3]; };
         auto edge_key = [&](const std::uint32_t h) {
-          const std::uint64_t a = from(h), b = to(h);
+          const std::uint64_t a = from(s, h), b = to(s, h);
           return std::min(a, b) << 32 | std::max(a, b);
         };
         std::sort(half.begin(), half.end(), [&](const std::uint32_t a, const std::uint32_t b) {
           return edge_key(a) < edge_key(b);
         });
-        // The opposite of every half-edge: its twin on a manifold edge; on
-        // an edge where pieces touch (four or more uses) the half-edge of
-        // the face that bounds the same piece -- the next face clockwise
-        // about the edge (the outward normal turns the face's third vertex
-        // counter-clockwise, so the piece lies clockwise of it).
         std::vector<std::uint32_t> opposite(3 * nt, ~0u);
         for (std::size_t i = 0; i < half.size();)
           {
             std::size_t j = i;
             while (j < half.size() && edge_key(half[j]) == edge_key(half[i]))
               ++j;
-            if (j - i == 2 && from(half[i]) == to(half[i + 1]))
+            if (j - i == 2 && from(s, half[i]) == to(s, half[i + 1]))
               {
                 opposite[half[i]]     = half[i + 1];
                 opposite[half[i + 1]] = half[i];
               }
             else if (j - i > 2)
-              {
-                // Angles of the third vertices about the axis a -> b.
-                const std::uint32_t ea = std::min(from(half[i]), to(half[i])),
-                                    eb = std::max(from(half[i]), to(half[i]));
-                const auto &        pa = points[ea], &pb = points[eb];
-                const Kernel::Vector_3 d = pb - pa;
-                Kernel::Vector_3       u = CGAL::cross_product(d, Kernel::Vector_3(1, 0, 0));
-                if (u.squared_length() < 1e-6 * d.squared_length())
-                  u = CGAL::cross_product(d, Kernel::Vector_3(0, 1, 0));
-                const Kernel::Vector_3 w = CGAL::cross_product(d, u);
-                std::vector<std::pair<double, std::uint32_t>> around;
-                for (std::size_t k = i; k < j; ++k)
-                  {
-                    const std::uint32_t h = half[k];
-                    const auto &        c = points[tri[h / 3][(h % 3 + 2) % 3]];
-                    const auto          r = c - pa;
-                    around.emplace_back(std::atan2(r * w, r * u), h);
-                  }
-                std::sort(around.begin(), around.end());
-                const std::size_t m = around.size();
-                // The two faces one element's piece has at the edge bound
-                // that piece.
-                for (std::size_t k = 0; k < m; ++k)
-                  {
-                    const std::uint32_t h = around[k].second;
-                    if (from(h) != ea)
-                      continue;
-                    std::uint32_t match = ~0u, count = 0;
-                    for (std::size_t l = 0; l < m; ++l)
-                      {
-                        const std::uint32_t g = around[l].second;
-                        if (tri_element[g / 3] == tri_element[h / 3])
-                          {
-                            ++count;
-                            if (from(g) == eb)
-                              match = g;
-                          }
-                      }
-                    if (count == 2 && match != ~0u)
-                      {
-                        opposite[h]     = match;
-                        opposite[match] = h;
-                      }
-                  }
-                // The rest: the next face clockwise.
-                for (std::size_t k = 0; k < m; ++k)
-                  {
-                    const std::uint32_t h = around[k].second;
-                    if (from(h) != ea || opposite[h] != ~0u)
-                      continue;
-                    // a -> b: its piece is clockwise (smaller angle).
-                    const std::uint32_t g = around[(k + m - 1) % m].second;
-                    if (from(g) == eb && opposite[g] == ~0u)
-                      {
-                        opposite[h] = g;
-                        opposite[g] = h;
-                      }
-
-                  }
-              }
+              pair_touching_edge(s, &half[i], j - i, opposite);
             i = j;
           }
-        // Every vertex once per fan of faces about it (faces joined through
-        // their opposite half-edges): a vertex where pieces touch gets a
-        // copy per piece.
+        return opposite;
+      }
+
+      /** Every vertex once per fan of faces about it (faces joined through
+       *  their opposite half-edges): a vertex where pieces touch gets a
+       *  copy per piece.  Returns the vertex of every corner and fills
+       *  @p vertex_points. */
+      std::vector<std::uint32_t>
+      split_fans(const Soup &                      s,
+                 const std::vector<std::uint32_t> &opposite,
+                 std::vector<Kernel::Point_3> &    vertex_points)
+      {
+        const std::size_t          nt = s.tri.size();
         std::vector<std::uint32_t> corner_vertex(3 * nt, ~0u);
-        std::vector<Kernel::Point_3> vertex_points;
         for (std::uint32_t c0 = 0; c0 < 3 * nt; ++c0)
           if (corner_vertex[c0] == ~0u)
             {
-              const std::uint32_t v = tri[c0 / 3][c0 % 3];
+              const std::uint32_t v  = s.tri[c0 / 3][c0 % 3];
               const std::uint32_t id = vertex_points.size();
-              vertex_points.push_back(points[v]);
+              vertex_points.push_back(s.points[v]);
               // Walk the fan both ways: corner c of face t is the start of
               // half-edge c and the end of half-edge prev(c).
               std::vector<std::uint32_t> stack{c0};
@@ -241,7 +281,7 @@ namespace shatter
                       // The corner of v in the opposite face.
                       const std::uint32_t ot = o / 3;
                       for (std::uint32_t kk = 0; kk < 3; ++kk)
-                        if (tri[ot][kk] == v && corner_vertex[3 * ot + kk] == ~0u)
+                        if (s.tri[ot][kk] == v && corner_vertex[3 * ot + kk] == ~0u)
                           {
                             corner_vertex[3 * ot + kk] = id;
                             stack.push_back(3 * ot + kk);
@@ -249,6 +289,59 @@ namespace shatter
                     }
                 }
             }
+        return corner_vertex;
+      }
+
+      /** A vertex where pieces of one owner touch along several edges can
+       *  leave a fan that is not a disc (seen in 3 of 11 199 surfaces of
+       *  the paper-resolution vase, all large fragments): CGAL's repair as
+       *  a last resort, which keeps every triangle but leaves those edges
+       *  open; @p open_cause says where and how many. */
+      void
+      repair_soup(const Soup &           s,
+                  const Kernel::Point_3 &at,
+                  SurfaceMesh &          mesh,
+                  std::string *          open_cause)
+      {
+        mesh.clear();
+        std::vector<Kernel::Point_3>            points = s.points;
+        std::vector<std::array<std::size_t, 3>> polygons;
+        for (const auto &f : s.tri)
+          polygons.push_back({{f[0], f[1], f[2]}});
+        PMP::orient_polygon_soup(points, polygons);
+        PMP::polygon_soup_to_polygon_mesh(points, polygons, mesh);
+        if (open_cause != nullptr && !CGAL::is_closed(mesh))
+          {
+            std::size_t border = 0;
+            for (const auto h : mesh.halfedges())
+              border += mesh.is_border(h);
+            std::ostringstream o;
+            o.precision(6);
+            o << "pieces of this owner touch along several edges at the vertex (" << at.x()
+              << ", " << at.y() << ", " << at.z()
+              << "): the faces round it are not one fan, so no closed 2-manifold "
+                 "holds them all; CGAL's soup repair kept every triangle and left "
+              << border << " border edges";
+            *open_cause = o.str();
+          }
+      }
+
+      /**
+       * The triangles @p tris (indices into r's triangles) of one owner as a
+       * closed 2-manifold Surface_mesh.
+       */
+      SurfaceMesh
+      build_mesh(const Reconstruction &r,
+                 const unsigned int *  tris,
+                 const std::size_t     n,
+                 std::string *         open_cause = nullptr)
+      {
+        Soup s = weld(r, tris, n);
+        cancel_reversed(s);
+        const std::size_t            nt       = s.tri.size();
+        const auto                   opposite = opposite_half_edges(s);
+        std::vector<Kernel::Point_3> vertex_points;
+        const auto corner_vertex = split_fans(s, opposite, vertex_points);
         SurfaceMesh mesh;
         mesh.reserve(vertex_points.size(), 3 * nt / 2, nt);
         for (const auto &p : vertex_points)
@@ -264,34 +357,7 @@ namespace shatter
             failed = t;
           }
         if (!ok)
-          {
-            // A vertex where pieces of one owner touch along several edges
-            // can leave a fan that is not a disc (seen in 3 of 11 199
-            // surfaces of the paper-resolution vase, all large fragments):
-            // CGAL's repair as a last resort, which keeps every triangle
-            // but leaves those edges open.
-            mesh.clear();
-            std::vector<std::array<std::size_t, 3>> polygons;
-            for (const auto &f : tri)
-              polygons.push_back({{f[0], f[1], f[2]}});
-            PMP::orient_polygon_soup(points, polygons);
-            PMP::polygon_soup_to_polygon_mesh(points, polygons, mesh);
-            if (open_cause != nullptr && !CGAL::is_closed(mesh))
-              {
-                std::size_t border = 0;
-                for (const auto h : mesh.halfedges())
-                  border += mesh.is_border(h);
-                const auto &p = vertex_points[corner_vertex[3 * failed]];
-                std::ostringstream s;
-                s.precision(6);
-                s << "pieces of this owner touch along several edges at the vertex ("
-                  << p.x() << ", " << p.y() << ", " << p.z()
-                  << "): the faces round it are not one fan, so no closed 2-manifold "
-                     "holds them all; CGAL's soup repair kept every triangle and left "
-                  << border << " border edges";
-                *open_cause = s.str();
-              }
-          }
+          repair_soup(s, vertex_points[corner_vertex[3 * failed]], mesh, open_cause);
         return mesh;
       }
     } // namespace
@@ -344,50 +410,58 @@ namespace shatter
         }
     }
 
-    std::vector<OwnerSurface>
-    surface_meshes(const Reconstruction &     r,
-                   const CleanupOptions &     options,
-                   CleanupCache *                   cache,
-                   const std::vector<double> *      x,
-                   const std::vector<std::uint8_t> *skip)
+    namespace
     {
-      if (cache != nullptr && x == nullptr)
-        throw std::runtime_error("surface_meshes: a cache needs the node positions");
-      if (skip != nullptr && cache == nullptr)
-        throw std::runtime_error("surface_meshes: skipped particles need a cache");
-      // The triangles of each owner (counting sort by owner); the skipped
-      // particles have none.
-      std::vector<unsigned int> owners(r.owner);
-      if (skip != nullptr)
-        for (unsigned int v = 0; v < skip->size(); ++v)
-          if ((*skip)[v])
-            owners.push_back(r.n_fragments + v);
-      std::sort(owners.begin(), owners.end());
-      owners.erase(std::unique(owners.begin(), owners.end()), owners.end());
-      std::vector<unsigned int> slot_of;
-      const unsigned int        max_owner = owners.empty() ? 0 : owners.back() + 1;
-      slot_of.assign(max_owner, 0);
-      for (unsigned int i = 0; i < owners.size(); ++i)
-        slot_of[owners[i]] = i;
-      std::vector<std::size_t> start(owners.size() + 1, 0);
-      for (const auto o : r.owner)
-        ++start[slot_of[o] + 1];
-      for (std::size_t i = 0; i < owners.size(); ++i)
-        start[i + 1] += start[i];
-      std::vector<unsigned int> tris(r.owner.size());
+      /** The triangles of each owner (counting sort by owner): owner i's
+       *  are tris[start[i] .. start[i+1]). */
+      struct OwnerTriangles
       {
-        std::vector<std::size_t> fill(start.begin(), start.end() - 1);
-        for (unsigned int t = 0; t < r.owner.size(); ++t)
-          tris[fill[slot_of[r.owner[t]]]++] = t;
-      }
-      // Cached particles (by node) and fragments (by name): the entries
-      // are looked up (and made) here, so that the parallel loop only
-      // reads and writes its own; those gone from the frame leave.
-      auto keep_or_create = [&](auto &map, auto key_of) {
-        using Map = std::remove_reference_t<decltype(map)>;
-        std::vector<typename Map::mapped_type *> entries(owners.size(), nullptr);
-        Map                                      kept;
+        std::vector<unsigned int> owners;
+        std::vector<std::size_t>  start;
+        std::vector<unsigned int> tris;
+      };
+
+      /** The owners of @p r's triangles, and the skipped particles (which
+       *  have none). */
+      OwnerTriangles
+      group_by_owner(const Reconstruction &r, const std::vector<std::uint8_t> *skip)
+      {
+        OwnerTriangles g;
+        auto &         owners = g.owners;
+        owners                = r.owner;
+        if (skip != nullptr)
+          for (unsigned int v = 0; v < skip->size(); ++v)
+            if ((*skip)[v])
+              owners.push_back(r.n_fragments + v);
+        std::sort(owners.begin(), owners.end());
+        owners.erase(std::unique(owners.begin(), owners.end()), owners.end());
+        const unsigned int        max_owner = owners.empty() ? 0 : owners.back() + 1;
+        std::vector<unsigned int> slot_of(max_owner, 0);
         for (unsigned int i = 0; i < owners.size(); ++i)
+          slot_of[owners[i]] = i;
+        g.start.assign(owners.size() + 1, 0);
+        for (const auto o : r.owner)
+          ++g.start[slot_of[o] + 1];
+        for (std::size_t i = 0; i < owners.size(); ++i)
+          g.start[i + 1] += g.start[i];
+        g.tris.resize(r.owner.size());
+        std::vector<std::size_t> fill(g.start.begin(), g.start.end() - 1);
+        for (unsigned int t = 0; t < r.owner.size(); ++t)
+          g.tris[fill[slot_of[r.owner[t]]]++] = t;
+        return g;
+      }
+
+      /** Cached entries of the @p n owners (by the key @p key_of gives,
+       *  invalid_unsigned_int: none) are looked up, and made, here, so
+       *  that the parallel loop only reads and writes its own; those gone
+       *  from the frame leave. */
+      template <typename Map, typename KeyOf>
+      std::vector<typename Map::mapped_type *>
+      keep_or_create(Map &map, const unsigned int n, const KeyOf &key_of)
+      {
+        std::vector<typename Map::mapped_type *> entries(n, nullptr);
+        Map                                      kept;
+        for (unsigned int i = 0; i < n; ++i)
           if (const auto key = key_of(i); key != dealii::numbers::invalid_unsigned_int)
             {
               auto it = map.find(key);
@@ -396,41 +470,160 @@ namespace shatter
                                              typename Map::mapped_type());
             }
         map.swap(kept);
-        for (unsigned int i = 0; i < owners.size(); ++i)
+        for (unsigned int i = 0; i < n; ++i)
           if (const auto key = key_of(i); key != dealii::numbers::invalid_unsigned_int)
             entries[i] = &map.at(key);
         return entries;
-      };
-      std::vector<CleanupCache::Entry *> entry(owners.size(), nullptr);
+      }
+
+      /** A particle's surface: its triangles relative to it (@p xp),
+       *  against the cached ones; built about the particle when they
+       *  changed.  Returns whether it was built. */
+      bool
+      particle_surface(const Reconstruction &r,
+                       const unsigned int *  tris,
+                       const std::size_t     n,
+                       const double *        xp,
+                       const CleanupOptions &options,
+                       CleanupCache::Entry & entry,
+                       std::vector<double> & relative,
+                       OwnerSurface &        out)
+      {
+        relative.resize(9 * n);
+        double scale = 0;
+        for (std::size_t t = 0; t < n; ++t)
+          for (unsigned int k = 0; k < 9; ++k)
+            {
+              relative[9 * t + k] = r.position[9 * tris[t] + k] - xp[k % 3];
+              scale               = std::max(scale, std::abs(relative[9 * t + k]));
+            }
+        bool same = entry.mesh != nullptr && entry.relative.size() == relative.size();
+        for (std::size_t k = 0; same && k < relative.size(); ++k)
+          same = std::abs(relative[k] - entry.relative[k]) <= 1e-9 * scale;
+        if (!same)
+          {
+            Reconstruction local;
+            local.position = relative;
+            for (std::size_t t = 0; t < n; ++t)
+              local.element.push_back(r.element[tris[t]]);
+            std::vector<unsigned int> ids(n);
+            std::iota(ids.begin(), ids.end(), 0u);
+            auto m = std::make_shared<SurfaceMesh>(build_mesh(local, ids.data(), n, &out.open_cause));
+            clean_up(*m, options);
+            entry.mesh     = m;
+            entry.relative = relative;
+            out.built      = true;
+          }
+        out.mesh = entry.mesh;
+        return !same;
+      }
+
+      /** A fragment's cached surface moved by the best rigid motion
+       *  (Kabsch) from the soup it was built from to its triangles
+       *  @p tris now, if the largest misfit is within @p tolerance of its
+       *  size.  Returns whether it was. */
+      bool
+      move_rigidly(const Reconstruction &              r,
+                   const unsigned int *                tris,
+                   const std::size_t                   n,
+                   const CleanupCache::FragmentEntry & entry,
+                   const double                        tolerance,
+                   OwnerSurface &                      out)
+      {
+        const auto &    p0 = entry.soup;
+        Eigen::Vector3d c0 = Eigen::Vector3d::Zero(), c1 = Eigen::Vector3d::Zero();
+        for (std::size_t t = 0; t < n; ++t)
+          for (unsigned int k = 0; k < 3; ++k)
+            {
+              const double *q = &r.position[9 * tris[t] + 3 * k];
+              c0 += Eigen::Vector3d(p0[9 * t + 3 * k], p0[9 * t + 3 * k + 1], p0[9 * t + 3 * k + 2]);
+              c1 += Eigen::Vector3d(q[0], q[1], q[2]);
+            }
+        c0 /= 3. * n;
+        c1 /= 3. * n;
+        Eigen::Matrix3d H    = Eigen::Matrix3d::Zero();
+        double          size = 0;
+        for (std::size_t t = 0; t < n; ++t)
+          for (unsigned int k = 0; k < 3; ++k)
+            {
+              const double *  q = &r.position[9 * tris[t] + 3 * k];
+              Eigen::Vector3d a(p0[9 * t + 3 * k], p0[9 * t + 3 * k + 1], p0[9 * t + 3 * k + 2]);
+              a -= c0;
+              H += a * (Eigen::Vector3d(q[0], q[1], q[2]) - c1).transpose();
+              size = std::max(size, a.norm());
+            }
+        Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+        Eigen::Matrix3d                   D = Eigen::Matrix3d::Identity();
+        D(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1 : 1;
+        const Eigen::Matrix3d R      = svd.matrixV() * D * svd.matrixU().transpose();
+        double                misfit = 0;
+        for (std::size_t t = 0; t < n && misfit <= tolerance * size; ++t)
+          for (unsigned int k = 0; k < 3; ++k)
+            {
+              const double *  q = &r.position[9 * tris[t] + 3 * k];
+              Eigen::Vector3d a(p0[9 * t + 3 * k], p0[9 * t + 3 * k + 1], p0[9 * t + 3 * k + 2]);
+              misfit =
+                std::max(misfit, (R * (a - c0) + c1 - Eigen::Vector3d(q[0], q[1], q[2])).norm());
+            }
+        if (misfit > tolerance * size)
+          return false;
+        auto m = std::make_shared<SurfaceMesh>(*entry.mesh);
+        for (const auto v : m->vertices())
+          {
+            const auto &    p = m->point(v);
+            Eigen::Vector3d y = R * (Eigen::Vector3d(p.x(), p.y(), p.z()) - c0) + c1;
+            m->point(v)       = Kernel::Point_3(y[0], y[1], y[2]);
+          }
+        out.mesh       = m;
+        out.open_cause = entry.open_cause;
+        return true;
+      }
+    } // namespace
+
+    std::vector<OwnerSurface>
+    surface_meshes(const Reconstruction &           r,
+                   const CleanupOptions &           options,
+                   CleanupCache *                   cache,
+                   const std::vector<double> *      x,
+                   const std::vector<std::uint8_t> *skip)
+    {
+      if (cache != nullptr && x == nullptr)
+        throw std::runtime_error("surface_meshes: a cache needs the node positions");
+      if (skip != nullptr && cache == nullptr)
+        throw std::runtime_error("surface_meshes: skipped particles need a cache");
+      const OwnerTriangles g      = group_by_owner(r, skip);
+      const auto &         owners = g.owners;
+      const unsigned int   n_own  = owners.size();
+      // Cached particles (by node) and fragments (by name).
+      std::vector<CleanupCache::Entry *> entry(n_own, nullptr);
       if (cache != nullptr)
-        entry = keep_or_create(cache->particle, [&](const unsigned int i) {
+        entry = keep_or_create(cache->particle, n_own, [&](const unsigned int i) {
           return owners[i] >= r.n_fragments ? owners[i] - r.n_fragments :
                                               dealii::numbers::invalid_unsigned_int;
         });
-      std::vector<CleanupCache::FragmentEntry *> fentry(owners.size(), nullptr);
+      std::vector<CleanupCache::FragmentEntry *> fentry(n_own, nullptr);
       if (cache != nullptr && cache->fragment_tolerance > 0)
-        fentry = keep_or_create(cache->fragment, [&](const unsigned int i) {
+        fentry = keep_or_create(cache->fragment, n_own, [&](const unsigned int i) {
           return owners[i] < r.n_fragments && owners[i] < r.fragment_root.size() ?
                    r.fragment_root[owners[i]] :
                    dealii::numbers::invalid_unsigned_int;
         });
-      std::vector<OwnerSurface> out(owners.size());
-      std::vector<std::uint8_t> built(owners.size(), 0);
-      std::vector<std::uint8_t> moved(owners.size(), 0);
+      std::vector<OwnerSurface> out(n_own);
+      std::vector<std::uint8_t> built(n_own, 0);
+      std::vector<std::uint8_t> moved(n_own, 0);
       dealii::parallel::apply_to_subranges(
         0u,
-        static_cast<unsigned int>(owners.size()),
+        n_own,
         [&](const unsigned int b, const unsigned int e) {
           std::vector<double> relative;
           for (unsigned int i = b; i < e; ++i)
             {
-              const std::size_t n = start[i + 1] - start[i];
+              const std::size_t   n    = g.start[i + 1] - g.start[i];
+              const unsigned int *tris = g.tris.data() + g.start[i];
               out[i].owner                     = owners[i];
               out[i].n_triangles_reconstructed = n;
               if (entry[i] != nullptr)
                 {
-                  // A particle: its triangles relative to it, against the
-                  // cached ones.
                   const unsigned int node = owners[i] - r.n_fragments;
                   const double *     xp   = &(*x)[3 * node];
                   out[i].translation      = {{xp[0], xp[1], xp[2]}};
@@ -442,98 +635,17 @@ namespace shatter
                       out[i].n_triangles_reconstructed = entry[i]->relative.size() / 9;
                       continue;
                     }
-                  relative.resize(9 * n);
-                  double scale = 0;
-                  for (std::size_t t = 0; t < n; ++t)
-                    for (unsigned int k = 0; k < 9; ++k)
-                      {
-                        relative[9 * t + k] = r.position[9 * tris[start[i] + t] + k] - xp[k % 3];
-                        scale = std::max(scale, std::abs(relative[9 * t + k]));
-                      }
-                  bool same = entry[i]->mesh != nullptr && entry[i]->relative.size() == relative.size();
-                  for (std::size_t k = 0; same && k < relative.size(); ++k)
-                    same = std::abs(relative[k] - entry[i]->relative[k]) <= 1e-9 * scale;
-                  if (!same)
-                    {
-                      // Built about the particle: positions relative to it.
-                      Reconstruction local;
-                      local.position = relative;
-                      for (std::size_t t = 0; t < n; ++t)
-                        local.element.push_back(r.element[tris[start[i] + t]]);
-                      std::vector<unsigned int> ids(n);
-                      std::iota(ids.begin(), ids.end(), 0u);
-                      auto m = std::make_shared<SurfaceMesh>(
-                        build_mesh(local, ids.data(), n, &out[i].open_cause));
-                      clean_up(*m, options);
-                      entry[i]->mesh     = m;
-                      entry[i]->relative = relative;
-                      built[i]           = 1;
-                      out[i].built       = true;
-                    }
-                  out[i].mesh = entry[i]->mesh;
+                  built[i] = particle_surface(r, tris, n, xp, options, *entry[i], relative, out[i]);
                   continue;
                 }
               if (fentry[i] != nullptr && fentry[i]->mesh != nullptr &&
-                  fentry[i]->soup.size() == 9 * n)
+                  fentry[i]->soup.size() == 9 * n &&
+                  move_rigidly(r, tris, n, *fentry[i], cache->fragment_tolerance, out[i]))
                 {
-                  // The best rigid motion from the soup it was built from
-                  // to this one (Kabsch), and the largest misfit.
-                  const auto &   p0 = fentry[i]->soup;
-                  Eigen::Vector3d c0 = Eigen::Vector3d::Zero(), c1 = Eigen::Vector3d::Zero();
-                  for (std::size_t t = 0; t < n; ++t)
-                    for (unsigned int k = 0; k < 3; ++k)
-                      {
-                        const double *q = &r.position[9 * tris[start[i] + t] + 3 * k];
-                        c0 += Eigen::Vector3d(p0[9 * t + 3 * k], p0[9 * t + 3 * k + 1],
-                                              p0[9 * t + 3 * k + 2]);
-                        c1 += Eigen::Vector3d(q[0], q[1], q[2]);
-                      }
-                  c0 /= 3. * n;
-                  c1 /= 3. * n;
-                  Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
-                  double          size = 0;
-                  for (std::size_t t = 0; t < n; ++t)
-                    for (unsigned int k = 0; k < 3; ++k)
-                      {
-                        const double *  q = &r.position[9 * tris[start[i] + t] + 3 * k];
-                        Eigen::Vector3d a(p0[9 * t + 3 * k], p0[9 * t + 3 * k + 1],
-                                          p0[9 * t + 3 * k + 2]);
-                        a -= c0;
-                        H += a * (Eigen::Vector3d(q[0], q[1], q[2]) - c1).transpose();
-                        size = std::max(size, a.norm());
-                      }
-                  Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU |
-                                                             Eigen::ComputeFullV);
-                  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
-                  D(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1 : 1;
-                  const Eigen::Matrix3d R = svd.matrixV() * D * svd.matrixU().transpose();
-                  double misfit = 0;
-                  for (std::size_t t = 0; t < n && misfit <= cache->fragment_tolerance * size; ++t)
-                    for (unsigned int k = 0; k < 3; ++k)
-                      {
-                        const double *  q = &r.position[9 * tris[start[i] + t] + 3 * k];
-                        Eigen::Vector3d a(p0[9 * t + 3 * k], p0[9 * t + 3 * k + 1],
-                                          p0[9 * t + 3 * k + 2]);
-                        misfit = std::max(misfit,
-                                          (R * (a - c0) + c1 - Eigen::Vector3d(q[0], q[1], q[2])).norm());
-                      }
-                  if (misfit <= cache->fragment_tolerance * size)
-                    {
-                      auto m = std::make_shared<SurfaceMesh>(*fentry[i]->mesh);
-                      for (const auto v : m->vertices())
-                        {
-                          const auto &    p = m->point(v);
-                          Eigen::Vector3d y = R * (Eigen::Vector3d(p.x(), p.y(), p.z()) - c0) + c1;
-                          m->point(v)       = Kernel::Point_3(y[0], y[1], y[2]);
-                        }
-                      out[i].mesh       = m;
-                      out[i].open_cause = fentry[i]->open_cause;
-                      moved[i]          = 1;
-                      continue;
-                    }
+                  moved[i] = 1;
+                  continue;
                 }
-              auto m = std::make_shared<SurfaceMesh>(
-                build_mesh(r, tris.data() + start[i], n, &out[i].open_cause));
+              auto m = std::make_shared<SurfaceMesh>(build_mesh(r, tris, n, &out[i].open_cause));
               clean_up(*m, options);
               out[i].mesh  = m;
               out[i].built = true;
@@ -543,7 +655,7 @@ namespace shatter
                   fentry[i]->soup.resize(9 * n);
                   for (std::size_t t = 0; t < n; ++t)
                     for (unsigned int k = 0; k < 9; ++k)
-                      fentry[i]->soup[9 * t + k] = r.position[9 * tris[start[i] + t] + k];
+                      fentry[i]->soup[9 * t + k] = r.position[9 * tris[t] + k];
                   fentry[i]->mesh       = m;
                   fentry[i]->open_cause = out[i].open_cause;
                 }
@@ -556,10 +668,10 @@ namespace shatter
           cache->n_reused           = 0;
           cache->n_fragments_built  = 0;
           cache->n_fragments_reused = 0;
-          for (unsigned int i = 0; i < owners.size(); ++i)
+          for (unsigned int i = 0; i < n_own; ++i)
             if (fentry[i] != nullptr)
               (moved[i] ? cache->n_fragments_reused : cache->n_fragments_built) += 1;
-          for (unsigned int i = 0; i < owners.size(); ++i)
+          for (unsigned int i = 0; i < n_own; ++i)
             if (owners[i] >= r.n_fragments)
               (built[i] ? cache->n_built : cache->n_reused) += 1;
         }

@@ -518,6 +518,326 @@ namespace shatter
       return {count, first};
     }
 
+    namespace
+    {
+      /** A box or a plate (at least two cells through its thinnest side):
+       *  deal.II's subdivided simplex box, with the boundary ids 2d (lower)
+       *  and 2d+1 (upper) of the coordinate faces. */
+      void
+      box_mesh(const MeshParameters &p, const double h, Triangulation<3> &tria)
+      {
+        std::vector<unsigned int> n(3);
+        const Tensor<1, 3>        size = p.upper_corner - p.lower_corner;
+        for (unsigned int d = 0; d < 3; ++d)
+          n[d] = p.subdivisions.size() == 3 ?
+                   std::max(1u,
+                            static_cast<unsigned int>(std::lround(
+                              p.subdivisions[d] / p.size_factor))) :
+                   cells_along(size[d], h);
+        if (p.shape == "plate")
+          {
+            unsigned int thin = 0;
+            for (unsigned int d = 1; d < 3; ++d)
+              if (size[d] < size[thin])
+                thin = d;
+            n[thin] = std::max(n[thin], 2u);
+          }
+        GridGenerator::subdivided_hyper_rectangle_with_simplices(
+          tria, n, p.lower_corner, p.upper_corner);
+        // deal.II 9.4 cannot colorize simplex boxes: set the ids
+        // 2d (lower) and 2d+1 (upper) from the face centres.
+        for (const auto &cell : tria.active_cell_iterators())
+          for (const auto f : cell->face_indices())
+            if (cell->face(f)->at_boundary())
+              {
+                const Point<3> c = cell->face(f)->center();
+                for (unsigned int d = 0; d < 3; ++d)
+                  {
+                    const double tol = 1e-8 * size[d];
+                    if (std::abs(c[d] - p.lower_corner[d]) < tol)
+                      cell->face(f)->set_boundary_id(2 * d);
+                    else if (std::abs(c[d] - p.upper_corner[d]) < tol)
+                      cell->face(f)->set_boundary_id(2 * d + 1);
+                  }
+              }
+      }
+
+      /** A hollow box: hexes graded so that the walls are whole cells, the
+       *  inner cells removed, then 24 tetrahedra per hex. */
+      void
+      hollow_box_mesh(const MeshParameters &p, const double h, Triangulation<3> &tria)
+      {
+        std::vector<std::vector<double>> steps(3);
+        const double                     t = p.wall_thickness;
+        for (unsigned int d = 0; d < 3; ++d)
+          {
+            const double       inner = p.upper_corner[d] - p.lower_corner[d] - 2 * t;
+            const unsigned int nw    = cells_along(t, h);
+            const unsigned int ni    = cells_along(inner, h);
+            for (unsigned int k = 0; k < nw; ++k)
+              steps[d].push_back(t / nw);
+            for (unsigned int k = 0; k < ni; ++k)
+              steps[d].push_back(inner / ni);
+            for (unsigned int k = 0; k < nw; ++k)
+              steps[d].push_back(t / nw);
+          }
+        Triangulation<3> full, hex;
+        GridGenerator::subdivided_hyper_rectangle(
+          full, steps, p.lower_corner, p.upper_corner);
+        std::set<Triangulation<3>::active_cell_iterator> inside;
+        for (const auto &cell : full.active_cell_iterators())
+          {
+            bool interior = true;
+            for (unsigned int d = 0; d < 3; ++d)
+              interior = interior &&
+                         cell->center()[d] > p.lower_corner[d] + t &&
+                         cell->center()[d] < p.upper_corner[d] - t;
+            if (interior)
+              inside.insert(cell);
+          }
+        GridGenerator::create_triangulation_with_removed_cells(full, inside, hex);
+        GridGenerator::convert_hypercube_to_simplex_mesh(hex, tria);
+      }
+
+      /** A cylinder along z from deal.II's hex cylinder. */
+      void
+      cylinder_mesh(const MeshParameters &p, const double h, Triangulation<3> &tria)
+      {
+        // deal.II's cylinder lies along x; 24 tets per hex give edges
+        // of about half the hex size, so aim the hexes at 1.5 h.
+        const double hex_size = 1.5 * h;
+        unsigned int refinements = 0;
+        while (p.radius / std::pow(2.0, refinements) > hex_size &&
+               refinements < 6)
+          ++refinements;
+        const double   cell_length = p.radius / std::pow(2.0, refinements);
+        Triangulation<3> hex;
+        GridGenerator::subdivided_cylinder(
+          hex,
+          std::max(1u,
+                   static_cast<unsigned int>(std::round(
+                     p.length / cell_length / std::pow(2.0, refinements)))),
+          p.radius,
+          p.length / 2);
+        hex.refine_global(refinements);
+        to_simplices(hex, CylindricalManifold<3>(0), 0, tria);
+        GridTools::rotate(Tensor<1, 3>({0., 1., 0.}), -M_PI / 2, tria);
+      }
+
+      /** A sphere from deal.II's hex ball. */
+      void
+      sphere_mesh(const MeshParameters &p, const double h, Triangulation<3> &tria)
+      {
+        const double hex_size = 1.5 * h;
+        unsigned int refinements = 0;
+        while (p.radius / std::pow(2.0, refinements) > hex_size &&
+               refinements < 6)
+          ++refinements;
+        Triangulation<3> hex;
+        GridGenerator::hyper_ball(hex, Point<3>(), p.radius);
+        hex.refine_global(refinements);
+        to_simplices(hex, SphericalManifold<3>(Point<3>()), 0, tria);
+      }
+
+      /** A gmsh file, its counts and orientation checked before deal.II's
+       *  GridIn reads it. */
+      void
+      gmsh_mesh(const MeshParameters &    p,
+                const std::string &       where,
+                std::vector<std::string> &warnings,
+                Triangulation<3> &        tria)
+      {
+        check_gmsh_counts(p.file_name);
+        const auto inverted = inverted_gmsh_tetrahedra(p.file_name);
+        if (inverted.first > 0)
+          warnings.push_back(
+            where + ": " + std::to_string(inverted.first) +
+            " tetrahedra of '" + p.file_name +
+            "' have a negative volume (vertex order inverted; the first "
+            "is element " + std::to_string(inverted.second) +
+            "); re-oriented on reading. Check the mesh generator's "
+            "output.");
+        GridIn<3> in(tria);
+        std::ifstream f(p.file_name);
+        AssertThrow(f, ExcInput("cannot open mesh file '" + p.file_name + "'"));
+        in.read_msh(f);
+        if (p.scale != 1.0)
+          GridTools::scale(p.scale, tria);
+      }
+
+      /** CGAL needs f < 0 at the interior point and the body inside the
+       *  ball; a violated assumption makes it crash, so check both (the
+       *  sphere at 4000 points, Fibonacci spiral). */
+      void
+      check_implicit_domain(const Function<3> &f,
+                            const Point<3> &   interior,
+                            const double       radius,
+                            const std::string &where)
+      {
+        AssertThrow(f.value(interior) < 0,
+                    ExcInput(where + ": 'Function expression' is not "
+                                     "negative at 'Interior point'"));
+        const unsigned int n_samples = 4000;
+        for (unsigned int k = 0; k < n_samples; ++k)
+          {
+            const double z   = 1 - 2 * (k + 0.5) / n_samples;
+            const double rho = std::sqrt(1 - z * z);
+            const double phi = k * M_PI * (3 - std::sqrt(5.));
+            const Point<3> q =
+              interior +
+              radius *
+                Tensor<1, 3>({rho * std::cos(phi), rho * std::sin(phi), z});
+            AssertThrow(f.value(q) > 0,
+                        ExcInput(where + ": the body is not inside the "
+                                         "ball of 'Bounding radius' " +
+                                 Utilities::to_string(radius) +
+                                 " m around 'Interior point' (the "
+                                 "expression is not positive at " +
+                                 Utilities::to_string(q[0]) + ", " +
+                                 Utilities::to_string(q[1]) + ", " +
+                                 Utilities::to_string(q[2]) + ")"));
+          }
+      }
+
+      /** The body's volume: {f < 0} within the meshing ball, sampled over
+       *  the mesh's box widened by two elements. */
+      void
+      sample_volume(const Function<3> &     f,
+                    const Point<3> &        interior,
+                    const double            radius,
+                    const double            h,
+                    const Triangulation<3> &tria,
+                    MeshVolume &            volume)
+      {
+        Point<3> lo = tria.get_vertices()[0], hi = lo;
+        for (const auto &v : tria.get_vertices())
+          for (unsigned int d = 0; d < 3; ++d)
+            {
+              lo[d] = std::min(lo[d], v[d]);
+              hi[d] = std::max(hi[d], v[d]);
+            }
+        for (unsigned int d = 0; d < 3; ++d)
+          {
+            lo[d] = std::max(lo[d] - 2 * h, interior[d] - radius);
+            hi[d] = std::min(hi[d] + 2 * h, interior[d] + radius);
+          }
+        const ScalarFunctionFromFunctionObject<3> in_ball(
+          [&](const Point<3> &q) {
+            return q.distance(interior) < radius ? f.value(q) : 1.;
+          });
+        const auto          start = std::chrono::steady_clock::now();
+        const SampledVolume sv    = sampled_volume(in_ball, lo, hi);
+        volume.seconds = std::chrono::duration<double>(
+                            std::chrono::steady_clock::now() - start)
+                            .count();
+        volume.exact          = sv.volume;
+        volume.standard_error = sv.standard_error;
+      }
+
+      /** An implicit or revolution shape meshed by CGAL. */
+      void
+      implicit_mesh(const MeshParameters &p,
+                    const double          h,
+                    const std::string &   where,
+                    Triangulation<3> &    tria,
+                    MeshVolume *          volume)
+      {
+        std::map<std::string, double> constants;
+        for (const auto &c : Utilities::split_string_list(p.constants, ','))
+          {
+            const auto kv = Utilities::split_string_list(c, '=');
+            AssertThrow(kv.size() == 2,
+                        ExcInput(where + ": 'Function constants': expected "
+                                         "\"name=value\", got '" + c + "'"));
+            constants[kv[0]] = Utilities::string_to_double(kv[1]);
+          }
+        std::unique_ptr<Function<3>> f;
+        Point<3>                     interior = p.interior_point;
+        double                       radius   = p.bounding_radius;
+        std::vector<std::vector<Point<3>>> features;
+        if (p.shape == "implicit")
+          {
+            auto parser = std::make_unique<FunctionParser<3>>(1);
+            parser->initialize("x,y,z", p.expression, constants);
+            f = std::move(parser);
+          }
+        else
+          {
+            auto shell =
+              std::make_unique<RevolutionShell>(p.profile, p.wall_thickness);
+            interior = shell->interior_point();
+            radius   = shell->bounding_radius();
+            // The lip's rim is followed by a chain of edges (it
+            // zig-zagged between the inner and the outer wall).
+            features = shell->rims(h);
+            f        = std::move(shell);
+          }
+        check_implicit_domain(*f, interior, radius, where);
+        std::unique_ptr<FunctionParser<3>> size;
+        if (!p.size_function.empty())
+          {
+            size = std::make_unique<FunctionParser<3>>(1);
+            size->initialize("x,y,z", p.size_function, constants);
+            AssertThrow(size->value(interior) > 0,
+                        ExcInput(where + ": 'Size function' is not "
+                                         "positive at 'Interior point'"));
+          }
+        ImplicitMeshData data;
+        data.element_size = h;
+        data.size_field   = size.get();
+        data.size_scale   = p.size_factor;
+        data.optimise     = p.optimise;
+        data.facet_distance_ratio = p.facet_distance_ratio;
+        data.features             = features;
+        mesh_implicit_function(*f, interior, radius, data, tria);
+        if (volume != nullptr)
+          sample_volume(*f, interior, radius, h, tria, *volume);
+      }
+
+      /** The meshed volume against the body's: a deficit larger than 1 %
+       *  and than twice the sampling error is a warning (the body is that
+       *  much light). */
+      void
+      check_meshed_volume(const MeshParameters &    p,
+                          const std::string &       where,
+                          const Triangulation<3> &  tria,
+                          MeshVolume &              volume,
+                          std::vector<std::string> &warnings)
+      {
+        volume.meshed = 0;
+        for (const auto &cell : tria.active_cell_iterators())
+          {
+            const Tensor<1, 3> a = cell->vertex(1) - cell->vertex(0),
+                               b = cell->vertex(2) - cell->vertex(0),
+                               c = cell->vertex(3) - cell->vertex(0);
+            volume.meshed += std::abs(a * cross_product_3d(b, c)) / 6;
+          }
+        if (p.shape == "box" || p.shape == "plate")
+          {
+            const Tensor<1, 3> size = p.upper_corner - p.lower_corner;
+            volume.exact           = std::abs(size[0] * size[1] * size[2]);
+          }
+        const double deficit = volume.exact - volume.meshed;
+        auto         num     = [](const double x, const int digits) {
+          std::ostringstream o;
+          o << std::setprecision(digits) << x;
+          return o.str();
+        };
+        if (volume.exact > 0 && deficit > 0.01 * volume.exact &&
+            deficit > 2 * volume.standard_error)
+          warnings.push_back(
+            where + ": the mesh holds " +
+            num(100 * volume.meshed / volume.exact, 3) +
+            " % of the body's volume (" + num(volume.meshed, 4) + " of " +
+            num(volume.exact, 4) +
+            " m^3): its mass is short by as much; for a finer boundary lower "
+            "'Facet distance ratio' (now " +
+            num(p.facet_distance_ratio, 3) + "; the deficit shrinks with it, "
+            "e.g. " + num(p.facet_distance_ratio / 4, 3) +
+            ") or the 'Element size'");
+      }
+    } // namespace
+
     void
     create_mesh(const MeshParameters &    p,
                 Triangulation<3> &        tria,
@@ -530,234 +850,17 @@ namespace shatter
       try
         {
           if (p.shape == "box" || p.shape == "plate")
-            {
-              std::vector<unsigned int> n(3);
-              const Tensor<1, 3>        size = p.upper_corner - p.lower_corner;
-              for (unsigned int d = 0; d < 3; ++d)
-                n[d] = p.subdivisions.size() == 3 ?
-                         std::max(1u,
-                                  static_cast<unsigned int>(std::lround(
-                                    p.subdivisions[d] / p.size_factor))) :
-                         cells_along(size[d], h);
-              if (p.shape == "plate")
-                {
-                  unsigned int thin = 0;
-                  for (unsigned int d = 1; d < 3; ++d)
-                    if (size[d] < size[thin])
-                      thin = d;
-                  n[thin] = std::max(n[thin], 2u);
-                }
-              GridGenerator::subdivided_hyper_rectangle_with_simplices(
-                tria, n, p.lower_corner, p.upper_corner);
-              // deal.II 9.4 cannot colorize simplex boxes: set the ids
-              // 2d (lower) and 2d+1 (upper) from the face centres.
-              for (const auto &cell : tria.active_cell_iterators())
-                for (const auto f : cell->face_indices())
-                  if (cell->face(f)->at_boundary())
-                    {
-                      const Point<3> c = cell->face(f)->center();
-                      for (unsigned int d = 0; d < 3; ++d)
-                        {
-                          const double tol = 1e-8 * size[d];
-                          if (std::abs(c[d] - p.lower_corner[d]) < tol)
-                            cell->face(f)->set_boundary_id(2 * d);
-                          else if (std::abs(c[d] - p.upper_corner[d]) < tol)
-                            cell->face(f)->set_boundary_id(2 * d + 1);
-                        }
-                    }
-            }
+            box_mesh(p, h, tria);
           else if (p.shape == "hollow box")
-            {
-              // Hexes graded so that the walls are whole cells, the inner
-              // cells removed, then 24 tetrahedra per hex.
-              std::vector<std::vector<double>> steps(3);
-              const double                     t = p.wall_thickness;
-              for (unsigned int d = 0; d < 3; ++d)
-                {
-                  const double       inner = p.upper_corner[d] - p.lower_corner[d] - 2 * t;
-                  const unsigned int nw    = cells_along(t, h);
-                  const unsigned int ni    = cells_along(inner, h);
-                  for (unsigned int k = 0; k < nw; ++k)
-                    steps[d].push_back(t / nw);
-                  for (unsigned int k = 0; k < ni; ++k)
-                    steps[d].push_back(inner / ni);
-                  for (unsigned int k = 0; k < nw; ++k)
-                    steps[d].push_back(t / nw);
-                }
-              Triangulation<3> full, hex;
-              GridGenerator::subdivided_hyper_rectangle(
-                full, steps, p.lower_corner, p.upper_corner);
-              std::set<Triangulation<3>::active_cell_iterator> inside;
-              for (const auto &cell : full.active_cell_iterators())
-                {
-                  bool interior = true;
-                  for (unsigned int d = 0; d < 3; ++d)
-                    interior = interior &&
-                               cell->center()[d] > p.lower_corner[d] + t &&
-                               cell->center()[d] < p.upper_corner[d] - t;
-                  if (interior)
-                    inside.insert(cell);
-                }
-              GridGenerator::create_triangulation_with_removed_cells(full, inside, hex);
-              GridGenerator::convert_hypercube_to_simplex_mesh(hex, tria);
-            }
+            hollow_box_mesh(p, h, tria);
           else if (p.shape == "cylinder")
-            {
-              // deal.II's cylinder lies along x; 24 tets per hex give edges
-              // of about half the hex size, so aim the hexes at 1.5 h.
-              const double hex_size = 1.5 * h;
-              unsigned int refinements = 0;
-              while (p.radius / std::pow(2.0, refinements) > hex_size &&
-                     refinements < 6)
-                ++refinements;
-              const double   cell_length = p.radius / std::pow(2.0, refinements);
-              Triangulation<3> hex;
-              GridGenerator::subdivided_cylinder(
-                hex,
-                std::max(1u,
-                         static_cast<unsigned int>(std::round(
-                           p.length / cell_length / std::pow(2.0, refinements)))),
-                p.radius,
-                p.length / 2);
-              hex.refine_global(refinements);
-              to_simplices(hex, CylindricalManifold<3>(0), 0, tria);
-              GridTools::rotate(Tensor<1, 3>({0., 1., 0.}), -M_PI / 2, tria);
-            }
+            cylinder_mesh(p, h, tria);
           else if (p.shape == "sphere")
-            {
-              const double hex_size = 1.5 * h;
-              unsigned int refinements = 0;
-              while (p.radius / std::pow(2.0, refinements) > hex_size &&
-                     refinements < 6)
-                ++refinements;
-              Triangulation<3> hex;
-              GridGenerator::hyper_ball(hex, Point<3>(), p.radius);
-              hex.refine_global(refinements);
-              to_simplices(hex, SphericalManifold<3>(Point<3>()), 0, tria);
-            }
+            sphere_mesh(p, h, tria);
           else if (p.shape == "gmsh")
-            {
-              check_gmsh_counts(p.file_name);
-              const auto inverted = inverted_gmsh_tetrahedra(p.file_name);
-              if (inverted.first > 0)
-                warnings.push_back(
-                  where + ": " + std::to_string(inverted.first) +
-                  " tetrahedra of '" + p.file_name +
-                  "' have a negative volume (vertex order inverted; the first "
-                  "is element " + std::to_string(inverted.second) +
-                  "); re-oriented on reading. Check the mesh generator's "
-                  "output.");
-              GridIn<3> in(tria);
-              std::ifstream f(p.file_name);
-              AssertThrow(f, ExcInput("cannot open mesh file '" + p.file_name + "'"));
-              in.read_msh(f);
-              if (p.scale != 1.0)
-                GridTools::scale(p.scale, tria);
-            }
+            gmsh_mesh(p, where, warnings, tria);
           else if (p.shape == "implicit" || p.shape == "revolution")
-            {
-              std::map<std::string, double> constants;
-              for (const auto &c : Utilities::split_string_list(p.constants, ','))
-                {
-                  const auto kv = Utilities::split_string_list(c, '=');
-                  AssertThrow(kv.size() == 2,
-                              ExcInput(where + ": 'Function constants': expected "
-                                               "\"name=value\", got '" + c + "'"));
-                  constants[kv[0]] = Utilities::string_to_double(kv[1]);
-                }
-              std::unique_ptr<Function<3>> f;
-              Point<3>                     interior = p.interior_point;
-              double                       radius   = p.bounding_radius;
-              std::vector<std::vector<Point<3>>> features;
-              if (p.shape == "implicit")
-                {
-                  auto parser = std::make_unique<FunctionParser<3>>(1);
-                  parser->initialize("x,y,z", p.expression, constants);
-                  f = std::move(parser);
-                }
-              else
-                {
-                  auto shell =
-                    std::make_unique<RevolutionShell>(p.profile, p.wall_thickness);
-                  interior = shell->interior_point();
-                  radius   = shell->bounding_radius();
-                  // The lip's rim is followed by a chain of edges (it
-                  // zig-zagged between the inner and the outer wall).
-                  features = shell->rims(h);
-                  f        = std::move(shell);
-                }
-              // CGAL needs f < 0 at the interior point and the body inside
-              // the ball; a violated assumption makes it crash, so check
-              // both (the sphere at 4000 points, Fibonacci spiral).
-              AssertThrow(f->value(interior) < 0,
-                          ExcInput(where + ": 'Function expression' is not "
-                                           "negative at 'Interior point'"));
-              const unsigned int n_samples = 4000;
-              for (unsigned int k = 0; k < n_samples; ++k)
-                {
-                  const double z   = 1 - 2 * (k + 0.5) / n_samples;
-                  const double rho = std::sqrt(1 - z * z);
-                  const double phi = k * M_PI * (3 - std::sqrt(5.));
-                  const Point<3> q =
-                    interior +
-                    radius *
-                      Tensor<1, 3>({rho * std::cos(phi), rho * std::sin(phi), z});
-                  AssertThrow(f->value(q) > 0,
-                              ExcInput(where + ": the body is not inside the "
-                                               "ball of 'Bounding radius' " +
-                                       Utilities::to_string(radius) +
-                                       " m around 'Interior point' (the "
-                                       "expression is not positive at " +
-                                       Utilities::to_string(q[0]) + ", " +
-                                       Utilities::to_string(q[1]) + ", " +
-                                       Utilities::to_string(q[2]) + ")"));
-                }
-              std::unique_ptr<FunctionParser<3>> size;
-              if (!p.size_function.empty())
-                {
-                  size = std::make_unique<FunctionParser<3>>(1);
-                  size->initialize("x,y,z", p.size_function, constants);
-                  AssertThrow(size->value(interior) > 0,
-                              ExcInput(where + ": 'Size function' is not "
-                                               "positive at 'Interior point'"));
-                }
-              ImplicitMeshData data;
-              data.element_size = h;
-              data.size_field   = size.get();
-              data.size_scale   = p.size_factor;
-              data.optimise     = p.optimise;
-              data.facet_distance_ratio = p.facet_distance_ratio;
-              data.features             = features;
-              mesh_implicit_function(*f, interior, radius, data, tria);
-              if (volume != nullptr)
-                {
-                  // The body's volume: {f < 0} within the meshing ball,
-                  // sampled over the mesh's box widened by two elements.
-                  Point<3> lo = tria.get_vertices()[0], hi = lo;
-                  for (const auto &v : tria.get_vertices())
-                    for (unsigned int d = 0; d < 3; ++d)
-                      {
-                        lo[d] = std::min(lo[d], v[d]);
-                        hi[d] = std::max(hi[d], v[d]);
-                      }
-                  for (unsigned int d = 0; d < 3; ++d)
-                    {
-                      lo[d] = std::max(lo[d] - 2 * h, interior[d] - radius);
-                      hi[d] = std::min(hi[d] + 2 * h, interior[d] + radius);
-                    }
-                  const ScalarFunctionFromFunctionObject<3> in_ball(
-                    [&](const Point<3> &q) {
-                      return q.distance(interior) < radius ? f->value(q) : 1.;
-                    });
-                  const auto          start = std::chrono::steady_clock::now();
-                  const SampledVolume sv    = sampled_volume(in_ball, lo, hi);
-                  volume->seconds = std::chrono::duration<double>(
-                                      std::chrono::steady_clock::now() - start)
-                                      .count();
-                  volume->exact          = sv.volume;
-                  volume->standard_error = sv.standard_error;
-                }
-            }
+            implicit_mesh(p, h, where, tria, volume);
           else
             throw ExcInput(where + ": unknown mesh shape '" + p.shape + "'");
         }
@@ -777,41 +880,7 @@ namespace shatter
       AssertThrow(tria.n_active_cells() > 0,
                   ExcInput(where + ": the " + p.shape + " mesh has no cells"));
       if (volume != nullptr)
-        {
-          volume->meshed = 0;
-          for (const auto &cell : tria.active_cell_iterators())
-            {
-              const Tensor<1, 3> a = cell->vertex(1) - cell->vertex(0),
-                                 b = cell->vertex(2) - cell->vertex(0),
-                                 c = cell->vertex(3) - cell->vertex(0);
-              volume->meshed += std::abs(a * cross_product_3d(b, c)) / 6;
-            }
-          if (p.shape == "box" || p.shape == "plate")
-            {
-              const Tensor<1, 3> size = p.upper_corner - p.lower_corner;
-              volume->exact           = std::abs(size[0] * size[1] * size[2]);
-            }
-          // A deficit larger than 1 % and than twice the sampling error:
-          // the body is that much light.
-          const double deficit = volume->exact - volume->meshed;
-          auto         num     = [](const double x, const int digits) {
-            std::ostringstream o;
-            o << std::setprecision(digits) << x;
-            return o.str();
-          };
-          if (volume->exact > 0 && deficit > 0.01 * volume->exact &&
-              deficit > 2 * volume->standard_error)
-            warnings.push_back(
-              where + ": the mesh holds " +
-              num(100 * volume->meshed / volume->exact, 3) +
-              " % of the body's volume (" + num(volume->meshed, 4) + " of " +
-              num(volume->exact, 4) +
-              " m^3): its mass is short by as much; for a finer boundary lower "
-              "'Facet distance ratio' (now " +
-              num(p.facet_distance_ratio, 3) + "; the deficit shrinks with it, "
-              "e.g. " + num(p.facet_distance_ratio / 4, 3) +
-              ") or the 'Element size'");
-        }
+        check_meshed_volume(p, where, tria, *volume, warnings);
       for (const auto &cell : tria.active_cell_iterators())
         AssertThrow(cell->reference_cell() == ReferenceCells::Tetrahedron,
                     ExcInput(where + ": the mesh contains a cell that is not a "

@@ -303,6 +303,367 @@ namespace shatter
             }
         return {selected.begin(), selected.end()};
       }
+
+      /** Weibull strengths of a brittle body's elements: median 'Tensile
+       *  strength', modulus m_w, drawn in element order from the seeded
+       *  generator; infinite for a spall-only material. */
+      void
+      draw_strengths(const Material::MaterialParameters &m,
+                     const Body &                        body,
+                     Elements &                          elements)
+      {
+        std::mt19937_64                        random(m.brittle_parameters.seed);
+        std::uniform_real_distribution<double> uniform(0., 1.);
+        const auto &                           b = m.brittle_parameters;
+        for (unsigned int e = body.element_begin; e < body.element_end; ++e)
+          {
+            elements.temperature[e] = m.thermal_parameters.initial_temperature;
+            // At T_0 = T_r and eps_p = 0 the flow stress is A.
+            elements.yield_stress[e] = m.johnson_cook.A;
+            if (m.brittle && !(b.tensile_strength > 0))
+              // Spall only: no principal-stress criterion.
+              elements.strength[e] = std::numeric_limits<double>::infinity();
+            else if (m.brittle)
+              {
+                if (b.weibull_modulus > 0)
+                  {
+                    // Weakest link: the median of an element of volume V_e
+                    // is sigma_t (V_0 / V_e)^(1/m_w).
+                    const double u = std::max(uniform(random), 1e-300);
+                    const double size =
+                      b.weibull_volume > 0 ?
+                        std::pow(b.weibull_volume / elements.volume0[e],
+                                 1 / b.weibull_modulus) :
+                        1.;
+                    elements.strength[e] =
+                      b.tensile_strength * size *
+                      std::pow(-std::log(u) / std::log(2.), 1 / b.weibull_modulus);
+                  }
+                else
+                  elements.strength[e] = b.tensile_strength;
+              }
+          }
+      }
+
+      /** State of the hydrodynamic model and of the crack band, only if a
+       *  material uses them. */
+      void
+      allocate_material_state(const Scene::SceneParameters &scene,
+                              const Setup &                 setup,
+                              Elements &                    elements)
+      {
+        bool hydro = false, cracking = false;
+        for (const auto &body : setup.bodies)
+          {
+            hydro    = hydro || scene.materials[body.material].hydrodynamic();
+            cracking = cracking || scene.materials[body.material].cracking();
+          }
+        if (!hydro)
+          return;
+        const unsigned int n = elements.n;
+        elements.deviator.assign(6 * n, 0.);
+        elements.pressure.assign(n, 0.);
+        elements.energy.assign(n, 0.);
+        elements.plastic_strain.assign(n, 0.);
+        elements.yield_stress.assign(n, 0.);
+        elements.plastic_rate.assign(n, 0.);
+        elements.temperature.assign(n, 0.);
+        elements.damage.assign(n, 0.);
+        elements.fracture.assign(n, 0.);
+        elements.strength.assign(n, std::numeric_limits<double>::max());
+        elements.failed.assign(n, 0);
+        elements.jacobian_eos.assign(n, 1.);
+        for (const auto &body : setup.bodies)
+          draw_strengths(scene.materials[body.material], body, elements);
+        if (cracking)
+          {
+            elements.crack_damage.assign(n, 0.);
+            elements.crack_kappa.assign(n, 0.);
+            elements.crack_strain.assign(n, 0.);
+            elements.crack_rate.assign(n, 0.);
+            elements.crack_energy.assign(n, 0.);
+            elements.crack_normal.assign(3 * n, 0.);
+            elements.cracked.assign(n, 0);
+          }
+      }
+
+      /** Bodies that start as particles: all their elements failed. */
+      void
+      start_as_particles(const Scene::SceneParameters &scene,
+                         Setup &                       setup,
+                         Elements &                    elements)
+      {
+        for (unsigned int b = 0; b < setup.bodies.size(); ++b)
+          if (scene.bodies[b].start_as_particles)
+            {
+              auto &body     = setup.bodies[b];
+              body.particles = true;
+              if (elements.failed.empty())
+                elements.failed.assign(elements.n, 0);
+              for (unsigned int e = body.element_begin; e < body.element_end; ++e)
+                elements.failed[e] = 1;
+            }
+      }
+
+      /** Averaged nodal pressure: the bodies that use it and their nodal
+       *  reference volumes. */
+      void
+      nodal_pressure_volumes(const Scene::SceneParameters &scene,
+                             Setup &                       setup,
+                             State &                       state)
+      {
+        bool nodal_pressure = false;
+        for (unsigned int b = 0; b < setup.bodies.size(); ++b)
+          {
+            auto &      body = setup.bodies[b];
+            const auto &f    = scene.bodies[b].element_formulation;
+            const auto &m    = scene.materials[body.material];
+            body.nodal_pressure =
+              !body.particles && m.hydrodynamic() &&
+              (f == "nodal-pressure" || (f == "auto" && m.plasticity));
+            nodal_pressure = nodal_pressure || body.nodal_pressure;
+          }
+        if (!nodal_pressure)
+          return;
+        Nodes &         nodes    = state.nodes;
+        const Elements &elements = state.elements;
+        nodes.volume0.assign(nodes.n, 0.);
+        nodes.volume_ratio.assign(nodes.n, 1.);
+        nodes.average_changed.assign(nodes.n, 0);
+        for (const auto &body : setup.bodies)
+          if (body.nodal_pressure)
+            for (unsigned int e = body.element_begin; e < body.element_end; ++e)
+              for (const auto i : elements.nodes[e])
+                nodes.volume0[i] += 0.25 * elements.volume0[e];
+      }
+
+      /** Node -> element slots (CSR). */
+      void
+      node_slots(const Elements &elements, Nodes &nodes)
+      {
+        nodes.slot_offset.assign(nodes.n + 1, 0);
+        for (const auto &n : elements.nodes)
+          for (const auto i : n)
+            ++nodes.slot_offset[i + 1];
+        for (unsigned int i = 0; i < nodes.n; ++i)
+          nodes.slot_offset[i + 1] += nodes.slot_offset[i];
+        nodes.slots.resize(4 * elements.n);
+        std::vector<unsigned int> fill(nodes.slot_offset.begin(),
+                                       nodes.slot_offset.end() - 1);
+        for (unsigned int e = 0; e < elements.n; ++e)
+          for (unsigned int a = 0; a < 4; ++a)
+            nodes.slots[fill[elements.nodes[e][a]]++] = 4 * e + a;
+      }
+
+      /** Initial velocity: v0 + omega x (x - x_c) per body. */
+      void
+      initial_velocities(const Scene::SceneParameters &scene,
+                         const Setup &                 setup,
+                         Nodes &                       nodes)
+      {
+        for (unsigned int b = 0; b < setup.bodies.size(); ++b)
+          {
+            const Body & body = setup.bodies[b];
+            const auto & p    = scene.bodies[b];
+            Tensor<1, 3> xc;
+            double       m = 0;
+            for (unsigned int i = body.node_begin; i < body.node_end; ++i)
+              {
+                for (unsigned int d = 0; d < 3; ++d)
+                  xc[d] += nodes.mass[i] * nodes.x0[3 * i + d];
+                m += nodes.mass[i];
+              }
+            xc /= m;
+            for (unsigned int i = body.node_begin; i < body.node_end; ++i)
+              {
+                const Tensor<1, 3> r({nodes.x0[3 * i] - xc[0],
+                                      nodes.x0[3 * i + 1] - xc[1],
+                                      nodes.x0[3 * i + 2] - xc[2]});
+                const Tensor<1, 3> v =
+                  p.velocity + cross_product_3d(p.angular_velocity, r);
+                for (unsigned int d = 0; d < 3; ++d)
+                  nodes.v[3 * i + d] = v[d];
+              }
+          }
+      }
+
+      /**
+       * The prescribed velocity of a boundary condition, parsed and
+       * evaluated once: muparser parses at the first evaluation, so a
+       * syntax error came as "internal error: Parsing Error at Column 2"
+       * and 1/0 as a blown-up time step.  Evaluated at t = 0 at the first
+       * node the condition selects (@p x0).
+       */
+      std::unique_ptr<FunctionParser<3>>
+      velocity_function(const Scene::BoundaryConditionParameters &bc,
+                        const Point<3> &                          x0,
+                        const std::string &                       input_name)
+      {
+        auto f = std::make_unique<FunctionParser<3>>(3);
+        try
+          {
+            f->initialize("x,y,z,t",
+                          Utilities::split_string_list(bc.velocity, ';'),
+                          {},
+                          true);
+          }
+        catch (const std::exception &e)
+          {
+            throw ExcInput(input_name + ": Boundary condition " + bc.name +
+                           "/Velocity: " + message_of(e));
+          }
+        for (unsigned int c = 0; c < 3; ++c)
+          {
+            double value = 0;
+            try
+              {
+                f->set_time(0);
+                value = f->value(x0, c);
+              }
+            catch (const std::exception &e)
+              {
+                throw ExcInput(input_name + ": Boundary condition " + bc.name +
+                               "/Velocity '" + bc.velocity + "': " +
+                               message_of(e) +
+                               "; accepted: three expressions \"vx; vy; vz\" "
+                               "in x, y, z, t");
+              }
+            if (!std::isfinite(value))
+              throw ExcInput(input_name + ": Boundary condition " + bc.name +
+                             "/Velocity '" + bc.velocity + "': component " +
+                             std::to_string(c + 1) + " is " + std::to_string(value) +
+                             " at t = 0 at (" + std::to_string(x0[0]) + ", " +
+                             std::to_string(x0[1]) + ", " + std::to_string(x0[2]) +
+                             "); accepted: finite velocities [m/s]");
+          }
+        return f;
+      }
+
+      /**
+       * The constraint of node @p i from the boundary conditions @p bcs
+       * that select it: a prescribed velocity (one condition at most;
+       * fixed wins over rollers), or a slide along the rollers' normals
+       * (made orthonormal; three of them fix the node).
+       */
+      Constraint
+      combine_conditions(const Scene::SceneParameters &     scene,
+                         const std::vector<unsigned int> &  bcs,
+                         const std::vector<unsigned int> &  bc_function,
+                         const Nodes &                      nodes,
+                         const unsigned int                 i,
+                         const std::string &                input_name)
+      {
+        using Type = Scene::BoundaryConditionParameters::Type;
+        Constraint c;
+        c.type = Constraint::Type::slide;
+        std::string               owner; // the boundary condition that prescribes v
+        std::vector<Tensor<1, 3>> normals;
+        for (const auto k : bcs)
+          {
+            const auto &bc = scene.boundary_conditions[k];
+            if (bc.type == Type::velocity || bc.type == Type::fixed)
+              {
+                AssertThrow(owner.empty() ||
+                              (bc.type == Type::fixed &&
+                               c.type == Constraint::Type::fixed),
+                            ExcInput(input_name + ": node at " +
+                                     Utilities::to_string(nodes.x0[3 * i]) + ", " +
+                                     Utilities::to_string(nodes.x0[3 * i + 1]) + ", " +
+                                     Utilities::to_string(nodes.x0[3 * i + 2]) +
+                                     " is selected by the boundary conditions " +
+                                     owner + " and " + bc.name +
+                                     ", which prescribe different velocities; "
+                                     "make their selections disjoint"));
+                owner  = bc.name;
+                c.type = bc.type == Type::fixed ? Constraint::Type::fixed :
+                                                  Constraint::Type::velocity;
+                c.function = bc_function[k];
+              }
+            else
+              {
+                // Gram-Schmidt against the normals so far.
+                Tensor<1, 3> n = bc.normal;
+                for (const auto &m : normals)
+                  n -= (n * m) * m;
+                if (n.norm() > 1e-6)
+                  normals.push_back(n / n.norm());
+              }
+          }
+        if (c.type == Constraint::Type::slide)
+          {
+            if (normals.size() == 3)
+              c.type = Constraint::Type::fixed;
+            else
+              {
+                c.n_normals = normals.size();
+                for (unsigned int k = 0; k < normals.size(); ++k)
+                  for (unsigned int d = 0; d < 3; ++d)
+                    c.normals[k][d] = normals[k][d];
+              }
+          }
+        else if (c.type == Constraint::Type::velocity && !normals.empty())
+          throw ExcInput(input_name + ": boundary condition " + owner +
+                         " prescribes the velocity of nodes that a roller "
+                         "condition also constrains; make their selections "
+                         "disjoint");
+        return c;
+      }
+
+      /** Constraints: each node gets the combination of all boundary
+       *  conditions that select it (a node on the edge of two roller faces
+       *  slides along the edge; fixed wins over rollers); nodes with the
+       *  same combination share one record. */
+      void
+      build_constraints(const Scene::SceneParameters &scene,
+                        const std::string &           input_name,
+                        Setup &                       setup,
+                        State &                       state)
+      {
+        using Type   = Scene::BoundaryConditionParameters::Type;
+        Nodes &nodes = state.nodes;
+        std::vector<std::vector<unsigned int>> node_bcs(nodes.n);
+        std::vector<unsigned int>              bc_function(
+          scene.boundary_conditions.size(), numbers::invalid_unsigned_int);
+        for (unsigned int k = 0; k < scene.boundary_conditions.size(); ++k)
+          {
+            const auto & bc = scene.boundary_conditions[k];
+            unsigned int b  = 0;
+            while (setup.bodies[b].name != bc.body)
+              ++b;
+            const auto selected = select_nodes(bc, setup.bodies[b], nodes);
+            AssertThrow(!selected.empty(),
+                        ExcInput(input_name + ": Boundary condition " +
+                                 bc.name + " selects no node of body " +
+                                 bc.body + "; check its Selector entries"));
+            for (const auto i : selected)
+              node_bcs[i].push_back(k);
+            if (bc.type == Type::velocity)
+              {
+                const unsigned int i0 = selected.front();
+                const Point<3>     x0(nodes.x0[3 * i0], nodes.x0[3 * i0 + 1],
+                                  nodes.x0[3 * i0 + 2]);
+                bc_function[k] = setup.velocity_functions.size();
+                setup.velocity_functions.push_back(velocity_function(bc, x0, input_name));
+              }
+          }
+        std::map<std::vector<unsigned int>, int> records;
+        for (unsigned int i = 0; i < nodes.n; ++i)
+          {
+            if (node_bcs[i].empty())
+              continue;
+            const auto it = records.find(node_bcs[i]);
+            if (it != records.end())
+              {
+                nodes.constraint[i] = it->second;
+                continue;
+              }
+            const int index      = state.constraints.size();
+            records[node_bcs[i]] = index;
+            state.constraints.push_back(
+              combine_conditions(scene, node_bcs[i], bc_function, nodes, i, input_name));
+            nodes.constraint[i] = index;
+          }
+      }
     } // namespace
 
     void
@@ -342,112 +703,9 @@ namespace shatter
       elements.jacobian.assign(elements.n, 1.);
       nodes.force.assign(3 * nodes.n, 0.);
 
-      // State of the hydrodynamic model, only if a material uses it.
-      bool hydro = false;
-      for (const auto &body : setup.bodies)
-        hydro = hydro || scene.materials[body.material].hydrodynamic();
-      if (hydro)
-        {
-          const unsigned int n = elements.n;
-          elements.deviator.assign(6 * n, 0.);
-          elements.pressure.assign(n, 0.);
-          elements.energy.assign(n, 0.);
-          elements.plastic_strain.assign(n, 0.);
-          elements.yield_stress.assign(n, 0.);
-          elements.plastic_rate.assign(n, 0.);
-          elements.temperature.assign(n, 0.);
-          elements.damage.assign(n, 0.);
-          elements.fracture.assign(n, 0.);
-          elements.strength.assign(n, std::numeric_limits<double>::max());
-          elements.failed.assign(n, 0);
-          elements.jacobian_eos.assign(n, 1.);
-          for (const auto &body : setup.bodies)
-            {
-              const auto &m = scene.materials[body.material];
-              // Weibull strengths: median 'Tensile strength', modulus m_w,
-              // drawn in element order from the seeded generator.
-              std::mt19937_64 random(m.brittle_parameters.seed);
-              std::uniform_real_distribution<double> uniform(0., 1.);
-              const auto &b = m.brittle_parameters;
-              for (unsigned int e = body.element_begin; e < body.element_end; ++e)
-                {
-                  elements.temperature[e] = m.thermal_parameters.initial_temperature;
-                  // At T_0 = T_r and eps_p = 0 the flow stress is A.
-                  elements.yield_stress[e] = m.johnson_cook.A;
-                  if (m.brittle && !(b.tensile_strength > 0))
-                    // Spall only: no principal-stress criterion.
-                    elements.strength[e] = std::numeric_limits<double>::infinity();
-                  else if (m.brittle)
-                    {
-                      if (b.weibull_modulus > 0)
-                        {
-                          // Weakest link: the median of an element of
-                          // volume V_e is sigma_t (V_0 / V_e)^(1/m_w).
-                          const double u = std::max(uniform(random), 1e-300);
-                          const double size =
-                            b.weibull_volume > 0 ?
-                              std::pow(b.weibull_volume / elements.volume0[e],
-                                       1 / b.weibull_modulus) :
-                              1.;
-                          elements.strength[e] =
-                            b.tensile_strength * size *
-                            std::pow(-std::log(u) / std::log(2.), 1 / b.weibull_modulus);
-                        }
-                      else
-                        elements.strength[e] = b.tensile_strength;
-                    }
-                }
-            }
-          bool cracking = false;
-          for (const auto &body : setup.bodies)
-            cracking = cracking || scene.materials[body.material].cracking();
-          if (cracking)
-            {
-              elements.crack_damage.assign(n, 0.);
-              elements.crack_kappa.assign(n, 0.);
-              elements.crack_strain.assign(n, 0.);
-              elements.crack_rate.assign(n, 0.);
-              elements.crack_energy.assign(n, 0.);
-              elements.crack_normal.assign(3 * n, 0.);
-              elements.cracked.assign(n, 0);
-            }
-        }
-
-      // Bodies that start as particles: all their elements failed.
-      for (unsigned int b = 0; b < setup.bodies.size(); ++b)
-        if (scene.bodies[b].start_as_particles)
-          {
-            auto &body     = setup.bodies[b];
-            body.particles = true;
-            if (elements.failed.empty())
-              elements.failed.assign(elements.n, 0);
-            for (unsigned int e = body.element_begin; e < body.element_end; ++e)
-              elements.failed[e] = 1;
-          }
-
-      // Averaged nodal pressure: nodal reference volumes.
-      bool nodal_pressure = false;
-      for (unsigned int b = 0; b < setup.bodies.size(); ++b)
-        {
-          auto &      body = setup.bodies[b];
-          const auto &f    = scene.bodies[b].element_formulation;
-          const auto &m    = scene.materials[body.material];
-          body.nodal_pressure =
-            !body.particles && m.hydrodynamic() &&
-            (f == "nodal-pressure" || (f == "auto" && m.plasticity));
-          nodal_pressure = nodal_pressure || body.nodal_pressure;
-        }
-      if (nodal_pressure)
-        {
-          nodes.volume0.assign(nodes.n, 0.);
-          nodes.volume_ratio.assign(nodes.n, 1.);
-          nodes.average_changed.assign(nodes.n, 0);
-          for (const auto &body : setup.bodies)
-            if (body.nodal_pressure)
-              for (unsigned int e = body.element_begin; e < body.element_end; ++e)
-                for (const auto i : elements.nodes[e])
-                  nodes.volume0[i] += 0.25 * elements.volume0[e];
-        }
+      allocate_material_state(scene, setup, elements);
+      start_as_particles(scene, setup, elements);
+      nodal_pressure_volumes(scene, setup, state);
 
       for (unsigned int i = 0; i < nodes.n; ++i)
         AssertThrow(nodes.mass[i] > 0,
@@ -456,189 +714,9 @@ namespace shatter
                              ": node " + std::to_string(i) +
                              " belongs to no element"));
 
-      // Node -> element slots (CSR).
-      nodes.slot_offset.assign(nodes.n + 1, 0);
-      for (const auto &n : elements.nodes)
-        for (const auto i : n)
-          ++nodes.slot_offset[i + 1];
-      for (unsigned int i = 0; i < nodes.n; ++i)
-        nodes.slot_offset[i + 1] += nodes.slot_offset[i];
-      nodes.slots.resize(4 * elements.n);
-      {
-        std::vector<unsigned int> fill(nodes.slot_offset.begin(),
-                                       nodes.slot_offset.end() - 1);
-        for (unsigned int e = 0; e < elements.n; ++e)
-          for (unsigned int a = 0; a < 4; ++a)
-            nodes.slots[fill[elements.nodes[e][a]]++] = 4 * e + a;
-      }
-
-      // Initial velocity: v0 + omega x (x - x_c) per body.
-      for (unsigned int b = 0; b < setup.bodies.size(); ++b)
-        {
-          const Body &      body = setup.bodies[b];
-          const auto &      p    = scene.bodies[b];
-          Tensor<1, 3>      xc;
-          double            m = 0;
-          for (unsigned int i = body.node_begin; i < body.node_end; ++i)
-            {
-              for (unsigned int d = 0; d < 3; ++d)
-                xc[d] += nodes.mass[i] * nodes.x0[3 * i + d];
-              m += nodes.mass[i];
-            }
-          xc /= m;
-          for (unsigned int i = body.node_begin; i < body.node_end; ++i)
-            {
-              const Tensor<1, 3> r({nodes.x0[3 * i] - xc[0],
-                                    nodes.x0[3 * i + 1] - xc[1],
-                                    nodes.x0[3 * i + 2] - xc[2]});
-              const Tensor<1, 3> v =
-                p.velocity + cross_product_3d(p.angular_velocity, r);
-              for (unsigned int d = 0; d < 3; ++d)
-                nodes.v[3 * i + d] = v[d];
-            }
-        }
-
-      // Constraints: each node gets the combination of all boundary
-      // conditions that select it (a node on the edge of two roller faces
-      // slides along the edge; fixed wins over rollers).
-      using Type = Scene::BoundaryConditionParameters::Type;
-      std::vector<std::vector<unsigned int>> node_bcs(nodes.n);
-      std::vector<unsigned int>              bc_function(
-        scene.boundary_conditions.size(), numbers::invalid_unsigned_int);
-      for (unsigned int k = 0; k < scene.boundary_conditions.size(); ++k)
-        {
-          const auto & bc = scene.boundary_conditions[k];
-          unsigned int b  = 0;
-          while (setup.bodies[b].name != bc.body)
-            ++b;
-          const auto selected = select_nodes(bc, setup.bodies[b], nodes);
-          AssertThrow(!selected.empty(),
-                      ExcInput(input_name + ": Boundary condition " +
-                               bc.name + " selects no node of body " +
-                               bc.body + "; check its Selector entries"));
-          for (const auto i : selected)
-            node_bcs[i].push_back(k);
-          if (bc.type == Type::velocity)
-            {
-              auto f = std::make_unique<FunctionParser<3>>(3);
-              try
-                {
-                  f->initialize("x,y,z,t",
-                                Utilities::split_string_list(bc.velocity, ';'),
-                                {},
-                                true);
-                }
-              catch (const std::exception &e)
-                {
-                  throw ExcInput(input_name + ": Boundary condition " +
-                                 bc.name + "/Velocity: " + message_of(e));
-                }
-              // muparser parses at the first evaluation: a syntax error
-              // came as "internal error: Parsing Error at Column 2" and 1/0
-              // as a blown-up time step.  Evaluate now, at t = 0 at the
-              // first node the condition selects.
-              {
-                const unsigned int i0 = selected.front();
-                const Point<3>     x0(nodes.x0[3 * i0], nodes.x0[3 * i0 + 1],
-                                  nodes.x0[3 * i0 + 2]);
-                for (unsigned int c = 0; c < 3; ++c)
-                  {
-                    double value = 0;
-                    try
-                      {
-                        f->set_time(0);
-                        value = f->value(x0, c);
-                      }
-                    catch (const std::exception &e)
-                      {
-                        throw ExcInput(input_name + ": Boundary condition " + bc.name +
-                                       "/Velocity '" + bc.velocity + "': " +
-                                       message_of(e) +
-                                       "; accepted: three expressions \"vx; vy; vz\" "
-                                       "in x, y, z, t");
-                      }
-                    if (!std::isfinite(value))
-                      throw ExcInput(input_name + ": Boundary condition " + bc.name +
-                                     "/Velocity '" + bc.velocity + "': component " +
-                                     std::to_string(c + 1) + " is " + std::to_string(value) +
-                                     " at t = 0 at (" + std::to_string(x0[0]) + ", " +
-                                     std::to_string(x0[1]) + ", " + std::to_string(x0[2]) +
-                                     "); accepted: finite velocities [m/s]");
-                  }
-              }
-              bc_function[k] = setup.velocity_functions.size();
-              setup.velocity_functions.push_back(std::move(f));
-            }
-        }
-      std::map<std::vector<unsigned int>, int> records;
-      for (unsigned int i = 0; i < nodes.n; ++i)
-        {
-          if (node_bcs[i].empty())
-            continue;
-          const auto it = records.find(node_bcs[i]);
-          if (it != records.end())
-            {
-              nodes.constraint[i] = it->second;
-              continue;
-            }
-          Constraint   c;
-          c.type = Constraint::Type::slide;
-          std::string  owner; // the boundary condition that prescribes v
-          std::vector<Tensor<1, 3>> normals;
-          for (const auto k : node_bcs[i])
-            {
-              const auto &bc = scene.boundary_conditions[k];
-              if (bc.type == Type::velocity || bc.type == Type::fixed)
-                {
-                  AssertThrow(owner.empty() ||
-                                (bc.type == Type::fixed &&
-                                 c.type == Constraint::Type::fixed),
-                              ExcInput(input_name + ": node at " +
-                                       Utilities::to_string(nodes.x0[3 * i]) + ", " +
-                                       Utilities::to_string(nodes.x0[3 * i + 1]) + ", " +
-                                       Utilities::to_string(nodes.x0[3 * i + 2]) +
-                                       " is selected by the boundary conditions " +
-                                       owner + " and " + bc.name +
-                                       ", which prescribe different velocities; "
-                                       "make their selections disjoint"));
-                  owner  = bc.name;
-                  c.type = bc.type == Type::fixed ? Constraint::Type::fixed :
-                                                    Constraint::Type::velocity;
-                  c.function = bc_function[k];
-                }
-              else
-                {
-                  // Gram-Schmidt against the normals so far.
-                  Tensor<1, 3> n = bc.normal;
-                  for (const auto &m : normals)
-                    n -= (n * m) * m;
-                  if (n.norm() > 1e-6)
-                    normals.push_back(n / n.norm());
-                }
-            }
-          if (c.type == Constraint::Type::slide)
-            {
-              if (normals.size() == 3)
-                c.type = Constraint::Type::fixed;
-              else
-                {
-                  c.n_normals = normals.size();
-                  for (unsigned int k = 0; k < normals.size(); ++k)
-                    for (unsigned int d = 0; d < 3; ++d)
-                      c.normals[k][d] = normals[k][d];
-                }
-            }
-          else if (c.type == Constraint::Type::velocity && !normals.empty())
-            throw ExcInput(input_name + ": boundary condition " + owner +
-                           " prescribes the velocity of nodes that a roller "
-                           "condition also constrains; make their selections "
-                           "disjoint");
-          const int index     = state.constraints.size();
-          records[node_bcs[i]] = index;
-          state.constraints.push_back(c);
-          nodes.constraint[i] = index;
-        }
-
+      node_slots(elements, nodes);
+      initial_velocities(scene, setup, nodes);
+      build_constraints(scene, input_name, setup, state);
       setup.quality = mesh_quality(state);
     }
 
