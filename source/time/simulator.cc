@@ -1,4 +1,3 @@
-#include <sys/resource.h>
 
 #include <filesystem>
 #include <deal.II/base/multithread_info.h>
@@ -34,28 +33,6 @@ namespace shatter
         std::ostringstream s;
         s << std::setprecision(precision) << x;
         return s.str();
-      }
-
-      /** Peak resident memory of the process [MB] (VmHWM), 0 if unknown. */
-      double
-      peak_memory_mb()
-      {
-        std::ifstream in("/proc/self/status");
-        std::string   line;
-        while (std::getline(in, line))
-          if (line.rfind("VmHWM:", 0) == 0)
-            return std::stod(line.substr(6)) / 1024;
-        return 0;
-      }
-
-      /** User plus system CPU time of the process so far [s]. */
-      double
-      process_cpu_seconds()
-      {
-        rusage u;
-        getrusage(RUSAGE_SELF, &u);
-        return u.ru_utime.tv_sec + 1e-6 * u.ru_utime.tv_usec +
-               u.ru_stime.tv_sec + 1e-6 * u.ru_stime.tv_usec;
       }
 
       using WallClock::now;
@@ -915,7 +892,7 @@ namespace shatter
                 const int signal = interrupt_signal;
                 write_checkpoint();
                 writer_->write_history(energy_account.balance());
-                write_summary(now() - wall_start);
+                write_summary(run_figures(now() - wall_start));
                 throw ExcInterrupted(
                   std::string(signal == SIGINT ? "SIGINT" : "SIGTERM") +
                   ": stopped after step " + std::to_string(n_step) + " at t = " +
@@ -941,10 +918,11 @@ namespace shatter
       write_frame(true);
       writer_->flush();
 
-      log_table1(wall_loop);
+      const RunFigures run = run_figures(wall_loop);
+      log_table1(run);
       if (fragments)
         writer_->write_fragment_masses(last_fragments);
-      write_summary(wall_loop);
+      write_summary(run);
       if (params.render.render_after_run && params.output.write_render_states)
         launch_renderer();
       if (options.verbose)
@@ -978,31 +956,38 @@ namespace shatter
       return by_steps || by_wall;
     }
 
-    void
-    Simulator::log_table1(const double wall_loop)
+    RunFigures
+    Simulator::run_figures(const double wall_loop) const
     {
-      // Throughput without output (frames, render states, history,
-      // checkpoints): what the physics costs.
-      log("done: " + std::to_string(n_step) + " steps to t = " + fmt(t) +
-          " s in " + fmt(wall_loop) + " s wall (output " + fmt(wall_output) + " s), " +
-          fmt(double(state_.elements.n) * (n_step - steps_at_run_start) /
-              std::max(wall_loop - wall_output, 1e-9)) +
-          " element-cycles/s without output, energy error " + fmt(energy_account.balance().error(), 3) +
-          " (max " + fmt(energy_account.max_relative_error(), 3) + ")");
-      {
-        // The paper's Table 1 line.
-        const unsigned int frames = writer_->n_frames();
-        log("table 1: " + std::to_string(state_.elements.n) + " tets, " +
-            std::to_string(state_.nodes.n) + " nodes, " +
-            std::to_string(particles ? particles->n_particles() : 0) +
-            " particles at the end, " + std::to_string(frames) +
-            " frames, frame interval " +
-            fmt(params.output.frame_interval * 1e6) + " us, " +
-            fmt(process_cpu_seconds() / std::max(frames, 1u), 3) +
-            " CPU s per frame (" +
-            fmt(wall_loop / std::max(frames, 1u), 3) + " wall s per frame, " +
-            std::to_string(MultithreadInfo::n_threads()) + " threads)");
-      }
+      RunFigures r;
+      r.scene             = params.file_name;
+      r.resolution        = params.scene.resolution;
+      r.threads           = MultithreadInfo::n_threads();
+      r.steps             = n_step;
+      r.steps_this_run    = n_step - steps_at_run_start;
+      r.end_time          = t;
+      r.wall_seconds      = wall_loop;
+      r.output_seconds    = wall_output;
+      r.node_pass_seconds = wall_nodes;
+      r.cpu_seconds       = process_cpu_seconds();
+      r.cells             = state_.elements.n;
+      r.vertices          = state_.nodes.n;
+      r.particles         = particles ? particles->n_particles() : 0;
+      r.frames            = writer_->n_frames();
+      r.frame_interval    = params.output.frame_interval;
+      return r;
+    }
+
+    void
+    Simulator::log_table1(const RunFigures &run)
+    {
+      log("done: " + std::to_string(run.steps) + " steps to t = " + fmt(run.end_time) +
+          " s in " + fmt(run.wall_seconds) + " s wall (output " + fmt(run.output_seconds) +
+          " s), " + fmt(run.element_cycles_per_second()) +
+          " element-cycles/s without output, energy error " +
+          fmt(energy_account.balance().error(), 3) + " (max " +
+          fmt(energy_account.max_relative_error(), 3) + ")");
+      log(run.table1_line());
     }
 
     void
@@ -1031,178 +1016,21 @@ namespace shatter
     }
 
     void
-    Simulator::write_summary(const double wall_loop)
+    Simulator::write_summary(const RunFigures &run)
     {
-      const auto &nodes = state_.nodes;
-      const auto &el    = state_.elements;
-      auto        array = [](const auto &values) {
-        Json::Value a(Json::arrayValue);
-        for (const auto &v : values)
-          a.append(v);
-        return a;
-      };
-      Json::Value j(Json::objectValue);
-      j["scene"]        = params.file_name;
-      j["threads"]      = MultithreadInfo::n_threads();
-      j["steps"]        = n_step;
-      j["end_time"]     = t;
-      j["wall_seconds"] = wall_loop;
-      j["cells"]        = el.n;
-      j["vertices"]     = nodes.n;
-      j["element_cycles_per_second"] =
-        double(el.n) * (n_step - steps_at_run_start) / std::max(wall_loop - wall_output, 1e-9);
-      j["output_seconds"]       = wall_output;
-      j["node_pass_seconds"]    = wall_nodes;
+      Summary summary(run);
       for (const auto &c : components.list)
-        c->write_summary(j);
+        c->write_summary(summary.root());
       if (fragments)
-        {
-          const auto & f                    = last_fragments;
-          Json::Value &g                    = j["fragments"];
-          g["count"]                        = f.n_fragments;
-          g["mesh_fragments"]               = f.n_mesh_fragments;
-          g["particles"]                    = f.n_particles;
-          g["loose_nodes"]                  = f.n_loose_nodes;
-          g["particle_fraction_of_nodes"]   = f.particle_fraction();
-          g["fragments_above_5_percent"]    = f.count_above(0.05);
-          g["fragments_above_1_percent"]    = f.count_above(0.01);
-          g["mass_fraction_in_fragments_above_1_percent"] = f.mass_fraction_above(0.01);
-          g["largest_mass_fraction"]        = f.largest_fraction;
-          std::vector<double> ten;
-          for (unsigned int k = 0; k < 10; ++k)
-            ten.push_back(f.fraction(k));
-          g["ten_largest_mass_fractions"] = array(ten);
-          g["cumulative_mass_exponent"]   = f.exponent;
-        }
-      {
-        const unsigned int frames = std::max(writer_->n_frames(), 1u);
-        Json::Value &      t1     = j["table1"];
-        t1["tets"]                = el.n;
-        t1["nodes"]               = nodes.n;
-        t1["particles"]           = particles ? particles->n_particles() : 0;
-        t1["frames"]              = writer_->n_frames();
-        t1["frame_interval_us"]   = params.output.frame_interval * 1e6;
-        t1["cpu_seconds_per_frame"]  = process_cpu_seconds() / frames;
-        t1["wall_seconds_per_frame"] = wall_loop / frames;
-        t1["resolution"]          = params.scene.resolution;
-      }
-      j["warnings"] = array(setup_.warnings);
-      j["probes"]   = Json::Value(Json::arrayValue);
-      for (const auto &pr : writer_->probes())
-        {
-          Json::Value p;
-          p["point"]    = array(std::vector<double>{pr.point[0], pr.point[1], pr.point[2]});
-          p["element"]  = pr.element;
-          p["centroid"] = array(std::vector<double>{pr.centroid[0], pr.centroid[1], pr.centroid[2]});
-          j["probes"].append(p);
-        }
-      j["added_mass_fraction"] = added_mass_fraction;
-      for (unsigned int c = 0; c < TimeStepControl::n_limits; ++c)
-        j["steps_limited_by"][TimeStepControl::limit_names[c]] =
-          Json::UInt64(time_step.limit_counts[c]);
-      j["time_step"]["min"] = time_step.dt_min_seen;
-      j["time_step"]["max"] = time_step.dt_max_seen;
-      j["mesh"]["min_edge"]           = setup_.quality.min_edge;
-      j["mesh"]["max_edge"]           = setup_.quality.max_edge;
-      j["mesh"]["min_dihedral_angle"] = setup_.quality.min_dihedral_angle;
-      {
-        const auto & E         = energy_account.balance();
-        Json::Value &e         = j["energy"];
-        e["kinetic"]           = E.kinetic;
-        e["internal"]          = E.internal;
-        e["eroded_internal"]   = E.eroded;
-        e["gravitational"]     = E.gravitational;
-        e["external_work"]     = E.external_work;
-        e["total"]             = E.total();
-        e["initial_total"]     = E.initial_total;
-        e["relative_error"]    = E.error();
-        e["max_relative_error"] = energy_account.max_relative_error();
-        double m0 = 0;
-        for (const auto m : nodes.mass)
-          m0 += m;
-        j["mass"]["initial"] = m0;
-        j["mass"]["final"]   = E.mass;
-      }
-      j["frames"]         = writer_->n_frames();
-      j["peak_memory_mb"] = peak_memory_mb();
-      j["bodies"]         = Json::Value(Json::arrayValue);
-      for (unsigned int b = 0; b < setup_.bodies.size(); ++b)
-        j["bodies"].append(body_summary(b));
-      for (const auto &[name, seconds] : timer.get_summary_data(TimerOutput::total_wall_time))
-        j["timers"][name] = seconds;
-      Output::write_atomically(writer_->directory() + "/summary.json", Output::json_text(j));
-    }
-
-    Json::Value
-    Simulator::body_summary(const unsigned int b) const
-    {
-      const auto &nodes = state_.nodes;
-      const auto &el    = state_.elements;
-      auto        array = [](const std::vector<double> &values) {
-        Json::Value a(Json::arrayValue);
-        for (const auto &v : values)
-          a.append(v);
-        return a;
-      };
-      const auto &body = setup_.bodies[b];
-      double      lo[3], hi[3];
-      for (unsigned int d = 0; d < 3; ++d)
-        {
-          lo[d] = std::numeric_limits<double>::max();
-          hi[d] = -lo[d];
-        }
-      double vmax = 0;
-      for (unsigned int i = body.node_begin; i < body.node_end; ++i)
-        {
-          double v2 = 0;
-          for (unsigned int d = 0; d < 3; ++d)
-            {
-              lo[d] = std::min(lo[d], nodes.x[3 * i + d]);
-              hi[d] = std::max(hi[d], nodes.x[3 * i + d]);
-              v2 += nodes.v[3 * i + d] * nodes.v[3 * i + d];
-            }
-          vmax = std::max(vmax, std::sqrt(v2));
-        }
-      double vm = 0, pmax = -std::numeric_limits<double>::max(), pmin = -pmax;
-      for (unsigned int e = body.element_begin; e < body.element_end; ++e)
-        {
-          vm   = std::max(vm, Output::von_mises(&el.stress[6 * e]));
-          pmax = std::max(pmax, Output::pressure(&el.stress[6 * e]));
-          pmin = std::min(pmin, Output::pressure(&el.stress[6 * e]));
-        }
-      Json::Value B;
-      B["name"]                            = body.name;
-      B["volume"]["meshed"]                = body.volume.meshed;
-      B["volume"]["exact"]                 = body.volume.exact;
-      B["volume"]["exact_standard_error"]  = body.volume.standard_error;
-      B["bounding_box"]["min"]             = array(std::vector<double>(lo, lo + 3));
-      B["bounding_box"]["max"]             = array(std::vector<double>(hi, hi + 3));
-      B["max"]["speed"]                    = vmax;
-      B["max"]["von_mises"]                = vm;
-      B["max"]["pressure"]                 = pmax;
-      // Maxima of the hydrodynamic state (when the body has it).
-      if (!el.plastic_strain.empty())
-        {
-          double       eps = 0, T = 0, phi = 0, D = 0, e_max = 0;
-          unsigned int failed = 0;
-          for (unsigned int e = body.element_begin; e < body.element_end; ++e)
-            {
-              eps   = std::max(eps, el.plastic_strain[e]);
-              T     = std::max(T, el.temperature[e]);
-              phi   = std::max(phi, el.damage[e]);
-              D     = std::max(D, el.fracture[e]);
-              e_max = std::max(e_max, el.energy[e]);
-              failed += el.failed[e];
-            }
-          B["max"]["plastic_strain"]           = eps;
-          B["max"]["temperature"]              = T;
-          B["max"]["damage"]                   = phi;
-          B["max"]["fracture"]                 = D;
-          B["max"]["specific_internal_energy"] = e_max;
-          B["failed_elements"]                 = failed;
-        }
-      B["min"]["pressure"] = pmin;
-      return B;
+        summary.add_fragments(last_fragments);
+      summary.add_setup(setup_);
+      summary.add_probes(writer_->probes());
+      summary.add_time_steps(time_step, added_mass_fraction);
+      summary.add_energy(energy_account, state_.nodes.mass);
+      summary.add_peak_memory();
+      summary.add_bodies(state_, setup_);
+      summary.add_timers(timer);
+      summary.write(writer_->directory());
     }
   } // namespace Time
 } // namespace shatter

@@ -21,6 +21,7 @@
 #include <shatter/time/global_step.h>
 #include <shatter/time/integrator.h>
 #include <shatter/time/step_components.h>
+#include <shatter/time/summary.h>
 
 #include <array>
 #include <cstdint>
@@ -159,8 +160,12 @@ namespace shatter
       check_element_result(const ElementResult &r);
       void
       record_energy(const NodeResult &n, const bool final_half_kick);
+      /** The run's figures after @p wall_loop seconds of the step loop. */
+      RunFigures
+      run_figures(const double wall_loop) const;
+      /** summary.json (time/summary.h). */
       void
-      write_summary(const double wall_loop);
+      write_summary(const RunFigures &run);
       /** run(): a progress line every Output/Progress interval. */
       void
       print_progress(const double wall_start, double &last_print);
@@ -169,13 +174,10 @@ namespace shatter
       checkpoint_due() const;
       /** The end of a run: the throughput and the paper's Table 1 line. */
       void
-      log_table1(const double wall_loop);
+      log_table1(const RunFigures &run);
       /** Render/Render after run: shatter-render on the output folder. */
       void
       launch_renderer();
-      /** The summary.json entry of body @p b. */
-      Json::Value
-      body_summary(const unsigned int b) const;
       /**
        * The components from @p first on (0: the element pass first) for a
        * step of length @p dt, their bounds collected in time_step (from
