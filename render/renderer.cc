@@ -1583,14 +1583,114 @@ namespace shatter
       }
     } // namespace
 
-    void
-    render_run(const std::string &output_dir, const RenderParameters &params)
+    namespace
     {
       namespace fs = std::filesystem;
-      custom_colours = params.body_colours;
-      const fs::path rd = fs::path(output_dir) / "render";
-      // The output folder contract (shatter/output/manifest.h): the
-      // renderer's files go into the run's manifest, under its lock.
+
+      /** The render states of a run's render folder @p rd, in order. */
+      std::vector<fs::path>
+      list_states(const fs::path &rd)
+      {
+        std::vector<fs::path> states;
+        for (const auto &e : fs::directory_iterator(rd))
+          {
+            const auto n = e.path().filename().string();
+            if (n.rfind("state_", 0) == 0 && e.path().extension() == ".bin")
+              states.push_back(e.path());
+          }
+        std::sort(states.begin(), states.end());
+        if (states.empty())
+          throw std::runtime_error("no state files in '" + rd.string() + "'");
+        return states;
+      }
+
+      /** A state of another run than the mesh's (their CRC-32 of the
+       *  physics entries differ) is an error. */
+      void
+      check_scene_hash(const Output::StateFile &state,
+                       const RenderMesh &       mesh,
+                       const fs::path &         state_file,
+                       const fs::path &         rd)
+      {
+        if (state.has("scene_hash") && !state.u32("scene_hash").empty() &&
+            mesh.scene_hash != 0 && state.u32("scene_hash")[0] != mesh.scene_hash)
+          throw std::runtime_error(
+            "'" + state_file.string() + "' was written by another run than '" +
+            (rd / "mesh.bin").string() +
+            "' (the CRC-32 of their physics entries differ): a folder holds the "
+            "render states of one run; run the scene again with --overwrite");
+      }
+
+      /** Contact sheet: the frame @p img at @p time replaces a tile's if it
+       *  is nearer to the tile's time. */
+      void
+      update_sheet(std::vector<SheetTile> &   sheet,
+                   const Image &              img,
+                   const double               time,
+                   const RenderParameters &   params)
+      {
+        for (std::size_t k = 0; k < sheet.size(); ++k)
+          {
+            const double d = std::abs(time - params.contact_sheet_times[k]);
+            if (d < sheet[k].distance)
+              {
+                sheet[k].distance = d;
+                sheet[k].tile     = downscale(img, params.contact_sheet_columns);
+              }
+          }
+      }
+
+      /** A frame's other files: the POV-Ray scene, the mesh export and the
+       *  VTP surface, as the parameters ask. */
+      void
+      write_frame_files(const std::size_t       f,
+                        const Renderer &        renderer,
+                        const TriangleSoup &    surface,
+                        const Spheres &         spheres,
+                        const ExportFrame &     exported,
+                        const RenderParameters &params,
+                        const fs::path &        output_dir)
+      {
+        char name[64];
+        if (params.povray_interval > 0 && f % params.povray_interval == 0)
+          {
+            std::snprintf(name, sizeof(name), "frame_%04zu.pov", f);
+            renderer.write_povray(surface, spheres.x, spheres.r, spheres.c,
+                                  (output_dir / "pov" / name).string());
+          }
+        if (params.mesh_export != "none")
+          {
+            std::snprintf(name, sizeof(name), "frame_%04zu.%s", f, params.mesh_export.c_str());
+            const std::string file = (output_dir / "meshes" / name).string();
+            if (params.mesh_export == "ply")
+              write_ply(exported, file);
+            else
+              write_obj(exported, file);
+          }
+        if (params.write_vtp)
+          {
+            std::snprintf(name, sizeof(name), "surface_%04zu.vtp", f);
+            write_vtp(surface, (output_dir / "render" / name).string());
+          }
+      }
+
+      /** Progress bar with ETA after frame @p f of @p n. */
+      void
+      print_progress(const std::size_t                                     f,
+                     const std::size_t                                     n,
+                     const std::chrono::steady_clock::time_point &start)
+      {
+        const double el =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        const double       eta = el / (f + 1) * (n - f - 1);
+        const unsigned int bar = static_cast<unsigned int>(30.0 * (f + 1) / n);
+        std::cout << "\r[" << std::string(bar, '#') << std::string(30 - bar, ' ') << "] "
+                  << f + 1 << "/" << n << " frames, " << static_cast<int>(el / (f + 1) * 1000)
+                  << " ms/frame, ETA " << static_cast<int>(eta) << " s   " << std::flush;
+      }
+
+      /** The output folder contract (shatter/output/manifest.h): the
+       *  renderer's files go into the run's manifest, under its lock. */
       struct Hold
       {
         std::string dir;
@@ -1602,6 +1702,14 @@ namespace shatter
             Output::Manifest::release(dir);
         }
       };
+    } // namespace
+
+    void
+    render_run(const std::string &output_dir, const RenderParameters &params)
+    {
+      custom_colours = params.body_colours;
+      const fs::path out = output_dir;
+      const fs::path rd  = out / "render";
       if (!fs::is_directory(output_dir))
         throw std::runtime_error("'" + output_dir + "' is not a folder");
       const Hold hold{output_dir, Output::Manifest::lock(output_dir)};
@@ -1610,47 +1718,32 @@ namespace shatter
         throw std::runtime_error("'" + (rd / "mesh.bin").string() +
                                  "' does not exist: run the scene with 'set Write "
                                  "render states = true' in subsection Output");
-      const RenderMesh mesh = RenderMesh::read((rd / "mesh.bin").string());
-      std::vector<fs::path> states;
-      for (const auto &e : fs::directory_iterator(rd))
-        {
-          const auto n = e.path().filename().string();
-          if (n.rfind("state_", 0) == 0 && e.path().extension() == ".bin")
-            states.push_back(e.path());
-        }
-      std::sort(states.begin(), states.end());
-      if (states.empty())
-        throw std::runtime_error("no state files in '" + rd.string() + "'");
-      fs::create_directories(fs::path(output_dir) / "images");
-      Renderer   renderer(params);
-      Pieces     pieces(params);
+      const RenderMesh            mesh   = RenderMesh::read((rd / "mesh.bin").string());
+      const std::vector<fs::path> states = list_states(rd);
+      fs::create_directories(out / "images");
+      Renderer renderer(params);
+      Pieces   pieces(params);
       if (params.povray_interval > 0)
-        fs::create_directories(fs::path(output_dir) / "pov");
+        fs::create_directories(out / "pov");
       check_options(params);
       if (params.mesh_export != "none")
-        fs::create_directories(fs::path(output_dir) / "meshes");
-      double seconds_drawing = 0;
+        fs::create_directories(out / "meshes");
+      double                 seconds_drawing = 0;
       std::vector<SheetTile> sheet(params.contact_sheet_times.size());
       std::future<void>      png_writing;
       // Camera = follow: a pre-pass over the frames' positions.
       const std::vector<CameraPose> follow =
         params.camera == "follow" ? follow_poses(states, params) : std::vector<CameraPose>();
-      const auto start = std::chrono::steady_clock::now();
+      const bool reconstructed = params.shapes == "reconstructed";
+      const auto start         = std::chrono::steady_clock::now();
       for (std::size_t f = 0; f < states.size(); ++f)
         {
           const auto state = Output::StateFile::read(states[f].string());
-          if (state.has("scene_hash") && !state.u32("scene_hash").empty() &&
-              mesh.scene_hash != 0 && state.u32("scene_hash")[0] != mesh.scene_hash)
-            throw std::runtime_error(
-              "'" + states[f].string() + "' was written by another run than '" +
-              (rd / "mesh.bin").string() +
-              "' (the CRC-32 of their physics entries differ): a folder holds the "
-              "render states of one run; run the scene again with --overwrite");
+          check_scene_hash(state, mesh, states[f], rd);
           if (f == 0)
             renderer.frame_camera(state.f64("x"));
           if (!follow.empty())
             renderer.set_camera(follow[f]);
-          const bool  reconstructed = params.shapes == "reconstructed";
           TriangleSoup surface;
           ExportFrame  exported;
           exported.index = f;
@@ -1661,30 +1754,20 @@ namespace shatter
             surface = boundary_surface(mesh, state, params);
           // The particles as spheres (unless reconstructed).
           const Spheres spheres = reconstructed ? Spheres() : particle_spheres(mesh, state, params);
-          const auto  t_draw = std::chrono::steady_clock::now();
-          Image       img = renderer.render(surface, spheres.x, spheres.r, spheres.c, spheres.b);
+          const auto    t_draw  = std::chrono::steady_clock::now();
+          Image         img = renderer.render(surface, spheres.x, spheres.r, spheres.c, spheres.b);
           if (params.comparison)
             {
               // The paper's Fig. 8: the remaining mesh with the particles
               // as spheres (top) over the reconstructed shapes (bottom).
-              const TriangleSoup  mesh_surface = boundary_surface(mesh, state, params);
-              const Spheres all = particle_spheres(mesh, state, params);
+              const TriangleSoup mesh_surface = boundary_surface(mesh, state, params);
+              const Spheres      all          = particle_spheres(mesh, state, params);
               const Image top = renderer.render(mesh_surface, all.x, all.r, all.c, all.b);
               // Rows are bottom-up: the reconstructed image first.
               img.rgb.insert(img.rgb.end(), top.rgb.begin(), top.rgb.end());
               img.height += top.height;
             }
-          // Contact sheet: this frame replaces a tile's if it is nearer
-          // to the tile's time.
-          for (std::size_t k = 0; k < sheet.size(); ++k)
-            {
-              const double d = std::abs(exported.time - params.contact_sheet_times[k]);
-              if (d < sheet[k].distance)
-                {
-                  sheet[k].distance = d;
-                  sheet[k].tile     = downscale(img, params.contact_sheet_columns);
-                }
-            }
+          update_sheet(sheet, img, exported.time, params);
           char name[64];
           std::snprintf(name, sizeof(name), "frame_%04zu.png", f);
           // The PNG is compressed and written while the next frame is
@@ -1694,40 +1777,13 @@ namespace shatter
             png_writing.get();
           png_writing = std::async(std::launch::async,
                                    [image = std::move(img),
-                                    file  = (fs::path(output_dir) / "images" / name).string()]() {
+                                    file  = (out / "images" / name).string()]() {
                                      Renderer::write_png(image, file);
                                    });
           seconds_drawing +=
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t_draw).count();
-          if (params.povray_interval > 0 && f % params.povray_interval == 0)
-            {
-              std::snprintf(name, sizeof(name), "frame_%04zu.pov", f);
-              renderer.write_povray(surface, spheres.x, spheres.r, spheres.c,
-                                    (fs::path(output_dir) / "pov" / name).string());
-            }
-          if (params.mesh_export != "none")
-            {
-              std::snprintf(name, sizeof(name), "frame_%04zu.%s", f,
-                            params.mesh_export.c_str());
-              const std::string file = (fs::path(output_dir) / "meshes" / name).string();
-              if (params.mesh_export == "ply")
-                write_ply(exported, file);
-              else
-                write_obj(exported, file);
-            }
-          if (params.write_vtp)
-            {
-              std::snprintf(name, sizeof(name), "surface_%04zu.vtp", f);
-              write_vtp(surface, (rd / name).string());
-            }
-          // Progress bar with ETA.
-          const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-          const double eta = el / (f + 1) * (states.size() - f - 1);
-          const unsigned int bar = static_cast<unsigned int>(30.0 * (f + 1) / states.size());
-          std::cout << "\r[" << std::string(bar, '#') << std::string(30 - bar, ' ') << "] "
-                    << f + 1 << "/" << states.size() << " frames, "
-                    << static_cast<int>(el / (f + 1) * 1000) << " ms/frame, ETA "
-                    << static_cast<int>(eta) << " s   " << std::flush;
+          write_frame_files(f, renderer, surface, spheres, exported, params, out);
+          print_progress(f, states.size(), start);
         }
       if (png_writing.valid())
         png_writing.get();
@@ -1735,16 +1791,16 @@ namespace shatter
       if (!sheet.empty())
         write_contact_sheet(sheet,
                             params.contact_sheet_columns,
-                            (fs::path(output_dir) / "images" / "contact_sheet.png").string());
+                            (out / "images" / "contact_sheet.png").string());
       // What the paper reports: the seconds per frame and the triangles
       // a particle brings (about 100 before simplification).
-      write_render_summary(rd,
-                           params,
-                           pieces,
-                           states.size(),
-                           std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-                             .count(),
-                           seconds_drawing);
+      write_render_summary(
+        rd,
+        params,
+        pieces,
+        states.size(),
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+        seconds_drawing);
       make_movie(output_dir);
     }
   } // namespace Render

@@ -265,20 +265,12 @@ end
       return r;
     }
 
-    Result
-    hertz(const Settings &settings, const std::string &variant)
+    namespace
     {
-      // Chung & Ooi 2011: R = 10 mm, E = 48 GPa, nu = 0.2, rho = 2800,
-      // v = 10 m/s; elements graded towards the contact point.
-      const double R = 0.01, E = 48e9, nu = 0.2, rho = 2800, v0 = 10;
-      AssertThrow(variant == "plane" || variant == "soft" || variant == "block" ||
-                    variant == "spheres" || variant == "wall",
-                  ExcMessage("hertz: unknown variant '" + variant +
-                             "' (accepted: plane, soft, block, spheres, wall)"));
-      const bool        wall    = variant == "wall";
-      const bool        block   = variant == "block";
-      const bool        spheres = variant == "spheres";
-      const std::string sphere = R"(
+      /** The ball of the Hertz cases (Chung & Ooi 2011): R = 10 mm,
+       *  E = 48 GPa, nu = 0.2, rho = 2800, 10 m/s along -z; elements
+       *  graded towards the contact point. */
+      const std::string hertz_ball = R"(
 subsection Material glass
   set Model = hypoelastic
   set Density = 2800
@@ -298,30 +290,30 @@ subsection Body ball
   end
 end
 )";
-      std::string text;
-      if (spheres)
-        {
-          // Two equal balls head-on at -+10 m/s, each graded towards the
-          // contact point, with a fine boundary (Facet distance ratio
-          // 0.025: the balls 1 % light instead of 4 %).
-          std::string upper = sphere, lower = sphere;
-          const auto  put   = [](std::string &t, const std::string &a, const std::string &b) {
-            const auto at = t.find(a);
-            t.replace(at, a.size(), b);
-          };
-          put(upper, "Body ball", "Body upper");
-          put(lower, "Body ball", "Body lower");
-          put(lower, "Initial velocity = 0, 0, -10", "Initial velocity = 0, 0, 10");
-          put(lower, "(z - 0.010001)", "(z + 0.010001)");
-          put(lower, "Interior point = 0, 0, 0.01", "Interior point = 0, 0, -0.01");
-          for (std::string *t : {&upper, &lower})
-            put(*t,
-                "    set Element size = 0.003\n",
-                "    set Element size = 0.003\n    set Facet distance ratio = 0.025\n");
-          // Both material blocks are the same: keep one.
-          const auto m_end = lower.find("subsection Body");
-          lower            = lower.substr(m_end);
-          text             = R"(
+
+      /** Two equal balls head-on at -+10 m/s, each graded towards the
+       *  contact point, with a fine boundary (Facet distance ratio 0.025:
+       *  the balls 1 % light instead of 4 %). */
+      std::string
+      two_spheres_scene()
+      {
+        std::string upper = hertz_ball, lower = hertz_ball;
+        const auto  put   = [](std::string &t, const std::string &a, const std::string &b) {
+          const auto at = t.find(a);
+          t.replace(at, a.size(), b);
+        };
+        put(upper, "Body ball", "Body upper");
+        put(lower, "Body ball", "Body lower");
+        put(lower, "Initial velocity = 0, 0, -10", "Initial velocity = 0, 0, 10");
+        put(lower, "(z - 0.010001)", "(z + 0.010001)");
+        put(lower, "Interior point = 0, 0, 0.01", "Interior point = 0, 0, -0.01");
+        for (std::string *t : {&upper, &lower})
+          put(*t,
+              "    set Element size = 0.003\n",
+              "    set Element size = 0.003\n    set Facet distance ratio = 0.025\n");
+        // Both material blocks are the same: keep one.
+        lower = lower.substr(lower.find("subsection Body"));
+        return R"(
 subsection Simulation
   set End time = 7e-5
 end
@@ -333,9 +325,14 @@ subsection Contact
   set Mesh contact = true
 end
 )" + upper + lower;
-        }
-      else if (!block)
-        text = R"(
+      }
+
+      /** The ball on a rigid plane: penalty (stiff or @p soft), or a
+       *  kinematic @p wall. */
+      std::string
+      plane_scene(const bool wall, const bool soft)
+      {
+        return R"(
 subsection Simulation
   set End time = 6e-5
 end
@@ -347,15 +344,16 @@ end
 subsection Rigid plane ground
   set Point = 0, 0, 0
   set Normal = 0, 0, 1
-)" + std::string(wall ? "  set Enforcement = kinematic\n" : "  set Enforcement = penalty\n") + R"(end
-)" + sphere + (variant == "soft" ? R"(
-subsection Contact
-  set Penalty stiffness = soft
-end
-)" :
-                                   "");
-      else
-        text = R"(
+)" + std::string(wall ? "  set Enforcement = kinematic\n" : "  set Enforcement = penalty\n") +
+               "end\n" + hertz_ball +
+               (soft ? "\nsubsection Contact\n  set Penalty stiffness = soft\nend\n" : "");
+      }
+
+      /** The ball on a deformable block of the same glass (mesh contact). */
+      std::string
+      block_scene()
+      {
+        return R"(
 subsection Simulation
   set End time = 7e-5
 end
@@ -377,47 +375,51 @@ subsection Body block
     set Element size = 0.004
   end
 end
-)" + sphere;
-      text += common_entries(settings, settings.directory + "_" + variant);
+)" + hertz_ball;
+      }
 
-      Result r;
-      r.case_name    = "hertz_" + variant;
-      double masses[2] = {0, 0};
-      double t_first = -1, t_last = -1, peak_force = 0, max_force_sum = 0;
-      // Two spheres: the smallest energy stored in the contact (negative:
-      // the contact has done net work on the bodies) and their final
-      // velocities.
-      double min_stored = 0, kinetic0 = 0, v_final[2] = {0, 0};
-      // Kinematic wall: the impulse of its reported force over the kicks
-      // (each over the mean of the steps around it), the momentum at the
-      // end.
-      double impulse = 0, dt_previous = 0, momentum_end = 0, mass_total = 0;
-      run_scene(
-        text,
-        "hertz_" + variant + ".prm",
-        settings,
-        r,
-        [&](Time::Simulator &sim) {
+      /** What a Hertz run measures, step by step. */
+      struct HertzObservation
+      {
+        bool   wall = false, block = false, spheres = false;
+        double v0   = 10;
+        double masses[2] = {0, 0};
+        double t_first = -1, t_last = -1, peak_force = 0, max_force_sum = 0;
+        // Two spheres: the smallest energy stored in the contact
+        // (negative: the contact has done net work on the bodies) and
+        // their final velocities.
+        double min_stored = 0, kinetic0 = 0, v_final[2] = {0, 0};
+        // Kinematic wall: the impulse of its reported force over the kicks
+        // (each over the mean of the steps around it), the momentum at the
+        // end.
+        double impulse = 0, dt_previous = 0, momentum_end = 0, mass_total = 0;
+
+        void
+        start(Time::Simulator &sim)
+        {
           const auto &nodes = sim.state().nodes;
           for (unsigned int i = 0; i < nodes.n; ++i)
             {
               masses[nodes.body[i]] += nodes.mass[i];
               kinetic0 += 0.5 * nodes.mass[i] * v0 * v0;
             }
-        },
-        [&](Time::Simulator &sim) {
+        }
+
+        void
+        observe(Time::Simulator &sim)
+        {
           const auto & c = sim.contact_result();
           const double f = wall ? (sim.energy().plane_force.size() >= 3 ?
                                      sim.energy().plane_force[2] :
                                      0.) :
                            block || spheres ? c.body_force[0][2] :
                                               c.plane_force[0][2];
+          const auto &nodes = sim.state().nodes;
           if (wall)
             {
               const double dt = sim.energy().dt;
               impulse += f * 0.5 * (dt_previous + dt);
-              dt_previous       = dt;
-              const auto &nodes = sim.state().nodes;
+              dt_previous  = dt;
               momentum_end = mass_total = 0;
               for (unsigned int i = 0; i < nodes.n; ++i)
                 {
@@ -435,8 +437,7 @@ end
           if (spheres)
             {
               min_stored = std::min(min_stored, sim.energy().contact - sim.energy().friction);
-              const auto &nodes = sim.state().nodes;
-              double      p[2]  = {0, 0};
+              double p[2] = {0, 0};
               for (unsigned int i = 0; i < nodes.n; ++i)
                 p[nodes.body[i]] += nodes.mass[i] * nodes.v[3 * i + 2];
               for (unsigned int b = 0; b < 2; ++b)
@@ -446,12 +447,43 @@ end
             max_force_sum =
               std::max(max_force_sum,
                        (c.body_force[0] + c.body_force[1]).norm() / std::max(std::abs(f), 1.));
-        });
+        }
+      };
+    } // namespace
+
+    Result
+    hertz(const Settings &settings, const std::string &variant)
+    {
+      const double R = 0.01, E = 48e9, nu = 0.2, rho = 2800, v0 = 10;
+      AssertThrow(variant == "plane" || variant == "soft" || variant == "block" ||
+                    variant == "spheres" || variant == "wall",
+                  ExcMessage("hertz: unknown variant '" + variant +
+                             "' (accepted: plane, soft, block, spheres, wall)"));
+      HertzObservation o;
+      o.wall              = variant == "wall";
+      o.block             = variant == "block";
+      o.spheres           = variant == "spheres";
+      o.v0                = v0;
+      const bool wall     = o.wall, block = o.block, spheres = o.spheres;
+      std::string text    = spheres ? two_spheres_scene() :
+                            block   ? block_scene() :
+                                      plane_scene(wall, variant == "soft");
+      text += common_entries(settings, settings.directory + "_" + variant);
+
+      Result r;
+      r.case_name = "hertz_" + variant;
+      run_scene(
+        text,
+        "hertz_" + variant + ".prm",
+        settings,
+        r,
+        [&](Time::Simulator &sim) { o.start(sim); },
+        [&](Time::Simulator &sim) { o.observe(sim); });
       // Hertz: E* = E/(1 - nu^2) on the rigid plane, E/(2(1 - nu^2)) for
       // two equal bodies, with the reduced mass of the two.
       // Two spheres: the relative speed 2 v0, the effective radius R/2.
       const double Estar = block || spheres ? E / (2 * (1 - nu * nu)) : E / (1 - nu * nu);
-      const double m     = block || spheres ? masses[0] * masses[1] / (masses[0] + masses[1]) :
+      const double m     = block || spheres ? o.masses[0] * o.masses[1] / (o.masses[0] + o.masses[1]) :
                                               rho * 4. / 3 * M_PI * R * R * R;
       const double Rs    = spheres ? R / 2 : R;
       const double vr    = spheres ? 2 * v0 : v0;
@@ -464,41 +496,41 @@ end
                                wall              ? "kinematic rigid wall" :
                                                    "rigid plane";
       r.notes.push_back(what + ": Hertz delta_max = " + str(delta) + " m");
-      r.quantities.push_back(relative(what + ": contact time [s]", t_last - t_first, tc, 0.05));
+      r.quantities.push_back(relative(what + ": contact time [s]", o.t_last - o.t_first, tc, 0.05));
       // Two faceted curved surfaces on linear tetrahedra: the peak force is
       // the more mesh-sensitive figure there (+5.7 % at this mesh).
       r.quantities.push_back(
-        relative(what + ": peak force [N]", peak_force, F, spheres ? 0.10 : 0.05));
+        relative(what + ": peak force [N]", o.peak_force, F, spheres ? 0.10 : 0.05));
       r.quantities.push_back(bound(what + ": max relative energy error", r.max_energy_error, 0.01));
       if (spheres)
         {
           // Restitution (v_upper - v_lower after / (2 v0) before) at most 1,
           // and the contact never gives back more than it was given.
-          const double e = (v_final[0] - v_final[1]) / (2 * v0);
+          const double e = (o.v_final[0] - o.v_final[1]) / (2 * v0);
           r.notes.push_back(what + ": restitution " + str(e, 4) +
                             ", the least energy stored in the contact / impact energy " +
-                            str(min_stored / kinetic0, 2));
+                            str(o.min_stored / o.kinetic0, 2));
           r.quantities.push_back(
             bound(what + ": restitution above 1", std::max(e - 1, 0.), 1e-4));
           r.quantities.push_back(bound(what + ": energy the contact created / impact energy",
-                                       std::max(-min_stored, 0.) / kinetic0,
+                                       std::max(-o.min_stored, 0.) / o.kinetic0,
                                        1e-3));
         }
       if (wall)
         {
           // Momentum: the internal forces cancel, so the wall's impulse is
           // the change of the ball's momentum (from -m v0).
-          const double dp = momentum_end + mass_total * v0;
+          const double dp = o.momentum_end + o.mass_total * v0;
           r.notes.push_back(what + ": rebound speed / impact speed " +
-                            str(momentum_end / (mass_total * v0), 3));
+                            str(o.momentum_end / (o.mass_total * v0), 3));
           r.quantities.push_back(relative(what + ": impulse of the reported force / momentum change",
-                                          impulse,
+                                          o.impulse,
                                           dp,
                                           1e-9));
         }
       if (block)
         r.quantities.push_back(bound("block: |sum of the contact forces on the bodies| / force",
-                                     max_force_sum,
+                                     o.max_force_sum,
                                      1e-10));
       return r;
     }
