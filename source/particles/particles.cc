@@ -668,6 +668,374 @@ namespace shatter
       return power.half == 6 ? pair_forces<6>(state, dt) : pair_forces<0>(state, dt);
     }
 
+    namespace
+    {
+      /**
+       * What the pair pass reads and writes: the potential's constants
+       * and the packed arrays (the functions below take them into local
+       * restrict-qualified pointers, as the compiler ignores restrict on
+       * members).  A neighbour j is one cache line: X + 8 j (position),
+       * V + 8 j (velocity), K[8 j] (bulk modulus), R8[8 j] (interaction
+       * radius).
+       */
+      struct PairPass
+      {
+        unsigned int n = 0, pair_chunk = 1;
+        double       gamma = 0, rc = 0, uc = 0, rc2 = 0, inv_rc = 0, alpha_factor = 0;
+        double       damping = 0, stiffness = 0;
+        bool         any_pressure = false, any_fresh = false, mean_sigma = true;
+        const double *X = nullptr, *V = nullptr, *K = nullptr, *R8 = nullptr;
+        const double *IM = nullptr, *M = nullptr, *P = nullptr, *R = nullptr, *Vol = nullptr;
+        const double *S = nullptr;
+        const std::uint8_t *fresh_slot = nullptr;
+        const unsigned int *L = nullptr, *list_offset = nullptr, *list_split = nullptr;
+        const unsigned int *slot_node = nullptr, *order = nullptr;
+        /** The chunk arrays: pair forces, damping forces, stiffness and
+         *  viscosity sums per slot. */
+        double *F = nullptr, *FD = nullptr, *KS = nullptr, *CS = nullptr;
+        double *damping_force = nullptr;
+        /** The nodes' forces. */
+        double *force = nullptr;
+      };
+
+      /** A chunk's sums over its lanes. */
+      struct ChunkSums
+      {
+        Simd::Batch closing2 = Simd::Batch{}, potential = Simd::Batch{},
+                    created = Simd::Batch{}, neighbours = Simd::Batch{};
+      };
+
+      /** The pressure potential's coefficients of the lanes' pairs
+       *  (eqs. 10-11 made symmetric): c = (p_i r_i V_j + p_j r_j V_i)/2
+       *  with the compressive pressures. */
+      DEAL_II_ALWAYS_INLINE inline Simd::Batch
+      pressure_coefficients(const PairPass &   p,
+                            const unsigned int k,
+                            const unsigned int (&jj)[Simd::width])
+      {
+        const double *DEAL_II_RESTRICT P   = p.P;
+        const double *DEAL_II_RESTRICT R   = p.R;
+        const double *DEAL_II_RESTRICT Vol = p.Vol;
+        Simd::Batch                    cp;
+        for (unsigned int l = 0; l < Simd::width; ++l)
+          {
+            const unsigned int j = jj[l];
+            cp[l] = 0.5 * (P[k] * R[k] * Vol[j] + P[j] * R[j] * Vol[k]);
+          }
+        return cp;
+      }
+
+      /** The opposite forces on the in-chunk neighbours within the cutoff
+       *  (the lanes in @p bits), lane by lane: the lanes as bits, visited
+       *  lowest first (a branch per lane would be mispredicted half the
+       *  time). */
+      DEAL_II_ALWAYS_INLINE inline void
+      scatter_opposite(const PairPass &   p,
+                       unsigned int       bits,
+                       const unsigned int (&jj)[Simd::width],
+                       const Simd::Batch (&fj)[3],
+                       const Simd::Batch &k2w,
+                       const Simd::Batch (&fdj)[3],
+                       const Simd::Batch &cdw)
+      {
+        double *DEAL_II_RESTRICT F  = p.F;
+        double *DEAL_II_RESTRICT FD = p.FD;
+        double *DEAL_II_RESTRICT KS = p.KS;
+        double *DEAL_II_RESTRICT CS = p.CS;
+        for (; bits != 0; bits &= bits - 1)
+          {
+            const unsigned int l  = __builtin_ctz(bits);
+            double *           Fj = F + 3 * jj[l];
+            KS[jj[l]] += k2w[l];
+            Fj[0] -= fj[0][l];
+            Fj[1] -= fj[1][l];
+            Fj[2] -= fj[2][l];
+            if (p.damping > 0)
+              {
+                double *FDj = FD + 3 * jj[l];
+                CS[jj[l]] += cdw[l];
+                FDj[0] -= fdj[0][l];
+                FDj[1] -= fdj[1][l];
+                FDj[2] -= fdj[2][l];
+              }
+          }
+      }
+
+      /**
+       * The pairs of row (slot) @p k of a chunk ending at @p e, eight list
+       * entries at a time (SIMD lanes): the neighbours' records (one cache
+       * line each) are loaded whole and transposed, so the lanes need no
+       * gathers; every lane is computed and those outside the cutoff are
+       * weighted out; a batch with none inside (the row's skin part: the
+       * pairs that were outside the cutoff at the build) stops after the
+       * motion limit.  In-chunk pairs (the parts of a row before
+       * list_split[3 k] and from list_split[3 k + 1] to list_split[3 k + 2])
+       * are listed once: the pair's energy and count are whole, and j gets
+       * the opposite force; the other pairs are seen from both chunks, each
+       * taking half the energy.  Inlined into the chunk loop (it is the hot
+       * loop of the particles: measured in doc/benchmarks.md).
+       */
+      template <unsigned int Half>
+      DEAL_II_ALWAYS_INLINE inline void
+      row_pairs(const PairPass &    p,
+                const unsigned int  k,
+                const unsigned int  e,
+                const Simd::Batch & lane_index,
+                ChunkSums &         sums)
+      {
+        using B                    = Simd::Batch;
+        constexpr unsigned int W   = Simd::width;
+        const double *DEAL_II_RESTRICT X  = p.X;
+        const double *DEAL_II_RESTRICT V  = p.V;
+        const double *DEAL_II_RESTRICT K  = p.K;
+        const double *DEAL_II_RESTRICT R8 = p.R8;
+        const double *DEAL_II_RESTRICT M  = p.M;
+        const std::uint8_t *DEAL_II_RESTRICT fresh_slot = p.fresh_slot;
+        const unsigned int *DEAL_II_RESTRICT L = p.L;
+        const double *DEAL_II_RESTRICT S = p.S;
+        double *DEAL_II_RESTRICT F  = p.F;
+        double *DEAL_II_RESTRICT FD = p.FD;
+        double *DEAL_II_RESTRICT KS = p.KS;
+        double *DEAL_II_RESTRICT CS = p.CS;
+        const unsigned int *list_offset = p.list_offset, *list_split = p.list_split;
+        const double *xk = X + 8 * k, *vk = V + 8 * k;
+        const double  Kk = K[8 * k];
+        const unsigned int q_begin = list_offset[k], q_end = list_offset[k + 1];
+        // The once-listed lanes: positions in the row in [0, h1)
+        // and [s0, h2).
+        const double h1 = list_split[3 * k] - q_begin,
+                     s0 = list_split[3 * k + 1] - q_begin,
+                     h2 = list_split[3 * k + 2] - q_begin;
+        B fk[3] = {B{}, B{}, B{}}, fdk[3] = {B{}, B{}, B{}}, ksk = B{}, csk = B{};
+        // The neighbours' records of a later row on their way
+        // into the cache (the loop waits on them otherwise).
+        if (k + 2 < e)
+          for (unsigned int q = list_offset[k + 2]; q < list_offset[k + 3]; ++q)
+            {
+              __builtin_prefetch(X + 8 * L[q]);
+              __builtin_prefetch(F + 3 * L[q], 1);
+            }
+        for (unsigned int q0 = q_begin; q0 < q_end; q0 += W)
+          {
+            unsigned int jj[W];
+            B            rec[W];
+            for (unsigned int l = 0; l < W; ++l)
+              {
+                jj[l]  = L[q0 + l];
+                std::memcpy(&rec[l], X + 8 * jj[l], sizeof(B));
+              }
+            B c[8]; // x, y, z, vx, vy, vz, K, 1/m of the neighbours
+            transpose(rec, c);
+            B sigma;
+            if (p.mean_sigma)
+              sigma = 0.5 * (R8[8 * k] + c[7]);
+            else
+              std::memcpy(&sigma, S + q0, sizeof(B));
+            // Lanes past the row read the next entries (the list
+            // is padded): masked out, by selection (their r may
+            // be 0, and 0 * inf is no zero).
+            const B    pos    = lane_index + (q0 - q_begin);
+            const auto valid  = pos < double(q_end - q_begin);
+            const B    once_l =
+              Simd::select((pos < h1) | ((pos >= s0) & (pos < h2)), 1., B{});
+            const B d[3]   = {xk[0] - c[0], xk[1] - c[1], xk[2] - c[2]};
+            const B r2     = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+            const B sigma2 = sigma * sigma;
+            // Normal relative speed of every listed pair (each
+            // can reach its cutoff before the next build),
+            // approaching and separating alike: a step that
+            // follows the pair symmetrically keeps leapfrog
+            // time-reversible through the collision.
+            const B dv = (vk[0] - c[3]) * d[0] + (vk[1] - c[4]) * d[1] +
+                         (vk[2] - c[5]) * d[2];
+            sums.closing2 =
+              Simd::max(sums.closing2, Simd::select(valid, dv * dv / (r2 * sigma2), 0.));
+            const auto w     = valid & (r2 < p.rc2 * sigma2);
+            if (!Simd::any(w))
+              continue; // nothing inside the cutoff: no force
+            const B    share = 0.5 + 0.5 * once_l;
+            sums.neighbours += Simd::select(w, 1 + once_l, 0.);
+            const B inv_r2 = 1 / r2;
+            const B inv_r  = Simd::sqrt(inv_r2);
+            const B rr     = r2 * inv_r;
+            const B rcut   = p.rc * sigma;
+            // Soft sphere, symmetric in i and j, shifted-force
+            // form (force and energy continuous at the cutoff):
+            //   F(r) = alpha gamma (sigma/r)^gamma / r - F_c,
+            //   U(r) = alpha ((sigma/r)^gamma - u_c) + (r - r_c) F_c,
+            // alpha = beta K sigma^3/(gamma (gamma+1)), F_c =
+            // alpha gamma u_c / r_c (alpha/r_c ~ sigma^2).
+            const B Kij   = 0.5 * (Kk + c[6]);
+            const B a2    = p.alpha_factor * Kij * sigma2; // alpha / sigma
+            const B alpha = a2 * sigma;
+            const B s2    = sigma2 * inv_r2;
+            B       s;
+            if constexpr (Half == 0)
+              s = Simd::pow(s2, 0.5 * p.gamma);
+            else
+              s = power_of<Half>(s2);
+            const B Fc = a2 * (p.gamma * p.uc * p.inv_rc);
+            B       Fm = alpha * p.gamma * s * inv_r - Fc; // |F|
+            B       U  = alpha * (s - p.uc) + (rr - rcut) * Fc;
+            B       k2 = alpha * (p.gamma * (p.gamma + 1)) * s * inv_r2;
+            // Pressure potential (eqs. 10-11) made symmetric,
+            // with c = (p_i r_i V_j + p_j r_j V_i)/2 and the
+            // compressive pressures (p > 0 here, p <= 0 in the
+            // paper's sign): F = c (1/r^2 - 1/r_c^2),
+            // U = c (1/r - 1/r_c) + c (r - r_c)/r_c^2.
+            if (p.any_pressure)
+              {
+                const B cp   = pressure_coefficients(p, k, jj);
+                const B ir2c = 1 / (rcut * rcut);
+                Fm += cp * (inv_r2 - ir2c);
+                U += cp * (inv_r - 1 / rcut) + cp * (rr - rcut) * ir2c;
+                k2 += 2 * cp * inv_r2 * inv_r;
+              }
+            const B fr = Simd::select(w, Fm * inv_r, 0.); // F = fr d
+            sums.potential += Simd::select(w, share * U, 0.);
+            // The particle's stiffness: the sum over its pairs.
+            const B k2w = Simd::select(w, k2, 0.);
+            ksk += k2w;
+            if (p.any_fresh)
+              {
+                B fresh_lane;
+                for (unsigned int l = 0; l < W; ++l)
+                  fresh_lane[l] = fresh_slot[k] || fresh_slot[jj[l]] ? 1. : 0.;
+                sums.created += Simd::select(w, share * fresh_lane * U, 0.);
+              }
+            B fj[3];
+            for (unsigned int i = 0; i < 3; ++i)
+              {
+                fj[i] = fr * d[i];
+                fk[i] += fj[i];
+              }
+            B fdj[3] = {B{}, B{}, B{}}, cdw = B{};
+            if (p.damping > 0)
+              {
+                // -c (v_rel . n) n, c = 2 zeta sqrt(k m*), k at r_ij.
+                B mj;
+                for (unsigned int l = 0; l < W; ++l)
+                  mj[l] = M[jj[l]];
+                const B k0 = p.stiffness * Kij * sigma;
+                // m_k m_j first: the same rounding from both sides of a pair.
+                const B cd = 2 * p.damping * Simd::sqrt(k0 * (M[k] * mj) / (M[k] + mj));
+                const B fd = Simd::select(w, -cd * dv * inv_r2, 0.); // times d: -c (v.n) n
+                cdw        = Simd::select(w, cd, 0.);
+                csk += cdw;
+                for (unsigned int i = 0; i < 3; ++i)
+                  {
+                    fdj[i] = fd * d[i];
+                    fdk[i] += fdj[i];
+                  }
+              }
+            scatter_opposite(p, Simd::bits(w & (once_l > 0)), jj, fj, k2w, fdj, cdw);
+          }
+        for (unsigned int i = 0; i < 3; ++i)
+          F[3 * k + i] += Simd::sum(fk[i]);
+        KS[k] += Simd::sum(ksk);
+        if (p.damping > 0)
+          {
+            for (unsigned int i = 0; i < 3; ++i)
+              FD[3 * k + i] += Simd::sum(fdk[i]);
+            CS[k] += Simd::sum(csk);
+          }
+      }
+
+      /**
+       * The chunk's forces are complete: hand them to the nodes (each
+       * particle is one node, each slot in one chunk), with the damping
+       * work over the step in @p r; returns the chunk's omega^2.
+       */
+      double
+      hand_off_chunk(const PairPass &   p,
+                     const unsigned int b,
+                     const unsigned int e,
+                     const double       dt,
+                     Partial &          r)
+      {
+        const double *DEAL_II_RESTRICT IM = p.IM;
+        const double *DEAL_II_RESTRICT V  = p.V;
+        const double *DEAL_II_RESTRICT F  = p.F;
+        const double *DEAL_II_RESTRICT FD = p.FD;
+        const double *DEAL_II_RESTRICT KS = p.KS;
+        const double *DEAL_II_RESTRICT CS = p.CS;
+        double *                       force         = p.force;
+        double *                       damping_force = p.damping_force;
+        const unsigned int *           slot_node     = p.slot_node;
+        const unsigned int *           order         = p.order;
+        double omega2 = 0;
+        // The largest eigenfrequency of the pair springs is bounded by
+        // Gershgorin's theorem: omega^2 <= max_k 2 sum_j k_kj / m_k
+        // (a particle in a dense pack has up to 18 pairs; the
+        // largest single pair, k (1/m_k + 1/m_j), underestimates it
+        // by that much and a pack without other stiffness blew up).
+        // With pair damping, the dashpots c_kj likewise give the
+        // damping rate beta <= max_k 2 sum_j c_kj / m_k, and the
+        // central-difference step of a damped oscillator,
+        // dt <= 2 / omega (sqrt(1 + xi^2) - xi), xi = beta / (2 omega),
+        // is that of the frequency sqrt(omega^2 + beta^2 / 4) + beta / 2
+        // (explicit damping alone: dt <= 2 / beta).
+        for (unsigned int k = b; k < e; ++k)
+          {
+            const double w2 = 2 * KS[k] * IM[k];
+            if (p.damping > 0)
+              {
+                const double beta = 2 * CS[k] * IM[k];
+                const double w = std::sqrt(w2 + 0.25 * beta * beta) + 0.5 * beta;
+                omega2         = std::max(omega2, w * w);
+              }
+            else
+              omega2 = std::max(omega2, w2);
+            double *fi = force + 3 * slot_node[k];
+            if (p.damping > 0)
+              {
+                double *fp = &damping_force[3 * order[k]];
+                for (unsigned int i = 0; i < 3; ++i)
+                  {
+                    const double fd = FD[3 * k + i];
+                    // Damping work over the step, trapezoidal as the
+                    // contact's: last step's and this step's damping
+                    // forces at v_{n+1/2}.
+                    r.dissipation -= 0.5 * dt * (fp[i] + fd) * V[8 * k + i];
+                    fp[i] = fd;
+                    fi[i] -= F[3 * k + i] + fd;
+                  }
+              }
+            else // no damping force, no work (damping_force stays 0)
+              for (unsigned int i = 0; i < 3; ++i)
+                fi[i] -= F[3 * k + i];
+          }
+        return omega2;
+      }
+
+      /** The pairs of chunk @p c (its slots' rows) into its partial
+       *  sums @p r. */
+      template <unsigned int Half>
+      void
+      chunk_pairs(const PairPass &p, const unsigned int c, const double dt, Partial &r)
+      {
+        constexpr unsigned int W = Simd::width;
+        const unsigned int     b = c * p.pair_chunk, e = std::min(p.n, b + p.pair_chunk);
+        std::fill(p.F + 3 * b, p.F + 3 * e, 0.);
+        std::fill(p.KS + b, p.KS + e, 0.);
+        if (p.damping > 0)
+          std::fill(p.CS + b, p.CS + e, 0.);
+        if (p.damping > 0)
+          std::fill(p.FD + 3 * b, p.FD + 3 * e, 0.);
+        ChunkSums   sums;
+        Simd::Batch lane_index;
+        for (unsigned int l = 0; l < W; ++l)
+          lane_index[l] = l;
+        for (unsigned int k = b; k < e; ++k)
+          row_pairs<Half>(p, k, e, lane_index, sums);
+        r.closing2   = std::max(0., Simd::max_lane(sums.closing2));
+        r.potential  = Simd::sum(sums.potential);
+        r.created    = Simd::sum(sums.created);
+        r.neighbours = Simd::sum(sums.neighbours);
+        r.omega2     = hand_off_chunk(p, b, e, dt, r);
+      }
+    } // namespace
+
     template <unsigned int Half>
     ParticleResult
     ParticleSystem::pair_forces(State::State &state, const double dt)
@@ -682,305 +1050,61 @@ namespace shatter
           std::any_of(s_pressure.begin(), s_pressure.end(), [](const double p) {
             return p > 0;
           });
-      const bool any_pressure = params.pressure_potential && pressure_in_slots > 0;
-      const bool any_fresh =
+      PairPass p;
+      p.n            = n;
+      p.pair_chunk   = pair_chunk;
+      p.any_pressure = params.pressure_potential && pressure_in_slots > 0;
+      p.any_fresh =
         fresh_in_slots && std::find(s_fresh.begin(), s_fresh.end(), 1) != s_fresh.end();
-      const Power  power(params.exponent);
-      const double gamma        = params.exponent;
-      const double rc           = params.cutoff_ratio;
-      const double uc           = power(1 / (rc * rc)); // (sigma/r_c)^gamma
-      const double rc2          = rc * rc;
-      const double inv_rc       = 1 / rc;
-      const double alpha_factor = params.stiffness / (gamma * (gamma + 1));
-      const double damping      = params.damping;
-      const double stiffness    = params.stiffness;
-      double *     force        = state.nodes.force.data();
-      // A neighbour j is one cache line: X + 8 j (position), V + 8 j
-      // (velocity), K[8 j] (bulk modulus), R8[8 j] (interaction radius).
-      const double *DEAL_II_RESTRICT X  = xv;
-      const double *DEAL_II_RESTRICT V  = xv + 3;
-      const double *DEAL_II_RESTRICT K  = xv + 6;
-      const double *DEAL_II_RESTRICT R8 = xv + 7;
-      const double *DEAL_II_RESTRICT IM = s_inv_mass.data();
+      const Power power(params.exponent);
+      p.gamma        = params.exponent;
+      p.rc           = params.cutoff_ratio;
+      p.uc           = power(1 / (p.rc * p.rc)); // (sigma/r_c)^gamma
+      p.rc2          = p.rc * p.rc;
+      p.inv_rc       = 1 / p.rc;
+      p.alpha_factor = params.stiffness / (p.gamma * (p.gamma + 1));
+      p.damping      = params.damping;
+      p.stiffness    = params.stiffness;
+      p.force        = state.nodes.force.data();
+      p.X            = xv;
+      p.V            = xv + 3;
+      p.K            = xv + 6;
+      p.R8           = xv + 7;
+      p.IM           = s_inv_mass.data();
       // Without pairs born overlapping (their own lengths) every pair's
-      // length is the mean of the two radii, computed here: the list's
-      // lengths need not be read (8 bytes per entry less to stream).
-      const bool mean_sigma = pair_sigma.empty();
-      const double *DEAL_II_RESTRICT M = s_mass.data();
-      const double *DEAL_II_RESTRICT P = s_pressure.data();
-      const double *DEAL_II_RESTRICT R = s_reach.data();
-      const double *DEAL_II_RESTRICT Vol = s_volume.data();
-      const std::uint8_t *DEAL_II_RESTRICT fresh_slot = s_fresh.data();
-      const unsigned int *DEAL_II_RESTRICT L = list.data();
-      const double *DEAL_II_RESTRICT S = list_sigma.data();
-      const unsigned int n_chunks = (n + pair_chunk - 1) / pair_chunk;
+      // length is the mean of the two radii, computed in the pass: the
+      // list's lengths need not be read (8 bytes per entry less to
+      // stream).
+      p.mean_sigma    = pair_sigma.empty();
+      p.M             = s_mass.data();
+      p.P             = s_pressure.data();
+      p.R             = s_reach.data();
+      p.Vol           = s_volume.data();
+      p.fresh_slot    = s_fresh.data();
+      p.L             = list.data();
+      p.S             = list_sigma.data();
+      p.list_offset   = list_offset.data();
+      p.list_split    = list_split.data();
+      p.slot_node     = slot_node.data();
+      p.order         = order.data();
+      p.F             = chunk_force.data();
+      p.FD            = chunk_damping.data();
+      p.KS            = chunk_stiffness.data();
+      p.CS            = chunk_viscosity.data();
+      p.damping_force = damping_force.data();
+      const unsigned int   n_chunks = (n + pair_chunk - 1) / pair_chunk;
       std::vector<Partial> partials(n_chunks);
       dealii::parallel::apply_to_subranges(
         0u,
         n_chunks,
         [&](const unsigned int c_begin, const unsigned int c_end) {
-          constexpr unsigned int W = Simd::width;
           for (unsigned int c = c_begin; c < c_end; ++c)
-            {
-              Partial &          r = partials[c];
-              const unsigned int b = c * pair_chunk, e = std::min(n, b + pair_chunk);
-              double *DEAL_II_RESTRICT F  = chunk_force.data();
-              double *DEAL_II_RESTRICT FD = chunk_damping.data();
-              double *DEAL_II_RESTRICT KS = chunk_stiffness.data();
-              double *DEAL_II_RESTRICT CS = chunk_viscosity.data();
-              std::fill(F + 3 * b, F + 3 * e, 0.);
-              std::fill(KS + b, KS + e, 0.);
-              if (damping > 0)
-                std::fill(CS + b, CS + e, 0.);
-              if (damping > 0)
-                std::fill(FD + 3 * b, FD + 3 * e, 0.);
-              // Row by row, eight list entries at a time (SIMD lanes): the
-              // neighbours' records (one cache line each) are loaded whole
-              // and transposed, so the lanes need no gathers; every lane
-              // is computed and those outside the cutoff are weighted out;
-              // a batch with none inside (the row's skin part: the pairs
-              // that were outside the cutoff at the build) stops after the
-              // motion limit.  In-chunk pairs (the parts of a row before
-              // list_split[3 k] and from list_split[3 k + 1] to
-              // list_split[3 k + 2]) are listed once: the pair's energy
-              // and count are whole, and j gets the opposite force; the
-              // other pairs are seen from both chunks, each taking half
-              // the energy.
-              using B = Simd::Batch;
-              B closing2_b = B{}, potential_b = B{}, created_b = B{},
-                neighbours_b = B{};
-              B lane_index;
-              for (unsigned int l = 0; l < W; ++l)
-                lane_index[l] = l;
-              for (unsigned int k = b; k < e; ++k)
-                {
-                  const double *xk = X + 8 * k, *vk = V + 8 * k;
-                  const double  Kk = K[8 * k];
-                  const unsigned int q_begin = list_offset[k], q_end = list_offset[k + 1];
-                  // The once-listed lanes: positions in the row in [0, h1)
-                  // and [s0, h2).
-                  const double h1 = list_split[3 * k] - q_begin,
-                               s0 = list_split[3 * k + 1] - q_begin,
-                               h2 = list_split[3 * k + 2] - q_begin;
-                  B fk[3] = {B{}, B{}, B{}}, fdk[3] = {B{}, B{}, B{}}, ksk = B{}, csk = B{};
-                  // The neighbours' records of a later row on their way
-                  // into the cache (the loop waits on them otherwise).
-                  if (k + 2 < e)
-                    for (unsigned int q = list_offset[k + 2]; q < list_offset[k + 3]; ++q)
-                      {
-                        __builtin_prefetch(X + 8 * L[q]);
-                        __builtin_prefetch(F + 3 * L[q], 1);
-                      }
-                  for (unsigned int q0 = q_begin; q0 < q_end; q0 += W)
-                    {
-                      unsigned int jj[W];
-                      B            rec[W];
-                      for (unsigned int l = 0; l < W; ++l)
-                        {
-                          jj[l]  = L[q0 + l];
-                          std::memcpy(&rec[l], X + 8 * jj[l], sizeof(B));
-                        }
-                      B c[8]; // x, y, z, vx, vy, vz, K, 1/m of the neighbours
-                      transpose(rec, c);
-                      B sigma;
-                      if (mean_sigma)
-                        sigma = 0.5 * (R8[8 * k] + c[7]);
-                      else
-                        std::memcpy(&sigma, S + q0, sizeof(B));
-                      // Lanes past the row read the next entries (the list
-                      // is padded): masked out, by selection (their r may
-                      // be 0, and 0 * inf is no zero).
-                      const B    pos    = lane_index + (q0 - q_begin);
-                      const auto valid  = pos < double(q_end - q_begin);
-                      const B    once_l =
-                        Simd::select((pos < h1) | ((pos >= s0) & (pos < h2)), 1., B{});
-                      const B d[3]   = {xk[0] - c[0], xk[1] - c[1], xk[2] - c[2]};
-                      const B r2     = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-                      const B sigma2 = sigma * sigma;
-                      // Normal relative speed of every listed pair (each
-                      // can reach its cutoff before the next build),
-                      // approaching and separating alike: a step that
-                      // follows the pair symmetrically keeps leapfrog
-                      // time-reversible through the collision.
-                      const B dv = (vk[0] - c[3]) * d[0] + (vk[1] - c[4]) * d[1] +
-                                   (vk[2] - c[5]) * d[2];
-                      closing2_b =
-                        Simd::max(closing2_b, Simd::select(valid, dv * dv / (r2 * sigma2), 0.));
-                      const auto w     = valid & (r2 < rc2 * sigma2);
-                      if (!Simd::any(w))
-                        continue; // nothing inside the cutoff: no force
-                      const B    share = 0.5 + 0.5 * once_l;
-                      neighbours_b += Simd::select(w, 1 + once_l, 0.);
-                      const B inv_r2 = 1 / r2;
-                      const B inv_r  = Simd::sqrt(inv_r2);
-                      const B rr     = r2 * inv_r;
-                      const B rcut   = rc * sigma;
-                      // Soft sphere, symmetric in i and j, shifted-force
-                      // form (force and energy continuous at the cutoff):
-                      //   F(r) = alpha gamma (sigma/r)^gamma / r - F_c,
-                      //   U(r) = alpha ((sigma/r)^gamma - u_c) + (r - r_c) F_c,
-                      // alpha = beta K sigma^3/(gamma (gamma+1)), F_c =
-                      // alpha gamma u_c / r_c (alpha/r_c ~ sigma^2).
-                      const B Kij   = 0.5 * (Kk + c[6]);
-                      const B a2    = alpha_factor * Kij * sigma2; // alpha / sigma
-                      const B alpha = a2 * sigma;
-                      const B s2    = sigma2 * inv_r2;
-                      B       s;
-                      if constexpr (Half == 0)
-                        s = Simd::pow(s2, 0.5 * gamma);
-                      else
-                        s = power_of<Half>(s2);
-                      const B Fc = a2 * (gamma * uc * inv_rc);
-                      B       Fm = alpha * gamma * s * inv_r - Fc; // |F|
-                      B       U  = alpha * (s - uc) + (rr - rcut) * Fc;
-                      B       k2 = alpha * (gamma * (gamma + 1)) * s * inv_r2;
-                      // Pressure potential (eqs. 10-11) made symmetric,
-                      // with c = (p_i r_i V_j + p_j r_j V_i)/2 and the
-                      // compressive pressures (p > 0 here, p <= 0 in the
-                      // paper's sign): F = c (1/r^2 - 1/r_c^2),
-                      // U = c (1/r - 1/r_c) + c (r - r_c)/r_c^2.
-                      if (any_pressure)
-                        {
-                          B cp;
-                          for (unsigned int l = 0; l < W; ++l)
-                            {
-                              const unsigned int j = jj[l];
-                              cp[l] = 0.5 * (P[k] * R[k] * Vol[j] + P[j] * R[j] * Vol[k]);
-                            }
-                          const B ir2c = 1 / (rcut * rcut);
-                          Fm += cp * (inv_r2 - ir2c);
-                          U += cp * (inv_r - 1 / rcut) + cp * (rr - rcut) * ir2c;
-                          k2 += 2 * cp * inv_r2 * inv_r;
-                        }
-                      const B fr = Simd::select(w, Fm * inv_r, 0.); // F = fr d
-                      potential_b += Simd::select(w, share * U, 0.);
-                      // The particle's stiffness: the sum over its pairs.
-                      const B k2w = Simd::select(w, k2, 0.);
-                      ksk += k2w;
-                      if (any_fresh)
-                        {
-                          B fresh_lane;
-                          for (unsigned int l = 0; l < W; ++l)
-                            fresh_lane[l] = fresh_slot[k] || fresh_slot[jj[l]] ? 1. : 0.;
-                          created_b += Simd::select(w, share * fresh_lane * U, 0.);
-                        }
-                      B fj[3];
-                      for (unsigned int i = 0; i < 3; ++i)
-                        {
-                          fj[i] = fr * d[i];
-                          fk[i] += fj[i];
-                        }
-                      B fdj[3] = {B{}, B{}, B{}}, cdw = B{};
-                      if (damping > 0)
-                        {
-                          // -c (v_rel . n) n, c = 2 zeta sqrt(k m*), k at r_ij.
-                          B mj;
-                          for (unsigned int l = 0; l < W; ++l)
-                            mj[l] = M[jj[l]];
-                          const B k0 = stiffness * Kij * sigma;
-                          // m_k m_j first: the same rounding from both sides of a pair.
-                          const B cd = 2 * damping * Simd::sqrt(k0 * (M[k] * mj) / (M[k] + mj));
-                          const B fd = Simd::select(w, -cd * dv * inv_r2, 0.); // times d: -c (v.n) n
-                          cdw        = Simd::select(w, cd, 0.);
-                          csk += cdw;
-                          for (unsigned int i = 0; i < 3; ++i)
-                            {
-                              fdj[i] = fd * d[i];
-                              fdk[i] += fdj[i];
-                            }
-                        }
-                      // The opposite forces on the in-chunk neighbours
-                      // within the cutoff, lane by lane: the lanes as bits,
-                      // visited lowest first (a branch per lane would be
-                      // mispredicted half the time).
-                      for (unsigned int bits = Simd::bits(w & (once_l > 0)); bits != 0;
-                           bits &= bits - 1)
-                        {
-                          const unsigned int l  = __builtin_ctz(bits);
-                          double *           Fj = F + 3 * jj[l];
-                          KS[jj[l]] += k2w[l];
-                          Fj[0] -= fj[0][l];
-                          Fj[1] -= fj[1][l];
-                          Fj[2] -= fj[2][l];
-                          if (damping > 0)
-                            {
-                              double *FDj = FD + 3 * jj[l];
-                              CS[jj[l]] += cdw[l];
-                              FDj[0] -= fdj[0][l];
-                              FDj[1] -= fdj[1][l];
-                              FDj[2] -= fdj[2][l];
-                            }
-                        }
-                    }
-                  for (unsigned int i = 0; i < 3; ++i)
-                    F[3 * k + i] += Simd::sum(fk[i]);
-                  KS[k] += Simd::sum(ksk);
-                  if (damping > 0)
-                    {
-                      for (unsigned int i = 0; i < 3; ++i)
-                        FD[3 * k + i] += Simd::sum(fdk[i]);
-                      CS[k] += Simd::sum(csk);
-                    }
-                }
-              const double closing2   = std::max(0., Simd::max_lane(closing2_b));
-              const double potential  = Simd::sum(potential_b);
-              const double created    = Simd::sum(created_b);
-              const double neighbours = Simd::sum(neighbours_b);
-              double       omega2     = 0;
-              // The chunk's forces are complete: hand them to the nodes
-              // (each particle is one node, each slot in one chunk).  The
-              // largest eigenfrequency of the pair springs is bounded by
-              // Gershgorin's theorem: omega^2 <= max_k 2 sum_j k_kj / m_k
-              // (a particle in a dense pack has up to 18 pairs; the
-              // largest single pair, k (1/m_k + 1/m_j), underestimates it
-              // by that much and a pack without other stiffness blew up).
-              // With pair damping, the dashpots c_kj likewise give the
-              // damping rate beta <= max_k 2 sum_j c_kj / m_k, and the
-              // central-difference step of a damped oscillator,
-              // dt <= 2 / omega (sqrt(1 + xi^2) - xi), xi = beta / (2 omega),
-              // is that of the frequency sqrt(omega^2 + beta^2 / 4) + beta / 2
-              // (explicit damping alone: dt <= 2 / beta).
-              for (unsigned int k = b; k < e; ++k)
-                {
-                  const double w2 = 2 * KS[k] * IM[k];
-                  if (damping > 0)
-                    {
-                      const double beta = 2 * CS[k] * IM[k];
-                      const double w = std::sqrt(w2 + 0.25 * beta * beta) + 0.5 * beta;
-                      omega2         = std::max(omega2, w * w);
-                    }
-                  else
-                    omega2 = std::max(omega2, w2);
-                  double *fi = force + 3 * slot_node[k];
-                  if (damping > 0)
-                    {
-                      double *fp = &damping_force[3 * order[k]];
-                      for (unsigned int i = 0; i < 3; ++i)
-                        {
-                          const double fd = FD[3 * k + i];
-                          // Damping work over the step, trapezoidal as the
-                          // contact's: last step's and this step's damping
-                          // forces at v_{n+1/2}.
-                          r.dissipation -= 0.5 * dt * (fp[i] + fd) * V[8 * k + i];
-                          fp[i] = fd;
-                          fi[i] -= F[3 * k + i] + fd;
-                        }
-                    }
-                  else // no damping force, no work (damping_force stays 0)
-                    for (unsigned int i = 0; i < 3; ++i)
-                      fi[i] -= F[3 * k + i];
-                }
-              r.closing2   = closing2;
-              r.omega2     = omega2;
-              r.potential  = potential;
-              r.created    = created;
-              r.neighbours = neighbours;
-            }
+            chunk_pairs<Half>(p, c, dt, partials[c]);
         },
         1);
       Partial sum;
-      for (const auto &p : partials)
-        sum.merge(p);
+      for (const auto &q : partials)
+        sum.merge(q);
       if (fresh_in_slots)
         {
           std::fill(fresh.begin(), fresh.end(), 0);
