@@ -102,12 +102,7 @@ namespace shatter
           check_element_result(r);
         });
       if (components.particles)
-        {
-          particles = &components.particles->system();
-          fragments = std::make_unique<Particles::FragmentAnalysis>(state_);
-        }
-      if (components.contact)
-        contact = &components.contact->solver();
+        fragments = std::make_unique<Particles::FragmentAnalysis>(state_);
       if (components.n_kinematic_walls > 0)
         log("active: " + std::to_string(components.n_kinematic_walls) +
             " kinematic rigid wall(s) in the node pass");
@@ -196,13 +191,13 @@ namespace shatter
         log("active: " + std::to_string(params.scene.boundary_conditions.size()) +
             " kinematic boundary condition(s)");
 
-      if (contact)
+      if (contact())
         {
           if (params.contact.mesh_contact)
             log("active: node-to-surface contact (" +
                 std::string(params.contact.self_contact ? "with" : "without") +
-                " self contact), " + std::to_string(contact->n_segments()) +
-                " master segments, " + std::to_string(contact->n_slaves()) +
+                " self contact), " + std::to_string(contact()->n_segments()) +
+                " master segments, " + std::to_string(contact()->n_slaves()) +
                 " slave nodes, friction " + fmt(params.contact.friction));
         }
       for (const auto &p : params.scene.rigid_planes)
@@ -290,7 +285,7 @@ namespace shatter
       }
       // Bodies that start as particles, then the other components' forces
       // and bounds at t = 0.
-      if (components.elements->failures_changed())
+      if (components.elements->topology_changed(state_))
         for (auto &c : components.list)
           c->update_topology(state_, t);
       component_passes(0, 1);
@@ -549,7 +544,7 @@ namespace shatter
         << fmt(nodes.x[3 * fast]) << ", " << fmt(nodes.x[3 * fast + 1])
         << ", " << fmt(nodes.x[3 * fast + 2]) << " m, speed "
         << fmt(std::sqrt(v2)) << " m/s"
-        << (particles && particles->is_particle()[fast] ? ", a particle" : "")
+        << (particles() && particles()->is_particle()[fast] ? ", a particle" : "")
         << ").";
       if (!el.energy.empty())
         {
@@ -589,7 +584,7 @@ namespace shatter
       energy_account.remember_initial_velocities(state_.nodes.v);
       {
         const double start = now();
-        n = integrator->node_pass(time_step.dt_old, dt_new, t + 0.5 * dt_new, particles);
+        n = integrator->node_pass(time_step.dt_old, dt_new, t + 0.5 * dt_new, particles());
         wall_nodes += now() - start;
       }
       record_energy(n, false);
@@ -620,7 +615,7 @@ namespace shatter
           // Nodes whose elements have all failed become particles; newly
           // exposed faces become master segments, and the new particles
           // slaves (eroding contact).
-          if (&c == components.elements && components.elements->failures_changed())
+          if (c.topology_changed(state_))
             for (auto &other : components.list)
               other->update_topology(state_, t);
         }
@@ -635,7 +630,7 @@ namespace shatter
       const auto &                             nodes = state_.nodes;
       std::vector<Output::Writer::BodySums>    sums(setup_.bodies.size());
       const std::vector<std::uint8_t> *particle =
-        particles ? &particles->is_particle() : nullptr;
+        particles() ? &particles()->is_particle() : nullptr;
       for (unsigned int b = 0; b < setup_.bodies.size(); ++b)
         {
           const auto &body = setup_.bodies[b];
@@ -677,8 +672,8 @@ namespace shatter
     Simulator::write_frame(const bool last)
     {
       const bool new_frame = writer_->last_frame_time() < t;
-      if (writer_->write_frame(state_, t, n_step, last) && particles)
-        writer_->write_particles(state_, particles->nodes(), particles->radii());
+      if (writer_->write_frame(state_, t, n_step, last) && particles())
+        writer_->write_particles(state_, particles()->nodes(), particles()->radii());
       if (!new_frame)
         return;
       if (params.output.write_render_states)
@@ -686,10 +681,10 @@ namespace shatter
           // Particle flags and radii per node for the renderer.
           std::vector<std::uint8_t> flag(state_.nodes.n, 0);
           std::vector<double>       radius(state_.nodes.n, 0.);
-          if (particles)
+          if (particles())
             {
-              const auto &nodes = particles->nodes();
-              const auto &r     = particles->radii();
+              const auto &nodes = particles()->nodes();
+              const auto &r     = particles()->radii();
               for (unsigned int k = 0; k < nodes.size(); ++k)
                 {
                   flag[nodes[k]]   = 1;
@@ -700,7 +695,7 @@ namespace shatter
         }
       if (fragments)
         {
-          last_fragments = fragments->compute(state_, particles->is_particle());
+          last_fragments = fragments->compute(state_, particles()->is_particle());
           writer_->write_fragments(t, n_step, last_fragments);
         }
     }
@@ -722,8 +717,9 @@ namespace shatter
       // 8: the scene's physics entries and a CRC-32.
       // 10: the global stable-step estimator's state.
       // 14: the step's components (time/step_components.h) each with
-      // their own part.
-      constexpr std::uint32_t checkpoint_version  = 14;
+      // their own part.  15: the time-step control without its count of
+      // a step's pair bounds (reset every step).
+      constexpr std::uint32_t checkpoint_version  = 15;
     } // namespace
 
     template <class Archive>
@@ -972,7 +968,7 @@ namespace shatter
       r.cpu_seconds       = process_cpu_seconds();
       r.cells             = state_.elements.n;
       r.vertices          = state_.nodes.n;
-      r.particles         = particles ? particles->n_particles() : 0;
+      r.particles         = particles() ? particles()->n_particles() : 0;
       r.frames            = writer_->n_frames();
       r.frame_interval    = params.output.frame_interval;
       return r;
@@ -1020,7 +1016,7 @@ namespace shatter
     {
       Summary summary(run);
       for (const auto &c : components.list)
-        c->write_summary(summary.root());
+        c->write_summary(summary.root(), state_);
       if (fragments)
         summary.add_fragments(last_fragments);
       summary.add_setup(setup_);

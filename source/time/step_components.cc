@@ -14,12 +14,11 @@ namespace shatter
     } // namespace
 
     ElementStep::ElementStep(Integrator &                                integrator,
-                             const State::State &                        state,
                              std::unique_ptr<GlobalStableStep>           global,
                              const unsigned int                          n_bodies,
                              std::function<void(const ElementResult &)> check)
-      : integrator(integrator)
-      , state(state)
+      : SerializedStepComponent<ElementStep>("element pass")
+      , integrator(integrator)
       , global(std::move(global))
       , check(std::move(check))
       , body_internal_(n_bodies, 0.)
@@ -61,7 +60,7 @@ namespace shatter
     }
 
     bool
-    ElementStep::failures_changed()
+    ElementStep::topology_changed(const State::State &state)
     {
       const auto &failed = state.elements.failed;
       if (failed.empty())
@@ -74,7 +73,7 @@ namespace shatter
     }
 
     void
-    ElementStep::write_summary(Json::Value &root) const
+    ElementStep::write_summary(Json::Value &root, const State::State &state) const
     {
       root["element_pass_seconds"] = wall_seconds;
       root["eroded_by_time_step"]  = Json::UInt64(eroded_by_time_step);
@@ -105,7 +104,10 @@ namespace shatter
     }
 
     ContactStep::ContactStep(std::unique_ptr<Contact::ContactSolver> solver)
-      : solver_(std::move(solver))
+      : SerializedStepComponent<ContactStep>("contact",
+                                             TimeStepControl::limit_contact_stiffness,
+                                             TimeStepControl::limit_contact_motion)
+      , solver_(std::move(solver))
     {}
 
     void
@@ -138,7 +140,7 @@ namespace shatter
     }
 
     void
-    ContactStep::write_summary(Json::Value &root) const
+    ContactStep::write_summary(Json::Value &root, const State::State &) const
     {
       root["contact_seconds"]   = wall_seconds;
       Json::Value &c            = root["contact"];
@@ -154,7 +156,10 @@ namespace shatter
     }
 
     ParticleStep::ParticleStep(std::unique_ptr<Particles::ParticleSystem> system)
-      : system_(std::move(system))
+      : SerializedStepComponent<ParticleStep>("particles",
+                                              TimeStepControl::limit_particle_stiffness,
+                                              TimeStepControl::limit_particle_motion)
+      , system_(std::move(system))
     {}
 
     void
@@ -186,7 +191,7 @@ namespace shatter
     }
 
     void
-    ParticleStep::write_summary(Json::Value &root) const
+    ParticleStep::write_summary(Json::Value &root, const State::State &) const
     {
       root["particle_seconds"]     = wall_seconds;
       Json::Value &p               = root["particles"];
@@ -224,7 +229,7 @@ namespace shatter
                                                         params.simulation.global_estimate_interval);
           }
         auto e     = std::make_unique<ElementStep>(
-          integrator, state, std::move(global), setup.bodies.size(), std::move(check));
+          integrator, std::move(global), setup.bodies.size(), std::move(check));
         c.elements = e.get();
         c.list.push_back(std::move(e));
       }

@@ -215,8 +215,16 @@ namespace shatter
       /** The particle system of components.particles (null when no
        *  element can fail) and the contact solver of components.contact
        *  (null when the scene has none), for frames and histories. */
-      Particles::ParticleSystem *   particles = nullptr;
-      const Contact::ContactSolver *contact   = nullptr;
+      Particles::ParticleSystem *
+      particles() const
+      {
+        return components.particles ? &components.particles->system() : nullptr;
+      }
+      const Contact::ContactSolver *
+      contact() const
+      {
+        return components.contact ? &components.contact->solver() : nullptr;
+      }
       std::unique_ptr<Output::Writer> writer_;
       ConditionalOStream              pcout;
       TimerOutput                     timer;
@@ -243,7 +251,7 @@ namespace shatter
       const Contact::ContactSolver *
       contact_solver() const
       {
-        return contact;
+        return contact();
       }
       /** Largest |relative energy error| seen so far [-]. */
       double
@@ -261,7 +269,7 @@ namespace shatter
       const Particles::ParticleSystem *
       particle_system() const
       {
-        return particles;
+        return particles();
       }
     };
   } // namespace Time

@@ -24,6 +24,7 @@
 
 #include <limits>
 #include <string>
+#include <utility>
 
 namespace shatter
 {
@@ -53,23 +54,43 @@ namespace shatter
     class StepComponent
     {
     public:
+      /** @p name: its name in the log; @p stiffness_limit and
+       *  @p motion_limit: the causes (TimeStepControl::limit_*) its omega^2
+       *  and its motion limit count as when they limit the step. */
+      explicit StepComponent(std::string  name,
+                             unsigned int stiffness_limit = TimeStepControl::limit_elements,
+                             unsigned int motion_limit    = TimeStepControl::limit_elements)
+        : name_(std::move(name))
+        , stiffness_limit_(stiffness_limit)
+        , motion_limit_(motion_limit)
+      {}
+
       virtual ~StepComponent() = default;
 
-      /** Its name in the log ("element pass", "contact", "particles"). */
-      virtual std::string
-      name() const = 0;
-
-      /** The causes (TimeStepControl::limit_*) its omega^2 and its motion
-       *  limit count as when they limit the step. */
-      virtual unsigned int
+      const std::string &
+      name() const
+      {
+        return name_;
+      }
+      unsigned int
       stiffness_limit() const
       {
-        return TimeStepControl::limit_elements;
+        return stiffness_limit_;
       }
-      virtual unsigned int
+      unsigned int
       motion_limit() const
       {
-        return TimeStepControl::limit_elements;
+        return motion_limit_;
+      }
+
+      /** Whether its last compute() changed the mesh's topology (failed
+       *  elements in @p state since the last call): every component then
+       *  renews its own (update_topology()).  Only the element pass fails
+       *  elements. */
+      virtual bool
+      topology_changed(const State::State & /*state*/)
+      {
+        return false;
       }
 
       /** Once after the first element pass: the elements' stable step at
@@ -96,9 +117,10 @@ namespace shatter
       virtual void
       add_energy(EnergySources &sources) const = 0;
 
-      /** Its part of summary.json (in @p root, under its own keys). */
+      /** Its part of summary.json (in @p root, under its own keys) at the
+       *  end of a run in @p state. */
       virtual void
-      write_summary(Json::Value &root) const = 0;
+      write_summary(Json::Value &root, const State::State &state) const = 0;
 
       /** Its part of the checkpoint. */
       virtual void
@@ -108,6 +130,10 @@ namespace shatter
 
       /** Wall time of compute() and update_topology() [s]. */
       double wall_seconds = 0;
+
+    private:
+      std::string  name_;
+      unsigned int stiffness_limit_, motion_limit_;
     };
 
     /** save() and load() by the class's serialize(Archive &). */
@@ -115,6 +141,8 @@ namespace shatter
     class SerializedStepComponent : public StepComponent
     {
     public:
+      using StepComponent::StepComponent;
+
       void
       save(Checkpoint::OArchive &ar) override
       {

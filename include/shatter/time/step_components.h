@@ -39,16 +39,9 @@ namespace shatter
        * (Simulation/Stable time step = element: it then costs nothing).
        */
       ElementStep(Integrator &                                integrator,
-                  const State::State &                        state,
                   std::unique_ptr<GlobalStableStep>           global,
                   const unsigned int                          n_bodies,
                   std::function<void(const ElementResult &)> check);
-
-      std::string
-      name() const override
-      {
-        return "element pass";
-      }
 
       StepBounds
       compute(State::State &state, const double dt, const double dt_critical) override;
@@ -61,7 +54,7 @@ namespace shatter
       }
 
       void
-      write_summary(Json::Value &root) const override;
+      write_summary(Json::Value &root, const State::State &state) const override;
 
       /** The elements' bound for the next step from the element bound
        *  @p dt_bound: the global estimate (never below it) or itself. */
@@ -71,7 +64,7 @@ namespace shatter
       /** Whether the number of failed elements changed since the last
        *  call. */
       bool
-      failures_changed();
+      topology_changed(const State::State &state) override;
 
       /** Internal work and eroded energy per body since the start [J]. */
       const std::vector<double> &
@@ -102,7 +95,6 @@ namespace shatter
 
     private:
       Integrator &                               integrator;
-      const State::State &                       state;
       std::unique_ptr<GlobalStableStep>          global;
       std::function<void(const ElementResult &)> check;
       /** Internal work of all elements and energy of the failed ones [J]. */
@@ -121,22 +113,6 @@ namespace shatter
     {
     public:
       explicit ContactStep(std::unique_ptr<Contact::ContactSolver> solver);
-
-      std::string
-      name() const override
-      {
-        return "contact";
-      }
-      unsigned int
-      stiffness_limit() const override
-      {
-        return TimeStepControl::limit_contact_stiffness;
-      }
-      unsigned int
-      motion_limit() const override
-      {
-        return TimeStepControl::limit_contact_motion;
-      }
 
       /** The soft penalty's reference step. */
       void
@@ -160,7 +136,7 @@ namespace shatter
       }
 
       void
-      write_summary(Json::Value &root) const override;
+      write_summary(Json::Value &root, const State::State &state) const override;
 
       const Contact::ContactSolver &
       solver() const
@@ -201,22 +177,6 @@ namespace shatter
     public:
       explicit ParticleStep(std::unique_ptr<Particles::ParticleSystem> system);
 
-      std::string
-      name() const override
-      {
-        return "particles";
-      }
-      unsigned int
-      stiffness_limit() const override
-      {
-        return TimeStepControl::limit_particle_stiffness;
-      }
-      unsigned int
-      motion_limit() const override
-      {
-        return TimeStepControl::limit_particle_motion;
-      }
-
       /** New particles (relaxed births after the start). */
       void
       update_topology(const State::State &state, const double t) override;
@@ -233,7 +193,7 @@ namespace shatter
       }
 
       void
-      write_summary(Json::Value &root) const override;
+      write_summary(Json::Value &root, const State::State &state) const override;
 
       Particles::ParticleSystem &
       system()

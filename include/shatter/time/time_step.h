@@ -58,7 +58,8 @@ namespace shatter
        *  limit in dt_critical and dt_motion. */
       unsigned int stiffness_cause = limit_contact_stiffness,
                    motion_cause    = limit_contact_motion;
-      /** Components that put a pair (omega^2) bound since begin(). */
+      /** Components that put a pair (omega^2) bound since begin() (within
+       *  a step: not in the checkpoint). */
       unsigned int n_pair_bounds = 0;
       /** The last step [s] (0 before the first). */
       double dt_old = 0;
@@ -179,8 +180,7 @@ namespace shatter
       serialize(Archive &ar)
       {
         ar &limit_counts &current_limit &dt_critical_elements &stiffness_cause &motion_cause &
-          n_pair_bounds &dt_old &dt_critical &dt_element &dt_min_seen &dt_max_seen &
-          dt_motion;
+          dt_old &dt_critical &dt_element &dt_min_seen &dt_max_seen &dt_motion;
       }
     };
   } // namespace Time
