@@ -1,5 +1,8 @@
 # deal.II-style tests: NAME.cc (or NAME.prm run by TEST_TARGET) + NAME.output,
 # compared by numdiff.  Each test asserts its own tolerance with AssertThrow.
+# A test whose scene is only a scene reads it from core/scenes/NAME.prm
+# (tests.h: test_scene, scene_text); a NAME.prm next to NAME.cc would be a
+# second test of that name for deal.II's pickup.
 set(TEST_LIBRARIES shatter)
 set(TEST_TARGET shatter_exe)
 include_directories(${CMAKE_CURRENT_SOURCE_DIR})

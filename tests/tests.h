@@ -291,6 +291,33 @@ end
     return shatter::AllParameters::read(
       shatter::Parameters::InputFile::from_string(text, name));
   }
+
+  /** The path of the scene @p name of the test suite (tests/core/scenes/):
+   *  a .prm a user can run with shatter itself. */
+  inline std::string
+  scene_file(const std::string &name)
+  {
+    return std::string(SHATTER_SOURCE_DIR) + "/tests/core/scenes/" + name;
+  }
+
+  /** The text of the scene @p name (for tests that write variants of it). */
+  inline std::string
+  scene_text(const std::string &name)
+  {
+    std::ifstream in(scene_file(name));
+    AssertThrow(in, dealii::ExcMessage("cannot read " + scene_file(name)));
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+
+  /** The parameters of the scene @p name with the overrides @p set
+   *  ("Subsection/Entry=value", as shatter's --set). */
+  inline shatter::AllParameters
+  test_scene(const std::string &name, const std::vector<std::string> &set = {})
+  {
+    return shatter::AllParameters::read(shatter::Parameters::InputFile(scene_file(name), set));
+  }
 } // namespace shatter_tests
 
 #endif

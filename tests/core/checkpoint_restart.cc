@@ -32,63 +32,7 @@ namespace fs = std::filesystem;
 
 namespace
 {
-  const std::string scene = R"(
-subsection Simulation
-  set End time = 2e-4
-  set Erosion time step ratio = 0.1
-end
-subsection Output
-  set Write frames = false
-  set Write render states = true
-  set Frame interval = 2e-5
-  set History interval = 10
-  set Checkpoint interval = 200
-  set Checkpoint wall interval = 0
-end
-subsection Scene
-  set Bodies = block, plate
-  set Materials = aluminium, porcelain
-  set Rigid planes = ground
-end
-subsection Rigid plane ground
-  set Point = 0, 0, 0
-  set Normal = 0, 0, 1
-  set Friction coefficient = 0.3
-end
-subsection Contact
-  set Mesh contact = true
-end
-subsection Material aluminium
-  set Library = al6061_t6
-  set Damage = johnson-cook, brittle
-  subsection Brittle
-    set Spall pressure = 1.2e9
-  end
-end
-subsection Material porcelain
-  set Library = porcelain
-end
-subsection Body block
-  set Material = aluminium
-  set Translation = 0, 0, 0.0041
-  set Initial velocity = 0, 0, -150
-  subsection Mesh
-    set Shape = box
-    set Lower corner = -0.003, -0.003, 0
-    set Upper corner = 0.003, 0.003, 0.006
-    set Element size = 0.0015
-  end
-end
-subsection Body plate
-  set Material = porcelain
-  subsection Mesh
-    set Shape = plate
-    set Lower corner = -0.012, -0.012, 0.0001
-    set Upper corner = 0.012, 0.012, 0.004
-    set Element size = 0.0015
-  end
-end
-)";
+  const std::string scene = scene_text("checkpoint_restart.prm");
 
   std::string
   read(const fs::path &file)

@@ -19,49 +19,7 @@ main()
   initlog();
   const double E = 200e9, rho = 7850, L = 0.1, v = 1;
   const double c = std::sqrt(E / rho);
-  const std::string prm = R"(
-subsection Simulation
-  set End time = 6e-5
-  set Output directory = out
-end
-subsection Output
-  set Write frames = false
-end
-subsection Scene
-  set Bodies = A, B
-  set Materials = steel
-end
-subsection Contact
-  set Mesh contact  = true
-  set Penalty scale = 1
-end
-subsection Material steel
-  set Model = hypoelastic
-  set Density = 7850
-  set Young's modulus = 200e9
-  set Poisson's ratio = 0
-end
-subsection Body A
-  set Material = steel
-  set Initial velocity = 0, 0, 1
-  subsection Mesh
-    set Shape = box
-    set Lower corner = 0, 0, -0.1
-    set Upper corner = 0.01, 0.01, 0
-    set Element size = 0.0025
-  end
-end
-subsection Body B
-  set Material = steel
-  subsection Mesh
-    set Shape = box
-    set Lower corner = 0, 0, 0.000001
-    set Upper corner = 0.01, 0.01, 0.100001
-    set Element size = 0.0025
-  end
-end
-)";
-  const AllParameters params = parameters(prm);
+  const AllParameters params = test_scene("contact_bars.prm");
   Time::Simulator     sim(params, quiet_run());
   sim.setup();
   const auto &nodes = sim.state().nodes;

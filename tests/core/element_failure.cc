@@ -18,31 +18,7 @@ int
 main()
 {
   initlog();
-  const std::string prm = R"(
-subsection Simulation
-  set End time = 3e-5
-  set Output directory = out
-end
-subsection Output
-  set Write frames = false
-end
-subsection Scene
-  set Bodies = bar
-  set Materials = porcelain
-end
-subsection Material porcelain
-  set Library = porcelain
-end
-subsection Body bar
-  set Material = porcelain
-  subsection Mesh
-    set Shape = box
-    set Upper corner = 0.004, 0.004, 0.04
-    set Element size = 0.001
-  end
-end
-)";
-  const AllParameters params = parameters(prm);
+  const AllParameters params = test_scene("element_failure.prm");
   Time::RunOptions    options;
   options.overwrite = true;
   options.verbose   = false;

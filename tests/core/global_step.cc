@@ -29,35 +29,6 @@ using namespace shatter_tests;
 
 namespace
 {
-  const std::string cylinder = R"(
-subsection Simulation
-  set End time = 1e-6
-  set Output directory = out_global
-  set Stable time step = global
-end
-subsection Output
-  set Write frames = false
-end
-subsection Scene
-  set Bodies = bar
-  set Materials = copper
-end
-subsection Material copper
-  set Model = hypoelastic
-  set Density = 8960
-  set Young's modulus = 124e9
-  set Poisson's ratio = 0.34
-end
-subsection Body bar
-  set Material = copper
-  subsection Mesh
-    set Shape = cylinder
-    set Radius = 0.003
-    set Length = 0.008
-    set Element size = 0.0016
-  end
-end
-)";
 
   double
   dot(const std::vector<double> &a, const std::vector<double> &b)
@@ -74,7 +45,7 @@ main()
 {
   initlog();
   {
-    const AllParameters params = parameters(cylinder);
+    const AllParameters params = test_scene("global_step_cylinder.prm");
     Time::Simulator     sim(params, quiet_run());
     sim.setup();
     const auto *g = sim.global_stable_step();

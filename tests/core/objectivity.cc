@@ -17,34 +17,6 @@ using namespace dealii;
 
 namespace
 {
-  const std::string prm = R"(
-subsection Simulation
-  set End time = 1
-  set Output directory = out
-end
-subsection Output
-  set Write frames = false
-end
-subsection Scene
-  set Bodies = block
-  set Materials = steel
-end
-subsection Material steel
-  set Model = hypoelastic
-  set Density = 7800
-  set Young's modulus = 200e9
-  set Poisson's ratio = 0.3
-end
-subsection Body block
-  set Material = steel
-  subsection Mesh
-    set Shape = box
-    set Lower corner = -0.01, -0.005, -0.002
-    set Upper corner = 0.01, 0.005, 0.002
-    set Element size = 0.002
-  end
-end
-)";
 
   /** Rotate all nodes rigidly by angle/steps per step; return R. */
   Tensor<2, 3>
@@ -84,7 +56,7 @@ int
 main()
 {
   initlog();
-  const AllParameters params = parameters(prm);
+  const AllParameters params = test_scene("objectivity.prm");
   Time::RunOptions    options;
   options.overwrite = true;
   options.verbose   = false;

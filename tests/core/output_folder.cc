@@ -31,29 +31,7 @@ namespace fs = std::filesystem;
 
 namespace
 {
-  const std::string scene = R"(subsection Simulation
-  set End time = 1e-5
-  set Output directory = out
-end
-subsection Scene
-  set Bodies = bar
-  set Materials = steel
-end
-subsection Material steel
-  set Model = hypoelastic
-  set Density = 7850
-  set Young's modulus = 210e9
-  set Poisson's ratio = 0.3
-end
-subsection Body bar
-  set Material = steel
-  subsection Mesh
-    set Shape = box
-    set Upper corner = 0.01, 0.01, 0.01
-    set Element size = 0.005
-  end
-end
-)";
+  const std::string scene = scene_text("output_folder.prm");
 
   std::string
   slurp(const fs::path &file)

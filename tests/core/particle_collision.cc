@@ -14,39 +14,7 @@ int
 main()
 {
   initlog();
-  const std::string prm = R"(
-subsection Simulation
-  set End time = 2e-5
-  set Time step safety factor = 0.9
-  set Output directory = out
-end
-subsection Output
-  set Write frames = false
-end
-subsection Scene
-  set Bodies = grains
-  set Materials = rock
-end
-subsection Particles
-  set Pressure potential = false
-end
-subsection Material rock
-  set Model = hypoelastic
-  set Density = 2600
-  set Young's modulus = 50e9
-  set Poisson's ratio = 0.25
-end
-subsection Body grains
-  set Material = rock
-  set Start as particles = true
-  subsection Mesh
-    set Shape = box
-    set Upper corner = 0.001, 0.001, 0.001
-    set Subdivisions = 1, 1, 1
-  end
-end
-)";
-  const AllParameters params = parameters(prm);
+  const AllParameters params = test_scene("particle_collision.prm");
   Time::Simulator     sim(params, quiet_run());
   sim.setup();
   auto &nodes = sim.state().nodes;

@@ -22,45 +22,7 @@ int
 main()
 {
   initlog();
-  const std::string prm = R"(
-subsection Simulation
-  set End time = 1
-  set Maximum number of steps = 200
-  set Output directory = out
-end
-subsection Output
-  set Write frames = false
-end
-subsection Scene
-  set Bodies = block
-  set Materials = glass
-end
-subsection Contact
-  set Mesh contact = true
-end
-subsection Material glass
-  set Model = visco-elasto-plastic
-  set Density = 2500
-  set Young's modulus = 70e9
-  set Poisson's ratio = 0.2
-  set Damage = brittle
-  subsection Brittle
-    set Tensile strength = 1e30
-    set Fracture energy = 50
-  end
-end
-subsection Body block
-  set Material = glass
-  set Initial velocity = 3, -1, 2
-  set Initial angular velocity = 0, 0, 300
-  subsection Mesh
-    set Shape = box
-    set Upper corner = 0.01, 0.01, 0.01
-    set Subdivisions = 5, 5, 5
-  end
-end
-)";
-  const AllParameters params = parameters(prm);
+  const AllParameters params = test_scene("particle_conversion.prm");
   Time::Simulator     sim(params, quiet_run());
   sim.setup();
   auto &      state = sim.state();
@@ -190,11 +152,8 @@ end
   // volume (a quarter of each failed element's V, from the test's own
   // volumes), not of mass / rho.
   {
-    std::string prm_scaled = prm;
-    prm_scaled.replace(prm_scaled.find("  set End time = 1"),
-                       std::string("  set End time = 1").size(),
-                       "  set End time = 1\n  set Mass scaling time step = 1e-6");
-    const AllParameters params_scaled = parameters(prm_scaled);
+    const AllParameters params_scaled =
+      test_scene("particle_conversion.prm", {"Simulation/Mass scaling time step=1e-6"});
     Time::Simulator     scaled(params_scaled, quiet_run());
     scaled.setup();
     auto &s_el = scaled.state().elements;

@@ -15,49 +15,7 @@ int
 main()
 {
   initlog();
-  const std::string prm = R"(
-subsection Simulation
-  set End time = 6e-6
-  set Output directory = out
-end
-subsection Output
-  set Write frames = false
-end
-subsection Scene
-  set Bodies = plate, shot
-  set Materials = steel
-end
-subsection Contact
-  set Mesh contact = true
-end
-subsection Material steel
-  set Model = hypoelastic
-  set Density = 7850
-  set Young's modulus = 210e9
-  set Poisson's ratio = 0.3
-end
-subsection Body plate
-  set Material = steel
-  subsection Mesh
-    set Shape = plate
-    set Lower corner = -0.01, -0.01, -0.002
-    set Upper corner = 0.01, 0.01, 0
-    set Element size = 0.001
-  end
-end
-subsection Body shot
-  set Material = steel
-  set Start as particles = true
-  set Initial velocity = 0, 0, -1000
-  subsection Mesh
-    set Shape = box
-    set Lower corner = -0.0005, -0.0005, 0.0003
-    set Upper corner = 0.0005, 0.0005, 0.0013
-    set Subdivisions = 1, 1, 1
-  end
-end
-)";
-  const AllParameters params = parameters(prm);
+  const AllParameters params = test_scene("particle_plate.prm");
   Time::Simulator     sim(params, quiet_run());
   sim.setup();
   const auto &nodes = sim.state().nodes;

@@ -23,38 +23,7 @@ int
 main()
 {
   initlog();
-  const std::string prm = R"(
-subsection Simulation
-  set End time = 2e-5
-  set Output directory = out
-end
-subsection Output
-  set Write frames = false
-  set History interval = 10
-  set Probe points = 0.001, 0.002, 0.003
-end
-subsection Scene
-  set Bodies = block
-  set Materials = steel
-end
-subsection Material steel
-  set Model = hypoelastic
-  set Density = 7850
-  set Young's modulus = 210e9
-  set Poisson's ratio = 0.3
-end
-subsection Body block
-  set Material = steel
-  set Initial velocity = 3, -2, 5
-  subsection Mesh
-    set Shape = box
-    set Lower corner = -0.005, -0.005, -0.005
-    set Upper corner = 0.005, 0.005, 0.005
-    set Element size = 0.0025
-  end
-end
-)";
-  const AllParameters params = parameters(prm);
+  const AllParameters params = test_scene("probes.prm");
   Time::Simulator     sim(params, quiet_run());
   sim.setup();
   sim.run();

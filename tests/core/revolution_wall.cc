@@ -22,34 +22,10 @@ int
 main()
 {
   initlog();
-  const std::string prm = R"(
-subsection Simulation
-  set End time = 1
-end
-subsection Scene
-  set Bodies = tube
-  set Materials = glass
-end
-subsection Material glass
-  set Model = hypoelastic
-  set Density = 2800
-  set Young's modulus = 48e9
-  set Poisson's ratio = 0.2
-end
-subsection Body tube
-  set Material = glass
-  subsection Mesh
-    set Shape = revolution
-    set Profile = 0.03,0; 0.03,0.06
-    set Wall thickness = 0.005
-    set Element size = 0.01
-  end
-end
-)";
   const double R = 0.03, t = 0.005, L = 0.06;
   State::State state;
   State::Setup setup;
-  State::build(parameters(prm).scene, "test.prm", state, setup);
+  State::build(test_scene("revolution_wall.prm").scene, "test.prm", state, setup);
   const auto & x  = state.nodes.x0;
   const auto & el = state.elements;
 
