@@ -7,7 +7,10 @@
 #include <shatter/base/archive.h>
 #include <shatter/base/checkpoint_file.h>
 #include <shatter/base/exceptions.h>
+#include <shatter/base/format.h>
 #include <shatter/output/json.h>
+#include <shatter/state/diagnostics.h>
+#include <shatter/state/mass_scaling.h>
 #include <shatter/time/simulator.h>
 
 
@@ -27,13 +30,7 @@ namespace shatter
   {
     namespace
     {
-      std::string
-      fmt(const double x, const int precision = 4)
-      {
-        std::ostringstream s;
-        s << std::setprecision(precision) << x;
-        return s.str();
-      }
+      using Format::number;
 
       using WallClock::now;
     } // namespace
@@ -58,32 +55,12 @@ namespace shatter
         writer_->log(line);
     }
 
-    std::string
-    Simulator::describe_element(const unsigned int e) const
-    {
-      if (e >= state_.elements.n)
-        return "no element (contact, particles or the motion limit)";
-      const auto &el   = state_.elements;
-      const auto &body = setup_.bodies[el.body[e]];
-      double      c[3] = {0, 0, 0};
-      for (const auto n : el.nodes[e])
-        for (unsigned int d = 0; d < 3; ++d)
-          c[d] += 0.25 * state_.nodes.x[3 * n + d];
-      const auto cell = std::find(body.cell_to_element.begin(),
-                               body.cell_to_element.end(),
-                               e) -
-                     body.cell_to_element.begin();
-      return "element " + std::to_string(e) + " (body " + body.name +
-             ", cell " + std::to_string(cell) + ", at " +
-             fmt(c[0]) + ", " + fmt(c[1]) + ", " + fmt(c[2]) + " m)";
-    }
-
     void
     Simulator::setup()
     {
       TimerOutput::Scope scope(timer, "setup");
       State::build(params.scene, params.file_name, state_, setup_);
-      check_bodies_against_planes();
+      State::check_bodies_against_planes(params.scene, params.file_name, state_, setup_);
       writer_ = std::make_unique<Output::Writer>(params.output,
                                                  params.simulation.output_directory,
                                                  options.overwrite,
@@ -150,19 +127,19 @@ namespace shatter
           std::to_string(MultithreadInfo::n_threads()) + " thread(s)");
       const auto &q = setup_.quality;
       log("mesh: " + std::to_string(q.cells) + " tetrahedra, " +
-          std::to_string(q.vertices) + " vertices, edges " + fmt(q.min_edge) +
-          " .. " + fmt(q.max_edge) + " m, min dihedral angle " +
-          fmt(q.min_dihedral_angle) + " deg at " +
-          describe_element(q.min_dihedral_element));
+          std::to_string(q.vertices) + " vertices, edges " + number(q.min_edge) +
+          " .. " + number(q.max_edge) + " m, min dihedral angle " +
+          number(q.min_dihedral_angle) + " deg at " +
+          State::describe_element(state_, setup_, q.min_dihedral_element));
       for (const auto &b : setup_.bodies)
         if (b.volume.exact > 0)
-          log("mesh volume of Body " + b.name + ": " + fmt(b.volume.meshed) +
-              " m^3 of the body's " + fmt(b.volume.exact) +
+          log("mesh volume of Body " + b.name + ": " + number(b.volume.meshed) +
+              " m^3 of the body's " + number(b.volume.exact) +
               (b.volume.standard_error > 0 ?
-                 " +- " + fmt(b.volume.standard_error) + " m^3 (sampled in " +
-                   fmt(b.volume.seconds) + " s)" :
+                 " +- " + number(b.volume.standard_error) + " m^3 (sampled in " +
+                   number(b.volume.seconds) + " s)" :
                  std::string(" m^3")) +
-              ", " + fmt(100 * b.volume.meshed / b.volume.exact) + " %");
+              ", " + number(100 * b.volume.meshed / b.volume.exact) + " %");
       for (const auto &w : setup_.warnings)
         log("warning: " + w);
       if (params.simulation.time_step_factor > 1)
@@ -172,7 +149,7 @@ namespace shatter
           // unstable; the energy check stops it when it does.
           setup_.warnings.push_back(
             params.file_name + ": 'Simulation/Time step safety factor' = " +
-            fmt(params.simulation.time_step_factor) +
+            number(params.simulation.time_step_factor) +
             " is above 1: the step exceeds the stable estimate and the run may "
             "become unstable (the energy check, 'Simulation/Maximum energy "
             "error', stops it when it does). Use 0 < factor <= 1.");
@@ -184,7 +161,7 @@ namespace shatter
             std::to_string(r.block_offsets.size() - 1) + " blocks of " +
             std::to_string(r.colour_offsets.size() - 1) + " colours");
       log("active: leapfrog time integration, time step factor " +
-          fmt(params.simulation.time_step_factor));
+          number(params.simulation.time_step_factor));
       if (params.scene.gravity.norm() > 0)
         log("active: gravity");
       if (!state_.constraints.empty())
@@ -198,14 +175,14 @@ namespace shatter
                 std::string(params.contact.self_contact ? "with" : "without") +
                 " self contact), " + std::to_string(contact()->n_segments()) +
                 " master segments, " + std::to_string(contact()->n_slaves()) +
-                " slave nodes, friction " + fmt(params.contact.friction));
+                " slave nodes, friction " + number(params.contact.friction));
         }
       for (const auto &p : params.scene.rigid_planes)
         log("active: rigid plane " + p.name + " (" +
             (p.enforcement == Contact::RigidPlaneParameters::Enforcement::kinematic ?
                std::string("kinematic wall") + (p.velocity.norm() > 0 ? ", moving" : "") :
                std::string("penalty")) +
-            "), friction " + fmt(p.friction));
+            "), friction " + number(p.friction));
     }
 
     void
@@ -216,7 +193,7 @@ namespace shatter
       state_.elements.erosion_min_ratio = params.simulation.erosion_volume_ratio;
       if (params.simulation.erosion_volume_ratio > 0)
         log("active: erosion by compression below a volume ratio of " +
-            fmt(params.simulation.erosion_volume_ratio));
+            number(params.simulation.erosion_volume_ratio));
       const double dt2ms = params.simulation.mass_scaling_time_step;
       if (dt2ms > 0)
         state_.elements.rate2.assign(state_.elements.n, 0.);
@@ -233,7 +210,7 @@ namespace shatter
           state_.elements.erosion_rate2 = 1 / (dt_erode * dt_erode);
           log("active: erosion by time step: elements whose stable step "
               "falls below " +
-              fmt(dt_erode) + " s fail");
+              number(dt_erode) + " s fail");
         }
       {
         // Erosion of crushed cracked material by its time step.
@@ -249,7 +226,7 @@ namespace shatter
             const double dt_erode = ratio * time_step.dt_critical;
             state_.elements.crack_erosion_rate2 = 1 / (dt_erode * dt_erode);
             log("active: erosion of fully cracked elements whose stable step falls below " +
-                fmt(dt_erode) + " s, or whose strain reaches the 'Erosion strain'");
+                number(dt_erode) + " s, or whose strain reaches the 'Erosion strain'");
           }
       }
       const double dt_bound = time_step.dt_critical;
@@ -289,8 +266,8 @@ namespace shatter
         for (auto &c : components.list)
           c->update_topology(state_, t);
       component_passes(0, 1);
-      log("stable time step " + fmt(dt_bound) + " s limited by " +
-          describe_element(time_step.dt_element));
+      log("stable time step " + number(dt_bound) + " s limited by " +
+          State::describe_element(state_, setup_, time_step.dt_element));
       const GlobalStableStep *global_step = components.elements->global_stable_step();
       if (global_step && global_step->n_estimates() > 0 &&
           global_step->last_estimate().ritz > 0)
@@ -298,11 +275,11 @@ namespace shatter
           const auto &g = global_step->last_estimate();
           log("active: global stable time step (Lanczos on M^-1 K every " +
               std::to_string(params.simulation.global_estimate_interval) +
-              " steps): " + fmt(time_step.dt_critical_elements) + " s, " +
-              fmt(time_step.dt_critical_elements / dt_bound) + " times the element bound (" +
+              " steps): " + number(time_step.dt_critical_elements) + " s, " +
+              number(time_step.dt_critical_elements / dt_bound) + " times the element bound (" +
               std::to_string(g.iterations) + " Lanczos steps, omega " +
-              fmt(std::sqrt(g.omega2())) + " 1/s, residual " +
-              fmt(g.residual / g.ritz, 2) + " of omega^2)");
+              number(std::sqrt(g.omega2())) + " 1/s, residual " +
+              number(g.residual / g.ritz, 2) + " of omega^2)");
         }
     }
 
@@ -321,10 +298,10 @@ namespace shatter
       if (seconds > 86400)
         {
           setup_.warnings.push_back(
-            params.file_name + ": 'Simulation/End time' = " + fmt(params.simulation.end_time) +
-            " s needs about " + fmt(steps, 3) + " steps of " + fmt(dt, 3) + " s for " +
+            params.file_name + ": 'Simulation/End time' = " + number(params.simulation.end_time) +
+            " s needs about " + number(steps, 3) + " steps of " + number(dt, 3) + " s for " +
             std::to_string(state_.elements.n) + " elements: at least " +
-            fmt(seconds / 86400, 3) + " days even at " + fmt(fastest, 2) +
+            number(seconds / 86400, 3) + " days even at " + number(fastest, 2) +
             " element-cycles/s (faster than any measured); check the end time, the "
             "element sizes and 'Simulation/Time step safety factor'" +
             (capped ? " ('Simulation/Maximum number of steps' = " +
@@ -335,115 +312,26 @@ namespace shatter
     }
 
     void
-    Simulator::check_bodies_against_planes()
-    {
-      // A body wholly behind a rigid plane is outside the domain of the
-      // scene: an input error.  A body partly behind one starts penetrated;
-      // that penetration is ignored (per-node offsets, LS-DYNA IGNORE) and
-      // reported.
-      const auto &nodes = state_.nodes;
-      for (const auto &plane : params.scene.rigid_planes)
-        for (unsigned int b = 0; b < setup_.bodies.size(); ++b)
-          {
-            const auto & body    = setup_.bodies[b];
-            double       highest = -std::numeric_limits<double>::max();
-            double       deepest = 0;
-            unsigned int behind = 0, deepest_node = body.node_begin;
-            for (unsigned int i = body.node_begin; i < body.node_end; ++i)
-              {
-                double d = 0;
-                for (unsigned int k = 0; k < 3; ++k)
-                  d += (nodes.x[3 * i + k] - plane.point[k]) * plane.normal[k];
-                highest = std::max(highest, d);
-                if (d < 0)
-                  {
-                    ++behind;
-                    if (d < deepest)
-                      {
-                        deepest      = d;
-                        deepest_node = i;
-                      }
-                  }
-              }
-            if (body.node_end == body.node_begin)
-              continue;
-            const std::string at = fmt(nodes.x[3 * deepest_node]) + ", " +
-                                   fmt(nodes.x[3 * deepest_node + 1]) + ", " +
-                                   fmt(nodes.x[3 * deepest_node + 2]) + " m";
-            AssertThrow(highest >= 0,
-                        ExcInput(params.file_name + ": Body " + body.name +
-                                 " lies wholly behind Rigid plane " + plane.name +
-                                 " (outside the scene's domain; its node at " + at +
-                                 " is " + fmt(-deepest) +
-                                 " m behind it): check the body's Translation "
-                                 "and the plane's Point and Normal (which points "
-                                 "towards the bodies)"));
-            if (behind > 0)
-              setup_.warnings.push_back(
-                params.file_name + ": " + std::to_string(behind) +
-                " nodes of Body " + body.name + " start behind Rigid plane " +
-                plane.name + " (deepest " + fmt(-deepest) + " m, at " + at +
-                "); that penetration is ignored (the contact acts on its growth)");
-          }
-    }
-
-    void
     Simulator::apply_mass_scaling(const double target)
     {
-      // Element e gets the density factor s_e = (target / (f dt_e))^2 >= 1,
-      // f the safety factor, dt_e = 1/sqrt(rate2_e) its stable step: the
-      // step of the scaled element is target / f.  The added mass goes to
-      // its nodes as a quarter each, as the lumped mass.
-      auto &       el = state_.elements;
-      auto &       nodes = state_.nodes;
-      const double f  = params.simulation.time_step_factor;
-      el.inertia_scale.assign(el.n, 1.);
-      double       m0 = 0, added = 0, rate2_max = 0;
-      unsigned int scaled = 0, rate2_element = 0;
-      for (const auto m : nodes.mass)
-        m0 += m;
-      for (unsigned int e = 0; e < el.n; ++e)
+      const State::MassScaling ms = State::scale_masses(
+        params.scene, setup_, target, params.simulation.time_step_factor, state_);
+      if (ms.rate2_max > 0)
         {
-          if (!el.failed.empty() && el.failed[e])
-            continue;
-          const double s = target * target * el.rate2[e] / (f * f);
-          double       rate2 = el.rate2[e];
-          if (s > 1)
-            {
-              const double rho =
-                params.scene.materials[setup_.bodies[el.body[e]].material]
-                  .density;
-              const double dm = (s - 1) * rho * el.volume0[e];
-              for (const auto n : el.nodes[e])
-                nodes.mass[n] += dm / 4;
-              added += dm;
-              el.inertia_scale[e] = s;
-              rate2 /= s;
-              ++scaled;
-            }
-          if (rate2 > rate2_max)
-            {
-              rate2_max     = rate2;
-              rate2_element = e;
-            }
+          time_step.dt_critical = 1 / std::sqrt(ms.rate2_max);
+          time_step.dt_element  = ms.rate2_element;
         }
-      el.rate2.clear();
-      if (rate2_max > 0)
-        {
-          time_step.dt_critical = 1 / std::sqrt(rate2_max);
-          time_step.dt_element  = rate2_element;
-        }
-      added_mass_fraction = added / m0;
-      log("active: mass scaling to a step of " + fmt(target) + " s: " +
-          std::to_string(scaled) + " element(s) scaled, added mass " +
-          fmt(100 * added_mass_fraction) + " % of " + fmt(m0) + " kg");
+      added_mass_fraction = ms.added_fraction();
+      log("active: mass scaling to a step of " + number(target) + " s: " +
+          std::to_string(ms.scaled) + " element(s) scaled, added mass " +
+          number(100 * added_mass_fraction) + " % of " + number(ms.initial_mass) + " kg");
       // More than 1 % changes the physics, not only the slivers (issue 19).
       if (added_mass_fraction > 0.01)
         {
           setup_.warnings.push_back(
-            params.file_name + ": 'Simulation/Mass scaling time step' = " + fmt(target) +
-            " s adds " + fmt(100 * added_mass_fraction) + " % to the mass (" +
-            std::to_string(scaled) +
+            params.file_name + ": 'Simulation/Mass scaling time step' = " + number(target) +
+            " s adds " + number(100 * added_mass_fraction) + " % to the mass (" +
+            std::to_string(ms.scaled) +
             " elements scaled): inertia, wave speeds and impact energies are off by "
             "about that much. Accepted without warning: a step that adds at most 1 % "
             "(the slivers only), or 0 (no mass scaling).");
@@ -462,9 +350,9 @@ namespace shatter
       m << "the solution blew up at t = " << t << " s (step " << n_step
         << "): ";
       if (r.bad_element != numbers::invalid_unsigned_int)
-        m << describe_element(r.bad_element)
+        m << State::describe_element(state_, setup_, r.bad_element)
           << (std::isfinite(r.bad_jacobian) ?
-                " inverted (volume ratio J = " + fmt(r.bad_jacobian) + ")" :
+                " inverted (volume ratio J = " + number(r.bad_jacobian) + ")" :
                 " has a non-finite volume ratio (NaN/Inf)");
       else
         m << "non-finite internal energy or time step (NaN/Inf)";
@@ -508,61 +396,16 @@ namespace shatter
             << "step safety factor' (now " << params.simulation.time_step_factor
             << (params.simulation.time_step_factor > 1 ? ", above 1: unstable" :
                                                           "")
-            << "); the time step was limited by " << describe_element(time_step.dt_element)
+            << "); the time step was limited by " << State::describe_element(state_, setup_, time_step.dt_element)
             << ".";
           // Where it happened: the fastest node and the element of the
           // largest internal energy density.
-          m << hot_spots();
+          m << State::hot_spots(state_, setup_, particles() ? &particles()->is_particle() : nullptr);
           writer_->log("error: " + m.str());
           Output::write_atomically(writer_->directory() + "/diagnostic.txt",
                                    m.str() + "\n");
           throw ExcBlowUp(m.str());
         }
-    }
-
-    std::string
-    Simulator::hot_spots() const
-    {
-      std::ostringstream m;
-      const auto & nodes = state_.nodes;
-      const auto & el    = state_.elements;
-      unsigned int fast = 0;
-      double       v2   = -1;
-      for (unsigned int i = 0; i < nodes.n; ++i)
-        {
-          const double w = nodes.v[3 * i] * nodes.v[3 * i] +
-                           nodes.v[3 * i + 1] * nodes.v[3 * i + 1] +
-                           nodes.v[3 * i + 2] * nodes.v[3 * i + 2];
-          if (w > v2)
-            {
-              v2   = w;
-              fast = i;
-            }
-        }
-      m << " The fastest node is " << fast << " (body "
-        << setup_.bodies[nodes.body[fast]].name << ", at "
-        << fmt(nodes.x[3 * fast]) << ", " << fmt(nodes.x[3 * fast + 1])
-        << ", " << fmt(nodes.x[3 * fast + 2]) << " m, speed "
-        << fmt(std::sqrt(v2)) << " m/s"
-        << (particles() && particles()->is_particle()[fast] ? ", a particle" : "")
-        << ").";
-      if (!el.energy.empty())
-        {
-          unsigned int hot = 0;
-          double       e_max = -1;
-          for (unsigned int e = 0; e < el.n; ++e)
-            if ((el.failed.empty() || !el.failed[e]) &&
-                std::abs(el.energy[e]) > e_max)
-              {
-                e_max = std::abs(el.energy[e]);
-                hot   = e;
-              }
-          m << " The largest specific internal energy is " << fmt(el.energy[hot])
-            << " J/kg in " << describe_element(hot) << ": pressure "
-            << fmt(el.pressure[hot]) << " Pa, volume ratio "
-            << fmt(el.jacobian[hot]) << ".";
-        }
-      return m.str();
     }
 
     void
@@ -806,13 +649,13 @@ namespace shatter
                   ExcInput("--restart: '" + name + "' does not match this scene"));
       // An end time before the checkpoint ran nothing, silently.
       AssertThrow(params.simulation.end_time > t * (1 + 1e-12),
-                  ExcInput("--restart: the checkpoint in '" + name + "' is at t = " + fmt(t) +
+                  ExcInput("--restart: the checkpoint in '" + name + "' is at t = " + number(t) +
                            " s, not before 'Simulation/End time' = " +
-                           fmt(params.simulation.end_time) +
+                           number(params.simulation.end_time) +
                            " s; accepted: an end time after the checkpoint (--set "
                            "\"Simulation/End time=...\")"));
       log("restart: from the checkpoint at step " + std::to_string(n_step) +
-          ", t = " + fmt(t) + " s");
+          ", t = " + number(t) + " s");
       for (const auto &w : setup_.warnings)
         if (w.rfind("--restart", 0) == 0)
           log("warning: " + w);
@@ -892,7 +735,7 @@ namespace shatter
                 throw ExcInterrupted(
                   std::string(signal == SIGINT ? "SIGINT" : "SIGTERM") +
                   ": stopped after step " + std::to_string(n_step) + " at t = " +
-                  fmt(t) + " s with a checkpoint; continue with\n  shatter " +
+                  number(t) + " s with a checkpoint; continue with\n  shatter " +
                   params.file_name + " --restart " + writer_->directory() +
                   " (with the same --set options and --threads " +
                   std::to_string(MultithreadInfo::n_threads()) +
@@ -977,12 +820,12 @@ namespace shatter
     void
     Simulator::log_table1(const RunFigures &run)
     {
-      log("done: " + std::to_string(run.steps) + " steps to t = " + fmt(run.end_time) +
-          " s in " + fmt(run.wall_seconds) + " s wall (output " + fmt(run.output_seconds) +
-          " s), " + fmt(run.element_cycles_per_second()) +
+      log("done: " + std::to_string(run.steps) + " steps to t = " + number(run.end_time) +
+          " s in " + number(run.wall_seconds) + " s wall (output " + number(run.output_seconds) +
+          " s), " + number(run.element_cycles_per_second()) +
           " element-cycles/s without output, energy error " +
-          fmt(energy_account.balance().error(), 3) + " (max " +
-          fmt(energy_account.max_relative_error(), 3) + ")");
+          number(energy_account.balance().error(), 3) + " (max " +
+          number(energy_account.max_relative_error(), 3) + ")");
       log(run.table1_line());
     }
 

@@ -1,5 +1,6 @@
 #include <sys/resource.h>
 
+#include <shatter/base/format.h>
 #include <shatter/output/json.h>
 #include <shatter/output/writer.h>
 #include <shatter/time/summary.h>
@@ -17,13 +18,7 @@ namespace shatter
   {
     namespace
     {
-      std::string
-      fmt(const double x, const int precision = 4)
-      {
-        std::ostringstream s;
-        s << std::setprecision(precision) << x;
-        return s.str();
-      }
+      using Format::number;
 
       template <typename Values>
       Json::Value
@@ -122,9 +117,9 @@ namespace shatter
       const unsigned int per = std::max(frames, 1u);
       return "table 1: " + std::to_string(cells) + " tets, " + std::to_string(vertices) +
              " nodes, " + std::to_string(particles) + " particles at the end, " +
-             std::to_string(frames) + " frames, frame interval " + fmt(frame_interval * 1e6) +
-             " us, " + fmt(cpu_seconds / per, 3) + " CPU s per frame (" +
-             fmt(wall_seconds / per, 3) + " wall s per frame, " + std::to_string(threads) +
+             std::to_string(frames) + " frames, frame interval " + number(frame_interval * 1e6) +
+             " us, " + number(cpu_seconds / per, 3) + " CPU s per frame (" +
+             number(wall_seconds / per, 3) + " wall s per frame, " + std::to_string(threads) +
              " threads)";
     }
 

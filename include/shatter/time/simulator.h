@@ -145,9 +145,6 @@ namespace shatter
       /** setup(): a warning when the end time would take over a day. */
       void
       warn_run_length();
-      /** A body wholly behind a rigid plane is an input error. */
-      void
-      check_bodies_against_planes();
       /** Selective mass scaling at the start (Simulation/Mass scaling). */
       void
       apply_mass_scaling(const double target);
@@ -187,12 +184,6 @@ namespace shatter
        */
       void
       component_passes(const double dt, const unsigned int first);
-      std::string
-      describe_element(const unsigned int e) const;
-      /** The fastest node and the element of the largest specific
-       *  internal energy, for a blow-up's message. */
-      std::string
-      hot_spots() const;
 
       const AllParameters &params;
       RunOptions           options;
