@@ -728,7 +728,7 @@ if "--screenshot" in sys.argv:
     }
 
     void
-    Writer::write_history(const Time::EnergyBalance &e)
+    Writer::write_history(const State::EnergyBalance &e)
     {
       if (!history_header_written)
         {

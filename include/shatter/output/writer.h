@@ -13,7 +13,7 @@
 #include <shatter/particles/fragments.h>
 #include <shatter/state/setup.h>
 #include <shatter/state/state.h>
-#include <shatter/time/energy.h>
+#include <shatter/state/energy_balance.h>
 
 #include <fstream>
 #include <map>
@@ -148,7 +148,7 @@ namespace shatter
 
       /** Append a row to history.csv. */
       void
-      write_history(const Time::EnergyBalance &e);
+      write_history(const State::EnergyBalance &e);
 
       /** One body's sums at a history row (bodies.csv). */
       struct BodySums
