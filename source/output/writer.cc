@@ -343,8 +343,8 @@ if "--screenshot" in sys.argv:
     Writer::write_render_state(const State::State &             state,
                                const double                     t,
                                const unsigned int               step,
-                               const std::vector<std::uint8_t> &particle,
-                               const std::vector<double> &      radius)
+                               const std::vector<unsigned int> &particle_nodes,
+                               const std::vector<double> &      radii)
     {
       if (!params.write_render_states)
         return;
@@ -387,10 +387,11 @@ if "--screenshot" in sys.argv:
       s.add("failed", failed);
       std::vector<std::uint8_t> p(nodes.n, 0);
       std::vector<double>       r(nodes.n, 0.);
-      for (unsigned int i = 0; i < nodes.n && i < particle.size(); ++i)
-        p[i] = particle[i];
-      for (unsigned int i = 0; i < nodes.n && i < radius.size(); ++i)
-        r[i] = radius[i];
+      for (unsigned int k = 0; k < particle_nodes.size(); ++k)
+        {
+          p[particle_nodes[k]] = 1;
+          r[particle_nodes[k]] = radii[k];
+        }
       // Loose nodes (every element around them broken, not all eroded) are
       // debris pieces of their own: drawn as particles, with the radius of
       // their share of the volume.
@@ -754,6 +755,37 @@ if "--screenshot" in sys.argv:
       for (unsigned int k = 0; k < 3 * plane_names.size(); ++k)
         history << ',' << (k < e.plane_force.size() ? e.plane_force[k] : 0.);
       history << '\n';
+    }
+
+    std::vector<Writer::BodySums>
+    Writer::body_sums(const State::State &             state,
+                      const State::Setup &             setup,
+                      const std::vector<std::uint8_t> *particle,
+                      const std::vector<double> &      internal,
+                      const std::vector<double> &      eroded)
+    {
+      const auto &          nodes = state.nodes;
+      std::vector<BodySums> sums(setup.bodies.size());
+      for (unsigned int b = 0; b < setup.bodies.size(); ++b)
+        {
+          const auto &body = setup.bodies[b];
+          auto &      s    = sums[b];
+          for (unsigned int i = body.node_begin; i < body.node_end; ++i)
+            {
+              const double m = nodes.mass[i];
+              s.mass += m;
+              for (unsigned int d = 0; d < 3; ++d)
+                {
+                  s.momentum[d] += m * nodes.v[3 * i + d];
+                  s.kinetic += 0.5 * m * nodes.v[3 * i + d] * nodes.v[3 * i + d];
+                }
+              if (particle && i < particle->size())
+                s.particles += (*particle)[i];
+            }
+          s.internal = internal[b] - eroded[b];
+          s.eroded   = eroded[b];
+        }
+      return sums;
     }
 
     void

@@ -470,31 +470,14 @@ namespace shatter
       writer_->write_history(energy_account.balance());
       // bodies.csv: the velocities are leapfrog's v_{n+1/2} (at the end of
       // a run the synchronous v_n), the energies those of history.csv's row.
-      const auto &                             nodes = state_.nodes;
-      std::vector<Output::Writer::BodySums>    sums(setup_.bodies.size());
-      const std::vector<std::uint8_t> *particle =
-        particles() ? &particles()->is_particle() : nullptr;
-      for (unsigned int b = 0; b < setup_.bodies.size(); ++b)
-        {
-          const auto &body = setup_.bodies[b];
-          auto &      s    = sums[b];
-          for (unsigned int i = body.node_begin; i < body.node_end; ++i)
-            {
-              const double m = nodes.mass[i];
-              s.mass += m;
-              for (unsigned int d = 0; d < 3; ++d)
-                {
-                  s.momentum[d] += m * nodes.v[3 * i + d];
-                  s.kinetic += 0.5 * m * nodes.v[3 * i + d] * nodes.v[3 * i + d];
-                }
-              if (particle && i < particle->size())
-                s.particles += (*particle)[i];
-            }
-          s.internal = components.elements->body_internal()[b] -
-                       components.elements->body_eroded()[b];
-          s.eroded   = components.elements->body_eroded()[b];
-        }
-      writer_->write_bodies(t, n_step, sums);
+      writer_->write_bodies(t,
+                            n_step,
+                            Output::Writer::body_sums(state_,
+                                                      setup_,
+                                                      particles() ? &particles()->is_particle() :
+                                                                    nullptr,
+                                                      components.elements->body_internal(),
+                                                      components.elements->body_eroded()));
       if (!contact_interfaces.empty())
         {
           std::vector<double> f(3 * contact_interfaces.size(), 0.);
@@ -521,20 +504,11 @@ namespace shatter
         return;
       if (params.output.write_render_states)
         {
-          // Particle flags and radii per node for the renderer.
-          std::vector<std::uint8_t> flag(state_.nodes.n, 0);
-          std::vector<double>       radius(state_.nodes.n, 0.);
-          if (particles())
-            {
-              const auto &nodes = particles()->nodes();
-              const auto &r     = particles()->radii();
-              for (unsigned int k = 0; k < nodes.size(); ++k)
-                {
-                  flag[nodes[k]]   = 1;
-                  radius[nodes[k]] = r[k];
-                }
-            }
-          writer_->write_render_state(state_, t, n_step, flag, radius);
+          const std::vector<unsigned int>  none;
+          const std::vector<double>        no_radii;
+          const Particles::ParticleSystem *ps = particles();
+          writer_->write_render_state(
+            state_, t, n_step, ps ? ps->nodes() : none, ps ? ps->radii() : no_radii);
         }
       if (fragments)
         {

@@ -113,15 +113,16 @@ namespace shatter
       /**
        * The renderer's state file of the frame just written (Output/Write
        * render states): positions, failed elements, particle flags and
-       * radii (0 for mesh nodes), nodal damage.  The reference mesh is
-       * written with the first one.
+       * radii per node (the particles' @p particle_nodes and @p radii, as
+       * the particle system packs them; 0 for mesh nodes), nodal damage.
+       * The reference mesh is written with the first one.
        */
       void
       write_render_state(const State::State &             state,
                          const double                     t,
                          const unsigned int               step,
-                         const std::vector<std::uint8_t> &particle,
-                         const std::vector<double> &      radius);
+                         const std::vector<unsigned int> &particle_nodes,
+                         const std::vector<double> &      radii);
 
       /** Rigid planes whose reaction forces go into history.csv (call
        *  before the first row). */
@@ -160,6 +161,19 @@ namespace shatter
         double       eroded      = 0; ///< internal energy of its failed elements [J]
         unsigned int particles   = 0;
       };
+
+      /**
+       * The sums of every body of @p setup in @p state: mass, momentum and
+       * kinetic energy of its nodes, its particles (by @p particle, which
+       * may be null), and from its elements' @p internal work and @p eroded
+       * energy per body the internal energy still stored.
+       */
+      static std::vector<BodySums>
+      body_sums(const State::State &             state,
+                const State::Setup &             setup,
+                const std::vector<std::uint8_t> *particle,
+                const std::vector<double> &      internal,
+                const std::vector<double> &      eroded);
 
       /**
        * Append one row per body to bodies.csv (LS-DYNA's matsum): @p sums
