@@ -80,6 +80,18 @@ namespace shatter
         });
       if (components.particles)
         fragments = std::make_unique<Particles::FragmentAnalysis>(state_);
+      {
+        // The energy error's least scale: the bodies' elastic energy at a
+        // uniform strain of 1e-8 (time/energy.h, set_scale_floor).
+        double m_c2 = 0;
+        for (const auto &b : setup_.bodies)
+          {
+            const double c = params.scene.materials[b.material].p_wave_speed();
+            for (unsigned int i = b.node_begin; i < b.node_end; ++i)
+              m_c2 += state_.nodes.mass[i] * c * c;
+          }
+        energy_account.set_scale_floor(0.5e-16 * m_c2);
+      }
       if (components.n_kinematic_walls > 0)
         log("active: " + std::to_string(components.n_kinematic_walls) +
             " kinematic rigid wall(s) in the node pass");

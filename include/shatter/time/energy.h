@@ -50,6 +50,21 @@ namespace shatter
     class EnergyAccount
     {
     public:
+      /**
+       * The least energy scale of the relative error [J]: the error of a
+       * scene at rest is round-off over round-off (velocities of 1e-12
+       * m/s, stresses of 1e-16 of the bulk modulus give energies of
+       * 1e-25 J, and an "error" of 1).  The simulator sets the elastic
+       * energy of its bodies at a uniform strain of 1e-8,
+       * 0.5 sum_b m_b c_b^2 1e-16 (c_b the body's P-wave speed): far below
+       * any physical energy of a run, far above its round-off.
+       */
+      void
+      set_scale_floor(const double floor)
+      {
+        scale_floor = floor;
+      }
+
       /** Keep @p v, the velocities before the first kick (once). */
       void
       remember_initial_velocities(const std::vector<double> &v)
@@ -120,7 +135,7 @@ namespace shatter
                 kinetic0 += 0.5 * mass[i] * initial_velocity[3 * i + d] *
                             initial_velocity[3 * i + d];
             r.initial_total = kinetic0 + s.internal;
-            r.scale         = kinetic0 + s.internal;
+            r.scale         = std::max(kinetic0 + s.internal, scale_floor);
             have_initial    = true;
             initial_velocity.clear();
           }
@@ -178,6 +193,9 @@ namespace shatter
       EnergyBalance       record;
       double              max_error = 0;
       std::vector<double> last_wall_force;
+      /** Set up by the run before the first record (not checkpointed: a
+       *  restart has its initial record). */
+      double scale_floor = 0;
     };
   } // namespace Time
 } // namespace shatter
