@@ -10,6 +10,14 @@ work="$(mktemp -d)"
 json() { # json FILE KEY: a top-level number of summary.json
   grep -o "\"$2\": -\?[0-9][0-9.eE+-]*" "$1" | head -1 | awk '{print $2}'
 }
+# json0 FILE KEY: as json, 0 when the key is absent: a scene without contact
+# or particles has no such step component, and summary.json has none of its
+# timing keys (contact_seconds, particle_seconds; session 16).
+json0() {
+  local v
+  v=$(grep -o "\"$2\": -\?[0-9][0-9.eE+-]*" "$1" | head -1 | awk '{print $2}' || true)
+  echo "${v:-0}"
+}
 # json_in FILE SECTION KEY: the number KEY of the object SECTION (summary.json
 # has its keys in alphabetical order, one per line: "count" is both the
 # fragments' and the particles').
@@ -46,7 +54,7 @@ for scene in "$src"/prm/benchmarks/*.prm; do
       --set "Simulation/Output directory=$dir" "${extra[@]}"
     s="$dir/summary.json"
     wall=$(json "$s" wall_seconds)
-    contact=$(json "$s" contact_seconds)
+    contact=$(json0 "$s" contact_seconds)
     steps=$(json "$s" steps)
     np=$(json_in "$s" particles count || true); np=${np:-0}
     # A body of particles has no element pass: no element-cycles then.
@@ -57,7 +65,7 @@ for scene in "$src"/prm/benchmarks/*.prm; do
       "$name" "$(json "$s" cells)" "$np" "$threads" "$steps" \
       "$wall" "$ecyc" "$pcyc" "$epass" "$(json "$s" node_pass_seconds)" \
       "$contact" "$(awk -v c="$contact" -v w="$wall" 'BEGIN{print 100*c/w}')" \
-      "$(json "$s" particle_seconds)" "$(json "$s" peak_memory_mb)" | tee -a "$out.tmp"
+      "$(json0 "$s" particle_seconds)" "$(json "$s" peak_memory_mb)" | tee -a "$out.tmp"
   done
   done
 done
@@ -93,7 +101,7 @@ if [ "${SHATTER_BENCH_SCENES:-1}" != 0 ]; then
     # Where the simulation's wall time goes (summary.json; output: the
     # timer section of frames and state files).
     split=$(printf "%.1f / %.1f / %.1f / %.1f" "$(json "$s" element_pass_seconds)" \
-      "$(json "$s" contact_seconds)" "$(json "$s" particle_seconds)" "$(json "$s" output)")
+      "$(json0 "$s" contact_seconds)" "$(json0 "$s" particle_seconds)" "$(json "$s" output)")
     printf "| %s | %s | %s | %s | %s | %s | %.3g | %.3g | %s | %.3g | %s | %s |\n" "$name" \
       "$(json "$s" tets)" "$(json "$s" nodes)" "$(json "$s" particles)" \
       "$(json "$s" frames)" "$(json "$s" frame_interval_us)" \
