@@ -599,17 +599,25 @@ namespace shatter
         GridGenerator::convert_hypercube_to_simplex_mesh(hex, tria);
       }
 
+      /** Global refinements of a hex mesh of radius @p radius (at most
+       *  6): 24 tets per hex give edges of about half the hex size, so the
+       *  hexes aim at 1.5 @p h. */
+      unsigned int
+      hex_refinements(const double radius, const double h)
+      {
+        const double hex_size    = 1.5 * h;
+        unsigned int refinements = 0;
+        while (radius / std::pow(2.0, refinements) > hex_size && refinements < 6)
+          ++refinements;
+        return refinements;
+      }
+
       /** A cylinder along z from deal.II's hex cylinder. */
       void
       cylinder_mesh(const MeshParameters &p, const double h, Triangulation<3> &tria)
       {
-        // deal.II's cylinder lies along x; 24 tets per hex give edges
-        // of about half the hex size, so aim the hexes at 1.5 h.
-        const double hex_size = 1.5 * h;
-        unsigned int refinements = 0;
-        while (p.radius / std::pow(2.0, refinements) > hex_size &&
-               refinements < 6)
-          ++refinements;
+        // deal.II's cylinder lies along x.
+        const unsigned int refinements = hex_refinements(p.radius, h);
         const double   cell_length = p.radius / std::pow(2.0, refinements);
         Triangulation<3> hex;
         GridGenerator::subdivided_cylinder(
@@ -628,11 +636,7 @@ namespace shatter
       void
       sphere_mesh(const MeshParameters &p, const double h, Triangulation<3> &tria)
       {
-        const double hex_size = 1.5 * h;
-        unsigned int refinements = 0;
-        while (p.radius / std::pow(2.0, refinements) > hex_size &&
-               refinements < 6)
-          ++refinements;
+        const unsigned int refinements = hex_refinements(p.radius, h);
         Triangulation<3> hex;
         GridGenerator::hyper_ball(hex, Point<3>(), p.radius);
         hex.refine_global(refinements);
