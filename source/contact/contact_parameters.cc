@@ -152,6 +152,20 @@ namespace shatter
                         Parameters::vector_pattern(),
                         "Velocity of the plane [m/s] (kinematic only): its "
                         "point moves as Point + Velocity t.");
+      prm.declare_entry("Wave release",
+                        "true",
+                        Patterns::Bool(),
+                        "Kinematic only. true: the wall gives a mesh node "
+                        "back the normal momentum it took when it stopped "
+                        "the node, as its holding force falls (the unloading "
+                        "wave arriving) and when the node leaves, never more "
+                        "energy than it took: an elastic body leaves the wall "
+                        "as elasticity says, at its impact speed and without "
+                        "ringing (doc/theory.md section 8, wave release). false: the plain "
+                        "constraint, which stops every node dead (an "
+                        "inelastic collision of the node's mass: a slab 3 "
+                        "elements thick loses a sixth of its energy to the "
+                        "wall). Particles always meet the plain constraint.");
     }
 
     void
@@ -175,6 +189,7 @@ namespace shatter
       const auto w = Parameters::parse_point(prm.get("Velocity"), path + "/Velocity");
       for (unsigned int d = 0; d < 3; ++d)
         velocity[d] = w[d];
+      wave_release = prm.get_bool("Wave release");
       if (enforcement == Enforcement::penalty && velocity.norm() > 0)
         Parameters::throw_entry_error(input,
                                       path,

@@ -77,6 +77,17 @@ namespace shatter
                           "1.5",
                           Patterns::Double(0),
                           "Q2 (LS-DYNA default 1.5) [-].");
+        prm.declare_entry("Linear term in expansion",
+                          "false",
+                          Patterns::Bool(),
+                          "The linear term Q1 rho l c |tr D| acts in "
+                          "expansion as well as in compression (Abaqus/"
+                          "Explicit's linear bulk viscosity b1): it damps "
+                          "the ringing of the highest mesh frequencies "
+                          "behind release waves. false: compression only "
+                          "(LS-DYNA's q). The quadratic term acts in "
+                          "compression only. Never in cracked brittle material (it "
+                          "would glue the fragments).");
         prm.leave_subsection();
 
         prm.enter_subsection("Lemaitre");
@@ -432,7 +443,8 @@ namespace shatter
 
       prm.enter_subsection("Artificial viscosity");
       viscosity_parameters = {prm.get_double("Linear coefficient"),
-                              prm.get_double("Quadratic coefficient")};
+                              prm.get_double("Quadratic coefficient"),
+                              prm.get_bool("Linear term in expansion")};
       prm.leave_subsection();
 
       prm.enter_subsection("Lemaitre");

@@ -60,8 +60,12 @@ namespace shatter
                         "Rotation angle about 'Rotation axis' [degrees].");
       prm.declare_entry("Initial velocity",
                         "0, 0, 0",
-                        Parameters::vector_pattern(),
-                        "Initial translational velocity [m/s].");
+                        Patterns::Anything(),
+                        "Initial velocity [m/s]: three numbers \"vx, vy, vz\" "
+                        "(a translation), or three expressions \"vx; vy; vz\" "
+                        "of the placed position x, y, z at t = 0 [m] (an "
+                        "expanding ring: \"100*x/0.05; 100*y/0.05; 0\"), "
+                        "the syntax of a boundary condition's Velocity.");
       prm.declare_entry("Initial angular velocity",
                         "0, 0, 0",
                         Parameters::vector_pattern(),
@@ -106,7 +110,24 @@ namespace shatter
                                       path,
                                       "Rotation axis",
                                       "must be a non-zero vector");
-      velocity = vec(prm.get("Initial velocity"), path + "/Initial velocity");
+      {
+        const std::string v = prm.get("Initial velocity");
+        velocity_expression.clear();
+        velocity = Tensor<1, 3>();
+        if (v.find(';') != std::string::npos)
+          {
+            if (Utilities::split_string_list(v, ';').size() != 3)
+              Parameters::throw_entry_error(input,
+                                            path,
+                                            "Initial velocity",
+                                            "expected three numbers \"vx, vy, vz\" "
+                                            "or three expressions \"vx; vy; vz\" "
+                                            "of x, y, z, got '" + v + "'");
+            velocity_expression = v;
+          }
+        else
+          velocity = vec(v, path + "/Initial velocity");
+      }
       angular_velocity = vec(prm.get("Initial angular velocity"),
                              path + "/Initial angular velocity");
       element_formulation = prm.get("Element formulation");

@@ -352,11 +352,13 @@ namespace shatter
                               const Setup &                 setup,
                               Elements &                    elements)
       {
-        bool hydro = false, cracking = false;
+        bool hydro = false, cracking = false, viscous = false;
         for (const auto &body : setup.bodies)
           {
-            hydro    = hydro || scene.materials[body.material].hydrodynamic();
-            cracking = cracking || scene.materials[body.material].cracking();
+            const auto &m = scene.materials[body.material];
+            hydro    = hydro || m.hydrodynamic();
+            cracking = cracking || m.cracking();
+            viscous  = viscous || (m.hydrodynamic() && m.viscosity);
           }
         if (!hydro)
           return;
@@ -373,6 +375,8 @@ namespace shatter
         elements.strength.assign(n, std::numeric_limits<double>::max());
         elements.failed.assign(n, 0);
         elements.jacobian_eos.assign(n, 1.);
+        if (viscous)
+          elements.viscous_pressure.assign(n, 0.);
         for (const auto &body : setup.bodies)
           draw_strengths(scene.materials[body.material], body, elements);
         if (cracking)
@@ -455,16 +459,49 @@ namespace shatter
             nodes.slots[fill[elements.nodes[e][a]]++] = 4 * e + a;
       }
 
-      /** Initial velocity: v0 + omega x (x - x_c) per body. */
+      /**
+       * The initial velocity field of body @p p ("vx; vy; vz" in x, y, z),
+       * parsed and checked at the body's first node @p x0: a syntax error
+       * or a non-finite value names the entry.
+       */
+      std::unique_ptr<FunctionParser<3>>
+      initial_velocity_function(const Scene::BodyParameters &p,
+                                const Point<3> &             x0,
+                                const std::string &          input_name)
+      {
+        const std::string where = input_name + ": Body " + p.name + "/Initial velocity '" +
+                                  p.velocity_expression + "': ";
+        auto f = std::make_unique<FunctionParser<3>>(3);
+        try
+          {
+            f->initialize("x,y,z",
+                          Utilities::split_string_list(p.velocity_expression, ';'),
+                          {});
+            for (unsigned int c = 0; c < 3; ++c)
+              f->value(x0, c);
+          }
+        catch (const std::exception &e)
+          {
+            throw ExcInput(where + message_of(e) +
+                           "; accepted: three numbers \"vx, vy, vz\" [m/s] or "
+                           "three expressions \"vx; vy; vz\" in x, y, z [m]");
+          }
+        return f;
+      }
+
+      /** Initial velocity: v0(x) + omega x (x - x_c) per body. */
       void
       initial_velocities(const Scene::SceneParameters &scene,
                          const Setup &                 setup,
-                         Nodes &                       nodes)
+                         Nodes &                       nodes,
+                         const std::string &           input_name)
       {
         for (unsigned int b = 0; b < setup.bodies.size(); ++b)
           {
             const Body & body = setup.bodies[b];
             const auto & p    = scene.bodies[b];
+            if (body.node_begin == body.node_end)
+              continue;
             Tensor<1, 3> xc;
             double       m = 0;
             for (unsigned int i = body.node_begin; i < body.node_end; ++i)
@@ -474,13 +511,32 @@ namespace shatter
                 m += nodes.mass[i];
               }
             xc /= m;
+            const auto x_of = [&](const unsigned int i) {
+              return Point<3>(nodes.x0[3 * i], nodes.x0[3 * i + 1], nodes.x0[3 * i + 2]);
+            };
+            const std::unique_ptr<FunctionParser<3>> field =
+              p.velocity_expression.empty() ?
+                nullptr :
+                initial_velocity_function(p, x_of(body.node_begin), input_name);
             for (unsigned int i = body.node_begin; i < body.node_end; ++i)
               {
-                const Tensor<1, 3> r({nodes.x0[3 * i] - xc[0],
-                                      nodes.x0[3 * i + 1] - xc[1],
-                                      nodes.x0[3 * i + 2] - xc[2]});
-                const Tensor<1, 3> v =
-                  p.velocity + cross_product_3d(p.angular_velocity, r);
+                const Point<3>     x = x_of(i);
+                const Tensor<1, 3> r({x[0] - xc[0], x[1] - xc[1], x[2] - xc[2]});
+                Tensor<1, 3>       v = p.velocity + cross_product_3d(p.angular_velocity, r);
+                if (field)
+                  for (unsigned int d = 0; d < 3; ++d)
+                    {
+                      const double vd = field->value(x, d);
+                      AssertThrow(std::isfinite(vd),
+                                  ExcInput(input_name + ": Body " + p.name +
+                                           "/Initial velocity '" + p.velocity_expression +
+                                           "': component " + std::to_string(d + 1) + " is " +
+                                           std::to_string(vd) + " at (" + std::to_string(x[0]) +
+                                           ", " + std::to_string(x[1]) + ", " +
+                                           std::to_string(x[2]) +
+                                           "); accepted: finite velocities [m/s]"));
+                      v[d] += vd;
+                    }
                 for (unsigned int d = 0; d < 3; ++d)
                   nodes.v[3 * i + d] = v[d];
               }
@@ -715,7 +771,7 @@ namespace shatter
                              " belongs to no element"));
 
       node_slots(elements, nodes);
-      initial_velocities(scene, setup, nodes);
+      initial_velocities(scene, setup, nodes, input_name);
       build_constraints(scene, input_name, setup, state);
       setup.quality = mesh_quality(state);
     }

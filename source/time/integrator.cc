@@ -183,3 +183,65 @@ namespace shatter
     }
   } // namespace Time
 } // namespace shatter
+
+namespace shatter
+{
+  namespace Time
+  {
+    std::vector<double>
+    kinematic_wave_times(const State::State &state, const std::vector<double> &c_p)
+    {
+      const auto &nodes = state.nodes;
+      const auto &el    = state.elements;
+      // The boundary triangles: faces of the unfailed elements met once.
+      std::vector<std::array<unsigned int, 4>> faces; // sorted vertices, element
+      faces.reserve(4 * el.n);
+      for (unsigned int e = 0; e < el.n; ++e)
+        {
+          if (!el.failed.empty() && el.failed[e])
+            continue;
+          const auto &v = el.nodes[e];
+          for (unsigned int f = 0; f < 4; ++f)
+            {
+              std::array<unsigned int, 3> t;
+              for (unsigned int a = 0, j = 0; a < 4; ++a)
+                if (a != f)
+                  t[j++] = v[a];
+              std::sort(t.begin(), t.end());
+              faces.push_back({{t[0], t[1], t[2], e}});
+            }
+        }
+      std::sort(faces.begin(), faces.end());
+      std::vector<double> area(nodes.n, 0.);
+      for (std::size_t k = 0; k < faces.size();)
+        {
+          std::size_t j = k + 1;
+          while (j < faces.size() && faces[j][0] == faces[k][0] && faces[j][1] == faces[k][1] &&
+                 faces[j][2] == faces[k][2])
+            ++j;
+          if (j == k + 1)
+            {
+              const double *a = &nodes.x0[3 * faces[k][0]], *b = &nodes.x0[3 * faces[k][1]],
+                           *c = &nodes.x0[3 * faces[k][2]];
+              const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+              const double w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+              const double n[3] = {u[1] * w[2] - u[2] * w[1],
+                                   u[2] * w[0] - u[0] * w[2],
+                                   u[0] * w[1] - u[1] * w[0]};
+              const double A = 0.5 * std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+              for (unsigned int a2 = 0; a2 < 3; ++a2)
+                area[faces[k][a2]] += A / 3;
+            }
+          k = j;
+        }
+      std::vector<double> tau(nodes.n, 0.);
+      for (unsigned int i = 0; i < nodes.n; ++i)
+        {
+          const double c = c_p[nodes.body.empty() ? 0 : nodes.body[i]];
+          const double V = nodes.lumped_volume[i];
+          tau[i]         = area[i] > 0 ? V / (area[i] * c) : 0.5 * std::cbrt(V) / c;
+        }
+      return tau;
+    }
+  } // namespace Time
+} // namespace shatter

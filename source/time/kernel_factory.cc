@@ -72,6 +72,8 @@ namespace shatter
                                               state.nodes.average_changed.data() :
                                               nullptr,
                                             el.nodes.data()};
+              if (m.viscosity)
+                hs.viscous_pressure = el.viscous_pressure.data();
               if (m.cracking())
                 {
                   hs.crack_damage = el.crack_damage.data();

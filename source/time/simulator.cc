@@ -548,7 +548,7 @@ namespace shatter
       // 14: the step's components (time/step_components.h) each with
       // their own part.  15: the time-step control without its count of
       // a step's pair bounds (reset every step).
-      constexpr std::uint32_t checkpoint_version  = 15;
+      constexpr std::uint32_t checkpoint_version  = 16;
     } // namespace
 
     template <class Archive>

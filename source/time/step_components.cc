@@ -248,7 +248,7 @@ namespace shatter
       walls.n_planes      = params.scene.rigid_planes.size();
       walls.n_bodies      = setup.bodies.size();
       walls.particle      = particles ? &particles->system().is_particle() : nullptr;
-      bool penalty_planes = false;
+      bool penalty_planes = false, wave_release = false;
       for (unsigned int p = 0; p < params.scene.rigid_planes.size(); ++p)
         {
           const auto &pl = params.scene.rigid_planes[p];
@@ -259,7 +259,9 @@ namespace shatter
             }
           KinematicWall w;
           w.plane    = p;
-          w.friction = pl.friction;
+          w.friction     = pl.friction;
+          w.wave_release = pl.wave_release;
+          wave_release   = wave_release || pl.wave_release;
           for (unsigned int d = 0; d < 3; ++d)
             {
               w.point[d]    = pl.point[d];
@@ -270,7 +272,27 @@ namespace shatter
         }
       c.n_kinematic_walls = walls.walls.size();
       if (!walls.walls.empty())
-        integrator.set_kinematic_walls(walls);
+        {
+          // The walls' memory of the impacts (doc/theory.md section 8, wave release): kept
+          // by a restart, whose state arrives after this set-up.
+          if (wave_release)
+            {
+              std::vector<double> c_p;
+              for (const auto &b : setup.bodies)
+                c_p.push_back(params.scene.materials[b.material].p_wave_speed());
+              walls.wave_time = kinematic_wave_times(state, c_p);
+              auto &nodes     = state.nodes;
+              if (nodes.wall_contact.size() != nodes.n)
+                {
+                  nodes.wall_contact.assign(nodes.n, 0);
+                  nodes.wall_impulse.assign(nodes.n, 0.);
+                  nodes.wall_energy.assign(nodes.n, 0.);
+                  nodes.wall_force_peak.assign(nodes.n, 0.);
+                  nodes.wall_force_envelope.assign(nodes.n, 0.);
+                }
+            }
+          integrator.set_kinematic_walls(walls);
+        }
 
       // Contact before the particles: the order in which their forces add
       // up and their bounds combine.

@@ -4,7 +4,8 @@
 // porcelain-like material (E 70 GPa, rho 2400, sigma_c 40 MPa with Weibull
 // scatter m = 20, G_c 20.6 J/m^2: s_0 = E G_c / sigma_c^2 = 0.90 mm,
 // eps_dot_0 = c sigma_c^3 / (E^2 G_c) = 3429 /s) is given a uniform
-// expansion v = eps_dot (z - L/2) at five rates over two decades
+// expansion v = eps_dot (z - L/2) (the scene's 'Initial velocity' field,
+// checked at the nodes) at five rates over two decades
 // (eps_dot / eps_dot_0 = 0.3 .. 30), with free ends.  The mean length s of
 // the interior fragments (the two at the ends are shortened by the free
 // ends: no crack within about s_0 of one) is compared with Zhou, Molinari &
@@ -68,6 +69,7 @@ subsection Material ceramic
 end
 subsection Body bar
   set Material = ceramic
+  set Initial velocity = 0; 0; )" + fmt(rate, 17) + " * (z - " + fmt(0.5 * L, 17) + R"()
   subsection Mesh
     set Shape = box
     set Lower corner = 0, 0, 0
@@ -79,9 +81,16 @@ end
     const AllParameters params = parameters(prm);
     Time::Simulator     sim(params, quiet_run());
     sim.setup();
-    auto &nodes = sim.state().nodes;
+    // The expansion comes from the scene's 'Initial velocity' field alone
+    // (the .prm route a user has); it must be the field asked for.
+    const auto &nodes = sim.state().nodes;
+    double      worst = 0;
     for (unsigned int i = 0; i < nodes.n; ++i)
-      nodes.v[3 * i + 2] = rate * (nodes.x0[3 * i + 2] - 0.5 * L);
+      worst = std::max(worst,
+                       std::abs(nodes.v[3 * i + 2] - rate * (nodes.x0[3 * i + 2] - 0.5 * L)) +
+                         std::abs(nodes.v[3 * i]) + std::abs(nodes.v[3 * i + 1]));
+    AssertThrow(worst <= 1e-12 * rate * L,
+                ExcMessage("the Initial velocity field is not v = rate (z - L/2)"));
     sim.run();
     check_below("max |energy error| at " + fmt(rate) + " /s",
                 sim.max_relative_energy_error(),

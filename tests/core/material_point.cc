@@ -31,15 +31,17 @@ namespace
   {
     double       deviator[6] = {}, pressure = 0, energy = 0, eps = 0, yield = 0,
            plastic_rate = 0, temperature = 293, damage = 0, fracture = 0, strength = 1e300,
-           stress[6] = {}, volume0 = 1, jacobian = 1, jacobian_eos = 1;
+           stress[6] = {}, volume0 = 1, jacobian = 1, jacobian_eos = 1, viscous = 0;
     std::uint8_t failed = 0;
 
     Material::HydroState
     view()
     {
-      return {deviator, &pressure, &energy, &eps, &yield, &plastic_rate, &temperature, &damage,
-              &fracture, &strength, &failed, stress, &volume0, &jacobian,
-              &jacobian_eos, nullptr, nullptr};
+      Material::HydroState h{deviator, &pressure, &energy, &eps, &yield, &plastic_rate, &temperature,
+                             &damage, &fracture, &strength, &failed, stress, &volume0, &jacobian,
+                             &jacobian_eos, nullptr, nullptr};
+      h.viscous_pressure = &viscous;
+      return h;
     }
   };
 
@@ -298,15 +300,18 @@ main()
                           damage = std::vector<double>(W), fracture = std::vector<double>(W),
                           strength = std::vector<double>(W, 1e300),
                           stress = std::vector<double>(6 * W), volume0 = std::vector<double>(W, 1),
-                          jacobian = std::vector<double>(W, 1), jacobian_eos = std::vector<double>(W, 1);
+                          jacobian = std::vector<double>(W, 1), jacobian_eos = std::vector<double>(W, 1),
+                          viscous = std::vector<double>(W);
       std::vector<std::uint8_t> failed = std::vector<std::uint8_t>(W);
       Material::HydroState
       view()
       {
-        return {deviator.data(), pressure.data(), energy.data(), eps.data(),
-                yield.data(),    rate.data(),     temperature.data(), damage.data(),
-                fracture.data(), strength.data(), failed.data(), stress.data(),
-                volume0.data(),  jacobian.data(), jacobian_eos.data(), nullptr, nullptr, nullptr};
+        Material::HydroState h{deviator.data(), pressure.data(), energy.data(), eps.data(),
+                               yield.data(),    rate.data(),     temperature.data(), damage.data(),
+                               fracture.data(), strength.data(), failed.data(), stress.data(),
+                               volume0.data(),  jacobian.data(), jacobian_eos.data(), nullptr, nullptr, nullptr};
+        h.viscous_pressure = viscous.data();
+        return h;
       }
     };
     auto fresh = [&]() {

@@ -77,6 +77,13 @@ namespace shatter
       } enforcement = Enforcement::kinematic;
       /** Velocity of a kinematic wall [m/s]. */
       Tensor<1, 3> velocity;
+      /**
+       * A kinematic wall gives a mesh node back the normal momentum it
+       * took at impact as the unloading wave arrives (Time::NodeKick,
+       * doc/theory.md section 8, wave release); false: the plain constraint, an inelastic
+       * collision of every node it stops.
+       */
+      bool wave_release = true;
 
       static void
       declare_parameters(ParameterHandler &prm);

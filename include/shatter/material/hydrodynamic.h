@@ -60,6 +60,9 @@ namespace shatter
       double *       crack_energy = nullptr;
       double *       crack_normal = nullptr;
       std::uint8_t * cracked      = nullptr;
+      /** q of the last step (State::Elements::viscous_pressure), or nullptr
+       *  without a viscosity. */
+      double *       viscous_pressure = nullptr;
     };
 
     /** What the element kernel gets back from the law after a step. */
@@ -473,29 +476,62 @@ namespace shatter
             K_now = Batch{} + K;
           }
         const Batch c2 = (K_now + 4 * G / 3) / rho;
-        Batch       q = Batch{}, rate_factor = Batch{} + 1;
+        Batch       q = Batch{}, rate_factor = Batch{} + 1, q_old = Batch{};
         if (viscous)
           {
+            q_old                  = Simd::gather(st.viscous_pressure, idx);
             const Mask compressing = trD < 0;
-            if (Simd::any(compressing & Simd::mask(good)))
-              {
-                const Batch l  = Simd::cbrt(V);
-                const Batch c  = Simd::sqrt(c2);
-                const Batch Q  = visc.linear * c - visc.quadratic * l * trD;
-                const Batch f  = (Q + Simd::sqrt(Q * Q + c2)) / c;
-                q              = Simd::select(compressing, -rho * l * Q * trD, 0.);
+            {
+                const Batch l = Simd::cbrt(V);
+                const Batch c = Simd::sqrt(c2);
+                // The quadratic term in compression only; the linear one
+                // in expansion too with 'Linear term in expansion'
+                // (Abaqus/Explicit's b1): it damps the ringing behind the
+                // release fronts as it does behind the compressive ones.
+                const Batch Q = visc.linear * c - visc.quadratic * l * Simd::min(trD, Batch{});
+                const Batch f = (Q + Simd::sqrt(Q * Q + c2)) / c;
+                q             = -rho * l * Q * trD;
                 // LS-DYNA: dt = l / (Q + sqrt(Q^2 + c^2)) instead of l / c.
-                rate_factor = Simd::select(compressing, f * f, 1.);
+                rate_factor = f * f;
+                // Compression only without the expansion term, and in
+                // cracked brittle material always: a crack that opens is
+                // no bulk expansion to damp, and the viscous tension
+                // b1 rho c dv across it (7 MPa for porcelain at 10 m/s)
+                // would glue the fragments.
+                Mask damped = compressing;
+                if (visc.expansion)
+                  {
+                    damped = Mask{} - 1;
+                    if constexpr (cracking)
+                      for (unsigned int l = 0; l < W; ++l)
+                        if (good[l] && st.crack_strain[idx[l]] > 0)
+                          damped[l] = compressing[l];
+                  }
+                q = Simd::select(damped, q, 0.);
+                // The step's factor in expansion too (the quadratic term
+                // there 0): a step that shrank in every compression and
+                // grew back in every expansion, in phase with a vibration,
+                // pumped energy into it (variable-step leapfrog is not
+                // conservative): 0.2-0.4 % in 100 us of a slab vibrating in
+                // its thickness mode, 2e-5 with the factor kept.
               }
+            Simd::scatter(st.viscous_pressure, idx, good, q);
           }
+        // The viscous work of the step: q_n acts in the forces of t_n and
+        // q_{n+1} in those of t_{n+1}, and leapfrog's kinetic energy sees
+        // their mean over the step's volume change (the trapezoid of the
+        // EOS pressure).  Booking q_{n+1} dV alone booked more dissipation
+        // than the forces did: a vibrating elastic slab gained 2.5 % of its
+        // energy in 100 us (doc/theory.md section 4).
+        const Batch q_dV = 0.5 * (q_old + q) * dV;
         // Time-centred energy (eq. 7): p_{n+1} = a + b e_{n+1} is linear
         // in e_{n+1}, so the centred update is solved in closed form.
         const Batch p_n   = Simd::gather(st.pressure, idx);
         const Batch e_old = Simd::gather(st.energy, idx);
         const Batch e_new =
-          (M * e_old + work - q * dV - 0.5 * (p_n + a) * dV) / (M + 0.5 * b * dV);
+          (M * e_old + work - q_dV - 0.5 * (p_n + a) * dV) / (M + 0.5 * b * dV);
         const Batch p = a + b * e_new;
-        work += -q * dV - 0.5 * (p_n + p) * dV;
+        work += -q_dV - 0.5 * (p_n + p) * dV;
         Simd::scatter(st.energy, idx, good, e_new);
         Simd::scatter(st.pressure, idx, good, p);
 
@@ -537,7 +573,7 @@ namespace shatter
                       t[k][l]            = tl[k];
                     }
                   // The work of the carried stress, not the effective one.
-                  work[l]           = W_c - q[l] * dV[l];
+                  work[l]           = W_c - q_dV[l];
                   const double e_c  = e_old[l] + work[l] / M[l];
                   st.energy[idx[l]] = e_c;
                   if (st.failed[idx[l]])

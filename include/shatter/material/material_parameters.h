@@ -48,6 +48,8 @@ namespace shatter
     {
       double linear;    ///< Q1 [-]
       double quadratic; ///< Q2 [-]
+      /** The linear term acts in expansion too (Abaqus/Explicit's b1). */
+      bool expansion = false;
     };
 
     /** Lemaitre damage on the effective stress. */

@@ -38,7 +38,7 @@ namespace shatter
     /**
      * One body: "Body NAME".  The mesh is built in its own coordinates,
      * rotated by 'Rotation angle' about 'Rotation axis' through the origin,
-     * then translated.  Initial velocity v = v0 + omega x (x - x_c), x_c the
+     * then translated.  Initial velocity v = v0(x) + omega x (x - x_c), x_c the
      * placed body's centre of mass.
      */
     struct BodyParameters
@@ -50,6 +50,11 @@ namespace shatter
       Tensor<1, 3>         rotation_axis;
       double               rotation_angle; ///< [rad] (entry in degrees)
       Tensor<1, 3>         velocity;         ///< [m/s]
+      /**
+       * "vx; vy; vz" in x, y, z (placed coordinates at t = 0) when the
+       * initial velocity is a field; empty for the constant 'velocity'.
+       */
+      std::string velocity_expression;
       Tensor<1, 3>         angular_velocity; ///< [rad/s]
       /**
        * "constant-strain", "nodal-pressure" (averaged nodal pressure against

@@ -62,6 +62,19 @@ namespace shatter
        */
       std::vector<double> force;
       /**
+       * Kinematic walls (empty without them): the wall a node is on (k + 1,
+       * 0: none), the normal momentum the wall took from it at impact and
+       * still owes it [kg m/s], and the energy the wall took in this
+       * contact, the most it may give back [J] (Time::NodeKick).
+       */
+      std::vector<std::uint8_t> wall_contact;
+      std::vector<double>       wall_impulse;
+      std::vector<double>       wall_energy;
+      /** The largest holding force of this contact and its envelope,
+       *  decaying over four wave times [N]. */
+      std::vector<double>       wall_force_peak;
+      std::vector<double>       wall_force_envelope;
+      /**
        * Element slots of each node (CSR): slots[slot_offset[i] ..
        * slot_offset[i+1]) are 4 * element + local vertex.
        */
@@ -74,7 +87,7 @@ namespace shatter
       serialize(Archive &ar)
       {
         ar &n &x0 &x &v &mass &lumped_volume &volume0 &volume_ratio &average_changed &constraint &body &force &
-          slot_offset &slots;
+          wall_contact &wall_impulse &wall_energy &wall_force_peak &wall_force_envelope &slot_offset &slots;
       }
     };
 
@@ -139,6 +152,10 @@ namespace shatter
       std::vector<std::uint8_t> failed;         ///< 1: removed
       /** Volume ratio the EOS used at the last step (nodal average or J) [-]. */
       std::vector<double>       jacobian_eos;
+      /** Artificial viscosity q of the last step (in the forces of t_n,
+       *  for the trapezoidal q dV of the energy) [Pa]; empty unless some
+       *  material has a viscosity. */
+      std::vector<double>       viscous_pressure;
 
       /**
        * State of the smeared-crack brittle model (material/hydrodynamic.h,
@@ -176,7 +193,7 @@ namespace shatter
         ar &n &nodes &inertia_scale &rate2 &erosion_rate2 &erosion_min_ratio &grad0 &
           volume0 &inverse_six_volume0 &stress &jacobian &body &deviator &pressure &
           energy &plastic_strain &yield_stress &plastic_rate &temperature &damage &fracture &
-          strength &failed &jacobian_eos &crack_damage &crack_kappa &crack_strain &
+          strength &failed &jacobian_eos &viscous_pressure &crack_damage &crack_kappa &crack_strain &
           crack_rate &crack_energy &crack_normal &cracked &crack_erosion_rate2;
       }
     };

@@ -135,6 +135,11 @@ namespace shatter
                 kinetic0 += 0.5 * mass[i] * initial_velocity[3 * i + d] *
                             initial_velocity[3 * i + d];
             r.initial_total = kinetic0 + s.internal;
+            // The row of t = 0 shows the energy before the first kick: its
+            // 1/2 m v_0 . v_{1/2} holds half of the first step's work of
+            // the initial forces (a viscosity under an initial velocity
+            // field), which the internal energy books only at step 1.
+            r.kinetic = kinetic0;
             r.scale         = std::max(kinetic0 + s.internal, scale_floor);
             have_initial    = true;
             initial_velocity.clear();

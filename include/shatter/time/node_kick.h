@@ -81,6 +81,8 @@ namespace shatter
       /** Point at t = 0 [m], unit normal out of the wall, velocity [m/s]. */
       double point[3], normal[3], velocity[3];
       double friction;
+      /** Give mesh nodes back the momentum taken at impact (wave_time). */
+      bool wave_release = false;
     };
 
     /** The kinematic walls of a scene and what the node pass reports. */
@@ -91,7 +93,25 @@ namespace shatter
       unsigned int n_planes = 0, n_bodies = 0;
       /** Per node: 1 if a particle (null: none). */
       const std::vector<std::uint8_t> *particle = nullptr;
+      /**
+       * Per node: the time a dilatational wave takes to cross the node's
+       * share of the body behind the surface, V_i / (A_i c_p) [s]
+       * (kinematic_wave_times()); empty: walls without memory (every
+       * impact inelastic for the node, as a plain kinematic constraint).
+       */
+      std::vector<double> wave_time;
     };
+
+    /**
+     * The wave times of KinematicWalls for the nodes of @p state, the
+     * dilatational wave speed @p c_p of each body: V_i / (A_i c_p) with V_i
+     * the lumped volume and A_i a third of the area of the boundary
+     * triangles around the node (of the unfailed elements); a node on no
+     * boundary triangle (one an erosion will expose) gets V_i^(1/3) / (2
+     * c_p), the same for a node of a cube's face.
+     */
+    std::vector<double>
+    kinematic_wave_times(const State::State &state, const std::vector<double> &c_p);
 
     /**
      * The node update of one step from t_{n-1/2} to t_{n+1/2}: the force
@@ -173,7 +193,7 @@ namespace shatter
               }
           }
 
-        const bool walled = n_walls > 0 && kinematic_walls(i, m, v_new, r);
+        const bool walled = n_walls > 0 && kinematic_walls(i, m, v_old, v_new, r);
 
         double vn[3];
         for (unsigned int d = 0; d < 3; ++d)
@@ -206,44 +226,127 @@ namespace shatter
 
     private:
       /**
-       * The kinematic walls on node @p i of mass @p m with the kicked
-       * velocity @p v_new: a node that would end the step behind a wall
-       * (or is behind it and approaching) gets the normal velocity that
-       * puts it on the wall at t_{n+1} (relative to the wall: -gap/dt, 0
-       * when it is already behind), and its tangential velocity is
-       * reduced by at most the friction coefficient times that normal
-       * change (Coulomb on the impulse: it sticks when that suffices).
-       * The wall's force m dv / dt_avg goes to @p r. True if a wall acted.
+       * The kinematic walls on node @p i of mass @p m with the velocities
+       * @p v_old before and @p v_new after the kick: a node that would end
+       * the step behind a wall (or is behind it and approaching) gets the
+       * normal velocity that puts it on the wall at t_{n+1} (relative to
+       * the wall: -gap/dt, 0 when it is already behind), and its
+       * tangential velocity is reduced by at most the friction coefficient
+       * times that normal change (Coulomb on the impulse: it sticks when
+       * that suffices).  The wall's force m dv / dt_avg goes to @p r. True
+       * if a wall acted.
+       *
+       * With wave times (KinematicWalls::wave_time) and 'Wave release', a
+       * wall gives a mesh node back the normal momentum it took in stopping
+       * it (doc/theory.md section 8, wave release): stopping a lumped node
+       * dead in one step is an inelastic collision of the node's mass,
+       * which in the continuum the stress wave stops and, when the
+       * unloading wave comes back, restarts.  So the wall holds what it
+       * took while it holds the node and gives it back when the node
+       * leaves, never more energy than it took in the contact (a passive
+       * wall).  Once the holding force has stayed below a tenth of its
+       * peak for a few wave times (a body come to rest), it keeps only
+       * what that force stops within the wave time.
+       * Particles keep the plain constraint.
        */
       bool
-      kinematic_walls(const unsigned int i, const double m, double (&v_new)[3], NodeResult &r) const
+      kinematic_walls(const unsigned int i,
+                      const double       m,
+                      const double (&v_old)[3],
+                      double (&v_new)[3],
+                      NodeResult &r) const
       {
         const double *x   = &nodes.x[3 * i];
         bool          hit = false;
+        const bool    particle =
+          walls.particle != nullptr && i < walls.particle->size() && (*walls.particle)[i];
+        const bool memory_node = !walls.wave_time.empty() && !particle;
         for (unsigned int k = 0; k < n_walls; ++k)
           {
             const KinematicWall &W = walls.walls[k];
-            double               gap = 0, vn = 0;
+            const bool           memory = memory_node && W.wave_release;
+            double               gap = 0, vn = 0, un_old = 0;
             for (unsigned int d = 0; d < 3; ++d)
               {
                 gap += (x[d] - W.point[d] - W.velocity[d] * t_n) * W.normal[d];
                 vn += (v_new[d] - W.velocity[d]) * W.normal[d];
+                un_old += (v_old[d] - W.velocity[d]) * W.normal[d];
               }
             const double target = -std::max(gap, 0.) / dt_new;
-            if (!(vn < target))
+            const bool   on     = memory && nodes.wall_contact[i] == k + 1;
+            const bool   acts   = vn < target;
+            if (!acts && !on)
               continue;
-            const double dvn = target - vn;
-            double       dv[3], vt[3], vt2 = 0;
+            // The constraint's normal change, and the push back (memory).
+            const double dvn  = acts ? target - vn : 0.;
+            double       push = 0;
+            if (memory)
+              {
+                double &held = nodes.wall_impulse[i];
+                double &peak = nodes.wall_force_peak[i];
+                double &env  = nodes.wall_force_envelope[i];
+                double &E    = nodes.wall_energy[i];
+                if (!on)
+                  {
+                    nodes.wall_contact[i] = k + 1;
+                    held = peak = env = E = 0;
+                  }
+                // The momentum the wall takes in stopping the node: its
+                // approach at the start of the kick (an impact may take
+                // two kicks, the first landing the node on the wall); the
+                // rest of dvn holds it against the internal force.
+                const double stop   = acts ? m * std::max(target - un_old, 0.) : 0.;
+                const double F_hold = acts ? std::max(m * dvn - stop, 0.) / dt_avg : 0.;
+                held += stop;
+                peak = std::max(peak, F_hold);
+                env  = std::max(F_hold, env * std::exp(-dt_avg / (4 * walls.wave_time[i])));
+                if (on && stop == 0)
+                  {
+                    // What the wall still owes: all of it when the node
+                    // leaves.  While it holds the node it keeps all; once
+                    // the holding force has stayed below a tenth of its
+                    // peak for a few wave times (a body come to rest), only
+                    // the momentum that force stops within tau, so that a
+                    // body resting on the wall does not get its impact
+                    // back when it lifts off much later.
+                    const double owed = !acts                ? 0. :
+                                        env >= 0.1 * peak    ? held :
+                                                               std::min(held, F_hold * walls.wave_time[i]);
+                    if (acts)
+                      held = owed;
+                    else
+                      {
+                        push = held / m;
+                        // Passive: the normal work of this kick,
+                        // m/2 p (un_old + vn + p), may use up at most the
+                        // energy taken, E.
+                        const double bq   = 0.5 * m * (un_old + vn);
+                        const double disc = bq * bq + 2 * m * E;
+                        const double p_max =
+                          E > 0 && disc >= 0 ? std::max((-bq + std::sqrt(disc)) / m, 0.) : 0.;
+                        push = std::min(push, p_max);
+                      }
+                  }
+                E -= 0.5 * m * (dvn + push) * (un_old + vn + dvn + push);
+                if (!acts)
+                  {
+                    nodes.wall_contact[i] = 0;
+                    held = peak = env = E = 0;
+                    if (push <= 0)
+                      continue;
+                  }
+              }
+            double dv[3], vt[3], vt2 = 0;
             for (unsigned int d = 0; d < 3; ++d)
               {
-                dv[d] = dvn * W.normal[d];
-                vt[d] = v_new[d] + dv[d] - W.velocity[d] - target * W.normal[d];
+                dv[d] = (dvn + push) * W.normal[d];
+                vt[d] = v_new[d] + dv[d] - W.velocity[d] - (vn + dvn + push) * W.normal[d];
                 vt2 += vt[d] * vt[d];
               }
             if (vt2 > 0 && W.friction > 0)
               {
                 const double vt_norm = std::sqrt(vt2);
-                const double dvt     = std::min(vt_norm, W.friction * dvn) / vt_norm;
+                const double dvt     = std::min(vt_norm, W.friction * (dvn + push)) / vt_norm;
                 for (unsigned int d = 0; d < 3; ++d)
                   dv[d] -= dvt * vt[d];
               }
@@ -251,9 +354,7 @@ namespace shatter
               r.wall_force.assign(State::n_interface_values(walls.n_planes, walls.n_bodies, false),
                                   0.);
             const unsigned int b = nodes.body.empty() ? 0 : nodes.body[i];
-            const unsigned int p =
-              walls.particle != nullptr && i < walls.particle->size() ? (*walls.particle)[i] : 0;
-            double *F = &r.wall_force[State::plane_interface(W.plane, b, p, walls.n_bodies)];
+            double *F = &r.wall_force[State::plane_interface(W.plane, b, particle, walls.n_bodies)];
             for (unsigned int d = 0; d < 3; ++d)
               {
                 v_new[d] += dv[d];
