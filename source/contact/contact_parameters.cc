@@ -152,6 +152,28 @@ namespace shatter
                         Parameters::vector_pattern(),
                         "Velocity of the plane [m/s] (kinematic only): its "
                         "point moves as Point + Velocity t.");
+      prm.declare_entry("Ground material",
+                        "",
+                        Patterns::Anything(),
+                        "Kinematic only. Empty: a rigid wall. A material of "
+                        "Scene/Materials (e.g. Library = concrete, wood, soil, "
+                        "steel): the plane is the surface of an elastic "
+                        "ground of it (its Density, Young's modulus and "
+                        "Poisson's ratio), a layer 'Ground thickness' thick on "
+                        "a rigid base: a node pressed into it with its contact "
+                        "area A feels the radiation traction rho_g c_p,g A u "
+                        "of the ground's impedance and the layer's static "
+                        "stiffness rho_g c_p,g^2 A / t, implicit in the node "
+                        "pass (no step limit), and Coulomb friction; a slab "
+                        "landing flat feels v Z Z_g / (Z + Z_g) until the "
+                        "layer's stiffness takes over (after about t / c_p,g). "
+                        "The energy it radiates is booked as the plane's work.");
+      prm.declare_entry("Ground thickness",
+                        "1",
+                        Patterns::Double(0),
+                        "Thickness t of the ground layer of 'Ground material' "
+                        "on a rigid base [m] (a concrete floor slab: 0.2; the "
+                        "waves reflected by the base are not modelled).");
       prm.declare_entry("Wave release",
                         "true",
                         Patterns::Bool(),
@@ -189,7 +211,20 @@ namespace shatter
       const auto w = Parameters::parse_point(prm.get("Velocity"), path + "/Velocity");
       for (unsigned int d = 0; d < 3; ++d)
         velocity[d] = w[d];
-      wave_release = prm.get_bool("Wave release");
+      wave_release    = prm.get_bool("Wave release");
+      ground_material  = prm.get("Ground material");
+      ground_thickness = prm.get_double("Ground thickness");
+      if (!(ground_thickness > 0))
+        Parameters::throw_entry_error(input,
+                                      path,
+                                      "Ground thickness",
+                                      "must be > 0 [m]");
+      if (!ground_material.empty() && enforcement != Enforcement::kinematic)
+        Parameters::throw_entry_error(input,
+                                      path,
+                                      "Ground material",
+                                      "is only for 'Enforcement = kinematic' (the "
+                                      "half-space acts in the node pass)");
       if (enforcement == Enforcement::penalty && velocity.norm() > 0)
         Parameters::throw_entry_error(input,
                                       path,

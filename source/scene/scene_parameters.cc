@@ -488,6 +488,15 @@ namespace shatter
           rp.name = c;
           rp.parse_parameters(prm, input, path);
           prm.leave_subsection();
+          if (!rp.ground_material.empty() &&
+              std::find(names.materials.begin(), names.materials.end(), rp.ground_material) ==
+                names.materials.end())
+            Parameters::throw_entry_error(input,
+                                          path,
+                                          "Ground material",
+                                          "unknown material '" + rp.ground_material +
+                                            "'; accepted: a name of Scene/Materials (" +
+                                            join(names.materials) + ")");
           rigid_planes.push_back(rp);
         }
     }

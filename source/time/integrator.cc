@@ -129,6 +129,8 @@ namespace shatter
                           const double               t_half,
                           Neighbours::RecordedNodes *recorded)
     {
+      if (!walls.ground_triangles.empty() && dt_new > 0)
+        walls.area_vectors(state.nodes.x.data(), state.nodes.n);
       const NodeKick update(state, velocity_functions, gravity, dt_old, dt_new, t_half, walls);
       if (recorded == nullptr || !recorded->owns_node_update())
         return Parallel::chunked_reduce(
@@ -188,13 +190,93 @@ namespace shatter
 {
   namespace Time
   {
+    namespace
+    {
+      /**
+       * Per node, of the boundary triangles of the unfailed elements in the
+       * reference configuration: the sum of a third of their areas, and a
+       * third of the sum of their outward area vectors (4 numbers a node).
+       */
+      std::vector<double>
+      boundary_areas(const State::State &state)
+      {
+        const auto &nodes = state.nodes;
+        const auto &el    = state.elements;
+        // The boundary triangles: faces of the unfailed elements met once.
+        std::vector<std::array<unsigned int, 5>> faces; // sorted vertices, element, opposite
+        faces.reserve(4 * el.n);
+        for (unsigned int e = 0; e < el.n; ++e)
+          {
+            if (!el.failed.empty() && el.failed[e])
+              continue;
+            const auto &v = el.nodes[e];
+            for (unsigned int f = 0; f < 4; ++f)
+              {
+                std::array<unsigned int, 3> t;
+                for (unsigned int a = 0, j = 0; a < 4; ++a)
+                  if (a != f)
+                    t[j++] = v[a];
+                std::sort(t.begin(), t.end());
+                faces.push_back({{t[0], t[1], t[2], e, v[f]}});
+              }
+          }
+        std::sort(faces.begin(), faces.end());
+        std::vector<double> area(4 * nodes.n, 0.);
+        const double *      X = nodes.x0.data();
+        for (std::size_t k = 0; k < faces.size();)
+          {
+            std::size_t j = k + 1;
+            while (j < faces.size() && faces[j][0] == faces[k][0] &&
+                   faces[j][1] == faces[k][1] && faces[j][2] == faces[k][2])
+              ++j;
+            if (j == k + 1)
+              {
+                const double *a = X + 3 * faces[k][0], *b = X + 3 * faces[k][1],
+                             *c = X + 3 * faces[k][2], *o = X + 3 * faces[k][4];
+                const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+                const double w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+                double       n[3] = {0.5 * (u[1] * w[2] - u[2] * w[1]),
+                                     0.5 * (u[2] * w[0] - u[0] * w[2]),
+                                     0.5 * (u[0] * w[1] - u[1] * w[0])};
+                // Outward: away from the element's fourth vertex.
+                if (n[0] * (o[0] - a[0]) + n[1] * (o[1] - a[1]) + n[2] * (o[2] - a[2]) > 0)
+                  for (double &nd : n)
+                    nd = -nd;
+                const double A = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+                for (unsigned int q = 0; q < 3; ++q)
+                  {
+                    double *r = &area[4 * faces[k][q]];
+                    r[0] += A / 3;
+                    for (unsigned int d = 0; d < 3; ++d)
+                      r[1 + d] += n[d] / 3;
+                  }
+              }
+            k = j;
+          }
+        return area;
+      }
+    } // namespace
+
     std::vector<double>
     kinematic_wave_times(const State::State &state, const std::vector<double> &c_p)
     {
-      const auto &nodes = state.nodes;
-      const auto &el    = state.elements;
-      // The boundary triangles: faces of the unfailed elements met once.
-      std::vector<std::array<unsigned int, 4>> faces; // sorted vertices, element
+      const auto &              nodes = state.nodes;
+      const std::vector<double> area  = boundary_areas(state);
+      std::vector<double>       tau(nodes.n, 0.);
+      for (unsigned int i = 0; i < nodes.n; ++i)
+        {
+          const double c = c_p[nodes.body.empty() ? 0 : nodes.body[i]];
+          const double V = nodes.lumped_volume[i], A = area[4 * i];
+          tau[i]         = A > 0 ? V / (A * c) : 0.5 * std::cbrt(V) / c;
+        }
+      return tau;
+    }
+
+    std::vector<std::array<unsigned int, 3>>
+    kinematic_boundary_triangles(const State::State &state)
+    {
+      const auto &el = state.elements;
+      std::vector<std::array<unsigned int, 5>> faces; // sorted vertices, element, opposite
       faces.reserve(4 * el.n);
       for (unsigned int e = 0; e < el.n; ++e)
         {
@@ -208,11 +290,12 @@ namespace shatter
                 if (a != f)
                   t[j++] = v[a];
               std::sort(t.begin(), t.end());
-              faces.push_back({{t[0], t[1], t[2], e}});
+              faces.push_back({{t[0], t[1], t[2], e, v[f]}});
             }
         }
       std::sort(faces.begin(), faces.end());
-      std::vector<double> area(nodes.n, 0.);
+      std::vector<std::array<unsigned int, 3>> triangles;
+      const double *                           X = state.nodes.x0.data();
       for (std::size_t k = 0; k < faces.size();)
         {
           std::size_t j = k + 1;
@@ -221,27 +304,41 @@ namespace shatter
             ++j;
           if (j == k + 1)
             {
-              const double *a = &nodes.x0[3 * faces[k][0]], *b = &nodes.x0[3 * faces[k][1]],
-                           *c = &nodes.x0[3 * faces[k][2]];
+              std::array<unsigned int, 3> t = {{faces[k][0], faces[k][1], faces[k][2]}};
+              const double *a = X + 3 * t[0], *b = X + 3 * t[1], *c = X + 3 * t[2],
+                           *o = X + 3 * faces[k][4];
               const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
               const double w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
               const double n[3] = {u[1] * w[2] - u[2] * w[1],
                                    u[2] * w[0] - u[0] * w[2],
                                    u[0] * w[1] - u[1] * w[0]};
-              const double A = 0.5 * std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-              for (unsigned int a2 = 0; a2 < 3; ++a2)
-                area[faces[k][a2]] += A / 3;
+              // Outward: away from the element's fourth vertex.
+              if (n[0] * (o[0] - a[0]) + n[1] * (o[1] - a[1]) + n[2] * (o[2] - a[2]) > 0)
+                std::swap(t[1], t[2]);
+              triangles.push_back(t);
             }
           k = j;
         }
-      std::vector<double> tau(nodes.n, 0.);
-      for (unsigned int i = 0; i < nodes.n; ++i)
+      return triangles;
+    }
+
+    void
+    KinematicWalls::area_vectors(const double *x, const unsigned int n_nodes)
+    {
+      area_vector.assign(3 * n_nodes, 0.);
+      for (const auto &t : ground_triangles)
         {
-          const double c = c_p[nodes.body.empty() ? 0 : nodes.body[i]];
-          const double V = nodes.lumped_volume[i];
-          tau[i]         = area[i] > 0 ? V / (area[i] * c) : 0.5 * std::cbrt(V) / c;
+          const double *a = x + 3 * t[0], *b = x + 3 * t[1], *c = x + 3 * t[2];
+          const double  u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+          const double  w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+          // A third of half the cross product to each vertex.
+          const double n[3] = {(u[1] * w[2] - u[2] * w[1]) / 6,
+                               (u[2] * w[0] - u[0] * w[2]) / 6,
+                               (u[0] * w[1] - u[1] * w[0]) / 6};
+          for (const unsigned int v : t)
+            for (unsigned int d = 0; d < 3; ++d)
+              area_vector[3 * v + d] += n[d];
         }
-      return tau;
     }
   } // namespace Time
 } // namespace shatter

@@ -248,7 +248,7 @@ namespace shatter
       walls.n_planes      = params.scene.rigid_planes.size();
       walls.n_bodies      = setup.bodies.size();
       walls.particle      = particles ? &particles->system().is_particle() : nullptr;
-      bool penalty_planes = false, wave_release = false;
+      bool penalty_planes = false, wave_release = false, half_space = false;
       for (unsigned int p = 0; p < params.scene.rigid_planes.size(); ++p)
         {
           const auto &pl = params.scene.rigid_planes[p];
@@ -260,8 +260,17 @@ namespace shatter
           KinematicWall w;
           w.plane    = p;
           w.friction     = pl.friction;
-          w.wave_release = pl.wave_release;
-          wave_release   = wave_release || pl.wave_release;
+          w.wave_release = pl.wave_release && pl.ground_material.empty();
+          wave_release   = wave_release || w.wave_release;
+          if (!pl.ground_material.empty())
+            {
+              const auto &g =
+                params.scene.materials[params.scene.material_index(pl.ground_material)];
+              const double c  = g.p_wave_speed();
+              w.impedance       = g.density * c;
+              w.layer_stiffness = g.density * c * c / pl.ground_thickness;
+              half_space      = true;
+            }
           for (unsigned int d = 0; d < 3; ++d)
             {
               w.point[d]    = pl.point[d];
@@ -291,6 +300,8 @@ namespace shatter
                   nodes.wall_force_envelope.assign(nodes.n, 0.);
                 }
             }
+          if (half_space)
+            walls.ground_triangles = kinematic_boundary_triangles(state);
           integrator.set_kinematic_walls(walls);
         }
 

@@ -84,6 +84,16 @@ namespace shatter
        * collision of every node it stops.
        */
       bool wave_release = true;
+      /**
+       * A kinematic plane with a ground material is the surface of an
+       * elastic half-space of that material (one of Scene/Materials): the
+       * normal traction of its impedance and a static stiffness, implicit
+       * in the node pass (Time::NodeKick).  Empty: a rigid wall.
+       */
+      std::string ground_material;
+      /** Thickness of the ground layer on a rigid base [m] (its static
+       *  stiffness per area, rho c_p^2 / t). */
+      double ground_thickness = 1;
 
       static void
       declare_parameters(ParameterHandler &prm);

@@ -15,6 +15,7 @@
 #include <shatter/state/state.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <memory>
@@ -83,6 +84,12 @@ namespace shatter
       double friction;
       /** Give mesh nodes back the momentum taken at impact (wave_time). */
       bool wave_release = false;
+      /**
+       * Elastic ground (Ground material): its P-wave impedance rho c_p
+       * [kg/(m^2 s)] and the static stiffness per area of a layer of
+       * thickness t on a rigid base, rho c_p^2 / t [Pa/m]; 0: a rigid wall.
+       */
+      double impedance = 0, layer_stiffness = 0;
     };
 
     /** The kinematic walls of a scene and what the node pass reports. */
@@ -100,7 +107,26 @@ namespace shatter
        * impact inelastic for the node, as a plain kinematic constraint).
        */
       std::vector<double> wave_time;
+      /**
+       * A ground material's contact areas: the boundary triangles of the
+       * mesh at set-up, their vertices ordered so that the right-hand
+       * normal points out of the body (kinematic_boundary_triangles()),
+       * and per node a third of the sum of their area vectors in the
+       * current configuration, 3 per node [m^2] (area_vectors(), before
+       * each node pass); empty without a ground.
+       */
+      std::vector<std::array<unsigned int, 3>> ground_triangles;
+      std::vector<double>                      area_vector;
+
+      /** The area vectors of the ground triangles at positions @p x. */
+      void
+      area_vectors(const double *x, const unsigned int n_nodes);
     };
+
+    /** The outward-ordered boundary triangles of the unfailed elements of
+     *  @p state (KinematicWalls::ground_triangles). */
+    std::vector<std::array<unsigned int, 3>>
+    kinematic_boundary_triangles(const State::State &state);
 
     /**
      * The wave times of KinematicWalls for the nodes of @p state, the
@@ -264,6 +290,11 @@ namespace shatter
         for (unsigned int k = 0; k < n_walls; ++k)
           {
             const KinematicWall &W = walls.walls[k];
+            if (W.impedance > 0)
+              {
+                hit = half_space(i, m, W, v_new, particle, r) || hit;
+                continue;
+              }
             const bool           memory = memory_node && W.wave_release;
             double               gap = 0, vn = 0, un_old = 0;
             for (unsigned int d = 0; d < 3; ++d)
@@ -363,6 +394,75 @@ namespace shatter
             hit = true;
           }
         return hit;
+      }
+
+      /**
+       * The elastic half-space of wall @p W on node @p i: with the gap g at
+       * t_n and the kicked normal velocity u relative to the wall, a node
+       * that would be in the ground at t_{n+1} gets the normal velocity u'
+       * of m (u' - u) = dt_avg (k delta(u') - c u'), delta = -(g + dt u')
+       * the depression at t_{n+1}, c = Z A the radiation dashpot and k = A
+       * rho c_p^2 / t the layer's static stiffness (backward Euler: stable
+       * for any step), if the
+       * traction is compressive; Coulomb friction on that impulse.
+       */
+      bool
+      half_space(const unsigned int   i,
+                 const double         m,
+                 const KinematicWall &W,
+                 double (&v_new)[3],
+                 const bool  particle,
+                 NodeResult &r) const
+      {
+        const double *x   = &nodes.x[3 * i];
+        double        gap = 0, vn = 0;
+        for (unsigned int d = 0; d < 3; ++d)
+          {
+            gap += (x[d] - W.point[d] - W.velocity[d] * t_n) * W.normal[d];
+            vn += (v_new[d] - W.velocity[d]) * W.normal[d];
+          }
+        if (gap + dt_new * vn >= 0)
+          return false;
+        // The node's share of the surface facing the ground (its area
+        // vector's projection, at least a tenth of its magnitude so that no
+        // node meets the ground without a traction); a particle or a node
+        // no boundary triangle had at set-up: the section of a sphere of
+        // its volume, pi (3 V / 4 pi)^(2/3).
+        const double *a  = &walls.area_vector[3 * i];
+        const double  an = -(a[0] * W.normal[0] + a[1] * W.normal[1] + a[2] * W.normal[2]);
+        const double  aa = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+        const double  A  = !particle && aa > 0 ?
+                             std::max(an, 0.1 * aa) :
+                             1.2090 * std::cbrt(nodes.lumped_volume[i] * nodes.lumped_volume[i]);
+        const double k = W.layer_stiffness * A, c = W.impedance * A;
+        const double u = (m * vn - dt_avg * k * gap) / (m + dt_avg * (k * dt_new + c));
+        const double dvn = u - vn;
+        if (!(dvn > 0))
+          return false;
+        double dv[3], vt[3], vt2 = 0;
+        for (unsigned int d = 0; d < 3; ++d)
+          {
+            dv[d] = dvn * W.normal[d];
+            vt[d] = v_new[d] + dv[d] - W.velocity[d] - u * W.normal[d];
+            vt2 += vt[d] * vt[d];
+          }
+        if (vt2 > 0 && W.friction > 0)
+          {
+            const double vt_norm = std::sqrt(vt2);
+            const double dvt     = std::min(vt_norm, W.friction * dvn) / vt_norm;
+            for (unsigned int d = 0; d < 3; ++d)
+              dv[d] -= dvt * vt[d];
+          }
+        if (r.wall_force.empty())
+          r.wall_force.assign(State::n_interface_values(walls.n_planes, walls.n_bodies, false), 0.);
+        const unsigned int b = nodes.body.empty() ? 0 : nodes.body[i];
+        double *F = &r.wall_force[State::plane_interface(W.plane, b, particle, walls.n_bodies)];
+        for (unsigned int d = 0; d < 3; ++d)
+          {
+            v_new[d] += dv[d];
+            F[d] += m * dv[d] / dt_avg;
+          }
+        return true;
       }
 
       State::Nodes &                        nodes;
