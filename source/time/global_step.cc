@@ -180,6 +180,8 @@ namespace shatter
       // (Cauchy interlacing), so a failure needs no new estimate.  (A new
       // estimate whenever the bound fell by 5 % made one every third step
       // in a fracture scene, whose bound jumps as elements crack and fail.)
+      if (fallen_back)
+        return dt_elements;
       const bool due = estimates == 0 || since >= interval;
       if (due && dt_elements < std::numeric_limits<double>::max())
         {

@@ -36,6 +36,16 @@ namespace shatter
                         Patterns::Integer(1),
                         "Steps between two global estimates of the stable "
                         "step (Stable time step = global) [-].");
+      prm.declare_entry("Global step guard",
+                        "0.005",
+                        Patterns::Double(0),
+                        "Stable time step = global: when the relative energy "
+                        "error grows by more than this over 100 steps, the "
+                        "run falls back to the element bound for good, with "
+                        "a line in the log and global_time_step/guard_* in "
+                        "summary.json (an instability the estimate did not "
+                        "see stops growing instead of stopping the run) [-]. "
+                        "0: never.");
       prm.declare_entry("Maximum time step",
                         "0",
                         Patterns::Double(0),
@@ -116,6 +126,7 @@ namespace shatter
                                       "1; above 1 the run is unstable)");
       global_stable_step       = prm.get("Stable time step") == "global";
       global_estimate_interval = prm.get_integer("Global estimate interval");
+      global_step_guard        = prm.get_double("Global step guard");
       maximum_time_step    = prm.get_double("Maximum time step");
       mass_scaling_time_step = prm.get_double("Mass scaling time step");
       erosion_time_step_ratio = prm.get_double("Erosion time step ratio");

@@ -396,6 +396,16 @@ namespace shatter
       const double err = energy.error();
       if (!std::isfinite(err) || !std::isfinite(n.kinetic))
         check_element_result(ElementResult{0, 0, std::nan(""), 0, 0});
+      if (components.elements && !final_half_kick)
+        {
+          const std::string fired = components.elements->guard(
+            t, n_step, err, params.simulation.global_step_guard);
+          if (!fired.empty())
+            {
+              setup_.warnings.push_back(fired);
+              log("warning: " + fired);
+            }
+        }
       if (std::abs(err) > params.simulation.maximum_energy_error)
         {
           std::ostringstream m;

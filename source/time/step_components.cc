@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <sstream>
 
 namespace shatter
 {
@@ -59,6 +61,39 @@ namespace shatter
       return dt;
     }
 
+    std::string
+    ElementStep::guard(const double       time,
+                       const unsigned int step,
+                       const double       error,
+                       const double       threshold)
+    {
+      if (!global || global->has_fallen_back() || !(threshold > 0) || !std::isfinite(error))
+        return "";
+      // The least error of the last guard_window steps (a ring): an
+      // instability grows from it.
+      double least = std::abs(error);
+      for (const double e : recent_errors)
+        least = std::min(least, e);
+      if (recent_errors.size() < guard_window)
+        recent_errors.push_back(std::abs(error));
+      else
+        recent_errors[step % guard_window] = std::abs(error);
+      const double before = least;
+      if (std::abs(error) - before <= threshold)
+        return "";
+      global->fall_back();
+      guard_time = time;
+      guard_step = step;
+      guard_from = before;
+      guard_to   = std::abs(error);
+      std::ostringstream m;
+      m << "global step guard: the energy error grew from " << before << " to "
+        << std::abs(error) << " over the last " << guard_window << " steps (t = " << time
+        << " s, step " << step << ", more than 'Simulation/Global step guard' = " << threshold
+        << "): the element bound from now on";
+      return m.str();
+    }
+
     bool
     ElementStep::topology_changed(const State::State &state)
     {
@@ -84,6 +119,14 @@ namespace shatter
           g["products"]           = global->n_products();
           g["last_step"]          = global->last_global_step();
           g["last_element_bound"] = global->last_element_step();
+          g["guard_fired"]        = global->has_fallen_back();
+          if (guard_time >= 0)
+            {
+              g["guard_time"]       = guard_time;
+              g["guard_step"]       = guard_step;
+              g["guard_error_from"] = guard_from;
+              g["guard_error_to"]   = guard_to;
+            }
         }
       const auto &el = state.elements;
       if (!el.crack_energy.empty())

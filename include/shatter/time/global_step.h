@@ -111,12 +111,25 @@ namespace shatter
         return last;
       }
 
+      /** From now on the element bound alone (the energy guard,
+       *  Time::ElementStep::guard). */
+      void
+      fall_back()
+      {
+        fallen_back = true;
+      }
+      bool
+      has_fallen_back() const
+      {
+        return fallen_back;
+      }
+
       template <class Archive>
       void
       serialize(Archive &ar)
       {
         ar &dt_global &dt_elements_at &since &estimates &products &last.ritz &
-          last.residual &last.iterations;
+          last.residual &last.iterations &fallen_back;
       }
 
     private:
@@ -135,6 +148,7 @@ namespace shatter
       unsigned int since          = 0;
       unsigned int estimates      = 0;
       unsigned int products       = 0;
+      bool         fallen_back    = false;
       EigenEstimate last;
     };
   } // namespace Time

@@ -25,6 +25,9 @@ namespace shatter
        *  highest frequency (time/global_step.h), else the element bound. */
       bool         global_stable_step       = true;
       unsigned int global_estimate_interval = 100;
+      /** Growth of the energy error over 100 steps that makes a run on the
+       *  global step fall back to the element bound; 0: never. */
+      double global_step_guard = 0.005;
       /** Selective mass scaling target step [s]; 0: none. */
       double mass_scaling_time_step = 0;
       /** Erosion by time step: fraction of the initial step; 0: off. */

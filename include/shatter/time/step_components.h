@@ -83,12 +83,23 @@ namespace shatter
         return global.get();
       }
 
+      /**
+       * The global step's guard: with the energy error @p error of step
+       * @p step at time @p time, if the error's magnitude grew by more
+       * than @p threshold over the last 'window' steps while the global
+       * estimate is in use, the run falls back to the element bound for
+       * good; returns the log line then, else an empty string.
+       */
+      std::string
+      guard(const double time, const unsigned int step, const double error,
+            const double threshold);
+
       template <class Archive>
       void
       serialize(Archive &ar)
       {
         ar &internal &eroded &body_internal_ &body_eroded_ &eroded_by_time_step &n_failed &
-          wall_seconds;
+          wall_seconds &recent_errors &guard_time &guard_step &guard_from &guard_to;
         if (global)
           ar &*global;
       }
@@ -103,6 +114,12 @@ namespace shatter
       /** Elements failed by the erosion time-step criterion. */
       std::uint64_t eroded_by_time_step = 0;
       std::size_t   n_failed            = 0;
+      /** The guard: the energy errors of the last steps (a ring of
+       *  guard_window), and when it fired (time < 0: never). */
+      std::vector<double> recent_errors;
+      double              guard_time = -1, guard_from = 0, guard_to = 0;
+      unsigned int        guard_step = 0;
+      static constexpr unsigned int guard_window = 100;
     };
 
     /**
