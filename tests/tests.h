@@ -141,6 +141,22 @@ end
         check_below(q.name, q.value, q.tolerance);
   }
 
+  /**
+   * A roller boundary condition NAME on body @p body: the nodes within 1 nm
+   * of the plane through @p point with normal @p normal keep no velocity
+   * along it (the sides of a uniaxial-strain column).
+   */
+  inline std::string
+  roller_condition(const std::string &name,
+                   const std::string &body,
+                   const std::string &point,
+                   const std::string &normal)
+  {
+    return "subsection Boundary condition " + name + "\n  set Body = " + body +
+           "\n  set Type = roller\n  set Selector = plane\n  set Plane point = " + point +
+           "\n  set Normal = " + normal + "\n  set Tolerance = 1e-9\nend\n";
+  }
+
   /** Run options of the tests: overwrite the output, print nothing. */
   inline shatter::Time::RunOptions
   quiet_run()

@@ -190,83 +190,30 @@ namespace shatter
 {
   namespace Time
   {
-    namespace
-    {
-      /**
-       * Per node, of the boundary triangles of the unfailed elements in the
-       * reference configuration: the sum of a third of their areas, and a
-       * third of the sum of their outward area vectors (4 numbers a node).
-       */
-      std::vector<double>
-      boundary_areas(const State::State &state)
-      {
-        const auto &nodes = state.nodes;
-        const auto &el    = state.elements;
-        // The boundary triangles: faces of the unfailed elements met once.
-        std::vector<std::array<unsigned int, 5>> faces; // sorted vertices, element, opposite
-        faces.reserve(4 * el.n);
-        for (unsigned int e = 0; e < el.n; ++e)
-          {
-            if (!el.failed.empty() && el.failed[e])
-              continue;
-            const auto &v = el.nodes[e];
-            for (unsigned int f = 0; f < 4; ++f)
-              {
-                std::array<unsigned int, 3> t;
-                for (unsigned int a = 0, j = 0; a < 4; ++a)
-                  if (a != f)
-                    t[j++] = v[a];
-                std::sort(t.begin(), t.end());
-                faces.push_back({{t[0], t[1], t[2], e, v[f]}});
-              }
-          }
-        std::sort(faces.begin(), faces.end());
-        std::vector<double> area(4 * nodes.n, 0.);
-        const double *      X = nodes.x0.data();
-        for (std::size_t k = 0; k < faces.size();)
-          {
-            std::size_t j = k + 1;
-            while (j < faces.size() && faces[j][0] == faces[k][0] &&
-                   faces[j][1] == faces[k][1] && faces[j][2] == faces[k][2])
-              ++j;
-            if (j == k + 1)
-              {
-                const double *a = X + 3 * faces[k][0], *b = X + 3 * faces[k][1],
-                             *c = X + 3 * faces[k][2], *o = X + 3 * faces[k][4];
-                const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-                const double w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-                double       n[3] = {0.5 * (u[1] * w[2] - u[2] * w[1]),
-                                     0.5 * (u[2] * w[0] - u[0] * w[2]),
-                                     0.5 * (u[0] * w[1] - u[1] * w[0])};
-                // Outward: away from the element's fourth vertex.
-                if (n[0] * (o[0] - a[0]) + n[1] * (o[1] - a[1]) + n[2] * (o[2] - a[2]) > 0)
-                  for (double &nd : n)
-                    nd = -nd;
-                const double A = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-                for (unsigned int q = 0; q < 3; ++q)
-                  {
-                    double *r = &area[4 * faces[k][q]];
-                    r[0] += A / 3;
-                    for (unsigned int d = 0; d < 3; ++d)
-                      r[1 + d] += n[d] / 3;
-                  }
-              }
-            k = j;
-          }
-        return area;
-      }
-    } // namespace
-
     std::vector<double>
     kinematic_wave_times(const State::State &state, const std::vector<double> &c_p)
     {
-      const auto &              nodes = state.nodes;
-      const std::vector<double> area  = boundary_areas(state);
-      std::vector<double>       tau(nodes.n, 0.);
+      // A third of the areas of the boundary triangles at each node.
+      const auto &        nodes = state.nodes;
+      std::vector<double> area(nodes.n, 0.);
+      const double *      X = nodes.x0.data();
+      for (const auto &t : kinematic_boundary_triangles(state))
+        {
+          const double *a = X + 3 * t[0], *b = X + 3 * t[1], *c = X + 3 * t[2];
+          const double  u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+          const double  w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+          const double  n[3] = {u[1] * w[2] - u[2] * w[1],
+                                u[2] * w[0] - u[0] * w[2],
+                                u[0] * w[1] - u[1] * w[0]};
+          const double  A    = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]) / 6;
+          for (const unsigned int v : t)
+            area[v] += A;
+        }
+      std::vector<double> tau(nodes.n, 0.);
       for (unsigned int i = 0; i < nodes.n; ++i)
         {
           const double c = c_p[nodes.body.empty() ? 0 : nodes.body[i]];
-          const double V = nodes.lumped_volume[i], A = area[4 * i];
+          const double V = nodes.lumped_volume[i], A = area[i];
           tau[i]         = A > 0 ? V / (A * c) : 0.5 * std::cbrt(V) / c;
         }
       return tau;

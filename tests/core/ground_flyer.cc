@@ -23,15 +23,6 @@ namespace
   constexpr double rho = 2640, E = 50e9, nu = 0.25, c0 = 3680, v0 = 20, L = 0.02, w = 0.01,
                    h = 0.00125;
 
-  std::string
-  roller(const std::string &name, const std::string &point, const std::string &normal)
-  {
-    return "subsection Boundary condition " + name +
-           "\n  set Body = slab\n  set Type = roller\n  set Selector = plane\n"
-           "  set Plane point = " +
-           point + "\n  set Normal = " + normal + "\n  set Tolerance = 1e-9\nend\n";
-  }
-
   /** Mean sigma_zz at mid-height over the wave's plateau, and the energy error. */
   std::pair<double, double>
   flyer(const std::string &ground, double &z_ground)
@@ -73,10 +64,10 @@ end
 subsection Rigid plane floor
   set Ground material = ground
 end
-)" + roller("xlo", "0, 0, 0", "1, 0, 0") +
-                            roller("xhi", "0.01, 0, 0", "1, 0, 0") +
-                            roller("ylo", "0, 0, 0", "0, 1, 0") +
-                            roller("yhi", "0, 0.01, 0", "0, 1, 0");
+)" + roller_condition("xlo", "slab", "0, 0, 0", "1, 0, 0") +
+                            roller_condition("xhi", "slab", "0.01, 0, 0", "1, 0, 0") +
+                            roller_condition("ylo", "slab", "0, 0, 0", "0, 1, 0") +
+                            roller_condition("yhi", "slab", "0, 0.01, 0", "0, 1, 0");
     const AllParameters params = parameters(prm);
     const auto &        g      = params.scene.materials[1];
     z_ground                   = g.density * std::sqrt(g.youngs_modulus * (1 - g.poissons_ratio) /

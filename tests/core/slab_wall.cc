@@ -39,15 +39,6 @@ namespace
   const double     c_p = std::sqrt(E * (1 - nu) / (rho * (1 + nu) * (1 - 2 * nu)));
 
   std::string
-  roller(const std::string &name, const std::string &point, const std::string &normal)
-  {
-    return "subsection Boundary condition " + name +
-           "\n  set Body = slab\n  set Type = roller\n  set Selector = plane\n"
-           "  set Plane point = " +
-           point + "\n  set Normal = " + normal + "\n  set Tolerance = 1e-9\nend\n";
-  }
-
-  std::string
   scene(const double h, const bool wave_release, const std::string &velocity, const bool wall)
   {
     const std::string a = fmt(h, 17);
@@ -90,9 +81,9 @@ end
                                     "  set Wave release = ") +
                           (wave_release ? "true" : "false") + "\nend\n" :
                         std::string()) +
-           roller("xlo", "0, 0, 0", "1, 0, 0") +
-           roller("xhi", a + ", 0, 0", "1, 0, 0") + roller("ylo", "0, 0, 0", "0, 1, 0") +
-           roller("yhi", "0, " + a + ", 0", "0, 1, 0");
+           roller_condition("xlo", "slab", "0, 0, 0", "1, 0, 0") +
+           roller_condition("xhi", "slab", a + ", 0, 0", "1, 0, 0") + roller_condition("ylo", "slab", "0, 0, 0", "0, 1, 0") +
+           roller_condition("yhi", "slab", "0, " + a + ", 0", "0, 1, 0");
   }
 
   /** Largest principal stress of all elements [Pa]. */
