@@ -157,6 +157,43 @@ end
            "\n  set Normal = " + normal + "\n  set Tolerance = 1e-9\nend\n";
   }
 
+  /**
+   * A uniaxial-strain column of the library granite without damage (body
+   * 'slab', 20 mm tall, @p width square, rollers on its four sides), 0.1
+   * mm above z = 0 with the initial velocity @p velocity, no gravity, run
+   * to @p end_time: the column tests' scene.  @p materials lists the
+   * scene's materials (granite first), @p planes its rigid planes, and
+   * @p extra is appended (the planes' and the other materials'
+   * subsections).
+   */
+  inline std::string
+  granite_column(const double       width,
+                 const double       element_size,
+                 const double       end_time,
+                 const std::string &velocity,
+                 const std::string &materials,
+                 const std::string &planes,
+                 const std::string &extra)
+  {
+    const std::string a = fmt(width, 17);
+    return "subsection Simulation\n  set End time = " + fmt(end_time, 17) +
+           "\n  set Output directory = out\nend\n"
+           "subsection Output\n  set Write frames = false\n  set History interval = 1000\nend\n"
+           "subsection Scene\n  set Bodies = slab\n  set Materials = " + materials +
+           "\n  set Rigid planes = " + planes +
+           "\n  set Boundary conditions = xlo, xhi, ylo, yhi\n  set Gravity = 0, 0, 0\nend\n"
+           "subsection Material granite\n  set Library = granite\n  set Damage =\nend\n"
+           "subsection Body slab\n  set Material = granite\n  set Translation = 0, 0, 1e-4\n"
+           "  set Initial velocity = " + velocity +
+           "\n  subsection Mesh\n    set Shape = box\n    set Lower corner = 0, 0, 0\n"
+           "    set Upper corner = " + a + ", " + a + ", 0.02\n    set Element size = " +
+           fmt(element_size, 17) + "\n  end\nend\n" +
+           roller_condition("xlo", "slab", "0, 0, 0", "1, 0, 0") +
+           roller_condition("xhi", "slab", a + ", 0, 0", "1, 0, 0") +
+           roller_condition("ylo", "slab", "0, 0, 0", "0, 1, 0") +
+           roller_condition("yhi", "slab", "0, " + a + ", 0", "0, 1, 0") + extra;
+  }
+
   /** Run options of the tests: overwrite the output, print nothing. */
   inline shatter::Time::RunOptions
   quiet_run()

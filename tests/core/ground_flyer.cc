@@ -27,47 +27,15 @@ namespace
   std::pair<double, double>
   flyer(const std::string &ground, double &z_ground)
   {
-    const std::string prm = R"(
-subsection Simulation
-  set End time = 1.25e-5
-  set Output directory = out
-end
-subsection Output
-  set Write frames = false
-  set History interval = 1000
-end
-subsection Scene
-  set Bodies = slab
-  set Materials = granite, ground
-  set Rigid planes = floor
-  set Boundary conditions = xlo, xhi, ylo, yhi
-  set Gravity = 0, 0, 0
-end
-subsection Material granite
-  set Library = granite
-  set Damage =
-end
-subsection Material ground
-  set Library = )" + ground + R"(
-end
-subsection Body slab
-  set Material = granite
-  set Translation = 0, 0, 1e-4
-  set Initial velocity = 0, 0, -20
-  subsection Mesh
-    set Shape = box
-    set Lower corner = 0, 0, 0
-    set Upper corner = 0.01, 0.01, 0.02
-    set Element size = )" + fmt(h, 17) + R"(
-  end
-end
-subsection Rigid plane floor
-  set Ground material = ground
-end
-)" + roller_condition("xlo", "slab", "0, 0, 0", "1, 0, 0") +
-                            roller_condition("xhi", "slab", "0.01, 0, 0", "1, 0, 0") +
-                            roller_condition("ylo", "slab", "0, 0, 0", "0, 1, 0") +
-                            roller_condition("yhi", "slab", "0, 0.01, 0", "0, 1, 0");
+    const std::string prm = granite_column(w,
+                                           h,
+                                           1.25e-5,
+                                           "0, 0, -20",
+                                           "granite, ground",
+                                           "floor",
+                                           "subsection Material ground\n  set Library = " + ground +
+                                             "\nend\nsubsection Rigid plane floor\n  set Ground "
+                                             "material = ground\nend\n");
     const AllParameters params = parameters(prm);
     const auto &        g      = params.scene.materials[1];
     z_ground                   = g.density * std::sqrt(g.youngs_modulus * (1 - g.poissons_ratio) /

@@ -41,49 +41,16 @@ namespace
   std::string
   scene(const double h, const bool wave_release, const std::string &velocity, const bool wall)
   {
-    const std::string a = fmt(h, 17);
-    return R"(
-subsection Simulation
-  set End time = 1.3e-4
-  set Output directory = out
-end
-subsection Output
-  set Write frames = false
-  set History interval = 1000
-end
-subsection Scene
-  set Bodies = slab
-  set Materials = granite
-  set Rigid planes = )" +
-           std::string(wall ? "ground" : "") + R"(
-  set Boundary conditions = xlo, xhi, ylo, yhi
-  set Gravity = 0, 0, 0
-end
-subsection Material granite
-  set Library = granite
-  set Damage =
-end
-subsection Body slab
-  set Material = granite
-  set Translation = 0, 0, 1e-4
-  set Initial velocity = )" +
-           velocity + R"(
-  subsection Mesh
-    set Shape = box
-    set Lower corner = 0, 0, 0
-    set Upper corner = )" +
-           a + ", " + a + ", " + fmt(H, 17) + R"(
-    set Element size = )" +
-           a + R"(
-  end
-end
-)" + (wall ? std::string("subsection Rigid plane ground\n  set Enforcement = kinematic\n"
-                                    "  set Wave release = ") +
-                          (wave_release ? "true" : "false") + "\nend\n" :
-                        std::string()) +
-           roller_condition("xlo", "slab", "0, 0, 0", "1, 0, 0") +
-           roller_condition("xhi", "slab", a + ", 0, 0", "1, 0, 0") + roller_condition("ylo", "slab", "0, 0, 0", "0, 1, 0") +
-           roller_condition("yhi", "slab", "0, " + a + ", 0", "0, 1, 0");
+    return granite_column(h,
+                          h,
+                          1.3e-4,
+                          velocity,
+                          "granite",
+                          wall ? "ground" : "",
+                          wall ? std::string("subsection Rigid plane ground\n  set Enforcement = "
+                                             "kinematic\n  set Wave release = ") +
+                                   (wave_release ? "true" : "false") + "\nend\n" :
+                                 std::string());
   }
 
   /** Largest principal stress of all elements [Pa]. */
