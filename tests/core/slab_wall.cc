@@ -20,6 +20,9 @@
 // The post-separation stress (largest principal, all elements, against
 // rho c_p v) is recorded, not asserted: it does not converge in the
 // maximum norm with either release (doc/validation.md, slab on a wall).
+// The classic rod end-on (issue 33): a steel rod 100 mm long, 80 elements,
+// at 10 m/s, with wave release: contact 2L/c_0 within 5 %, rebound within
+// 3 %, the wall's work below 2 %.
 // A last case: the slab in free flight vibrating in its thickness mode
 // (an 'Initial velocity' field) keeps its energy to 0.1 % over 100 us with
 // the viscosity on (2.5 % gained before the trapezoidal viscous work).
@@ -150,6 +153,87 @@ namespace
       }
     return worst;
   }
+  /**
+   * The classic rod end-on on a rigid wall (uniaxial stress): a steel rod
+   * 5 x 5 x 100 mm, 1.25 mm elements, at 10 m/s, wave release on: contact
+   * time against 2L/c_0 (c_0 = sqrt(E/rho)), mean rebound velocity, the
+   * wall's work and the largest principal stress after separation.
+   */
+  Figures
+  rod()
+  {
+    const double      E_s = 200e9, rho_s = 7850, v = 10, L = 0.1, a = 0.005;
+    const std::string prm = R"(
+subsection Simulation
+  set End time = 8e-5
+  set Output directory = out
+end
+subsection Output
+  set Write frames = false
+  set History interval = 1000
+end
+subsection Scene
+  set Bodies = rod
+  set Materials = steel
+  set Rigid planes = ground
+  set Gravity = 0, 0, 0
+end
+subsection Material steel
+  set Model = hypoelastic
+  set Density = 7850
+  set Young's modulus = 200e9
+  set Poisson's ratio = 0.3
+end
+subsection Body rod
+  set Material = steel
+  set Translation = 0, 0, 1e-5
+  set Initial velocity = 0, 0, -10
+  subsection Mesh
+    set Shape = box
+    set Lower corner = 0, 0, 0
+    set Upper corner = 0.005, 0.005, 0.1
+    set Element size = 0.00125
+  end
+end
+subsection Rigid plane ground
+  set Enforcement = kinematic
+end
+)";
+    const AllParameters params = parameters(prm);
+    Time::Simulator     sim(params, quiet_run());
+    sim.setup();
+    const double c0 = std::sqrt(E_s / rho_s), Z = rho_s * c0 * v;
+    double       M  = 0;
+    for (const double m : sim.state().nodes.mass)
+      M += m;
+    double       t_first = -1, t_last = -1, p_sum = 0, stress = 0;
+    unsigned int n_after = 0;
+    while (sim.time() < params.simulation.end_time * (1 - 1e-12))
+      {
+        sim.step();
+        const auto & b  = sim.energy();
+        const double Fz = b.plane_force.empty() ? 0 : b.plane_force[2];
+        if (Fz > 0.1 * Z * a * a)
+          {
+            if (t_first < 0)
+              t_first = sim.time();
+            t_last = sim.time();
+          }
+        if (t_last > 0 && sim.time() > t_last + 0.25 * L / c0 && sim.time() > t_first + 2.5 * L / c0)
+          {
+            p_sum += b.momentum[2] / M;
+            ++n_after;
+            stress = std::max(stress, largest_principal(sim.state().elements));
+          }
+      }
+    AssertThrow(n_after > 30, ExcMessage("the rod did not leave the wall"));
+    Figures f;
+    f.duration  = (t_last - t_first) / (2 * L / c0);
+    f.wall_work = -sim.energy().external_work / (0.5 * M * v * v);
+    f.rebound   = p_sum / n_after / v;
+    f.stress    = stress / Z;
+    return f;
+  }
 } // namespace
 
 int
@@ -184,6 +268,14 @@ main()
               << ", largest principal stress after separation / (rho c_p v) "
               << fmt(p.stress, 2) << std::endl;
     }
+  {
+    const Figures r = rod();
+    check_relative("rod end-on: contact duration / (2L/c_0)", r.duration, 1, 0.05);
+    check_relative("rod end-on: mean rebound velocity / v", r.rebound, 1, 0.03);
+    check_below("rod end-on: wall's work / kinetic energy", r.wall_work, 0.02);
+    deallog << "rod end-on: largest principal stress after separation / (rho c_0 v): "
+            << fmt(r.stress, 2) << std::endl;
+  }
   check_below("vibrating slab, 6 elements: |energy change| / energy over 100 us",
               vibration_drift(H / 6),
               1e-3);
