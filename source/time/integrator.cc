@@ -190,6 +190,23 @@ namespace shatter
 {
   namespace Time
   {
+    namespace
+    {
+      /** Half the cross product (b - a) x (c - a) of triangle @p t at the
+       *  positions @p x: its area vector (outward for the ordered ground
+       *  triangles). */
+      std::array<double, 3>
+      area_vector_of(const double *x, const std::array<unsigned int, 3> &t)
+      {
+        const double *a = x + 3 * t[0], *b = x + 3 * t[1], *c = x + 3 * t[2];
+        const double  u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+        const double  w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+        return {{0.5 * (u[1] * w[2] - u[2] * w[1]),
+                 0.5 * (u[2] * w[0] - u[0] * w[2]),
+                 0.5 * (u[0] * w[1] - u[1] * w[0])}};
+      }
+    } // namespace
+
     std::vector<double>
     kinematic_wave_times(const State::State &state, const std::vector<double> &c_p)
     {
@@ -199,13 +216,8 @@ namespace shatter
       const double *      X = nodes.x0.data();
       for (const auto &t : kinematic_boundary_triangles(state))
         {
-          const double *a = X + 3 * t[0], *b = X + 3 * t[1], *c = X + 3 * t[2];
-          const double  u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-          const double  w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-          const double  n[3] = {u[1] * w[2] - u[2] * w[1],
-                                u[2] * w[0] - u[0] * w[2],
-                                u[0] * w[1] - u[1] * w[0]};
-          const double  A    = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]) / 6;
+          const auto   n = area_vector_of(X, t);
+          const double A = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]) / 3;
           for (const unsigned int v : t)
             area[v] += A;
         }
@@ -252,13 +264,8 @@ namespace shatter
           if (j == k + 1)
             {
               std::array<unsigned int, 3> t = {{faces[k][0], faces[k][1], faces[k][2]}};
-              const double *a = X + 3 * t[0], *b = X + 3 * t[1], *c = X + 3 * t[2],
-                           *o = X + 3 * faces[k][4];
-              const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-              const double w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-              const double n[3] = {u[1] * w[2] - u[2] * w[1],
-                                   u[2] * w[0] - u[0] * w[2],
-                                   u[0] * w[1] - u[1] * w[0]};
+              const double *a = X + 3 * t[0], *o = X + 3 * faces[k][4];
+              const auto    n = area_vector_of(X, t);
               // Outward: away from the element's fourth vertex.
               if (n[0] * (o[0] - a[0]) + n[1] * (o[1] - a[1]) + n[2] * (o[2] - a[2]) > 0)
                 std::swap(t[1], t[2]);
@@ -275,16 +282,11 @@ namespace shatter
       area_vector.assign(3 * n_nodes, 0.);
       for (const auto &t : ground_triangles)
         {
-          const double *a = x + 3 * t[0], *b = x + 3 * t[1], *c = x + 3 * t[2];
-          const double  u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-          const double  w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-          // A third of half the cross product to each vertex.
-          const double n[3] = {(u[1] * w[2] - u[2] * w[1]) / 6,
-                               (u[2] * w[0] - u[0] * w[2]) / 6,
-                               (u[0] * w[1] - u[1] * w[0]) / 6};
+          // A third of the area vector to each vertex.
+          const auto n = area_vector_of(x, t);
           for (const unsigned int v : t)
             for (unsigned int d = 0; d < 3; ++d)
-              area_vector[3 * v + d] += n[d];
+              area_vector[3 * v + d] += n[d] / 3;
         }
     }
   } // namespace Time

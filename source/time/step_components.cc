@@ -78,16 +78,15 @@ namespace shatter
         recent_errors.push_back(std::abs(error));
       else
         recent_errors[step % guard_window] = std::abs(error);
-      const double before = least;
-      if (std::abs(error) - before <= threshold)
+      if (std::abs(error) - least <= threshold)
         return "";
       global->fall_back();
       guard_time = time;
       guard_step = step;
-      guard_from = before;
+      guard_from = least;
       guard_to   = std::abs(error);
       std::ostringstream m;
-      m << "global step guard: the energy error grew from " << before << " to "
+      m << "global step guard: the energy error grew from " << least << " to "
         << std::abs(error) << " over the last " << guard_window << " steps (t = " << time
         << " s, step " << step << ", more than 'Simulation/Global step guard' = " << threshold
         << "): the element bound from now on";

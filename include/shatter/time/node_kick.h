@@ -252,6 +252,49 @@ namespace shatter
 
     private:
       /**
+       * Wall @p W's impulse on node @p i of mass @p m: the normal change
+       * @p dvn of the kicked velocity @p v_new (to @p un_after relative to
+       * the wall), the tangential relative velocity reduced by at most the
+       * friction coefficient times @p dvn (Coulomb on the impulse: it
+       * sticks when that suffices), and the force m dv / dt_avg added to
+       * the wall's interface in @p r.
+       */
+      void
+      apply_wall(const unsigned int   i,
+                 const double         m,
+                 const KinematicWall &W,
+                 const double         dvn,
+                 const double         un_after,
+                 const bool           particle,
+                 double (&v_new)[3],
+                 NodeResult &r) const
+      {
+        double dv[3], vt[3], vt2 = 0;
+        for (unsigned int d = 0; d < 3; ++d)
+          {
+            dv[d] = dvn * W.normal[d];
+            vt[d] = v_new[d] + dv[d] - W.velocity[d] - un_after * W.normal[d];
+            vt2 += vt[d] * vt[d];
+          }
+        if (vt2 > 0 && W.friction > 0)
+          {
+            const double vt_norm = std::sqrt(vt2);
+            const double dvt     = std::min(vt_norm, W.friction * dvn) / vt_norm;
+            for (unsigned int d = 0; d < 3; ++d)
+              dv[d] -= dvt * vt[d];
+          }
+        if (r.wall_force.empty())
+          r.wall_force.assign(State::n_interface_values(walls.n_planes, walls.n_bodies, false), 0.);
+        const unsigned int b = nodes.body.empty() ? 0 : nodes.body[i];
+        double *F = &r.wall_force[State::plane_interface(W.plane, b, particle, walls.n_bodies)];
+        for (unsigned int d = 0; d < 3; ++d)
+          {
+            v_new[d] += dv[d];
+            F[d] += m * dv[d] / dt_avg;
+          }
+      }
+
+      /**
        * The kinematic walls on node @p i of mass @p m with the velocities
        * @p v_old before and @p v_new after the kick: a node that would end
        * the step behind a wall (or is behind it and approaching) gets the
@@ -367,30 +410,7 @@ namespace shatter
                       continue;
                   }
               }
-            double dv[3], vt[3], vt2 = 0;
-            for (unsigned int d = 0; d < 3; ++d)
-              {
-                dv[d] = (dvn + push) * W.normal[d];
-                vt[d] = v_new[d] + dv[d] - W.velocity[d] - (vn + dvn + push) * W.normal[d];
-                vt2 += vt[d] * vt[d];
-              }
-            if (vt2 > 0 && W.friction > 0)
-              {
-                const double vt_norm = std::sqrt(vt2);
-                const double dvt     = std::min(vt_norm, W.friction * (dvn + push)) / vt_norm;
-                for (unsigned int d = 0; d < 3; ++d)
-                  dv[d] -= dvt * vt[d];
-              }
-            if (r.wall_force.empty())
-              r.wall_force.assign(State::n_interface_values(walls.n_planes, walls.n_bodies, false),
-                                  0.);
-            const unsigned int b = nodes.body.empty() ? 0 : nodes.body[i];
-            double *F = &r.wall_force[State::plane_interface(W.plane, b, particle, walls.n_bodies)];
-            for (unsigned int d = 0; d < 3; ++d)
-              {
-                v_new[d] += dv[d];
-                F[d] += m * dv[d] / dt_avg;
-              }
+            apply_wall(i, m, W, dvn + push, vn + dvn + push, particle, v_new, r);
             hit = true;
           }
         return hit;
@@ -439,29 +459,7 @@ namespace shatter
         const double dvn = u - vn;
         if (!(dvn > 0))
           return false;
-        double dv[3], vt[3], vt2 = 0;
-        for (unsigned int d = 0; d < 3; ++d)
-          {
-            dv[d] = dvn * W.normal[d];
-            vt[d] = v_new[d] + dv[d] - W.velocity[d] - u * W.normal[d];
-            vt2 += vt[d] * vt[d];
-          }
-        if (vt2 > 0 && W.friction > 0)
-          {
-            const double vt_norm = std::sqrt(vt2);
-            const double dvt     = std::min(vt_norm, W.friction * dvn) / vt_norm;
-            for (unsigned int d = 0; d < 3; ++d)
-              dv[d] -= dvt * vt[d];
-          }
-        if (r.wall_force.empty())
-          r.wall_force.assign(State::n_interface_values(walls.n_planes, walls.n_bodies, false), 0.);
-        const unsigned int b = nodes.body.empty() ? 0 : nodes.body[i];
-        double *F = &r.wall_force[State::plane_interface(W.plane, b, particle, walls.n_bodies)];
-        for (unsigned int d = 0; d < 3; ++d)
-          {
-            v_new[d] += dv[d];
-            F[d] += m * dv[d] / dt_avg;
-          }
+        apply_wall(i, m, W, dvn, u, particle, v_new, r);
         return true;
       }
 
