@@ -3,6 +3,7 @@
 // observed order of convergence (doc/validation.md, written by
 // scripts/run_validation.sh from what this program writes).
 #include <deal.II/base/multithread_info.h>
+#include <deal.II/base/utilities.h>
 
 #include <shatter/base/exceptions.h>
 #include <shatter/verification/cases.h>
@@ -41,6 +42,8 @@ options:
   --quick            two resolutions per case (a smoke test of the study)
   --output DIR       default: validation
   --threads N        number of threads (default: all cores)
+  --sizes F1,F2,...  element size factors to run instead of the case's plan
+                     (1 = the test suite's size; e.g. 0.5 for a finer run)
   --help             this text
 )";
 
@@ -160,6 +163,8 @@ options:
     std::vector<std::string> cases;
     std::string              dir   = "validation";
     bool                     quick = false;
+    /** Size factors that replace every plan's (empty: the plans'). */
+    std::vector<double> sizes;
   };
 
   /** @p argv as Options; exits with 0 after --help and 2 on bad input. */
@@ -189,6 +194,22 @@ options:
           o.quick = true;
         else if (a == "--output")
           o.dir = need();
+        else if (a == "--sizes")
+          {
+            for (const auto &f : dealii::Utilities::split_string_list(need(), ','))
+              {
+                char *       end = nullptr;
+                const double x   = std::strtod(f.c_str(), &end);
+                if (f.empty() || *end != '\0' || !(x > 0) || x > 100)
+                  {
+                    std::cerr << "shatter-validate: --sizes needs positive size factors "
+                                 "(at most 100) separated by commas, not '"
+                              << f << "'\n";
+                    std::exit(2);
+                  }
+                o.sizes.push_back(x);
+              }
+          }
         else if (a == "--threads")
           {
             const std::string n   = need();
@@ -283,7 +304,7 @@ options:
   Study::run(const std::string &name, const Plan &plan, const double safety, const bool quick)
   {
     auto sizes = plan.size_factors;
-    if (quick)
+    if (quick && sizes.size() > 2)
       sizes = {sizes.front(), sizes[1]};
     Runs runs;
     for (const double f : sizes)
@@ -418,7 +439,9 @@ main(int argc, char **argv)
       std::map<std::string, std::vector<std::pair<double, Runs>>> results;
       for (const auto &name : options.cases)
         {
-          const Plan &plan = all.at(name);
+          Plan plan = all.at(name);
+          if (!options.sizes.empty())
+            plan.size_factors = options.sizes;
           for (const double safety : plan.safety_factors)
             {
               results[name].emplace_back(safety, study.run(name, plan, safety, options.quick));

@@ -850,7 +850,8 @@ namespace shatter
                                    double &           best_g,
                                    double *           best_n,
                                    double *           best_l,
-                                   Partial &          r) const
+                                   Partial &          r,
+                                   double *           g_now) const
     {
       // The segment the slave penetrates least deeply (the nearest
       // surface), its projection inside the triangle.
@@ -880,6 +881,43 @@ namespace shatter
           const double g = dot(ap, gq);
           if (g < -0.6 * s.height || g >= c.reach)
             continue;
+          if (c.v_pred)
+            {
+              // Kinematic: the segment the slave will penetrate least
+              // deeply at the next step without contact (gap predicted
+              // along the segment's normal at the projection).
+              double ab[3], ac[3], p[3], t[3], l[3];
+              sub(x + 3 * s.nodes[1], xa, ab);
+              sub(x + 3 * s.nodes[2], xa, ac);
+              for (unsigned int e = 0; e < 3; ++e)
+                p[e] = ap[e] - g * gq[e];
+              cross(p, ac, t);
+              l[1] = dot(t, gq) / a2;
+              cross(ab, p, t);
+              l[2] = dot(t, gq) / a2;
+              l[0] = 1 - l[1] - l[2];
+              const double eps = 0.02;
+              if (l[0] < -eps || l[1] < -eps || l[2] < -eps)
+                continue;
+              const double *vp = c.v_pred;
+              double        vn = 0;
+              for (unsigned int e = 0; e < 3; ++e)
+                vn += gq[e] * (vp[3 * i + e] - l[0] * vp[3 * s.nodes[0] + e] -
+                               l[1] * vp[3 * s.nodes[1] + e] - l[2] * vp[3 * s.nodes[2] + e]);
+              const double gp = g + c.dt * vn;
+              if (gp >= 0 || gp <= best_g)
+                continue;
+              best_g = gp;
+              best_q = sq;
+              if (g_now)
+                *g_now = g;
+              for (unsigned int e = 0; e < 3; ++e)
+                {
+                  best_n[e] = gq[e];
+                  best_l[e] = std::max(l[e], 0.);
+                }
+              continue;
+            }
           if (!c.soft)
             r.omega2_mesh = std::max(r.omega2_mesh,
                                      std::min(s.stiffness, slave_stiffness[k]) *
@@ -926,8 +964,35 @@ namespace shatter
       const double *     v    = c.v;
       const double *     mass = c.mass;
       double             best_g, best_n[3] = {0, 0, 0}, best_l[3] = {0, 0, 0};
+      double *           ft = &friction_mesh[3 * i];
+      if (c.v_pred)
+        {
+          // Kinematic: the pair only; its impulse once every pair is known
+          // (kinematic_impulses()).
+          double g_now = 0;
+          best[k]      = nearest_segment(c, k, best_g, best_n, best_l, r, &g_now);
+          if (best[k] < 0)
+            {
+              ft[0] = ft[1] = ft[2] = 0;
+              return false;
+            }
+          const double lsum = best_l[0] + best_l[1] + best_l[2];
+          Pair &       pr   = found[k];
+          pr.slave          = i;
+          pr.segment        = best[k];
+          auto &kp          = kinematic_found[k];
+          for (unsigned int e = 0; e < 3; ++e)
+            {
+              pr.bary[e]  = best_l[e] / lsum;
+              pr.force[e] = 0;
+              kp.n[e]     = best_n[e];
+            }
+          kp.g_now  = g_now;
+          kp.g_pred = best_g;
+          kp.heat   = 0;
+          return true;
+        }
       best[k]    = nearest_segment(c, k, best_g, best_n, best_l, r);
-      double *ft = &friction_mesh[3 * i];
       if (best[k] >= 0)
         {
           double         vr0[3];
@@ -990,6 +1055,202 @@ namespace shatter
     }
 
     void
+    ContactSolver::kinematic_impulses(const StepContext &c, Partial &r)
+    {
+      // Projected Gauss-Seidel on the pairs (serial, in slave order:
+      // deterministic): each sweep gives every pair the normal impulse that
+      // closes its predicted gap with the velocities the impulses so far
+      // leave, keeping each pair's total impulse compressive.  The nodes'
+      // true masses; the sweeps couple the pairs that share nodes (the
+      // two-pass contact of two surfaces, a node under several slaves).
+      const double *     mass = c.mass;
+      const double *     v    = c.v;
+      double *           vp   = v_pred.data();
+      const unsigned int ns   = found.size();
+      active_pairs.clear();
+      for (unsigned int k = 0; k < ns; ++k)
+        if (best[k] >= 0)
+          active_pairs.push_back(k);
+      const unsigned int np = active_pairs.size();
+      if (np == 0)
+        return;
+
+      impulse.assign(np, 0.);
+      auto relative = [&](const unsigned int k, double *vr) {
+        const Pair &   p = found[k];
+        const Segment &s = segments[p.segment];
+        for (unsigned int e = 0; e < 3; ++e)
+          vr[e] = vp[3 * p.slave + e] - p.bary[0] * vp[3 * s.nodes[0] + e] -
+                  p.bary[1] * vp[3 * s.nodes[1] + e] - p.bary[2] * vp[3 * s.nodes[2] + e];
+      };
+      auto push = [&](const unsigned int k, const double *J) {
+        const Pair &   p = found[k];
+        const Segment &s = segments[p.segment];
+        for (unsigned int e = 0; e < 3; ++e)
+          {
+            vp[3 * p.slave + e] += J[e] / mass[p.slave];
+            for (unsigned int a = 0; a < 3; ++a)
+              vp[3 * s.nodes[a] + e] -= p.bary[a] * J[e] / mass[s.nodes[a]];
+          }
+      };
+      constexpr unsigned int sweeps = 8;
+      for (unsigned int sweep = 0; sweep < sweeps; ++sweep)
+        for (unsigned int q = 0; q < np; ++q)
+          {
+            const unsigned int k  = active_pairs[q];
+            const Pair &       p  = found[k];
+            const auto &       kp = kinematic_found[k];
+            const Segment &    s  = segments[p.segment];
+            double             inv_mu = 1 / mass[p.slave];
+            for (unsigned int a = 0; a < 3; ++a)
+              inv_mu += p.bary[a] * p.bary[a] / mass[s.nodes[a]];
+            double vr[3];
+            relative(k, vr);
+            // The gap at the next step, no deeper than now and no push out
+            // of what is already in (that would create energy).
+            const double g_pred   = kp.g_now + c.dt * dot(vr, kp.n);
+            const double g_target = std::min(kp.g_now, 0.);
+            const double dI_want  = (g_target - g_pred) / (c.dt * inv_mu);
+            const double I_new    = std::max(impulse[q] + dI_want, 0.);
+            const double dI       = I_new - impulse[q];
+            if (dI == 0)
+              continue;
+            impulse[q] = I_new;
+            double J[3];
+            for (unsigned int e = 0; e < 3; ++e)
+              J[e] = dI * kp.n[e];
+            push(k, J);
+          }
+      // Coulomb: per pair the tangential impulse that stops the predicted
+      // sliding, at most friction times its normal impulse (one sweep).
+      if (params.friction > 0)
+        for (unsigned int q = 0; q < np; ++q)
+          {
+            const unsigned int k  = active_pairs[q];
+            const Pair &       p  = found[k];
+            const auto &       kp = kinematic_found[k];
+            const Segment &    s  = segments[p.segment];
+            double             inv_mu = 1 / mass[p.slave];
+            for (unsigned int a = 0; a < 3; ++a)
+              inv_mu += p.bary[a] * p.bary[a] / mass[s.nodes[a]];
+            double vr[3], vt[3];
+            relative(k, vr);
+            const double vn = dot(vr, kp.n);
+            for (unsigned int e = 0; e < 3; ++e)
+              vt[e] = vr[e] - vn * kp.n[e];
+            const double vt_abs = std::sqrt(dot(vt, vt));
+            if (!(vt_abs > 0))
+              continue;
+            const double it = std::min(vt_abs / inv_mu, params.friction * impulse[q]);
+            double       J[3];
+            for (unsigned int e = 0; e < 3; ++e)
+              {
+                J[e] = -it * vt[e] / vt_abs;
+                friction_impulse[3 * k + e] = J[e];
+              }
+            push(k, J);
+          }
+      for (unsigned int q = 0; q < np; ++q)
+        {
+          const unsigned int k  = active_pairs[q];
+          Pair &             p  = found[k];
+          auto &             kp = kinematic_found[k];
+          double *           ft = &friction_mesh[3 * p.slave];
+          ft[0] = ft[1] = ft[2] = 0;
+          if (!(impulse[q] > 0))
+            {
+              best[k] = -1;
+              continue;
+            }
+          double vr[3], vr_new[3];
+          relative(k, vr_new);
+          for (unsigned int e = 0; e < 3; ++e)
+            {
+              // The force on the slave over the next kick, with the sign of
+              // the internal forces (scatter() subtracts it).
+              p.force[e] = (impulse[q] * kp.n[e] +
+                            (params.friction > 0 ? friction_impulse[3 * k + e] : 0.)) /
+                           c.dt;
+              const Segment &s = segments[p.segment];
+              vr[e]            = v[3 * p.slave + e] - p.bary[0] * v[3 * s.nodes[0] + e] -
+                      p.bary[1] * v[3 * s.nodes[1] + e] - p.bary[2] * v[3 * s.nodes[2] + e];
+            }
+          // Its dissipation as the energy balance books it: the work of
+          // its force over the kick, dt F . (v_{n+1/2} + v_{n+3/2}) / 2.
+          double w_kick = 0;
+          for (unsigned int e = 0; e < 3; ++e)
+            w_kick += p.force[e] * (vr[e] + vr_new[e]);
+          kp.heat = std::max(-0.5 * c.dt * w_kick, 0.);
+          r.power += dot(p.force, vr);
+        }
+    }
+
+    double
+    ContactSolver::deposit_heat(State::State &     state,
+                                const unsigned int k,
+                                const double       heat,
+                                ContactResult &    result)
+    {
+      auto &         el    = state.elements;
+      auto &         nodes = state.nodes;
+      const Pair &   p     = found[k];
+      const Segment &s     = segments[p.segment];
+      if (el.energy.size() != el.n || heat_density.empty())
+        return 0;
+      auto holds = [&](const unsigned int e) {
+        return (el.failed.empty() || !el.failed[e]) && heat_density[el.body[e]] > 0;
+      };
+      auto put = [&](const unsigned int e, const double H) {
+        const unsigned int b = el.body[e];
+        const double       M = heat_density[b] * el.volume0[e];
+        el.energy[e] += H / M;
+        if (heat_specific_heat[b] > 0 && el.temperature.size() == el.n)
+          el.temperature[e] += H / (M * heat_specific_heat[b]);
+        result.body_heat[b] += H;
+      };
+      // Heat of a node's mass: over its elements by their share of it.
+      auto capacity = [&](const unsigned int i) {
+        double m = 0;
+        for (unsigned int q = nodes.slot_offset[i]; q < nodes.slot_offset[i + 1]; ++q)
+          {
+            const unsigned int e = nodes.slots[q] / 4;
+            if (holds(e))
+              m += el.volume0[e] * heat_density[el.body[e]];
+          }
+        return m;
+      };
+      auto put_at = [&](const unsigned int i, const double m, const double H) {
+        for (unsigned int q = nodes.slot_offset[i]; q < nodes.slot_offset[i + 1]; ++q)
+          {
+            const unsigned int e = nodes.slots[q] / 4;
+            if (holds(e))
+              put(e, H * el.volume0[e] * heat_density[el.body[e]] / m);
+          }
+      };
+      // The collision's loss belongs to the masses that collided: half to
+      // the slave node, half to the segment's nodes by their weights, each
+      // node's part over its elements by mass; a side that holds none (a
+      // particle, a hypoelastic body) leaves it all to the other.
+      const double m_slave = capacity(p.slave);
+      double       m_master[3], w_master = 0;
+      for (unsigned int a = 0; a < 3; ++a)
+        {
+          m_master[a] = p.bary[a] > 0 ? capacity(s.nodes[a]) : 0.;
+          if (m_master[a] > 0)
+            w_master += p.bary[a];
+        }
+      const double to_slave  = m_slave > 0 ? (w_master > 0 ? 0.5 * heat : heat) : 0.;
+      const double to_master = w_master > 0 ? heat - to_slave : 0.;
+      if (to_slave > 0)
+        put_at(p.slave, m_slave, to_slave);
+      if (to_master > 0)
+        for (unsigned int a = 0; a < 3; ++a)
+          if (m_master[a] > 0)
+            put_at(s.nodes[a], m_master[a], to_master * p.bary[a] / w_master);
+      return to_master + to_slave;
+    }
+
+    void
     ContactSolver::scatter(State::State &state, ContactResult &result)
     {
       // The mesh pairs in slave order: deterministic, and the segment
@@ -1023,6 +1284,9 @@ namespace shatter
                     result.body_force[nodes.body[s.nodes[a]]][c] -= p.bary[a] * p.force[c];
                   }
               }
+            if (params.enforcement == ContactParameters::Enforcement::kinematic &&
+                kinematic_found[k].heat > 0)
+              result.heat += deposit_heat(state, k, kinematic_found[k].heat, result);
             previous_pairs.push_back(p);
             ++result.n_mesh_pairs;
             previous_segment_nodes.push_back(s.nodes);
@@ -1074,6 +1338,33 @@ namespace shatter
                   2 * last_span * dt_element + 1e-3 * h_min :
                   std::numeric_limits<double>::max();
       c.dt = dt;
+      const bool kinematic =
+        params.mesh_contact && params.enforcement == ContactParameters::Enforcement::kinematic;
+      if (kinematic)
+        {
+          // The velocities of the next kick without contact (the element
+          // and particle forces of this step are in nodes.force, with the
+          // sign of internal forces).
+          const unsigned int n = nodes.n;
+          v_pred.resize(3 * n);
+          if (params.friction > 0)
+            friction_impulse.assign(3 * slaves.size(), 0.);
+          dealii::parallel::apply_to_subranges(
+            0u,
+            n,
+            [&](const unsigned int b, const unsigned int e) {
+              for (unsigned int i = b; i < e; ++i)
+                {
+                  const double dt_m = dt / nodes.mass[i];
+                  for (unsigned int d = 0; d < 3; ++d)
+                    v_pred[3 * i + d] = c.v[3 * i + d] - dt_m * c.force[3 * i + d];
+                }
+            },
+            Parallel::chunk_size);
+          c.v_pred = v_pred.data();
+          kinematic_found.resize(slaves.size());
+          result.body_heat.assign(n_bodies, 0.);
+        }
 
       const double power_previous = previous_power(c.v);
       update_geometry(state);
@@ -1126,11 +1417,15 @@ namespace shatter
           partial = std::move(r);
         },
         partials);
+      Partial total = sum;
+      if (kinematic)
+        kinematic_impulses(c, total);
       scatter(state, result);
+      const Partial &sum_all = total;
 
-      result.work     = 0.5 * dt * (power_previous + sum.power);
-      result.friction = sum.friction;
-      result.n_active = sum.n_active;
+      result.work     = 0.5 * dt * (power_previous + sum_all.power);
+      result.friction = sum_all.friction;
+      result.n_active = sum_all.n_active;
       for (unsigned int p = 0; p < np; ++p)
         for (unsigned int d = 0; d < 3; ++d)
           result.plane_force[p][d] = sum.plane_force.empty() ? 0. : sum.plane_force[3 * p + d];

@@ -24,6 +24,22 @@ namespace shatter
                         Patterns::Bool(),
                         "With mesh contact: also between parts of one body "
                         "(a node's own faces and elements are excluded).");
+      prm.declare_entry("Enforcement",
+                        "penalty",
+                        Patterns::Selection("penalty|kinematic"),
+                        "How the meshes are kept apart. penalty: a spring on "
+                        "the penetration (Penalty stiffness and scale), "
+                        "elastic, for impacts of a few hundred m/s at most. "
+                        "kinematic: the impulse that closes each slave node's "
+                        "penetration predicted for the next step, shared with "
+                        "the segment's nodes in proportion to their masses "
+                        "(momentum conserved exactly, no stiffness and no "
+                        "time-step limit; a perfectly plastic collision of "
+                        "the contact nodes), its dissipation put into the "
+                        "adjacent elements of visco-elasto-plastic bodies as "
+                        "heat: the choice for hypervelocity impacts, where a "
+                        "penalty lets the nodes through (an aluminium flyer "
+                        "at 6.7 km/s passes the segment penalty).");
       prm.declare_entry("Penalty stiffness",
                         "segment",
                         Patterns::Selection("segment|soft"),
@@ -81,6 +97,8 @@ namespace shatter
       prm.enter_subsection("Contact");
       mesh_contact = prm.get_bool("Mesh contact");
       self_contact = prm.get_bool("Self contact");
+      enforcement  = prm.get("Enforcement") == "kinematic" ? Enforcement::kinematic :
+                                                             Enforcement::penalty;
       stiffness    = prm.get("Penalty stiffness") == "soft" ? Stiffness::soft :
                                                               Stiffness::segment;
       const std::string scale = Utilities::trim(prm.get("Penalty scale"));

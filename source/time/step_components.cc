@@ -166,6 +166,14 @@ namespace shatter
       const double start = now();
       last               = solver_->compute(state, dt, dt_critical);
       energy -= last.work;
+      // The kinematic contact's dissipation, now heat in the elements.
+      if (last.heat != 0 && heat_sink)
+        {
+          energy -= last.heat;
+          for (unsigned int b = 0; b < last.body_heat.size(); ++b)
+            if (last.body_heat[b] != 0)
+              heat_sink(b, last.body_heat[b]);
+        }
       friction += last.friction;
       max_active     = std::max(max_active, last.n_active);
       max_mesh_pairs = std::max(max_mesh_pairs, last.n_mesh_pairs);
@@ -347,12 +355,42 @@ namespace shatter
           integrator.set_kinematic_walls(walls);
         }
 
-      // Contact before the particles: the order in which their forces add
-      // up and their bounds combine.
+      // Penalty contact before the particles: the order in which their
+      // forces add up and their bounds combine.  The kinematic contact
+      // after them: its impulses close the gaps the other forces leave.
+      const bool kinematic_contact =
+        params.contact.mesh_contact &&
+        params.contact.enforcement == Contact::ContactParameters::Enforcement::kinematic;
+      if (particles && kinematic_contact)
+        {
+          c.particles = particles.get();
+          c.list.push_back(std::move(particles));
+        }
       if (params.contact.mesh_contact || penalty_planes)
         {
-          auto contact = std::make_unique<ContactStep>(std::make_unique<Contact::ContactSolver>(
-            params.contact, params.scene.rigid_planes, state, bulk));
+          auto solver = std::make_unique<Contact::ContactSolver>(
+            params.contact, params.scene.rigid_planes, state, bulk);
+          if (kinematic_contact)
+            {
+              std::vector<double> density, specific_heat;
+              for (const auto &b : setup.bodies)
+                {
+                  const auto &m = params.scene.materials[b.material];
+                  density.push_back(m.hydrodynamic() ? m.density : 0.);
+                  specific_heat.push_back(m.hydrodynamic() && m.thermal ?
+                                            m.thermal_parameters.specific_heat :
+                                            0.);
+                }
+              solver->set_heat_capacity(std::move(density), std::move(specific_heat));
+            }
+          auto contact = std::make_unique<ContactStep>(std::move(solver));
+          if (kinematic_contact)
+            {
+              ElementStep *elements = c.elements;
+              contact->set_heat_sink([elements](const unsigned int b, const double H) {
+                elements->add_heat(b, H);
+              });
+            }
           c.contact = contact.get();
           c.list.push_back(std::move(contact));
         }

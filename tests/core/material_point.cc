@@ -273,7 +273,8 @@ main()
         const double mu = 1 / J - 1, r0 = 8930, c0 = 3940, s = 1.489, g = 2.02;
         const double pH = mu > 0 ? r0 * c0 * c0 * mu * (1 + mu) / std::pow(1 - (s - 1) * mu, 2) :
                                    r0 * c0 * c0 * mu;
-        const double ref = (1 - g * mu / 2) * pH + g * r0 * 2e4;
+        // Eq. 8 with the current density rho = rho_0 / J in the thermal term.
+        const double ref = (1 - g * mu / 2) * pH + g * r0 / J * 2e4;
         check_relative("Mie-Gruneisen p at J = " + fmt(J) + " [Pa]", p.pressure, ref, 1e-12);
       }
   }

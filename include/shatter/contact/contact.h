@@ -50,6 +50,12 @@ namespace shatter
        * ContactSolver::interface_names() (contact_forces.csv).
        */
       std::vector<double> interface_force;
+      /** Kinematic enforcement: the dissipation of this step's impulses put
+       *  into the elements as heat [J] (moved from the contact's account to
+       *  the internal energy), and its share per body [J]. Not kept by a
+       *  checkpoint (a step's figures). */
+      double              heat = 0;
+      std::vector<double> body_heat;
 
       /** Checkpoints (shatter/base/archive.h). */
       template <class Archive>
@@ -116,6 +122,19 @@ namespace shatter
        * element left the element step is unbounded, and a penalty scaled
        * by it would vanish (debris of the vase fell through the ground).
        */
+      /**
+       * The bodies that hold heat (kinematic enforcement): per body its
+       * reference density [kg/m^3] (0: the body's elements keep no internal
+       * energy, e.g. hypoelastic) and specific heat [J/(kg K)] (0: no
+       * temperature).
+       */
+      void
+      set_heat_capacity(std::vector<double> density, std::vector<double> specific_heat)
+      {
+        heat_density       = std::move(density);
+        heat_specific_heat = std::move(specific_heat);
+      }
+
       void
       set_soft_reference_step(const double dt)
       {
@@ -184,6 +203,9 @@ namespace shatter
       struct StepContext
       {
         const double *x, *v, *mass;
+        /** Kinematic: the velocities the next kick gives without contact
+         *  (nullptr: penalty). */
+        const double *v_pred = nullptr;
         /** The nodal forces the planes' forces go into (per slave: no
          *  race). */
         double *force;
@@ -215,7 +237,16 @@ namespace shatter
                       double &           g,
                       double *           n,
                       double *           l,
-                      Partial &          r) const;
+                      Partial &          r,
+                      double *           g_now = nullptr) const;
+      /** Kinematic enforcement: the impulses of the pairs found (serial,
+       *  in slave order), as forces for the next kick. */
+      void
+      kinematic_impulses(const StepContext &c, Partial &r);
+      /** Kinematic enforcement: put @p heat [J] into the elements around
+       *  the slave and the segment of pair @p k; returns what found a home. */
+      double
+      deposit_heat(State::State &state, const unsigned int k, const double heat, ContactResult &result);
       /** Slave @p k's pair with its nearest segment, and the pair force;
        *  whether it touches. */
       bool
@@ -328,6 +359,20 @@ namespace shatter
       std::vector<Pair>                  found;
       std::vector<std::uint8_t>          on_plane;
       std::vector<std::array<double, 3>> plane_f;
+      /** Kinematic enforcement (work arrays of compute()): per slave the
+       *  pair's unit normal, gap now and predicted gap [m], its
+       *  dissipation [J]; per node the predicted velocity and the number
+       *  of pairs it is in. */
+      struct KinematicPair
+      {
+        double n[3];
+        double g_now, g_pred, heat;
+      };
+      std::vector<KinematicPair> kinematic_found;
+      std::vector<double>        v_pred;
+      std::vector<unsigned int>  active_pairs;
+      std::vector<double>        impulse, friction_impulse;
+      std::vector<double>        heat_density, heat_specific_heat;
 
     public:
       /** Checkpoints (shatter/base/archive.h): everything but the settings. */

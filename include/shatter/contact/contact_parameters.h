@@ -24,6 +24,20 @@ namespace shatter
       bool mesh_contact;
       /** Also within one body (fragments of a body hitting each other). */
       bool self_contact;
+      /**
+       * How the meshes are kept apart. penalty: a spring on the
+       * penetration (Penalty stiffness, scale).  kinematic: the impulse
+       * that closes each slave's predicted penetration of the next step,
+       * shared with the segment's nodes (momentum conserving, a perfectly
+       * plastic collision of the contact nodes); what that collision
+       * dissipates is put into the adjacent elements as heat (the shock's
+       * entropy at the interface).
+       */
+      enum class Enforcement
+      {
+        penalty,
+        kinematic
+      } enforcement = Enforcement::penalty;
       /** Penalty stiffness: LS-DYNA SOFT = 0 (segment) or 1 (soft). */
       enum class Stiffness
       {

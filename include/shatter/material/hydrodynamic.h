@@ -464,10 +464,21 @@ namespace shatter
           {
             Batch pH, dpH;
             hugoniot(mu, pH, dpH);
+            // Eq. 8, p = (1 - Gamma mu / 2) p_H + Gamma rho e, with the
+            // current density in the thermal term: on the Hugoniot (e_H =
+            // p_H mu / (2 rho)) it gives p_H, as the fit U_s = c_0 + s u_p
+            // demands.  Gamma rho_0 e there instead made an aluminium shock
+            // of 89 GPa 12 % weak and 16 % slow (doc/validation.md).
             a = (1 - 0.5 * mg.gamma0 * mu) * pH;
-            b = Batch{} + mg.gamma0 * rho0;
-            const Batch dp_dmu = (1 - 0.5 * mg.gamma0 * mu) * dpH - 0.5 * mg.gamma0 * pH;
-            K_now = Simd::max((1 + mu) * dp_dmu, Batch{} + 0.1 * rho0 * mg.c0 * mg.c0);
+            b = mg.gamma0 * rho;
+            // The isentropic bulk modulus rho dp/drho|_s = rho dp/drho|_e +
+            // (p / rho) dp/de|_rho, with the last step's energy and pressure.
+            const Batch e_n    = Simd::gather(st.energy, idx);
+            const Batch p_prev = Simd::gather(st.pressure, idx);
+            const Batch dp_dmu = (1 - 0.5 * mg.gamma0 * mu) * dpH - 0.5 * mg.gamma0 * pH +
+                                 mg.gamma0 * rho0 * e_n;
+            K_now = Simd::max((1 + mu) * dp_dmu + mg.gamma0 * Simd::max(p_prev, Batch{}),
+                              Batch{} + 0.1 * rho0 * mg.c0 * mg.c0);
           }
         else
           {

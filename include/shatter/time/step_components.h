@@ -53,6 +53,15 @@ namespace shatter
         sources.eroded   = eroded;
       }
 
+      /** Heat @p H [J] another component put into the elements of body
+       *  @p body (the kinematic contact's dissipation): internal energy. */
+      void
+      add_heat(const unsigned int body, const double H)
+      {
+        internal += H;
+        body_internal_[body] += H;
+      }
+
       void
       write_summary(Json::Value &root, const State::State &state) const override;
 
@@ -131,6 +140,13 @@ namespace shatter
     public:
       explicit ContactStep(std::unique_ptr<Contact::ContactSolver> solver);
 
+      /** Where the kinematic contact's heat goes (ElementStep::add_heat). */
+      void
+      set_heat_sink(std::function<void(unsigned int, double)> sink)
+      {
+        heat_sink = std::move(sink);
+      }
+
       /** The soft penalty's reference step. */
       void
       start(const double dt_elements) override
@@ -177,6 +193,7 @@ namespace shatter
 
     private:
       std::unique_ptr<Contact::ContactSolver> solver_;
+      std::function<void(unsigned int, double)> heat_sink;
       /** Stored and dissipated by contact, and the frictional part [J]. */
       double                 energy = 0, friction = 0;
       unsigned int           max_active = 0, max_mesh_pairs = 0;
