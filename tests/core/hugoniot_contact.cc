@@ -8,9 +8,12 @@
 // while its shock runs (0.1-0.55 us, before the release from the flyer's
 // back arrives): the momentum rate is P A, its kinetic-energy rate
 // rho_0 A U_s u_p^2 / 2 and its internal-energy rate rho_0 A U_s e_H; each
-// of P, u_p, U_s and e within 3 %.  The energy balance within 0.5 %, and
-// the contact keeps none of it (its dissipation is heat in the elements).
-// At 2 km/s (18 GPa) the same within 3 %.
+// of P, u_p, U_s and e within 1 % on constant-strain tetrahedra (the
+// energy balance within 0.2 %), within 3 % with the averaged nodal pressure
+// (0.5 %: its EOS sees the nodal mean volume ratio, its energy equation
+// the change of that mean, not the element's own work); the contact keeps
+// none of the energy (its dissipation is heat in the elements).  At 2 km/s
+// (18 GPa) the same on constant-strain tetrahedra.
 
 #include <shatter/time/simulator.h>
 
@@ -26,7 +29,7 @@ namespace
   constexpr double rho0 = 2700, c0 = 5350, s = 1.34, A = 1e-6;
 
   std::string
-  scene(const double V)
+  scene(const double V, const std::string &formulation)
   {
     std::ostringstream o;
     o << R"(
@@ -49,6 +52,7 @@ subsection Material al
 end
 subsection Body flyer
   set Material = al
+  set Element formulation = )" + formulation + R"(
   set Initial velocity = 0, 0, )"
       << -V << R"(
   subsection Mesh
@@ -60,6 +64,7 @@ subsection Body flyer
 end
 subsection Body target
   set Material = al
+  set Element formulation = )" + formulation + R"(
   subsection Mesh
     set Shape = box
     set Lower corner = 0, 0, -0.008
@@ -98,10 +103,10 @@ end
   }
 
   void
-  shot(const double V)
+  shot(const double V, const std::string &formulation, const double tolerance, const double energy)
   {
     const double up = V / 2, Us = c0 + s * up, P = rho0 * Us * up, eH = up * up / 2;
-    const AllParameters params = parameters(scene(V));
+    const AllParameters params = parameters(scene(V, formulation));
     Time::Simulator     sim(params, quiet_run());
     sim.setup();
     const auto &       st     = sim.state();
@@ -133,12 +138,12 @@ end
     const double force = -slope(t, pz);            // P A
     const double up_m  = 2 * slope(t, ke) / force; // (mdot up^2 / 2) / (mdot up) * 2
     const double mdot  = force / up_m;
-    const std::string v = "V = " + std::to_string(int(V)) + " m/s: ";
-    check_relative(v + "pressure P = rho_0 U_s u_p [Pa]", force / A, P, 0.03);
-    check_relative(v + "particle velocity u_p = V / 2 [m/s]", up_m, up, 0.03);
-    check_relative(v + "shock speed U_s = c_0 + s u_p [m/s]", mdot / (rho0 * A), Us, 0.03);
-    check_relative(v + "energy jump e_H = u_p^2 / 2 [J/kg]", slope(t, ie) / mdot, eH, 0.03);
-    check_below(v + "max |energy error|", max_error, 0.005);
+    const std::string v = "V = " + std::to_string(int(V)) + " m/s, " + formulation + ": ";
+    check_relative(v + "pressure P = rho_0 U_s u_p [Pa]", force / A, P, tolerance);
+    check_relative(v + "particle velocity u_p = V / 2 [m/s]", up_m, up, tolerance);
+    check_relative(v + "shock speed U_s = c_0 + s u_p [m/s]", mdot / (rho0 * A), Us, tolerance);
+    check_relative(v + "energy jump e_H = u_p^2 / 2 [J/kg]", slope(t, ie) / mdot, eH, tolerance);
+    check_below(v + "max |energy error|", max_error, energy);
     check_below(v + "energy the contact keeps / impact energy",
                 std::abs(sim.energy().contact) / sim.energy().initial_total,
                 0.005);
@@ -149,6 +154,7 @@ int
 main()
 {
   initlog();
-  shot(6700);
-  shot(2000);
+  shot(6700, "constant-strain", 0.01, 0.002);
+  shot(6700, "nodal-pressure", 0.03, 0.005);
+  shot(2000, "constant-strain", 0.01, 0.002);
 }
