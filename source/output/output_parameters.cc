@@ -63,12 +63,34 @@ namespace shatter
                         "Write the checkpoint every this many wall seconds "
                         "[s]; 0: never by time. SIGINT and SIGTERM always "
                         "write one before the run stops.");
+      prm.enter_subsection("Debris cloud");
+      prm.declare_entry("Bumper",
+                        "",
+                        Patterns::Anything(),
+                        "A body of Scene/Bodies: the bumper of a Whipple-shield "
+                        "shot. Then every frame adds a row to cloud.csv and "
+                        "summary.json has a section debris_cloud: the hole's "
+                        "diameter, the cloud's leading edge behind the bumper's "
+                        "rear face (99 % mass quantile) and its axial and radial velocities (99 % "
+                        "mass quantiles), its mass, kinetic energy, particles "
+                        "and molten fraction (the cloud: what is behind the "
+                        "rear face moving downrange faster than a tenth of the "
+                        "impact speed). Empty: none of this.");
+      prm.declare_entry("Axis point",
+                        "0, 0, 0",
+                        Parameters::vector_pattern(),
+                        "A point of the impact axis [m] (the impact point).");
+      prm.declare_entry("Axis direction",
+                        "0, 0, -1",
+                        Parameters::vector_pattern(),
+                        "The impact direction (downrange; need not be unit).");
+      prm.leave_subsection();
       prm.leave_subsection();
     }
 
     void
     OutputParameters::parse_parameters(ParameterHandler &prm,
-                                       const Parameters::InputFile &)
+                                       const Parameters::InputFile &input)
     {
       prm.enter_subsection("Output");
       frame_interval    = prm.get_double("Frame interval");
@@ -81,6 +103,21 @@ namespace shatter
       progress_interval = prm.get_double("Progress interval");
       checkpoint_interval      = prm.get_integer("Checkpoint interval");
       checkpoint_wall_interval = prm.get_double("Checkpoint wall interval");
+      prm.enter_subsection("Debris cloud");
+      cloud_bumper     = Utilities::trim(prm.get("Bumper"));
+      cloud_axis_point = Parameters::parse_point(prm.get("Axis point"),
+                                                 "Output/Debris cloud/Axis point");
+      const Point<3> d = Parameters::parse_point(prm.get("Axis direction"),
+                                                 "Output/Debris cloud/Axis direction");
+      for (unsigned int k = 0; k < 3; ++k)
+        cloud_direction[k] = d[k];
+      if (!(cloud_direction.norm() > 0))
+        Parameters::throw_entry_error(input,
+                                      "Output/Debris cloud",
+                                      "Axis direction",
+                                      "the zero vector has no direction; accepted: "
+                                      "the impact direction, e.g. 0, 0, -1");
+      prm.leave_subsection();
       prm.leave_subsection();
     }
   } // namespace Output

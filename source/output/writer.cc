@@ -334,7 +334,8 @@ if "--screenshot" in sys.argv:
     void
     Writer::flush()
     {
-      for (std::ofstream *f : {&history, &probes_file, &fragments_file, &bodies_file, &contact_file})
+      for (std::ofstream *f :
+           {&history, &probes_file, &fragments_file, &bodies_file, &contact_file, &cloud_file})
         if (f->is_open())
           f->flush();
     }
@@ -440,7 +441,9 @@ if "--screenshot" in sys.argv:
     void
     Writer::write_particles(const State::State &              state,
                             const std::vector<unsigned int> &particle_nodes,
-                            const std::vector<double> &       radii)
+                            const std::vector<double> &       radii,
+                            const std::vector<double> &       specific_energy,
+                            const std::vector<double> &       temperature)
     {
       if (!params.write_frames || frame_times.empty())
         return;
@@ -448,7 +451,7 @@ if "--screenshot" in sys.argv:
       const auto &       nodes = state.nodes;
       const std::size_t  n     = particle_nodes.size();
       // VTK XML PolyData, raw appended binary (UInt64 block headers).
-      std::vector<float>         x(3 * n), v(3 * n), r(n);
+      std::vector<float>         x(3 * n), v(3 * n), r(n), u(n, 0.f), T(n, 0.f);
       std::vector<std::uint32_t> node(n), body(n);
       std::vector<std::int64_t>  conn(n), offs(n);
       for (std::size_t k = 0; k < n; ++k)
@@ -460,6 +463,10 @@ if "--screenshot" in sys.argv:
               v[3 * k + d] = static_cast<float>(nodes.v[3 * i + d]);
             }
           r[k]    = static_cast<float>(radii[k]);
+          if (k < specific_energy.size())
+            u[k] = static_cast<float>(specific_energy[k]);
+          if (k < temperature.size())
+            T[k] = static_cast<float>(temperature[k]);
           node[k] = i;
           body[k] = nodes.body.empty() ? 0 : nodes.body[i];
           conn[k] = static_cast<std::int64_t>(k);
@@ -476,7 +483,9 @@ if "--screenshot" in sys.argv:
         {"radius", "Float32", 1, r.data(), 4 * n},
         {"velocity", "Float32", 3, v.data(), 12 * n},
         {"node", "UInt32", 1, node.data(), 4 * n},
-        {"body", "UInt32", 1, body.data(), 4 * n}};
+        {"body", "UInt32", 1, body.data(), 4 * n},
+        {"specific_internal_energy", "Float32", 1, u.data(), 4 * n},
+        {"temperature", "Float32", 1, T.data(), 4 * n}};
       std::ostringstream head;
       std::uint64_t      offset = 0;
       auto array = [&](const Block &b) {
@@ -506,7 +515,7 @@ if "--screenshot" in sys.argv:
       head << "</Verts>\n</Piece>\n</PolyData>\n<AppendedData encoding=\"raw\">\n_";
       std::string text = head.str();
       for (const Block *b : {&point_data[0], &point_data[1], &point_data[2], &point_data[3],
-                             &points, &connectivity, &offsets})
+                             &point_data[4], &point_data[5], &points, &connectivity, &offsets})
         {
           text.append(reinterpret_cast<const char *>(&b->bytes), 8);
           text.append(static_cast<const char *>(b->data), b->bytes);
@@ -680,6 +689,24 @@ if "--screenshot" in sys.argv:
       pvd << "</Collection>\n</VTKFile>\n";
       write_atomically(dir + "/frames.pvd", pvd.str());
       return true;
+    }
+
+    void
+    Writer::write_cloud(const unsigned int step, const CloudMeasurement &m)
+    {
+      if (!cloud_file.is_open())
+        {
+          cloud_file.open(dir + "/cloud.csv");
+          Manifest::note(dir + "/cloud.csv");
+          AssertThrow(cloud_file, ExcInput("cannot write in '" + dir + "'"));
+          cloud_file << "time,step,hole_diameter,leading_edge,axial_velocity,radial_velocity,"
+                        "mass,kinetic,particles,molten_fraction\n";
+        }
+      cloud_file << std::setprecision(10) << m.time << ',' << step << ',' << m.hole_diameter
+                 << ',' << m.leading_edge << ',' << m.axial_velocity << ','
+                 << m.radial_velocity << ',' << m.mass << ',' << m.kinetic << ','
+                 << m.particles << ',' << m.molten_fraction << '\n';
+      cloud_file.flush();
     }
 
     void

@@ -151,7 +151,8 @@ namespace shatter
             continue;
           // The hydrostatic pressure its failed elements hand to it
           // (volume-weighted), and their mean damage.
-          double w = 0, p = 0, phi = 0;
+          // Their internal energy and temperature, frozen when they failed.
+          double w = 0, p = 0, phi = 0, u = 0, T = 0;
           for (unsigned int s = b; s < e; ++s)
             {
               const unsigned int k  = nodes.slots[s] / 4;
@@ -161,6 +162,8 @@ namespace shatter
               p += wk * (el.pressure.empty() ? -(st[0] + st[1] + st[2]) / 3 :
                                                el.pressure[k]);
               phi += wk * (el.damage.empty() ? 1. : el.damage[k]);
+              u += wk * (el.energy.empty() ? 0. : el.energy[k]);
+              T += wk * (el.temperature.empty() ? 0. : el.temperature[k]);
             }
           particle[i] = 1;
           node.push_back(i);
@@ -194,6 +197,8 @@ namespace shatter
                             radius.back());
           pressure.push_back(p / w);
           damage.push_back(phi / w);
+          heat.push_back(u / w);
+          temperature.push_back(T / w);
           bulk.push_back(node_bulk[i]);
           mass.push_back(nodes.mass[i]);
           inv_mass.push_back(1 / nodes.mass[i]);

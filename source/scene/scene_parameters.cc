@@ -719,6 +719,15 @@ namespace shatter
     }
     p.render.parse_parameters(prm);
     p.scene.parse_parameters(prm, input);
+    if (!p.output.cloud_bumper.empty() &&
+        std::find(names.bodies.begin(), names.bodies.end(), p.output.cloud_bumper) ==
+          names.bodies.end())
+      Parameters::throw_entry_error(input,
+                                    "Output/Debris cloud",
+                                    "Bumper",
+                                    "unknown body '" + p.output.cloud_bumper +
+                                      "'; accepted: a name of Scene/Bodies (" +
+                                      Scene::join(names.bodies) + ") or empty");
     preflight(p, input);
     {
       // The physics entries, for the restart check (ShortPRM: every entry,

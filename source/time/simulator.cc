@@ -80,6 +80,25 @@ namespace shatter
         });
       if (components.particles)
         fragments = std::make_unique<Particles::FragmentAnalysis>(state_);
+      if (!params.output.cloud_bumper.empty())
+        {
+          unsigned int        bumper = 0;
+          std::vector<double> melting;
+          for (unsigned int b = 0; b < setup_.bodies.size(); ++b)
+            {
+              const auto &m = params.scene.materials[setup_.bodies[b].material];
+              if (setup_.bodies[b].name == params.output.cloud_bumper)
+                bumper = b;
+              melting.push_back(m.hydrodynamic() && m.thermal ?
+                                  m.thermal_parameters.melting_temperature :
+                                  0.);
+            }
+          cloud = std::make_unique<Output::CloudMeter>(state_,
+                                                       bumper,
+                                                       params.output.cloud_axis_point,
+                                                       params.output.cloud_direction,
+                                                       std::move(melting));
+        }
       {
         // The energy error's least scale: the bodies' elastic energy at a
         // uniform strain of 1e-8 (time/energy.h, set_scale_floor).
@@ -521,7 +540,11 @@ namespace shatter
     {
       const bool new_frame = writer_->last_frame_time() < t;
       if (writer_->write_frame(state_, t, n_step, last) && particles())
-        writer_->write_particles(state_, particles()->nodes(), particles()->radii());
+        writer_->write_particles(state_,
+                                 particles()->nodes(),
+                                 particles()->radii(),
+                                 particles()->specific_energies(),
+                                 particles()->temperatures());
       if (!new_frame)
         return;
       if (params.output.write_render_states)
@@ -536,6 +559,17 @@ namespace shatter
         {
           last_fragments = fragments->compute(state_, particles()->is_particle());
           writer_->write_fragments(t, n_step, last_fragments);
+        }
+      if (cloud)
+        {
+          const std::vector<unsigned int> none;
+          const std::vector<double>       no_temperatures;
+          const auto *                    ps = particles();
+          cloud->series.push_back(cloud->measure(state_,
+                                                 t,
+                                                 ps ? ps->nodes() : none,
+                                                 ps ? ps->temperatures() : no_temperatures));
+          writer_->write_cloud(n_step, cloud->series.back());
         }
     }
 
@@ -558,7 +592,9 @@ namespace shatter
       // 14: the step's components (time/step_components.h) each with
       // their own part.  15: the time-step control without its count of
       // a step's pair bounds (reset every step).
-      constexpr std::uint32_t checkpoint_version  = 16;
+      // 17: the particles' specific internal energy and temperature, the
+      // debris cloud's measurements and cloud.csv.
+      constexpr std::uint32_t checkpoint_version  = 17;
     } // namespace
 
     template <class Archive>
@@ -572,6 +608,8 @@ namespace shatter
           c->load(ar);
         else
           c->save(ar);
+      if (cloud)
+        ar &*cloud;
       ar &*writer_;
     }
 
@@ -858,6 +896,23 @@ namespace shatter
         c->write_summary(summary.root(), state_);
       if (fragments)
         summary.add_fragments(last_fragments);
+      if (cloud && !cloud->series.empty())
+        {
+          const auto & m  = cloud->series.back();
+          Json::Value &dc = summary.root()["debris_cloud"];
+          dc["bumper"]                = params.output.cloud_bumper;
+          dc["impact_speed"]          = cloud->impact_speed();
+          dc["time"]                  = m.time;
+          dc["hole_diameter"]         = m.hole_diameter;
+          dc["leading_edge"]          = m.leading_edge;
+          dc["leading_edge_speed"]    = cloud->leading_edge_speed();
+          dc["axial_velocity_99"]     = m.axial_velocity;
+          dc["radial_velocity_99"]    = m.radial_velocity;
+          dc["mass"]                  = m.mass;
+          dc["kinetic"]               = m.kinetic;
+          dc["particles"]             = m.particles;
+          dc["molten_fraction"]       = m.molten_fraction;
+        }
       summary.add_setup(setup_);
       summary.add_probes(writer_->probes());
       summary.add_time_steps(time_step, added_mass_fraction);

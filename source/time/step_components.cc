@@ -241,7 +241,7 @@ namespace shatter
     }
 
     void
-    ParticleStep::write_summary(Json::Value &root, const State::State &) const
+    ParticleStep::write_summary(Json::Value &root, const State::State &state) const
     {
       root["particle_seconds"]     = wall_seconds;
       Json::Value &p               = root["particles"];
@@ -252,6 +252,38 @@ namespace shatter
       p["potential"]               = potential;
       p["damping_dissipation"]     = dissipation;
       p["creation_energy"]         = creation;
+      // What the particles carry from their failed elements: internal
+      // energy, temperature, the molten mass (temperature at or above the
+      // body's melting temperature).
+      const auto &  nodes = system_->nodes();
+      const auto &  u     = system_->specific_energies();
+      const auto &  T     = system_->temperatures();
+      double        m_all = 0, U = 0, mT = 0, m_molten = 0;
+      std::vector<double> body_mass(melting.size(), 0.), body_molten(melting.size(), 0.);
+      for (unsigned int k = 0; k < nodes.size(); ++k)
+        {
+          const double       m = state.nodes.mass[nodes[k]];
+          const unsigned int b = state.nodes.body[nodes[k]];
+          m_all += m;
+          U += m * u[k];
+          mT += m * T[k];
+          const bool molten = b < melting.size() && melting[b] > 0 && T[k] >= melting[b];
+          if (molten)
+            m_molten += m;
+          if (b < melting.size())
+            {
+              body_mass[b] += m;
+              body_molten[b] += molten ? m : 0.;
+            }
+        }
+      p["internal_energy"]      = U;
+      p["mean_temperature"]     = m_all > 0 ? mT / m_all : 0.;
+      p["molten_mass_fraction"] = m_all > 0 ? m_molten / m_all : 0.;
+      Json::Value molten(Json::objectValue);
+      for (unsigned int b = 0; b < melting.size(); ++b)
+        if (melting[b] > 0 && b < body_names.size())
+          molten[body_names[b]] = body_mass[b] > 0 ? body_molten[b] / body_mass[b] : 0.;
+      p["molten_mass_fraction_by_body"] = molten;
     }
 
     StepComponents
@@ -291,6 +323,20 @@ namespace shatter
       if (!state.elements.failed.empty())
         particles = std::make_unique<ParticleStep>(
           std::make_unique<Particles::ParticleSystem>(params.particles, state, bulk));
+      if (particles)
+        {
+          std::vector<std::string> names;
+          std::vector<double>      melting;
+          for (const auto &b : setup.bodies)
+            {
+              const auto &m = params.scene.materials[b.material];
+              names.push_back(b.name);
+              melting.push_back(m.hydrodynamic() && m.thermal ?
+                                  m.thermal_parameters.melting_temperature :
+                                  0.);
+            }
+          particles->set_bodies(std::move(names), std::move(melting));
+        }
 
       // Kinematic walls act in the node pass; the contact solver has the
       // penalty planes and the meshes (and is not made without them).

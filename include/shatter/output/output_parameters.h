@@ -37,6 +37,11 @@ namespace shatter
       unsigned int checkpoint_interval = 0;
       /** Checkpoint every this many wall seconds (0: never by time). */
       double checkpoint_wall_interval = 0;
+      /** Output/Debris cloud: the bumper body (empty: no measurements), a
+       *  point of the impact axis and the impact direction. */
+      std::string  cloud_bumper;
+      Point<3>     cloud_axis_point;
+      Tensor<1, 3> cloud_direction;
 
       static void
       declare_parameters(ParameterHandler &prm);

@@ -9,6 +9,7 @@
 #ifndef shatter_output_writer_h
 #define shatter_output_writer_h
 
+#include <shatter/output/cloud_meter.h>
 #include <shatter/output/output_parameters.h>
 #include <shatter/particles/fragments.h>
 #include <shatter/state/setup.h>
@@ -76,12 +77,13 @@ namespace shatter
       void
       serialize(Archive &ar)
       {
-        std::uint64_t sizes[6] = {file_size(history),
+        std::uint64_t sizes[7] = {file_size(history),
                                   file_size(probes_file),
                                   file_size(log_file),
                                   file_size(fragments_file),
                                   file_size(bodies_file),
-                                  file_size(contact_file)};
+                                  file_size(contact_file),
+                                  file_size(cloud_file)};
         ar &frame_times &field_frames &particle_frames &n_render_states &render_mesh_written &
           history_header_written &contact_was_active &sizes;
         if constexpr (Archive::loading)
@@ -93,6 +95,7 @@ namespace shatter
             resume_file(fragments_file, "fragments.csv", sizes[3]);
             resume_file(bodies_file, "bodies.csv", sizes[4]);
             resume_file(contact_file, "contact_forces.csv", sizes[5]);
+            resume_file(cloud_file, "cloud.csv", sizes[6]);
           }
       }
 
@@ -131,6 +134,11 @@ namespace shatter
       {
         plane_names = names;
       }
+
+      /** Append a row to cloud.csv (Output/Debris cloud; opened at the
+       *  first row). */
+      void
+      write_cloud(const unsigned int step, const CloudMeasurement &m);
 
       /** Append a row to fragments.csv (opened at the first row). */
       void
@@ -204,7 +212,9 @@ namespace shatter
       void
       write_particles(const State::State &              state,
                       const std::vector<unsigned int> &nodes,
-                      const std::vector<double> &       radii);
+                      const std::vector<double> &       radii,
+                      const std::vector<double> &       specific_energy = {},
+                      const std::vector<double> &       temperature     = {});
 
       /** Flush history.csv, probes.csv and fragments.csv (the end of a
        *  run: complete files for whoever reads them next). */
@@ -277,7 +287,7 @@ namespace shatter
       /** Cut @p name back to @p size and open it for appending. */
       void
       resume_file(std::ofstream &file, const std::string &name, const std::uint64_t size);
-      std::ofstream           fragments_file, bodies_file, contact_file;
+      std::ofstream           fragments_file, bodies_file, contact_file, cloud_file;
       /** Per contact interface: carried a force at the last row. */
       std::vector<std::uint8_t> contact_was_active;
       std::vector<std::string> plane_names;

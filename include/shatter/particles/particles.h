@@ -132,6 +132,18 @@ namespace shatter
       {
         return damage;
       }
+      /** Specific internal energy [J/kg] and temperature [K] of each
+       *  particle (handed over by its failed elements). */
+      const std::vector<double> &
+      specific_energies() const
+      {
+        return heat;
+      }
+      const std::vector<double> &
+      temperatures() const
+      {
+        return temperature;
+      }
       /** Per node: 1 if it is a particle. */
       const std::vector<std::uint8_t> &
       is_particle() const
@@ -188,6 +200,11 @@ namespace shatter
       /** Per particle (structure of arrays). */
       std::vector<unsigned int> node;
       std::vector<double>       radius, volume, pressure, damage, bulk, mass;
+      /** What a particle received from its failed elements: the specific
+       *  internal energy [J/kg] (the volume-weighted mean of theirs at
+       *  failure, the eroded_internal of the balance) and the temperature
+       *  [K] (0: no temperature in the model). */
+      std::vector<double>       heat, temperature;
       std::vector<double>       inv_mass;
       /**
        * Interaction radius r~_k = min(r_k, d_k / cutoff ratio), d_k the
@@ -300,7 +317,7 @@ namespace shatter
       void
       serialize(Archive &ar)
       {
-        ar &node_bulk &particle &node &radius &volume &pressure &damage &
+        ar &node_bulk &particle &node &radius &volume &pressure &damage &heat &temperature &
           bulk &mass &inv_mass &reach &fresh &relax_fresh &order &slot_of &slot_node &
           s_reach &s_bulk &s_inv_mass &s_mass &s_pressure &s_volume &s_fresh &pair_chunk &
           x_build &damping_force &list_offset &list_split &list &list_sigma &

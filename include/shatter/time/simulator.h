@@ -195,6 +195,8 @@ namespace shatter
       StepComponents components;
       /** Fragment statistics at the frames (with the particles). */
       std::unique_ptr<Particles::FragmentAnalysis> fragments;
+      /** Output/Debris cloud's measurements (null without a bumper). */
+      std::unique_ptr<Output::CloudMeter> cloud;
       Particles::FragmentStatistics                last_fragments;
       /** Rows of history.csv, bodies.csv and contact_forces.csv. */
       void

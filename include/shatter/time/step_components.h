@@ -211,6 +211,15 @@ namespace shatter
     public:
       explicit ParticleStep(std::unique_ptr<Particles::ParticleSystem> system);
 
+      /** The bodies' names and melting temperatures [K] (0: no
+       *  temperature), for the molten mass in the summary. */
+      void
+      set_bodies(std::vector<std::string> names, std::vector<double> melting_temperature)
+      {
+        body_names = std::move(names);
+        melting    = std::move(melting_temperature);
+      }
+
       /** New particles (relaxed births after the start). */
       void
       update_topology(const State::State &state, const double t) override;
@@ -246,6 +255,8 @@ namespace shatter
       std::unique_ptr<Particles::ParticleSystem> system_;
       /** Pair potential now, pair damping and creation since the start [J]. */
       double potential = 0, dissipation = 0, creation = 0;
+      std::vector<std::string> body_names;
+      std::vector<double>      melting;
     };
 
     /** The components of a scene, in the order of the step, and typed
