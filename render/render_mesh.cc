@@ -37,6 +37,13 @@ namespace shatter
           }
       m.element_body.assign(eb.begin(), eb.end());
       m.node_body.assign(nb.begin(), nb.end());
+      if (s.has("node_mass"))
+        {
+          m.node_mass = s.f64("node_mass");
+          if (m.node_mass.size() != nb.size())
+            throw std::runtime_error("'" + file + "': " + std::to_string(m.node_mass.size()) +
+                                     " node masses for " + std::to_string(nb.size()) + " nodes");
+        }
       if (s.has("scene_hash") && !s.u32("scene_hash").empty())
         m.scene_hash = s.u32("scene_hash")[0];
       // Face neighbours by sorting the faces' sorted vertex triples.

@@ -24,6 +24,8 @@
 #include <vtkPolyData.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkXMLPolyDataWriter.h>
+#include <vtkXMLImageDataWriter.h>
+#include <vtkDoubleArray.h>
 
 #include <algorithm>
 #include <chrono>
@@ -556,6 +558,129 @@ namespace shatter
         std::min(n - 1, static_cast<std::size_t>(std::ceil(keep * n)) - (keep * n >= 1 ? 1 : 0));
       std::nth_element(v.begin(), v.begin() + k, v.end());
       return {c, std::max(v[k], 1e-9)};
+    }
+
+    Radiograph
+    radiograph(const std::vector<double> & x,
+               const std::vector<double> & mass,
+               const std::vector<double> & size,
+               const std::array<double, 3> &direction,
+               const std::array<double, 3> &up_in,
+               const std::array<double, 3> &centre,
+               const double                 radius,
+               const unsigned int           width,
+               const unsigned int           height)
+    {
+      auto dot = [](const std::array<double, 3> &a, const std::array<double, 3> &b) {
+        return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+      };
+      std::array<double, 3> d = direction, up = up_in;
+      const double          nd = std::sqrt(dot(d, d));
+      AssertThrow(nd > 0, ExcMessage("Render/Radiograph direction is the zero vector"));
+      for (auto &c : d)
+        c /= nd;
+      const double along = dot(up, d);
+      for (unsigned int k = 0; k < 3; ++k)
+        up[k] -= along * d[k];
+      const double nu = std::sqrt(dot(up, up));
+      AssertThrow(nu > 1e-9,
+                  ExcMessage("Render/Radiograph up is along Render/Radiograph direction; "
+                             "accepted: a direction across the rays"));
+      for (auto &c : up)
+        c /= nu;
+      // right = up x d: the image's x axis, so that (right, up) look along d.
+      const std::array<double, 3> right{{up[1] * d[2] - up[2] * d[1],
+                                         up[2] * d[0] - up[0] * d[2],
+                                         up[0] * d[1] - up[1] * d[0]}};
+      Radiograph r;
+      r.width  = width;
+      r.height = height;
+      r.pixel  = 2 * radius / height;
+      r.right  = right;
+      r.up     = up;
+      for (unsigned int k = 0; k < 3; ++k)
+        r.origin[k] = centre[k] - (0.5 * width - 0.5) * r.pixel * right[k] -
+                      (0.5 * height - 0.5) * r.pixel * up[k];
+      std::vector<double> grid(std::size_t(width) * height, 0.);
+      const double        inv_area = 1 / (r.pixel * r.pixel);
+      for (std::size_t i = 0; i < mass.size() && 3 * i + 2 < x.size(); ++i)
+        {
+          const std::array<double, 3> rel{{x[3 * i] - r.origin[0],
+                                           x[3 * i + 1] - r.origin[1],
+                                           x[3 * i + 2] - r.origin[2]}};
+          // Pixel coordinates with pixel (a, b) spanning [a - 1/2, a + 1/2].
+          const double u = dot(rel, right) / r.pixel, v = dot(rel, up) / r.pixel;
+          // The node's square footprint (its own size, at least a pixel),
+          // shared by the area each pixel overlaps: the total is exact.
+          const double h  = 0.5 * std::max(i < size.size() ? size[i] / r.pixel : 1., 1.);
+          const long   a0 = std::lround(std::floor(u - h + 0.5)), a1 = std::lround(std::floor(u + h + 0.5));
+          const long   b0 = std::lround(std::floor(v - h + 0.5)), b1 = std::lround(std::floor(v + h + 0.5));
+          const double m  = mass[i] * inv_area / (4 * h * h);
+          for (long b = std::max(b0, 0L); b <= std::min(b1, long(height) - 1); ++b)
+            {
+              const double ov = std::min(v + h, b + 0.5) - std::max(v - h, b - 0.5);
+              if (!(ov > 0))
+                continue;
+              for (long a = std::max(a0, 0L); a <= std::min(a1, long(width) - 1); ++a)
+                {
+                  const double ou = std::min(u + h, a + 0.5) - std::max(u - h, a - 0.5);
+                  if (ou > 0)
+                    grid[std::size_t(b) * width + a] += m * ou * ov;
+                }
+            }
+        }
+      // 3 x 3 binomial blur (1 2 1 / 4 each way), the edge pixels'
+      // weights renormalised: the nodes' lattice smoothed out.
+      r.density.assign(grid.size(), 0.);
+      std::vector<double> row(grid.size(), 0.);
+      const double        w[3] = {0.25, 0.5, 0.25};
+      for (unsigned int b = 0; b < height; ++b)
+        for (unsigned int a = 0; a < width; ++a)
+          {
+            double s = 0, n = 0;
+            for (int k = -1; k <= 1; ++k)
+              {
+                const long aa = long(a) + k;
+                if (aa < 0 || aa >= long(width))
+                  continue;
+                s += w[k + 1] * grid[std::size_t(b) * width + aa];
+                n += w[k + 1];
+              }
+            row[std::size_t(b) * width + a] = s / n;
+          }
+      for (unsigned int b = 0; b < height; ++b)
+        for (unsigned int a = 0; a < width; ++a)
+          {
+            double s = 0, n = 0;
+            for (int k = -1; k <= 1; ++k)
+              {
+                const long bb = long(b) + k;
+                if (bb < 0 || bb >= long(height))
+                  continue;
+                s += w[k + 1] * row[std::size_t(bb) * width + a];
+                n += w[k + 1];
+              }
+            r.density[std::size_t(b) * width + a] = s / n;
+          }
+      return r;
+    }
+
+    Image
+    radiograph_image(const Radiograph &r, const double k)
+    {
+      Image img;
+      img.width  = r.width;
+      img.height = r.height;
+      img.rgb.resize(3 * r.density.size());
+      for (std::size_t p = 0; p < r.density.size(); ++p)
+        {
+          // Film: dark where the X-rays got through, light in the shadow
+          // of the material, as the experiments' radiographs print.
+          const double T = std::exp(-k * r.density[p]);
+          const auto   g = static_cast<unsigned char>(std::lround(255 * (1 - T) * 0.92 + 10));
+          img.rgb[3 * p] = img.rgb[3 * p + 1] = img.rgb[3 * p + 2] = g;
+        }
+      return img;
     }
 
     std::vector<CameraPose>
@@ -1370,6 +1495,98 @@ namespace shatter
           Output::Manifest::note((fs::path(output_dir) / "movie.mp4").string());
       }
 
+      /**
+       * Render/Radiograph: images/radiograph_NNNN.png and .vti of frame
+       * @p f, framed by the follow camera's ball (else the frame's robust
+       * extent); @p k is set so that the frame's median shadow transmits
+       * half.
+       */
+      void
+      write_radiograph(const std::size_t                f,
+                       const RenderMesh &               mesh,
+                       const Output::StateFile &        state,
+                       const std::vector<CameraPose> &  follow,
+                       const RenderParameters &         params,
+                       const std::filesystem::path &    out,
+                       double &                         k)
+      {
+        const auto &x = state.f64("x");
+        // The nodes' lumped volumes (their footprint's size) and masses
+        // (older files without masses: the volumes, a unit density).
+        std::vector<double> volume(x.size() / 3, 0.);
+        for (const auto &t : mesh.tets)
+          {
+            double e[3][3];
+            for (unsigned int a = 0; a < 3; ++a)
+              for (unsigned int d = 0; d < 3; ++d)
+                e[a][d] = mesh.x0[3 * t[a + 1] + d] - mesh.x0[3 * t[0] + d];
+            const double V = std::abs(e[0][0] * (e[1][1] * e[2][2] - e[1][2] * e[2][1]) -
+                                      e[0][1] * (e[1][0] * e[2][2] - e[1][2] * e[2][0]) +
+                                      e[0][2] * (e[1][0] * e[2][1] - e[1][1] * e[2][0])) /
+                             6;
+            for (const auto n : t)
+              volume[n] += 0.25 * V;
+          }
+        const std::vector<double> &mass = mesh.node_mass.size() == volume.size() ? mesh.node_mass : volume;
+        std::vector<double>        size(volume.size());
+        for (std::size_t i = 0; i < volume.size(); ++i)
+          size[i] = std::cbrt(volume[i]);
+        std::array<double, 3> centre;
+        double                radius;
+        if (f < follow.size())
+          {
+            centre = follow[f].target;
+            radius = follow[f].radius;
+          }
+        else
+          std::tie(centre, radius) = robust_extent(x);
+        const Radiograph r = radiograph(x,
+                                        mass,
+                                        size,
+                                        params.radiograph_direction,
+                                        params.radiograph_up,
+                                        centre,
+                                        1.1 * radius,
+                                        params.width,
+                                        params.height);
+        {
+          // The exposure of each frame: the median of its shadow transmits
+          // half (the cloud thins out as it flies; a fixed exposure would
+          // lose it against the bumper seen edge-on).
+            std::vector<double> shadow;
+            for (const double rho : r.density)
+              if (rho > 0)
+                shadow.push_back(rho);
+            if (!shadow.empty())
+              {
+                std::nth_element(shadow.begin(), shadow.begin() + shadow.size() / 2, shadow.end());
+                k = std::log(2.) / shadow[shadow.size() / 2];
+              }
+            else
+              k = 1;
+          }
+        char name[64];
+        std::snprintf(name, sizeof(name), "radiograph_%04zu", f);
+        Renderer::write_png(radiograph_image(r, k), (out / "images" / (std::string(name) + ".png")).string());
+        vtkNew<vtkImageData> data;
+        data->SetDimensions(r.width, r.height, 1);
+        data->SetSpacing(r.pixel, r.pixel, r.pixel);
+        vtkNew<vtkDoubleArray> rho;
+        rho->SetName("areal_density");
+        rho->SetNumberOfTuples(r.density.size());
+        for (std::size_t p = 0; p < r.density.size(); ++p)
+          rho->SetValue(p, r.density[p]);
+        data->GetPointData()->SetScalars(rho);
+        vtkNew<vtkXMLImageDataWriter> w;
+        const std::string file = (out / "images" / (std::string(name) + ".vti")).string();
+        w->SetFileName((file + ".tmp.vti").c_str());
+        w->SetInputData(data);
+        w->SetDataModeToBinary();
+        w->Write();
+        std::filesystem::rename(file + ".tmp.vti", file);
+        Output::Manifest::note(file);
+      }
+
       /** Camera = follow: the camera of every frame, from a pre-pass over
        *  the frames' positions (robust_extent, follow_camera). */
       std::vector<CameraPose>
@@ -1736,6 +1953,7 @@ namespace shatter
         params.camera == "follow" ? follow_poses(states, params) : std::vector<CameraPose>();
       const bool reconstructed = params.shapes == "reconstructed";
       const auto start         = std::chrono::steady_clock::now();
+      double     radiograph_k  = 0; // set from the first frame
       for (std::size_t f = 0; f < states.size(); ++f)
         {
           const auto state = Output::StateFile::read(states[f].string());
@@ -1782,6 +2000,8 @@ namespace shatter
                                    });
           seconds_drawing +=
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t_draw).count();
+          if (params.radiograph)
+            write_radiograph(f, mesh, state, follow, params, out, radiograph_k);
           write_frame_files(f, renderer, surface, spheres, exported, params, out);
           print_progress(f, states.size(), start);
         }

@@ -93,6 +93,40 @@ namespace shatter
                   const double                              elevation,
                   const double                              fov);
 
+    /** A flash radiograph: the areal density of a frame on a grid. */
+    struct Radiograph
+    {
+      unsigned int        width = 0, height = 0;
+      /** Pixel size [m] and the world position of pixel (0, 0)'s centre. */
+      double              pixel = 0;
+      std::array<double, 3> origin{{0, 0, 0}}, right{{1, 0, 0}}, up{{0, 0, 1}};
+      /** Areal density per pixel, row by row from the bottom [kg/m^2]. */
+      std::vector<double> density;
+    };
+
+    /**
+     * The areal density of the point masses @p mass at @p x (x, y, z per
+     * point) seen along @p direction with @p up up, orthographic, on a
+     * @p width x @p height grid of pixels of size 2 @p radius / height
+     * centred on @p centre: each mass is spread over a square of its
+     * @p size [m] (at least a pixel) around its projection, shared by
+     * overlap (the total is exact), then a 3 x 3 binomial blur.
+     */
+    Radiograph
+    radiograph(const std::vector<double> & x,
+               const std::vector<double> & mass,
+               const std::vector<double> & size,
+               const std::array<double, 3> &direction,
+               const std::array<double, 3> &up,
+               const std::array<double, 3> &centre,
+               const double                 radius,
+               const unsigned int           width,
+               const unsigned int           height);
+
+    /** The transmission exp(-k rho_A) of @p r as a grey image. */
+    Image
+    radiograph_image(const Radiograph &r, const double k);
+
     class Renderer
     {
     public:

@@ -84,6 +84,23 @@ namespace shatter
                         "(render/surface_NNNN.vtp, zlib-compressed) for "
                         "ParaView; several MB per frame for a shattered "
                         "scene.");
+      prm.declare_entry("Radiograph", "false", Patterns::Bool(),
+                        "Also a flash radiograph of every frame, as the "
+                        "experiments take of a debris cloud: "
+                        "images/radiograph_NNNN.png, the transmission "
+                        "exp(-k rho_A) of the areal density rho_A (kg/m^2, "
+                        "every node's mass projected along 'Radiograph "
+                        "direction', orthographic), k such that the median "
+                        "shadow of each frame transmits half, framed like "
+                        "the follow camera (95 % of the nodes); and "
+                        "images/radiograph_NNNN.vti, rho_A itself for ParaView.");
+      prm.declare_entry("Radiograph direction", "0, 1, 0",
+                        Patterns::List(Patterns::Double(), 3, 3, ","),
+                        "The direction the X-rays travel (need not be unit).");
+      prm.declare_entry("Radiograph up", "0, 0, 1",
+                        Patterns::List(Patterns::Double(), 3, 3, ","),
+                        "The direction that is up in the radiograph (its part "
+                        "across the rays).");
       prm.declare_entry("Mesh export", "none", Patterns::Selection("none|ply|obj"),
                         "The reconstructed surfaces of fragments and debris of "
                         "every frame for Blender, Houdini and the like (needs "
@@ -205,6 +222,18 @@ namespace shatter
       const auto bg = list(prm.get("Background"));
       background    = {{bg[0], bg[1], bg[2]}};
       write_vtp     = prm.get_bool("Write surfaces");
+      radiograph    = prm.get_bool("Radiograph");
+      {
+        auto vec = [&](const std::string &entry) {
+          const auto          l = Utilities::split_string_list(prm.get(entry), ',');
+          std::array<double, 3> v{{0, 0, 0}};
+          for (unsigned int d = 0; d < 3 && d < l.size(); ++d)
+            v[d] = Utilities::string_to_double(l[d]);
+          return v;
+        };
+        radiograph_direction = vec("Radiograph direction");
+        radiograph_up        = vec("Radiograph up");
+      }
       mesh_export   = prm.get("Mesh export");
       contact_sheet_times.clear();
       for (const auto &t : Utilities::split_string_list(prm.get("Contact sheet times"), ','))

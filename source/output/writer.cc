@@ -370,6 +370,8 @@ if "--screenshot" in sys.argv:
           m.add("tets", tets);
           m.add("element_body", body);
           m.add("node_body", node_body);
+          // The nodes' masses (lumped, for the radiograph's areal density).
+          m.add("node_mass", nodes.mass);
           m.add("scene_hash", std::vector<std::uint32_t>{scene_hash});
           m.write(rd + "/mesh.bin");
           render_mesh_written = true;

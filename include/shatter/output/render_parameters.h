@@ -59,6 +59,11 @@ namespace shatter
       double                ground_height = std::numeric_limits<double>::quiet_NaN();
       std::array<double, 3> background{{0.16, 0.18, 0.22}};
       bool                  write_vtp = false;
+      /** Radiograph: also images/radiograph_NNNN.png (and .vti) of the
+       *  areal density seen along radiograph_direction, with
+       *  radiograph_up pointing up in the image. */
+      bool                  radiograph = false;
+      std::array<double, 3> radiograph_direction{{0, 1, 0}}, radiograph_up{{0, 0, 1}};
       /** Fragment and debris surfaces for DCC tools, every frame: none,
        *  ply or obj (OUTPUT_DIR/meshes/frame_NNNN.ply|.obj). */
       std::string mesh_export = "none";
