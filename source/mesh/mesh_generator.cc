@@ -162,6 +162,13 @@ namespace shatter
       if (!file_name.empty())
         file_name = Parameters::resolve_path(file_name, input.directory());
       scale           = prm.get_double("Scale");
+      if (!(scale > 0))
+        Parameters::throw_entry_error(input,
+                                      mpath,
+                                      "Scale",
+                                      "a scale of 0 collapses the mesh to a point; accepted: "
+                                      "the factor from the file's units to metres, > 0 (1e-3 "
+                                      "for millimetres)");
       expression      = prm.get("Function expression");
       constants       = prm.get("Function constants");
       wall_thickness  = prm.get_double("Wall thickness");

@@ -398,6 +398,14 @@ namespace shatter
                prm.get("Resolutions"), ','))
           {
             const auto kv = Utilities::split_string_list(item, ':');
+            for (const auto &l : levels)
+              if (l.first == kv.at(0))
+                Parameters::throw_entry_error(input,
+                                              "Scene",
+                                              "Resolutions",
+                                              "the name '" + kv.at(0) +
+                                                "' appears twice; accepted: each name once, "
+                                                "\"preview: 2, paper: 1\"");
             levels.emplace_back(kv.at(0), Utilities::string_to_double(kv.at(1)));
           }
         if (!levels.empty() || !resolution.empty())
@@ -680,6 +688,22 @@ namespace shatter
       Scene::SceneParameters::declare_lists(lists);
       input.parse(lists, true);
       names = Scene::SceneParameters::parse_lists(lists);
+      // Before the second pass declares a subsection per name: an empty
+      // list would leave 'subsection Body NAME' undeclared and deal.II's
+      // "no such subsection" would blame the wrong line.
+      if (names.bodies.empty())
+        Parameters::throw_entry_error(input,
+                                      "Scene",
+                                      "Bodies",
+                                      "the list is empty; accepted: the names of the scene's "
+                                      "bodies, \"ball, plate\", each with a subsection 'Body "
+                                      "NAME'");
+      if (names.materials.empty())
+        Parameters::throw_entry_error(input,
+                                      "Scene",
+                                      "Materials",
+                                      "the list is empty; accepted: the names of the scene's "
+                                      "materials, each with a subsection 'Material NAME'");
     }
     ParameterHandler prm;
     declare_parameters(prm, names);

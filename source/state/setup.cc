@@ -11,9 +11,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <iomanip>
 #include <map>
 #include <random>
 #include <set>
+#include <sstream>
 
 namespace shatter
 {
@@ -214,6 +216,21 @@ namespace shatter
             const double       scale =
               std::max({e1.norm(), e2.norm(), e3.norm()});
             const unsigned int c = cell->active_cell_index();
+            // A placement far away leaves no digits for the cell: blame it,
+            // not the mesh.
+            if (!(signed_volume > 1e-12 * scale * scale * scale) &&
+                p.translation.norm() > 1e6 * std::max(scale, 1e-300))
+              {
+                std::ostringstream t, h;
+                t << std::setprecision(3) << p.translation.norm();
+                h << std::setprecision(3) << scale;
+                throw ExcInput(input_name + ": Body " + p.name + "/Translation: " + t.str() +
+                             " m moves the mesh so far that its cells (" + h.str() +
+                             " m) are lost in the round-off of the coordinates (cell " +
+                             std::to_string(c) +
+                             " became degenerate); accepted: a translation of at most "
+                             "about 1e6 times the element size");
+              }
             AssertThrow(signed_volume > 1e-12 * scale * scale * scale,
                         ExcInput(where + ": cell " + std::to_string(c) +
                                  " at " +
