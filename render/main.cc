@@ -8,6 +8,8 @@
 #include "renderer.h"
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <iostream>
 
 int
@@ -32,9 +34,9 @@ main(int argc, char **argv)
       RenderParameters::declare_parameters(prm);
       std::string file = argc > 2 ? argv[2] : std::string(argv[1]) + "/render/render.prm";
       if (std::filesystem::exists(file))
-        // The simulator's reader: a wrong entry names the file, the line
-        // and the accepted values, without deal.II's stack trace.
-        shatter::Parameters::InputFile(file, {}).parse(prm, true);
+        {
+          parse_render_file(file, prm);
+        }
       else if (argc > 2)
         throw std::runtime_error("cannot open '" + file + "'");
       RenderParameters params;

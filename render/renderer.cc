@@ -1,5 +1,6 @@
 #include <deal.II/base/parallel.h>
 
+#include <shatter/base/parameters.h>
 #include <shatter/output/json.h>
 #include <shatter/output/manifest.h>
 #include <shatter/output/state_file.h>
@@ -558,6 +559,44 @@ namespace shatter
         std::min(n - 1, static_cast<std::size_t>(std::ceil(keep * n)) - (keep * n >= 1 ? 1 : 0));
       std::nth_element(v.begin(), v.begin() + k, v.end());
       return {c, std::max(v[k], 1e-9)};
+    }
+
+    void
+    parse_render_file(const std::string &file, dealii::ParameterHandler &prm)
+    {
+      // The simulator's reader: a wrong entry names the file, the line
+      // and the accepted values, without deal.II's stack trace.  The
+      // file may be a whole scene: its other subsections are blanked
+      // (the lines kept, so that the line numbers stay), and within
+      // subsection Render an unknown entry is an error, as in a scene.
+      std::ifstream      in(file);
+      std::ostringstream kept;
+      std::string        line;
+      int                depth = 0;
+      bool               render = false;
+      while (std::getline(in, line))
+        {
+          std::istringstream words(line);
+          std::string        first, second;
+          words >> first;
+          std::getline(words >> std::ws, second);
+          bool keep = render;
+          if (first == "subsection")
+            {
+              if (depth == 0)
+                render = dealii::Utilities::trim(second.substr(0, second.find('#'))) == "Render";
+              keep = render;
+              ++depth;
+            }
+          else if (first == "end" && depth > 0)
+            {
+              keep = render;
+              if (--depth == 0)
+                render = false;
+            }
+          kept << (keep ? line : std::string()) << '\n';
+        }
+      shatter::Parameters::InputFile::from_string(kept.str(), file).parse(prm, false);
     }
 
     Radiograph

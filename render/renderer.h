@@ -93,6 +93,16 @@ namespace shatter
                   const double                              elevation,
                   const double                              fov);
 
+    /**
+     * Read the Render settings of @p file into @p prm (declared with
+     * RenderParameters): the file may be a whole scene, whose other
+     * subsections are left out (their lines blanked, so that the line
+     * numbers stay); within subsection Render an unknown entry is an
+     * error naming the file and line, as in a scene.
+     */
+    void
+    parse_render_file(const std::string &file, dealii::ParameterHandler &prm);
+
     /** A flash radiograph: the areal density of a frame on a grid. */
     struct Radiograph
     {

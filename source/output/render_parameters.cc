@@ -1,5 +1,6 @@
 #include <deal.II/base/utilities.h>
 
+#include <shatter/base/exceptions.h>
 #include <shatter/output/render_parameters.h>
 
 #include <cmath>
@@ -198,6 +199,16 @@ namespace shatter
       const auto cp = list(prm.get("Camera position")), ct = list(prm.get("Camera target"));
       camera_position = {{cp[0], cp[1], cp[2]}};
       camera_target   = {{ct[0], ct[1], ct[2]}};
+      if (camera == "fixed")
+        {
+          double d2 = 0;
+          for (unsigned int k = 0; k < 3; ++k)
+            d2 += (camera_position[k] - camera_target[k]) * (camera_position[k] - camera_target[k]);
+          AssertThrow(d2 > 0,
+                      ExcInput("Render/Camera position is the Camera target: a camera at "
+                               "the point it looks at sees no direction; accepted: a "
+                               "position away from the target (or Camera = follow)"));
+        }
       field_of_view   = prm.get_double("Field of view");
       azimuth         = prm.get_double("Azimuth");
       elevation       = prm.get_double("Elevation");

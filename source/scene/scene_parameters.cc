@@ -688,29 +688,37 @@ namespace shatter
       Scene::SceneParameters::declare_lists(lists);
       input.parse(lists, true);
       names = Scene::SceneParameters::parse_lists(lists);
-      // Before the second pass declares a subsection per name: an empty
-      // list would leave 'subsection Body NAME' undeclared and deal.II's
-      // "no such subsection" would blame the wrong line.
-      if (names.bodies.empty())
-        Parameters::throw_entry_error(input,
-                                      "Scene",
-                                      "Bodies",
-                                      "the list is empty; accepted: the names of the scene's "
-                                      "bodies, \"ball, plate\", each with a subsection 'Body "
-                                      "NAME'");
-      if (names.materials.empty())
-        Parameters::throw_entry_error(input,
-                                      "Scene",
-                                      "Materials",
-                                      "the list is empty; accepted: the names of the scene's "
-                                      "materials, each with a subsection 'Material NAME'");
+
     }
     ParameterHandler prm;
     declare_parameters(prm, names);
     // Library entries first: the scene's own entries override them.
     for (const auto &library : material_libraries(input, names))
       library.parse(prm, false);
-    input.parse(prm, false);
+    try
+      {
+        input.parse(prm, false);
+      }
+    catch (const ExcInput &e)
+      {
+        // An empty list leaves 'subsection Body NAME' (or Material NAME)
+        // undeclared, and deal.II's "no such subsection" blames that line:
+        // the list is the cause.
+        const std::string m = message_of(e);
+        if (m.find("no such subsection") != std::string::npos &&
+            (names.bodies.empty() || names.materials.empty()))
+          Parameters::throw_entry_error(input,
+                                        "Scene",
+                                        names.bodies.empty() ? "Bodies" : "Materials",
+                                        std::string("the list is empty; accepted: the names "
+                                                    "of the scene's ") +
+                                          (names.bodies.empty() ?
+                                             "bodies, \"ball, plate\", each with a "
+                                             "subsection 'Body NAME'" :
+                                             "materials, each with a subsection "
+                                             "'Material NAME'"));
+        throw;
+      }
 
     AllParameters p;
     p.file_name = input.name();

@@ -140,7 +140,7 @@ main()
   initlog();
   expect_refused("truncated.prm", {"truncated.prm"});
   expect_refused("garbage.prm", {"garbage.prm"});
-  expect_refused("empty_file.prm", {"empty_file.prm", "Bodies", "the list is empty"});
+  expect_refused("empty_file.prm", {"empty_file.prm", "End time"});
   expect_refused("empty_scene.prm", {"empty_scene.prm", "Bodies"});
   expect_refused("unknown_entry.prm", {"unknown_entry.prm", "Line <3>", "End tme"});
   expect_refused("wrong_unit.prm", {"wrong_unit.prm", "Element size", "2 mm"});

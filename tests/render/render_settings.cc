@@ -1,0 +1,86 @@
+// The render settings are read as strictly as a scene (issue 38, item 3):
+// an unknown entry in subsection Render of a render file is an error that
+// names the file, the line and the entry (it was ignored); a whole scene
+// file works as a render file (its other subsections are not the
+// renderer's), its Render values are read; a fixed camera at its target is
+// refused naming the entries (it rendered blank frames).
+
+#include "../tests.h"
+#include "renderer.h"
+
+#include <fstream>
+
+using namespace shatter;
+using namespace shatter_tests;
+
+namespace
+{
+  std::string
+  refusal(const std::string &text)
+  {
+    {
+      std::ofstream out("render_settings.prm");
+      out << text;
+    }
+    try
+      {
+        dealii::ParameterHandler prm;
+        Render::RenderParameters::declare_parameters(prm);
+        Render::parse_render_file("render_settings.prm", prm);
+        Render::RenderParameters p;
+        p.parse_parameters(prm);
+        return "";
+      }
+    catch (const std::exception &e)
+      {
+        return e.what();
+      }
+  }
+} // namespace
+
+int
+main()
+{
+  initlog();
+  const std::string typo = refusal("subsection Render\n  set Resolutoin = 640, 360\nend\n");
+  check_below("an unknown Render entry is refused with the file, line 2 and the entry (0: yes)",
+              typo.find("render_settings.prm") != std::string::npos &&
+                  typo.find("Line <2>") != std::string::npos &&
+                  typo.find("Resolutoin") != std::string::npos ?
+                0 :
+                1,
+              0.5);
+  // A scene file: other subsections with entries the renderer does not know.
+  {
+    std::ofstream out("render_settings.prm");
+    out << "subsection Simulation  # the scene's\n  set End time = 1\nend\n"
+           "subsection Render # the renderer's\n  set Resolution = 640, 360\nend\n"
+           "subsection Material steel\n  set Density = 7850\nend\n";
+  }
+  dealii::ParameterHandler prm;
+  Render::RenderParameters::declare_parameters(prm);
+  bool read = true;
+  try
+    {
+      Render::parse_render_file("render_settings.prm", prm);
+      prm.enter_subsection("Render");
+      read = prm.get("Resolution") == "640, 360";
+      prm.leave_subsection();
+    }
+  catch (const std::exception &)
+    {
+      read = false;
+    }
+  check_below("a scene file: its Render values read, its own subsections left alone (0: yes)",
+              read ? 0 : 1,
+              0.5);
+  const std::string camera = refusal("subsection Render\n  set Camera = fixed\n"
+                                     "  set Camera position = 1, 2, 3\n"
+                                     "  set Camera target = 1, 2, 3\nend\n");
+  check_below("a camera at its target is refused naming the entries (0: yes)",
+              camera.find("Camera position") != std::string::npos &&
+                  camera.find("Camera target") != std::string::npos ?
+                0 :
+                1,
+              0.5);
+}
