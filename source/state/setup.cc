@@ -387,6 +387,7 @@ namespace shatter
         elements.yield_stress.assign(n, 0.);
         elements.plastic_rate.assign(n, 0.);
         elements.temperature.assign(n, 0.);
+        elements.stored_energy.assign(n, 0.);
         elements.damage.assign(n, 0.);
         elements.fracture.assign(n, 0.);
         elements.strength.assign(n, std::numeric_limits<double>::max());

@@ -72,6 +72,8 @@ namespace shatter
                                               state.nodes.average_changed.data() :
                                               nullptr,
                                             el.nodes.data()};
+              if (m.eos && m.thermal)
+                hs.stored_energy = el.stored_energy.data();
               if (m.viscosity)
                 hs.viscous_pressure = el.viscous_pressure.data();
               if (m.cracking())

@@ -594,7 +594,8 @@ namespace shatter
       // a step's pair bounds (reset every step).
       // 17: the particles' specific internal energy and temperature, the
       // debris cloud's measurements and cloud.csv.
-      constexpr std::uint32_t checkpoint_version  = 17;
+      // 18: the elements' stored plastic work (T from the energy).
+      constexpr std::uint32_t checkpoint_version  = 18;
     } // namespace
 
     template <class Archive>

@@ -52,6 +52,8 @@ namespace shatter
       /** Per node: its set of unfailed elements changed (nodal pressure). */
       const std::uint8_t *                nodal_changed;
       const std::array<unsigned int, 4> * nodes;
+      /** (1 - eta) W_p per mass [J/kg] (EOS with temperature), or nullptr. */
+      double *stored_energy = nullptr;
       /** Smeared-crack model (State::Elements::crack_*), or nullptr. */
       double *       crack_damage = nullptr;
       double *       crack_kappa  = nullptr;
@@ -111,6 +113,56 @@ namespace shatter
                              brit.tensile_strength / brit.compressive_strength :
                              0.;
         crack_speed      = brit.crack_speed_ratio * p.rayleigh_speed();
+        if constexpr (mie_gruneisen)
+          if (thermal)
+            tabulate_isentrope();
+      }
+
+      /**
+       * EOS with temperature: the energy of the isentrope through (rho_0,
+       * T_0, e = 0), de_s/dmu = p(mu, e_s) / (rho_0 (1 + mu)^2), on mu in
+       * [isentrope_lo, isentrope_hi] (RK4 from mu = 0 both ways).  With
+       * Gamma constant (eq. 8) the isentrope's temperature is T_0 (1 +
+       * mu)^Gamma, and a constant specific heat gives T = T_0 (1 + mu)^Gamma
+       * + (e - e_s(mu) - e_stored) / c (doc/theory.md 7).
+       */
+      void
+      tabulate_isentrope()
+      {
+        const unsigned int n = isentrope_points;
+        isentrope_e.assign(n + 1, 0.);
+        const double h  = (isentrope_hi - isentrope_lo) / n;
+        const double k0 = rho0 * mg.c0 * mg.c0;
+        auto         rate = [&](const double mu, const double e) {
+          const double d  = std::max(1 - (mg.s - 1) * mu, 0.05);
+          const double pH = mu > 0 ? k0 * mu * (1 + mu) / (d * d) : k0 * mu;
+          const double p  = (1 - 0.5 * mg.gamma0 * mu) * pH + mg.gamma0 * rho0 * (1 + mu) * e;
+          return p / (rho0 * (1 + mu) * (1 + mu));
+        };
+        const int zero = static_cast<int>(std::lround(-isentrope_lo / h));
+        for (const int dir : {1, -1})
+          {
+            double e = 0;
+            for (int i = zero; dir > 0 ? i < int(n) : i > 0; i += dir)
+              {
+                const double mu = isentrope_lo + i * h, s = dir * h;
+                const double k1 = rate(mu, e), k2 = rate(mu + s / 2, e + s / 2 * k1),
+                             k3 = rate(mu + s / 2, e + s / 2 * k2), k4 = rate(mu + s, e + s * k3);
+                e += s / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+                isentrope_e[i + dir] = e;
+              }
+          }
+      }
+
+      /** e_s(mu) from the table (linear; clamped to its ends). */
+      DEAL_II_ALWAYS_INLINE double
+      isentrope_energy(const double mu) const
+      {
+        const double x = (std::min(std::max(mu, isentrope_lo), isentrope_hi) - isentrope_lo) /
+                         (isentrope_hi - isentrope_lo) * isentrope_points;
+        const unsigned int i = std::min(static_cast<unsigned int>(x), isentrope_points - 1);
+        const double       w = x - i;
+        return (1 - w) * isentrope_e[i] + w * isentrope_e[i + 1];
       }
 
       /** The tensor the Truesdell push-forward transports: s_bar. */
@@ -304,6 +356,12 @@ namespace shatter
                 Simd::scatter(st.plastic_strain, idx, y, eps_new);
                 if (thermal)
                   Simd::scatter(st.temperature, idx, y, T_new);
+                if (st.stored_energy)
+                  Simd::scatter(st.stored_energy,
+                                idx,
+                                y,
+                                Simd::gather(st.stored_energy, idx) +
+                                  (1 - th.taylor_quinney) * q_new * d_eps / rho);
                 damage_growth(idx, y, yielding, eps_new, T_new, q_new, d_eps, dt);
                 Simd::scatter(st.yield_stress, idx, y, static_yield_new);
               }
@@ -545,6 +603,25 @@ namespace shatter
         work += -q_dV - 0.5 * (p_n + p) * dV;
         Simd::scatter(st.energy, idx, good, e_new);
         Simd::scatter(st.pressure, idx, good, p);
+        if constexpr (mie_gruneisen)
+          if (thermal && !isentrope_e.empty())
+            {
+              // The temperature from the internal energy (doc/theory.md 7):
+              // what is not on the isentrope and not stored plastic work
+              // is heat -- the plastic work's eta share, the shock's
+              // entropy, the kinematic contact's heat.
+              const Batch stored =
+                st.stored_energy ? Simd::gather(st.stored_energy, idx) : Batch{};
+              Batch e_s;
+              for (unsigned int l = 0; l < W; ++l)
+                e_s[l] = isentrope_energy(mu[l]);
+              const Batch T_s =
+                th.initial_temperature *
+                Simd::exp(mg.gamma0 * Simd::log(Simd::max(1 + mu, Batch{} + 0.01)));
+              const Batch T_new =
+                Simd::max(T_s + (e_new - e_s - stored) * (1 / th.specific_heat), Batch{} + 1);
+              Simd::scatter(st.temperature, idx, good, T_new);
+            }
 
         const Batch phi = lemaitre ? Simd::gather(st.damage, idx) : Batch{};
         for (unsigned int k = 0; k < 6; ++k)
@@ -1035,6 +1112,10 @@ namespace shatter
       LemaitreParameters            lem;
       JohnsonCookFractureParameters jcf;
       BrittleParameters             brit;
+      /** The isentrope's energy e_s(mu) (EOS with temperature). */
+      static constexpr double       isentrope_lo = -0.5, isentrope_hi = 3.0;
+      static constexpr unsigned int isentrope_points = 3500;
+      std::vector<double>           isentrope_e;
       bool thermal, viscous, lemaitre, jc_fracture, brittle;
       /** sigma_t / f_c and the crack speed v_c [m/s]. */
       double crack_ratio = 0, crack_speed = 0;

@@ -145,6 +145,10 @@ namespace shatter
       /** Plastic strain rate of the last plastic step: the first guess of
        *  the next return [1/s]. */
       std::vector<double>       plastic_rate;
+      /** The share of the plastic work per mass that is not heat, (1 -
+       *  eta) W_p (EOS with temperature: T follows from the internal
+       *  energy less this) [J/kg]. */
+      std::vector<double>       stored_energy;
       std::vector<double>       temperature;    ///< T [K]
       std::vector<double>       damage;         ///< phi [-]
       std::vector<double>       fracture;       ///< Johnson-Cook sum [-]
@@ -194,7 +198,7 @@ namespace shatter
           volume0 &inverse_six_volume0 &stress &jacobian &body &deviator &pressure &
           energy &plastic_strain &yield_stress &plastic_rate &temperature &damage &fracture &
           strength &failed &jacobian_eos &viscous_pressure &crack_damage &crack_kappa &crack_strain &
-          crack_rate &crack_energy &crack_normal &cracked &crack_erosion_rate2;
+          crack_rate &crack_energy &crack_normal &cracked &crack_erosion_rate2 &stored_energy;
       }
     };
 
