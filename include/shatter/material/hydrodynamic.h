@@ -152,11 +152,18 @@ namespace shatter
                 isentrope_e[i + dir] = e;
               }
           }
+        // What the step needs: T_s(mu) - e_s(mu) / c in one table, T =
+        // that + (e - e_stored) / c.
+        for (unsigned int i = 0; i <= n; ++i)
+          isentrope_e[i] = th.initial_temperature *
+                             std::pow(1 + isentrope_lo + i * h, mg.gamma0) -
+                           isentrope_e[i] / th.specific_heat;
       }
 
-      /** e_s(mu) from the table (linear; clamped to its ends). */
+      /** T_s(mu) - e_s(mu) / c from the table (linear; clamped to its
+       *  ends). */
       DEAL_II_ALWAYS_INLINE double
-      isentrope_energy(const double mu) const
+      isentrope_temperature(const double mu) const
       {
         const double x = (std::min(std::max(mu, isentrope_lo), isentrope_hi) - isentrope_lo) /
                          (isentrope_hi - isentrope_lo) * isentrope_points;
@@ -612,14 +619,11 @@ namespace shatter
               // entropy, the kinematic contact's heat.
               const Batch stored =
                 st.stored_energy ? Simd::gather(st.stored_energy, idx) : Batch{};
-              Batch e_s;
+              Batch base;
               for (unsigned int l = 0; l < W; ++l)
-                e_s[l] = isentrope_energy(mu[l]);
-              const Batch T_s =
-                th.initial_temperature *
-                Simd::exp(mg.gamma0 * Simd::log(Simd::max(1 + mu, Batch{} + 0.01)));
+                base[l] = isentrope_temperature(mu[l]);
               const Batch T_new =
-                Simd::max(T_s + (e_new - e_s - stored) * (1 / th.specific_heat), Batch{} + 1);
+                Simd::max(base + (e_new - stored) * (1 / th.specific_heat), Batch{} + 1);
               Simd::scatter(st.temperature, idx, good, T_new);
             }
 
@@ -1112,7 +1116,7 @@ namespace shatter
       LemaitreParameters            lem;
       JohnsonCookFractureParameters jcf;
       BrittleParameters             brit;
-      /** The isentrope's energy e_s(mu) (EOS with temperature). */
+      /** T_s(mu) - e_s(mu) / c on the isentrope (EOS with temperature). */
       static constexpr double       isentrope_lo = -0.5, isentrope_hi = 3.0;
       static constexpr unsigned int isentrope_points = 3500;
       std::vector<double>           isentrope_e;
