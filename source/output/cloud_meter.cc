@@ -102,6 +102,7 @@ namespace shatter
       // The cloud: behind the rear face, moving downrange faster than V/10.
       std::vector<std::pair<double, double>> position, axial_velocity, radial_velocity;
       std::vector<std::uint8_t>              in_cloud(nodes.n, 0);
+      double                                 m_all = 0, m_fast = 0;
       for (unsigned int i = 0; i < nodes.n; ++i)
         {
           double s, radius, e_r[3];
@@ -114,6 +115,9 @@ namespace shatter
               vr += v * e_r[d];
               v2 += v * v;
             }
+          m_all += nodes.mass[i];
+          if (v2 > 1.21 * V * V)
+            m_fast += nodes.mass[i];
           if (!(s > s_rear) || !(va > 0.1 * V))
             continue;
           const double m = nodes.mass[i];
@@ -124,6 +128,7 @@ namespace shatter
           axial_velocity.emplace_back(va, m);
           radial_velocity.emplace_back(vr, m);
         }
+      r.fast_fraction   = m_all > 0 ? m_fast / m_all : 0.;
       r.leading_edge    = quantile(position, 0.99);
       r.axial_velocity  = quantile(axial_velocity, 0.99);
       r.radial_velocity = quantile(radial_velocity, 0.99);

@@ -73,7 +73,8 @@ namespace shatter
                         "diameter, the cloud's leading edge behind the bumper's "
                         "rear face (99 % mass quantile) and its axial and radial velocities (99 % "
                         "mass quantiles), its mass, kinetic energy, particles "
-                        "and molten fraction (the cloud: what is behind the "
+                        "and molten fraction, and the scene's mass fraction faster "
+                        "than 1.1 times the impact speed (the cloud: what is behind the "
                         "rear face moving downrange faster than a tenth of the "
                         "impact speed). Empty: none of this.");
       prm.declare_entry("Axis point",

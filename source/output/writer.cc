@@ -702,12 +702,12 @@ if "--screenshot" in sys.argv:
           Manifest::note(dir + "/cloud.csv");
           AssertThrow(cloud_file, ExcInput("cannot write in '" + dir + "'"));
           cloud_file << "time,step,hole_diameter,leading_edge,axial_velocity,radial_velocity,"
-                        "mass,kinetic,particles,molten_fraction\n";
+                        "mass,kinetic,particles,molten_fraction,fast_fraction\n";
         }
       cloud_file << std::setprecision(10) << m.time << ',' << step << ',' << m.hole_diameter
                  << ',' << m.leading_edge << ',' << m.axial_velocity << ','
                  << m.radial_velocity << ',' << m.mass << ',' << m.kinetic << ','
-                 << m.particles << ',' << m.molten_fraction << '\n';
+                 << m.particles << ',' << m.molten_fraction << ',' << m.fast_fraction << '\n';
       cloud_file.flush();
     }
 

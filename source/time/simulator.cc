@@ -913,6 +913,7 @@ namespace shatter
           dc["kinetic"]               = m.kinetic;
           dc["particles"]             = m.particles;
           dc["molten_fraction"]       = m.molten_fraction;
+          dc["fast_mass_fraction"]    = m.fast_fraction;
         }
       summary.add_setup(setup_);
       summary.add_probes(writer_->probes());

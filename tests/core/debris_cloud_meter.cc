@@ -109,6 +109,7 @@ end
   check_relative("cloud kinetic energy m V^2 / 2 [J]", last[7], 0.5 * mass * V * V, 1e-6);
   check_relative("axial velocity quantile [m/s]", last[4], V, 1e-6);
   check_below("radial velocity quantile / V", last[5] / V, 1e-6);
+  check_below("mass faster than 1.1 V (none: all at V or at rest)", last[10], 1e-12);
   check_relative("leading-edge speed between the frames [m/s]",
                  (last[3] - first[3]) / (last[0] - first[0]),
                  V,

@@ -43,6 +43,9 @@ namespace shatter
       /** Mass fraction of the cloud's particles at or above their body's
        *  melting temperature (of all the cloud's mass) [-]. */
       double       molten_fraction = 0;
+      /** Mass fraction of the whole scene moving faster than 1.1 V [-]
+       *  (faster than a symmetric impact allows). */
+      double       fast_fraction = 0;
     };
 
     class CloudMeter
@@ -93,12 +96,12 @@ namespace shatter
             flat.insert(flat.end(),
                         {m.time, m.hole_diameter, m.leading_edge, m.axial_velocity,
                          m.radial_velocity, m.mass, m.kinetic, double(m.particles),
-                         m.molten_fraction});
+                         m.molten_fraction, m.fast_fraction});
         ar &flat;
         if constexpr (Archive::loading)
           {
             series.clear();
-            for (std::size_t k = 0; k + 9 <= flat.size(); k += 9)
+            for (std::size_t k = 0; k + 10 <= flat.size(); k += 10)
               {
                 CloudMeasurement m;
                 m.time            = flat[k];
@@ -110,6 +113,7 @@ namespace shatter
                 m.kinetic         = flat[k + 6];
                 m.particles       = static_cast<unsigned int>(flat[k + 7]);
                 m.molten_fraction = flat[k + 8];
+                m.fast_fraction   = flat[k + 9];
                 series.push_back(m);
               }
           }
