@@ -194,6 +194,41 @@ end
            roller_condition("yhi", "slab", "0, " + a + ", 0", "0, 1, 0") + extra;
   }
 
+  /**
+   * The aluminium flyer of the hypervelocity tests: the library Al 6061-T6
+   * without damage, a flyer 4 mm long landing at @p velocity [m/s] (along
+   * -z, 10 um above) on a target 8 mm long, both 1 x 1 mm with rollers on
+   * their sides (uniaxial strain), 0.25 mm elements of @p formulation,
+   * through the kinematic mesh contact, run to @p end_time.
+   */
+  inline std::string
+  aluminium_flyer(const double velocity, const std::string &formulation, const double end_time)
+  {
+    std::string text =
+      "subsection Simulation\n  set End time = " + fmt(end_time, 17) +
+      "\n  set Output directory = out\nend\n"
+      "subsection Output\n  set Write frames = false\nend\n"
+      "subsection Scene\n  set Bodies = flyer, target\n  set Materials = al\n"
+      "  set Boundary conditions = fx, fy, tx, ty\n  set Gravity = 0, 0, 0\nend\n"
+      "subsection Material al\n  set Library = al6061_t6\n  set Damage =\nend\n"
+      "subsection Body flyer\n  set Material = al\n  set Element formulation = " + formulation +
+      "\n  set Initial velocity = 0, 0, " + fmt(-velocity, 17) +
+      "\n  subsection Mesh\n    set Shape = box\n    set Lower corner = 0, 0, 0.00001\n"
+      "    set Upper corner = 0.001, 0.001, 0.00401\n    set Element size = 0.00025\n  end\nend\n"
+      "subsection Body target\n  set Material = al\n  set Element formulation = " + formulation +
+      "\n  subsection Mesh\n    set Shape = box\n    set Lower corner = 0, 0, -0.008\n"
+      "    set Upper corner = 0.001, 0.001, 0\n    set Element size = 0.00025\n  end\nend\n"
+      "subsection Contact\n  set Mesh contact = true\n  set Enforcement = kinematic\nend\n";
+    // Rollers on both faces of x (boundary ids 0, 1) and of y (2, 3).
+    for (const std::string body : {"flyer", "target"})
+      for (const unsigned int d : {0u, 1u})
+        text += "subsection Boundary condition " + std::string(1, body[0]) + (d == 0 ? "x" : "y") +
+                "\n  set Body = " + body + "\n  set Type = roller\n  set Boundary ids = " +
+                std::to_string(2 * d) + ", " + std::to_string(2 * d + 1) +
+                "\n  set Normal = " + (d == 0 ? "1, 0, 0" : "0, 1, 0") + "\nend\n";
+    return text;
+  }
+
   /** Run options of the tests: overwrite the output, print nothing. */
   inline shatter::Time::RunOptions
   quiet_run()

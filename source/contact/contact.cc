@@ -863,6 +863,29 @@ namespace shatter
       const bool         has_normal = dot(ni, ni) > 0;
       int                best_q     = -1;
       best_g                        = -std::numeric_limits<double>::max();
+      // Barycentric coordinates l of the projection of the slave (at ap
+      // from the segment's first node, gap g along its unit normal n, twice
+      // its area a2) into the triangle; false outside it (2 % slack).
+      auto projection = [&](const Segment &s,
+                            const double * xa,
+                            const double * ap,
+                            const double   g,
+                            const double * n,
+                            const double   a2,
+                            double *       l) {
+        double ab[3], ac[3], p[3], t[3];
+        sub(x + 3 * s.nodes[1], xa, ab);
+        sub(x + 3 * s.nodes[2], xa, ac);
+        for (unsigned int e = 0; e < 3; ++e)
+          p[e] = ap[e] - g * n[e];
+        cross(p, ac, t);
+        l[1] = dot(t, n) / a2;
+        cross(ab, p, t);
+        l[2] = dot(t, n) / a2;
+        l[0] = 1 - l[1] - l[2];
+        const double eps = 0.02;
+        return !(l[0] < -eps || l[1] < -eps || l[2] < -eps);
+      };
       for (unsigned int q = candidate_offset[k]; q < candidate_offset[k + 1]; ++q)
         {
           const unsigned int sq = candidates[q];
@@ -886,18 +909,8 @@ namespace shatter
               // Kinematic: the segment the slave will penetrate least
               // deeply at the next step without contact (gap predicted
               // along the segment's normal at the projection).
-              double ab[3], ac[3], p[3], t[3], l[3];
-              sub(x + 3 * s.nodes[1], xa, ab);
-              sub(x + 3 * s.nodes[2], xa, ac);
-              for (unsigned int e = 0; e < 3; ++e)
-                p[e] = ap[e] - g * gq[e];
-              cross(p, ac, t);
-              l[1] = dot(t, gq) / a2;
-              cross(ab, p, t);
-              l[2] = dot(t, gq) / a2;
-              l[0] = 1 - l[1] - l[2];
-              const double eps = 0.02;
-              if (l[0] < -eps || l[1] < -eps || l[2] < -eps)
+              double l[3];
+              if (!projection(s, xa, ap, g, gq, a2, l))
                 continue;
               const double *vp = c.v_pred;
               double        vn = 0;
@@ -928,28 +941,14 @@ namespace shatter
             r.omega2_mesh = c.soft_factor;
           if (g >= 0 || g <= best_g)
             continue;
-          double ab[3], ac[3], n[3];
-          sub(x + 3 * s.nodes[1], xa, ab);
-          sub(x + 3 * s.nodes[2], xa, ac);
-          for (unsigned int e = 0; e < 3; ++e)
-            n[e] = gq[e];
-          // Barycentric coordinates of the projection.
-          double p[3], t[3], l[3];
-          for (unsigned int e = 0; e < 3; ++e)
-            p[e] = ap[e] - g * n[e];
-          cross(p, ac, t);
-          l[1] = dot(t, n) / a2;
-          cross(ab, p, t);
-          l[2] = dot(t, n) / a2;
-          l[0] = 1 - l[1] - l[2];
-          const double eps = 0.02;
-          if (l[0] < -eps || l[1] < -eps || l[2] < -eps)
+          double l[3];
+          if (!projection(s, xa, ap, g, gq, a2, l))
             continue;
           best_g = g;
           best_q = candidates[q];
           for (unsigned int e = 0; e < 3; ++e)
             {
-              best_n[e] = n[e];
+              best_n[e] = gq[e];
               best_l[e] = std::max(l[e], 0.);
             }
         }

@@ -898,23 +898,7 @@ namespace shatter
       if (fragments)
         summary.add_fragments(last_fragments);
       if (cloud && !cloud->series.empty())
-        {
-          const auto & m  = cloud->series.back();
-          Json::Value &dc = summary.root()["debris_cloud"];
-          dc["bumper"]                = params.output.cloud_bumper;
-          dc["impact_speed"]          = cloud->impact_speed();
-          dc["time"]                  = m.time;
-          dc["hole_diameter"]         = m.hole_diameter;
-          dc["leading_edge"]          = m.leading_edge;
-          dc["leading_edge_speed"]    = cloud->leading_edge_speed();
-          dc["axial_velocity_99"]     = m.axial_velocity;
-          dc["radial_velocity_99"]    = m.radial_velocity;
-          dc["mass"]                  = m.mass;
-          dc["kinetic"]               = m.kinetic;
-          dc["particles"]             = m.particles;
-          dc["molten_fraction"]       = m.molten_fraction;
-          dc["fast_mass_fraction"]    = m.fast_fraction;
-        }
+        summary.add_debris_cloud(*cloud, params.output.cloud_bumper);
       summary.add_setup(setup_);
       summary.add_probes(writer_->probes());
       summary.add_time_steps(time_step, added_mass_fraction);

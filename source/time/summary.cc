@@ -150,6 +150,26 @@ namespace shatter
     }
 
     void
+    Summary::add_debris_cloud(const Output::CloudMeter &cloud, const std::string &bumper)
+    {
+      const auto & m           = cloud.series.back();
+      Json::Value &dc          = j["debris_cloud"];
+      dc["bumper"]             = bumper;
+      dc["impact_speed"]       = cloud.impact_speed();
+      dc["time"]               = m.time;
+      dc["hole_diameter"]      = m.hole_diameter;
+      dc["leading_edge"]       = m.leading_edge;
+      dc["leading_edge_speed"] = cloud.leading_edge_speed();
+      dc["axial_velocity_99"]  = m.axial_velocity;
+      dc["radial_velocity_99"] = m.radial_velocity;
+      dc["mass"]               = m.mass;
+      dc["kinetic"]            = m.kinetic;
+      dc["particles"]          = m.particles;
+      dc["molten_fraction"]    = m.molten_fraction;
+      dc["fast_mass_fraction"] = m.fast_fraction;
+    }
+
+    void
     Summary::add_fragments(const Particles::FragmentStatistics &f)
     {
       Json::Value &g                                  = j["fragments"];

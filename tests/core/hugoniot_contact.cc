@@ -28,64 +28,6 @@ namespace
 {
   constexpr double rho0 = 2700, c0 = 5350, s = 1.34, A = 1e-6;
 
-  std::string
-  scene(const double V, const std::string &formulation)
-  {
-    std::ostringstream o;
-    o << R"(
-subsection Simulation
-  set End time = 5.5e-7
-  set Output directory = out
-end
-subsection Output
-  set Write frames = false
-end
-subsection Scene
-  set Bodies = flyer, target
-  set Materials = al
-  set Boundary conditions = fx, fy, tx, ty
-  set Gravity = 0, 0, 0
-end
-subsection Material al
-  set Library = al6061_t6
-  set Damage =
-end
-subsection Body flyer
-  set Material = al
-  set Element formulation = )" + formulation + R"(
-  set Initial velocity = 0, 0, )"
-      << -V << R"(
-  subsection Mesh
-    set Shape = box
-    set Lower corner = 0, 0, 0.00001
-    set Upper corner = 0.001, 0.001, 0.00401
-    set Element size = 0.00025
-  end
-end
-subsection Body target
-  set Material = al
-  set Element formulation = )" + formulation + R"(
-  subsection Mesh
-    set Shape = box
-    set Lower corner = 0, 0, -0.008
-    set Upper corner = 0.001, 0.001, 0
-    set Element size = 0.00025
-  end
-end
-subsection Contact
-  set Mesh contact = true
-  set Enforcement = kinematic
-end
-)";
-    for (const std::string body : {"flyer", "target"})
-      for (const unsigned int d : {0u, 1u})
-        o << "subsection Boundary condition " << body[0] << (d == 0 ? "x" : "y")
-          << "\n  set Body = " << body << "\n  set Type = roller\n  set Boundary ids = "
-          << 2 * d << ", " << 2 * d + 1 << "\n  set Normal = " << (d == 0 ? "1, 0, 0" : "0, 1, 0")
-          << "\nend\n";
-    return o.str();
-  }
-
   /** Least-squares slope of y(t). */
   double
   slope(const std::vector<double> &t, const std::vector<double> &y)
@@ -106,7 +48,7 @@ end
   shot(const double V, const std::string &formulation, const double tolerance, const double energy)
   {
     const double up = V / 2, Us = c0 + s * up, P = rho0 * Us * up, eH = up * up / 2;
-    const AllParameters params = parameters(scene(V, formulation));
+    const AllParameters params = parameters(aluminium_flyer(V, formulation, 5.5e-7));
     Time::Simulator     sim(params, quiet_run());
     sim.setup();
     const auto &       st     = sim.state();

@@ -79,58 +79,7 @@ main()
           << " kg/m^3; released to rho_r = " << rho_r << " kg/m^3, T_r = " << T_r << " K"
           << std::endl;
 
-  std::ostringstream o;
-  o << R"(
-subsection Simulation
-  set End time = 1.4e-6
-  set Output directory = out
-end
-subsection Output
-  set Write frames = false
-end
-subsection Scene
-  set Bodies = flyer, target
-  set Materials = al
-  set Boundary conditions = fx, fy, tx, ty
-  set Gravity = 0, 0, 0
-end
-subsection Material al
-  set Library = al6061_t6
-  set Damage =
-end
-subsection Body flyer
-  set Material = al
-  set Element formulation = constant-strain
-  set Initial velocity = 0, 0, -6700
-  subsection Mesh
-    set Shape = box
-    set Lower corner = 0, 0, 0.00001
-    set Upper corner = 0.001, 0.001, 0.00401
-    set Element size = 0.00025
-  end
-end
-subsection Body target
-  set Material = al
-  set Element formulation = constant-strain
-  subsection Mesh
-    set Shape = box
-    set Lower corner = 0, 0, -0.008
-    set Upper corner = 0.001, 0.001, 0
-    set Element size = 0.00025
-  end
-end
-subsection Contact
-  set Mesh contact = true
-  set Enforcement = kinematic
-end
-)";
-  for (const std::string body : {"flyer", "target"})
-    for (const unsigned int d : {0u, 1u})
-      o << "subsection Boundary condition " << body[0] << (d == 0 ? "x" : "y")
-        << "\n  set Body = " << body << "\n  set Type = roller\n  set Boundary ids = " << 2 * d
-        << ", " << 2 * d + 1 << "\n  set Normal = " << (d == 0 ? "1, 0, 0" : "0, 1, 0")
-        << "\nend\n";
-  const AllParameters params = parameters(o.str());
+  const AllParameters params = parameters(aluminium_flyer(V, "constant-strain", 1.4e-6));
   Time::Simulator     sim(params, quiet_run());
   sim.setup();
   const auto &st = sim.state();

@@ -67,6 +67,10 @@ namespace shatter
 
       void
       add_fragments(const Particles::FragmentStatistics &f);
+      /** Section debris_cloud: the last frame's measurements of @p cloud
+       *  (Output/Debris cloud, bumper @p bumper). */
+      void
+      add_debris_cloud(const Output::CloudMeter &cloud, const std::string &bumper);
       void
       add_probes(const std::vector<Output::Probe> &probes);
       /** What limited the steps, the extreme steps, the mass scaling. */
