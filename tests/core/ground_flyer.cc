@@ -10,6 +10,11 @@
 // wave is there (before its reflection from the top returns), within 3 %,
 // on concrete and on structural steel.  The balance closes (the radiated
 // energy is the plane's work) within 1 %.
+// The same column onto a deformable ground: a concrete tile body 30 mm
+// thick (rollers on its sides too) resting on a kinematic wall, reached
+// through the mesh contact with its default enforcement: the same
+// interface stress within 3 % (the tile's wave returns from its base after
+// 15 us, past the plateau), and the balance within 1 %.
 
 #include <shatter/time/simulator.h>
 
@@ -25,17 +30,8 @@ namespace
 
   /** Mean sigma_zz at mid-height over the wave's plateau, and the energy error. */
   std::pair<double, double>
-  flyer(const std::string &ground, double &z_ground)
+  flyer_on(const std::string &prm, double &z_ground)
   {
-    const std::string prm = granite_column(w,
-                                           h,
-                                           1.25e-5,
-                                           "0, 0, -20",
-                                           "granite, ground",
-                                           "floor",
-                                           "subsection Material ground\n  set Library = " + ground +
-                                             "\nend\nsubsection Rigid plane floor\n  set Ground "
-                                             "material = ground\nend\n");
     const AllParameters params = parameters(prm);
     const auto &        g      = params.scene.materials[1];
     z_ground                   = g.density * std::sqrt(g.youngs_modulus * (1 - g.poissons_ratio) /
@@ -73,6 +69,58 @@ namespace
       }
     return {sum / n, sim.max_relative_energy_error()};
   }
+
+  std::pair<double, double>
+  flyer(const std::string &ground, double &z_ground)
+  {
+    return flyer_on(granite_column(w,
+                                   h,
+                                   1.25e-5,
+                                   "0, 0, -20",
+                                   "granite, ground",
+                                   "floor",
+                                   "subsection Material ground\n  set Library = " + ground +
+                                     "\nend\nsubsection Rigid plane floor\n  set Ground "
+                                     "material = ground\nend\n"),
+                    z_ground);
+  }
+
+  /** The scene of the column over a concrete tile body (mesh contact). */
+  std::string
+  tile_scene()
+  {
+    std::string text = granite_column(w,
+                                      h,
+                                      1.25e-5,
+                                      "0, 0, -20",
+                                      "granite, concrete",
+                                      "floor",
+                                      "subsection Material concrete\n  set Library = concrete\nend\n"
+                                      "subsection Rigid plane floor\n  set Point = 0, 0, -0.03\n"
+                                      "  set Enforcement = kinematic\nend\n"
+                                      "subsection Body tile\n  set Material = concrete\n"
+                                      "  subsection Mesh\n    set Shape = box\n"
+                                      "    set Lower corner = 0, 0, -0.03\n    set Upper corner = " +
+                                        fmt(w, 17) + ", " + fmt(w, 17) +
+                                        ", 0\n    set Element size = " + fmt(h, 17) +
+                                        "\n  end\nend\n"
+                                        "subsection Contact\n  set Mesh contact = true\nend\n");
+    const std::string a = fmt(w, 17);
+    text += roller_condition("txlo", "tile", "0, 0, 0", "1, 0, 0") +
+            roller_condition("txhi", "tile", a + ", 0, 0", "1, 0, 0") +
+            roller_condition("tylo", "tile", "0, 0, 0", "0, 1, 0") +
+            roller_condition("tyhi", "tile", "0, " + a + ", 0", "0, 1, 0");
+    // The column's scene lists one body and its four rollers: add the tile's.
+    const auto replace = [&text](const std::string &from, const std::string &to) {
+      const auto at = text.find(from);
+      AssertThrow(at != std::string::npos, ExcMessage("granite_column changed: " + from));
+      text.replace(at, from.size(), to);
+    };
+    replace("set Bodies = slab", "set Bodies = slab, tile");
+    replace("set Boundary conditions = xlo, xhi, ylo, yhi",
+            "set Boundary conditions = xlo, xhi, ylo, yhi, txlo, txhi, tylo, tyhi");
+    return text;
+  }
 } // namespace
 
 int
@@ -91,4 +139,13 @@ main()
                      0.03);
       check_below(ground + ": max |energy error|", r.second, 0.01);
     }
+  {
+    double     Z2 = 0;
+    const auto r  = flyer_on(tile_scene(), Z2);
+    check_relative("concrete tile body (mesh contact): interface stress v Z1 Z2 / (Z1 + Z2) [Pa]",
+                   r.first,
+                   v0 * Z1 * Z2 / (Z1 + Z2),
+                   0.03);
+    check_below("concrete tile body: max |energy error|", r.second, 0.01);
+  }
 }
