@@ -1,3 +1,5 @@
+#include "cleanup.h"
+
 #include <deal.II/base/parallel.h>
 
 #include <CGAL/Polygon_mesh_processing/detect_features.h>
@@ -8,9 +10,6 @@
 #include <CGAL/Polygon_mesh_processing/tangential_relaxation.h>
 #include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Count_ratio_stop_predicate.h>
 #include <CGAL/Surface_mesh_simplification/edge_collapse.h>
-
-#include "cleanup.h"
-
 #include <Eigen/Dense>
 
 #include <algorithm>
@@ -46,17 +45,21 @@ namespace shatter
        *  the triangles with two equal corners: they have no area, and
        *  dropping them keeps every edge's two uses. */
       Soup
-      weld(const Reconstruction &r, const unsigned int *tris, const std::size_t n)
+      weld(const Reconstruction &r,
+           const unsigned int   *tris,
+           const std::size_t     n)
       {
         std::vector<std::uint32_t> corner(3 * n);
         std::iota(corner.begin(), corner.end(), 0u);
         auto xyz = [&](const std::uint32_t c) {
           return &r.position[9 * tris[c / 3] + 3 * (c % 3)];
         };
-        std::sort(corner.begin(), corner.end(), [&](const std::uint32_t a, const std::uint32_t b) {
-          const double *p = xyz(a), *q = xyz(b);
-          return std::lexicographical_compare(p, p + 3, q, q + 3);
-        });
+        std::sort(corner.begin(),
+                  corner.end(),
+                  [&](const std::uint32_t a, const std::uint32_t b) {
+                    const double *p = xyz(a), *q = xyz(b);
+                    return std::lexicographical_compare(p, p + 3, q, q + 3);
+                  });
         Soup                       s;
         std::vector<std::uint32_t> index(3 * n);
         for (std::size_t i = 0; i < corner.size(); ++i)
@@ -73,7 +76,8 @@ namespace shatter
             if (f[0] != f[1] && f[1] != f[2] && f[0] != f[2])
               {
                 s.tri.push_back(f);
-                s.tri_element.push_back(r.element.empty() ? 0u : r.element[tris[t]]);
+                s.tri_element.push_back(r.element.empty() ? 0u :
+                                                            r.element[tris[t]]);
               }
           }
         return s;
@@ -84,8 +88,8 @@ namespace shatter
       void
       cancel_reversed(Soup &s)
       {
-        auto &tri         = s.tri;
-        auto &tri_element = s.tri_element;
+        auto                                      &tri         = s.tri;
+        auto                                      &tri_element = s.tri_element;
         std::vector<std::pair<Tri, std::uint32_t>> key(tri.size());
         for (std::uint32_t t = 0; t < tri.size(); ++t)
           {
@@ -107,13 +111,15 @@ namespace shatter
         for (std::size_t i = 0; i + 1 < key.size();)
           {
             std::size_t j = i;
-            while (j < key.size() && canonical(key[j].first) == canonical(key[i].first))
+            while (j < key.size() &&
+                   canonical(key[j].first) == canonical(key[i].first))
               ++j;
             // Within the group: as many of one orientation cancel as of
             // the other.
             std::vector<std::uint32_t> pos, neg;
             for (std::size_t k = i; k < j; ++k)
-              (key[k].first[1] < key[k].first[2] ? pos : neg).push_back(key[k].second);
+              (key[k].first[1] < key[k].first[2] ? pos : neg)
+                .push_back(key[k].second);
             for (std::size_t k = 0; k < std::min(pos.size(), neg.size()); ++k)
               drop[pos[k]] = drop[neg[k]] = 1;
             i = j;
@@ -151,17 +157,17 @@ namespace shatter
        * vertex counter-clockwise, so the piece lies clockwise of it).
        */
       void
-      pair_touching_edge(const Soup &                      s,
-                         const std::uint32_t *             group,
-                         const std::size_t                 n_group,
-                         std::vector<std::uint32_t> &      opposite)
+      pair_touching_edge(const Soup                 &s,
+                         const std::uint32_t        *group,
+                         const std::size_t           n_group,
+                         std::vector<std::uint32_t> &opposite)
       {
         // Angles of the third vertices about the axis a -> b.
         const std::uint32_t ea = std::min(from(s, group[0]), to(s, group[0])),
                             eb = std::max(from(s, group[0]), to(s, group[0]));
-        const auto &           pa = s.points[ea], &pb = s.points[eb];
+        const auto            &pa = s.points[ea], &pb = s.points[eb];
         const Kernel::Vector_3 d = pb - pa;
-        Kernel::Vector_3       u = CGAL::cross_product(d, Kernel::Vector_3(1, 0, 0));
+        Kernel::Vector_3 u = CGAL::cross_product(d, Kernel::Vector_3(1, 0, 0));
         if (u.squared_length() < 1e-6 * d.squared_length())
           u = CGAL::cross_product(d, Kernel::Vector_3(0, 1, 0));
         const Kernel::Vector_3 w = CGAL::cross_product(d, u);
@@ -169,7 +175,7 @@ namespace shatter
         for (std::size_t k = 0; k < n_group; ++k)
           {
             const std::uint32_t h = group[k];
-            const auto &        c = s.points[s.tri[h / 3][(h % 3 + 2) % 3]];
+            const auto         &c = s.points[s.tri[h / 3][(h % 3 + 2) % 3]];
             const auto          r = c - pa;
             around.emplace_back(std::atan2(r * w, r * u), h);
           }
@@ -225,9 +231,11 @@ namespace shatter
           const std::uint64_t a = from(s, h), b = to(s, h);
           return std::min(a, b) << 32 | std::max(a, b);
         };
-        std::sort(half.begin(), half.end(), [&](const std::uint32_t a, const std::uint32_t b) {
-          return edge_key(a) < edge_key(b);
-        });
+        std::sort(half.begin(),
+                  half.end(),
+                  [&](const std::uint32_t a, const std::uint32_t b) {
+                    return edge_key(a) < edge_key(b);
+                  });
         std::vector<std::uint32_t> opposite(3 * nt, ~0u);
         for (std::size_t i = 0; i < half.size();)
           {
@@ -251,9 +259,9 @@ namespace shatter
        *  copy per piece.  Returns the vertex of every corner and fills
        *  @p vertex_points. */
       std::vector<std::uint32_t>
-      split_fans(const Soup &                      s,
+      split_fans(const Soup                       &s,
                  const std::vector<std::uint32_t> &opposite,
-                 std::vector<Kernel::Point_3> &    vertex_points)
+                 std::vector<Kernel::Point_3>     &vertex_points)
       {
         const std::size_t          nt = s.tri.size();
         std::vector<std::uint32_t> corner_vertex(3 * nt, ~0u);
@@ -281,7 +289,8 @@ namespace shatter
                       // The corner of v in the opposite face.
                       const std::uint32_t ot = o / 3;
                       for (std::uint32_t kk = 0; kk < 3; ++kk)
-                        if (s.tri[ot][kk] == v && corner_vertex[3 * ot + kk] == ~0u)
+                        if (s.tri[ot][kk] == v &&
+                            corner_vertex[3 * ot + kk] == ~0u)
                           {
                             corner_vertex[3 * ot + kk] = id;
                             stack.push_back(3 * ot + kk);
@@ -298,10 +307,10 @@ namespace shatter
        *  a last resort, which keeps every triangle but leaves those edges
        *  open; @p open_cause says where and how many. */
       void
-      repair_soup(const Soup &           s,
+      repair_soup(const Soup            &s,
                   const Kernel::Point_3 &at,
-                  SurfaceMesh &          mesh,
-                  std::string *          open_cause)
+                  SurfaceMesh           &mesh,
+                  std::string           *open_cause)
       {
         mesh.clear();
         std::vector<Kernel::Point_3>            points = s.points;
@@ -317,8 +326,8 @@ namespace shatter
               border += mesh.is_border(h);
             std::ostringstream o;
             o.precision(6);
-            o << "pieces of this owner touch along several edges at the vertex (" << at.x()
-              << ", " << at.y() << ", " << at.z()
+            o << "pieces of this owner touch along several edges at the vertex ("
+              << at.x() << ", " << at.y() << ", " << at.z()
               << "): the faces round it are not one fan, so no closed 2-manifold "
                  "holds them all; CGAL's soup repair kept every triangle and left "
               << border << " border edges";
@@ -332,16 +341,16 @@ namespace shatter
        */
       SurfaceMesh
       build_mesh(const Reconstruction &r,
-                 const unsigned int *  tris,
+                 const unsigned int   *tris,
                  const std::size_t     n,
-                 std::string *         open_cause = nullptr)
+                 std::string          *open_cause = nullptr)
       {
         Soup s = weld(r, tris, n);
         cancel_reversed(s);
         const std::size_t            nt       = s.tri.size();
         const auto                   opposite = opposite_half_edges(s);
         std::vector<Kernel::Point_3> vertex_points;
-        const auto corner_vertex = split_fans(s, opposite, vertex_points);
+        const auto  corner_vertex = split_fans(s, opposite, vertex_points);
         SurfaceMesh mesh;
         mesh.reserve(vertex_points.size(), 3 * nt / 2, nt);
         for (const auto &p : vertex_points)
@@ -350,14 +359,19 @@ namespace shatter
         std::size_t failed = 0;
         for (std::size_t t = 0; t < nt && ok; ++t)
           {
-            ok = mesh.add_face(SurfaceMesh::Vertex_index(corner_vertex[3 * t]),
-                               SurfaceMesh::Vertex_index(corner_vertex[3 * t + 1]),
-                               SurfaceMesh::Vertex_index(corner_vertex[3 * t + 2])) !=
-                 SurfaceMesh::null_face();
+            ok =
+              mesh.add_face(SurfaceMesh::Vertex_index(corner_vertex[3 * t]),
+                            SurfaceMesh::Vertex_index(corner_vertex[3 * t + 1]),
+                            SurfaceMesh::Vertex_index(
+                              corner_vertex[3 * t + 2])) !=
+              SurfaceMesh::null_face();
             failed = t;
           }
         if (!ok)
-          repair_soup(s, vertex_points[corner_vertex[3 * failed]], mesh, open_cause);
+          repair_soup(s,
+                      vertex_points[corner_vertex[3 * failed]],
+                      mesh,
+                      open_cause);
         return mesh;
       }
     } // namespace
@@ -365,9 +379,11 @@ namespace shatter
     void
     clean_up(SurfaceMesh &mesh, const CleanupOptions &options)
     {
-      if (options.simplification == "edge-collapse" && mesh.number_of_faces() > 4)
+      if (options.simplification == "edge-collapse" &&
+          mesh.number_of_faces() > 4)
         {
-          SMS::Count_ratio_stop_predicate<SurfaceMesh> stop(options.simplification_ratio);
+          SMS::Count_ratio_stop_predicate<SurfaceMesh> stop(
+            options.simplification_ratio);
           SMS::edge_collapse(mesh, stop);
           mesh.collect_garbage();
         }
@@ -375,10 +391,16 @@ namespace shatter
         {
           // Features: edges sharper than the feature angle, and their
           // vertices, stay where they are.
-          auto eif = mesh.add_property_map<SurfaceMesh::Edge_index, bool>("e:feature", false).first;
+          auto eif =
+            mesh
+              .add_property_map<SurfaceMesh::Edge_index, bool>("e:feature",
+                                                               false)
+              .first;
           PMP::detect_sharp_edges(mesh, options.feature_angle, eif);
-          auto vcm =
-            mesh.add_property_map<SurfaceMesh::Vertex_index, bool>("v:constrained", false).first;
+          auto vcm = mesh
+                       .add_property_map<SurfaceMesh::Vertex_index, bool>(
+                         "v:constrained", false)
+                       .first;
           for (const auto e : mesh.edges())
             if (eif[e])
               {
@@ -400,7 +422,8 @@ namespace shatter
                 l2 += CGAL::squared_distance(mesh.point(mesh.vertex(e, 0)),
                                              mesh.point(mesh.vertex(e, 1)));
               l2 /= std::max<std::size_t>(1, mesh.number_of_edges());
-              PMP::smooth_shape(mesh, 0.05 * l2,
+              PMP::smooth_shape(mesh,
+                                0.05 * l2,
                                 CGAL::parameters::number_of_iterations(
                                   options.smoothing_iterations)
                                   .vertex_is_constrained_map(vcm));
@@ -424,10 +447,11 @@ namespace shatter
       /** The owners of @p r's triangles, and the skipped particles (which
        *  have none). */
       OwnerTriangles
-      group_by_owner(const Reconstruction &r, const std::vector<std::uint8_t> *skip)
+      group_by_owner(const Reconstruction            &r,
+                     const std::vector<std::uint8_t> *skip)
       {
         OwnerTriangles g;
-        auto &         owners = g.owners;
+        auto          &owners = g.owners;
         owners                = r.owner;
         if (skip != nullptr)
           for (unsigned int v = 0; v < skip->size(); ++v)
@@ -435,7 +459,7 @@ namespace shatter
               owners.push_back(r.n_fragments + v);
         std::sort(owners.begin(), owners.end());
         owners.erase(std::unique(owners.begin(), owners.end()), owners.end());
-        const unsigned int        max_owner = owners.empty() ? 0 : owners.back() + 1;
+        const unsigned int max_owner = owners.empty() ? 0 : owners.back() + 1;
         std::vector<unsigned int> slot_of(max_owner, 0);
         for (unsigned int i = 0; i < owners.size(); ++i)
           slot_of[owners[i]] = i;
@@ -462,7 +486,8 @@ namespace shatter
         std::vector<typename Map::mapped_type *> entries(n, nullptr);
         Map                                      kept;
         for (unsigned int i = 0; i < n; ++i)
-          if (const auto key = key_of(i); key != dealii::numbers::invalid_unsigned_int)
+          if (const auto key = key_of(i);
+              key != dealii::numbers::invalid_unsigned_int)
             {
               auto it = map.find(key);
               kept.emplace(key,
@@ -471,7 +496,8 @@ namespace shatter
             }
         map.swap(kept);
         for (unsigned int i = 0; i < n; ++i)
-          if (const auto key = key_of(i); key != dealii::numbers::invalid_unsigned_int)
+          if (const auto key = key_of(i);
+              key != dealii::numbers::invalid_unsigned_int)
             entries[i] = &map.at(key);
         return entries;
       }
@@ -481,13 +507,13 @@ namespace shatter
        *  changed.  Returns whether it was built. */
       bool
       particle_surface(const Reconstruction &r,
-                       const unsigned int *  tris,
+                       const unsigned int   *tris,
                        const std::size_t     n,
-                       const double *        xp,
+                       const double         *xp,
                        const CleanupOptions &options,
-                       CleanupCache::Entry & entry,
-                       std::vector<double> & relative,
-                       OwnerSurface &        out)
+                       CleanupCache::Entry  &entry,
+                       std::vector<double>  &relative,
+                       OwnerSurface         &out)
       {
         relative.resize(9 * n);
         double scale = 0;
@@ -495,9 +521,10 @@ namespace shatter
           for (unsigned int k = 0; k < 9; ++k)
             {
               relative[9 * t + k] = r.position[9 * tris[t] + k] - xp[k % 3];
-              scale               = std::max(scale, std::abs(relative[9 * t + k]));
+              scale = std::max(scale, std::abs(relative[9 * t + k]));
             }
-        bool same = entry.mesh != nullptr && entry.relative.size() == relative.size();
+        bool same =
+          entry.mesh != nullptr && entry.relative.size() == relative.size();
         for (std::size_t k = 0; same && k < relative.size(); ++k)
           same = std::abs(relative[k] - entry.relative[k]) <= 1e-9 * scale;
         if (!same)
@@ -508,7 +535,8 @@ namespace shatter
               local.element.push_back(r.element[tris[t]]);
             std::vector<unsigned int> ids(n);
             std::iota(ids.begin(), ids.end(), 0u);
-            auto m = std::make_shared<SurfaceMesh>(build_mesh(local, ids.data(), n, &out.open_cause));
+            auto m = std::make_shared<SurfaceMesh>(
+              build_mesh(local, ids.data(), n, &out.open_cause));
             clean_up(*m, options);
             entry.mesh     = m;
             entry.relative = relative;
@@ -523,20 +551,23 @@ namespace shatter
        *  @p tris now, if the largest misfit is within @p tolerance of its
        *  size.  Returns whether it was. */
       bool
-      move_rigidly(const Reconstruction &              r,
-                   const unsigned int *                tris,
-                   const std::size_t                   n,
-                   const CleanupCache::FragmentEntry & entry,
-                   const double                        tolerance,
-                   OwnerSurface &                      out)
+      move_rigidly(const Reconstruction              &r,
+                   const unsigned int                *tris,
+                   const std::size_t                  n,
+                   const CleanupCache::FragmentEntry &entry,
+                   const double                       tolerance,
+                   OwnerSurface                      &out)
       {
-        const auto &    p0 = entry.soup;
-        Eigen::Vector3d c0 = Eigen::Vector3d::Zero(), c1 = Eigen::Vector3d::Zero();
+        const auto     &p0 = entry.soup;
+        Eigen::Vector3d c0 = Eigen::Vector3d::Zero(),
+                        c1 = Eigen::Vector3d::Zero();
         for (std::size_t t = 0; t < n; ++t)
           for (unsigned int k = 0; k < 3; ++k)
             {
               const double *q = &r.position[9 * tris[t] + 3 * k];
-              c0 += Eigen::Vector3d(p0[9 * t + 3 * k], p0[9 * t + 3 * k + 1], p0[9 * t + 3 * k + 2]);
+              c0 += Eigen::Vector3d(p0[9 * t + 3 * k],
+                                    p0[9 * t + 3 * k + 1],
+                                    p0[9 * t + 3 * k + 2]);
               c1 += Eigen::Vector3d(q[0], q[1], q[2]);
             }
         c0 /= 3. * n;
@@ -546,33 +577,43 @@ namespace shatter
         for (std::size_t t = 0; t < n; ++t)
           for (unsigned int k = 0; k < 3; ++k)
             {
-              const double *  q = &r.position[9 * tris[t] + 3 * k];
-              Eigen::Vector3d a(p0[9 * t + 3 * k], p0[9 * t + 3 * k + 1], p0[9 * t + 3 * k + 2]);
+              const double   *q = &r.position[9 * tris[t] + 3 * k];
+              Eigen::Vector3d a(p0[9 * t + 3 * k],
+                                p0[9 * t + 3 * k + 1],
+                                p0[9 * t + 3 * k + 2]);
               a -= c0;
               H += a * (Eigen::Vector3d(q[0], q[1], q[2]) - c1).transpose();
               size = std::max(size, a.norm());
             }
-        Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+        Eigen::JacobiSVD<Eigen::Matrix3d> svd(H,
+                                              Eigen::ComputeFullU |
+                                                Eigen::ComputeFullV);
         Eigen::Matrix3d                   D = Eigen::Matrix3d::Identity();
-        D(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1 : 1;
-        const Eigen::Matrix3d R      = svd.matrixV() * D * svd.matrixU().transpose();
+        D(2, 2) =
+          (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1 :
+                                                                          1;
+        const Eigen::Matrix3d R = svd.matrixV() * D * svd.matrixU().transpose();
         double                misfit = 0;
         for (std::size_t t = 0; t < n && misfit <= tolerance * size; ++t)
           for (unsigned int k = 0; k < 3; ++k)
             {
-              const double *  q = &r.position[9 * tris[t] + 3 * k];
-              Eigen::Vector3d a(p0[9 * t + 3 * k], p0[9 * t + 3 * k + 1], p0[9 * t + 3 * k + 2]);
-              misfit =
-                std::max(misfit, (R * (a - c0) + c1 - Eigen::Vector3d(q[0], q[1], q[2])).norm());
+              const double   *q = &r.position[9 * tris[t] + 3 * k];
+              Eigen::Vector3d a(p0[9 * t + 3 * k],
+                                p0[9 * t + 3 * k + 1],
+                                p0[9 * t + 3 * k + 2]);
+              misfit = std::max(
+                misfit,
+                (R * (a - c0) + c1 - Eigen::Vector3d(q[0], q[1], q[2])).norm());
             }
         if (misfit > tolerance * size)
           return false;
         auto m = std::make_shared<SurfaceMesh>(*entry.mesh);
         for (const auto v : m->vertices())
           {
-            const auto &    p = m->point(v);
-            Eigen::Vector3d y = R * (Eigen::Vector3d(p.x(), p.y(), p.z()) - c0) + c1;
-            m->point(v)       = Kernel::Point_3(y[0], y[1], y[2]);
+            const auto     &p = m->point(v);
+            Eigen::Vector3d y =
+              R * (Eigen::Vector3d(p.x(), p.y(), p.z()) - c0) + c1;
+            m->point(v) = Kernel::Point_3(y[0], y[1], y[2]);
           }
         out.mesh       = m;
         out.open_cause = entry.open_cause;
@@ -581,33 +622,39 @@ namespace shatter
     } // namespace
 
     std::vector<OwnerSurface>
-    surface_meshes(const Reconstruction &           r,
-                   const CleanupOptions &           options,
-                   CleanupCache *                   cache,
-                   const std::vector<double> *      x,
+    surface_meshes(const Reconstruction            &r,
+                   const CleanupOptions            &options,
+                   CleanupCache                    *cache,
+                   const std::vector<double>       *x,
                    const std::vector<std::uint8_t> *skip)
     {
       if (cache != nullptr && x == nullptr)
-        throw std::runtime_error("surface_meshes: a cache needs the node positions");
+        throw std::runtime_error(
+          "surface_meshes: a cache needs the node positions");
       if (skip != nullptr && cache == nullptr)
-        throw std::runtime_error("surface_meshes: skipped particles need a cache");
+        throw std::runtime_error(
+          "surface_meshes: skipped particles need a cache");
       const OwnerTriangles g      = group_by_owner(r, skip);
-      const auto &         owners = g.owners;
+      const auto          &owners = g.owners;
       const unsigned int   n_own  = owners.size();
       // Cached particles (by node) and fragments (by name).
       std::vector<CleanupCache::Entry *> entry(n_own, nullptr);
       if (cache != nullptr)
-        entry = keep_or_create(cache->particle, n_own, [&](const unsigned int i) {
-          return owners[i] >= r.n_fragments ? owners[i] - r.n_fragments :
-                                              dealii::numbers::invalid_unsigned_int;
-        });
+        entry =
+          keep_or_create(cache->particle, n_own, [&](const unsigned int i) {
+            return owners[i] >= r.n_fragments ?
+                     owners[i] - r.n_fragments :
+                     dealii::numbers::invalid_unsigned_int;
+          });
       std::vector<CleanupCache::FragmentEntry *> fentry(n_own, nullptr);
       if (cache != nullptr && cache->fragment_tolerance > 0)
-        fentry = keep_or_create(cache->fragment, n_own, [&](const unsigned int i) {
-          return owners[i] < r.n_fragments && owners[i] < r.fragment_root.size() ?
-                   r.fragment_root[owners[i]] :
-                   dealii::numbers::invalid_unsigned_int;
-        });
+        fentry =
+          keep_or_create(cache->fragment, n_own, [&](const unsigned int i) {
+            return owners[i] < r.n_fragments &&
+                       owners[i] < r.fragment_root.size() ?
+                     r.fragment_root[owners[i]] :
+                     dealii::numbers::invalid_unsigned_int;
+          });
       std::vector<OwnerSurface> out(n_own);
       std::vector<std::uint8_t> built(n_own, 0);
       std::vector<std::uint8_t> moved(n_own, 0);
@@ -618,34 +665,39 @@ namespace shatter
           std::vector<double> relative;
           for (unsigned int i = b; i < e; ++i)
             {
-              const std::size_t   n    = g.start[i + 1] - g.start[i];
-              const unsigned int *tris = g.tris.data() + g.start[i];
+              const std::size_t   n            = g.start[i + 1] - g.start[i];
+              const unsigned int *tris         = g.tris.data() + g.start[i];
               out[i].owner                     = owners[i];
               out[i].n_triangles_reconstructed = n;
               if (entry[i] != nullptr)
                 {
                   const unsigned int node = owners[i] - r.n_fragments;
-                  const double *     xp   = &(*x)[3 * node];
+                  const double      *xp   = &(*x)[3 * node];
                   out[i].translation      = {{xp[0], xp[1], xp[2]}};
                   if (skip != nullptr && (*skip)[node])
                     {
                       if (entry[i]->mesh == nullptr)
-                        throw std::runtime_error("surface_meshes: a skipped particle is not cached");
-                      out[i].mesh                      = entry[i]->mesh;
-                      out[i].n_triangles_reconstructed = entry[i]->relative.size() / 9;
+                        throw std::runtime_error(
+                          "surface_meshes: a skipped particle is not cached");
+                      out[i].mesh = entry[i]->mesh;
+                      out[i].n_triangles_reconstructed =
+                        entry[i]->relative.size() / 9;
                       continue;
                     }
-                  built[i] = particle_surface(r, tris, n, xp, options, *entry[i], relative, out[i]);
+                  built[i] = particle_surface(
+                    r, tris, n, xp, options, *entry[i], relative, out[i]);
                   continue;
                 }
               if (fentry[i] != nullptr && fentry[i]->mesh != nullptr &&
                   fentry[i]->soup.size() == 9 * n &&
-                  move_rigidly(r, tris, n, *fentry[i], cache->fragment_tolerance, out[i]))
+                  move_rigidly(
+                    r, tris, n, *fentry[i], cache->fragment_tolerance, out[i]))
                 {
                   moved[i] = 1;
                   continue;
                 }
-              auto m = std::make_shared<SurfaceMesh>(build_mesh(r, tris, n, &out[i].open_cause));
+              auto m = std::make_shared<SurfaceMesh>(
+                build_mesh(r, tris, n, &out[i].open_cause));
               clean_up(*m, options);
               out[i].mesh  = m;
               out[i].built = true;
@@ -670,7 +722,8 @@ namespace shatter
           cache->n_fragments_reused = 0;
           for (unsigned int i = 0; i < n_own; ++i)
             if (fentry[i] != nullptr)
-              (moved[i] ? cache->n_fragments_reused : cache->n_fragments_built) += 1;
+              (moved[i] ? cache->n_fragments_reused :
+                          cache->n_fragments_built) += 1;
           for (unsigned int i = 0; i < n_own; ++i)
             if (owners[i] >= r.n_fragments)
               (built[i] ? cache->n_built : cache->n_reused) += 1;

@@ -11,12 +11,12 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Surface_mesh.h>
 
-#include "reconstruction.h"
-
 #include <memory>
 #include <string>
 #include <unordered_map>
 #include <vector>
+
+#include "reconstruction.h"
 
 namespace shatter
 {
@@ -111,11 +111,11 @@ namespace shatter
      * the others after a comparison of their triangles.
      */
     std::vector<OwnerSurface>
-    surface_meshes(const Reconstruction &            r,
-                   const CleanupOptions &            options = CleanupOptions(),
-                   CleanupCache *                    cache   = nullptr,
-                   const std::vector<double> *       x       = nullptr,
-                   const std::vector<std::uint8_t> * skip    = nullptr);
+    surface_meshes(const Reconstruction            &r,
+                   const CleanupOptions            &options = CleanupOptions(),
+                   CleanupCache                    *cache   = nullptr,
+                   const std::vector<double>       *x       = nullptr,
+                   const std::vector<std::uint8_t> *skip    = nullptr);
 
     /** Clean up one closed triangle mesh. */
     void

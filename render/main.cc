@@ -5,12 +5,12 @@
 #include <shatter/base/exceptions.h>
 #include <shatter/base/parameters.h>
 
-#include "renderer.h"
-
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <iostream>
+#include <sstream>
+
+#include "renderer.h"
 
 int
 main(int argc, char **argv)
@@ -18,21 +18,23 @@ main(int argc, char **argv)
   using namespace shatter::Render;
   if (argc < 2 || std::string(argv[1]) == "--help")
     {
-      std::cout << "usage: shatter-render OUTPUT_DIR [render.prm]\n"
-                   "Renders OUTPUT_DIR/render/state_*.bin (written with 'set Write render\n"
-                   "states = true' in subsection Output) into OUTPUT_DIR/images/frame_NNNN.png,\n"
-                   "OUTPUT_DIR/render/surface_NNNN.vtp (Write surfaces), OUTPUT_DIR/meshes/\n"
-                   "frame_NNNN.ply or .obj (Mesh export), OUTPUT_DIR/images/contact_sheet.png\n"
-                   "(Contact sheet times), OUTPUT_DIR/pov/\n"
-                   "frame_NNNN.pov (POV-Ray interval) and OUTPUT_DIR/movie.mp4 (with ffmpeg).\n"
-                   "Settings: subsection Render of render.prm, or of OUTPUT_DIR/render/render.prm.\n";
+      std::cout
+        << "usage: shatter-render OUTPUT_DIR [render.prm]\n"
+           "Renders OUTPUT_DIR/render/state_*.bin (written with 'set Write render\n"
+           "states = true' in subsection Output) into OUTPUT_DIR/images/frame_NNNN.png,\n"
+           "OUTPUT_DIR/render/surface_NNNN.vtp (Write surfaces), OUTPUT_DIR/meshes/\n"
+           "frame_NNNN.ply or .obj (Mesh export), OUTPUT_DIR/images/contact_sheet.png\n"
+           "(Contact sheet times), OUTPUT_DIR/pov/\n"
+           "frame_NNNN.pov (POV-Ray interval) and OUTPUT_DIR/movie.mp4 (with ffmpeg).\n"
+           "Settings: subsection Render of render.prm, or of OUTPUT_DIR/render/render.prm.\n";
       return argc < 2 ? 2 : 0;
     }
   try
     {
       dealii::ParameterHandler prm;
       RenderParameters::declare_parameters(prm);
-      std::string file = argc > 2 ? argv[2] : std::string(argv[1]) + "/render/render.prm";
+      std::string file =
+        argc > 2 ? argv[2] : std::string(argv[1]) + "/render/render.prm";
       if (std::filesystem::exists(file))
         {
           parse_render_file(file, prm);

@@ -1,5 +1,6 @@
-#include <shatter/output/manifest.h>
 #include "mesh_export.h"
+
+#include <shatter/output/manifest.h>
 
 #include <cmath>
 #include <cstdio>
@@ -22,10 +23,15 @@ namespace shatter
         std::vector<double> n(p.x.size(), 0.);
         for (std::size_t t = 0; t + 2 < p.triangles.size(); t += 3)
           {
-            const float *a = &p.x[3 * p.triangles[t]], *b = &p.x[3 * p.triangles[t + 1]],
-                        *c = &p.x[3 * p.triangles[t + 2]];
-            const double u[3] = {double(b[0]) - a[0], double(b[1]) - a[1], double(b[2]) - a[2]};
-            const double v[3] = {double(c[0]) - a[0], double(c[1]) - a[1], double(c[2]) - a[2]};
+            const float *a    = &p.x[3 * p.triangles[t]],
+                        *b    = &p.x[3 * p.triangles[t + 1]],
+                        *c    = &p.x[3 * p.triangles[t + 2]];
+            const double u[3] = {double(b[0]) - a[0],
+                                 double(b[1]) - a[1],
+                                 double(b[2]) - a[2]};
+            const double v[3] = {double(c[0]) - a[0],
+                                 double(c[1]) - a[1],
+                                 double(c[2]) - a[2]};
             // The cross product's length is twice the area: area weights.
             const double f[3] = {u[1] * v[2] - u[2] * v[1],
                                  u[2] * v[0] - u[0] * v[2],
@@ -37,7 +43,8 @@ namespace shatter
         std::vector<float> out(n.size());
         for (std::size_t v = 0; v + 2 < n.size(); v += 3)
           {
-            const double l = std::sqrt(n[v] * n[v] + n[v + 1] * n[v + 1] + n[v + 2] * n[v + 2]);
+            const double l = std::sqrt(n[v] * n[v] + n[v + 1] * n[v + 1] +
+                                       n[v + 2] * n[v + 2]);
             for (unsigned int d = 0; d < 3; ++d)
               out[v + d] = l > 0 ? static_cast<float>(n[v + d] / l) : 0.f;
           }
@@ -47,13 +54,16 @@ namespace shatter
       unsigned char
       byte(const float c)
       {
-        return static_cast<unsigned char>(std::lround(255 * std::min(1.f, std::max(0.f, c))));
+        return static_cast<unsigned char>(
+          std::lround(255 * std::min(1.f, std::max(0.f, c))));
       }
 
       /** Write @p text to a temporary file and rename it over @p file: a
        *  reader never sees half a frame. */
       void
-      commit(const std::string &tmp, const std::string &file, std::ofstream &out)
+      commit(const std::string &tmp,
+             const std::string &file,
+             std::ofstream     &out)
       {
         out.close();
         if (!out)
@@ -114,7 +124,8 @@ namespace shatter
             {
               put(out, static_cast<unsigned char>(3));
               for (unsigned int k = 0; k < 3; ++k)
-                put(out, static_cast<std::int32_t>(offset + p.triangles[t + k]));
+                put(out,
+                    static_cast<std::int32_t>(offset + p.triangles[t + k]));
               put(out, static_cast<std::int32_t>(p.id));
               put(out, static_cast<unsigned char>(p.particle));
             }
@@ -137,8 +148,8 @@ namespace shatter
         std::ofstream     out(tmp);
         out << "# shatter: a material per body\n";
         for (const auto &[body, c] : materials)
-          out << "newmtl body_" << body << "\nKd " << c[0] << ' ' << c[1] << ' ' << c[2]
-              << "\nKa 0 0 0\nKs 0.1 0.1 0.1\nNs 20\nillum 2\n";
+          out << "newmtl body_" << body << "\nKd " << c[0] << ' ' << c[1] << ' '
+              << c[2] << "\nKa 0 0 0\nKs 0.1 0.1 0.1\nNs 20\nillum 2\n";
         commit(tmp, mtl.string(), out);
       }
       const std::string tmp = file + ".tmp";
@@ -151,25 +162,42 @@ namespace shatter
       for (const auto &p : frame.pieces)
         {
           const auto n = vertex_normals(p);
-          out << "o " << (p.particle ? "particle_" : "fragment_") << p.id << "\nusemtl body_"
-              << p.body << "\n";
+          out << "o " << (p.particle ? "particle_" : "fragment_") << p.id
+              << "\nusemtl body_" << p.body << "\n";
           for (std::size_t v = 0; v < p.x.size() / 3; ++v)
             {
-              std::snprintf(line, sizeof(line), "v %.7g %.7g %.7g\n", p.x[3 * v],
-                            p.x[3 * v + 1], p.x[3 * v + 2]);
+              std::snprintf(line,
+                            sizeof(line),
+                            "v %.7g %.7g %.7g\n",
+                            p.x[3 * v],
+                            p.x[3 * v + 1],
+                            p.x[3 * v + 2]);
               out << line;
             }
           for (std::size_t v = 0; v < n.size() / 3; ++v)
             {
-              std::snprintf(line, sizeof(line), "vn %.5f %.5f %.5f\n", n[3 * v], n[3 * v + 1],
+              std::snprintf(line,
+                            sizeof(line),
+                            "vn %.5f %.5f %.5f\n",
+                            n[3 * v],
+                            n[3 * v + 1],
                             n[3 * v + 2]);
               out << line;
             }
           for (std::size_t t = 0; t + 2 < p.triangles.size(); t += 3)
             {
-              const std::size_t a = offset + p.triangles[t], b = offset + p.triangles[t + 1],
+              const std::size_t a = offset + p.triangles[t],
+                                b = offset + p.triangles[t + 1],
                                 c = offset + p.triangles[t + 2];
-              std::snprintf(line, sizeof(line), "f %zu//%zu %zu//%zu %zu//%zu\n", a, a, b, b, c, c);
+              std::snprintf(line,
+                            sizeof(line),
+                            "f %zu//%zu %zu//%zu %zu//%zu\n",
+                            a,
+                            a,
+                            b,
+                            b,
+                            c,
+                            c);
               out << line;
             }
           offset += p.x.size() / 3;
@@ -184,7 +212,8 @@ namespace shatter
       for (const auto &p : frame.pieces)
         for (std::size_t t = 0; t + 2 < p.triangles.size(); t += 3)
           {
-            const float *a = &p.x[3 * p.triangles[t]], *b = &p.x[3 * p.triangles[t + 1]],
+            const float *a = &p.x[3 * p.triangles[t]],
+                        *b = &p.x[3 * p.triangles[t + 1]],
                         *c = &p.x[3 * p.triangles[t + 2]];
             V += (double(a[0]) * (double(b[1]) * c[2] - double(b[2]) * c[1]) -
                   double(a[1]) * (double(b[0]) * c[2] - double(b[2]) * c[0]) +

@@ -46,7 +46,7 @@ namespace shatter
     /** The pieces of one frame and where they came from. */
     struct ExportFrame
     {
-      double                   time = 0;
+      double                   time  = 0;
       unsigned int             index = 0;
       std::vector<ExportPiece> pieces;
     };

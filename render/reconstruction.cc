@@ -60,8 +60,9 @@ namespace shatter
       frame(const Base &B, const std::vector<double> &pos)
       {
         Frame         F;
-        const double *a = &pos[3 * B[0]], *b = &pos[3 * B[1]], *c = &pos[3 * B[2]];
-        P             ab, ac, bc;
+        const double *a = &pos[3 * B[0]], *b = &pos[3 * B[1]],
+                     *c = &pos[3 * B[2]];
+        P ab, ac, bc;
         for (unsigned d = 0; d < 3; ++d)
           {
             F.c[d] = (a[d] + b[d] + c[d]) / 3;
@@ -71,8 +72,9 @@ namespace shatter
           }
         const double lab = norm(ab);
         F.perimeter      = lab + norm(ac) + norm(bc);
-        const P n{{ab[1] * ac[2] - ab[2] * ac[1], ab[2] * ac[0] - ab[0] * ac[2],
-                   ab[0] * ac[1] - ab[1] * ac[0]}};
+        const P      n{{ab[1] * ac[2] - ab[2] * ac[1],
+                        ab[2] * ac[0] - ab[0] * ac[2],
+                        ab[0] * ac[1] - ab[1] * ac[0]}};
         const double ln = norm(n);
         F.valid         = lab > 0 && ln > 1e-8 * F.perimeter * F.perimeter;
         if (!F.valid)
@@ -82,7 +84,8 @@ namespace shatter
             F.ex[d] = ab[d] / lab;
             F.ez[d] = n[d] / ln;
           }
-        F.ey = {{F.ez[1] * F.ex[2] - F.ez[2] * F.ex[1], F.ez[2] * F.ex[0] - F.ez[0] * F.ex[2],
+        F.ey = {{F.ez[1] * F.ex[2] - F.ez[2] * F.ex[1],
+                 F.ez[2] * F.ex[0] - F.ez[0] * F.ex[2],
                  F.ez[0] * F.ex[1] - F.ez[1] * F.ex[0]}};
         return F;
       }
@@ -94,9 +97,10 @@ namespace shatter
         P u;
         for (unsigned d = 0; d < 3; ++d)
           u[d] = q[d] - F.c[d];
-        return P{{(u[0] * F.ex[0] + u[1] * F.ex[1] + u[2] * F.ex[2]) / F.perimeter,
-                  (u[0] * F.ey[0] + u[1] * F.ey[1] + u[2] * F.ey[2]) / F.perimeter,
-                  (u[0] * F.ez[0] + u[1] * F.ez[1] + u[2] * F.ez[2]) / F.perimeter}};
+        return P{
+          {(u[0] * F.ex[0] + u[1] * F.ex[1] + u[2] * F.ex[2]) / F.perimeter,
+           (u[0] * F.ey[0] + u[1] * F.ey[1] + u[2] * F.ey[2]) / F.perimeter,
+           (u[0] * F.ez[0] + u[1] * F.ez[1] + u[2] * F.ez[2]) / F.perimeter}};
       }
 
       P
@@ -104,7 +108,8 @@ namespace shatter
       {
         P q;
         for (unsigned d = 0; d < 3; ++d)
-          q[d] = F.c[d] + F.perimeter * (l[0] * F.ex[d] + l[1] * F.ey[d] + l[2] * F.ez[d]);
+          q[d] = F.c[d] + F.perimeter *
+                            (l[0] * F.ex[d] + l[1] * F.ey[d] + l[2] * F.ez[d]);
         return q;
       }
 
@@ -151,13 +156,13 @@ namespace shatter
       class Reconstructor
       {
       public:
-        Reconstructor(const RenderMesh &               mesh,
-                      const std::vector<double> &      x,
+        Reconstructor(const RenderMesh                &mesh,
+                      const std::vector<double>       &x,
                       const std::vector<std::uint8_t> &failed,
                       const std::vector<std::uint8_t> &particle,
-                      ReconstructionHistory *          history,
-                      const std::vector<double> *      damage,
-                      const ReconstructionOptions &    options,
+                      ReconstructionHistory           *history,
+                      const std::vector<double>       *damage,
+                      const ReconstructionOptions     &options,
                       const std::vector<std::uint8_t> *skip);
 
         Reconstruction
@@ -184,12 +189,16 @@ namespace shatter
         W4
         weights(const unsigned int *v, const unsigned int n) const;
         Base
-        find_base(const unsigned int *owned, const unsigned int m, const unsigned int o) const;
+        find_base(const unsigned int *owned,
+                  const unsigned int  m,
+                  const unsigned int  o) const;
         bool
         stretched(const Entity &s) const;
 
         P
-        point(const unsigned int *v_in, const unsigned int n, const unsigned int o);
+        point(const unsigned int *v_in,
+              const unsigned int  n,
+              const unsigned int  o);
         P
         from_reference(const Entity &s, const P &mean) const;
         P
@@ -200,7 +209,11 @@ namespace shatter
         void
         triangle(const P &a, const P &b, const P &c, const unsigned int o);
         void
-        quad(const P &a, const P &b, const P &c, const P &d, const unsigned int o);
+        quad(const P           &a,
+             const P           &b,
+             const P           &c,
+             const P           &d,
+             const unsigned int o);
         bool
         edge_split(const unsigned int a, const unsigned int b) const;
 
@@ -211,15 +224,17 @@ namespace shatter
         void
         split_elements();
         void
-        corner_region(const unsigned int e, const unsigned int a, const unsigned int o);
+        corner_region(const unsigned int e,
+                      const unsigned int a,
+                      const unsigned int o);
 
-        const RenderMesh &               mesh;
-        const std::vector<double> &      x;
+        const RenderMesh                &mesh;
+        const std::vector<double>       &x;
         const std::vector<std::uint8_t> &failed;
         const std::vector<std::uint8_t> &particle;
-        ReconstructionHistory *          history;
-        const std::vector<double> *      damage;
-        const ReconstructionOptions &    options;
+        ReconstructionHistory           *history;
+        const std::vector<double>       *damage;
+        const ReconstructionOptions     &options;
         const std::vector<std::uint8_t> *skip;
         const unsigned int               n_el, n_nodes;
         const bool                       use_damage;
@@ -233,7 +248,7 @@ namespace shatter
         std::vector<std::vector<unsigned int>> node_fragments;
         /** Base triangles: the faces of the fragments' boundaries, and per
          *  node those through it (CSR). */
-        std::vector<unsigned int>                node_face_start, node_face_list;
+        std::vector<unsigned int> node_face_start, node_face_list;
         std::vector<std::array<unsigned int, 3>> boundary_face;
         std::vector<unsigned int>                boundary_face_fragment;
         /** Edges of failed elements (lo << 32 | hi). */
@@ -242,13 +257,13 @@ namespace shatter
         unsigned int current_element = 0;
       };
 
-      Reconstructor::Reconstructor(const RenderMesh &               mesh,
-                                   const std::vector<double> &      x,
+      Reconstructor::Reconstructor(const RenderMesh                &mesh,
+                                   const std::vector<double>       &x,
                                    const std::vector<std::uint8_t> &failed,
                                    const std::vector<std::uint8_t> &particle,
-                                   ReconstructionHistory *          history,
-                                   const std::vector<double> *      damage,
-                                   const ReconstructionOptions &    options,
+                                   ReconstructionHistory           *history,
+                                   const std::vector<double>       *damage,
+                                   const ReconstructionOptions     &options,
                                    const std::vector<std::uint8_t> *skip)
         : mesh(mesh)
         , x(x)
@@ -262,10 +277,13 @@ namespace shatter
         , n_nodes(mesh.x0.size() / 3)
         , use_damage(damage != nullptr && options.damage_threshold >= 0)
       {
-        if (x.size() != mesh.x0.size() || failed.size() != n_el || particle.size() != n_nodes)
-          throw std::runtime_error("reconstruct: the frame does not match the mesh");
+        if (x.size() != mesh.x0.size() || failed.size() != n_el ||
+            particle.size() != n_nodes)
+          throw std::runtime_error(
+            "reconstruct: the frame does not match the mesh");
         if (use_damage && damage->size() != n_nodes)
-          throw std::runtime_error("reconstruct: the damage does not match the mesh");
+          throw std::runtime_error(
+            "reconstruct: the damage does not match the mesh");
       }
 
       Reconstruction
@@ -344,7 +362,8 @@ namespace shatter
             for (const auto v : mesh.tets[e])
               {
                 auto &l = node_fragments[v];
-                if (std::find(l.begin(), l.end(), unsigned(fragment[e])) == l.end())
+                if (std::find(l.begin(), l.end(), unsigned(fragment[e])) ==
+                    l.end())
                   l.push_back(fragment[e]);
               }
       }
@@ -363,7 +382,8 @@ namespace shatter
        *  the edge crosses the threshold (else the midpoint); face and
        *  tetrahedron points the means of their edge points. */
       double
-      Reconstructor::edge_fraction(const unsigned int a, const unsigned int b) const
+      Reconstructor::edge_fraction(const unsigned int a,
+                                   const unsigned int b) const
       {
         if (history != nullptr)
           {
@@ -371,15 +391,19 @@ namespace shatter
             if (it != history->weights.end())
               return it->second[1];
           }
-        const double da = (*damage)[a], db = (*damage)[b], th = options.damage_threshold;
-        double       s  = 0.5;
+        const double da = (*damage)[a], db = (*damage)[b],
+                     th = options.damage_threshold;
+        double s        = 0.5;
         if ((da - th) * (db - th) < 0)
           s = (th - da) / (db - da);
-        return std::clamp(s, options.min_edge_fraction, 1 - options.min_edge_fraction);
+        return std::clamp(s,
+                          options.min_edge_fraction,
+                          1 - options.min_edge_fraction);
       }
 
       W4
-      Reconstructor::compute_weights(const unsigned int *v, const unsigned int n) const
+      Reconstructor::compute_weights(const unsigned int *v,
+                                     const unsigned int  n) const
       {
         W4 w{{0, 0, 0, 0}};
         if (n == 1)
@@ -469,9 +493,10 @@ namespace shatter
                 const int nb = mesh.neighbour[4 * e + f];
                 if (nb >= 0 && !failed[nb] && fragment[nb] == fragment[e])
                   continue;
-                std::array<unsigned int, 3> abc{{mesh.tets[e][face_vertices[f][0]],
-                                                 mesh.tets[e][face_vertices[f][1]],
-                                                 mesh.tets[e][face_vertices[f][2]]}};
+                std::array<unsigned int, 3> abc{
+                  {mesh.tets[e][face_vertices[f][0]],
+                   mesh.tets[e][face_vertices[f][1]],
+                   mesh.tets[e][face_vertices[f][2]]}};
                 std::sort(abc.begin(), abc.end());
                 boundary_face.push_back(abc);
                 boundary_face_fragment.push_back(fragment[e]);
@@ -483,7 +508,8 @@ namespace shatter
         for (unsigned int v = 0; v < n_nodes; ++v)
           node_face_start[v + 1] += node_face_start[v];
         node_face_list.resize(node_face_start[n_nodes]);
-        std::vector<unsigned int> fill(node_face_start.begin(), node_face_start.end() - 1);
+        std::vector<unsigned int> fill(node_face_start.begin(),
+                                       node_face_start.end() - 1);
         for (unsigned int i = 0; i < boundary_face.size(); ++i)
           for (const auto v : boundary_face[i])
             node_face_list[fill[v]++] = i;
@@ -502,7 +528,9 @@ namespace shatter
           return Base{{owned[0], owned[1], owned[2]}};
         Base best = no_base, best_one = no_base;
         for (unsigned int k = 0; k < m; ++k)
-          for (unsigned int i = node_face_start[owned[k]]; i < node_face_start[owned[k] + 1]; ++i)
+          for (unsigned int i = node_face_start[owned[k]];
+               i < node_face_start[owned[k] + 1];
+               ++i)
             {
               const unsigned int fi = node_face_list[i];
               if (boundary_face_fragment[fi] != o)
@@ -524,7 +552,9 @@ namespace shatter
        *  otherwise the point of o's virtual tetrahedron (see the
        *  header). */
       P
-      Reconstructor::point(const unsigned int *v_in, const unsigned int n, const unsigned int o)
+      Reconstructor::point(const unsigned int *v_in,
+                           const unsigned int  n,
+                           const unsigned int  o)
       {
         // In a canonical vertex order, so that every element computes a
         // shared point to the same bits.
@@ -581,7 +611,8 @@ namespace shatter
               for (unsigned d = 0; d < 3; ++d)
                 {
                   const double dx = x[3 * s.v[a] + d] - x[3 * s.v[b] + d];
-                  const double dX = mesh.x0[3 * s.v[a] + d] - mesh.x0[3 * s.v[b] + d];
+                  const double dX =
+                    mesh.x0[3 * s.v[a] + d] - mesh.x0[3 * s.v[b] + d];
                   l2 += dx * dx;
                   L2 += dX * dX;
                 }
@@ -594,7 +625,8 @@ namespace shatter
       /** A frozen differential vector carried to this frame: turned with
        *  its base triangle, or translated with the owner's vertices. */
       P
-      Reconstructor::predict(const ReconstructionHistory::Frozen &z, const P &mean) const
+      Reconstructor::predict(const ReconstructionHistory::Frozen &z,
+                             const P                             &mean) const
       {
         if (z.base != no_base)
           {
@@ -617,8 +649,9 @@ namespace shatter
         const bool         rotating = options.rotate && o < r.n_fragments;
         // Owners by names that last between frames: a particle by its
         // node, a fragment by its lowest element.
-        const unsigned int stable =
-          o >= r.n_fragments ? 0x80000000u + (o - r.n_fragments) : r.fragment_root[o];
+        const unsigned int          stable = o >= r.n_fragments ?
+                                               0x80000000u + (o - r.n_fragments) :
+                                               r.fragment_root[o];
         std::array<unsigned int, 5> key{{~0u, ~0u, ~0u, ~0u, stable}};
         std::copy(s.v, s.v + s.n, key.begin());
         auto it     = history->offset.find(key);
@@ -634,7 +667,8 @@ namespace shatter
           // doc/render.md).
           at = stretched(s) ? from_reference(s, mean) : s.combine(x);
         else if (rotating && it->second.base != no_base &&
-                 !(belongs(it->second.base[0], o) && belongs(it->second.base[1], o) &&
+                 !(belongs(it->second.base[0], o) &&
+                   belongs(it->second.base[1], o) &&
                    belongs(it->second.base[2], o)))
           {
             // The base triangle left the fragment: a new one, from where
@@ -668,7 +702,10 @@ namespace shatter
       }
 
       void
-      Reconstructor::triangle(const P &a, const P &b, const P &c, const unsigned int o)
+      Reconstructor::triangle(const P           &a,
+                              const P           &b,
+                              const P           &c,
+                              const unsigned int o)
       {
         for (const P *p : {&a, &b, &c})
           for (unsigned d = 0; d < 3; ++d)
@@ -679,7 +716,11 @@ namespace shatter
 
       /** A quad (a, b, c, d), split along a-c. */
       void
-      Reconstructor::quad(const P &a, const P &b, const P &c, const P &d, const unsigned int o)
+      Reconstructor::quad(const P           &a,
+                          const P           &b,
+                          const P           &c,
+                          const P           &d,
+                          const unsigned int o)
       {
         triangle(a, b, c, o);
         triangle(a, c, d, o);
@@ -699,7 +740,8 @@ namespace shatter
       }
 
       bool
-      Reconstructor::edge_split(const unsigned int a, const unsigned int b) const
+      Reconstructor::edge_split(const unsigned int a,
+                                const unsigned int b) const
       {
         if (failed_edges.empty())
           return false;
@@ -722,8 +764,8 @@ namespace shatter
               if (mesh.neighbour[4 * e + f] < 0)
                 {
                   current_element           = e;
-                  const auto &       t      = mesh.tets[e];
-                  const auto &       fv     = face_vertices[f];
+                  const auto        &t      = mesh.tets[e];
+                  const auto        &fv     = face_vertices[f];
                   const unsigned int abc[3] = {t[fv[0]], t[fv[1]], t[fv[2]]};
                   const unsigned int o      = fragment[e];
                   bool               split[3];
@@ -732,7 +774,9 @@ namespace shatter
                     n_split += split[k] = edge_split(abc[k], abc[(k + 1) % 3]);
                   if (n_split == 0)
                     {
-                      triangle(point(&abc[0], 1, o), point(&abc[1], 1, o), point(&abc[2], 1, o),
+                      triangle(point(&abc[0], 1, o),
+                               point(&abc[1], 1, o),
+                               point(&abc[2], 1, o),
                                o);
                       continue;
                     }
@@ -768,8 +812,8 @@ namespace shatter
                 if (nb < 0 || !failed[nb])
                   continue;
                 current_element           = e;
-                const auto &       t      = mesh.tets[e];
-                const auto &       fv     = face_vertices[f];
+                const auto        &t      = mesh.tets[e];
+                const auto        &fv     = face_vertices[f];
                 const unsigned int o      = fragment[e];
                 const unsigned int abc[3] = {t[fv[0]], t[fv[1]], t[fv[2]]};
                 for (unsigned int k = 0; k < 3; ++k)
@@ -777,8 +821,11 @@ namespace shatter
                     {
                       const unsigned int ab[2] = {abc[k], abc[(k + 1) % 3]},
                                          ac[2] = {abc[k], abc[(k + 2) % 3]};
-                      quad(point(&abc[k], 1, o), point(ab, 2, o), point(abc, 3, o),
-                           point(ac, 2, o), o);
+                      quad(point(&abc[k], 1, o),
+                           point(ab, 2, o),
+                           point(abc, 3, o),
+                           point(ac, 2, o),
+                           o);
                     }
               }
       }
@@ -810,7 +857,9 @@ namespace shatter
        *  another owner's (never: same vertex, same owner); and towards each
        *  other vertex b of another owner an interface quad. */
       void
-      Reconstructor::corner_region(const unsigned int e, const unsigned int a, const unsigned int o)
+      Reconstructor::corner_region(const unsigned int e,
+                                   const unsigned int a,
+                                   const unsigned int o)
       {
         const auto &t  = mesh.tets[e];
         const P     xa = point(&t[a], 1, o);
@@ -820,7 +869,7 @@ namespace shatter
             if (f == a)
               continue;
             // Face f holds a; its vertices in outward order.
-            const auto & fv = face_vertices[f];
+            const auto  &fv = face_vertices[f];
             unsigned int k  = 0;
             while (fv[k] != a)
               ++k;
@@ -828,8 +877,8 @@ namespace shatter
             const unsigned int ab[2] = {t[a], t[b]}, ac[2] = {t[a], t[c]};
             const unsigned int abc[3] = {t[fv[0]], t[fv[1]], t[fv[2]]};
             const P            mab = point(ab, 2, o), mac = point(ac, 2, o);
-            const P            cf  = point(abc, 3, o);
-            const int          nb  = mesh.neighbour[4 * e + f];
+            const P            cf = point(abc, 3, o);
+            const int          nb = mesh.neighbour[4 * e + f];
             if (nb < 0 || (!failed[nb] && unsigned(fragment[nb]) != o))
               quad(xa, mab, cf, mac, o);
             // The interface with vertex b across edge ab (once per edge:
@@ -839,7 +888,7 @@ namespace shatter
                 // Faces of edge ab: f (a, b, c outward) and the face
                 // without c; the interface quad (mab, cf, ct, cf2) oriented
                 // from a's region towards b.
-                const auto &       gv     = face_vertices[c]; // the face without vertex c
+                const auto &gv = face_vertices[c]; // the face without vertex c
                 const unsigned int abd[3] = {t[gv[0]], t[gv[1]], t[gv[2]]};
                 const P            cg     = point(abd, 3, o);
                 quad(mab, cg, ct, cf, o);
@@ -849,16 +898,18 @@ namespace shatter
     } // namespace
 
     Reconstruction
-    reconstruct(const RenderMesh &               mesh,
-                const std::vector<double> &      x,
+    reconstruct(const RenderMesh                &mesh,
+                const std::vector<double>       &x,
                 const std::vector<std::uint8_t> &failed,
                 const std::vector<std::uint8_t> &particle,
-                ReconstructionHistory *          history,
-                const std::vector<double> *      damage,
-                const ReconstructionOptions &    options,
+                ReconstructionHistory           *history,
+                const std::vector<double>       *damage,
+                const ReconstructionOptions     &options,
                 const std::vector<std::uint8_t> *skip)
     {
-      return Reconstructor(mesh, x, failed, particle, history, damage, options, skip).run();
+      return Reconstructor(
+               mesh, x, failed, particle, history, damage, options, skip)
+        .run();
     }
 
     double
@@ -869,7 +920,8 @@ namespace shatter
         if (r.owner[t] == owner)
           {
             const double *p = &r.position[9 * t];
-            v += (p[0] * (p[4] * p[8] - p[5] * p[7]) - p[1] * (p[3] * p[8] - p[5] * p[6]) +
+            v += (p[0] * (p[4] * p[8] - p[5] * p[7]) -
+                  p[1] * (p[3] * p[8] - p[5] * p[6]) +
                   p[2] * (p[3] * p[7] - p[4] * p[6])) /
                  6;
           }
@@ -882,9 +934,9 @@ namespace shatter
       // Vertices identified by their coordinates (exact: shared points are
       // computed by the same formula).
       std::map<std::array<double, 3>, unsigned int> id;
-      auto key = [&](const double *p) {
+      auto                                          key = [&](const double *p) {
         const std::array<double, 3> k{{p[0], p[1], p[2]}};
-        auto it = id.find(k);
+        auto                        it = id.find(k);
         if (it == id.end())
           it = id.emplace(k, id.size()).first;
         return it->second;
@@ -893,7 +945,8 @@ namespace shatter
       for (std::size_t t = 0; t < r.owner.size(); ++t)
         if (r.owner[t] == owner)
           {
-            const unsigned int v[3] = {key(&r.position[9 * t]), key(&r.position[9 * t + 3]),
+            const unsigned int v[3] = {key(&r.position[9 * t]),
+                                       key(&r.position[9 * t + 3]),
                                        key(&r.position[9 * t + 6])};
             for (unsigned int k = 0; k < 3; ++k)
               {

@@ -27,9 +27,9 @@
 #ifndef shatter_render_reconstruction_h
 #define shatter_render_reconstruction_h
 
-#include "render_mesh.h"
-
 #include <unordered_map>
+
+#include "render_mesh.h"
 
 namespace shatter
 {
@@ -132,7 +132,10 @@ namespace shatter
         std::array<double, 3> world;
       };
       /** Split-point weights per entity (sorted vertices, ~0u padded). */
-      std::unordered_map<std::array<unsigned int, 4>, std::array<double, 4>, KeyHash> weights;
+      std::unordered_map<std::array<unsigned int, 4>,
+                         std::array<double, 4>,
+                         KeyHash>
+        weights;
       /** Per (entity, stable owner name). */
       std::unordered_map<std::array<unsigned int, 5>, Frozen, KeyHash> offset;
     };
@@ -151,14 +154,14 @@ namespace shatter
      * particle's pieces only translate with it once it exists).
      */
     Reconstruction
-    reconstruct(const RenderMesh &                mesh,
-                const std::vector<double> &       x,
-                const std::vector<std::uint8_t> & failed,
-                const std::vector<std::uint8_t> & particle,
-                ReconstructionHistory *           history = nullptr,
-                const std::vector<double> *       damage  = nullptr,
-                const ReconstructionOptions &     options = ReconstructionOptions(),
-                const std::vector<std::uint8_t> * skip    = nullptr);
+    reconstruct(const RenderMesh                &mesh,
+                const std::vector<double>       &x,
+                const std::vector<std::uint8_t> &failed,
+                const std::vector<std::uint8_t> &particle,
+                ReconstructionHistory           *history = nullptr,
+                const std::vector<double>       *damage  = nullptr,
+                const ReconstructionOptions &options  = ReconstructionOptions(),
+                const std::vector<std::uint8_t> *skip = nullptr);
 
     /** Signed volume enclosed by the triangles of @p owner (divergence
      *  theorem) [m^3]. */

@@ -1,7 +1,7 @@
+#include "render_mesh.h"
+
 #include <shatter/output/state_file.h>
 #include <shatter/state/tetrahedron.h>
-
-#include "render_mesh.h"
 
 #include <algorithm>
 #include <stdexcept>
@@ -18,12 +18,13 @@ namespace shatter
     {
       const auto s = Output::StateFile::read(file);
       RenderMesh m;
-      m.x0             = s.f64("x0");
-      const auto &t    = s.u32("tets");
-      const auto &eb   = s.u32("element_body");
-      const auto &nb   = s.u32("node_body");
-      const unsigned n = t.size() / 4;
-      if (t.size() != 4 * std::size_t(n) || eb.size() != n || nb.size() * 3 != m.x0.size())
+      m.x0              = s.f64("x0");
+      const auto    &t  = s.u32("tets");
+      const auto    &eb = s.u32("element_body");
+      const auto    &nb = s.u32("node_body");
+      const unsigned n  = t.size() / 4;
+      if (t.size() != 4 * std::size_t(n) || eb.size() != n ||
+          nb.size() * 3 != m.x0.size())
         throw std::runtime_error("'" + file + "': inconsistent array sizes");
       m.tets.resize(n);
       for (unsigned e = 0; e < n; ++e)
@@ -31,9 +32,10 @@ namespace shatter
           {
             m.tets[e][a] = t[4 * e + a];
             if (t[4 * e + a] >= nb.size())
-              throw std::runtime_error("'" + file + "': element " + std::to_string(e) +
-                                       " refers to node " + std::to_string(t[4 * e + a]) +
-                                       " of " + std::to_string(nb.size()));
+              throw std::runtime_error("'" + file + "': element " +
+                                       std::to_string(e) + " refers to node " +
+                                       std::to_string(t[4 * e + a]) + " of " +
+                                       std::to_string(nb.size()));
           }
       m.element_body.assign(eb.begin(), eb.end());
       m.node_body.assign(nb.begin(), nb.end());
@@ -41,8 +43,9 @@ namespace shatter
         {
           m.node_mass = s.f64("node_mass");
           if (m.node_mass.size() != nb.size())
-            throw std::runtime_error("'" + file + "': " + std::to_string(m.node_mass.size()) +
-                                     " node masses for " + std::to_string(nb.size()) + " nodes");
+            throw std::runtime_error(
+              "'" + file + "': " + std::to_string(m.node_mass.size()) +
+              " node masses for " + std::to_string(nb.size()) + " nodes");
         }
       if (s.has("scene_hash") && !s.u32("scene_hash").empty())
         m.scene_hash = s.u32("scene_hash")[0];

@@ -22,9 +22,9 @@ namespace shatter
       std::vector<std::array<unsigned int, 4>> tets;
       std::vector<unsigned int>                element_body, node_body;
       /** The nodes' lumped masses [kg] (empty in files before session 19). */
-      std::vector<double>                      node_mass;
+      std::vector<double> node_mass;
       /** CRC-32 of the writing run's physics entries (0: not recorded). */
-      std::uint32_t                            scene_hash = 0;
+      std::uint32_t scene_hash = 0;
       /** Per element face 4 e + f: the element across it, or -1. */
       std::vector<int> neighbour;
 

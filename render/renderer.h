@@ -13,12 +13,12 @@
 #include <shatter/output/render_parameters.h>
 #include <shatter/output/state_file.h>
 
-#include "render_mesh.h"
-
 #include <array>
 #include <functional>
 #include <string>
 #include <vector>
+
+#include "render_mesh.h"
 
 namespace shatter
 {
@@ -44,9 +44,9 @@ namespace shatter
      * outwards, flat-shaded, coloured by body or damage.
      */
     TriangleSoup
-    boundary_surface(const RenderMesh &       mesh,
+    boundary_surface(const RenderMesh        &mesh,
                      const Output::StateFile &state,
-                     const RenderParameters & params);
+                     const RenderParameters  &params);
 
     /** An RGB image, rows bottom-up. */
     struct Image
@@ -88,7 +88,7 @@ namespace shatter
      */
     std::vector<CameraPose>
     follow_camera(const std::vector<std::array<double, 3>> &centres,
-                  const std::vector<double> &               radii,
+                  const std::vector<double>                &radii,
                   const double                              azimuth,
                   const double                              elevation,
                   const double                              fov);
@@ -106,9 +106,9 @@ namespace shatter
     /** A flash radiograph: the areal density of a frame on a grid. */
     struct Radiograph
     {
-      unsigned int        width = 0, height = 0;
+      unsigned int width = 0, height = 0;
       /** Pixel size [m] and the world position of pixel (0, 0)'s centre. */
-      double              pixel = 0;
+      double                pixel = 0;
       std::array<double, 3> origin{{0, 0, 0}}, right{{1, 0, 0}}, up{{0, 0, 1}};
       /** Areal density per pixel, row by row from the bottom [kg/m^2]. */
       std::vector<double> density;
@@ -123,9 +123,9 @@ namespace shatter
      * overlap (the total is exact), then a 3 x 3 binomial blur.
      */
     Radiograph
-    radiograph(const std::vector<double> & x,
-               const std::vector<double> & mass,
-               const std::vector<double> & size,
+    radiograph(const std::vector<double>   &x,
+               const std::vector<double>   &mass,
+               const std::vector<double>   &size,
                const std::array<double, 3> &direction,
                const std::array<double, 3> &up,
                const std::array<double, 3> &centre,
@@ -155,11 +155,11 @@ namespace shatter
       /** Render the surface and the particles (positions, radii, colours
        *  and bodies, for their finish; no bodies: body 0). */
       Image
-      render(const TriangleSoup &               surface,
-             const std::vector<double> &        particle_x,
-             const std::vector<double> &        particle_r,
-             const std::vector<float> &         particle_colour,
-             const std::vector<unsigned int> &  particle_body = {});
+      render(const TriangleSoup              &surface,
+             const std::vector<double>       &particle_x,
+             const std::vector<double>       &particle_r,
+             const std::vector<float>        &particle_colour,
+             const std::vector<unsigned int> &particle_body = {});
 
       static void
       write_png(const Image &image, const std::string &file);
@@ -171,11 +171,11 @@ namespace shatter
        * ray-traced stills.
        */
       void
-      write_povray(const TriangleSoup &        surface,
-                   const std::vector<double> & particle_x,
-                   const std::vector<double> & particle_r,
-                   const std::vector<float> &  particle_colour,
-                   const std::string &         file) const;
+      write_povray(const TriangleSoup        &surface,
+                   const std::vector<double> &particle_x,
+                   const std::vector<double> &particle_r,
+                   const std::vector<float>  &particle_colour,
+                   const std::string         &file) const;
 
     private:
       /** render(): the viewport, the projection, the view and the lights;
@@ -186,8 +186,8 @@ namespace shatter
        *  shadows the key light's projection of @p draw_scene into it (read
        *  back: 2 where a shadow falls on the ground). */
       std::vector<unsigned char>
-      draw_ground(const unsigned int                       W,
-                  const unsigned int                       H,
+      draw_ground(const unsigned int                     W,
+                  const unsigned int                     H,
                   const std::function<void(const bool)> &draw_scene);
       /** render(): the shadows of @p shadow_mask, blurred for the
        *  penumbra, on the ground's pixels. */
@@ -199,13 +199,16 @@ namespace shatter
       /** render(): the supersampled buffer to the image: depth, ambient
        *  occlusion, box filter and tone curve. */
       Image
-      resolve(const unsigned int W, const unsigned int H, const double zn, const double zf);
+      resolve(const unsigned int W,
+              const unsigned int H,
+              const double       zn,
+              const double       zf);
 
-      RenderParameters      params;
-      void *                context = nullptr;
+      RenderParameters           params;
+      void                      *context = nullptr;
       std::vector<unsigned char> buffer;
-      std::array<double, 3> eye, target, up{{0, 0, 1}};
-      double                ground_z = 0, scene_radius = 1, near_distance = 0;
+      std::array<double, 3>      eye, target, up{{0, 0, 1}};
+      double ground_z = 0, scene_radius = 1, near_distance = 0;
       /** The floor's tiles [m]: the power of ten nearest half the first
        *  framed radius. */
       double tile_size = 0;

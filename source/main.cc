@@ -59,12 +59,12 @@ main(int argc, char **argv)
   using namespace shatter;
   std::string              scene;
   std::vector<std::string> overrides;
-  bool                     print = false;
+  bool                     print   = false;
   unsigned int             threads = 0;
   Time::RunOptions         options;
   for (int i = 1; i < argc; ++i)
     {
-      const std::string a = argv[i];
+      const std::string a    = argv[i];
       auto              need = [&](const char *what) -> std::string {
         if (i + 1 >= argc)
           {
@@ -84,16 +84,17 @@ main(int argc, char **argv)
         overrides.push_back(need("\"Subsection/Entry=value\""));
       else if (a == "--threads")
         {
-          const std::string n = need("a number");
-          char *            end = nullptr;
+          const std::string n   = need("a number");
+          char             *end = nullptr;
           errno                 = 0;
-          const long        k   = std::strtol(n.c_str(), &end, 10);
+          const long k          = std::strtol(n.c_str(), &end, 10);
           // strtol saturates an overflow to LONG_MAX (a huge count became 2
           // threads silently): a count beyond 4096 is refused.
           if (n.empty() || *end != '\0' || k < 1 || errno == ERANGE || k > 4096)
             {
-              std::cerr << "shatter: --threads needs an integer from 1 to 4096, got '"
-                        << n << "'\n";
+              std::cerr
+                << "shatter: --threads needs an integer from 1 to 4096, got '"
+                << n << "'\n";
               return 2;
             }
           threads = k;
@@ -146,9 +147,10 @@ main(int argc, char **argv)
         }
       if (options.restart && options.overwrite)
         {
-          std::cerr << "shatter: --restart continues the run in its output folder and "
-                       "--overwrite would remove that run's files, its checkpoint "
-                       "among them; give one of the two\n";
+          std::cerr
+            << "shatter: --restart continues the run in its output folder and "
+               "--overwrite would remove that run's files, its checkpoint "
+               "among them; give one of the two\n";
           return 2;
         }
       const Parameters::InputFile input(scene, overrides);

@@ -77,7 +77,10 @@ options:
         "the contact patch (radius a) is resolved by the surface facets and "
         "the penalty gap scales with h: O(h/a)"}},
       {"hertz_soft",
-       {{2, 1.41, 1, 0.71}, {0.9}, 1, "as hertz_plane (penalty from the time step)"}},
+       {{2, 1.41, 1, 0.71},
+        {0.9},
+        1,
+        "as hertz_plane (penalty from the time step)"}},
       {"hertz_block",
        {{2, 1.41, 1, 0.71},
         {0.9},
@@ -196,15 +199,17 @@ options:
           o.dir = need();
         else if (a == "--sizes")
           {
-            for (const auto &f : dealii::Utilities::split_string_list(need(), ','))
+            for (const auto &f :
+                 dealii::Utilities::split_string_list(need(), ','))
               {
-                char *       end = nullptr;
+                char        *end = nullptr;
                 const double x   = std::strtod(f.c_str(), &end);
                 if (f.empty() || *end != '\0' || !(x > 0) || x > 100)
                   {
-                    std::cerr << "shatter-validate: --sizes needs positive size factors "
-                                 "(at most 100) separated by commas, not '"
-                              << f << "'\n";
+                    std::cerr
+                      << "shatter-validate: --sizes needs positive size factors "
+                         "(at most 100) separated by commas, not '"
+                      << f << "'\n";
                     std::exit(2);
                   }
                 o.sizes.push_back(x);
@@ -213,18 +218,20 @@ options:
         else if (a == "--threads")
           {
             const std::string n   = need();
-            char *            end = nullptr;
+            char             *end = nullptr;
             const long        k   = std::strtol(n.c_str(), &end, 10);
             if (*end != '\0' || k < 1)
               {
-                std::cerr << "shatter-validate: --threads needs a positive integer\n";
+                std::cerr
+                  << "shatter-validate: --threads needs a positive integer\n";
                 std::exit(2);
               }
             dealii::MultithreadInfo::set_thread_limit(k);
           }
         else
           {
-            std::cerr << "shatter-validate: unknown argument '" << a << "'\n" << usage;
+            std::cerr << "shatter-validate: unknown argument '" << a << "'\n"
+                      << usage;
             std::exit(2);
           }
       }
@@ -234,7 +241,8 @@ options:
     for (const auto &c : o.cases)
       if (all.find(c) == all.end())
         {
-          std::cerr << "shatter-validate: unknown case '" << c << "' (accepted:";
+          std::cerr << "shatter-validate: unknown case '" << c
+                    << "' (accepted:";
           for (const auto &n : Verification::case_names())
             std::cerr << " " << n;
           std::cerr << ")\n";
@@ -255,19 +263,27 @@ options:
 
     /** Every size of @p plan at @p safety (two with @p quick). */
     Runs
-    run(const std::string &name, const Plan &plan, const double safety, const bool quick);
+    run(const std::string &name,
+        const Plan        &plan,
+        const double       safety,
+        const bool         quick);
     /** The plot data and the observed orders of @p runs. */
     void
-    add_orders(const std::string &name, const Plan &plan, const double safety, const Runs &runs);
+    add_orders(const std::string &name,
+               const Plan        &plan,
+               const double       safety,
+               const Runs        &runs);
     /** The gnuplot page of a case: error against wall time and against h
      *  (log-log), one line per quantity and safety factor, with the
      *  expected slope. */
     void
-    add_plot(const std::string &name, const Plan &plan,
+    add_plot(const std::string                          &name,
+             const Plan                                 &plan,
              const std::vector<std::pair<double, Runs>> &by_safety);
     /** The orders table and the expected orders of @p cases. */
     void
-    finish(const std::vector<std::string> &cases, const std::map<std::string, Plan> &all);
+    finish(const std::vector<std::string>    &cases,
+           const std::map<std::string, Plan> &all);
 
   private:
     std::string        dir;
@@ -292,16 +308,20 @@ options:
           "min dt [s] | value | reference | error |\n"
           "|---|---|---|---|---|---|---|---|---|---|---|\n";
     gp.open(dir + "/plots.gp");
-    gp << "set terminal pngcairo noenhanced size 1600,600 font 'DejaVu Sans,10'\n"
-          "set logscale xy\nset grid\nset format y '%.0e'\n"
-          "set tmargin at screen 0.9\nset bmargin at screen 0.12\n";
+    gp
+      << "set terminal pngcairo noenhanced size 1600,600 font 'DejaVu Sans,10'\n"
+         "set logscale xy\nset grid\nset format y '%.0e'\n"
+         "set tmargin at screen 0.9\nset bmargin at screen 0.12\n";
     order_table << "| case | quantity | safety | observed order in h | "
                    "slope against wall time | expected order |\n"
                    "|---|---|---|---|---|---|\n";
   }
 
   Runs
-  Study::run(const std::string &name, const Plan &plan, const double safety, const bool quick)
+  Study::run(const std::string &name,
+             const Plan        &plan,
+             const double       safety,
+             const bool         quick)
   {
     auto sizes = plan.size_factors;
     if (quick && sizes.size() > 2)
@@ -312,7 +332,8 @@ options:
         Verification::Settings settings;
         settings.size_factor      = f;
         settings.time_step_factor = safety;
-        settings.directory        = dir + "/runs/" + name + "_h" + num(f) + "_s" + num(safety);
+        settings.directory =
+          dir + "/runs/" + name + "_h" + num(f) + "_s" + num(safety);
         std::cout << "shatter-validate: " << name << ", size factor " << f
                   << ", safety factor " << safety << " ..." << std::flush;
         runs.push_back(Verification::run_case(name, settings));
@@ -321,17 +342,19 @@ options:
                   << num(r.wall_seconds) << " s\n";
         for (const auto &q : r.quantities)
           {
-            csv << name << ',' << f << ',' << r.element_size << ',' << r.time_step_factor
-                << ',' << r.elements << ',' << r.nodes << ',' << r.steps << ','
-                << r.wall_seconds << ',' << r.min_time_step << ',' << r.max_energy_error
-                << ",\"" << q.name << "\"," << q.value << ','
-                << (q.relative ? q.reference : 0.) << ',' << q.error() << ',' << q.tolerance
-                << '\n';
-            md << "| " << name << " | " << markdown(q.name) << " | " << safety << " | "
-               << num(r.element_size * 1e3) << " | " << r.elements << " | " << r.steps
-               << " | " << num(r.wall_seconds) << " | " << num(r.min_time_step) << " | "
-               << num(q.value, 5) << " | " << (q.relative ? num(q.reference, 5) : "0")
-               << " | " << num(q.error()) << " |\n";
+            csv << name << ',' << f << ',' << r.element_size << ','
+                << r.time_step_factor << ',' << r.elements << ',' << r.nodes
+                << ',' << r.steps << ',' << r.wall_seconds << ','
+                << r.min_time_step << ',' << r.max_energy_error << ",\""
+                << q.name << "\"," << q.value << ','
+                << (q.relative ? q.reference : 0.) << ',' << q.error() << ','
+                << q.tolerance << '\n';
+            md << "| " << name << " | " << markdown(q.name) << " | " << safety
+               << " | " << num(r.element_size * 1e3) << " | " << r.elements
+               << " | " << r.steps << " | " << num(r.wall_seconds) << " | "
+               << num(r.min_time_step) << " | " << num(q.value, 5) << " | "
+               << (q.relative ? num(q.reference, 5) : "0") << " | "
+               << num(q.error()) << " |\n";
           }
         csv.flush();
       }
@@ -340,16 +363,18 @@ options:
 
   void
   Study::add_orders(const std::string &name,
-                    const Plan &       plan,
+                    const Plan        &plan,
                     const double       safety,
-                    const Runs &       runs)
+                    const Runs        &runs)
   {
     // Plot data: one block per quantity.
     for (unsigned int k = 0; k < runs.front().quantities.size(); ++k)
       {
-        gp << "$" << name << "_s" << int(100 * safety + 0.5) << "_q" << k << " << EOD\n";
+        gp << "$" << name << "_s" << int(100 * safety + 0.5) << "_q" << k
+           << " << EOD\n";
         for (const auto &r : runs)
-          gp << std::setprecision(8) << r.element_size * 1e3 << ' ' << r.wall_seconds << ' '
+          gp << std::setprecision(8) << r.element_size * 1e3 << ' '
+             << r.wall_seconds << ' '
              << std::max(r.quantities[k].error(), 1e-17) << '\n';
         gp << "EOD\n";
       }
@@ -367,18 +392,19 @@ options:
         const bool   round_off = *std::max_element(e.begin(), e.end()) < 1e-12;
         const double p         = round_off ? std::nan("") : log_slope(h, e);
         const double slope     = round_off ? std::nan("") : log_slope(w, e);
-        orders << name << ",\"" << q << "\"," << safety << ',' << p << ',' << slope << ','
-               << plan.expected_order << '\n';
-        order_table << "| " << name << " | " << markdown(q) << " | " << safety << " | "
-                    << (round_off ? "round-off" : num(p, 2)) << " | "
+        orders << name << ",\"" << q << "\"," << safety << ',' << p << ','
+               << slope << ',' << plan.expected_order << '\n';
+        order_table << "| " << name << " | " << markdown(q) << " | " << safety
+                    << " | " << (round_off ? "round-off" : num(p, 2)) << " | "
                     << (round_off ? "-" : num(slope, 2)) << " | "
-                    << (round_off ? "-" : num(plan.expected_order, 2)) << " |\n";
+                    << (round_off ? "-" : num(plan.expected_order, 2))
+                    << " |\n";
       }
   }
 
   void
-  Study::add_plot(const std::string &                         name,
-                  const Plan &                                plan,
+  Study::add_plot(const std::string                          &name,
+                  const Plan                                 &plan,
                   const std::vector<std::pair<double, Runs>> &by_safety)
   {
     const auto &first_runs = by_safety.front().second;
@@ -394,9 +420,10 @@ options:
                 c = ' ';
             if (by_safety.size() > 1)
               title += " (safety " + num(safety) + ")";
-            p << (first ? "" : ", ") << "$" << name << "_s" << int(100 * safety + 0.5)
-              << "_q" << k << " using " << using_columns << " with linespoints lw 2 title '"
-              << title << "'";
+            p << (first ? "" : ", ") << "$" << name << "_s"
+              << int(100 * safety + 0.5) << "_q" << k << " using "
+              << using_columns << " with linespoints lw 2 title '" << title
+              << "'";
             first = false;
           }
       return p.str();
@@ -419,12 +446,13 @@ options:
   }
 
   void
-  Study::finish(const std::vector<std::string> &cases, const std::map<std::string, Plan> &all)
+  Study::finish(const std::vector<std::string>    &cases,
+                const std::map<std::string, Plan> &all)
   {
     md << "\n" << order_table.str() << "\nExpected orders:\n\n";
     for (const auto &name : cases)
-      md << "- `" << name << "`: " << num(all.at(name).expected_order, 2) << ", "
-         << all.at(name).reason << ".\n";
+      md << "- `" << name << "`: " << num(all.at(name).expected_order, 2)
+         << ", " << all.at(name).reason << ".\n";
   }
 } // namespace
 
@@ -444,7 +472,8 @@ main(int argc, char **argv)
             plan.size_factors = options.sizes;
           for (const double safety : plan.safety_factors)
             {
-              results[name].emplace_back(safety, study.run(name, plan, safety, options.quick));
+              results[name].emplace_back(
+                safety, study.run(name, plan, safety, options.quick));
               study.add_orders(name, plan, safety, results[name].back().second);
             }
         }

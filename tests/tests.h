@@ -153,8 +153,9 @@ end
                    const std::string &normal)
   {
     return "subsection Boundary condition " + name + "\n  set Body = " + body +
-           "\n  set Type = roller\n  set Selector = plane\n  set Plane point = " + point +
-           "\n  set Normal = " + normal + "\n  set Tolerance = 1e-9\nend\n";
+           "\n  set Type = roller\n  set Selector = plane\n  set Plane point = " +
+           point + "\n  set Normal = " + normal +
+           "\n  set Tolerance = 1e-9\nend\n";
   }
 
   /**
@@ -179,19 +180,23 @@ end
     return "subsection Simulation\n  set End time = " + fmt(end_time, 17) +
            "\n  set Output directory = out\nend\n"
            "subsection Output\n  set Write frames = false\n  set History interval = 1000\nend\n"
-           "subsection Scene\n  set Bodies = slab\n  set Materials = " + materials +
-           "\n  set Rigid planes = " + planes +
+           "subsection Scene\n  set Bodies = slab\n  set Materials = " +
+           materials + "\n  set Rigid planes = " + planes +
            "\n  set Boundary conditions = xlo, xhi, ylo, yhi\n  set Gravity = 0, 0, 0\nend\n"
            "subsection Material granite\n  set Library = granite\n  set Damage =\nend\n"
            "subsection Body slab\n  set Material = granite\n  set Translation = 0, 0, 1e-4\n"
-           "  set Initial velocity = " + velocity +
+           "  set Initial velocity = " +
+           velocity +
            "\n  subsection Mesh\n    set Shape = box\n    set Lower corner = 0, 0, 0\n"
-           "    set Upper corner = " + a + ", " + a + ", 0.02\n    set Element size = " +
-           fmt(element_size, 17) + "\n  end\nend\n" +
+           "    set Upper corner = " +
+           a + ", " + a +
+           ", 0.02\n    set Element size = " + fmt(element_size, 17) +
+           "\n  end\nend\n" +
            roller_condition("xlo", "slab", "0, 0, 0", "1, 0, 0") +
            roller_condition("xhi", "slab", a + ", 0, 0", "1, 0, 0") +
            roller_condition("ylo", "slab", "0, 0, 0", "0, 1, 0") +
-           roller_condition("yhi", "slab", "0, " + a + ", 0", "0, 1, 0") + extra;
+           roller_condition("yhi", "slab", "0, " + a + ", 0", "0, 1, 0") +
+           extra;
   }
 
   /**
@@ -202,7 +207,9 @@ end
    * through the kinematic mesh contact, run to @p end_time.
    */
   inline std::string
-  aluminium_flyer(const double velocity, const std::string &formulation, const double end_time)
+  aluminium_flyer(const double       velocity,
+                  const std::string &formulation,
+                  const double       end_time)
   {
     std::string text =
       "subsection Simulation\n  set End time = " + fmt(end_time, 17) +
@@ -211,21 +218,24 @@ end
       "subsection Scene\n  set Bodies = flyer, target\n  set Materials = al\n"
       "  set Boundary conditions = fx, fy, tx, ty\n  set Gravity = 0, 0, 0\nend\n"
       "subsection Material al\n  set Library = al6061_t6\n  set Damage =\nend\n"
-      "subsection Body flyer\n  set Material = al\n  set Element formulation = " + formulation +
-      "\n  set Initial velocity = 0, 0, " + fmt(-velocity, 17) +
+      "subsection Body flyer\n  set Material = al\n  set Element formulation = " +
+      formulation + "\n  set Initial velocity = 0, 0, " + fmt(-velocity, 17) +
       "\n  subsection Mesh\n    set Shape = box\n    set Lower corner = 0, 0, 0.00001\n"
       "    set Upper corner = 0.001, 0.001, 0.00401\n    set Element size = 0.00025\n  end\nend\n"
-      "subsection Body target\n  set Material = al\n  set Element formulation = " + formulation +
+      "subsection Body target\n  set Material = al\n  set Element formulation = " +
+      formulation +
       "\n  subsection Mesh\n    set Shape = box\n    set Lower corner = 0, 0, -0.008\n"
       "    set Upper corner = 0.001, 0.001, 0\n    set Element size = 0.00025\n  end\nend\n"
       "subsection Contact\n  set Mesh contact = true\n  set Enforcement = kinematic\nend\n";
     // Rollers on both faces of x (boundary ids 0, 1) and of y (2, 3).
     for (const std::string body : {"flyer", "target"})
       for (const unsigned int d : {0u, 1u})
-        text += "subsection Boundary condition " + std::string(1, body[0]) + (d == 0 ? "x" : "y") +
-                "\n  set Body = " + body + "\n  set Type = roller\n  set Boundary ids = " +
+        text += "subsection Boundary condition " + std::string(1, body[0]) +
+                (d == 0 ? "x" : "y") + "\n  set Body = " + body +
+                "\n  set Type = roller\n  set Boundary ids = " +
                 std::to_string(2 * d) + ", " + std::to_string(2 * d + 1) +
-                "\n  set Normal = " + (d == 0 ? "1, 0, 0" : "0, 1, 0") + "\nend\n";
+                "\n  set Normal = " + (d == 0 ? "1, 0, 0" : "0, 1, 0") +
+                "\nend\n";
     return text;
   }
 
@@ -260,8 +270,7 @@ end
       << "subsection Output\n  set Write frames = false\n  set History interval = 100\nend\n"
       << "subsection Scene\n  set Bodies = cloud\n  set Materials = rock\nend\n"
       << "subsection Particles\n  set Cutoff ratio = " << cutoff
-      << "\n  set Pair damping = " << damping
-      << "\nend\n"
+      << "\n  set Pair damping = " << damping << "\nend\n"
       << "subsection Material rock\n  set Model = hypoelastic\n  set Density = 2600\n"
       << "  set Young's modulus = 1e8\n  set Poisson's ratio = 0.25\nend\n"
       << "subsection Body cloud\n  set Material = rock\n  set Start as particles = true\n"
@@ -285,7 +294,8 @@ end
 
   /** |p1 - p0| / |p0|. */
   inline double
-  relative_change(const std::array<double, 3> &p0, const std::array<double, 3> &p1)
+  relative_change(const std::array<double, 3> &p0,
+                  const std::array<double, 3> &p1)
   {
     double err = 0, ref = 0;
     for (unsigned int d = 0; d < 3; ++d)
@@ -302,11 +312,11 @@ end
    * its radius kept); @p params are the simulator's parameters.
    */
   inline std::vector<double>
-  fresh_pair_forces(shatter::Time::Simulator &     sim,
-                    const shatter::AllParameters &  params)
+  fresh_pair_forces(shatter::Time::Simulator     &sim,
+                    const shatter::AllParameters &params)
   {
-    const auto &         material = params.scene.materials[0];
-    shatter::State::State state   = sim.state();
+    const auto           &material = params.scene.materials[0];
+    shatter::State::State state    = sim.state();
     std::fill(state.elements.failed.begin(), state.elements.failed.end(), 1);
     shatter::Particles::ParticleSystem system(params.particles,
                                               state,
@@ -325,7 +335,7 @@ end
   inline std::vector<double>
   reference_volumes(const shatter::State::State &state)
   {
-    const auto &        x0 = state.nodes.x0;
+    const auto         &x0 = state.nodes.x0;
     std::vector<double> V(state.elements.n);
     for (unsigned int e = 0; e < state.elements.n; ++e)
       {
@@ -354,8 +364,9 @@ end
     std::vector<double> m(state.nodes.n, 0.);
     for (unsigned int e = 0; e < state.elements.n; ++e)
       {
-        const double s =
-          state.elements.inertia_scale.empty() ? 1. : state.elements.inertia_scale[e];
+        const double s = state.elements.inertia_scale.empty() ?
+                           1. :
+                           state.elements.inertia_scale[e];
         for (const auto i : state.elements.nodes[e])
           m[i] += 0.25 * rho * V[e] * s;
       }
@@ -364,7 +375,8 @@ end
 
   /** The largest |a_i - b_i| / b_i. */
   inline double
-  largest_relative_difference(const std::vector<double> &a, const std::vector<double> &b)
+  largest_relative_difference(const std::vector<double> &a,
+                              const std::vector<double> &b)
   {
     double r = 0;
     for (std::size_t i = 0; i < a.size(); ++i)
@@ -404,7 +416,8 @@ end
   inline shatter::AllParameters
   test_scene(const std::string &name, const std::vector<std::string> &set = {})
   {
-    return shatter::AllParameters::read(shatter::Parameters::InputFile(scene_file(name), set));
+    return shatter::AllParameters::read(
+      shatter::Parameters::InputFile(scene_file(name), set));
   }
 } // namespace shatter_tests
 

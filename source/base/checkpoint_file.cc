@@ -20,9 +20,10 @@ namespace shatter
       std::uint32_t
       crc(const std::string &bytes, const std::size_t n)
       {
-        return static_cast<std::uint32_t>(crc32_z(crc32(0L, Z_NULL, 0),
-                                                  reinterpret_cast<const Bytef *>(bytes.data()),
-                                                  static_cast<z_size_t>(n)));
+        return static_cast<std::uint32_t>(
+          crc32_z(crc32(0L, Z_NULL, 0),
+                  reinterpret_cast<const Bytef *>(bytes.data()),
+                  static_cast<z_size_t>(n)));
       }
     } // namespace
 
@@ -54,14 +55,17 @@ namespace shatter
       const std::string file((std::istreambuf_iterator<char>(in)),
                              std::istreambuf_iterator<char>());
       AssertThrow(file.size() >= 8 + 4 && file.compare(0, 8, magic) == 0,
-                  ExcInput("--restart: '" + name + "' is not a shatter checkpoint"));
+                  ExcInput("--restart: '" + name +
+                           "' is not a shatter checkpoint"));
       FileHeader h;
       std::memcpy(&h.version, file.data() + 8, 4);
       AssertThrow(h.version == version,
-                  ExcInput("--restart: '" + name + "' has version " + std::to_string(h.version) +
-                           "; this shatter reads " + std::to_string(version)));
+                  ExcInput("--restart: '" + name + "' has version " +
+                           std::to_string(h.version) + "; this shatter reads " +
+                           std::to_string(version)));
       const auto truncated =
-        ExcInput("--restart: '" + name + "' is truncated (the run stopped while writing it?)");
+        ExcInput("--restart: '" + name +
+                 "' is truncated (the run stopped while writing it?)");
       std::size_t pos  = 12;
       auto        take = [&](void *dst, const std::size_t n) {
         AssertThrow(n <= file.size() && pos <= file.size() - n, truncated);
@@ -82,24 +86,27 @@ namespace shatter
       pos += size;
       const std::size_t crc_at = pos;
       take(&stored_crc, 4);
-      AssertThrow(file.size() == pos + 8 && file.compare(pos, 8, magic) == 0, truncated);
+      AssertThrow(file.size() == pos + 8 && file.compare(pos, 8, magic) == 0,
+                  truncated);
       AssertThrow(stored_crc == crc(file, crc_at),
-                  ExcInput("--restart: '" + name +
-                           "' is corrupt: its CRC-32 does not match its contents "
-                           "(changed after it was written, or a failing disk); "
-                           "restart from an intact copy or run again"));
+                  ExcInput(
+                    "--restart: '" + name +
+                    "' is corrupt: its CRC-32 does not match its contents "
+                    "(changed after it was written, or a failing disk); "
+                    "restart from an intact copy or run again"));
       return {h, file.substr(payload_at, size)};
     }
 
     std::vector<std::string>
-    changed_entries(const std::string &then_text, const std::vector<std::string> &now)
+    changed_entries(const std::string              &then_text,
+                    const std::vector<std::string> &now)
     {
       std::map<std::string, std::string> then, now_;
-      auto split = [](const std::string &line) {
+      auto                               split = [](const std::string &line) {
         const auto eq = line.find(" = ");
         return eq == std::string::npos ?
-                 std::make_pair(line, std::string()) :
-                 std::make_pair(line.substr(0, eq), line.substr(eq + 3));
+                                               std::make_pair(line, std::string()) :
+                                               std::make_pair(line.substr(0, eq), line.substr(eq + 3));
       };
       std::istringstream es(then_text);
       std::string        line;

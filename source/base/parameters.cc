@@ -4,10 +4,10 @@
 #include <shatter/base/parameters.h>
 
 #include <algorithm>
-#include <filesystem>
-#include <fstream>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <sstream>
 
@@ -32,7 +32,7 @@ namespace shatter
 
   namespace Parameters
   {
-    InputFile::InputFile(const std::string &             filename,
+    InputFile::InputFile(const std::string              &filename,
                          const std::vector<std::string> &overrides)
       : filename(filename)
       , overrides(overrides)
@@ -40,10 +40,12 @@ namespace shatter
       std::error_code ec;
       AssertThrow(!std::filesystem::exists(filename, ec) ||
                     std::filesystem::is_regular_file(filename, ec),
-                  ExcInput("parameter file '" + filename +
-                           "' is not a regular file (a folder, device or fifo)"));
+                  ExcInput(
+                    "parameter file '" + filename +
+                    "' is not a regular file (a folder, device or fifo)"));
       std::ifstream in(filename);
-      AssertThrow(in, ExcInput("cannot open parameter file '" + filename + "'"));
+      AssertThrow(in,
+                  ExcInput("cannot open parameter file '" + filename + "'"));
       std::ostringstream s;
       s << in.rdbuf();
       text = s.str();
@@ -56,14 +58,16 @@ namespace shatter
         {
           const auto eq = o.find('=');
           if (eq != std::string::npos)
-            check_value("--set '" + o.substr(0, std::min<std::size_t>(eq, 200)) + "=...'",
+            check_value("--set '" +
+                          o.substr(0, std::min<std::size_t>(eq, 200)) + "=...'",
                         Utilities::trim(o.substr(0, eq)),
                         Utilities::trim(o.substr(eq + 1)));
         }
     }
 
     void
-    InputFile::check_duplicates(const std::string &file, const std::string &content)
+    InputFile::check_duplicates(const std::string &file,
+                                const std::string &content)
     {
       auto squeeze = [](const std::string &in) {
         std::string r;
@@ -80,17 +84,18 @@ namespace shatter
             }
         return r;
       };
-      std::vector<std::string>                         path;
-      std::map<std::string, unsigned int>              first_line;
-      std::istringstream                               in(content);
-      std::string                                      line;
-      unsigned int                                     number = 0;
+      std::vector<std::string>            path;
+      std::map<std::string, unsigned int> first_line;
+      std::istringstream                  in(content);
+      std::string                         line;
+      unsigned int                        number = 0;
       while (std::getline(in, line))
         {
           const unsigned int start = ++number;
           // A trailing backslash continues the line (deal.II's rule).
           std::string logical = Utilities::trim(line);
-          while (!logical.empty() && logical.back() == '\\' && std::getline(in, line))
+          while (!logical.empty() && logical.back() == '\\' &&
+                 std::getline(in, line))
             {
               logical.pop_back();
               logical = Utilities::trim(logical + " " + Utilities::trim(line));
@@ -116,21 +121,23 @@ namespace shatter
               for (const auto &p : path)
                 key += p + "/";
               const std::string entry = Utilities::trim(t.substr(4, eq - 4));
-              check_value(file + ":" + std::to_string(start), entry,
+              check_value(file + ":" + std::to_string(start),
+                          entry,
                           Utilities::trim(t.substr(eq + 1)));
               key += entry;
               const auto [it, inserted] = first_line.emplace(key, start);
-              AssertThrow(inserted,
-                          ExcInput(file + ":" + std::to_string(start) + ": 'set " + entry +
-                                   "' repeats the entry of line " +
-                                   std::to_string(it->second) +
-                                   (path.empty() ? std::string(" at the top level") :
-                                                   " in subsection '" +
-                                                     key.substr(0, key.size() - entry.size() - 1) +
-                                                     "'") +
-                                   " (deal.II would keep the last silently); accepted: each "
-                                   "entry once per subsection -- delete one of the two, or "
-                                   "override from the command line with --set"));
+              AssertThrow(
+                inserted,
+                ExcInput(
+                  file + ":" + std::to_string(start) + ": 'set " + entry +
+                  "' repeats the entry of line " + std::to_string(it->second) +
+                  (path.empty() ?
+                     std::string(" at the top level") :
+                     " in subsection '" +
+                       key.substr(0, key.size() - entry.size() - 1) + "'") +
+                  " (deal.II would keep the last silently); accepted: each "
+                  "entry once per subsection -- delete one of the two, or "
+                  "override from the command line with --set"));
             }
         }
     }
@@ -143,21 +150,23 @@ namespace shatter
       // A 10 MB value was echoed whole into the error deal.II gives.
       constexpr std::size_t longest = 65536;
       AssertThrow(value.size() <= longest,
-                  ExcInput(where + ": the value of '" + entry + "' is " +
-                           std::to_string(value.size()) + " characters long ('" +
-                           value.substr(0, 40) + "...'); accepted: at most " +
-                           std::to_string(longest) +
-                           " characters (long data belong in a mesh or data file)"));
+                  ExcInput(
+                    where + ": the value of '" + entry + "' is " +
+                    std::to_string(value.size()) + " characters long ('" +
+                    value.substr(0, 40) + "...'); accepted: at most " +
+                    std::to_string(longest) +
+                    " characters (long data belong in a mesh or data file)"));
       // inf, nan or 1e999 as a number: no entry accepts it.
       std::string token;
       auto        check = [&](const std::string &t) {
         if (t.empty())
           return;
-        char *       end = nullptr;
+        char        *end = nullptr;
         const double d   = std::strtod(t.c_str(), &end);
         AssertThrow(end == nullptr || *end != '\0' || std::isfinite(d),
-                    ExcInput(where + ": '" + entry + "' = '" + value + "': '" + t +
-                             "' is not a finite number; accepted: finite numbers (an "
+                    ExcInput(
+                      where + ": '" + entry + "' = '" + value + "': '" + t +
+                      "' is not a finite number; accepted: finite numbers (an "
                              "end time, a size, a speed)"));
       };
       for (const char c : value)
@@ -172,15 +181,15 @@ namespace shatter
     }
 
     void
-    InputFile::check_includes(const std::string &             file,
-                              const std::string &             content,
+    InputFile::check_includes(const std::string              &file,
+                              const std::string              &content,
                               const std::vector<std::string> &chain)
     {
       // deal.II's ParameterHandler follows 'include FILE' lines by
       // recursion: a file that includes itself, directly or through
       // others, overflowed the stack (segmentation fault).
       std::error_code ec;
-      const auto      here = std::filesystem::weakly_canonical(file, ec).string();
+      const auto here = std::filesystem::weakly_canonical(file, ec).string();
       std::vector<std::string> next = chain;
       next.push_back(here);
       std::istringstream in(content);
@@ -188,19 +197,22 @@ namespace shatter
       for (unsigned int number = 1; std::getline(in, line); ++number)
         {
           const std::string t = Utilities::trim(line);
-          if (t.compare(0, 8, "include ") != 0 && t.compare(0, 8, "include\t") != 0)
+          if (t.compare(0, 8, "include ") != 0 &&
+              t.compare(0, 8, "include\t") != 0)
             continue;
           const std::string name = Utilities::trim(t.substr(8));
-          const auto target = std::filesystem::weakly_canonical(name, ec).string();
+          const auto        target =
+            std::filesystem::weakly_canonical(name, ec).string();
           for (const auto &c : next)
             if (c == target)
               {
                 std::string cycle;
                 for (const auto &d : next)
                   cycle += d + " -> ";
-                throw ExcInput(file + ":" + std::to_string(number) + ": 'include " + name +
-                               "' makes a cycle (" + cycle + target +
-                               "); accepted: a file that does not include itself");
+                throw ExcInput(
+                  file + ":" + std::to_string(number) + ": 'include " + name +
+                  "' makes a cycle (" + cycle + target +
+                  "); accepted: a file that does not include itself");
               }
           AssertThrow(next.size() < 32,
                       ExcInput(file + ":" + std::to_string(number) +
@@ -227,8 +239,7 @@ namespace shatter
     InputFile::directory() const
     {
       const auto p = filename.find_last_of('/');
-      return p == std::string::npos ? std::string(".") :
-                                      filename.substr(0, p);
+      return p == std::string::npos ? std::string(".") : filename.substr(0, p);
     }
 
     void
@@ -255,8 +266,7 @@ namespace shatter
           AssertThrow(eq != std::string::npos,
                       ExcInput("--set '" + o +
                                "': expected \"Subsection/Entry=value\""));
-          const auto path =
-            Utilities::split_string_list(o.substr(0, eq), '/');
+          const auto path = Utilities::split_string_list(o.substr(0, eq), '/');
           const std::string value = Utilities::trim(o.substr(eq + 1));
           AssertThrow(!path.empty() && !Utilities::trim(path.back()).empty(),
                       ExcInput("--set '" + o +
@@ -286,13 +296,12 @@ namespace shatter
     std::string
     InputFile::where(const std::string &path, const std::string &entry) const
     {
-      const auto want = path.empty() ?
-                          std::vector<std::string>() :
-                          Utilities::split_string_list(path, '/');
+      const auto want = path.empty() ? std::vector<std::string>() :
+                                       Utilities::split_string_list(path, '/');
       std::vector<std::string> current;
       std::istringstream       in(text);
       std::string              line;
-      unsigned int             number = 0;
+      unsigned int             number  = 0;
       auto                     squeeze = [](std::string s) {
         std::string r;
         bool        space = false;
@@ -335,8 +344,9 @@ namespace shatter
     {
       const auto parts = Utilities::split_string_list(s, ',');
       AssertThrow(parts.size() == 3,
-                  ExcInput(what + ": expected three numbers \"x, y, z\", got '" +
-                           s + "'"));
+                  ExcInput(what +
+                           ": expected three numbers \"x, y, z\", got '" + s +
+                           "'"));
       Point<3> p;
       for (unsigned int d = 0; d < 3; ++d)
         {
@@ -387,8 +397,8 @@ namespace shatter
     }
 
     std::string
-    get_required_selection(ParameterHandler & prm,
-                           const InputFile &  input,
+    get_required_selection(ParameterHandler  &prm,
+                           const InputFile   &input,
                            const std::string &path,
                            const std::string &entry,
                            const std::string &options)
@@ -399,18 +409,21 @@ namespace shatter
       for (const auto &o : list)
         accepted += (accepted.empty() ? "" : ", ") + o;
       if (value.empty())
-        throw_entry_error(input, path, entry, "required; accepted: " + accepted);
+        throw_entry_error(input,
+                          path,
+                          entry,
+                          "required; accepted: " + accepted);
       if (std::find(list.begin(), list.end(), value) == list.end())
         throw_entry_error(input,
                           path,
                           entry,
-                          "'" + value + "' is not accepted; accepted: " +
-                            accepted);
+                          "'" + value +
+                            "' is not accepted; accepted: " + accepted);
       return value;
     }
 
     void
-    throw_entry_error(const InputFile &  input,
+    throw_entry_error(const InputFile   &input,
                       const std::string &path,
                       const std::string &entry,
                       const std::string &message)

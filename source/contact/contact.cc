@@ -31,8 +31,8 @@ namespace shatter
        */
       inline double
       penetration_with_offset(const double g,
-                              double &     g0,
-                              double &     g_last,
+                              double      &g0,
+                              double      &g_last,
                               const double vn,
                               const double dt)
       {
@@ -84,8 +84,8 @@ namespace shatter
        * velocity @p v over @p dt; returns the dissipation.
        */
       inline double
-      coulomb(double *      ft,
-              double *      applied,
+      coulomb(double       *ft,
+              double       *applied,
               const double  fn,
               const double *n,
               const double  kt,
@@ -146,13 +146,13 @@ namespace shatter
       penalty_force(const ContactParameters &params,
                     const double             k,
                     const double             g,
-                    const double *           n,
-                    const double *           vr,
-                    double *                 ft,
+                    const double            *n,
+                    const double            *vr,
+                    double                  *ft,
                     const double             mu,
                     const double             dt,
-                    const SqrtKM &           sqrt_km,
-                    double *                 f)
+                    const SqrtKM            &sqrt_km,
+                    double                  *f)
       {
         double fn = -k * g;
         if (params.damping > 0)
@@ -168,10 +168,11 @@ namespace shatter
 
     } // namespace
 
-    ContactSolver::ContactSolver(const ContactParameters &                params,
-                                 const std::vector<RigidPlaneParameters> &planes,
-                                 const State::State &                     state,
-                                 const std::vector<double> &              bulk_modulus)
+    ContactSolver::ContactSolver(
+      const ContactParameters                 &params,
+      const std::vector<RigidPlaneParameters> &planes,
+      const State::State                      &state,
+      const std::vector<double>               &bulk_modulus)
       : params(params)
       , planes(planes)
     {
@@ -201,17 +202,18 @@ namespace shatter
     void
     ContactSolver::update_surfaces(const State::State &state)
     {
-      const auto &nodes = state.nodes;
-      const auto &el    = state.elements;
+      const auto &nodes       = state.nodes;
+      const auto &el          = state.elements;
       const bool  have_failed = !el.failed.empty();
-      auto        active = [&](const int e) {
+      auto        active      = [&](const int e) {
         return !have_failed || el.failed[e] == 0;
       };
 
       // What the last search found, for an incremental update below.
       const bool incremental = params.mesh_contact && !search_needed &&
                                !segments.empty() && !candidates.empty();
-      std::vector<unsigned int> old_keys, old_slaves, old_offset, old_candidates;
+      std::vector<unsigned int> old_keys, old_slaves, old_offset,
+        old_candidates;
       if (incremental)
         {
           old_keys.reserve(segments.size());
@@ -276,7 +278,9 @@ namespace shatter
           for (unsigned int j = 0; j < 3; ++j)
             {
               double d[3];
-              sub(&nodes.x0[3 * s.nodes[j]], &nodes.x0[3 * s.nodes[(j + 1) % 3]], d);
+              sub(&nodes.x0[3 * s.nodes[j]],
+                  &nodes.x0[3 * s.nodes[(j + 1) % 3]],
+                  d);
               edges += std::sqrt(dot(d, d));
             }
         }
@@ -296,13 +300,15 @@ namespace shatter
             }
           slaves.push_back(i);
           slave_particle.push_back(particle);
-          slave_stiffness.push_back(params.penalty_scale * node_bulk[i] * A * A / V);
+          slave_stiffness.push_back(params.penalty_scale * node_bulk[i] * A *
+                                    A / V);
         }
       if (h_min == std::numeric_limits<double>::max())
         h_min = 0;
       // The segments of each slave (for its normal).
       {
-        std::vector<unsigned int> slave_of(nodes.n, numbers::invalid_unsigned_int);
+        std::vector<unsigned int> slave_of(nodes.n,
+                                           numbers::invalid_unsigned_int);
         for (unsigned int k = 0; k < slaves.size(); ++k)
           slave_of[slaves[k]] = k;
         slave_segment_offset.assign(slaves.size() + 1, 0);
@@ -323,11 +329,13 @@ namespace shatter
       skin.length   = params.skin * mean_edge;
       search_needed = true;
       if (incremental)
-        update_candidates(state, old_keys, old_slaves, old_offset, old_candidates);
+        update_candidates(
+          state, old_keys, old_slaves, old_offset, old_candidates);
     }
 
     void
-    ContactSolver::update_segment_geometry(const unsigned int q, const double *x)
+    ContactSolver::update_segment_geometry(const unsigned int q,
+                                           const double      *x)
     {
       const auto &sn = segments[q].nodes;
       double      a[3], c[3], n[3];
@@ -335,7 +343,7 @@ namespace shatter
       sub(x + 3 * sn[2], x + 3 * sn[0], c);
       cross(a, c, n);
       const double a2 = std::sqrt(dot(n, n));
-      double *     g  = &segment_geometry[4 * q];
+      double      *g  = &segment_geometry[4 * q];
       for (unsigned int d = 0; d < 3; ++d)
         g[d] = a2 > 0 ? n[d] / a2 : 0;
       g[3] = a2;
@@ -346,7 +354,9 @@ namespace shatter
     {
       double *n = &normal[3 * slaves[k]];
       n[0] = n[1] = n[2] = 0;
-      for (unsigned int q = slave_segment_offset[k]; q < slave_segment_offset[k + 1]; ++q)
+      for (unsigned int q = slave_segment_offset[k];
+           q < slave_segment_offset[k + 1];
+           ++q)
         {
           const double *g = &segment_geometry[4 * slave_segments[q]];
           for (unsigned int d = 0; d < 3; ++d)
@@ -363,16 +373,17 @@ namespace shatter
                                 const unsigned int  k,
                                 const unsigned int  s) const
     {
-      const double * x   = state.nodes.x.data();
-      const unsigned int i = slaves[k];
-      const double * xi  = x + 3 * i;
-      const Segment &seg = segments[s];
-      const double   m   = 0.6 * seg.height + skin.length;
+      const double      *x   = state.nodes.x.data();
+      const unsigned int i   = slaves[k];
+      const double      *xi  = x + 3 * i;
+      const Segment     &seg = segments[s];
+      const double       m   = 0.6 * seg.height + skin.length;
       for (unsigned int d = 0; d < 3; ++d)
         {
           const double a = x[3 * seg.nodes[0] + d], b = x[3 * seg.nodes[1] + d],
                        c = x[3 * seg.nodes[2] + d];
-          if (xi[d] < std::min({a, b, c}) - m || xi[d] > std::max({a, b, c}) + m)
+          if (xi[d] < std::min({a, b, c}) - m ||
+              xi[d] > std::max({a, b, c}) + m)
             return false;
         }
       if (!params.self_contact && seg.body == state.nodes.body[i])
@@ -391,17 +402,18 @@ namespace shatter
     }
 
     void
-    ContactSolver::update_candidates(const State::State &             state,
-                                     const std::vector<unsigned int> &old_keys,
-                                     const std::vector<unsigned int> &old_slaves,
-                                     const std::vector<unsigned int> &old_offset,
-                                     const std::vector<unsigned int> &old_candidates)
+    ContactSolver::update_candidates(
+      const State::State              &state,
+      const std::vector<unsigned int> &old_keys,
+      const std::vector<unsigned int> &old_slaves,
+      const std::vector<unsigned int> &old_offset,
+      const std::vector<unsigned int> &old_candidates)
     {
       // Erosion changed a few segments: keep the last search's candidates
       // of the segments that remain, and test only the new segments
       // against every slave and the new slaves against every segment --
       // unless that is more work than a full search.
-      const auto &       el   = state.elements;
+      const auto        &el   = state.elements;
       const unsigned int nseg = segments.size(), ns = slaves.size();
       face_segment.resize(4 * el.n, -1);
       for (unsigned int q = 0; q < nseg; ++q)
@@ -510,7 +522,7 @@ namespace shatter
       struct Stop
       {
         std::chrono::steady_clock::time_point start;
-        double &                              seconds;
+        double                               &seconds;
         ~Stop()
         {
           seconds += std::chrono::duration<double>(
@@ -521,8 +533,8 @@ namespace shatter
       ++searches;
       travel                = 0;
       search_needed         = false;
-      const double *x       = state.nodes.x.data();
-      const auto &  el      = state.elements;
+      const double      *x  = state.nodes.x.data();
+      const auto        &el = state.elements;
       const unsigned int ns = slaves.size();
       candidate_offset.assign(ns + 1, 0);
       candidates.clear();
@@ -536,11 +548,11 @@ namespace shatter
       std::vector<double> extent(nseg);
       for (unsigned int s = 0; s < nseg; ++s)
         {
-          double *     b = &box[6 * s];
+          double      *b = &box[6 * s];
           const double m = 0.6 * segments[s].height + skin.length;
           for (unsigned int d = 0; d < 3; ++d)
             {
-              b[d]     = std::min({x[3 * segments[s].nodes[0] + d],
+              b[d] = std::min({x[3 * segments[s].nodes[0] + d],
                                x[3 * segments[s].nodes[1] + d],
                                x[3 * segments[s].nodes[2] + d]}) -
                      m;
@@ -580,28 +592,29 @@ namespace shatter
                 entries.emplace_back(Neighbours::Grid::key(i, j, k), s);
         }
       std::sort(entries.begin(), entries.end());
-      cells.build(entries.size(), [&](const unsigned int q) { return entries[q].first; });
+      cells.build(entries.size(),
+                  [&](const unsigned int q) { return entries[q].first; });
 
       // Candidates of each slave: its cell's segments whose box holds it,
       // without its own faces and elements (and other parts of its own
       // body unless self contact).  Two passes: count, then fill.
       auto visit = [&](const unsigned int k, auto &&emit) {
-        const unsigned int i    = slaves[k];
-        const double *     xi   = x + 3 * i;
-        const unsigned int cell = cells.find(grid.key_of(xi));
+        const unsigned int i      = slaves[k];
+        const double      *xi     = x + 3 * i;
+        const unsigned int cell   = cells.find(grid.key_of(xi));
         const unsigned int first  = cell == ~0u ? 0 : cells.begin(cell);
         const unsigned int n_cell = cell == ~0u ? 0 : cells.end(cell) - first;
         const unsigned int body   = state.nodes.body[i];
         unsigned int       last   = numbers::invalid_unsigned_int;
         for (unsigned int q = 0; q < n_cell + oversized.size(); ++q)
           {
-            const unsigned int s = q < n_cell ? entries[first + q].second :
-                                                oversized[q - n_cell];
+            const unsigned int s =
+              q < n_cell ? entries[first + q].second : oversized[q - n_cell];
             if (s == last)
               continue;
-            last = s;
+            last               = s;
             const Segment &seg = segments[s];
-            const double * b   = &box[6 * s];
+            const double  *b   = &box[6 * s];
             if (xi[0] < b[0] || xi[0] > b[3] || xi[1] < b[1] || xi[1] > b[4] ||
                 xi[2] < b[2] || xi[2] > b[5])
               continue;
@@ -673,12 +686,12 @@ namespace shatter
       return names;
     }
 
-  struct ContactSolver::Partial
+    struct ContactSolver::Partial
     {
       /** (speed: the largest squared slave speed.) */
-      double       power = 0, friction = 0, omega2 = 0, omega2_mesh = 0, speed = 0;
-      double       vlo[3] = {1e300, 1e300, 1e300}, vhi[3] = {-1e300, -1e300, -1e300};
-      unsigned int n_active = 0;
+      double power = 0, friction = 0, omega2 = 0, omega2_mesh = 0, speed = 0;
+      double vlo[3] = {1e300, 1e300, 1e300}, vhi[3] = {-1e300, -1e300, -1e300};
+      unsigned int        n_active = 0;
       std::vector<double> plane_force;
 
       void
@@ -688,7 +701,7 @@ namespace shatter
         friction += o.friction;
         omega2      = std::max(omega2, o.omega2);
         omega2_mesh = std::max(omega2_mesh, o.omega2_mesh);
-        speed  = std::max(speed, o.speed);
+        speed       = std::max(speed, o.speed);
         for (unsigned int d = 0; d < 3; ++d)
           {
             vlo[d] = std::min(vlo[d], o.vlo[d]);
@@ -730,7 +743,7 @@ namespace shatter
       // area-weighted normals (current geometry; mesh contact only): all of
       // them when the candidates are searched, otherwise only those the
       // candidate pairs need.
-      const double *     x    = state.nodes.x.data();
+      const double      *x    = state.nodes.x.data();
       const unsigned int nseg = segments.size();
       if (params.mesh_contact)
         {
@@ -746,8 +759,9 @@ namespace shatter
                 update_segment_geometry(full ? q : geometry_segments[q], x);
             },
             512);
-          const unsigned int n_normals =
-            full ? (unsigned int)slaves.size() : (unsigned int)normal_slaves.size();
+          const unsigned int n_normals = full ?
+                                           (unsigned int)slaves.size() :
+                                           (unsigned int)normal_slaves.size();
           dealii::parallel::apply_to_subranges(
             0u,
             n_normals,
@@ -767,12 +781,14 @@ namespace shatter
     }
 
     bool
-    ContactSolver::plane_contacts(const StepContext &c, const unsigned int k, Partial &r)
+    ContactSolver::plane_contacts(const StepContext &c,
+                                  const unsigned int k,
+                                  Partial           &r)
     {
       const unsigned int i    = slaves[k];
-      const double *     xi   = c.x + 3 * i;
-      const double *     vi   = c.v + 3 * i;
-      const double *     mass = c.mass;
+      const double      *xi   = c.x + 3 * i;
+      const double      *vi   = c.v + 3 * i;
+      const double      *mass = c.mass;
       const unsigned int np   = planes.size();
       // (Read only for a slave near a plane.)
       auto k_plane_of = [&]() {
@@ -798,7 +814,7 @@ namespace shatter
             r.omega2 = std::max(r.omega2, k_plane_of() / mass[i]);
           on_plane[np * k + p]  = 0;
           const unsigned int ip = np * i + p;
-          double *           ft = &friction_plane[3 * ip];
+          double            *ft = &friction_plane[3 * ip];
           if (g >= 0)
             {
               // Clear: friction, offset and last penetration reset
@@ -813,7 +829,8 @@ namespace shatter
               continue;
             }
           state_plane[ip] = 1;
-          g = penetration_with_offset(g, offset_plane[ip], last_plane[ip], dot(vi, n), c.dt);
+          g               = penetration_with_offset(
+            g, offset_plane[ip], last_plane[ip], dot(vi, n), c.dt);
           if (g >= 0)
             {
               if (ft[0] != 0 || ft[1] != 0 || ft[2] != 0)
@@ -847,19 +864,19 @@ namespace shatter
     int
     ContactSolver::nearest_segment(const StepContext &c,
                                    const unsigned int k,
-                                   double &           best_g,
-                                   double *           best_n,
-                                   double *           best_l,
-                                   Partial &          r,
-                                   double *           g_now) const
+                                   double            &best_g,
+                                   double            *best_n,
+                                   double            *best_l,
+                                   Partial           &r,
+                                   double            *g_now) const
     {
       // The segment the slave penetrates least deeply (the nearest
       // surface), its projection inside the triangle.
       const unsigned int i          = slaves[k];
-      const double *     xi         = c.x + 3 * i;
-      const double *     x          = c.x;
-      const double *     mass       = c.mass;
-      const double *     ni         = &normal[3 * i];
+      const double      *xi         = c.x + 3 * i;
+      const double      *x          = c.x;
+      const double      *mass       = c.mass;
+      const double      *ni         = &normal[3 * i];
       const bool         has_normal = dot(ni, ni) > 0;
       int                best_q     = -1;
       best_g                        = -std::numeric_limits<double>::max();
@@ -867,12 +884,12 @@ namespace shatter
       // from the segment's first node, gap g along its unit normal n, twice
       // its area a2) into the triangle; false outside it (2 % slack).
       auto projection = [&](const Segment &s,
-                            const double * xa,
-                            const double * ap,
+                            const double  *xa,
+                            const double  *ap,
                             const double   g,
-                            const double * n,
+                            const double  *n,
                             const double   a2,
-                            double *       l) {
+                            double        *l) {
         double ab[3], ac[3], p[3], t[3];
         sub(x + 3 * s.nodes[1], xa, ab);
         sub(x + 3 * s.nodes[2], xa, ac);
@@ -881,21 +898,22 @@ namespace shatter
         cross(p, ac, t);
         l[1] = dot(t, n) / a2;
         cross(ab, p, t);
-        l[2] = dot(t, n) / a2;
-        l[0] = 1 - l[1] - l[2];
+        l[2]             = dot(t, n) / a2;
+        l[0]             = 1 - l[1] - l[2];
         const double eps = 0.02;
         return !(l[0] < -eps || l[1] < -eps || l[2] < -eps);
       };
-      for (unsigned int q = candidate_offset[k]; q < candidate_offset[k + 1]; ++q)
+      for (unsigned int q = candidate_offset[k]; q < candidate_offset[k + 1];
+           ++q)
         {
           const unsigned int sq = candidates[q];
-          const double *     gq = &segment_geometry[4 * sq];
+          const double      *gq = &segment_geometry[4 * sq];
           // Facing surfaces only (not the continuation of an adjacent face
           // of the same corner): the cheapest test first.
           if (has_normal && dot(ni, gq) > -0.1)
             continue;
           const Segment &s  = segments[sq];
-          const double * xa = x + 3 * s.nodes[0];
+          const double  *xa = x + 3 * s.nodes[0];
           const double   a2 = gq[3];
           if (!(a2 > 0))
             continue;
@@ -916,7 +934,8 @@ namespace shatter
               double        vn = 0;
               for (unsigned int e = 0; e < 3; ++e)
                 vn += gq[e] * (vp[3 * i + e] - l[0] * vp[3 * s.nodes[0] + e] -
-                               l[1] * vp[3 * s.nodes[1] + e] - l[2] * vp[3 * s.nodes[2] + e]);
+                               l[1] * vp[3 * s.nodes[1] + e] -
+                               l[2] * vp[3 * s.nodes[2] + e]);
               const double gp = g + c.dt * vn;
               if (gp >= 0 || gp <= best_g)
                 continue;
@@ -932,11 +951,12 @@ namespace shatter
               continue;
             }
           if (!c.soft)
-            r.omega2_mesh = std::max(r.omega2_mesh,
-                                     std::min(s.stiffness, slave_stiffness[k]) *
-                                       (1 / mass[i] + 1 / std::min({mass[s.nodes[0]],
-                                                                     mass[s.nodes[1]],
-                                                                     mass[s.nodes[2]]})));
+            r.omega2_mesh =
+              std::max(r.omega2_mesh,
+                       std::min(s.stiffness, slave_stiffness[k]) *
+                         (1 / mass[i] + 1 / std::min({mass[s.nodes[0]],
+                                                      mass[s.nodes[1]],
+                                                      mass[s.nodes[2]]})));
           else
             r.omega2_mesh = c.soft_factor;
           if (g >= 0 || g <= best_g)
@@ -956,27 +976,29 @@ namespace shatter
     }
 
     bool
-    ContactSolver::mesh_contact(const StepContext &c, const unsigned int k, Partial &r)
+    ContactSolver::mesh_contact(const StepContext &c,
+                                const unsigned int k,
+                                Partial           &r)
     {
       const unsigned int i    = slaves[k];
-      const double *     vi   = c.v + 3 * i;
-      const double *     v    = c.v;
-      const double *     mass = c.mass;
+      const double      *vi   = c.v + 3 * i;
+      const double      *v    = c.v;
+      const double      *mass = c.mass;
       double             best_g, best_n[3] = {0, 0, 0}, best_l[3] = {0, 0, 0};
-      double *           ft = &friction_mesh[3 * i];
+      double            *ft = &friction_mesh[3 * i];
       if (c.v_pred)
         {
           // Kinematic: the pair only; its impulse once every pair is known
           // (kinematic_impulses()).
           double g_now = 0;
-          best[k]      = nearest_segment(c, k, best_g, best_n, best_l, r, &g_now);
+          best[k] = nearest_segment(c, k, best_g, best_n, best_l, r, &g_now);
           if (best[k] < 0)
             {
               ft[0] = ft[1] = ft[2] = 0;
               return false;
             }
           const double lsum = best_l[0] + best_l[1] + best_l[2];
-          Pair &       pr   = found[k];
+          Pair        &pr   = found[k];
           pr.slave          = i;
           pr.segment        = best[k];
           auto &kp          = kinematic_found[k];
@@ -991,16 +1013,17 @@ namespace shatter
           kp.heat   = 0;
           return true;
         }
-      best[k]    = nearest_segment(c, k, best_g, best_n, best_l, r);
+      best[k] = nearest_segment(c, k, best_g, best_n, best_l, r);
       if (best[k] >= 0)
         {
           double         vr0[3];
           const Segment &s = segments[best[k]];
           for (unsigned int e = 0; e < 3; ++e)
             vr0[e] = vi[e] - best_l[0] * v[3 * s.nodes[0] + e] -
-                     best_l[1] * v[3 * s.nodes[1] + e] - best_l[2] * v[3 * s.nodes[2] + e];
-          best_g =
-            penetration_with_offset(best_g, offset_mesh[i], last_mesh[i], dot(vr0, best_n), c.dt);
+                     best_l[1] * v[3 * s.nodes[1] + e] -
+                     best_l[2] * v[3 * s.nodes[2] + e];
+          best_g = penetration_with_offset(
+            best_g, offset_mesh[i], last_mesh[i], dot(vr0, best_n), c.dt);
           if (!(best_g < 0))
             best[k] = -1;
         }
@@ -1025,13 +1048,14 @@ namespace shatter
       // 1/2 k g^2 while penetrated.  Two mirror-image sphere meshes head
       // on, node facing node, gained 18 % of the impact energy so; with
       // the latch the contact only ever loses energy (issue 23).
-      const double kp_now = c.soft ? c.soft_factor / (1 / mass[i] + inv_mm) :
-                                     std::min(s.stiffness, slave_stiffness[k]);
-      double &latched = stiffness_mesh[i];
-      latched         = latched > 0 ? std::min(latched, kp_now) : kp_now;
+      const double kp_now  = c.soft ? c.soft_factor / (1 / mass[i] + inv_mm) :
+                                      std::min(s.stiffness, slave_stiffness[k]);
+      double      &latched = stiffness_mesh[i];
+      latched              = latched > 0 ? std::min(latched, kp_now) : kp_now;
       double vr[3];
       for (unsigned int e = 0; e < 3; ++e)
-        vr[e] = vi[e] - best_l[0] * v[3 * s.nodes[0] + e] - best_l[1] * v[3 * s.nodes[1] + e] -
+        vr[e] = vi[e] - best_l[0] * v[3 * s.nodes[0] + e] -
+                best_l[1] * v[3 * s.nodes[1] + e] -
                 best_l[2] * v[3 * s.nodes[2] + e];
       Pair &pr   = found[k];
       pr.slave   = i;
@@ -1062,9 +1086,9 @@ namespace shatter
       // leave, keeping each pair's total impulse compressive.  The nodes'
       // true masses; the sweeps couple the pairs that share nodes (the
       // two-pass contact of two surfaces, a node under several slaves).
-      const double *     mass = c.mass;
-      const double *     v    = c.v;
-      double *           vp   = v_pred.data();
+      const double      *mass = c.mass;
+      const double      *v    = c.v;
+      double            *vp   = v_pred.data();
       const unsigned int ns   = found.size();
       active_pairs.clear();
       for (unsigned int k = 0; k < ns; ++k)
@@ -1076,14 +1100,15 @@ namespace shatter
 
       impulse.assign(np, 0.);
       auto relative = [&](const unsigned int k, double *vr) {
-        const Pair &   p = found[k];
+        const Pair    &p = found[k];
         const Segment &s = segments[p.segment];
         for (unsigned int e = 0; e < 3; ++e)
           vr[e] = vp[3 * p.slave + e] - p.bary[0] * vp[3 * s.nodes[0] + e] -
-                  p.bary[1] * vp[3 * s.nodes[1] + e] - p.bary[2] * vp[3 * s.nodes[2] + e];
+                  p.bary[1] * vp[3 * s.nodes[1] + e] -
+                  p.bary[2] * vp[3 * s.nodes[2] + e];
       };
       auto push = [&](const unsigned int k, const double *J) {
-        const Pair &   p = found[k];
+        const Pair    &p = found[k];
         const Segment &s = segments[p.segment];
         for (unsigned int e = 0; e < 3; ++e)
           {
@@ -1096,10 +1121,10 @@ namespace shatter
       for (unsigned int sweep = 0; sweep < sweeps; ++sweep)
         for (unsigned int q = 0; q < np; ++q)
           {
-            const unsigned int k  = active_pairs[q];
-            const Pair &       p  = found[k];
-            const auto &       kp = kinematic_found[k];
-            const Segment &    s  = segments[p.segment];
+            const unsigned int k      = active_pairs[q];
+            const Pair        &p      = found[k];
+            const auto        &kp     = kinematic_found[k];
+            const Segment     &s      = segments[p.segment];
             double             inv_mu = 1 / mass[p.slave];
             for (unsigned int a = 0; a < 3; ++a)
               inv_mu += p.bary[a] * p.bary[a] / mass[s.nodes[a]];
@@ -1125,10 +1150,10 @@ namespace shatter
       if (params.friction > 0)
         for (unsigned int q = 0; q < np; ++q)
           {
-            const unsigned int k  = active_pairs[q];
-            const Pair &       p  = found[k];
-            const auto &       kp = kinematic_found[k];
-            const Segment &    s  = segments[p.segment];
+            const unsigned int k      = active_pairs[q];
+            const Pair        &p      = found[k];
+            const auto        &kp     = kinematic_found[k];
+            const Segment     &s      = segments[p.segment];
             double             inv_mu = 1 / mass[p.slave];
             for (unsigned int a = 0; a < 3; ++a)
               inv_mu += p.bary[a] * p.bary[a] / mass[s.nodes[a]];
@@ -1140,11 +1165,12 @@ namespace shatter
             const double vt_abs = std::sqrt(dot(vt, vt));
             if (!(vt_abs > 0))
               continue;
-            const double it = std::min(vt_abs / inv_mu, params.friction * impulse[q]);
-            double       J[3];
+            const double it =
+              std::min(vt_abs / inv_mu, params.friction * impulse[q]);
+            double J[3];
             for (unsigned int e = 0; e < 3; ++e)
               {
-                J[e] = -it * vt[e] / vt_abs;
+                J[e]                        = -it * vt[e] / vt_abs;
                 friction_impulse[3 * k + e] = J[e];
               }
             push(k, J);
@@ -1152,9 +1178,9 @@ namespace shatter
       for (unsigned int q = 0; q < np; ++q)
         {
           const unsigned int k  = active_pairs[q];
-          Pair &             p  = found[k];
-          auto &             kp = kinematic_found[k];
-          double *           ft = &friction_mesh[3 * p.slave];
+          Pair              &p  = found[k];
+          auto              &kp = kinematic_found[k];
+          double            *ft = &friction_mesh[3 * p.slave];
           ft[0] = ft[1] = ft[2] = 0;
           if (!(impulse[q] > 0))
             {
@@ -1167,12 +1193,14 @@ namespace shatter
             {
               // The force on the slave over the next kick, with the sign of
               // the internal forces (scatter() subtracts it).
-              p.force[e] = (impulse[q] * kp.n[e] +
-                            (params.friction > 0 ? friction_impulse[3 * k + e] : 0.)) /
-                           c.dt;
+              p.force[e] =
+                (impulse[q] * kp.n[e] +
+                 (params.friction > 0 ? friction_impulse[3 * k + e] : 0.)) /
+                c.dt;
               const Segment &s = segments[p.segment];
-              vr[e]            = v[3 * p.slave + e] - p.bary[0] * v[3 * s.nodes[0] + e] -
-                      p.bary[1] * v[3 * s.nodes[1] + e] - p.bary[2] * v[3 * s.nodes[2] + e];
+              vr[e] = v[3 * p.slave + e] - p.bary[0] * v[3 * s.nodes[0] + e] -
+                      p.bary[1] * v[3 * s.nodes[1] + e] -
+                      p.bary[2] * v[3 * s.nodes[2] + e];
             }
           // Its dissipation as the energy balance books it: the work of
           // its force over the kick, dt F . (v_{n+1/2} + v_{n+3/2}) / 2.
@@ -1185,19 +1213,20 @@ namespace shatter
     }
 
     double
-    ContactSolver::deposit_heat(State::State &     state,
+    ContactSolver::deposit_heat(State::State      &state,
                                 const unsigned int k,
                                 const double       heat,
-                                ContactResult &    result)
+                                ContactResult     &result)
     {
-      auto &         el    = state.elements;
-      auto &         nodes = state.nodes;
-      const Pair &   p     = found[k];
+      auto          &el    = state.elements;
+      auto          &nodes = state.nodes;
+      const Pair    &p     = found[k];
       const Segment &s     = segments[p.segment];
       if (el.energy.size() != el.n || heat_density.empty())
         return 0;
       auto holds = [&](const unsigned int e) {
-        return (el.failed.empty() || !el.failed[e]) && heat_density[el.body[e]] > 0;
+        return (el.failed.empty() || !el.failed[e]) &&
+               heat_density[el.body[e]] > 0;
       };
       auto put = [&](const unsigned int e, const double H) {
         const unsigned int b = el.body[e];
@@ -1210,7 +1239,9 @@ namespace shatter
       // Heat of a node's mass: over its elements by their share of it.
       auto capacity = [&](const unsigned int i) {
         double m = 0;
-        for (unsigned int q = nodes.slot_offset[i]; q < nodes.slot_offset[i + 1]; ++q)
+        for (unsigned int q = nodes.slot_offset[i];
+             q < nodes.slot_offset[i + 1];
+             ++q)
           {
             const unsigned int e = nodes.slots[q] / 4;
             if (holds(e))
@@ -1219,7 +1250,9 @@ namespace shatter
         return m;
       };
       auto put_at = [&](const unsigned int i, const double m, const double H) {
-        for (unsigned int q = nodes.slot_offset[i]; q < nodes.slot_offset[i + 1]; ++q)
+        for (unsigned int q = nodes.slot_offset[i];
+             q < nodes.slot_offset[i + 1];
+             ++q)
           {
             const unsigned int e = nodes.slots[q] / 4;
             if (holds(e))
@@ -1238,7 +1271,8 @@ namespace shatter
           if (m_master[a] > 0)
             w_master += p.bary[a];
         }
-      const double to_slave  = m_slave > 0 ? (w_master > 0 ? 0.5 * heat : heat) : 0.;
+      const double to_slave =
+        m_slave > 0 ? (w_master > 0 ? 0.5 * heat : heat) : 0.;
       const double to_master = w_master > 0 ? heat - to_slave : 0.;
       if (to_slave > 0)
         put_at(p.slave, m_slave, to_slave);
@@ -1254,24 +1288,29 @@ namespace shatter
     {
       // The mesh pairs in slave order: deterministic, and the segment
       // nodes may be slaves of other pairs.
-      auto &             nodes = state.nodes;
-      double *           force = nodes.force.data();
+      auto              &nodes = state.nodes;
+      double            *force = nodes.force.data();
       const unsigned int np    = planes.size();
       const unsigned int nb    = n_bodies;
       auto plane_interface = [&](const unsigned int p, const unsigned int k) {
-        return State::plane_interface(p, nodes.body[slaves[k]], slave_particle[k], nb);
+        return State::plane_interface(p,
+                                      nodes.body[slaves[k]],
+                                      slave_particle[k],
+                                      nb);
       };
-      auto mesh_interface = [&](const unsigned int k, const unsigned int master) {
-        return State::mesh_interface(nodes.body[slaves[k]], master, slave_particle[k], np, nb);
+      auto mesh_interface = [&](const unsigned int k,
+                                const unsigned int master) {
+        return State::mesh_interface(
+          nodes.body[slaves[k]], master, slave_particle[k], np, nb);
       };
       previous_pairs.clear();
       previous_segment_nodes.clear();
       for (unsigned int k = 0; k < found.size(); ++k)
         if (best[k] >= 0)
           {
-            const Pair &   p  = found[k];
-            const Segment &s  = segments[p.segment];
-            double *       fi = &result.interface_force[mesh_interface(k, s.body)];
+            const Pair    &p = found[k];
+            const Segment &s = segments[p.segment];
+            double *fi = &result.interface_force[mesh_interface(k, s.body)];
             for (unsigned int c = 0; c < 3; ++c)
               {
                 fi[c] += p.force[c];
@@ -1280,12 +1319,15 @@ namespace shatter
                 for (unsigned int a = 0; a < 3; ++a)
                   {
                     force[3 * s.nodes[a] + c] += p.bary[a] * p.force[c];
-                    result.body_force[nodes.body[s.nodes[a]]][c] -= p.bary[a] * p.force[c];
+                    result.body_force[nodes.body[s.nodes[a]]][c] -=
+                      p.bary[a] * p.force[c];
                   }
               }
-            if (params.enforcement == ContactParameters::Enforcement::kinematic &&
+            if (params.enforcement ==
+                  ContactParameters::Enforcement::kinematic &&
                 kinematic_found[k].heat > 0)
-              result.heat += deposit_heat(state, k, kinematic_found[k].heat, result);
+              result.heat +=
+                deposit_heat(state, k, kinematic_found[k].heat, result);
             previous_pairs.push_back(p);
             ++result.n_mesh_pairs;
             previous_segment_nodes.push_back(s.nodes);
@@ -1296,7 +1338,7 @@ namespace shatter
           if (on_plane[np * k + p])
             {
               PlaneContact c{slaves[k], p, {0, 0, 0}};
-              double *     fi = &result.interface_force[plane_interface(p, k)];
+              double      *fi = &result.interface_force[plane_interface(p, k)];
               for (unsigned int d = 0; d < 3; ++d)
                 {
                   c.force[d] = plane_f[np * k + p][d];
@@ -1308,7 +1350,9 @@ namespace shatter
     }
 
     ContactResult
-    ContactSolver::compute(State::State &state, const double dt, const double dt_element)
+    ContactSolver::compute(State::State &state,
+                           const double  dt,
+                           const double  dt_element)
     {
       ContactResult result;
       result.plane_force.assign(planes.size(), Tensor<1, 3>());
@@ -1319,9 +1363,10 @@ namespace shatter
       // nodes or particles of body b, then slaves of body a against the
       // surface of body b.
       result.interface_force.assign(
-        State::n_interface_values(planes.size(), n_bodies, params.mesh_contact), 0.);
+        State::n_interface_values(planes.size(), n_bodies, params.mesh_contact),
+        0.);
 
-      auto &      nodes = state.nodes;
+      auto       &nodes = state.nodes;
       StepContext c;
       c.x     = nodes.x.data();
       c.v     = nodes.v.data();
@@ -1336,9 +1381,10 @@ namespace shatter
       c.reach = last_span < std::numeric_limits<double>::max() ?
                   2 * last_span * dt_element + 1e-3 * h_min :
                   std::numeric_limits<double>::max();
-      c.dt = dt;
+      c.dt    = dt;
       const bool kinematic =
-        params.mesh_contact && params.enforcement == ContactParameters::Enforcement::kinematic;
+        params.mesh_contact &&
+        params.enforcement == ContactParameters::Enforcement::kinematic;
       if (kinematic)
         {
           // The velocities of the next kick without contact (the element
@@ -1356,7 +1402,8 @@ namespace shatter
                 {
                   const double dt_m = dt / nodes.mass[i];
                   for (unsigned int d = 0; d < 3; ++d)
-                    v_pred[3 * i + d] = c.v[3 * i + d] - dt_m * c.force[3 * i + d];
+                    v_pred[3 * i + d] =
+                      c.v[3 * i + d] - dt_m * c.force[3 * i + d];
                 }
             },
             Parallel::chunk_size);
@@ -1383,7 +1430,8 @@ namespace shatter
           state_plane.resize(offset_plane.size());
           for (std::size_t q = 0; q < offset_plane.size(); ++q)
             state_plane[q] = offset_plane[q] != 0 || last_plane[q] != 0 ||
-                             friction_plane[3 * q] != 0 || friction_plane[3 * q + 1] != 0 ||
+                             friction_plane[3 * q] != 0 ||
+                             friction_plane[3 * q + 1] != 0 ||
                              friction_plane[3 * q + 2] != 0;
         }
 
@@ -1427,7 +1475,8 @@ namespace shatter
       result.n_active = sum_all.n_active;
       for (unsigned int p = 0; p < np; ++p)
         for (unsigned int d = 0; d < 3; ++d)
-          result.plane_force[p][d] = sum.plane_force.empty() ? 0. : sum.plane_force[3 * p + d];
+          result.plane_force[p][d] =
+            sum.plane_force.empty() ? 0. : sum.plane_force[3 * p + d];
       // Stability: Weyl's bound adds the contact omega^2 of planes and
       // mesh pairs to the elements'.
       result.omega2 = sum.omega2 + sum.omega2_mesh;

@@ -22,15 +22,30 @@ namespace shatter
       declare_model_parts(ParameterHandler &prm)
       {
         prm.enter_subsection("Johnson-Cook");
-        prm.declare_entry("A", "0", Patterns::Double(0), "Yield stress A [Pa].");
-        prm.declare_entry("B", "0", Patterns::Double(0), "Hardening modulus B [Pa].");
-        prm.declare_entry("n", "1", Patterns::Double(0), "Hardening exponent n [-].");
-        prm.declare_entry("C", "0", Patterns::Double(0), "Strain-rate coefficient C [-].");
+        prm.declare_entry("A",
+                          "0",
+                          Patterns::Double(0),
+                          "Yield stress A [Pa].");
+        prm.declare_entry("B",
+                          "0",
+                          Patterns::Double(0),
+                          "Hardening modulus B [Pa].");
+        prm.declare_entry("n",
+                          "1",
+                          Patterns::Double(0),
+                          "Hardening exponent n [-].");
+        prm.declare_entry("C",
+                          "0",
+                          Patterns::Double(0),
+                          "Strain-rate coefficient C [-].");
         prm.declare_entry("Reference strain rate",
                           "1",
                           Patterns::Double(0),
                           "Reference plastic strain rate [1/s].");
-        prm.declare_entry("m", "1", Patterns::Double(0), "Thermal softening exponent m [-].");
+        prm.declare_entry("m",
+                          "1",
+                          Patterns::Double(0),
+                          "Thermal softening exponent m [-].");
         prm.leave_subsection();
 
         prm.enter_subsection("Thermal");
@@ -43,10 +58,11 @@ namespace shatter
                           Patterns::Double(0, 1),
                           "Fraction eta_e of plastic work turned into heat [-] "
                           "(0.9, paper eq. 6).");
-        prm.declare_entry("Initial temperature",
-                          "293.15",
-                          Patterns::Double(0),
-                          "Initial and Johnson-Cook reference temperature [K].");
+        prm.declare_entry(
+          "Initial temperature",
+          "293.15",
+          Patterns::Double(0),
+          "Initial and Johnson-Cook reference temperature [K].");
         prm.declare_entry("Melting temperature",
                           "1e9",
                           Patterns::Double(0),
@@ -77,24 +93,26 @@ namespace shatter
                           "1.5",
                           Patterns::Double(0),
                           "Q2 (LS-DYNA default 1.5) [-].");
-        prm.declare_entry("Linear term in expansion",
-                          "false",
-                          Patterns::Bool(),
-                          "The linear term Q1 rho l c |tr D| acts in "
-                          "expansion as well as in compression (Abaqus/"
-                          "Explicit's linear bulk viscosity b1): it damps "
-                          "the ringing of the highest mesh frequencies "
-                          "behind release waves. false: compression only "
-                          "(LS-DYNA's q). The quadratic term acts in "
-                          "compression only. Never in cracked brittle material (it "
-                          "would glue the fragments).");
+        prm.declare_entry(
+          "Linear term in expansion",
+          "false",
+          Patterns::Bool(),
+          "The linear term Q1 rho l c |tr D| acts in "
+          "expansion as well as in compression (Abaqus/"
+          "Explicit's linear bulk viscosity b1): it damps "
+          "the ringing of the highest mesh frequencies "
+          "behind release waves. false: compression only "
+          "(LS-DYNA's q). The quadratic term acts in "
+          "compression only. Never in cracked brittle material (it "
+          "would glue the fragments).");
         prm.leave_subsection();
 
         prm.enter_subsection("Lemaitre");
-        prm.declare_entry("Threshold plastic strain",
-                          "0",
-                          Patterns::Double(0),
-                          "epsilon_D: damage grows beyond this plastic strain [-].");
+        prm.declare_entry(
+          "Threshold plastic strain",
+          "0",
+          Patterns::Double(0),
+          "epsilon_D: damage grows beyond this plastic strain [-].");
         prm.declare_entry("Damage strength",
                           "1e6",
                           Patterns::Double(0),
@@ -136,24 +154,26 @@ namespace shatter
                           "leaves cracked material that carries compression "
                           "and friction; 0: no crack model (spall only, for "
                           "metals).");
-        prm.declare_entry("Spall pressure",
-                          "0",
-                          Patterns::Double(0),
-                          "Only without a 'Tensile strength': the element fails "
-                          "at once when the pressure falls below minus this "
-                          "[Pa] (spall of metals); 0: no spall criterion.");
+        prm.declare_entry(
+          "Spall pressure",
+          "0",
+          Patterns::Double(0),
+          "Only without a 'Tensile strength': the element fails "
+          "at once when the pressure falls below minus this "
+          "[Pa] (spall of metals); 0: no spall criterion.");
         prm.declare_entry("Weibull modulus",
                           "0",
                           Patterns::Double(0),
                           "Weibull modulus m_w of the per-element strength; 0: "
                           "the same strength everywhere [-].");
-        prm.declare_entry("Weibull volume",
-                          "0",
-                          Patterns::Double(0),
-                          "Volume V_0 at which 'Tensile strength' is the median "
-                          "[m^3]: an element of volume V_e gets the median "
-                          "sigma_t (V_0/V_e)^(1/m_w) (weakest-link size "
-                          "effect); 0: no size effect.");
+        prm.declare_entry(
+          "Weibull volume",
+          "0",
+          Patterns::Double(0),
+          "Volume V_0 at which 'Tensile strength' is the median "
+          "[m^3]: an element of volume V_e gets the median "
+          "sigma_t (V_0/V_e)^(1/m_w) (weakest-link size "
+          "effect); 0: no size effect.");
         prm.declare_entry("Seed",
                           "1",
                           Patterns::Integer(0),
@@ -192,21 +212,23 @@ namespace shatter
                           "plane of a cracked element the shear traction of "
                           "its compressive stress is at most mu times the "
                           "normal pressure [-].");
-        prm.declare_entry("Erosion strain",
-                          "0.2",
-                          Patterns::Double(0),
-                          "A fully cracked element is eroded (removed; its nodes "
-                          "become particles when all their elements are) when a "
-                          "principal strain of its elastic-equivalent strain "
-                          "reaches this in magnitude: its crack has opened by "
-                          "this fraction of its width, or the rubble is crushed "
-                          "by it; also when it inverts [-].");
-        prm.declare_entry("Erosion time step ratio",
-                          "0.1",
-                          Patterns::Double(0, 1),
-                          "A fully cracked element whose stable step falls below "
-                          "this fraction of the scene's initial step is eroded "
-                          "(crushed rubble); 0: off [-].");
+        prm.declare_entry(
+          "Erosion strain",
+          "0.2",
+          Patterns::Double(0),
+          "A fully cracked element is eroded (removed; its nodes "
+          "become particles when all their elements are) when a "
+          "principal strain of its elastic-equivalent strain "
+          "reaches this in magnitude: its crack has opened by "
+          "this fraction of its width, or the rubble is crushed "
+          "by it; also when it inverts [-].");
+        prm.declare_entry(
+          "Erosion time step ratio",
+          "0.1",
+          Patterns::Double(0, 1),
+          "A fully cracked element whose stable step falls below "
+          "this fraction of the scene's initial step is eroded "
+          "(crushed rubble); 0: off [-].");
         prm.leave_subsection();
       }
     } // namespace
@@ -233,17 +255,18 @@ namespace shatter
                         "",
                         Patterns::Anything(),
                         "Reference density rho_0 [kg/m^3], > 0. Required.");
-      prm.declare_entry("Strength",
-                        "elastic",
-                        Patterns::Selection("elastic|none"),
-                        "elastic: a solid, whose deviatoric stress follows the "
-                        "shear modulus from Young's modulus and Poisson's ratio "
-                        "(and the plasticity and damage chosen). none: a "
-                        "strength-free (hydrodynamic) material, a fluid under "
-                        "shock: no deviatoric stress, the pressure from the "
-                        "equation of state alone; needs Equation of state = "
-                        "mie-gruneisen, and neither the elastic constants nor "
-                        "Plasticity nor Damage.");
+      prm.declare_entry(
+        "Strength",
+        "elastic",
+        Patterns::Selection("elastic|none"),
+        "elastic: a solid, whose deviatoric stress follows the "
+        "shear modulus from Young's modulus and Poisson's ratio "
+        "(and the plasticity and damage chosen). none: a "
+        "strength-free (hydrodynamic) material, a fluid under "
+        "shock: no deviatoric stress, the pressure from the "
+        "equation of state alone; needs Equation of state = "
+        "mie-gruneisen, and neither the elastic constants nor "
+        "Plasticity nor Damage.");
       prm.declare_entry("Young's modulus",
                         "",
                         Patterns::Anything(),
@@ -271,8 +294,8 @@ namespace shatter
                         "stress follows the Truesdell rate).");
       prm.declare_entry("Damage",
                         "",
-                        Patterns::List(Patterns::Selection(
-                          "lemaitre|johnson-cook|brittle")),
+                        Patterns::List(
+                          Patterns::Selection("lemaitre|johnson-cook|brittle")),
                         "Damage and failure criteria, any of: lemaitre "
                         "(damage phi on the effective stress, fails at the "
                         "critical damage), johnson-cook (cumulative fracture "
@@ -297,13 +320,13 @@ namespace shatter
     namespace
     {
       double
-      required_double(ParameterHandler &           prm,
+      required_double(ParameterHandler            &prm,
                       const Parameters::InputFile &input,
-                      const std::string &          path,
-                      const std::string &          entry,
+                      const std::string           &path,
+                      const std::string           &entry,
                       const double                 lower,
                       const double                 upper,
-                      const std::string &          range)
+                      const std::string           &range)
       {
         const std::string s = prm.get(entry);
         if (s.empty())
@@ -318,12 +341,11 @@ namespace shatter
           }
         catch (...)
           {
-            Parameters::throw_entry_error(input,
-                                          path,
-                                          entry,
-                                          "'" + s +
-                                            "' is not a number; accepted: " +
-                                            range);
+            Parameters::throw_entry_error(
+              input,
+              path,
+              entry,
+              "'" + s + "' is not a number; accepted: " + range);
           }
         if (!(value > lower && value < upper))
           Parameters::throw_entry_error(input,
@@ -336,9 +358,9 @@ namespace shatter
     } // namespace
 
     void
-    MaterialParameters::parse_parameters(ParameterHandler &           prm,
+    MaterialParameters::parse_parameters(ParameterHandler            &prm,
                                          const Parameters::InputFile &input,
-                                         const std::string &          path)
+                                         const std::string           &path)
     {
       model = Parameters::get_required_selection(
         prm, input, path, "Model", "hypoelastic|visco-elasto-plastic");
@@ -350,30 +372,26 @@ namespace shatter
         {
           youngs_modulus = required_double(
             prm, input, path, "Young's modulus", 0, inf, "a modulus > 0 [Pa]");
-          poissons_ratio = required_double(prm,
-                                           input,
-                                           path,
-                                           "Poisson's ratio",
-                                           -1,
-                                           0.5,
-                                           "-1 < nu < 0.5");
+          poissons_ratio = required_double(
+            prm, input, path, "Poisson's ratio", -1, 0.5, "-1 < nu < 0.5");
         }
       else
         for (const std::string entry : {"Young's modulus", "Poisson's ratio"})
           if (!prm.get(entry).empty())
-            Parameters::throw_entry_error(input,
-                                          path,
-                                          entry,
-                                          "a strength-free material (Strength = "
-                                          "none) has no elastic constants: its "
-                                          "pressure comes from the equation of "
-                                          "state; remove the entry, or set "
-                                          "Strength = elastic");
+            Parameters::throw_entry_error(
+              input,
+              path,
+              entry,
+              "a strength-free material (Strength = "
+              "none) has no elastic constants: its "
+              "pressure comes from the equation of "
+              "state; remove the entry, or set "
+              "Strength = elastic");
 
-      plasticity  = prm.get("Plasticity") == "johnson-cook";
-      eos         = prm.get("Equation of state") == "mie-gruneisen";
-      thermal     = prm.get_bool("Temperature");
-      viscosity   = prm.get_bool("Artificial viscosity");
+      plasticity        = prm.get("Plasticity") == "johnson-cook";
+      eos               = prm.get("Equation of state") == "mie-gruneisen";
+      thermal           = prm.get_bool("Temperature");
+      viscosity         = prm.get_bool("Artificial viscosity");
       const auto damage = Parameters::parse_names(prm.get("Damage"));
       auto       has    = [&](const std::string &d) {
         return std::find(damage.begin(), damage.end(), d) != damage.end();
@@ -403,7 +421,10 @@ namespace shatter
       prm.leave_subsection();
       if (plasticity)
         {
-          positive("Johnson-Cook", "A", johnson_cook.A, "with Plasticity = johnson-cook");
+          positive("Johnson-Cook",
+                   "A",
+                   johnson_cook.A,
+                   "with Plasticity = johnson-cook");
           positive("Johnson-Cook",
                    "Reference strain rate",
                    johnson_cook.reference_strain_rate,
@@ -424,10 +445,11 @@ namespace shatter
                    "with Temperature = true [J/(kg K)]");
           if (!(thermal_parameters.melting_temperature >
                 thermal_parameters.initial_temperature))
-            Parameters::throw_entry_error(input,
-                                          path + "/Thermal",
-                                          "Melting temperature",
-                                          "must exceed 'Initial temperature' [K]");
+            Parameters::throw_entry_error(
+              input,
+              path + "/Thermal",
+              "Melting temperature",
+              "must exceed 'Initial temperature' [K]");
         }
 
       prm.enter_subsection("Mie-Gruneisen");
@@ -455,13 +477,20 @@ namespace shatter
       prm.leave_subsection();
       if (lemaitre)
         {
-          positive("Lemaitre", "Damage strength", lemaitre_parameters.S, "[Pa]");
-          positive("Lemaitre", "Critical damage", lemaitre_parameters.critical_damage, "");
+          positive("Lemaitre",
+                   "Damage strength",
+                   lemaitre_parameters.S,
+                   "[Pa]");
+          positive("Lemaitre",
+                   "Critical damage",
+                   lemaitre_parameters.critical_damage,
+                   "");
         }
 
       prm.enter_subsection("Johnson-Cook fracture");
       for (unsigned int k = 0; k < 5; ++k)
-        jc_fracture_parameters.D[k] = prm.get_double("D" + std::to_string(k + 1));
+        jc_fracture_parameters.D[k] =
+          prm.get_double("D" + std::to_string(k + 1));
       prm.leave_subsection();
 
       parse_brittle(prm, input, path);
@@ -469,100 +498,108 @@ namespace shatter
     }
 
     void
-    MaterialParameters::parse_brittle(ParameterHandler &           prm,
+    MaterialParameters::parse_brittle(ParameterHandler            &prm,
                                       const Parameters::InputFile &input,
-                                      const std::string &          path)
+                                      const std::string           &path)
     {
       prm.enter_subsection("Brittle");
-      brittle_parameters = {prm.get_double("Tensile strength"),
-                            prm.get_double("Spall pressure"),
-                            prm.get_double("Weibull modulus"),
-                            static_cast<unsigned int>(prm.get_integer("Seed"))};
-      auto &b            = brittle_parameters;
-      b.weibull_volume   = prm.get_double("Weibull volume");
-      b.fracture_energy  = prm.get_double("Fracture energy");
-      const double K_IC  = prm.get_double("Fracture toughness");
-      b.compressive_strength = prm.get_double("Compressive strength");
-      b.crack_speed_ratio    = prm.get_double("Crack speed ratio");
-      b.friction             = prm.get_double("Friction coefficient");
-      b.erosion_strain       = prm.get_double("Erosion strain");
+      brittle_parameters        = {prm.get_double("Tensile strength"),
+                                   prm.get_double("Spall pressure"),
+                                   prm.get_double("Weibull modulus"),
+                                   static_cast<unsigned int>(prm.get_integer("Seed"))};
+      auto &b                   = brittle_parameters;
+      b.weibull_volume          = prm.get_double("Weibull volume");
+      b.fracture_energy         = prm.get_double("Fracture energy");
+      const double K_IC         = prm.get_double("Fracture toughness");
+      b.compressive_strength    = prm.get_double("Compressive strength");
+      b.crack_speed_ratio       = prm.get_double("Crack speed ratio");
+      b.friction                = prm.get_double("Friction coefficient");
+      b.erosion_strain          = prm.get_double("Erosion strain");
       b.erosion_time_step_ratio = prm.get_double("Erosion time step ratio");
       prm.leave_subsection();
       if (b.fracture_energy == 0 && K_IC > 0)
         b.fracture_energy =
           K_IC * K_IC * (1 - poissons_ratio * poissons_ratio) / youngs_modulus;
       if (brittle && !(b.tensile_strength > 0) && !(b.spall_pressure > 0))
-        Parameters::throw_entry_error(input,
-                                      path + "/Brittle",
-                                      "Tensile strength",
-                                      "Damage = brittle needs a 'Tensile strength' > 0 "
-                                      "(crack model) or a 'Spall pressure' > 0 [Pa] "
-                                      "(instant spall failure)");
+        Parameters::throw_entry_error(
+          input,
+          path + "/Brittle",
+          "Tensile strength",
+          "Damage = brittle needs a 'Tensile strength' > 0 "
+          "(crack model) or a 'Spall pressure' > 0 [Pa] "
+          "(instant spall failure)");
       if (brittle && b.cracking())
         {
           if (!(b.fracture_energy > 0))
-            Parameters::throw_entry_error(input,
-                                          path + "/Brittle",
-                                          "Fracture energy",
-                                          "a tensile strength needs the fracture "
-                                          "energy: 'Fracture energy' G_f > 0 [J/m^2] "
-                                          "or 'Fracture toughness' K_IC > 0 [Pa m^0.5]");
+            Parameters::throw_entry_error(
+              input,
+              path + "/Brittle",
+              "Fracture energy",
+              "a tensile strength needs the fracture "
+              "energy: 'Fracture energy' G_f > 0 [J/m^2] "
+              "or 'Fracture toughness' K_IC > 0 [Pa m^0.5]");
           if (b.spall_pressure > 0)
-            Parameters::throw_entry_error(input,
-                                          path + "/Brittle",
-                                          "Spall pressure",
-                                          "with a 'Tensile strength' the crack model "
-                                          "takes hydrostatic tension too; accepted: 0 "
-                                          "(or no tensile strength, for spall alone)");
+            Parameters::throw_entry_error(
+              input,
+              path + "/Brittle",
+              "Spall pressure",
+              "with a 'Tensile strength' the crack model "
+              "takes hydrostatic tension too; accepted: 0 "
+              "(or no tensile strength, for spall alone)");
           if (b.compressive_strength > 0 &&
               !(b.compressive_strength > b.tensile_strength))
-            Parameters::throw_entry_error(input,
-                                          path + "/Brittle",
-                                          "Compressive strength",
-                                          "must exceed the tensile strength, or 0 "
-                                          "(tension only) [Pa]");
+            Parameters::throw_entry_error(
+              input,
+              path + "/Brittle",
+              "Compressive strength",
+              "must exceed the tensile strength, or 0 "
+              "(tension only) [Pa]");
           if (!(b.erosion_strain > 0))
             Parameters::throw_entry_error(input,
                                           path + "/Brittle",
                                           "Erosion strain",
                                           "must be > 0 [-]");
           if (plasticity)
-            Parameters::throw_entry_error(input,
-                                          path,
-                                          "Plasticity",
-                                          "the crack model (Brittle/Tensile strength "
-                                          "> 0) is for elastic-brittle materials; "
-                                          "accepted: none");
+            Parameters::throw_entry_error(
+              input,
+              path,
+              "Plasticity",
+              "the crack model (Brittle/Tensile strength "
+              "> 0) is for elastic-brittle materials; "
+              "accepted: none");
         }
     }
 
     void
-    MaterialParameters::check_parts(ParameterHandler &           prm,
+    MaterialParameters::check_parts(ParameterHandler            &prm,
                                     const Parameters::InputFile &input,
-                                    const std::string &          path)
+                                    const std::string           &path)
     {
       if (!strength)
         {
           if (!eos)
-            Parameters::throw_entry_error(input,
-                                          path,
-                                          "Equation of state",
-                                          "Strength = none takes its pressure from "
-                                          "the equation of state; accepted: "
-                                          "mie-gruneisen");
+            Parameters::throw_entry_error(
+              input,
+              path,
+              "Equation of state",
+              "Strength = none takes its pressure from "
+              "the equation of state; accepted: "
+              "mie-gruneisen");
           if (plasticity)
-            Parameters::throw_entry_error(input,
-                                          path,
-                                          "Plasticity",
-                                          "a strength-free material (Strength = none) "
-                                          "has no yield stress; accepted: none");
+            Parameters::throw_entry_error(
+              input,
+              path,
+              "Plasticity",
+              "a strength-free material (Strength = none) "
+              "has no yield stress; accepted: none");
           if (can_fail())
-            Parameters::throw_entry_error(input,
-                                          path,
-                                          "Damage",
-                                          "a strength-free material (Strength = none) "
-                                          "has no damage or failure criteria; "
-                                          "accepted: empty");
+            Parameters::throw_entry_error(
+              input,
+              path,
+              "Damage",
+              "a strength-free material (Strength = none) "
+              "has no damage or failure criteria; "
+              "accepted: empty");
           // The reference state of the EOS: K = rho_0 c_0^2, G = 0.
           youngs_modulus = 0;
           poissons_ratio = 0.5;
@@ -595,8 +632,9 @@ namespace shatter
                 "Model",
                 "'hypoelastic' has no plasticity, equation of state, damage, "
                 "temperature or artificial viscosity, but the material sets " +
-                  list + "; accepted: visco-elasto-plastic (the paper's model, "
-                         "with these parts), or hypoelastic without them");
+                  list +
+                  "; accepted: visco-elasto-plastic (the paper's model, "
+                  "with these parts), or hypoelastic without them");
             }
         }
       if ((lemaitre || jc_fracture) && !plasticity)

@@ -24,20 +24,23 @@ namespace shatter
       using K           = CGAL::Exact_predicates_inexact_constructions_kernel;
       using FT          = K::FT;
       using CPoint      = K::Point_3;
-      using Mesh_domain =
-        CGAL::Mesh_domain_with_polyline_features_3<CGAL::Labeled_mesh_domain_3<K>>;
-      using Tr = CGAL::Mesh_triangulation_3<Mesh_domain, CGAL::Default, CGAL::Sequential_tag>::type;
-      using C3t3 = CGAL::Mesh_complex_3_in_triangulation_3<Tr,
-                                                           Mesh_domain::Corner_index,
-                                                           Mesh_domain::Curve_index>;
+      using Mesh_domain = CGAL::Mesh_domain_with_polyline_features_3<
+        CGAL::Labeled_mesh_domain_3<K>>;
+      using Tr = CGAL::Mesh_triangulation_3<Mesh_domain,
+                                            CGAL::Default,
+                                            CGAL::Sequential_tag>::type;
+      using C3t3 =
+        CGAL::Mesh_complex_3_in_triangulation_3<Tr,
+                                                Mesh_domain::Corner_index,
+                                                Mesh_domain::Curve_index>;
       using Mesh_criteria = CGAL::Mesh_criteria_3<Tr>;
 
       /** The element size field in CGAL's signature. */
       struct SizeField
       {
-        using FT    = K::FT;
+        using FT      = K::FT;
         using Point_3 = CPoint;
-        using Index = Mesh_domain::Index;
+        using Index   = Mesh_domain::Index;
 
         const ImplicitMeshData *data;
         double                  scale;
@@ -47,9 +50,8 @@ namespace shatter
         {
           if (data->size_field == nullptr)
             return scale * data->element_size;
-          const double h =
-            data->size_scale *
-            data->size_field->value(Point<3>(p.x(), p.y(), p.z()));
+          const double h = data->size_scale * data->size_field->value(
+                                                Point<3>(p.x(), p.y(), p.z()));
           // A non-positive size would make CGAL refine forever.
           return scale * std::max(h, 1e-3 * data->element_size);
         }
@@ -57,11 +59,11 @@ namespace shatter
     } // namespace
 
     void
-    mesh_implicit_function(const Function<3> &     f,
-                           const Point<3> &        centre,
+    mesh_implicit_function(const Function<3>      &f,
+                           const Point<3>         &centre,
                            const double            radius,
                            const ImplicitMeshData &data,
-                           Triangulation<3> &      tria)
+                           Triangulation<3>       &tria)
     {
       std::function<FT(const CPoint &)> fn = [&f](const CPoint &p) {
         return FT(f.value(Point<3>(p.x(), p.y(), p.z())));
@@ -90,35 +92,38 @@ namespace shatter
       // half the element size keeps them within a wall as thick as one
       // element (a revolution's), whose faces they would otherwise cut.
       const SizeField edge{&data, 0.5};
-      Mesh_criteria   criteria(CGAL::parameters::edge_size = edge,
-                             CGAL::parameters::facet_angle = 25,
-                             CGAL::parameters::facet_size  = size,
+      Mesh_criteria   criteria(CGAL::parameters::edge_size      = edge,
+                             CGAL::parameters::facet_angle    = 25,
+                             CGAL::parameters::facet_size     = size,
                              CGAL::parameters::facet_distance = distance,
                              CGAL::parameters::cell_radius_edge_ratio = 2,
                              CGAL::parameters::cell_size              = size);
-      C3t3 c3t3;
+      C3t3            c3t3;
       if (!data.features.empty())
         {
           // The curves' protecting balls first, then the surface's initial
           // points as without curves: CGAL adds the latter only when the
           // balls leave no facet on the surface, and a long tube's wall far
           // from its rims was never found (an empty mesh).
-          CGAL::Mesh_3::internal::init_c3t3_with_features(c3t3, domain, criteria);
+          CGAL::Mesh_3::internal::init_c3t3_with_features(c3t3,
+                                                          domain,
+                                                          criteria);
           CGAL::Mesh_3::internal::init_c3t3(c3t3, domain, criteria, -1);
         }
       else
         CGAL::Mesh_3::internal::init_c3t3(c3t3, domain, criteria, -1);
       if (data.optimise)
-        CGAL::refine_mesh_3(c3t3,
-                            domain,
-                            criteria,
-                            CGAL::parameters::odt(CGAL::parameters::time_limit = 30,
-                                                  CGAL::parameters::max_iteration_number = 20),
-                            CGAL::parameters::perturb(CGAL::parameters::time_limit  = 30,
-                                                      CGAL::parameters::sliver_bound = 15),
-                            CGAL::parameters::exude(CGAL::parameters::time_limit  = 30,
-                                                    CGAL::parameters::sliver_bound = 15),
-                            CGAL::parameters::no_reset_c3t3());
+        CGAL::refine_mesh_3(
+          c3t3,
+          domain,
+          criteria,
+          CGAL::parameters::odt(CGAL::parameters::time_limit           = 30,
+                                CGAL::parameters::max_iteration_number = 20),
+          CGAL::parameters::perturb(CGAL::parameters::time_limit   = 30,
+                                    CGAL::parameters::sliver_bound = 15),
+          CGAL::parameters::exude(CGAL::parameters::time_limit   = 30,
+                                  CGAL::parameters::sliver_bound = 15),
+          CGAL::parameters::no_reset_c3t3());
       else
         CGAL::refine_mesh_3(c3t3,
                             domain,

@@ -1,4 +1,5 @@
 #include <deal.II/base/function_parser.h>
+
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/grid_in.h>
 #include <deal.II/grid/grid_tools.h>
@@ -10,15 +11,14 @@
 #include <shatter/mesh/revolution.h>
 #include <shatter/mesh/volume_check.h>
 
+#include <array>
 #include <chrono>
-#include <iomanip>
-#include <memory>
-
 #include <cmath>
-#include <set>
 #include <filesystem>
 #include <fstream>
-#include <array>
+#include <iomanip>
+#include <memory>
+#include <set>
 #include <sstream>
 #include <unordered_map>
 
@@ -118,14 +118,15 @@ namespace shatter
                         Patterns::Bool(),
                         "implicit: remove slivers after meshing (CGAL "
                         "perturbation and exudation).");
-      prm.declare_entry("Facet distance ratio",
-                        "0.1",
-                        Patterns::Double(0),
-                        "implicit and revolution: how far a boundary facet "
-                        "may lie from the true surface, over the element size "
-                        "(CGAL's facet_distance) [-]; smaller: a finer boundary "
-                        "and a mesh volume closer to the body's (the log "
-                        "reports both).");
+      prm.declare_entry(
+        "Facet distance ratio",
+        "0.1",
+        Patterns::Double(0),
+        "implicit and revolution: how far a boundary facet "
+        "may lie from the true surface, over the element size "
+        "(CGAL's facet_distance) [-]; smaller: a finer boundary "
+        "and a mesh volume closer to the body's (the log "
+        "reports both).");
       prm.declare_entry("Interior point",
                         "0, 0, 0",
                         Parameters::vector_pattern(),
@@ -139,14 +140,18 @@ namespace shatter
     }
 
     void
-    MeshParameters::parse_parameters(ParameterHandler &           prm,
+    MeshParameters::parse_parameters(ParameterHandler            &prm,
                                      const Parameters::InputFile &input,
-                                     const std::string &          path)
+                                     const std::string           &path)
     {
       prm.enter_subsection("Mesh");
       const std::string mpath = path + "/Mesh";
-      shape = Parameters::get_required_selection(
-        prm, input, mpath, "Shape", "box|plate|hollow box|cylinder|sphere|gmsh|implicit|revolution");
+      shape                   = Parameters::get_required_selection(
+        prm,
+        input,
+        mpath,
+        "Shape",
+        "box|plate|hollow box|cylinder|sphere|gmsh|implicit|revolution");
       element_size = prm.get_double("Element size");
       lower_corner = Parameters::parse_point(prm.get("Lower corner"),
                                              mpath + "/Lower corner");
@@ -161,19 +166,21 @@ namespace shatter
       file_name = prm.get("File name");
       if (!file_name.empty())
         file_name = Parameters::resolve_path(file_name, input.directory());
-      scale           = prm.get_double("Scale");
+      scale = prm.get_double("Scale");
       if (!(scale > 0))
-        Parameters::throw_entry_error(input,
-                                      mpath,
-                                      "Scale",
-                                      "a scale of 0 collapses the mesh to a point; accepted: "
-                                      "the factor from the file's units to metres, > 0 (1e-3 "
-                                      "for millimetres)");
-      expression      = prm.get("Function expression");
-      constants       = prm.get("Function constants");
-      wall_thickness  = prm.get_double("Wall thickness");
+        Parameters::throw_entry_error(
+          input,
+          mpath,
+          "Scale",
+          "a scale of 0 collapses the mesh to a point; accepted: "
+          "the factor from the file's units to metres, > 0 (1e-3 "
+          "for millimetres)");
+      expression     = prm.get("Function expression");
+      constants      = prm.get("Function constants");
+      wall_thickness = prm.get_double("Wall thickness");
       profile.clear();
-      for (const auto &pt : Utilities::split_string_list(prm.get("Profile"), ';'))
+      for (const auto &pt :
+           Utilities::split_string_list(prm.get("Profile"), ';'))
         {
           const auto rz = Utilities::split_string_list(pt, ',');
           double     r = 0, z = 0;
@@ -202,8 +209,8 @@ namespace shatter
             }
           profile.push_back({{r, z}});
         }
-      size_function   = prm.get("Size function");
-      optimise        = prm.get_bool("Optimise");
+      size_function        = prm.get("Size function");
+      optimise             = prm.get_bool("Optimise");
       facet_distance_ratio = prm.get_double("Facet distance ratio");
       if (!(facet_distance_ratio > 0))
         Parameters::throw_entry_error(input,
@@ -260,12 +267,13 @@ namespace shatter
           std::error_code ec;
           if (std::filesystem::exists(file_name, ec) &&
               !std::filesystem::is_regular_file(file_name, ec))
-            Parameters::throw_entry_error(input,
-                                          mpath,
-                                          "File name",
-                                          "'" + file_name +
-                                            "' is not a regular file; accepted: a "
-                                            "gmsh .msh file");
+            Parameters::throw_entry_error(
+              input,
+              mpath,
+              "File name",
+              "'" + file_name +
+                "' is not a regular file; accepted: a "
+                "gmsh .msh file");
           std::ifstream f(file_name);
           if (!f)
             Parameters::throw_entry_error(input,
@@ -312,10 +320,10 @@ namespace shatter
        * conversion adds lie on the curved surface, and split.
        */
       void
-      to_simplices(const Triangulation<3> &   hex,
-                   const Manifold<3> &        manifold,
-                   const types::boundary_id   curved_boundary,
-                   Triangulation<3> &         tria)
+      to_simplices(const Triangulation<3>  &hex,
+                   const Manifold<3>       &manifold,
+                   const types::boundary_id curved_boundary,
+                   Triangulation<3>        &tria)
       {
         Triangulation<3> flat;
         GridGenerator::flatten_triangulation(hex, flat);
@@ -351,14 +359,16 @@ namespace shatter
           double             first = 0, count = 0;
           s >> first;
           // gmsh 4: "blocks count min max"; gmsh 2: "count".
-          count = format.rfind("4", 0) == 0 ? (s >> count ? count : first) : first;
+          count =
+            format.rfind("4", 0) == 0 ? (s >> count ? count : first) : first;
           if (!(count >= 0) || count * 8 > double(size))
-            throw ExcInput("mesh file '" + file_name + "': its $" +
-                           (nodes ? "Nodes" : "Elements") + " header claims " +
-                           line.substr(0, 60) + " -> " +
-                           Utilities::to_string(count) + " entries, which need at least " +
-                           Utilities::to_string(8 * count) + " bytes, but the file has " +
-                           std::to_string(size) + " (a corrupt or truncated file)");
+            throw ExcInput(
+              "mesh file '" + file_name + "': its $" +
+              (nodes ? "Nodes" : "Elements") + " header claims " +
+              line.substr(0, 60) + " -> " + Utilities::to_string(count) +
+              " entries, which need at least " +
+              Utilities::to_string(8 * count) + " bytes, but the file has " +
+              std::to_string(size) + " (a corrupt or truncated file)");
         }
     }
 
@@ -392,8 +402,9 @@ namespace shatter
         {
           double n = 5; // tetrahedra per hexahedron
           for (unsigned int d = 0; d < 3; ++d)
-            n *= p.subdivisions.size() == 3 ? std::max(1., std::round(p.subdivisions[d] / p.size_factor)) :
-                                              std::max(p.shape == "plate" ? 2. : 1., along(size[d]));
+            n *= p.subdivisions.size() == 3 ?
+                   std::max(1., std::round(p.subdivisions[d] / p.size_factor)) :
+                   std::max(p.shape == "plate" ? 2. : 1., along(size[d]));
           return n;
         }
       if (p.shape == "hollow box")
@@ -410,13 +421,17 @@ namespace shatter
       if (p.shape == "cylinder" || p.shape == "sphere")
         {
           double refinements = 0;
-          while (p.radius / std::pow(2.0, refinements) > 1.5 * h && refinements < 6)
+          while (p.radius / std::pow(2.0, refinements) > 1.5 * h &&
+                 refinements < 6)
             ++refinements;
           const double fine = std::pow(8., refinements);
           if (p.shape == "sphere")
             return 7 * fine * 24;
           const double cell_length = p.radius / std::pow(2.0, refinements);
-          return 5 * std::max(1., std::round(p.length / cell_length / std::pow(2.0, refinements))) *
+          return 5 *
+                 std::max(1.,
+                          std::round(p.length / cell_length /
+                                     std::pow(2.0, refinements))) *
                  fine * 24;
         }
       if (p.shape == "revolution")
@@ -462,7 +477,7 @@ namespace shatter
       std::string   line;
       // Node coordinates by gmsh number, then the tetrahedra.
       std::unordered_map<long, std::array<double, 3>> x;
-      unsigned int count = 0, first = 0;
+      unsigned int                                    count = 0, first = 0;
       while (std::getline(in, line))
         {
           if (line.rfind("$Nodes", 0) == 0)
@@ -538,8 +553,8 @@ namespace shatter
         for (unsigned int d = 0; d < 3; ++d)
           n[d] = p.subdivisions.size() == 3 ?
                    std::max(1u,
-                            static_cast<unsigned int>(std::lround(
-                              p.subdivisions[d] / p.size_factor))) :
+                            static_cast<unsigned int>(
+                              std::lround(p.subdivisions[d] / p.size_factor))) :
                    cells_along(size[d], h);
         if (p.shape == "plate")
           {
@@ -572,15 +587,17 @@ namespace shatter
       /** A hollow box: hexes graded so that the walls are whole cells, the
        *  inner cells removed, then 24 tetrahedra per hex. */
       void
-      hollow_box_mesh(const MeshParameters &p, const double h, Triangulation<3> &tria)
+      hollow_box_mesh(const MeshParameters &p,
+                      const double          h,
+                      Triangulation<3>     &tria)
       {
         std::vector<std::vector<double>> steps(3);
         const double                     t = p.wall_thickness;
         for (unsigned int d = 0; d < 3; ++d)
           {
-            const double       inner = p.upper_corner[d] - p.lower_corner[d] - 2 * t;
-            const unsigned int nw    = cells_along(t, h);
-            const unsigned int ni    = cells_along(inner, h);
+            const double inner = p.upper_corner[d] - p.lower_corner[d] - 2 * t;
+            const unsigned int nw = cells_along(t, h);
+            const unsigned int ni = cells_along(inner, h);
             for (unsigned int k = 0; k < nw; ++k)
               steps[d].push_back(t / nw);
             for (unsigned int k = 0; k < ni; ++k)
@@ -589,8 +606,10 @@ namespace shatter
               steps[d].push_back(t / nw);
           }
         Triangulation<3> full, hex;
-        GridGenerator::subdivided_hyper_rectangle(
-          full, steps, p.lower_corner, p.upper_corner);
+        GridGenerator::subdivided_hyper_rectangle(full,
+                                                  steps,
+                                                  p.lower_corner,
+                                                  p.upper_corner);
         std::set<Triangulation<3>::active_cell_iterator> inside;
         for (const auto &cell : full.active_cell_iterators())
           {
@@ -602,7 +621,9 @@ namespace shatter
             if (interior)
               inside.insert(cell);
           }
-        GridGenerator::create_triangulation_with_removed_cells(full, inside, hex);
+        GridGenerator::create_triangulation_with_removed_cells(full,
+                                                               inside,
+                                                               hex);
         GridGenerator::convert_hypercube_to_simplex_mesh(hex, tria);
       }
 
@@ -614,19 +635,22 @@ namespace shatter
       {
         const double hex_size    = 1.5 * h;
         unsigned int refinements = 0;
-        while (radius / std::pow(2.0, refinements) > hex_size && refinements < 6)
+        while (radius / std::pow(2.0, refinements) > hex_size &&
+               refinements < 6)
           ++refinements;
         return refinements;
       }
 
       /** A cylinder along z from deal.II's hex cylinder. */
       void
-      cylinder_mesh(const MeshParameters &p, const double h, Triangulation<3> &tria)
+      cylinder_mesh(const MeshParameters &p,
+                    const double          h,
+                    Triangulation<3>     &tria)
       {
         // deal.II's cylinder lies along x.
         const unsigned int refinements = hex_refinements(p.radius, h);
-        const double   cell_length = p.radius / std::pow(2.0, refinements);
-        Triangulation<3> hex;
+        const double       cell_length = p.radius / std::pow(2.0, refinements);
+        Triangulation<3>   hex;
         GridGenerator::subdivided_cylinder(
           hex,
           std::max(1u,
@@ -641,10 +665,12 @@ namespace shatter
 
       /** A sphere from deal.II's hex ball. */
       void
-      sphere_mesh(const MeshParameters &p, const double h, Triangulation<3> &tria)
+      sphere_mesh(const MeshParameters &p,
+                  const double          h,
+                  Triangulation<3>     &tria)
       {
         const unsigned int refinements = hex_refinements(p.radius, h);
-        Triangulation<3> hex;
+        Triangulation<3>   hex;
         GridGenerator::hyper_ball(hex, Point<3>(), p.radius);
         hex.refine_global(refinements);
         to_simplices(hex, SphericalManifold<3>(Point<3>()), 0, tria);
@@ -653,22 +679,23 @@ namespace shatter
       /** A gmsh file, its counts and orientation checked before deal.II's
        *  GridIn reads it. */
       void
-      gmsh_mesh(const MeshParameters &    p,
-                const std::string &       where,
+      gmsh_mesh(const MeshParameters     &p,
+                const std::string        &where,
                 std::vector<std::string> &warnings,
-                Triangulation<3> &        tria)
+                Triangulation<3>         &tria)
       {
         check_gmsh_counts(p.file_name);
         const auto inverted = inverted_gmsh_tetrahedra(p.file_name);
         if (inverted.first > 0)
           warnings.push_back(
-            where + ": " + std::to_string(inverted.first) +
-            " tetrahedra of '" + p.file_name +
+            where + ": " + std::to_string(inverted.first) + " tetrahedra of '" +
+            p.file_name +
             "' have a negative volume (vertex order inverted; the first "
-            "is element " + std::to_string(inverted.second) +
+            "is element " +
+            std::to_string(inverted.second) +
             "); re-oriented on reading. Check the mesh generator's "
             "output.");
-        GridIn<3> in(tria);
+        GridIn<3>     in(tria);
         std::ifstream f(p.file_name);
         AssertThrow(f, ExcInput("cannot open mesh file '" + p.file_name + "'"));
         in.read_msh(f);
@@ -681,7 +708,7 @@ namespace shatter
        *  sphere at 4000 points, Fibonacci spiral). */
       void
       check_implicit_domain(const Function<3> &f,
-                            const Point<3> &   interior,
+                            const Point<3>    &interior,
                             const double       radius,
                             const std::string &where)
       {
@@ -691,16 +718,17 @@ namespace shatter
         const unsigned int n_samples = 4000;
         for (unsigned int k = 0; k < n_samples; ++k)
           {
-            const double z   = 1 - 2 * (k + 0.5) / n_samples;
-            const double rho = std::sqrt(1 - z * z);
-            const double phi = k * M_PI * (3 - std::sqrt(5.));
+            const double   z   = 1 - 2 * (k + 0.5) / n_samples;
+            const double   rho = std::sqrt(1 - z * z);
+            const double   phi = k * M_PI * (3 - std::sqrt(5.));
             const Point<3> q =
               interior +
               radius *
                 Tensor<1, 3>({rho * std::cos(phi), rho * std::sin(phi), z});
             AssertThrow(f.value(q) > 0,
-                        ExcInput(where + ": the body is not inside the "
-                                         "ball of 'Bounding radius' " +
+                        ExcInput(where +
+                                 ": the body is not inside the "
+                                 "ball of 'Bounding radius' " +
                                  Utilities::to_string(radius) +
                                  " m around 'Interior point' (the "
                                  "expression is not positive at " +
@@ -713,12 +741,12 @@ namespace shatter
       /** The body's volume: {f < 0} within the meshing ball, sampled over
        *  the mesh's box widened by two elements. */
       void
-      sample_volume(const Function<3> &     f,
-                    const Point<3> &        interior,
+      sample_volume(const Function<3>      &f,
+                    const Point<3>         &interior,
                     const double            radius,
                     const double            h,
                     const Triangulation<3> &tria,
-                    MeshVolume &            volume)
+                    MeshVolume             &volume)
       {
         Point<3> lo = tria.get_vertices()[0], hi = lo;
         for (const auto &v : tria.get_vertices())
@@ -738,9 +766,9 @@ namespace shatter
           });
         const auto          start = std::chrono::steady_clock::now();
         const SampledVolume sv    = sampled_volume(in_ball, lo, hi);
-        volume.seconds = std::chrono::duration<double>(
-                            std::chrono::steady_clock::now() - start)
-                            .count();
+        volume.seconds            = std::chrono::duration<double>(
+                           std::chrono::steady_clock::now() - start)
+                           .count();
         volume.exact          = sv.volume;
         volume.standard_error = sv.standard_error;
       }
@@ -749,22 +777,24 @@ namespace shatter
       void
       implicit_mesh(const MeshParameters &p,
                     const double          h,
-                    const std::string &   where,
-                    Triangulation<3> &    tria,
-                    MeshVolume *          volume)
+                    const std::string    &where,
+                    Triangulation<3>     &tria,
+                    MeshVolume           *volume)
       {
         std::map<std::string, double> constants;
         for (const auto &c : Utilities::split_string_list(p.constants, ','))
           {
             const auto kv = Utilities::split_string_list(c, '=');
             AssertThrow(kv.size() == 2,
-                        ExcInput(where + ": 'Function constants': expected "
-                                         "\"name=value\", got '" + c + "'"));
+                        ExcInput(where +
+                                 ": 'Function constants': expected "
+                                 "\"name=value\", got '" +
+                                 c + "'"));
             constants[kv[0]] = Utilities::string_to_double(kv[1]);
           }
-        std::unique_ptr<Function<3>> f;
-        Point<3>                     interior = p.interior_point;
-        double                       radius   = p.bounding_radius;
+        std::unique_ptr<Function<3>>       f;
+        Point<3>                           interior = p.interior_point;
+        double                             radius   = p.bounding_radius;
         std::vector<std::vector<Point<3>>> features;
         if (p.shape == "implicit")
           {
@@ -794,10 +824,10 @@ namespace shatter
                                          "positive at 'Interior point'"));
           }
         ImplicitMeshData data;
-        data.element_size = h;
-        data.size_field   = size.get();
-        data.size_scale   = p.size_factor;
-        data.optimise     = p.optimise;
+        data.element_size         = h;
+        data.size_field           = size.get();
+        data.size_scale           = p.size_factor;
+        data.optimise             = p.optimise;
         data.facet_distance_ratio = p.facet_distance_ratio;
         data.features             = features;
         mesh_implicit_function(*f, interior, radius, data, tria);
@@ -809,10 +839,10 @@ namespace shatter
        *  and than twice the sampling error is a warning (the body is that
        *  much light). */
       void
-      check_meshed_volume(const MeshParameters &    p,
-                          const std::string &       where,
-                          const Triangulation<3> &  tria,
-                          MeshVolume &              volume,
+      check_meshed_volume(const MeshParameters     &p,
+                          const std::string        &where,
+                          const Triangulation<3>   &tria,
+                          MeshVolume               &volume,
                           std::vector<std::string> &warnings)
       {
         volume.meshed = 0;
@@ -826,7 +856,7 @@ namespace shatter
         if (p.shape == "box" || p.shape == "plate")
           {
             const Tensor<1, 3> size = p.upper_corner - p.lower_corner;
-            volume.exact           = std::abs(size[0] * size[1] * size[2]);
+            volume.exact            = std::abs(size[0] * size[1] * size[2]);
           }
         const double deficit = volume.exact - volume.meshed;
         auto         num     = [](const double x, const int digits) {
@@ -843,18 +873,19 @@ namespace shatter
             num(volume.exact, 4) +
             " m^3): its mass is short by as much; for a finer boundary lower "
             "'Facet distance ratio' (now " +
-            num(p.facet_distance_ratio, 3) + "; the deficit shrinks with it, "
-            "e.g. " + num(p.facet_distance_ratio / 4, 3) +
-            ") or the 'Element size'");
+            num(p.facet_distance_ratio, 3) +
+            "; the deficit shrinks with it, "
+            "e.g. " +
+            num(p.facet_distance_ratio / 4, 3) + ") or the 'Element size'");
       }
     } // namespace
 
     void
-    create_mesh(const MeshParameters &    p,
-                Triangulation<3> &        tria,
-                const std::string &       where,
+    create_mesh(const MeshParameters     &p,
+                Triangulation<3>         &tria,
+                const std::string        &where,
                 std::vector<std::string> &warnings,
-                MeshVolume *              volume)
+                MeshVolume               *volume)
     {
       tria.clear();
       const double h = p.element_size_used();
@@ -881,8 +912,7 @@ namespace shatter
         }
       catch (const std::exception &e)
         {
-          throw ExcInput(where + ": could not create the " + p.shape +
-                         " mesh" +
+          throw ExcInput(where + ": could not create the " + p.shape + " mesh" +
                          (p.shape == "gmsh" ? " from '" + p.file_name + "'" :
                                               std::string()) +
                          ": " + message_of(e));
@@ -894,8 +924,9 @@ namespace shatter
         check_meshed_volume(p, where, tria, *volume, warnings);
       for (const auto &cell : tria.active_cell_iterators())
         AssertThrow(cell->reference_cell() == ReferenceCells::Tetrahedron,
-                    ExcInput(where + ": the mesh contains a cell that is not a "
-                                     "tetrahedron (cell " +
+                    ExcInput(where +
+                             ": the mesh contains a cell that is not a "
+                             "tetrahedron (cell " +
                              std::to_string(cell->active_cell_index()) +
                              "); shatter needs linear tetrahedra"));
     }

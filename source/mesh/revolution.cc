@@ -29,9 +29,8 @@ namespace shatter
         const double l2 = ex * ex + ez * ez;
         double       s  = 0;
         if (l2 > 0)
-          s = std::clamp(((q[0] - a[0]) * ex + (q[1] - a[1]) * ez) / l2,
-                         0.,
-                         1.);
+          s =
+            std::clamp(((q[0] - a[0]) * ex + (q[1] - a[1]) * ez) / l2, 0., 1.);
         const double dx = q[0] - a[0] - s * ex, dz = q[1] - a[1] - s * ez;
         return dx * dx + dz * dz;
       }
@@ -57,14 +56,14 @@ namespace shatter
           {
             const P2 &P0 = q[k - 1], &P1 = q[k], &P2_ = q[k + 1],
                      &P3 = q[k + 2];
-            auto knot = [](const P2 &a, const P2 &b) {
+            auto knot    = [](const P2 &a, const P2 &b) {
               return std::sqrt(
                 std::max(norm(P2{{b[0] - a[0], b[1] - a[1]}}), 1e-30));
             };
             const double t0 = 0, t1 = t0 + knot(P0, P1),
                          t2 = t1 + knot(P1, P2_), t3 = t2 + knot(P2_, P3);
-            auto lerp = [](const P2 &a,
-                           const P2 &b,
+            auto lerp = [](const P2    &a,
+                           const P2    &b,
                            const double ta,
                            const double tb,
                            const double t) {
@@ -114,8 +113,7 @@ namespace shatter
         }
       samples = catmull_rom(profile, 64);
 
-      double rmax = 0, zmin = std::numeric_limits<double>::max(),
-             zmax = -zmin;
+      double rmax = 0, zmin = std::numeric_limits<double>::max(), zmax = -zmin;
       for (const auto &s : samples)
         {
           rmax = std::max(rmax, s[0]);
@@ -124,7 +122,7 @@ namespace shatter
         }
       // The table covers the wall with a margin of one thickness; its
       // spacing resolves the wall with 10 points, at most 2^22 entries.
-      spacing = thickness / 10;
+      spacing             = thickness / 10;
       const double margin = thickness;
       r0                  = 0;
       z0                  = zmin - margin;
@@ -166,9 +164,9 @@ namespace shatter
         }
       const unsigned int i = static_cast<unsigned int>(u),
                          j = static_cast<unsigned int>(v);
-      const double       a = u - i, b = v - j;
-      const float *      t = table.data() + static_cast<std::size_t>(j) * nr + i;
-      const double       d = (1 - a) * (1 - b) * t[0] + a * (1 - b) * t[1] +
+      const double a = u - i, b = v - j;
+      const float *t = table.data() + static_cast<std::size_t>(j) * nr + i;
+      const double d = (1 - a) * (1 - b) * t[0] + a * (1 - b) * t[1] +
                        (1 - a) * b * t[nr] + a * b * t[nr + 1];
       return d - thickness / 2;
     }
@@ -180,9 +178,9 @@ namespace shatter
       const unsigned int                 n = samples.size();
       for (const bool last : {false, true})
         {
-          const P2 &end  = last ? samples[n - 1] : samples[0];
-          const P2 &prev = last ? samples[n - 2] : samples[1];
-          const P2  d{{end[0] - prev[0], end[1] - prev[1]}};
+          const P2    &end  = last ? samples[n - 1] : samples[0];
+          const P2    &prev = last ? samples[n - 2] : samples[1];
+          const P2     d{{end[0] - prev[0], end[1] - prev[1]}};
           const double l = norm(d);
           const double r = end[0] + 0.5 * thickness * d[0] / l,
                        z = end[1] + 0.5 * thickness * d[1] / l;
@@ -217,8 +215,7 @@ namespace shatter
       for (const auto &s : samples)
         for (const double sign : {-1., 1.})
           R = std::max(R,
-                       std::hypot(sign * s[0] - c[0], s[1] - c[2]) +
-                         thickness);
+                       std::hypot(sign * s[0] - c[0], s[1] - c[2]) + thickness);
       return 1.1 * R;
     }
   } // namespace Mesh

@@ -9,15 +9,15 @@ namespace shatter
   {
     SampledVolume
     sampled_volume(const Function<3> &f,
-                   const Point<3> &   lower,
-                   const Point<3> &   upper,
+                   const Point<3>    &lower,
+                   const Point<3>    &upper,
                    const double       relative_tolerance)
     {
       SampledVolume result;
       for (unsigned int n = 64; n <= 256; n *= 2)
         {
           const Tensor<1, 3> size = upper - lower;
-          const double       cell = size[0] * size[1] * size[2] / (double(n) * n * n);
+          const double cell = size[0] * size[1] * size[2] / (double(n) * n * n);
           // A small linear congruential generator: the same samples on
           // every machine.
           std::uint64_t state  = 0x9E3779B97F4A7C15ull;

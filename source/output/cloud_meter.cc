@@ -12,7 +12,8 @@ namespace shatter
     {
       /** The value below which the fraction @p q of the weight lies. */
       double
-      quantile(std::vector<std::pair<double, double>> &value_weight, const double q)
+      quantile(std::vector<std::pair<double, double>> &value_weight,
+               const double                            q)
       {
         if (value_weight.empty())
           return 0;
@@ -31,11 +32,11 @@ namespace shatter
       }
     } // namespace
 
-    CloudMeter::CloudMeter(const State::State & state,
-                           const unsigned int   bumper,
-                           const Tensor<1, 3> & point_,
-                           const Tensor<1, 3> & direction,
-                           std::vector<double>  melting)
+    CloudMeter::CloudMeter(const State::State &state,
+                           const unsigned int  bumper,
+                           const Tensor<1, 3> &point_,
+                           const Tensor<1, 3> &direction,
+                           std::vector<double> melting)
       : bumper(bumper)
       , melting(std::move(melting))
     {
@@ -72,37 +73,39 @@ namespace shatter
     }
 
     CloudMeasurement
-    CloudMeter::measure(const State::State &             state,
+    CloudMeter::measure(const State::State              &state,
                         const double                     t,
                         const std::vector<unsigned int> &particle_nodes,
-                        const std::vector<double> &      temperatures) const
+                        const std::vector<double>       &temperatures) const
     {
-      const auto &     nodes = state.nodes;
-      const auto &     el    = state.elements;
+      const auto      &nodes = state.nodes;
+      const auto      &el    = state.elements;
       CloudMeasurement r;
       r.time = t;
-      auto axial = [&](const double *x, double &s, double &radius, double *radial_dir) {
-        double rel[3];
-        s = 0;
-        for (unsigned int d = 0; d < 3; ++d)
-          {
-            rel[d] = x[d] - point[d];
-            s += rel[d] * dir[d];
-          }
-        double r2 = 0;
-        for (unsigned int d = 0; d < 3; ++d)
-          {
-            radial_dir[d] = rel[d] - s * dir[d];
-            r2 += radial_dir[d] * radial_dir[d];
-          }
-        radius = std::sqrt(r2);
-        for (unsigned int d = 0; d < 3; ++d)
-          radial_dir[d] = radius > 0 ? radial_dir[d] / radius : 0.;
-      };
+      auto axial =
+        [&](const double *x, double &s, double &radius, double *radial_dir) {
+          double rel[3];
+          s = 0;
+          for (unsigned int d = 0; d < 3; ++d)
+            {
+              rel[d] = x[d] - point[d];
+              s += rel[d] * dir[d];
+            }
+          double r2 = 0;
+          for (unsigned int d = 0; d < 3; ++d)
+            {
+              radial_dir[d] = rel[d] - s * dir[d];
+              r2 += radial_dir[d] * radial_dir[d];
+            }
+          radius = std::sqrt(r2);
+          for (unsigned int d = 0; d < 3; ++d)
+            radial_dir[d] = radius > 0 ? radial_dir[d] / radius : 0.;
+        };
       // The cloud: behind the rear face, moving downrange faster than V/10.
-      std::vector<std::pair<double, double>> position, axial_velocity, radial_velocity;
-      std::vector<std::uint8_t>              in_cloud(nodes.n, 0);
-      double                                 m_all = 0, m_fast = 0;
+      std::vector<std::pair<double, double>> position, axial_velocity,
+        radial_velocity;
+      std::vector<std::uint8_t> in_cloud(nodes.n, 0);
+      double                    m_all = 0, m_fast = 0;
       for (unsigned int i = 0; i < nodes.n; ++i)
         {
           double s, radius, e_r[3];
@@ -132,7 +135,7 @@ namespace shatter
       r.leading_edge    = quantile(position, 0.99);
       r.axial_velocity  = quantile(axial_velocity, 0.99);
       r.radial_velocity = quantile(radial_velocity, 0.99);
-      double molten = 0;
+      double molten     = 0;
       for (unsigned int k = 0; k < particle_nodes.size(); ++k)
         {
           const unsigned int i = particle_nodes[k];
@@ -160,7 +163,8 @@ namespace shatter
                 s_c += 0.25 * (nodes.x[3 * i + d] - point[d]) * dir[d];
                 v_c += 0.25 * nodes.v[3 * i + d] * dir[d];
               }
-          if (s_c < s_front - thickness || s_c > s_rear + thickness || std::abs(v_c) > 0.1 * V)
+          if (s_c < s_front - thickness || s_c > s_rear + thickness ||
+              std::abs(v_c) > 0.1 * V)
             continue;
           for (const unsigned int i : el.nodes[e])
             {
@@ -169,7 +173,8 @@ namespace shatter
               r_min = std::min(r_min, radius);
             }
         }
-      r.hole_diameter = r_min < std::numeric_limits<double>::max() ? 2 * r_min : 0.;
+      r.hole_diameter =
+        r_min < std::numeric_limits<double>::max() ? 2 * r_min : 0.;
       return r;
     }
 

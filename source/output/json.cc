@@ -19,7 +19,8 @@ namespace shatter
       builder["precision"]               = 10;
       builder["precisionType"]           = "significant";
       std::ostringstream out;
-      std::unique_ptr<Json::StreamWriter>(builder.newStreamWriter())->write(value, &out);
+      std::unique_ptr<Json::StreamWriter>(builder.newStreamWriter())
+        ->write(value, &out);
       out << '\n';
       return out.str();
     }

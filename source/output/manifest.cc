@@ -1,7 +1,7 @@
 #include <shatter/output/manifest.h>
 
-#include <sys/file.h>
 #include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -37,9 +37,9 @@ namespace shatter
           std::ofstream         out;
         };
 
-        std::mutex                   mutex;
-        std::map<std::string, int>   locks;   // canonical folder -> fd
-        std::map<std::string, Open>  folders; // canonical folder -> manifest
+        std::mutex                  mutex;
+        std::map<std::string, int>  locks;   // canonical folder -> fd
+        std::map<std::string, Open> folders; // canonical folder -> manifest
 
         /** @p path relative to @p dir, or empty if it is not inside. */
         std::string
@@ -47,7 +47,8 @@ namespace shatter
         {
           const auto rel = fs::path(canonical(path)).lexically_relative(dir);
           const auto s   = rel.string();
-          if (s.empty() || s == "." || s.rfind("..", 0) == 0 || rel.is_absolute())
+          if (s.empty() || s == "." || s.rfind("..", 0) == 0 ||
+              rel.is_absolute())
             return {};
           return s;
         }
@@ -72,7 +73,7 @@ namespace shatter
         if (locks.count(c))
           return false;
         const std::string file = (fs::path(c) / lock_name).string();
-        const int         fd   = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+        const int fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
         if (fd < 0)
           throw std::runtime_error("cannot create the lock file '" + file +
                                    "': " + std::strerror(errno));
@@ -81,21 +82,24 @@ namespace shatter
             char    pid[32] = {0};
             ssize_t n       = ::pread(fd, pid, sizeof(pid) - 1, 0);
             ::close(fd);
-            std::string who = n > 0 ? std::string(pid, std::min<ssize_t>(n, 31)) : "";
+            std::string who =
+              n > 0 ? std::string(pid, std::min<ssize_t>(n, 31)) : "";
             who.erase(std::remove(who.begin(), who.end(), '\n'), who.end());
             // The run that started this process (Render after run) holds it.
             if (!who.empty() && who == std::to_string(::getppid()))
               return false;
-            throw std::runtime_error("another shatter run" +
-                                     (who.empty() ? std::string() : " (process " + who + ")") +
-                                     " is writing into '" + dir +
-                                     "'; wait for it to end, or choose another "
-                                     "Simulation/Output directory");
+            throw std::runtime_error(
+              "another shatter run" +
+              (who.empty() ? std::string() : " (process " + who + ")") +
+              " is writing into '" + dir +
+              "'; wait for it to end, or choose another "
+              "Simulation/Output directory");
           }
         const std::string pid = std::to_string(::getpid()) + "\n";
         if (::ftruncate(fd, 0) == 0)
           {
-            [[maybe_unused]] const auto w = ::pwrite(fd, pid.data(), pid.size(), 0);
+            [[maybe_unused]] const auto w =
+              ::pwrite(fd, pid.data(), pid.size(), 0);
           }
         locks[c] = fd;
         return true;
@@ -139,7 +143,7 @@ namespace shatter
       {
         const std::string           c = canonical(dir);
         std::lock_guard<std::mutex> guard(mutex);
-        Open &                      o = folders[c];
+        Open                       &o = folders[c];
         o.listed.clear();
         if (append)
           for (const auto &p : read(c))
@@ -188,16 +192,20 @@ namespace shatter
               continue;
             const fs::path  p = fs::path(dir) / rel;
             std::error_code ec;
-            if (fs::is_regular_file(fs::symlink_status(p, ec)) || fs::is_symlink(p))
+            if (fs::is_regular_file(fs::symlink_status(p, ec)) ||
+                fs::is_symlink(p))
               n += fs::remove(p, ec);
-            for (auto q = fs::path(rel).parent_path(); !q.empty(); q = q.parent_path())
+            for (auto q = fs::path(rel).parent_path(); !q.empty();
+                 q      = q.parent_path())
               parents.insert(q.string());
           }
         // Deepest folders first (longer paths sort after their parents).
         std::vector<std::string> order(parents.begin(), parents.end());
-        std::sort(order.begin(), order.end(), [](const std::string &a, const std::string &b) {
-          return a.size() > b.size();
-        });
+        std::sort(order.begin(),
+                  order.end(),
+                  [](const std::string &a, const std::string &b) {
+                    return a.size() > b.size();
+                  });
         for (const auto &q : order)
           {
             std::error_code ec;

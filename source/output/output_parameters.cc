@@ -64,19 +64,20 @@ namespace shatter
                         "[s]; 0: never by time. SIGINT and SIGTERM always "
                         "write one before the run stops.");
       prm.enter_subsection("Debris cloud");
-      prm.declare_entry("Bumper",
-                        "",
-                        Patterns::Anything(),
-                        "A body of Scene/Bodies: the bumper of a Whipple-shield "
-                        "shot. Then every frame adds a row to cloud.csv and "
-                        "summary.json has a section debris_cloud: the hole's "
-                        "diameter, the cloud's leading edge behind the bumper's "
-                        "rear face (99 % mass quantile) and its axial and radial velocities (99 % "
-                        "mass quantiles), its mass, kinetic energy, particles "
-                        "and molten fraction, and the scene's mass fraction faster "
-                        "than 1.1 times the impact speed (the cloud: what is behind the "
-                        "rear face moving downrange faster than a tenth of the "
-                        "impact speed). Empty: none of this.");
+      prm.declare_entry(
+        "Bumper",
+        "",
+        Patterns::Anything(),
+        "A body of Scene/Bodies: the bumper of a Whipple-shield "
+        "shot. Then every frame adds a row to cloud.csv and "
+        "summary.json has a section debris_cloud: the hole's "
+        "diameter, the cloud's leading edge behind the bumper's "
+        "rear face (99 % mass quantile) and its axial and radial velocities (99 % "
+        "mass quantiles), its mass, kinetic energy, particles "
+        "and molten fraction, and the scene's mass fraction faster "
+        "than 1.1 times the impact speed (the cloud: what is behind the "
+        "rear face moving downrange faster than a tenth of the "
+        "impact speed). Empty: none of this.");
       prm.declare_entry("Axis point",
                         "0, 0, 0",
                         Parameters::vector_pattern(),
@@ -90,34 +91,37 @@ namespace shatter
     }
 
     void
-    OutputParameters::parse_parameters(ParameterHandler &prm,
+    OutputParameters::parse_parameters(ParameterHandler            &prm,
                                        const Parameters::InputFile &input)
     {
       prm.enter_subsection("Output");
-      frame_interval    = prm.get_double("Frame interval");
-      write_frames      = prm.get_bool("Write frames");
+      frame_interval        = prm.get_double("Frame interval");
+      write_frames          = prm.get_bool("Write frames");
       field_output_interval = prm.get_double("Field output interval");
-      write_render_states = prm.get_bool("Write render states");
-      history_interval  = prm.get_integer("History interval");
+      write_render_states   = prm.get_bool("Write render states");
+      history_interval      = prm.get_integer("History interval");
       probe_points      = Parameters::parse_point_list(prm.get("Probe points"),
                                                   "Output/Probe points");
       progress_interval = prm.get_double("Progress interval");
       checkpoint_interval      = prm.get_integer("Checkpoint interval");
       checkpoint_wall_interval = prm.get_double("Checkpoint wall interval");
       prm.enter_subsection("Debris cloud");
-      cloud_bumper     = Utilities::trim(prm.get("Bumper"));
-      cloud_axis_point = Parameters::parse_point(prm.get("Axis point"),
-                                                 "Output/Debris cloud/Axis point");
-      const Point<3> d = Parameters::parse_point(prm.get("Axis direction"),
-                                                 "Output/Debris cloud/Axis direction");
+      cloud_bumper = Utilities::trim(prm.get("Bumper"));
+      cloud_axis_point =
+        Parameters::parse_point(prm.get("Axis point"),
+                                "Output/Debris cloud/Axis point");
+      const Point<3> d =
+        Parameters::parse_point(prm.get("Axis direction"),
+                                "Output/Debris cloud/Axis direction");
       for (unsigned int k = 0; k < 3; ++k)
         cloud_direction[k] = d[k];
       if (!(cloud_direction.norm() > 0))
-        Parameters::throw_entry_error(input,
-                                      "Output/Debris cloud",
-                                      "Axis direction",
-                                      "the zero vector has no direction; accepted: "
-                                      "the impact direction, e.g. 0, 0, -1");
+        Parameters::throw_entry_error(
+          input,
+          "Output/Debris cloud",
+          "Axis direction",
+          "the zero vector has no direction; accepted: "
+          "the impact direction, e.g. 0, 0, -1");
       prm.leave_subsection();
       prm.leave_subsection();
     }

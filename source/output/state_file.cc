@@ -41,7 +41,10 @@ namespace shatter
       }
 
       void
-      unshuffle(const std::string &in, char *data, const std::size_t n, const std::size_t width)
+      unshuffle(const std::string &in,
+                char              *data,
+                const std::size_t  n,
+                const std::size_t  width)
       {
         for (std::size_t b = 0; b < width; ++b)
           for (std::size_t i = 0; i < n; ++i)
@@ -57,14 +60,16 @@ namespace shatter
     }
 
     void
-    StateFile::add(const std::string &name, const std::vector<std::uint32_t> &data)
+    StateFile::add(const std::string                &name,
+                   const std::vector<std::uint32_t> &data)
     {
       words[name] = data;
       order.emplace_back(name, 1);
     }
 
     void
-    StateFile::add(const std::string &name, const std::vector<std::uint8_t> &data)
+    StateFile::add(const std::string               &name,
+                   const std::vector<std::uint8_t> &data)
     {
       bytes[name] = data;
       order.emplace_back(name, 2);
@@ -82,7 +87,7 @@ namespace shatter
           put(out, std::uint32_t(name.size()));
           out.append(name);
           put(out, std::uint8_t(type));
-          const void *  data  = nullptr;
+          const void   *data  = nullptr;
           std::uint64_t count = 0, size = 0;
           if (type == 0)
             {
@@ -121,15 +126,16 @@ namespace shatter
                         reinterpret_cast<const Bytef *>(planes.data()),
                         planes.size(),
                         Z_BEST_SPEED) != Z_OK)
-            throw std::runtime_error("zlib could not compress the array '" + name +
-                                     "' of the state file '" + file + "'");
+            throw std::runtime_error("zlib could not compress the array '" +
+                                     name + "' of the state file '" + file +
+                                     "'");
           put(out, std::uint64_t(packed_size));
           out.append(packed.data(), packed_size);
         }
       put(out,
           std::uint32_t(crc32_z(crc32(0L, Z_NULL, 0),
-                              reinterpret_cast<const Bytef *>(out.data()),
-                              static_cast<z_size_t>(out.size()))));
+                                reinterpret_cast<const Bytef *>(out.data()),
+                                static_cast<z_size_t>(out.size()))));
       out.append(end_magic, 8);
       put(out, std::uint64_t(out.size() + sizeof(std::uint64_t)));
 
@@ -141,7 +147,8 @@ namespace shatter
           throw std::runtime_error("cannot write the state file '" + tmp + "'");
       }
       if (std::rename(tmp.c_str(), file.c_str()) != 0)
-        throw std::runtime_error("cannot rename '" + tmp + "' to '" + file + "'");
+        throw std::runtime_error("cannot rename '" + tmp + "' to '" + file +
+                                 "'");
       Manifest::note(file);
     }
 
@@ -153,10 +160,10 @@ namespace shatter
         throw std::runtime_error("cannot open the state file '" + file + "'");
       std::stringstream ss;
       ss << f.rdbuf();
-      const std::string in = ss.str();
-      auto fail = [&](const std::string &what) -> void {
-        throw std::runtime_error("'" + file + "' is not a valid shatter state file: " +
-                                 what);
+      const std::string in   = ss.str();
+      auto              fail = [&](const std::string &what) -> void {
+        throw std::runtime_error(
+          "'" + file + "' is not a valid shatter state file: " + what);
       };
       if (in.size() < 8 + 8 + 16 || std::memcmp(in.data(), start_magic, 8) != 0)
         fail("it does not start with the magic SHTRSTAT (a foreign file)");
@@ -164,7 +171,8 @@ namespace shatter
       std::memcpy(&stated, in.data() + in.size() - 8, 8);
       if (std::memcmp(in.data() + in.size() - 16, end_magic, 8) != 0 ||
           stated != in.size())
-        fail("it is truncated (" + std::to_string(in.size()) + " bytes; the end "
+        fail("it is truncated (" + std::to_string(in.size()) +
+             " bytes; the end "
              "marker is missing or states another size)");
       // The CRC-32 of everything before it (format version 2 on).
       std::uint32_t v0 = 0;
@@ -177,9 +185,10 @@ namespace shatter
           data_end -= 4;
           std::uint32_t stored = 0;
           std::memcpy(&stored, in.data() + data_end, 4);
-          const auto computed = std::uint32_t(crc32_z(crc32(0L, Z_NULL, 0),
-                                                    reinterpret_cast<const Bytef *>(in.data()),
-                                                    static_cast<z_size_t>(data_end)));
+          const auto computed =
+            std::uint32_t(crc32_z(crc32(0L, Z_NULL, 0),
+                                  reinterpret_cast<const Bytef *>(in.data()),
+                                  static_cast<z_size_t>(data_end)));
           if (stored != computed)
             fail("its CRC-32 does not match its contents (the file is corrupt: "
                  "written by a failing disk, or changed after the run)");
@@ -194,8 +203,8 @@ namespace shatter
       std::uint32_t v = 0, n_arrays = 0;
       take(&v, 4);
       if (v < 1 || v > version)
-        fail("format version " + std::to_string(v) + ", this reader knows 1 to " +
-             std::to_string(version));
+        fail("format version " + std::to_string(v) +
+             ", this reader knows 1 to " + std::to_string(version));
       take(&n_arrays, 4);
       StateFile s;
       s.source = file;
@@ -211,15 +220,20 @@ namespace shatter
           std::uint64_t count = 0;
           take(&type, 1);
           take(&count, 8);
-          const std::size_t width = type == 0 ? 8 : type == 1 ? 4 : type == 2 ? 1 : 0;
+          const std::size_t width = type == 0 ? 8 :
+                                    type == 1 ? 4 :
+                                    type == 2 ? 1 :
+                                                0;
           if (width == 0)
-            fail("array '" + name + "' has the unknown type " + std::to_string(type));
+            fail("array '" + name + "' has the unknown type " +
+                 std::to_string(type));
           // The array's bytes: raw up to version 2, deflated byte planes
           // from version 3 on.
-          char *dst = nullptr;
-          auto  target = [&]() -> char * {
+          char *dst    = nullptr;
+          auto  target = [&]() -> char  *{
             if (count > std::uint64_t(1) << 40)
-              fail("array '" + name + "' states " + std::to_string(count) + " values");
+              fail("array '" + name + "' states " + std::to_string(count) +
+                   " values");
             if (type == 0)
               {
                 s.doubles[name].resize(count);
@@ -236,7 +250,8 @@ namespace shatter
           if (v < 3)
             {
               if (count > (in.size() - pos) / width)
-                fail("array '" + name + "' states more data than the file holds");
+                fail("array '" + name +
+                     "' states more data than the file holds");
               dst = target();
               take(dst, count * width);
             }
@@ -245,8 +260,10 @@ namespace shatter
               std::uint64_t packed = 0;
               take(&packed, 8);
               // Deflate packs at most about 1032:1.
-              if (packed > data_end - pos || count > (packed + 64) * 1100 / width)
-                fail("array '" + name + "' states more data than the file holds");
+              if (packed > data_end - pos ||
+                  count > (packed + 64) * 1100 / width)
+                fail("array '" + name +
+                     "' states more data than the file holds");
               dst = target();
               if (count == 0)
                 {
@@ -282,7 +299,8 @@ namespace shatter
     {
       const auto it = doubles.find(name);
       if (it == doubles.end())
-        throw std::runtime_error("'" + source + "' has no float64 array '" + name + "'");
+        throw std::runtime_error("'" + source + "' has no float64 array '" +
+                                 name + "'");
       return it->second;
     }
 
@@ -291,7 +309,8 @@ namespace shatter
     {
       const auto it = words.find(name);
       if (it == words.end())
-        throw std::runtime_error("'" + source + "' has no uint32 array '" + name + "'");
+        throw std::runtime_error("'" + source + "' has no uint32 array '" +
+                                 name + "'");
       return it->second;
     }
 
@@ -300,7 +319,8 @@ namespace shatter
     {
       const auto it = bytes.find(name);
       if (it == bytes.end())
-        throw std::runtime_error("'" + source + "' has no uint8 array '" + name + "'");
+        throw std::runtime_error("'" + source + "' has no uint8 array '" +
+                                 name + "'");
       return it->second;
     }
   } // namespace Output

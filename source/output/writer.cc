@@ -1,18 +1,19 @@
 #include <deal.II/base/data_out_base.h>
+
 #include <deal.II/dofs/dof_handler.h>
+
 #include <deal.II/fe/fe_simplex_p.h>
 #include <deal.II/fe/fe_system.h>
 #include <deal.II/fe/mapping_fe.h>
+
 #include <deal.II/lac/vector.h>
+
 #include <deal.II/numerics/data_out.h>
 
 #include <shatter/base/exceptions.h>
-#include <shatter/output/state_file.h>
 #include <shatter/output/manifest.h>
+#include <shatter/output/state_file.h>
 #include <shatter/output/writer.h>
-
-#include <cstdio>
-#include <filesystem>
 
 #include <cmath>
 #include <cstdio>
@@ -104,7 +105,7 @@ if "--screenshot" in sys.argv:
     double
     von_mises(const double *s)
     {
-      const double p = (s[0] + s[1] + s[2]) / 3;
+      const double p  = (s[0] + s[1] + s[2]) / 3;
       const double d0 = s[0] - p, d1 = s[1] - p, d2 = s[2] - p;
       return std::sqrt(1.5 * (d0 * d0 + d1 * d1 + d2 * d2 +
                               2 * (s[3] * s[3] + s[4] * s[4] + s[5] * s[5])));
@@ -127,10 +128,10 @@ if "--screenshot" in sys.argv:
     };
 
     Writer::Writer(const OutputParameters &params,
-                   const std::string &     directory,
+                   const std::string      &directory,
                    const bool              overwrite,
-                   State::Setup &          setup,
-                   const State::State &    state,
+                   State::Setup           &setup,
+                   const State::State     &state,
                    const bool              resume)
       : params(params)
       , dir(directory)
@@ -144,9 +145,10 @@ if "--screenshot" in sys.argv:
       {
         std::error_code ec;
         if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
-          throw ExcInput("Simulation/Output directory '" + dir +
-                         "' is a file, not a folder; accepted: a folder (new or "
-                         "written by an earlier shatter run)");
+          throw ExcInput(
+            "Simulation/Output directory '" + dir +
+            "' is a file, not a folder; accepted: a folder (new or "
+            "written by an earlier shatter run)");
         fs::create_directories(dir, ec);
         if (ec)
           throw ExcInput("Simulation/Output directory '" + dir +
@@ -183,15 +185,16 @@ if "--screenshot" in sys.argv:
       else if (!held.empty())
         {
           AssertThrow(Manifest::exists(dir),
-                      ExcInput("--overwrite: '" + dir + "' holds " +
-                               std::to_string(held.size()) + " entr" +
-                               (held.size() == 1 ? "y" : "ies") + " (" + held[0] +
-                               (held.size() > 1 ? ", ..." : "") + ") but no " +
-                               Manifest::file_name +
-                               ": it was not written by a shatter run (or by one "
-                               "older than the manifest), and --overwrite removes "
-                               "only what a run recorded; empty the folder yourself "
-                               "or choose another Simulation/Output directory"));
+                      ExcInput(
+                        "--overwrite: '" + dir + "' holds " +
+                        std::to_string(held.size()) + " entr" +
+                        (held.size() == 1 ? "y" : "ies") + " (" + held[0] +
+                        (held.size() > 1 ? ", ..." : "") + ") but no " +
+                        Manifest::file_name +
+                        ": it was not written by a shatter run (or by one "
+                        "older than the manifest), and --overwrite removes "
+                        "only what a run recorded; empty the folder yourself "
+                        "or choose another Simulation/Output directory"));
           remove_on_start = true;
         }
 
@@ -202,7 +205,10 @@ if "--screenshot" in sys.argv:
       const auto &el    = state.elements;
       for (const auto &p : params.probe_points)
         {
-          Probe  probe{p, numbers::invalid_unsigned_int, {{0, 0, 0, 0}}, Point<3>()};
+          Probe  probe{p,
+                      numbers::invalid_unsigned_int,
+                      {{0, 0, 0, 0}},
+                      Point<3>()};
           double best = -std::numeric_limits<double>::max();
           for (unsigned int e = 0; e < el.n; ++e)
             {
@@ -231,7 +237,8 @@ if "--screenshot" in sys.argv:
             }
           for (unsigned int a = 0; a < 4; ++a)
             for (unsigned int d = 0; d < 3; ++d)
-              probe.centroid[d] += 0.25 * nodes.x0[3 * el.nodes[probe.element][a] + d];
+              probe.centroid[d] +=
+                0.25 * nodes.x0[3 * el.nodes[probe.element][a] + d];
           AssertThrow(best > -1e-6,
                       ExcInput("Output/Probe points: the point " +
                                Utilities::to_string(p[0]) + ", " +
@@ -289,7 +296,9 @@ if "--screenshot" in sys.argv:
           // probe's requested point, element and centroid at t = 0.
           probes_file << "time,step,probe,element,x,y,z,vx,vy,vz,sxx,syy,szz,"
                          "sxy,sxz,syz,von_mises,pressure,J"
-                      << (hydrodynamic ? ",plastic_strain,temperature,damage,failed" : "")
+                      << (hydrodynamic ?
+                            ",plastic_strain,temperature,damage,failed" :
+                            "")
                       << "\n";
         }
 
@@ -298,9 +307,11 @@ if "--screenshot" in sys.argv:
     }
 
     void
-    Writer::resume_file(std::ofstream &file, const std::string &name, const std::uint64_t size)
+    Writer::resume_file(std::ofstream      &file,
+                        const std::string  &name,
+                        const std::uint64_t size)
     {
-      namespace fs = std::filesystem;
+      namespace fs        = std::filesystem;
       const fs::path path = fs::path(dir) / name;
       if (size == 0 && !fs::exists(path))
         return;
@@ -324,7 +335,8 @@ if "--screenshot" in sys.argv:
 
     Writer::~Writer()
     {
-      for (std::ofstream *f : {&history, &probes_file, &fragments_file, &log_file})
+      for (std::ofstream *f :
+           {&history, &probes_file, &fragments_file, &log_file})
         if (f->is_open())
           f->close();
       Manifest::close(dir);
@@ -334,31 +346,36 @@ if "--screenshot" in sys.argv:
     void
     Writer::flush()
     {
-      for (std::ofstream *f :
-           {&history, &probes_file, &fragments_file, &bodies_file, &contact_file, &cloud_file})
+      for (std::ofstream *f : {&history,
+                               &probes_file,
+                               &fragments_file,
+                               &bodies_file,
+                               &contact_file,
+                               &cloud_file})
         if (f->is_open())
           f->flush();
     }
 
     void
-    Writer::write_render_state(const State::State &             state,
+    Writer::write_render_state(const State::State              &state,
                                const double                     t,
                                const unsigned int               step,
                                const std::vector<unsigned int> &particle_nodes,
-                               const std::vector<double> &      radii)
+                               const std::vector<double>       &radii)
     {
       if (!params.write_render_states)
         return;
-      namespace fs         = std::filesystem;
-      const auto &nodes    = state.nodes;
-      const auto &el       = state.elements;
-      const std::string rd = dir + "/render";
+      namespace fs            = std::filesystem;
+      const auto       &nodes = state.nodes;
+      const auto       &el    = state.elements;
+      const std::string rd    = dir + "/render";
       if (!render_mesh_written)
         {
           fs::create_directories(rd);
           StateFile m;
           m.add("x0", nodes.x0);
-          std::vector<std::uint32_t> tets(4 * el.n), body(el.n), node_body(nodes.n);
+          std::vector<std::uint32_t> tets(4 * el.n), body(el.n),
+            node_body(nodes.n);
           for (unsigned int e = 0; e < el.n; ++e)
             {
               for (unsigned int a = 0; a < 4; ++a)
@@ -404,10 +421,12 @@ if "--screenshot" in sys.argv:
             {
               bool   loose  = true;
               double volume = 0;
-              for (unsigned int q = nodes.slot_offset[i]; q < nodes.slot_offset[i + 1]; ++q)
+              for (unsigned int q = nodes.slot_offset[i];
+                   q < nodes.slot_offset[i + 1];
+                   ++q)
                 {
                   const unsigned int e = nodes.slots[q] / 4;
-                  loose  = loose && failed[e];
+                  loose                = loose && failed[e];
                   volume += 0.25 * el.volume0[e];
                 }
               if (loose)
@@ -424,8 +443,9 @@ if "--screenshot" in sys.argv:
       for (unsigned int e = 0; e < el.n; ++e)
         {
           const double d = failed[e] ? 1. :
-                           !el.crack_damage.empty() ? el.crack_damage[e] :
-                           (el.damage.empty() ? 0. : el.damage[e]);
+                           !el.crack_damage.empty() ?
+                                       el.crack_damage[e] :
+                                       (el.damage.empty() ? 0. : el.damage[e]);
           for (const auto i : el.nodes[e])
             {
               damage[i] += el.volume0[e] * d;
@@ -441,16 +461,16 @@ if "--screenshot" in sys.argv:
     }
 
     void
-    Writer::write_particles(const State::State &              state,
+    Writer::write_particles(const State::State              &state,
                             const std::vector<unsigned int> &particle_nodes,
-                            const std::vector<double> &       radii,
-                            const std::vector<double> &       specific_energy,
-                            const std::vector<double> &       temperature)
+                            const std::vector<double>       &radii,
+                            const std::vector<double>       &specific_energy,
+                            const std::vector<double>       &temperature)
     {
       if (!params.write_frames || frame_times.empty())
         return;
       const unsigned int frame = frame_times.size() - 1;
-      const auto &       nodes = state.nodes;
+      const auto        &nodes = state.nodes;
       const std::size_t  n     = particle_nodes.size();
       // VTK XML PolyData, raw appended binary (UInt64 block headers).
       std::vector<float>         x(3 * n), v(3 * n), r(n), u(n, 0.f), T(n, 0.f);
@@ -464,7 +484,7 @@ if "--screenshot" in sys.argv:
               x[3 * k + d] = static_cast<float>(nodes.x[3 * i + d]);
               v[3 * k + d] = static_cast<float>(nodes.v[3 * i + d]);
             }
-          r[k]    = static_cast<float>(radii[k]);
+          r[k] = static_cast<float>(radii[k]);
           if (k < specific_energy.size())
             u[k] = static_cast<float>(specific_energy[k]);
           if (k < temperature.size())
@@ -476,10 +496,10 @@ if "--screenshot" in sys.argv:
         }
       struct Block
       {
-        const char *       name, *type;
-        unsigned int       components;
-        const void *       data;
-        std::uint64_t      bytes;
+        const char   *name, *type;
+        unsigned int  components;
+        const void   *data;
+        std::uint64_t bytes;
       };
       const std::vector<Block> point_data = {
         {"radius", "Float32", 1, r.data(), 4 * n},
@@ -490,20 +510,22 @@ if "--screenshot" in sys.argv:
         {"temperature", "Float32", 1, T.data(), 4 * n}};
       std::ostringstream head;
       std::uint64_t      offset = 0;
-      auto array = [&](const Block &b) {
+      auto               array  = [&](const Block &b) {
         head << "<DataArray type=\"" << b.type << "\" Name=\"" << b.name
              << "\" NumberOfComponents=\"" << b.components
              << "\" format=\"appended\" offset=\"" << offset << "\"/>\n";
         offset += 8 + b.bytes;
       };
-      head << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" "
-              "byte_order=\"LittleEndian\" header_type=\"UInt64\">\n<PolyData>\n"
-           << "<FieldData><DataArray type=\"Float64\" Name=\"TIME\" NumberOfTuples=\"1\" "
-              "format=\"ascii\">"
-           << std::setprecision(17) << frame_times.back() << "</DataArray></FieldData>\n"
-           << "<Piece NumberOfPoints=\"" << n << "\" NumberOfVerts=\"" << n
-           << "\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n"
-           << "<PointData Scalars=\"radius\" Vectors=\"velocity\">\n";
+      head
+        << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" "
+           "byte_order=\"LittleEndian\" header_type=\"UInt64\">\n<PolyData>\n"
+        << "<FieldData><DataArray type=\"Float64\" Name=\"TIME\" NumberOfTuples=\"1\" "
+           "format=\"ascii\">"
+        << std::setprecision(17) << frame_times.back()
+        << "</DataArray></FieldData>\n"
+        << "<Piece NumberOfPoints=\"" << n << "\" NumberOfVerts=\"" << n
+        << "\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n"
+        << "<PointData Scalars=\"radius\" Vectors=\"velocity\">\n";
       for (const auto &b : point_data)
         array(b);
       head << "</PointData>\n<Points>\n";
@@ -514,17 +536,26 @@ if "--screenshot" in sys.argv:
       const Block offsets{"offsets", "Int64", 1, offs.data(), 8 * n};
       array(connectivity);
       array(offsets);
-      head << "</Verts>\n</Piece>\n</PolyData>\n<AppendedData encoding=\"raw\">\n_";
+      head
+        << "</Verts>\n</Piece>\n</PolyData>\n<AppendedData encoding=\"raw\">\n_";
       std::string text = head.str();
-      for (const Block *b : {&point_data[0], &point_data[1], &point_data[2], &point_data[3],
-                             &point_data[4], &point_data[5], &points, &connectivity, &offsets})
+      for (const Block *b : {&point_data[0],
+                             &point_data[1],
+                             &point_data[2],
+                             &point_data[3],
+                             &point_data[4],
+                             &point_data[5],
+                             &points,
+                             &connectivity,
+                             &offsets})
         {
           text.append(reinterpret_cast<const char *>(&b->bytes), 8);
           text.append(static_cast<const char *>(b->data), b->bytes);
         }
       text += "\n</AppendedData>\n</VTKFile>\n";
       std::ostringstream name;
-      name << "frames/particles_" << std::setw(5) << std::setfill('0') << frame << ".vtp";
+      name << "frames/particles_" << std::setw(5) << std::setfill('0') << frame
+           << ".vtp";
       write_atomically(dir + "/" + name.str(), text);
       particle_frames.push_back(frame);
 
@@ -534,9 +565,10 @@ if "--screenshot" in sys.argv:
       for (const unsigned int f : particle_frames)
         {
           std::ostringstream file;
-          file << "frames/particles_" << std::setw(5) << std::setfill('0') << f << ".vtp";
-          pvd << "  <DataSet timestep=\"" << std::setprecision(12) << frame_times[f]
-              << "\" file=\"" << file.str() << "\"/>\n";
+          file << "frames/particles_" << std::setw(5) << std::setfill('0') << f
+               << ".vtp";
+          pvd << "  <DataSet timestep=\"" << std::setprecision(12)
+              << frame_times[f] << "\" file=\"" << file.str() << "\"/>\n";
         }
       pvd << "</Collection>\n</VTKFile>\n";
       write_atomically(dir + "/particles.pvd", pvd.str());
@@ -564,15 +596,16 @@ if "--screenshot" in sys.argv:
       if (frame_times.empty() || frame_times.back() != t)
         frame_times.push_back(t);
       const unsigned int frame = frame_times.size() - 1;
-      if (!params.write_frames || (!field_frames.empty() && field_frames.back() == frame))
+      if (!params.write_frames ||
+          (!field_frames.empty() && field_frames.back() == frame))
         return false;
       const double interval = params.field_output_interval;
       if (!(last || interval == 0 || field_frames.empty() ||
             t >= frame_times[field_frames.back()] + interval * (1 - 1e-9)))
         return false;
       field_frames.push_back(frame);
-      const auto &       nodes = state.nodes;
-      const auto &       el    = state.elements;
+      const auto &nodes = state.nodes;
+      const auto &el    = state.elements;
 
       std::ostringstream pvd;
       for (unsigned int b = 0; b < setup.bodies.size(); ++b)
@@ -582,13 +615,14 @@ if "--screenshot" in sys.argv:
           for (const auto &cell : body.tria->active_cell_iterators())
             for (const auto v : cell->vertex_indices())
               {
-                const unsigned int k = body.vertex_to_node[cell->vertex_index(v)];
+                const unsigned int k =
+                  body.vertex_to_node[cell->vertex_index(v)];
                 for (unsigned int d = 0; d < 3; ++d)
                   cell->vertex(v)[d] = nodes.x[3 * k + d];
               }
 
-          const auto &   dh  = *frame_data->dof_handlers[b];
-          const auto &   map = frame_data->dof_node[b];
+          const auto    &dh  = *frame_data->dof_handlers[b];
+          const auto    &map = frame_data->dof_node[b];
           Vector<double> displacement(dh.n_dofs()), velocity(dh.n_dofs());
           for (unsigned int i = 0; i < dh.n_dofs(); ++i)
             {
@@ -596,16 +630,19 @@ if "--screenshot" in sys.argv:
               displacement[i]   = nodes.x[3 * k + c] - nodes.x0[3 * k + c];
               velocity[i]       = nodes.v[3 * k + c];
             }
-          const unsigned int n_cells = body.element_end - body.element_begin;
-          static const char *names[6] = {
-            "stress_xx", "stress_yy", "stress_zz",
-            "stress_xy", "stress_xz", "stress_yz"};
+          const unsigned int n_cells  = body.element_end - body.element_begin;
+          static const char *names[6] = {"stress_xx",
+                                         "stress_yy",
+                                         "stress_zz",
+                                         "stress_xy",
+                                         "stress_xz",
+                                         "stress_yz"};
           std::vector<Vector<double>> stress(6, Vector<double>(n_cells));
-          Vector<double> vm(n_cells), p(n_cells), J(n_cells);
+          Vector<double>              vm(n_cells), p(n_cells), J(n_cells);
           for (unsigned int c = 0; c < n_cells; ++c)
             {
               const unsigned int e = body.cell_to_element[c];
-              const double *s = &el.stress[6 * e];
+              const double      *s = &el.stress[6 * e];
               for (unsigned int k = 0; k < 6; ++k)
                 stress[k][c] = s[k];
               vm[c] = von_mises(s);
@@ -615,8 +652,10 @@ if "--screenshot" in sys.argv:
 
           DataOut<3> data_out;
           data_out.attach_dof_handler(dh);
-          const std::vector<DataComponentInterpretation::DataComponentInterpretation>
-            vector_kind(3, DataComponentInterpretation::component_is_part_of_vector);
+          const std::vector<
+            DataComponentInterpretation::DataComponentInterpretation>
+            vector_kind(
+              3, DataComponentInterpretation::component_is_part_of_vector);
           data_out.add_data_vector(displacement,
                                    std::vector<std::string>(3, "displacement"),
                                    DataOut<3>::type_dof_data,
@@ -626,15 +665,20 @@ if "--screenshot" in sys.argv:
                                    DataOut<3>::type_dof_data,
                                    vector_kind);
           for (unsigned int k = 0; k < 6; ++k)
-            data_out.add_data_vector(stress[k], names[k], DataOut<3>::type_cell_data);
+            data_out.add_data_vector(stress[k],
+                                     names[k],
+                                     DataOut<3>::type_cell_data);
           data_out.add_data_vector(vm, "von_mises", DataOut<3>::type_cell_data);
           data_out.add_data_vector(p, "pressure", DataOut<3>::type_cell_data);
-          data_out.add_data_vector(J, "volume_ratio", DataOut<3>::type_cell_data);
+          data_out.add_data_vector(J,
+                                   "volume_ratio",
+                                   DataOut<3>::type_cell_data);
           // The hydrodynamic state, when the scene has it.
           std::vector<std::pair<std::string, Vector<double>>> hydro;
           if (!el.plastic_strain.empty())
             {
-              const std::vector<std::pair<std::string, const std::vector<double> *>>
+              const std::vector<
+                std::pair<std::string, const std::vector<double> *>>
                 fields = {{"plastic_strain", &el.plastic_strain},
                           {"temperature", &el.temperature},
                           {"damage", &el.damage},
@@ -701,36 +745,42 @@ if "--screenshot" in sys.argv:
           cloud_file.open(dir + "/cloud.csv");
           Manifest::note(dir + "/cloud.csv");
           AssertThrow(cloud_file, ExcInput("cannot write in '" + dir + "'"));
-          cloud_file << "time,step,hole_diameter,leading_edge,axial_velocity,radial_velocity,"
-                        "mass,kinetic,particles,molten_fraction,fast_fraction\n";
+          cloud_file
+            << "time,step,hole_diameter,leading_edge,axial_velocity,radial_velocity,"
+               "mass,kinetic,particles,molten_fraction,fast_fraction\n";
         }
-      cloud_file << std::setprecision(10) << m.time << ',' << step << ',' << m.hole_diameter
-                 << ',' << m.leading_edge << ',' << m.axial_velocity << ','
-                 << m.radial_velocity << ',' << m.mass << ',' << m.kinetic << ','
-                 << m.particles << ',' << m.molten_fraction << ',' << m.fast_fraction << '\n';
+      cloud_file << std::setprecision(10) << m.time << ',' << step << ','
+                 << m.hole_diameter << ',' << m.leading_edge << ','
+                 << m.axial_velocity << ',' << m.radial_velocity << ','
+                 << m.mass << ',' << m.kinetic << ',' << m.particles << ','
+                 << m.molten_fraction << ',' << m.fast_fraction << '\n';
       cloud_file.flush();
     }
 
     void
-    Writer::write_fragments(const double t, const unsigned int step,
+    Writer::write_fragments(const double                         t,
+                            const unsigned int                   step,
                             const Particles::FragmentStatistics &f)
     {
       if (!fragments_file.is_open())
         {
           fragments_file.open(dir + "/fragments.csv");
           Manifest::note(dir + "/fragments.csv");
-          AssertThrow(fragments_file, ExcInput("cannot write in '" + dir + "'"));
-          fragments_file << "time,step,fragments,mesh_fragments,particles,loose_nodes,"
-                            "particle_fraction,largest_mass_fraction,"
-                            "cumulative_mass_exponent";
+          AssertThrow(fragments_file,
+                      ExcInput("cannot write in '" + dir + "'"));
+          fragments_file
+            << "time,step,fragments,mesh_fragments,particles,loose_nodes,"
+               "particle_fraction,largest_mass_fraction,"
+               "cumulative_mass_exponent";
           for (unsigned int k = 1; k <= 10; ++k)
             fragments_file << ",fraction_" << k;
           fragments_file << '\n';
         }
-      fragments_file << std::setprecision(10) << t << ',' << step << ',' << f.n_fragments
-                     << ',' << f.n_mesh_fragments << ',' << f.n_particles << ','
-                     << f.n_loose_nodes << ',' << f.particle_fraction() << ','
-                     << f.largest_fraction << ',' << f.exponent;
+      fragments_file << std::setprecision(10) << t << ',' << step << ','
+                     << f.n_fragments << ',' << f.n_mesh_fragments << ','
+                     << f.n_particles << ',' << f.n_loose_nodes << ','
+                     << f.particle_fraction() << ',' << f.largest_fraction
+                     << ',' << f.exponent;
       for (unsigned int k = 0; k < 10; ++k)
         fragments_file << ',' << f.fraction(k);
       fragments_file << '\n';
@@ -741,17 +791,22 @@ if "--screenshot" in sys.argv:
     Writer::write_fragment_masses(const Particles::FragmentStatistics &f) const
     {
       std::ostringstream out;
-      out << "rank,mass,mass_fraction,count_at_least,kind\n" << std::setprecision(10);
+      out << "rank,mass,mass_fraction,count_at_least,kind\n"
+          << std::setprecision(10);
       // Equal masses share the count of the last of them: N(>= m).
       for (unsigned int k = 0; k < f.masses.size(); ++k)
         {
           unsigned int last = k;
-          while (last + 1 < f.masses.size() && f.masses[last + 1] == f.masses[k])
+          while (last + 1 < f.masses.size() &&
+                 f.masses[last + 1] == f.masses[k])
             ++last;
-          const char  kind = k < f.kinds.size() ? f.kinds[k] : '?';
-          out << k + 1 << ',' << f.masses[k] << ',' << f.fraction(k) << ',' << last + 1
-              << ','
-              << (kind == 'm' ? "mesh" : kind == 'p' ? "particle" : kind == 'n' ? "node" : "?")
+          const char kind = k < f.kinds.size() ? f.kinds[k] : '?';
+          out << k + 1 << ',' << f.masses[k] << ',' << f.fraction(k) << ','
+              << last + 1 << ','
+              << (kind == 'm' ? "mesh" :
+                  kind == 'p' ? "particle" :
+                  kind == 'n' ? "node" :
+                                "?")
               << '\n';
         }
       write_atomically(dir + "/fragment_masses.csv", out.str());
@@ -772,33 +827,31 @@ if "--screenshot" in sys.argv:
           history << '\n';
           history_header_written = true;
         }
-      history << std::setprecision(10) << e.time << ',' << e.step << ','
-              << e.dt << ',' << e.kinetic << ',' << e.internal << ','
-              << e.eroded << ',' << e.gravitational << ',' << e.contact << ','
-              << e.friction << ',' << e.particle_potential << ','
-              << e.particle_creation << ',' << e.particles << ','
-              << e.external_work << ','
-              << e.total() << ',' << e.error() << ',' << e.mass << ','
-              << e.momentum[0] << ',' << e.momentum[1] << ','
-              << e.momentum[2];
+      history << std::setprecision(10) << e.time << ',' << e.step << ',' << e.dt
+              << ',' << e.kinetic << ',' << e.internal << ',' << e.eroded << ','
+              << e.gravitational << ',' << e.contact << ',' << e.friction << ','
+              << e.particle_potential << ',' << e.particle_creation << ','
+              << e.particles << ',' << e.external_work << ',' << e.total()
+              << ',' << e.error() << ',' << e.mass << ',' << e.momentum[0]
+              << ',' << e.momentum[1] << ',' << e.momentum[2];
       for (unsigned int k = 0; k < 3 * plane_names.size(); ++k)
         history << ',' << (k < e.plane_force.size() ? e.plane_force[k] : 0.);
       history << '\n';
     }
 
     std::vector<Writer::BodySums>
-    Writer::body_sums(const State::State &             state,
-                      const State::Setup &             setup,
+    Writer::body_sums(const State::State              &state,
+                      const State::Setup              &setup,
                       const std::vector<std::uint8_t> *particle,
-                      const std::vector<double> &      internal,
-                      const std::vector<double> &      eroded)
+                      const std::vector<double>       &internal,
+                      const std::vector<double>       &eroded)
     {
-      const auto &          nodes = state.nodes;
+      const auto           &nodes = state.nodes;
       std::vector<BodySums> sums(setup.bodies.size());
       for (unsigned int b = 0; b < setup.bodies.size(); ++b)
         {
           const auto &body = setup.bodies[b];
-          auto &      s    = sums[b];
+          auto       &s    = sums[b];
           for (unsigned int i = body.node_begin; i < body.node_end; ++i)
             {
               const double m = nodes.mass[i];
@@ -806,7 +859,8 @@ if "--screenshot" in sys.argv:
               for (unsigned int d = 0; d < 3; ++d)
                 {
                   s.momentum[d] += m * nodes.v[3 * i + d];
-                  s.kinetic += 0.5 * m * nodes.v[3 * i + d] * nodes.v[3 * i + d];
+                  s.kinetic +=
+                    0.5 * m * nodes.v[3 * i + d] * nodes.v[3 * i + d];
                 }
               if (particle && i < particle->size())
                 s.particles += (*particle)[i];
@@ -818,24 +872,28 @@ if "--screenshot" in sys.argv:
     }
 
     void
-    Writer::write_bodies(const double t, const unsigned int step, const std::vector<BodySums> &sums)
+    Writer::write_bodies(const double                 t,
+                         const unsigned int           step,
+                         const std::vector<BodySums> &sums)
     {
       if (!bodies_file.is_open())
         {
           bodies_file.open(dir + "/bodies.csv");
           Manifest::note(dir + "/bodies.csv");
           AssertThrow(bodies_file, ExcInput("cannot write in '" + dir + "'"));
-          bodies_file << "time,step,body,mass,momentum_x,momentum_y,momentum_z,kinetic,"
-                         "internal,eroded_internal,particles\n";
+          bodies_file
+            << "time,step,body,mass,momentum_x,momentum_y,momentum_z,kinetic,"
+               "internal,eroded_internal,particles\n";
         }
       bodies_file << std::setprecision(10);
       for (unsigned int b = 0; b < sums.size() && b < setup.bodies.size(); ++b)
         {
           const auto &s = sums[b];
-          bodies_file << t << ',' << step << ',' << setup.bodies[b].name << ',' << s.mass
-                      << ',' << s.momentum[0] << ',' << s.momentum[1] << ','
-                      << s.momentum[2] << ',' << s.kinetic << ',' << s.internal << ','
-                      << s.eroded << ',' << s.particles << '\n';
+          bodies_file << t << ',' << step << ',' << setup.bodies[b].name << ','
+                      << s.mass << ',' << s.momentum[0] << ',' << s.momentum[1]
+                      << ',' << s.momentum[2] << ',' << s.kinetic << ','
+                      << s.internal << ',' << s.eroded << ',' << s.particles
+                      << '\n';
         }
     }
 
@@ -843,7 +901,7 @@ if "--screenshot" in sys.argv:
     Writer::write_contact_forces(const double                    t,
                                  const unsigned int              step,
                                  const std::vector<std::string> &names,
-                                 const std::vector<double> &     force)
+                                 const std::vector<double>      &force)
     {
       if (!contact_file.is_open())
         {
@@ -856,14 +914,15 @@ if "--screenshot" in sys.argv:
       contact_file << std::setprecision(10);
       for (unsigned int k = 0; k < names.size(); ++k)
         {
-          const double *f      = 3 * k + 2 < force.size() ? &force[3 * k] : nullptr;
+          const double *f = 3 * k + 2 < force.size() ? &force[3 * k] : nullptr;
           const bool    active = f && (f[0] != 0 || f[1] != 0 || f[2] != 0);
           if (active || contact_was_active[k])
             {
-              const double fx = f ? f[0] : 0, fy = f ? f[1] : 0, fz = f ? f[2] : 0;
-              contact_file << t << ',' << step << ",\"" << names[k] << "\"," << fx << ','
-                           << fy << ',' << fz << ',' << std::sqrt(fx * fx + fy * fy + fz * fz)
-                           << '\n';
+              const double fx = f ? f[0] : 0, fy = f ? f[1] : 0,
+                           fz = f ? f[2] : 0;
+              contact_file << t << ',' << step << ",\"" << names[k] << "\","
+                           << fx << ',' << fy << ',' << fz << ','
+                           << std::sqrt(fx * fx + fy * fy + fz * fz) << '\n';
             }
           contact_was_active[k] = active;
         }
@@ -880,8 +939,8 @@ if "--screenshot" in sys.argv:
       const auto &el    = state.elements;
       for (unsigned int k = 0; k < probe_list.size(); ++k)
         {
-          const auto &pr = probe_list[k];
-          const auto &n  = el.nodes[pr.element];
+          const auto &pr   = probe_list[k];
+          const auto &n    = el.nodes[pr.element];
           double      x[3] = {0, 0, 0}, v[3] = {0, 0, 0};
           for (unsigned int a = 0; a < 4; ++a)
             for (unsigned int d = 0; d < 3; ++d)
@@ -902,11 +961,11 @@ if "--screenshot" in sys.argv:
                       << el.jacobian[pr.element];
           if (!el.plastic_strain.empty())
             probes_file << ',' << el.plastic_strain[pr.element] << ','
-                        << el.temperature[pr.element] << ',' << el.damage[pr.element]
-                        << ',' << int(el.failed[pr.element]);
+                        << el.temperature[pr.element] << ','
+                        << el.damage[pr.element] << ','
+                        << int(el.failed[pr.element]);
           probes_file << '\n';
         }
     }
   } // namespace Output
 } // namespace shatter
-

@@ -15,11 +15,11 @@ namespace shatter
     {}
 
     FragmentStatistics
-    FragmentAnalysis::compute(const State::State &              state,
+    FragmentAnalysis::compute(const State::State              &state,
                               const std::vector<std::uint8_t> &particle) const
     {
-      const auto &el    = state.elements;
-      const auto &nodes = state.nodes;
+      const auto &el     = state.elements;
+      const auto &nodes  = state.nodes;
       auto        active = [&](const unsigned int e) { return !el.broken(e); };
       // Union-find over the unfailed elements through shared faces.
       std::vector<unsigned int> parent(el.n);
@@ -56,7 +56,9 @@ namespace shatter
               continue;
             }
           unsigned int owner = el.n;
-          for (unsigned int q = nodes.slot_offset[i]; q < nodes.slot_offset[i + 1]; ++q)
+          for (unsigned int q = nodes.slot_offset[i];
+               q < nodes.slot_offset[i + 1];
+               ++q)
             {
               const unsigned int e = nodes.slots[q] / 4;
               if (active(e))
@@ -84,9 +86,11 @@ namespace shatter
       {
         std::vector<unsigned int> order(s.masses.size());
         std::iota(order.begin(), order.end(), 0u);
-        std::stable_sort(order.begin(), order.end(), [&](unsigned int a, unsigned int b) {
-          return s.masses[a] > s.masses[b];
-        });
+        std::stable_sort(order.begin(),
+                         order.end(),
+                         [&](unsigned int a, unsigned int b) {
+                           return s.masses[a] > s.masses[b];
+                         });
         std::vector<double> masses(order.size());
         std::vector<char>   kinds(order.size());
         for (unsigned int k = 0; k < order.size(); ++k)
@@ -100,10 +104,11 @@ namespace shatter
       if (!s.masses.empty() && s.total_mass > 0)
         s.largest_fraction = s.masses.front() / s.total_mass;
       // Least-squares slope of log N(>= m) against log m.
-      double sx = 0, sy = 0, sxx = 0, sxy = 0;
+      double       sx = 0, sy = 0, sxx = 0, sxy = 0;
       unsigned int n = 0;
       for (unsigned int k = 0; k < s.masses.size(); ++k)
-        if (s.masses[k] > 0 && (k + 1 == s.masses.size() || s.masses[k + 1] < s.masses[k]))
+        if (s.masses[k] > 0 &&
+            (k + 1 == s.masses.size() || s.masses[k + 1] < s.masses[k]))
           {
             const double x = std::log(s.masses[k]), y = std::log(k + 1.);
             sx += x;

@@ -8,9 +8,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <type_traits>
-#include <cmath>
 
 namespace shatter
 {
@@ -75,24 +75,33 @@ namespace shatter
         Simd::Batch t[8], u[8];
         for (unsigned int i = 0; i < 4; ++i)
           {
-            t[2 * i]     = __builtin_shuffle(r[2 * i], r[2 * i + 1], M{0, 8, 2, 10, 4, 12, 6, 14});
-            t[2 * i + 1] = __builtin_shuffle(r[2 * i], r[2 * i + 1], M{1, 9, 3, 11, 5, 13, 7, 15});
+            t[2 * i]     = __builtin_shuffle(r[2 * i],
+                                         r[2 * i + 1],
+                                         M{0, 8, 2, 10, 4, 12, 6, 14});
+            t[2 * i + 1] = __builtin_shuffle(r[2 * i],
+                                             r[2 * i + 1],
+                                             M{1, 9, 3, 11, 5, 13, 7, 15});
           }
         for (unsigned int h = 0; h < 2; ++h)
           for (unsigned int i = 0; i < 2; ++i)
             {
               // Rows 4h..4h+3: components i, i+4 and i+2, i+6.
-              u[4 * h + i]     = __builtin_shuffle(t[4 * h + i], t[4 * h + i + 2],
+              u[4 * h + i] = __builtin_shuffle(t[4 * h + i],
+                                               t[4 * h + i + 2],
                                                M{0, 1, 8, 9, 4, 5, 12, 13});
-              u[4 * h + i + 2] = __builtin_shuffle(t[4 * h + i], t[4 * h + i + 2],
-                                                   M{2, 3, 10, 11, 6, 7, 14, 15});
+              u[4 * h + i + 2] =
+                __builtin_shuffle(t[4 * h + i],
+                                  t[4 * h + i + 2],
+                                  M{2, 3, 10, 11, 6, 7, 14, 15});
             }
         // u[m] (m < 4) holds component m of rows 0..3 in its low half and
         // m + 4 in its high half; u[m + 4] the same for rows 4..7.
         for (unsigned int m = 0; m < 4; ++m)
           {
-            c[m]     = __builtin_shuffle(u[m], u[m + 4], M{0, 1, 2, 3, 8, 9, 10, 11});
-            c[m + 4] = __builtin_shuffle(u[m], u[m + 4], M{4, 5, 6, 7, 12, 13, 14, 15});
+            c[m] =
+              __builtin_shuffle(u[m], u[m + 4], M{0, 1, 2, 3, 8, 9, 10, 11});
+            c[m + 4] =
+              __builtin_shuffle(u[m], u[m + 4], M{4, 5, 6, 7, 12, 13, 14, 15});
           }
       }
 
@@ -115,8 +124,8 @@ namespace shatter
       };
     } // namespace
 
-    ParticleSystem::ParticleSystem(const ParticleParameters & params,
-                                   const State::State &       state,
+    ParticleSystem::ParticleSystem(const ParticleParameters  &params,
+                                   const State::State        &state,
                                    const std::vector<double> &bulk_modulus)
       : params(params)
     {
@@ -141,7 +150,8 @@ namespace shatter
         {
           if (particle[i])
             continue;
-          const unsigned int b = nodes.slot_offset[i], e = nodes.slot_offset[i + 1];
+          const unsigned int b = nodes.slot_offset[i],
+                             e = nodes.slot_offset[i + 1];
           if (b == e)
             continue;
           bool all_failed = true;
@@ -157,7 +167,7 @@ namespace shatter
             {
               const unsigned int k  = nodes.slots[s] / 4;
               const double       wk = el.volume0[k];
-              const double *     st = &el.stress[6 * k];
+              const double      *st = &el.stress[6 * k];
               w += wk;
               p += wk * (el.pressure.empty() ? -(st[0] + st[1] + st[2]) / 3 :
                                                el.pressure[k]);
@@ -191,10 +201,10 @@ namespace shatter
                 }
           // (Bodies that start as particles keep their radii: the user
           // placed them.)
-          reach.push_back(relax_births ?
-                            std::min(radius.back(),
-                                     std::sqrt(d2_min) / params.cutoff_ratio) :
-                            radius.back());
+          reach.push_back(
+            relax_births ?
+              std::min(radius.back(), std::sqrt(d2_min) / params.cutoff_ratio) :
+              radius.back());
           pressure.push_back(p / w);
           damage.push_back(phi / w);
           heat.push_back(u / w);
@@ -209,7 +219,7 @@ namespace shatter
         {
           build_needed   = true;
           fresh_in_slots = true;
-          double d = 0;
+          double d       = 0;
           for (const auto r : reach)
             d += 2 * r;
           skin.length = params.skin * d / reach.size();
@@ -221,10 +231,10 @@ namespace shatter
     ParticleSystem::build_lists(const State::State &state)
     {
       ++builds;
-      build_needed         = false;
-      pressure_in_slots    = -1; // the slots' pressures are copied anew
-      fresh_in_slots       = true;
-      double r_max         = 0;
+      build_needed      = false;
+      pressure_in_slots = -1; // the slots' pressures are copied anew
+      fresh_in_slots    = true;
+      double r_max      = 0;
       for (const auto r : reach)
         r_max = std::max(r_max, r);
       // Cells as large as the longest listed pair: its partner is in one
@@ -237,10 +247,11 @@ namespace shatter
     }
 
     void
-    ParticleSystem::sort_slots(const State::State &state, const Neighbours::Grid &grid)
+    ParticleSystem::sort_slots(const State::State     &state,
+                               const Neighbours::Grid &grid)
     {
       const unsigned int n = node.size();
-      const double *     X = state.nodes.x.data();
+      const double      *X = state.nodes.x.data();
       // Slots: the particles sorted by the Morton key of their cell (the
       // keys in the last build's slot order, which is nearly sorted; the
       // pairs (key, particle) are distinct, so the order is unique).
@@ -289,7 +300,7 @@ namespace shatter
             }
         },
         4096);
-      x_build.clear(); // no move to measure against the new slots
+      x_build.clear();      // no move to measure against the new slots
       slot_of_node.clear(); // the node pass's map, derived anew
       pack(state);
       x_build.resize(3 * n);
@@ -303,7 +314,6 @@ namespace shatter
 
       // The occupied cells in slot order (each a contiguous slot range).
       cells.build(n, [&](const unsigned int q) { return keyed[q].first; });
-
     }
 
     unsigned int
@@ -322,13 +332,13 @@ namespace shatter
       row_cross.resize(n);
       row_half_skin.resize(n);
       row_cross_skin.resize(n);
-      const double                           rc = params.cutoff_ratio;
+      const double rc = params.cutoff_ratio;
       dealii::parallel::apply_to_subranges(
         0u,
         n_chunks,
         [&](const unsigned int c_begin, const unsigned int c_end) {
-          using B = Simd::Batch;
-          constexpr unsigned int W = Simd::width;
+          using B                     = Simd::Batch;
+          constexpr unsigned int    W = Simd::width;
           std::vector<unsigned int> cross, half_skin, cross_skin, cand_slot;
           std::vector<double>       cand; // x, y, z, reach: 4 rows of stride
           B                         lane_index;
@@ -336,8 +346,9 @@ namespace shatter
             lane_index[l] = l;
           for (unsigned int c = c_begin; c < c_end; ++c)
             {
-              const unsigned int b = c * pair_chunk, e = std::min(n, b + pair_chunk);
-              auto &             out = chunk_entries[c];
+              const unsigned int b = c * pair_chunk,
+                                 e = std::min(n, b + pair_chunk);
+              auto &out            = chunk_entries[c];
               out.clear();
               out.reserve(16 * (e - b));
               unsigned int last_cell = ~0u, n_cand = 0, stride = 0;
@@ -358,12 +369,15 @@ namespace shatter
                         for (long j = -1; j <= 1; ++j)
                           for (long l = -1; l <= 1; ++l)
                             {
-                              const unsigned int m = cells.find(
-                                Neighbours::Grid::key(cc[0] + i, cc[1] + j, cc[2] + l));
+                              const unsigned int m =
+                                cells.find(Neighbours::Grid::key(cc[0] + i,
+                                                                 cc[1] + j,
+                                                                 cc[2] + l));
                               if (m == ~0u)
                                 continue;
                               unsigned int p = n_ranges++;
-                              for (; p > 0 && range[p - 1][0] > cells.begin(m); --p)
+                              for (; p > 0 && range[p - 1][0] > cells.begin(m);
+                                   --p)
                                 {
                                   range[p][0] = range[p - 1][0];
                                   range[p][1] = range[p - 1][1];
@@ -381,7 +395,8 @@ namespace shatter
                         cand_slot.resize(stride);
                       unsigned int q = 0;
                       for (unsigned int r = 0; r < n_ranges; ++r)
-                        for (unsigned int j = range[r][0]; j < range[r][1]; ++j, ++q)
+                        for (unsigned int j = range[r][0]; j < range[r][1];
+                             ++j, ++q)
                           {
                             cand[q]              = xv[8 * j];
                             cand[stride + q]     = xv[8 * j + 1];
@@ -397,7 +412,7 @@ namespace shatter
                         }
                     }
                   cross.clear();
-                  const double *    xk  = &xv[8 * k];
+                  const double     *xk  = &xv[8 * k];
                   const std::size_t row = out.size();
                   // Eight candidates at a time; in-chunk pairs once (only
                   // with later slots).  A row is [in-chunk pairs within
@@ -414,11 +429,12 @@ namespace shatter
                       std::memcpy(&cy, &cand[stride + q0], sizeof(B));
                       std::memcpy(&cz, &cand[2 * stride + q0], sizeof(B));
                       std::memcpy(&cr, &cand[3 * stride + q0], sizeof(B));
-                      const B    dx = xk[0] - cx, dy = xk[1] - cy, dz = xk[2] - cz;
-                      const B    r2  = dx * dx + dy * dy + dz * dz;
-                      const B    rcut = rc * 0.5 * (xk[7] + cr);
-                      const B    rl  = rcut + skin.length;
-                      const auto hit = (r2 < rl * rl) & (lane_index < double(n_cand - q0));
+                      const B dx = xk[0] - cx, dy = xk[1] - cy, dz = xk[2] - cz;
+                      const B r2   = dx * dx + dy * dy + dz * dz;
+                      const B rcut = rc * 0.5 * (xk[7] + cr);
+                      const B rl   = rcut + skin.length;
+                      const auto hit =
+                        (r2 < rl * rl) & (lane_index < double(n_cand - q0));
                       const unsigned int near = Simd::bits(r2 < rcut * rcut);
                       unsigned int       bits = Simd::bits(hit);
                       for (; bits != 0; bits &= bits - 1)
@@ -434,8 +450,8 @@ namespace shatter
                             (inside ? half_skin : cross_skin).push_back(j);
                         }
                     }
-                  row_half[k]  = out.size() - row;
-                  row_cross[k] = cross.size();
+                  row_half[k]       = out.size() - row;
+                  row_cross[k]      = cross.size();
                   row_half_skin[k]  = half_skin.size();
                   row_cross_skin[k] = cross_skin.size();
                   out.insert(out.end(), cross.begin(), cross.end());
@@ -477,7 +493,6 @@ namespace shatter
             }
         },
         1);
-
     }
 
     void
@@ -515,7 +530,8 @@ namespace shatter
       // fragment's surface next to a particle, two sides of a closed
       // crack): the pair starts at its cutoff, so the birth stores no
       // energy (theory section 9).  Every entry of the pair changes.
-      if (relax_fresh && std::find(s_fresh.begin(), s_fresh.end(), 1) != s_fresh.end())
+      if (relax_fresh &&
+          std::find(s_fresh.begin(), s_fresh.end(), 1) != s_fresh.end())
         for (unsigned int k = 0; k < n; ++k)
           for (unsigned int q = list_offset[k]; q < list_offset[k + 1]; ++q)
             {
@@ -548,7 +564,8 @@ namespace shatter
             n,
             [&](const unsigned int b, const unsigned int e) {
               for (unsigned int k = b; k < e; ++k)
-                for (unsigned int q = list_offset[k]; q < list_offset[k + 1]; ++q)
+                for (unsigned int q = list_offset[k]; q < list_offset[k + 1];
+                     ++q)
                   list_sigma[q] = sigma_of(k, list[q]);
             },
             1024);
@@ -563,8 +580,10 @@ namespace shatter
       // consecutive slots), and the alignment.
       if (xv_storage.size() != 8 * (n + Simd::width) + 8)
         xv_storage.assign(8 * (n + Simd::width) + 8, 0.);
-      const auto misalignment = reinterpret_cast<std::uintptr_t>(xv_storage.data()) % 64;
-      xv = xv_storage.data() + (misalignment == 0 ? 0 : (64 - misalignment) / 8);
+      const auto misalignment =
+        reinterpret_cast<std::uintptr_t>(xv_storage.data()) % 64;
+      xv =
+        xv_storage.data() + (misalignment == 0 ? 0 : (64 - misalignment) / 8);
     }
 
     void
@@ -575,16 +594,17 @@ namespace shatter
       const double *x = state.nodes.x.data(), *v = state.nodes.v.data();
       // With the moves since the last build, for the rebuild criterion.
       std::vector<Moves> partials;
-      const bool        built = x_build.size() == 3 * n;
-      const Moves       move  = Parallel::chunked_reduce(
+      const bool         built = x_build.size() == 3 * n;
+      const Moves        move  = Parallel::chunked_reduce(
         0u,
         n,
         [&](const unsigned int b, const unsigned int e, Moves &result) {
           Moves r; // in registers, not reloaded per slot
           for (unsigned int q = b; q < e; ++q)
             {
-              double *      p  = xv + 8 * q;
-              const double *xn = x + 3 * slot_node[q], *vn = v + 3 * slot_node[q];
+              double       *p  = xv + 8 * q;
+              const double *xn = x + 3 * slot_node[q],
+                           *vn = v + 3 * slot_node[q];
               p[0]             = xn[0];
               p[1]             = xn[1];
               p[2]             = xn[2];
@@ -621,7 +641,9 @@ namespace shatter
                 x_build_node[3 * slot_node[q] + d] = x_build[3 * q + d];
             }
         }
-      return Neighbours::NodeRecords{slot_of_node.data(), xv, x_build_node.data()};
+      return Neighbours::NodeRecords{slot_of_node.data(),
+                                     xv,
+                                     x_build_node.data()};
     }
 
     void
@@ -660,8 +682,9 @@ namespace shatter
         {
           const auto start = std::chrono::steady_clock::now();
           build_lists(state);
-          build_seconds +=
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          build_seconds += std::chrono::duration<double>(
+                             std::chrono::steady_clock::now() - start)
+                             .count();
         }
       // Scratch of the pair loop (not in checkpoints).
       chunk_force.resize(3 * n);
@@ -670,7 +693,8 @@ namespace shatter
       chunk_viscosity.resize(n);
       xv_current = false; // consumed
       const Power power(params.exponent);
-      return power.half == 6 ? pair_forces<6>(state, dt) : pair_forces<0>(state, dt);
+      return power.half == 6 ? pair_forces<6>(state, dt) :
+                               pair_forces<0>(state, dt);
     }
 
     namespace
@@ -686,14 +710,16 @@ namespace shatter
       struct PairPass
       {
         unsigned int n = 0, pair_chunk = 1;
-        double       gamma = 0, rc = 0, uc = 0, rc2 = 0, inv_rc = 0, alpha_factor = 0;
-        double       damping = 0, stiffness = 0;
-        bool         any_pressure = false, any_fresh = false, mean_sigma = true;
+        double gamma = 0, rc = 0, uc = 0, rc2 = 0, inv_rc = 0, alpha_factor = 0;
+        double damping = 0, stiffness = 0;
+        bool   any_pressure = false, any_fresh = false, mean_sigma = true;
         const double *X = nullptr, *V = nullptr, *K = nullptr, *R8 = nullptr;
-        const double *IM = nullptr, *M = nullptr, *P = nullptr, *R = nullptr, *Vol = nullptr;
-        const double *S = nullptr;
+        const double *IM = nullptr, *M = nullptr, *P = nullptr, *R = nullptr,
+                     *Vol              = nullptr;
+        const double       *S          = nullptr;
         const std::uint8_t *fresh_slot = nullptr;
-        const unsigned int *L = nullptr, *list_offset = nullptr, *list_split = nullptr;
+        const unsigned int *L = nullptr, *list_offset = nullptr,
+                           *list_split = nullptr;
         const unsigned int *slot_node = nullptr, *order = nullptr;
         /** The chunk arrays: pair forces, damping forces, stiffness and
          *  viscosity sums per slot. */
@@ -714,7 +740,7 @@ namespace shatter
        *  (eqs. 10-11 made symmetric): c = (p_i r_i V_j + p_j r_j V_i)/2
        *  with the compressive pressures. */
       DEAL_II_ALWAYS_INLINE inline Simd::Batch
-      pressure_coefficients(const PairPass &   p,
+      pressure_coefficients(const PairPass    &p,
                             const unsigned int k,
                             const unsigned int (&jj)[Simd::width])
       {
@@ -735,8 +761,8 @@ namespace shatter
        *  lowest first (a branch per lane would be mispredicted half the
        *  time). */
       DEAL_II_ALWAYS_INLINE inline void
-      scatter_opposite(const PairPass &   p,
-                       unsigned int       bits,
+      scatter_opposite(const PairPass &p,
+                       unsigned int    bits,
                        const unsigned int (&jj)[Simd::width],
                        const Simd::Batch (&fj)[3],
                        const Simd::Batch &k2w,
@@ -750,7 +776,7 @@ namespace shatter
         for (; bits != 0; bits &= bits - 1)
           {
             const unsigned int l  = __builtin_ctz(bits);
-            double *           Fj = F + 3 * jj[l];
+            double            *Fj = F + 3 * jj[l];
             KS[jj[l]] += k2w[l];
             Fj[0] -= fj[0][l];
             Fj[1] -= fj[1][l];
@@ -782,36 +808,38 @@ namespace shatter
        */
       template <unsigned int Half>
       DEAL_II_ALWAYS_INLINE inline void
-      row_pairs(const PairPass &    p,
-                const unsigned int  k,
-                const unsigned int  e,
-                const Simd::Batch & lane_index,
-                ChunkSums &         sums)
+      row_pairs(const PairPass    &p,
+                const unsigned int k,
+                const unsigned int e,
+                const Simd::Batch &lane_index,
+                ChunkSums         &sums)
       {
-        using B                    = Simd::Batch;
-        constexpr unsigned int W   = Simd::width;
-        const double *DEAL_II_RESTRICT X  = p.X;
-        const double *DEAL_II_RESTRICT V  = p.V;
-        const double *DEAL_II_RESTRICT K  = p.K;
-        const double *DEAL_II_RESTRICT R8 = p.R8;
-        const double *DEAL_II_RESTRICT M  = p.M;
-        const std::uint8_t *DEAL_II_RESTRICT fresh_slot = p.fresh_slot;
-        const unsigned int *DEAL_II_RESTRICT L = p.L;
-        const double *DEAL_II_RESTRICT S = p.S;
-        double *DEAL_II_RESTRICT F  = p.F;
-        double *DEAL_II_RESTRICT FD = p.FD;
-        double *DEAL_II_RESTRICT KS = p.KS;
-        double *DEAL_II_RESTRICT CS = p.CS;
-        const unsigned int *list_offset = p.list_offset, *list_split = p.list_split;
-        const double *xk = X + 8 * k, *vk = V + 8 * k;
-        const double  Kk = K[8 * k];
+        using B                                          = Simd::Batch;
+        constexpr unsigned int               W           = Simd::width;
+        const double *DEAL_II_RESTRICT       X           = p.X;
+        const double *DEAL_II_RESTRICT       V           = p.V;
+        const double *DEAL_II_RESTRICT       K           = p.K;
+        const double *DEAL_II_RESTRICT       R8          = p.R8;
+        const double *DEAL_II_RESTRICT       M           = p.M;
+        const std::uint8_t *DEAL_II_RESTRICT fresh_slot  = p.fresh_slot;
+        const unsigned int *DEAL_II_RESTRICT L           = p.L;
+        const double *DEAL_II_RESTRICT       S           = p.S;
+        double *DEAL_II_RESTRICT             F           = p.F;
+        double *DEAL_II_RESTRICT             FD          = p.FD;
+        double *DEAL_II_RESTRICT             KS          = p.KS;
+        double *DEAL_II_RESTRICT             CS          = p.CS;
+        const unsigned int                  *list_offset = p.list_offset,
+                           *list_split                   = p.list_split;
+        const double      *xk = X + 8 * k, *vk = V + 8 * k;
+        const double       Kk      = K[8 * k];
         const unsigned int q_begin = list_offset[k], q_end = list_offset[k + 1];
         // The once-listed lanes: positions in the row in [0, h1)
         // and [s0, h2).
         const double h1 = list_split[3 * k] - q_begin,
                      s0 = list_split[3 * k + 1] - q_begin,
                      h2 = list_split[3 * k + 2] - q_begin;
-        B fk[3] = {B{}, B{}, B{}}, fdk[3] = {B{}, B{}, B{}}, ksk = B{}, csk = B{};
+        B fk[3] = {B{}, B{}, B{}}, fdk[3] = {B{}, B{}, B{}}, ksk = B{},
+          csk = B{};
         // The neighbours' records of a later row on their way
         // into the cache (the loop waits on them otherwise).
         if (k + 2 < e)
@@ -826,7 +854,7 @@ namespace shatter
             B            rec[W];
             for (unsigned int l = 0; l < W; ++l)
               {
-                jj[l]  = L[q0 + l];
+                jj[l] = L[q0 + l];
                 std::memcpy(&rec[l], X + 8 * jj[l], sizeof(B));
               }
             B c[8]; // x, y, z, vx, vy, vz, K, 1/m of the neighbours
@@ -839,8 +867,8 @@ namespace shatter
             // Lanes past the row read the next entries (the list
             // is padded): masked out, by selection (their r may
             // be 0, and 0 * inf is no zero).
-            const B    pos    = lane_index + (q0 - q_begin);
-            const auto valid  = pos < double(q_end - q_begin);
+            const B    pos   = lane_index + (q0 - q_begin);
+            const auto valid = pos < double(q_end - q_begin);
             const B    once_l =
               Simd::select((pos < h1) | ((pos >= s0) & (pos < h2)), 1., B{});
             const B d[3]   = {xk[0] - c[0], xk[1] - c[1], xk[2] - c[2]};
@@ -854,11 +882,12 @@ namespace shatter
             const B dv = (vk[0] - c[3]) * d[0] + (vk[1] - c[4]) * d[1] +
                          (vk[2] - c[5]) * d[2];
             sums.closing2 =
-              Simd::max(sums.closing2, Simd::select(valid, dv * dv / (r2 * sigma2), 0.));
-            const auto w     = valid & (r2 < p.rc2 * sigma2);
+              Simd::max(sums.closing2,
+                        Simd::select(valid, dv * dv / (r2 * sigma2), 0.));
+            const auto w = valid & (r2 < p.rc2 * sigma2);
             if (!Simd::any(w))
               continue; // nothing inside the cutoff: no force
-            const B    share = 0.5 + 0.5 * once_l;
+            const B share = 0.5 + 0.5 * once_l;
             sums.neighbours += Simd::select(w, 1 + once_l, 0.);
             const B inv_r2 = 1 / r2;
             const B inv_r  = Simd::sqrt(inv_r2);
@@ -923,9 +952,11 @@ namespace shatter
                   mj[l] = M[jj[l]];
                 const B k0 = p.stiffness * Kij * sigma;
                 // m_k m_j first: the same rounding from both sides of a pair.
-                const B cd = 2 * p.damping * Simd::sqrt(k0 * (M[k] * mj) / (M[k] + mj));
-                const B fd = Simd::select(w, -cd * dv * inv_r2, 0.); // times d: -c (v.n) n
-                cdw        = Simd::select(w, cd, 0.);
+                const B cd =
+                  2 * p.damping * Simd::sqrt(k0 * (M[k] * mj) / (M[k] + mj));
+                const B fd =
+                  Simd::select(w, -cd * dv * inv_r2, 0.); // times d: -c (v.n) n
+                cdw = Simd::select(w, cd, 0.);
                 csk += cdw;
                 for (unsigned int i = 0; i < 3; ++i)
                   {
@@ -933,7 +964,8 @@ namespace shatter
                     fdk[i] += fdj[i];
                   }
               }
-            scatter_opposite(p, Simd::bits(w & (once_l > 0)), jj, fj, k2w, fdj, cdw);
+            scatter_opposite(
+              p, Simd::bits(w & (once_l > 0)), jj, fj, k2w, fdj, cdw);
           }
         for (unsigned int i = 0; i < 3; ++i)
           F[3 * k + i] += Simd::sum(fk[i]);
@@ -952,23 +984,23 @@ namespace shatter
        * work over the step in @p r; returns the chunk's omega^2.
        */
       double
-      hand_off_chunk(const PairPass &   p,
+      hand_off_chunk(const PairPass    &p,
                      const unsigned int b,
                      const unsigned int e,
                      const double       dt,
-                     Partial &          r)
+                     Partial           &r)
       {
-        const double *DEAL_II_RESTRICT IM = p.IM;
-        const double *DEAL_II_RESTRICT V  = p.V;
-        const double *DEAL_II_RESTRICT F  = p.F;
-        const double *DEAL_II_RESTRICT FD = p.FD;
-        const double *DEAL_II_RESTRICT KS = p.KS;
-        const double *DEAL_II_RESTRICT CS = p.CS;
-        double *                       force         = p.force;
-        double *                       damping_force = p.damping_force;
-        const unsigned int *           slot_node     = p.slot_node;
-        const unsigned int *           order         = p.order;
-        double omega2 = 0;
+        const double *DEAL_II_RESTRICT IM            = p.IM;
+        const double *DEAL_II_RESTRICT V             = p.V;
+        const double *DEAL_II_RESTRICT F             = p.F;
+        const double *DEAL_II_RESTRICT FD            = p.FD;
+        const double *DEAL_II_RESTRICT KS            = p.KS;
+        const double *DEAL_II_RESTRICT CS            = p.CS;
+        double                        *force         = p.force;
+        double                        *damping_force = p.damping_force;
+        const unsigned int            *slot_node     = p.slot_node;
+        const unsigned int            *order         = p.order;
+        double                         omega2        = 0;
         // The largest eigenfrequency of the pair springs is bounded by
         // Gershgorin's theorem: omega^2 <= max_k 2 sum_j k_kj / m_k
         // (a particle in a dense pack has up to 18 pairs; the
@@ -986,8 +1018,9 @@ namespace shatter
             if (p.damping > 0)
               {
                 const double beta = 2 * CS[k] * IM[k];
-                const double w = std::sqrt(w2 + 0.25 * beta * beta) + 0.5 * beta;
-                omega2         = std::max(omega2, w * w);
+                const double w =
+                  std::sqrt(w2 + 0.25 * beta * beta) + 0.5 * beta;
+                omega2 = std::max(omega2, w * w);
               }
             else
               omega2 = std::max(omega2, w2);
@@ -1017,10 +1050,14 @@ namespace shatter
        *  sums @p r. */
       template <unsigned int Half>
       void
-      chunk_pairs(const PairPass &p, const unsigned int c, const double dt, Partial &r)
+      chunk_pairs(const PairPass    &p,
+                  const unsigned int c,
+                  const double       dt,
+                  Partial           &r)
       {
         constexpr unsigned int W = Simd::width;
-        const unsigned int     b = c * p.pair_chunk, e = std::min(p.n, b + p.pair_chunk);
+        const unsigned int     b = c * p.pair_chunk,
+                           e     = std::min(p.n, b + p.pair_chunk);
         std::fill(p.F + 3 * b, p.F + 3 * e, 0.);
         std::fill(p.KS + b, p.KS + e, 0.);
         if (p.damping > 0)
@@ -1051,16 +1088,16 @@ namespace shatter
       // build on) or a particle created in the last update (until this
       // pass clears them): no scan of the slots in other passes.
       if (params.pressure_potential && pressure_in_slots < 0)
-        pressure_in_slots =
-          std::any_of(s_pressure.begin(), s_pressure.end(), [](const double p) {
-            return p > 0;
-          });
+        pressure_in_slots = std::any_of(s_pressure.begin(),
+                                        s_pressure.end(),
+                                        [](const double p) { return p > 0; });
       PairPass p;
       p.n            = n;
       p.pair_chunk   = pair_chunk;
       p.any_pressure = params.pressure_potential && pressure_in_slots > 0;
       p.any_fresh =
-        fresh_in_slots && std::find(s_fresh.begin(), s_fresh.end(), 1) != s_fresh.end();
+        fresh_in_slots &&
+        std::find(s_fresh.begin(), s_fresh.end(), 1) != s_fresh.end();
       const Power power(params.exponent);
       p.gamma        = params.exponent;
       p.rc           = params.cutoff_ratio;
@@ -1080,23 +1117,23 @@ namespace shatter
       // length is the mean of the two radii, computed in the pass: the
       // list's lengths need not be read (8 bytes per entry less to
       // stream).
-      p.mean_sigma    = pair_sigma.empty();
-      p.M             = s_mass.data();
-      p.P             = s_pressure.data();
-      p.R             = s_reach.data();
-      p.Vol           = s_volume.data();
-      p.fresh_slot    = s_fresh.data();
-      p.L             = list.data();
-      p.S             = list_sigma.data();
-      p.list_offset   = list_offset.data();
-      p.list_split    = list_split.data();
-      p.slot_node     = slot_node.data();
-      p.order         = order.data();
-      p.F             = chunk_force.data();
-      p.FD            = chunk_damping.data();
-      p.KS            = chunk_stiffness.data();
-      p.CS            = chunk_viscosity.data();
-      p.damping_force = damping_force.data();
+      p.mean_sigma                  = pair_sigma.empty();
+      p.M                           = s_mass.data();
+      p.P                           = s_pressure.data();
+      p.R                           = s_reach.data();
+      p.Vol                         = s_volume.data();
+      p.fresh_slot                  = s_fresh.data();
+      p.L                           = list.data();
+      p.S                           = list_sigma.data();
+      p.list_offset                 = list_offset.data();
+      p.list_split                  = list_split.data();
+      p.slot_node                   = slot_node.data();
+      p.order                       = order.data();
+      p.F                           = chunk_force.data();
+      p.FD                          = chunk_damping.data();
+      p.KS                          = chunk_stiffness.data();
+      p.CS                          = chunk_viscosity.data();
+      p.damping_force               = damping_force.data();
       const unsigned int   n_chunks = (n + pair_chunk - 1) / pair_chunk;
       std::vector<Partial> partials(n_chunks);
       dealii::parallel::apply_to_subranges(

@@ -6,11 +6,9 @@
 #include <zlib.h>
 
 #include <algorithm>
-#include <iomanip>
-#include <sstream>
-
 #include <cmath>
 #include <fstream>
+#include <iomanip>
 #include <set>
 #include <sstream>
 
@@ -78,22 +76,23 @@ namespace shatter
                         "(all its elements failed): a granular pile or a "
                         "debris cloud from a mesh, with the nodes' lumped "
                         "masses.");
-      prm.declare_entry("Element formulation",
-                        "auto",
-                        Patterns::Selection("auto|constant-strain|nodal-pressure"),
-                        "constant-strain: the linear tetrahedron. nodal-pressure: "
-                        "the pressure of each element from the average of its "
-                        "nodes' volume ratios (Bonet & Burton 1998; LS-DYNA "
-                        "element form 13), against the volumetric locking of "
-                        "isochoric plastic flow. auto: nodal-pressure for "
-                        "materials with plasticity, constant-strain otherwise.");
+      prm.declare_entry(
+        "Element formulation",
+        "auto",
+        Patterns::Selection("auto|constant-strain|nodal-pressure"),
+        "constant-strain: the linear tetrahedron. nodal-pressure: "
+        "the pressure of each element from the average of its "
+        "nodes' volume ratios (Bonet & Burton 1998; LS-DYNA "
+        "element form 13), against the volumetric locking of "
+        "isochoric plastic flow. auto: nodal-pressure for "
+        "materials with plasticity, constant-strain otherwise.");
       Mesh::MeshParameters::declare_parameters(prm);
     }
 
     void
-    BodyParameters::parse_parameters(ParameterHandler &           prm,
+    BodyParameters::parse_parameters(ParameterHandler            &prm,
                                      const Parameters::InputFile &input,
-                                     const std::string &          path)
+                                     const std::string           &path)
     {
       material = prm.get("Material");
       if (material.empty())
@@ -102,8 +101,8 @@ namespace shatter
                                       "Material",
                                       "required: the name of a material "
                                       "listed in Scene/Materials");
-      translation = vec(prm.get("Translation"), path + "/Translation");
-      rotation_axis = vec(prm.get("Rotation axis"), path + "/Rotation axis");
+      translation    = vec(prm.get("Translation"), path + "/Translation");
+      rotation_axis  = vec(prm.get("Rotation axis"), path + "/Rotation axis");
       rotation_angle = prm.get_double("Rotation angle") * M_PI / 180;
       if (rotation_angle != 0 && rotation_axis.norm() == 0)
         Parameters::throw_entry_error(input,
@@ -117,18 +116,20 @@ namespace shatter
         if (v.find(';') != std::string::npos)
           {
             if (Utilities::split_string_list(v, ';').size() != 3)
-              Parameters::throw_entry_error(input,
-                                            path,
-                                            "Initial velocity",
-                                            "expected three numbers \"vx, vy, vz\" "
-                                            "or three expressions \"vx; vy; vz\" "
-                                            "of x, y, z, got '" + v + "'");
+              Parameters::throw_entry_error(
+                input,
+                path,
+                "Initial velocity",
+                "expected three numbers \"vx, vy, vz\" "
+                "or three expressions \"vx; vy; vz\" "
+                "of x, y, z, got '" +
+                  v + "'");
             velocity_expression = v;
           }
         else
           velocity = vec(v, path + "/Initial velocity");
       }
-      angular_velocity = vec(prm.get("Initial angular velocity"),
+      angular_velocity    = vec(prm.get("Initial angular velocity"),
                              path + "/Initial angular velocity");
       element_formulation = prm.get("Element formulation");
       start_as_particles  = prm.get_bool("Start as particles");
@@ -196,9 +197,9 @@ namespace shatter
 
     void
     BoundaryConditionParameters::parse_parameters(
-      ParameterHandler &           prm,
+      ParameterHandler            &prm,
       const Parameters::InputFile &input,
-      const std::string &          path)
+      const std::string           &path)
     {
       body = prm.get("Body");
       if (body.empty())
@@ -208,9 +209,9 @@ namespace shatter
                                       "required: a name from Scene/Bodies");
       const std::string t = Parameters::get_required_selection(
         prm, input, path, "Type", "fixed|velocity|roller");
-      type = t == "fixed"    ? Type::fixed :
-             t == "velocity" ? Type::velocity :
-                               Type::roller;
+      type                = t == "fixed"    ? Type::fixed :
+                            t == "velocity" ? Type::velocity :
+                                              Type::roller;
       const std::string s = prm.get("Selector");
       selector            = s == "all"         ? Selector::all :
                             s == "boundary id" ? Selector::boundary_id :
@@ -225,8 +226,8 @@ namespace shatter
                                       path,
                                       "Boundary ids",
                                       "required for Selector = boundary id");
-      box_lower = Parameters::parse_point(prm.get("Box lower corner"), path);
-      box_upper = Parameters::parse_point(prm.get("Box upper corner"), path);
+      box_lower   = Parameters::parse_point(prm.get("Box lower corner"), path);
+      box_upper   = Parameters::parse_point(prm.get("Box upper corner"), path);
       plane_point = Parameters::parse_point(prm.get("Plane point"), path);
       normal      = vec(prm.get("Normal"), path + "/Normal");
       if (normal.norm() == 0)
@@ -247,18 +248,20 @@ namespace shatter
 
     // ------------------------------------------------------------ scene
     void
-    SceneParameters::declare_libraries(ParameterHandler &prm, const SceneNames &names)
+    SceneParameters::declare_libraries(ParameterHandler &prm,
+                                       const SceneNames &names)
     {
       for (const auto &m : names.materials)
         {
           prm.enter_subsection("Material " + m);
-          prm.declare_entry("Library",
-                            "",
-                            Patterns::Anything(),
-                            "A material of the library (prm/materials/NAME.prm, "
-                            "e.g. ofhc_copper) or a .prm file relative to this "
-                            "file: its entries are read first, and the entries "
-                            "written here override them. Empty: none.");
+          prm.declare_entry(
+            "Library",
+            "",
+            Patterns::Anything(),
+            "A material of the library (prm/materials/NAME.prm, "
+            "e.g. ofhc_copper) or a .prm file relative to this "
+            "file: its entries are read first, and the entries "
+            "written here override them. Empty: none.");
           prm.leave_subsection();
         }
     }
@@ -295,8 +298,8 @@ namespace shatter
     {
       SceneNames n;
       prm.enter_subsection("Scene");
-      n.bodies              = Parameters::parse_names(prm.get("Bodies"));
-      n.materials           = Parameters::parse_names(prm.get("Materials"));
+      n.bodies    = Parameters::parse_names(prm.get("Bodies"));
+      n.materials = Parameters::parse_names(prm.get("Materials"));
       n.boundary_conditions =
         Parameters::parse_names(prm.get("Boundary conditions"));
       n.rigid_planes = Parameters::parse_names(prm.get("Rigid planes"));
@@ -310,10 +313,11 @@ namespace shatter
     {
       declare_lists(prm);
       prm.enter_subsection("Scene");
-      prm.declare_entry("Gravity",
-                        "0, 0, 0",
-                        Parameters::vector_pattern(),
-                        "Gravitational acceleration [m/s^2], e.g. 0, 0, -9.81.");
+      prm.declare_entry(
+        "Gravity",
+        "0, 0, 0",
+        Parameters::vector_pattern(),
+        "Gravitational acceleration [m/s^2], e.g. 0, 0, -9.81.");
       prm.declare_entry("Resolutions",
                         "",
                         Patterns::Map(Patterns::Anything(),
@@ -358,20 +362,19 @@ namespace shatter
     }
 
     void
-    SceneParameters::parse_parameters(ParameterHandler &           prm,
+    SceneParameters::parse_parameters(ParameterHandler            &prm,
                                       const Parameters::InputFile &input)
     {
-      names = parse_lists(prm);
+      names             = parse_lists(prm);
       auto check_unique = [&](const std::vector<std::string> &list,
-                              const std::string &             entry) {
+                              const std::string              &entry) {
         std::set<std::string> seen;
         for (const auto &n : list)
           if (!seen.insert(n).second)
             Parameters::throw_entry_error(input,
                                           "Scene",
                                           entry,
-                                          "the name '" + n +
-                                            "' appears twice");
+                                          "the name '" + n + "' appears twice");
       };
       check_unique(names.bodies, "Bodies");
       check_unique(names.materials, "Materials");
@@ -389,34 +392,35 @@ namespace shatter
                                       "a scene needs at least one material");
 
       prm.enter_subsection("Scene");
-      gravity = vec(prm.get("Gravity"), "Scene/Gravity");
+      gravity           = vec(prm.get("Gravity"), "Scene/Gravity");
       resolution        = prm.get("Resolution");
       resolution_factor = 1;
       {
         std::vector<std::pair<std::string, double>> levels;
-        for (const auto &item : Utilities::split_string_list(
-               prm.get("Resolutions"), ','))
+        for (const auto &item :
+             Utilities::split_string_list(prm.get("Resolutions"), ','))
           {
             const auto kv = Utilities::split_string_list(item, ':');
             for (const auto &l : levels)
               if (l.first == kv.at(0))
-                Parameters::throw_entry_error(input,
-                                              "Scene",
-                                              "Resolutions",
-                                              "the name '" + kv.at(0) +
-                                                "' appears twice; accepted: each name once, "
-                                                "\"preview: 2, paper: 1\"");
-            levels.emplace_back(kv.at(0), Utilities::string_to_double(kv.at(1)));
+                Parameters::throw_entry_error(
+                  input,
+                  "Scene",
+                  "Resolutions",
+                  "the name '" + kv.at(0) +
+                    "' appears twice; accepted: each name once, "
+                    "\"preview: 2, paper: 1\"");
+            levels.emplace_back(kv.at(0),
+                                Utilities::string_to_double(kv.at(1)));
           }
         if (!levels.empty() || !resolution.empty())
           {
             if (resolution.empty())
               resolution = levels.front().first;
-            auto it = std::find_if(levels.begin(),
-                                   levels.end(),
-                                   [&](const auto &l) {
-                                     return l.first == resolution;
-                                   });
+            auto it =
+              std::find_if(levels.begin(), levels.end(), [&](const auto &l) {
+                return l.first == resolution;
+              });
             if (it == levels.end())
               {
                 std::vector<std::string> accepted;
@@ -460,12 +464,12 @@ namespace shatter
           if (std::find(names.materials.begin(),
                         names.materials.end(),
                         bp.material) == names.materials.end())
-            Parameters::throw_entry_error(
-              input,
-              path,
-              "Material",
-              "unknown material '" + bp.material + "'; accepted: " +
-                join(names.materials));
+            Parameters::throw_entry_error(input,
+                                          path,
+                                          "Material",
+                                          "unknown material '" + bp.material +
+                                            "'; accepted: " +
+                                            join(names.materials));
           bodies.push_back(bp);
         }
       boundary_conditions.clear();
@@ -479,12 +483,12 @@ namespace shatter
           prm.leave_subsection();
           if (std::find(names.bodies.begin(), names.bodies.end(), bc.body) ==
               names.bodies.end())
-            Parameters::throw_entry_error(
-              input,
-              path,
-              "Body",
-              "unknown body '" + bc.body + "'; accepted: " +
-                join(names.bodies));
+            Parameters::throw_entry_error(input,
+                                          path,
+                                          "Body",
+                                          "unknown body '" + bc.body +
+                                            "'; accepted: " +
+                                            join(names.bodies));
           boundary_conditions.push_back(bc);
         }
       rigid_planes.clear();
@@ -497,14 +501,16 @@ namespace shatter
           rp.parse_parameters(prm, input, path);
           prm.leave_subsection();
           if (!rp.ground_material.empty() &&
-              std::find(names.materials.begin(), names.materials.end(), rp.ground_material) ==
-                names.materials.end())
-            Parameters::throw_entry_error(input,
-                                          path,
-                                          "Ground material",
-                                          "unknown material '" + rp.ground_material +
-                                            "'; accepted: a name of Scene/Materials (" +
-                                            join(names.materials) + ")");
+              std::find(names.materials.begin(),
+                        names.materials.end(),
+                        rp.ground_material) == names.materials.end())
+            Parameters::throw_entry_error(
+              input,
+              path,
+              "Ground material",
+              "unknown material '" + rp.ground_material +
+                "'; accepted: a name of Scene/Materials (" +
+                join(names.materials) + ")");
           rigid_planes.push_back(rp);
         }
     }
@@ -521,7 +527,7 @@ namespace shatter
 
   // ------------------------------------------------------------- all
   void
-  AllParameters::declare_parameters(ParameterHandler &       prm,
+  AllParameters::declare_parameters(ParameterHandler        &prm,
                                     const Scene::SceneNames &names)
   {
     Time::SimulationParameters::declare_parameters(prm);
@@ -542,7 +548,7 @@ namespace shatter
      */
     std::vector<Parameters::InputFile>
     material_libraries(const Parameters::InputFile &input,
-                       const Scene::SceneNames &    names)
+                       const Scene::SceneNames     &names)
     {
       ParameterHandler prm;
       Scene::SceneParameters::declare_libraries(prm, names);
@@ -557,12 +563,16 @@ namespace shatter
             continue;
           std::vector<std::string> candidates;
           if (name.size() > 4 && name.substr(name.size() - 4) == ".prm")
-            candidates.push_back(Parameters::resolve_path(name, input.directory()));
+            candidates.push_back(
+              Parameters::resolve_path(name, input.directory()));
           else
             {
-              candidates.push_back(input.directory() + "/../materials/" + name + ".prm");
-              candidates.push_back(input.directory() + "/materials/" + name + ".prm");
-              candidates.push_back(std::string(SHATTER_MATERIALS_DIR) + "/" + name + ".prm");
+              candidates.push_back(input.directory() + "/../materials/" + name +
+                                   ".prm");
+              candidates.push_back(input.directory() + "/materials/" + name +
+                                   ".prm");
+              candidates.push_back(std::string(SHATTER_MATERIALS_DIR) + "/" +
+                                   name + ".prm");
             }
           std::string file;
           for (const auto &c : candidates)
@@ -572,21 +582,22 @@ namespace shatter
                 break;
               }
           if (file.empty())
-            Parameters::throw_entry_error(input,
-                                          "Material " + m,
-                                          "Library",
-                                          "no library file for '" + name +
-                                            "' (looked for " + candidates.front() +
-                                            " and in " SHATTER_MATERIALS_DIR ")");
+            Parameters::throw_entry_error(
+              input,
+              "Material " + m,
+              "Library",
+              "no library file for '" + name + "' (looked for " +
+                candidates.front() + " and in " SHATTER_MATERIALS_DIR ")");
           std::ifstream      in(file);
           std::ostringstream text;
           text << in.rdbuf();
           std::string t     = text.str();
           const auto  first = t.find('\n');
           AssertThrow(!t.empty() && t[0] == '#',
-                      ExcInput(file + ":1: a material library file starts with a "
-                                      "comment line (it is replaced by the "
-                                      "subsection line)"));
+                      ExcInput(file +
+                               ":1: a material library file starts with a "
+                               "comment line (it is replaced by the "
+                               "subsection line)"));
           t = "subsection Material " + m + t.substr(first) + "\nend\n";
           libraries.push_back(Parameters::InputFile::from_string(t, file));
         }
@@ -641,8 +652,9 @@ namespace shatter
             }
         }
       const bool   set_limit = p.simulation.memory_limit > 0;
-      const double limit     = set_limit ? p.simulation.memory_limit : available_memory();
-      const double bytes     = base_bytes + bytes_per_tetrahedron * total;
+      const double limit =
+        set_limit ? p.simulation.memory_limit : available_memory();
+      const double bytes = base_bytes + bytes_per_tetrahedron * total;
       // An upper bound (an implicit shape) refuses only far beyond the limit.
       if (!(limit > 0) || bytes <= (bound ? 100 : 1) * limit)
         return;
@@ -655,26 +667,33 @@ namespace shatter
       n << std::setprecision(3) << total;
       std::ostringstream nb;
       nb << std::setprecision(3) << largest;
-      const auto &mesh  = std::find_if(p.scene.bodies.begin(), p.scene.bodies.end(),
-                                      [&](const auto &b) { return b.name == body; })->mesh;
-      const double factor = std::cbrt(bytes / ((bound ? 100 : 1) * limit)) * 1.1;
+      const auto &mesh =
+        std::find_if(p.scene.bodies.begin(),
+                     p.scene.bodies.end(),
+                     [&](const auto &b) { return b.name == body; })
+          ->mesh;
+      const double factor =
+        std::cbrt(bytes / ((bound ? 100 : 1) * limit)) * 1.1;
       std::ostringstream h;
       h << std::setprecision(3) << mesh.element_size * factor;
       Parameters::throw_entry_error(
         input,
         "Body " + body + "/Mesh",
         mesh.shape == "gmsh" ? "File name" : "Element size",
-        "the scene's meshes come to about " + n.str() + " tetrahedra (Body " + body + ": " +
-          nb.str() + (bound ? ", an upper bound from its bounding ball" : "") +
-          "), which need about " + gb(bytes) + " of memory; the limit is " + gb(limit) + " (" +
+        "the scene's meshes come to about " + n.str() + " tetrahedra (Body " +
+          body + ": " + nb.str() +
+          (bound ? ", an upper bound from its bounding ball" : "") +
+          "), which need about " + gb(bytes) + " of memory; the limit is " +
+          gb(limit) + " (" +
           (set_limit ? std::string("Simulation/Memory limit") :
                        std::string("the memory available on this machine")) +
           "); accepted: " +
           (base_bytes >= limit ?
              "a 'Simulation/Memory limit' above " + gb(base_bytes) +
                " (what a run takes before its first element)" :
-             (mesh.shape == "gmsh" ? std::string("a smaller mesh") :
-                                     "an element size of about " + h.str() + " m or larger") +
+             (mesh.shape == "gmsh" ?
+                std::string("a smaller mesh") :
+                "an element size of about " + h.str() + " m or larger") +
                ", or a larger 'Simulation/Memory limit' [bytes]"));
     }
   } // namespace
@@ -688,7 +707,6 @@ namespace shatter
       Scene::SceneParameters::declare_lists(lists);
       input.parse(lists, true);
       names = Scene::SceneParameters::parse_lists(lists);
-
     }
     ParameterHandler prm;
     declare_parameters(prm, names);
@@ -707,16 +725,16 @@ namespace shatter
         const std::string m = message_of(e);
         if (m.find("no such subsection") != std::string::npos &&
             (names.bodies.empty() || names.materials.empty()))
-          Parameters::throw_entry_error(input,
-                                        "Scene",
-                                        names.bodies.empty() ? "Bodies" : "Materials",
-                                        std::string("the list is empty; accepted: the names "
-                                                    "of the scene's ") +
-                                          (names.bodies.empty() ?
-                                             "bodies, \"ball, plate\", each with a "
-                                             "subsection 'Body NAME'" :
-                                             "materials, each with a subsection "
-                                             "'Material NAME'"));
+          Parameters::throw_entry_error(
+            input,
+            "Scene",
+            names.bodies.empty() ? "Bodies" : "Materials",
+            std::string("the list is empty; accepted: the names "
+                        "of the scene's ") +
+              (names.bodies.empty() ? "bodies, \"ball, plate\", each with a "
+                                      "subsection 'Body NAME'" :
+                                      "materials, each with a subsection "
+                                      "'Material NAME'"));
         throw;
       }
 
@@ -740,20 +758,21 @@ namespace shatter
             ok = true;
           }
         catch (...)
-          {
-          }
+          {}
       if (!ok)
         Parameters::throw_entry_error(input,
                                       "Render",
                                       "Ground height",
-                                      "got '" + gh + "'; accepted: auto or a "
-                                      "height z [m]");
+                                      "got '" + gh +
+                                        "'; accepted: auto or a "
+                                        "height z [m]");
     }
     p.render.parse_parameters(prm);
     p.scene.parse_parameters(prm, input);
     if (!p.output.cloud_bumper.empty() &&
-        std::find(names.bodies.begin(), names.bodies.end(), p.output.cloud_bumper) ==
-          names.bodies.end())
+        std::find(names.bodies.begin(),
+                  names.bodies.end(),
+                  p.output.cloud_bumper) == names.bodies.end())
       Parameters::throw_entry_error(input,
                                     "Output/Debris cloud",
                                     "Bumper",
@@ -789,10 +808,13 @@ namespace shatter
               key += entry;
               if (!path.empty() && (path[0] == "Output" || path[0] == "Render"))
                 continue;
-              if (key == "Simulation/End time" || key == "Simulation/Output directory")
+              if (key == "Simulation/End time" ||
+                  key == "Simulation/Output directory")
                 continue;
               p.physics_entries.push_back(
-                key + " = " + (eq == std::string::npos ? "" : Utilities::trim(t.substr(eq + 1))));
+                key + " = " +
+                (eq == std::string::npos ? "" :
+                                           Utilities::trim(t.substr(eq + 1))));
             }
         }
       std::sort(p.physics_entries.begin(), p.physics_entries.end());
@@ -832,8 +854,9 @@ namespace shatter
   AllParameters::physics_hash() const
   {
     const std::string text = physics_text();
-    return static_cast<std::uint32_t>(crc32_z(crc32(0L, Z_NULL, 0),
-                                              reinterpret_cast<const Bytef *>(text.data()),
-                                              static_cast<z_size_t>(text.size())));
+    return static_cast<std::uint32_t>(
+      crc32_z(crc32(0L, Z_NULL, 0),
+              reinterpret_cast<const Bytef *>(text.data()),
+              static_cast<z_size_t>(text.size())));
   }
 } // namespace shatter

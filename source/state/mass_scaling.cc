@@ -6,13 +6,13 @@ namespace shatter
   {
     MassScaling
     scale_masses(const Scene::SceneParameters &scene,
-                 const Setup &                 setup,
+                 const Setup                  &setup,
                  const double                  target,
                  const double                  f,
-                 State &                       state)
+                 State                        &state)
     {
-      auto &      el    = state.elements;
-      auto &      nodes = state.nodes;
+      auto       &el    = state.elements;
+      auto       &nodes = state.nodes;
       MassScaling r;
       el.inertia_scale.assign(el.n, 1.);
       for (const auto m : nodes.mass)
@@ -25,8 +25,9 @@ namespace shatter
           double       rate2 = el.rate2[e];
           if (s > 1)
             {
-              const double rho = scene.materials[setup.bodies[el.body[e]].material].density;
-              const double dm  = (s - 1) * rho * el.volume0[e];
+              const double rho =
+                scene.materials[setup.bodies[el.body[e]].material].density;
+              const double dm = (s - 1) * rho * el.volume0[e];
               for (const auto n : el.nodes[e])
                 nodes.mass[n] += dm / 4;
               r.added_mass += dm;

@@ -1,8 +1,10 @@
 #include <deal.II/base/bounding_box.h>
 #include <deal.II/base/quadrature_lib.h>
+
 #include <deal.II/fe/fe_simplex_p.h>
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/mapping_fe.h>
+
 #include <deal.II/grid/grid_tools.h>
 
 #include <shatter/base/exceptions.h>
@@ -33,8 +35,8 @@ namespace shatter
           {
             const double l = box.upper_bound(d) - box.lower_bound(d);
             const double u = l > 0 ? (p[d] - box.lower_bound(d)) / l : 0;
-            q[d]           = static_cast<std::uint64_t>(
-              std::clamp(u, 0.0, 1.0) * ((1u << 21) - 1));
+            q[d] = static_cast<std::uint64_t>(std::clamp(u, 0.0, 1.0) *
+                                              ((1u << 21) - 1));
           }
         for (unsigned int b = 0; b < 21; ++b)
           for (unsigned int d = 0; d < 3; ++d)
@@ -51,7 +53,7 @@ namespace shatter
       void
       colour_blocks(
         std::vector<typename Triangulation<3>::active_cell_iterator> &cells,
-        Body &                                                       body,
+        Body                                                         &body,
         const unsigned int first_element)
       {
         constexpr unsigned int block_size = 512;
@@ -81,14 +83,15 @@ namespace shatter
                  ++c)
               for (unsigned int a = 0; a < 4; ++a)
                 for (const auto other :
-                     node_blocks[body.vertex_to_node[cells[c]->vertex_index(a)] -
+                     node_blocks[body
+                                   .vertex_to_node[cells[c]->vertex_index(a)] -
                                  body.node_begin])
                   if (other != b && colour[other] >= 0)
                     taken[colour[other]] = true;
             int k = 0;
             while (taken[k])
               ++k;
-            colour[b]  = k;
+            colour[b] = k;
             n_colours = std::max(n_colours, k + 1);
           }
         // Reorder the cells by colour.
@@ -115,15 +118,15 @@ namespace shatter
 
       /** Reference data of one body from FEValues. */
       void
-      add_body(const Scene::BodyParameters &p,
+      add_body(const Scene::BodyParameters        &p,
                const Material::MaterialParameters &material,
-               const std::string &          input_name,
-               Body &                       body,
-               State &                      state,
-               std::vector<std::string> &   warnings)
+               const std::string                  &input_name,
+               Body                               &body,
+               State                              &state,
+               std::vector<std::string>           &warnings)
       {
         const std::string where = input_name + ": Body " + p.name + "/Mesh";
-        body.tria = std::make_unique<Triangulation<3>>();
+        body.tria               = std::make_unique<Triangulation<3>>();
         Mesh::create_mesh(p.mesh, *body.tria, where, warnings, &body.volume);
         Triangulation<3> &tria = *body.tria;
 
@@ -135,15 +138,15 @@ namespace shatter
         if (p.translation.norm() != 0)
           GridTools::shift(p.translation, tria);
 
-        Nodes &   nodes    = state.nodes;
+        Nodes    &nodes    = state.nodes;
         Elements &elements = state.elements;
 
         // Nodes: the used vertices, in Morton (Z-curve) order of their
         // positions, so that the nodes of neighbouring elements are close in
         // memory (the element pass gathers them, the node pass gathers the
         // element forces).
-        const auto &used = tria.get_used_vertices();
-        const auto &vert = tria.get_vertices();
+        const auto               &used = tria.get_used_vertices();
+        const auto               &vert = tria.get_vertices();
         std::vector<unsigned int> vertices;
         for (unsigned int i = 0; i < tria.n_vertices(); ++i)
           if (used[i])
@@ -196,8 +199,7 @@ namespace shatter
         FEValues<3>            fe_values(mapping,
                               fe,
                               quadrature,
-                              update_gradients |
-                                update_JxW_values);
+                              update_gradients | update_JxW_values);
         body.element_begin = elements.n;
         const double rho   = material.density;
         for (const auto &cell : cells)
@@ -209,12 +211,11 @@ namespace shatter
 
             // Signed volume from the vertices: catches inverted and
             // degenerate cells of a mesh file before FEValues hides them.
-            const Tensor<1, 3> e1 = cell->vertex(1) - cell->vertex(0);
-            const Tensor<1, 3> e2 = cell->vertex(2) - cell->vertex(0);
-            const Tensor<1, 3> e3 = cell->vertex(3) - cell->vertex(0);
-            const double       signed_volume = e1 * cross_product_3d(e2, e3) / 6;
-            const double       scale =
-              std::max({e1.norm(), e2.norm(), e3.norm()});
+            const Tensor<1, 3> e1      = cell->vertex(1) - cell->vertex(0);
+            const Tensor<1, 3> e2      = cell->vertex(2) - cell->vertex(0);
+            const Tensor<1, 3> e3      = cell->vertex(3) - cell->vertex(0);
+            const double signed_volume = e1 * cross_product_3d(e2, e3) / 6;
+            const double scale   = std::max({e1.norm(), e2.norm(), e3.norm()});
             const unsigned int c = cell->active_cell_index();
             // A placement far away leaves no digits for the cell: blame it,
             // not the mesh.
@@ -224,26 +225,24 @@ namespace shatter
                 std::ostringstream t, h;
                 t << std::setprecision(3) << p.translation.norm();
                 h << std::setprecision(3) << scale;
-                throw ExcInput(input_name + ": Body " + p.name + "/Translation: " + t.str() +
-                             " m moves the mesh so far that its cells (" + h.str() +
-                             " m) are lost in the round-off of the coordinates (cell " +
-                             std::to_string(c) +
-                             " became degenerate); accepted: a translation of at most "
-                             "about 1e6 times the element size");
+                throw ExcInput(
+                  input_name + ": Body " + p.name + "/Translation: " + t.str() +
+                  " m moves the mesh so far that its cells (" + h.str() +
+                  " m) are lost in the round-off of the coordinates (cell " +
+                  std::to_string(c) +
+                  " became degenerate); accepted: a translation of at most "
+                  "about 1e6 times the element size");
               }
-            AssertThrow(signed_volume > 1e-12 * scale * scale * scale,
-                        ExcInput(where + ": cell " + std::to_string(c) +
-                                 " at " +
-                                 Utilities::to_string(cell->center()[0]) +
-                                 ", " +
-                                 Utilities::to_string(cell->center()[1]) +
-                                 ", " +
-                                 Utilities::to_string(cell->center()[2]) +
-                                 (signed_volume < 0 ?
-                                    " is inverted (negative volume " :
-                                    " is degenerate (volume ") +
-                                 Utilities::to_string(signed_volume) +
-                                 " m^3); fix the mesh"));
+            AssertThrow(
+              signed_volume > 1e-12 * scale * scale * scale,
+              ExcInput(where + ": cell " + std::to_string(c) + " at " +
+                       Utilities::to_string(cell->center()[0]) + ", " +
+                       Utilities::to_string(cell->center()[1]) + ", " +
+                       Utilities::to_string(cell->center()[2]) +
+                       (signed_volume < 0 ? " is inverted (negative volume " :
+                                            " is degenerate (volume ") +
+                       Utilities::to_string(signed_volume) +
+                       " m^3); fix the mesh"));
 
             double jxw = 0;
             for (unsigned int q = 0; q < quadrature.size(); ++q)
@@ -251,7 +250,8 @@ namespace shatter
             // The element kernel computes gradients from the vertex
             // positions (cross products of edges); check that it agrees
             // with deal.II's FE_SimplexP numbering and FEValues.
-            const Tensor<1, 3> c1 = cross_product_3d(e2, e3) / (6 * signed_volume);
+            const Tensor<1, 3> c1 =
+              cross_product_3d(e2, e3) / (6 * signed_volume);
             AssertThrow((fe_values.shape_grad(1, 0) - c1).norm() <=
                             1e-8 * c1.norm() &&
                           std::abs(jxw - signed_volume) <= 1e-8 * jxw,
@@ -281,8 +281,8 @@ namespace shatter
       /** Nodes selected by a boundary condition. */
       std::vector<unsigned int>
       select_nodes(const Scene::BoundaryConditionParameters &bc,
-                   const Body &                               body,
-                   const Nodes &                              nodes)
+                   const Body                               &body,
+                   const Nodes                              &nodes)
       {
         using Selector = Scene::BoundaryConditionParameters::Selector;
         std::set<unsigned int> selected;
@@ -304,7 +304,7 @@ namespace shatter
               const Point<3> x(nodes.x0[3 * i],
                                nodes.x0[3 * i + 1],
                                nodes.x0[3 * i + 2]);
-              bool take = bc.selector == Selector::all;
+              bool           take = bc.selector == Selector::all;
               if (bc.selector == Selector::box)
                 {
                   take = true;
@@ -313,8 +313,8 @@ namespace shatter
                            x[d] <= bc.box_upper[d];
                 }
               else if (bc.selector == Selector::plane)
-                take = std::abs((x - bc.plane_point) * bc.normal) <=
-                       bc.tolerance;
+                take =
+                  std::abs((x - bc.plane_point) * bc.normal) <= bc.tolerance;
               if (take)
                 selected.insert(i);
             }
@@ -326,12 +326,12 @@ namespace shatter
        *  generator; infinite for a spall-only material. */
       void
       draw_strengths(const Material::MaterialParameters &m,
-                     const Body &                        body,
-                     Elements &                          elements)
+                     const Body                         &body,
+                     Elements                           &elements)
       {
-        std::mt19937_64                        random(m.brittle_parameters.seed);
+        std::mt19937_64 random(m.brittle_parameters.seed);
         std::uniform_real_distribution<double> uniform(0., 1.);
-        const auto &                           b = m.brittle_parameters;
+        const auto                            &b = m.brittle_parameters;
         for (unsigned int e = body.element_begin; e < body.element_end; ++e)
           {
             elements.temperature[e] = m.thermal_parameters.initial_temperature;
@@ -352,9 +352,9 @@ namespace shatter
                         std::pow(b.weibull_volume / elements.volume0[e],
                                  1 / b.weibull_modulus) :
                         1.;
-                    elements.strength[e] =
-                      b.tensile_strength * size *
-                      std::pow(-std::log(u) / std::log(2.), 1 / b.weibull_modulus);
+                    elements.strength[e] = b.tensile_strength * size *
+                                           std::pow(-std::log(u) / std::log(2.),
+                                                    1 / b.weibull_modulus);
                   }
                 else
                   elements.strength[e] = b.tensile_strength;
@@ -366,16 +366,16 @@ namespace shatter
        *  material uses them. */
       void
       allocate_material_state(const Scene::SceneParameters &scene,
-                              const Setup &                 setup,
-                              Elements &                    elements)
+                              const Setup                  &setup,
+                              Elements                     &elements)
       {
         bool hydro = false, cracking = false, viscous = false;
         for (const auto &body : setup.bodies)
           {
             const auto &m = scene.materials[body.material];
-            hydro    = hydro || m.hydrodynamic();
-            cracking = cracking || m.cracking();
-            viscous  = viscous || (m.hydrodynamic() && m.viscosity);
+            hydro         = hydro || m.hydrodynamic();
+            cracking      = cracking || m.cracking();
+            viscous       = viscous || (m.hydrodynamic() && m.viscosity);
           }
         if (!hydro)
           return;
@@ -412,8 +412,8 @@ namespace shatter
       /** Bodies that start as particles: all their elements failed. */
       void
       start_as_particles(const Scene::SceneParameters &scene,
-                         Setup &                       setup,
-                         Elements &                    elements)
+                         Setup                        &setup,
+                         Elements                     &elements)
       {
         for (unsigned int b = 0; b < setup.bodies.size(); ++b)
           if (scene.bodies[b].start_as_particles)
@@ -422,7 +422,8 @@ namespace shatter
               body.particles = true;
               if (elements.failed.empty())
                 elements.failed.assign(elements.n, 0);
-              for (unsigned int e = body.element_begin; e < body.element_end; ++e)
+              for (unsigned int e = body.element_begin; e < body.element_end;
+                   ++e)
                 elements.failed[e] = 1;
             }
       }
@@ -431,13 +432,13 @@ namespace shatter
        *  reference volumes. */
       void
       nodal_pressure_volumes(const Scene::SceneParameters &scene,
-                             Setup &                       setup,
-                             State &                       state)
+                             Setup                        &setup,
+                             State                        &state)
       {
         bool nodal_pressure = false;
         for (unsigned int b = 0; b < setup.bodies.size(); ++b)
           {
-            auto &      body = setup.bodies[b];
+            auto       &body = setup.bodies[b];
             const auto &f    = scene.bodies[b].element_formulation;
             const auto &m    = scene.materials[body.material];
             body.nodal_pressure =
@@ -447,7 +448,7 @@ namespace shatter
           }
         if (!nodal_pressure)
           return;
-        Nodes &         nodes    = state.nodes;
+        Nodes          &nodes    = state.nodes;
         const Elements &elements = state.elements;
         nodes.volume0.assign(nodes.n, 0.);
         nodes.volume_ratio.assign(nodes.n, 1.);
@@ -484,16 +485,18 @@ namespace shatter
        */
       std::unique_ptr<FunctionParser<3>>
       initial_velocity_function(const Scene::BodyParameters &p,
-                                const Point<3> &             x0,
-                                const std::string &          input_name)
+                                const Point<3>              &x0,
+                                const std::string           &input_name)
       {
-        const std::string where = input_name + ": Body " + p.name + "/Initial velocity '" +
+        const std::string where = input_name + ": Body " + p.name +
+                                  "/Initial velocity '" +
                                   p.velocity_expression + "': ";
         auto f = std::make_unique<FunctionParser<3>>(3);
         try
           {
             f->initialize("x,y,z",
-                          Utilities::split_string_list(p.velocity_expression, ';'),
+                          Utilities::split_string_list(p.velocity_expression,
+                                                       ';'),
                           {});
             for (unsigned int c = 0; c < 3; ++c)
               f->value(x0, c);
@@ -510,14 +513,14 @@ namespace shatter
       /** Initial velocity: v0(x) + omega x (x - x_c) per body. */
       void
       initial_velocities(const Scene::SceneParameters &scene,
-                         const Setup &                 setup,
-                         Nodes &                       nodes,
-                         const std::string &           input_name)
+                         const Setup                  &setup,
+                         Nodes                        &nodes,
+                         const std::string            &input_name)
       {
         for (unsigned int b = 0; b < setup.bodies.size(); ++b)
           {
-            const Body & body = setup.bodies[b];
-            const auto & p    = scene.bodies[b];
+            const Body &body = setup.bodies[b];
+            const auto &p    = scene.bodies[b];
             if (body.node_begin == body.node_end)
               continue;
             Tensor<1, 3> xc;
@@ -530,7 +533,9 @@ namespace shatter
               }
             xc /= m;
             const auto x_of = [&](const unsigned int i) {
-              return Point<3>(nodes.x0[3 * i], nodes.x0[3 * i + 1], nodes.x0[3 * i + 2]);
+              return Point<3>(nodes.x0[3 * i],
+                              nodes.x0[3 * i + 1],
+                              nodes.x0[3 * i + 2]);
             };
             const std::unique_ptr<FunctionParser<3>> field =
               p.velocity_expression.empty() ?
@@ -539,20 +544,24 @@ namespace shatter
             for (unsigned int i = body.node_begin; i < body.node_end; ++i)
               {
                 const Point<3>     x = x_of(i);
-                const Tensor<1, 3> r({x[0] - xc[0], x[1] - xc[1], x[2] - xc[2]});
-                Tensor<1, 3>       v = p.velocity + cross_product_3d(p.angular_velocity, r);
+                const Tensor<1, 3> r(
+                  {x[0] - xc[0], x[1] - xc[1], x[2] - xc[2]});
+                Tensor<1, 3> v =
+                  p.velocity + cross_product_3d(p.angular_velocity, r);
                 if (field)
                   for (unsigned int d = 0; d < 3; ++d)
                     {
                       const double vd = field->value(x, d);
-                      AssertThrow(std::isfinite(vd),
-                                  ExcInput(input_name + ": Body " + p.name +
-                                           "/Initial velocity '" + p.velocity_expression +
-                                           "': component " + std::to_string(d + 1) + " is " +
-                                           std::to_string(vd) + " at (" + std::to_string(x[0]) +
-                                           ", " + std::to_string(x[1]) + ", " +
-                                           std::to_string(x[2]) +
-                                           "); accepted: finite velocities [m/s]"));
+                      AssertThrow(
+                        std::isfinite(vd),
+                        ExcInput(input_name + ": Body " + p.name +
+                                 "/Initial velocity '" + p.velocity_expression +
+                                 "': component " + std::to_string(d + 1) +
+                                 " is " + std::to_string(vd) + " at (" +
+                                 std::to_string(x[0]) + ", " +
+                                 std::to_string(x[1]) + ", " +
+                                 std::to_string(x[2]) +
+                                 "); accepted: finite velocities [m/s]"));
                       v[d] += vd;
                     }
                 for (unsigned int d = 0; d < 3; ++d)
@@ -570,8 +579,8 @@ namespace shatter
        */
       std::unique_ptr<FunctionParser<3>>
       velocity_function(const Scene::BoundaryConditionParameters &bc,
-                        const Point<3> &                          x0,
-                        const std::string &                       input_name)
+                        const Point<3>                           &x0,
+                        const std::string                        &input_name)
       {
         auto f = std::make_unique<FunctionParser<3>>(3);
         try
@@ -597,18 +606,18 @@ namespace shatter
             catch (const std::exception &e)
               {
                 throw ExcInput(input_name + ": Boundary condition " + bc.name +
-                               "/Velocity '" + bc.velocity + "': " +
-                               message_of(e) +
+                               "/Velocity '" + bc.velocity +
+                               "': " + message_of(e) +
                                "; accepted: three expressions \"vx; vy; vz\" "
                                "in x, y, z, t");
               }
             if (!std::isfinite(value))
-              throw ExcInput(input_name + ": Boundary condition " + bc.name +
-                             "/Velocity '" + bc.velocity + "': component " +
-                             std::to_string(c + 1) + " is " + std::to_string(value) +
-                             " at t = 0 at (" + std::to_string(x0[0]) + ", " +
-                             std::to_string(x0[1]) + ", " + std::to_string(x0[2]) +
-                             "); accepted: finite velocities [m/s]");
+              throw ExcInput(
+                input_name + ": Boundary condition " + bc.name + "/Velocity '" +
+                bc.velocity + "': component " + std::to_string(c + 1) + " is " +
+                std::to_string(value) + " at t = 0 at (" +
+                std::to_string(x0[0]) + ", " + std::to_string(x0[1]) + ", " +
+                std::to_string(x0[2]) + "); accepted: finite velocities [m/s]");
           }
         return f;
       }
@@ -620,37 +629,37 @@ namespace shatter
        * (made orthonormal; three of them fix the node).
        */
       Constraint
-      combine_conditions(const Scene::SceneParameters &     scene,
-                         const std::vector<unsigned int> &  bcs,
-                         const std::vector<unsigned int> &  bc_function,
-                         const Nodes &                      nodes,
-                         const unsigned int                 i,
-                         const std::string &                input_name)
+      combine_conditions(const Scene::SceneParameters    &scene,
+                         const std::vector<unsigned int> &bcs,
+                         const std::vector<unsigned int> &bc_function,
+                         const Nodes                     &nodes,
+                         const unsigned int               i,
+                         const std::string               &input_name)
       {
         using Type = Scene::BoundaryConditionParameters::Type;
         Constraint c;
         c.type = Constraint::Type::slide;
-        std::string               owner; // the boundary condition that prescribes v
+        std::string owner; // the boundary condition that prescribes v
         std::vector<Tensor<1, 3>> normals;
         for (const auto k : bcs)
           {
             const auto &bc = scene.boundary_conditions[k];
             if (bc.type == Type::velocity || bc.type == Type::fixed)
               {
-                AssertThrow(owner.empty() ||
-                              (bc.type == Type::fixed &&
-                               c.type == Constraint::Type::fixed),
-                            ExcInput(input_name + ": node at " +
-                                     Utilities::to_string(nodes.x0[3 * i]) + ", " +
-                                     Utilities::to_string(nodes.x0[3 * i + 1]) + ", " +
-                                     Utilities::to_string(nodes.x0[3 * i + 2]) +
-                                     " is selected by the boundary conditions " +
-                                     owner + " and " + bc.name +
-                                     ", which prescribe different velocities; "
-                                     "make their selections disjoint"));
-                owner  = bc.name;
-                c.type = bc.type == Type::fixed ? Constraint::Type::fixed :
-                                                  Constraint::Type::velocity;
+                AssertThrow(
+                  owner.empty() || (bc.type == Type::fixed &&
+                                    c.type == Constraint::Type::fixed),
+                  ExcInput(input_name + ": node at " +
+                           Utilities::to_string(nodes.x0[3 * i]) + ", " +
+                           Utilities::to_string(nodes.x0[3 * i + 1]) + ", " +
+                           Utilities::to_string(nodes.x0[3 * i + 2]) +
+                           " is selected by the boundary conditions " + owner +
+                           " and " + bc.name +
+                           ", which prescribe different velocities; "
+                           "make their selections disjoint"));
+                owner      = bc.name;
+                c.type     = bc.type == Type::fixed ? Constraint::Type::fixed :
+                                                      Constraint::Type::velocity;
                 c.function = bc_function[k];
               }
             else
@@ -689,18 +698,18 @@ namespace shatter
        *  same combination share one record. */
       void
       build_constraints(const Scene::SceneParameters &scene,
-                        const std::string &           input_name,
-                        Setup &                       setup,
-                        State &                       state)
+                        const std::string            &input_name,
+                        Setup                        &setup,
+                        State                        &state)
       {
-        using Type   = Scene::BoundaryConditionParameters::Type;
-        Nodes &nodes = state.nodes;
+        using Type = Scene::BoundaryConditionParameters::Type;
+        Nodes                                 &nodes = state.nodes;
         std::vector<std::vector<unsigned int>> node_bcs(nodes.n);
-        std::vector<unsigned int>              bc_function(
-          scene.boundary_conditions.size(), numbers::invalid_unsigned_int);
+        std::vector<unsigned int> bc_function(scene.boundary_conditions.size(),
+                                              numbers::invalid_unsigned_int);
         for (unsigned int k = 0; k < scene.boundary_conditions.size(); ++k)
           {
-            const auto & bc = scene.boundary_conditions[k];
+            const auto  &bc = scene.boundary_conditions[k];
             unsigned int b  = 0;
             while (setup.bodies[b].name != bc.body)
               ++b;
@@ -714,10 +723,12 @@ namespace shatter
             if (bc.type == Type::velocity)
               {
                 const unsigned int i0 = selected.front();
-                const Point<3>     x0(nodes.x0[3 * i0], nodes.x0[3 * i0 + 1],
+                const Point<3>     x0(nodes.x0[3 * i0],
+                                  nodes.x0[3 * i0 + 1],
                                   nodes.x0[3 * i0 + 2]);
                 bc_function[k] = setup.velocity_functions.size();
-                setup.velocity_functions.push_back(velocity_function(bc, x0, input_name));
+                setup.velocity_functions.push_back(
+                  velocity_function(bc, x0, input_name));
               }
           }
         std::map<std::vector<unsigned int>, int> records;
@@ -733,8 +744,8 @@ namespace shatter
               }
             const int index      = state.constraints.size();
             records[node_bcs[i]] = index;
-            state.constraints.push_back(
-              combine_conditions(scene, node_bcs[i], bc_function, nodes, i, input_name));
+            state.constraints.push_back(combine_conditions(
+              scene, node_bcs[i], bc_function, nodes, i, input_name));
             nodes.constraint[i] = index;
           }
       }
@@ -742,9 +753,9 @@ namespace shatter
 
     void
     build(const Scene::SceneParameters &scene,
-          const std::string &           input_name,
-          State &                       state,
-          Setup &                       setup)
+          const std::string            &input_name,
+          State                        &state,
+          Setup                        &setup)
     {
       state = State();
       setup.bodies.clear();
@@ -768,9 +779,9 @@ namespace shatter
           state.elements.body.resize(state.elements.n, b);
         }
 
-      Nodes &   nodes    = state.nodes;
+      Nodes    &nodes    = state.nodes;
       Elements &elements = state.elements;
-      nodes.x = nodes.x0;
+      nodes.x            = nodes.x0;
       nodes.v.assign(3 * nodes.n, 0.);
       nodes.constraint.assign(nodes.n, -1);
       elements.stress.assign(6 * elements.n, 0.);
@@ -784,9 +795,8 @@ namespace shatter
       for (unsigned int i = 0; i < nodes.n; ++i)
         AssertThrow(nodes.mass[i] > 0,
                     ExcInput(input_name + ": body " +
-                             setup.bodies[nodes.body[i]].name +
-                             ": node " + std::to_string(i) +
-                             " belongs to no element"));
+                             setup.bodies[nodes.body[i]].name + ": node " +
+                             std::to_string(i) + " belongs to no element"));
 
       node_slots(elements, nodes);
       initial_velocities(scene, setup, nodes, input_name);
@@ -797,7 +807,7 @@ namespace shatter
     MeshQuality
     mesh_quality(const State &state)
     {
-      const Nodes &   nodes    = state.nodes;
+      const Nodes    &nodes    = state.nodes;
       const Elements &elements = state.elements;
       MeshQuality     q;
       q.cells              = elements.n;
@@ -813,9 +823,9 @@ namespace shatter
               {
                 double l2 = 0;
                 for (unsigned int d = 0; d < 3; ++d)
-                  l2 += std::pow(nodes.x0[3 * n[a] + d] -
-                                   nodes.x0[3 * n[b] + d],
-                                 2);
+                  l2 +=
+                    std::pow(nodes.x0[3 * n[a] + d] - nodes.x0[3 * n[b] + d],
+                             2);
                 q.min_edge = std::min(q.min_edge, std::sqrt(l2));
                 q.max_edge = std::max(q.max_edge, std::sqrt(l2));
                 // The gradient of N_a is normal to the face opposite a:
@@ -823,11 +833,15 @@ namespace shatter
                 // opposite a and b is pi - angle(grad N_a, grad N_b).
                 const double *ga = &elements.grad0[12 * e + 3 * a];
                 const double *gb = &elements.grad0[12 * e + 3 * b];
-                const double  dot = ga[0] * gb[0] + ga[1] * gb[1] + ga[2] * gb[2];
-                const double  na  = std::sqrt(ga[0] * ga[0] + ga[1] * ga[1] + ga[2] * ga[2]);
-                const double  nb  = std::sqrt(gb[0] * gb[0] + gb[1] * gb[1] + gb[2] * gb[2]);
-                const double  angle =
-                  180 - std::acos(std::clamp(dot / (na * nb), -1., 1.)) * 180 / M_PI;
+                const double  dot =
+                  ga[0] * gb[0] + ga[1] * gb[1] + ga[2] * gb[2];
+                const double na =
+                  std::sqrt(ga[0] * ga[0] + ga[1] * ga[1] + ga[2] * ga[2]);
+                const double nb =
+                  std::sqrt(gb[0] * gb[0] + gb[1] * gb[1] + gb[2] * gb[2]);
+                const double angle =
+                  180 -
+                  std::acos(std::clamp(dot / (na * nb), -1., 1.)) * 180 / M_PI;
                 if (angle < q.min_dihedral_angle)
                   {
                     q.min_dihedral_angle   = angle;
@@ -840,7 +854,8 @@ namespace shatter
     std::vector<int>
     face_neighbours(const Elements &el)
     {
-      std::vector<std::pair<std::array<unsigned int, 3>, unsigned int>> faces(4 * el.n);
+      std::vector<std::pair<std::array<unsigned int, 3>, unsigned int>> faces(
+        4 * el.n);
       for (unsigned int e = 0; e < el.n; ++e)
         for (unsigned int f = 0; f < 4; ++f)
           {

@@ -12,10 +12,10 @@ namespace shatter
 {
   namespace Time
   {
-    GlobalStableStep::GlobalStableStep(State::State &                   state,
+    GlobalStableStep::GlobalStableStep(State::State                    &state,
                                        const std::vector<ElementRange> &ranges,
-                                       std::vector<double>              element_mass,
-                                       const unsigned int               interval)
+                                       std::vector<double> element_mass,
+                                       const unsigned int  interval)
       : state(state)
       , ranges(ranges)
       , element_mass(std::move(element_mass))
@@ -27,16 +27,18 @@ namespace shatter
     void
     GlobalStableStep::stiffness_product(const double *u, double *y) const
     {
-      const auto &        el     = state.elements;
-      const double *      x      = state.nodes.x.data();
-      const std::uint8_t *failed = el.failed.empty() ? nullptr : el.failed.data();
+      const auto         &el = state.elements;
+      const double       *x  = state.nodes.x.data();
+      const std::uint8_t *failed =
+        el.failed.empty() ? nullptr : el.failed.data();
       std::fill(y, y + 3 * state.nodes.n, 0.);
       // Colour by colour as the element pass: the blocks of one colour
       // share no node, so their sums into y do not race, and the result
       // does not depend on the threads.
       for (const auto &r : ranges)
         for_each_element_by_colour(r, [&](const unsigned int e) {
-          const double lambda = el.tangent[2 * e], two_mu = el.tangent[2 * e + 1];
+          const double lambda = el.tangent[2 * e],
+                       two_mu = el.tangent[2 * e + 1];
           if ((failed && failed[e]) || (lambda == 0 && two_mu == 0))
             return;
           const auto &n = el.nodes[e];
@@ -64,11 +66,12 @@ namespace shatter
           double       s[3][3];
           for (unsigned int i = 0; i < 3; ++i)
             for (unsigned int j = 0; j < 3; ++j)
-              s[i][j] = element_mass[e] *
-                        (0.5 * two_mu * (G[i][j] + G[j][i]) + (i == j ? lambda * tr : 0.));
+              s[i][j] = element_mass[e] * (0.5 * two_mu * (G[i][j] + G[j][i]) +
+                                           (i == j ? lambda * tr : 0.));
           for (unsigned int a = 0; a < 4; ++a)
             for (unsigned int i = 0; i < 3; ++i)
-              y[3 * n[a] + i] += s[i][0] * g[a][0] + s[i][1] * g[a][1] + s[i][2] * g[a][2];
+              y[3 * n[a] + i] +=
+                s[i][0] * g[a][0] + s[i][1] * g[a][1] + s[i][2] * g[a][2];
         });
     }
 
@@ -82,7 +85,8 @@ namespace shatter
           const double m       = state.nodes.mass[i];
           inverse_sqrt_mass[i] = m > 0 ? 1 / std::sqrt(m) : 0.;
         }
-      auto dot = [&](const std::vector<double> &a, const std::vector<double> &b) {
+      auto dot = [&](const std::vector<double> &a,
+                     const std::vector<double> &b) {
         double s = 0;
         for (unsigned int k = 0; k < n_dofs; ++k)
           s += a[k] * b[k];
@@ -96,9 +100,10 @@ namespace shatter
       std::uint64_t seed = 0x9e3779b97f4a7c15ull;
       for (unsigned int k = 0; k < n_dofs; ++k)
         {
-          seed = seed * 6364136223846793005ull + 1442695040888963407ull;
-          basis[0][k] =
-            (inverse_sqrt_mass[k / 3] > 0) ? double(seed >> 11) / double(1ull << 53) - 0.5 : 0.;
+          seed        = seed * 6364136223846793005ull + 1442695040888963407ull;
+          basis[0][k] = (inverse_sqrt_mass[k / 3] > 0) ?
+                          double(seed >> 11) / double(1ull << 53) - 0.5 :
+                          0.;
         }
       {
         const double norm = std::sqrt(dot(basis[0], basis[0]));
@@ -134,7 +139,7 @@ namespace shatter
           const double b = std::sqrt(dot(w, w));
 
           // Ritz values of T_j: the largest and its residual b |s_last|.
-          const unsigned int m = alpha.size();
+          const unsigned int       m = alpha.size();
           LAPACKFullMatrix<double> T(m, m);
           for (unsigned int i = 0; i < m; ++i)
             {
@@ -153,12 +158,14 @@ namespace shatter
           for (unsigned int i = 1; i < values.size(); ++i)
             if (values[i] > values[top])
               top = i;
-          result.ritz       = values.size() > 0 ? values[top] : 0.;
-          result.residual   = values.size() > 0 ? b * std::abs(vectors(m - 1, top)) : 0.;
+          result.ritz = values.size() > 0 ? values[top] : 0.;
+          result.residual =
+            values.size() > 0 ? b * std::abs(vectors(m - 1, top)) : 0.;
           result.iterations = m;
           // Converged to 1 % (the estimate is ritz + residual), or an
           // invariant subspace was found.
-          if (b <= 1e-12 * std::abs(result.ritz) || result.residual < 0.01 * result.ritz)
+          if (b <= 1e-12 * std::abs(result.ritz) ||
+              result.residual < 0.01 * result.ritz)
             break;
           beta.push_back(b);
           basis.emplace_back(n_dofs);
@@ -188,15 +195,18 @@ namespace shatter
           const EigenEstimate e = estimate();
           // The global step never below the element bound (Irons: the
           // assembled frequency is at most the stiffest element's).
-          dt_global      = e.omega2() > 0 ? std::max(dt_elements, 2 / std::sqrt(e.omega2())) :
-                                            dt_elements;
+          dt_global      = e.omega2() > 0 ?
+                             std::max(dt_elements, 2 / std::sqrt(e.omega2())) :
+                             dt_elements;
           dt_elements_at = dt_elements;
           since          = 0;
         }
       ++since;
-      if (!(dt_elements < std::numeric_limits<double>::max()) || dt_elements_at <= 0)
+      if (!(dt_elements < std::numeric_limits<double>::max()) ||
+          dt_elements_at <= 0)
         return dt_elements;
-      return std::max(dt_elements, dt_global * std::min(1., dt_elements / dt_elements_at));
+      return std::max(dt_elements,
+                      dt_global * std::min(1., dt_elements / dt_elements_at));
     }
   } // namespace Time
 } // namespace shatter

@@ -6,10 +6,10 @@ namespace shatter
   namespace Time
   {
     Integrator::Integrator(
-      State::State &                                        state,
+      State::State                                          &state,
       const std::vector<std::unique_ptr<FunctionParser<3>>> &velocity_functions,
-      std::vector<ElementRange>                             ranges,
-      const Tensor<1, 3> &                                  gravity)
+      std::vector<ElementRange>                              ranges,
+      const Tensor<1, 3>                                    &gravity)
       : state(state)
       , velocity_functions(velocity_functions)
       , ranges(std::move(ranges))
@@ -19,14 +19,15 @@ namespace shatter
     void
     Integrator::nodal_volumes()
     {
-      auto &      nodes = state.nodes;
-      const auto &el    = state.elements;
-      const double *x   = nodes.x.data();
+      auto         &nodes = state.nodes;
+      const auto   &el    = state.elements;
+      const double *x     = nodes.x.data();
       // Failed elements leave the averages: their nodes' reference volume
       // becomes the sum over the unfailed elements (a failed element whose
       // nodes became particles flying apart reached J = 84 and, still
       // counted, pulled its neighbours' pressure to -5 TPa).
-      const std::uint8_t *failed = el.failed.empty() ? nullptr : el.failed.data();
+      const std::uint8_t *failed =
+        el.failed.empty() ? nullptr : el.failed.data();
       std::fill(nodes.volume_ratio.begin(), nodes.volume_ratio.end(), 0.);
       volume0_new.assign(nodes.n, 0.);
       double *V  = nodes.volume_ratio.data();
@@ -36,7 +37,7 @@ namespace shatter
           for_each_element_by_colour(r, [&](const unsigned int e) {
             if (failed && failed[e])
               return;
-            const auto &  n  = el.nodes[e];
+            const auto   &n  = el.nodes[e];
             const double *x0 = x + 3 * n[0];
             double        ed[3][3];
             for (unsigned int k = 0; k < 3; ++k)
@@ -60,7 +61,7 @@ namespace shatter
         {
           nodes.average_changed[i] = V0[i] != nodes.volume0[i];
           nodes.volume0[i]         = V0[i];
-          V[i] = V0[i] > 0 ? V[i] / V0[i] : 1;
+          V[i]                     = V0[i] > 0 ? V[i] / V0[i] : 1;
         }
     }
 
@@ -72,7 +73,7 @@ namespace shatter
       ElementResult result;
       const double *x = state.nodes.x.data();
       const double *v = state.nodes.v.data();
-      double *      f = state.nodes.force.data();
+      double       *f = state.nodes.force.data();
       // Colour by colour; the blocks of one colour share no node and run in
       // parallel, each accumulating into the nodal forces.  Partials are
       // merged in block order: the result does not depend on the threads.
@@ -80,7 +81,7 @@ namespace shatter
       for (unsigned int ri = 0; ri < ranges.size(); ++ri)
         for (unsigned int c = 0; c + 1 < ranges[ri].colour_offsets.size(); ++c)
           {
-            const auto &       r  = ranges[ri];
+            const auto        &r  = ranges[ri];
             const unsigned int b0 = r.colour_offsets[c];
             const unsigned int b1 = r.colour_offsets[c + 1];
             element_partials.assign(b1 - b0, ElementResult());
@@ -131,7 +132,8 @@ namespace shatter
     {
       if (!walls.ground_triangles.empty() && dt_new > 0)
         walls.area_vectors(state.nodes.x.data(), state.nodes.n);
-      const NodeKick update(state, velocity_functions, gravity, dt_old, dt_new, t_half, walls);
+      const NodeKick update(
+        state, velocity_functions, gravity, dt_old, dt_new, t_half, walls);
       if (recorded == nullptr || !recorded->owns_node_update())
         return Parallel::chunked_reduce(
           0u,
@@ -208,16 +210,18 @@ namespace shatter
     } // namespace
 
     std::vector<double>
-    kinematic_wave_times(const State::State &state, const std::vector<double> &c_p)
+    kinematic_wave_times(const State::State        &state,
+                         const std::vector<double> &c_p)
     {
       // A third of the areas of the boundary triangles at each node.
-      const auto &        nodes = state.nodes;
+      const auto         &nodes = state.nodes;
       std::vector<double> area(nodes.n, 0.);
-      const double *      X = nodes.x0.data();
+      const double       *X = nodes.x0.data();
       for (const auto &t : kinematic_boundary_triangles(state))
         {
           const auto   n = area_vector_of(X, t);
-          const double A = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]) / 3;
+          const double A =
+            std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]) / 3;
           for (const unsigned int v : t)
             area[v] += A;
         }
@@ -226,7 +230,7 @@ namespace shatter
         {
           const double c = c_p[nodes.body.empty() ? 0 : nodes.body[i]];
           const double V = nodes.lumped_volume[i], A = area[i];
-          tau[i]         = A > 0 ? V / (A * c) : 0.5 * std::cbrt(V) / c;
+          tau[i] = A > 0 ? V / (A * c) : 0.5 * std::cbrt(V) / c;
         }
       return tau;
     }
@@ -235,7 +239,8 @@ namespace shatter
     kinematic_boundary_triangles(const State::State &state)
     {
       const auto &el = state.elements;
-      std::vector<std::array<unsigned int, 5>> faces; // sorted vertices, element, opposite
+      std::vector<std::array<unsigned int, 5>>
+        faces; // sorted vertices, element, opposite
       faces.reserve(4 * el.n);
       for (unsigned int e = 0; e < el.n; ++e)
         {
@@ -254,20 +259,23 @@ namespace shatter
         }
       std::sort(faces.begin(), faces.end());
       std::vector<std::array<unsigned int, 3>> triangles;
-      const double *                           X = state.nodes.x0.data();
+      const double                            *X = state.nodes.x0.data();
       for (std::size_t k = 0; k < faces.size();)
         {
           std::size_t j = k + 1;
-          while (j < faces.size() && faces[j][0] == faces[k][0] && faces[j][1] == faces[k][1] &&
-                 faces[j][2] == faces[k][2])
+          while (j < faces.size() && faces[j][0] == faces[k][0] &&
+                 faces[j][1] == faces[k][1] && faces[j][2] == faces[k][2])
             ++j;
           if (j == k + 1)
             {
-              std::array<unsigned int, 3> t = {{faces[k][0], faces[k][1], faces[k][2]}};
+              std::array<unsigned int, 3> t = {
+                {faces[k][0], faces[k][1], faces[k][2]}};
               const double *a = X + 3 * t[0], *o = X + 3 * faces[k][4];
               const auto    n = area_vector_of(X, t);
               // Outward: away from the element's fourth vertex.
-              if (n[0] * (o[0] - a[0]) + n[1] * (o[1] - a[1]) + n[2] * (o[2] - a[2]) > 0)
+              if (n[0] * (o[0] - a[0]) + n[1] * (o[1] - a[1]) +
+                    n[2] * (o[2] - a[2]) >
+                  0)
                 std::swap(t[1], t[2]);
               triangles.push_back(t);
             }

@@ -12,9 +12,10 @@ namespace shatter
   namespace Time
   {
     std::vector<ElementRange>
-    make_element_ranges(const State::Setup &                              setup,
-                        const std::vector<Material::MaterialParameters> &materials,
-                        State::State &                                   state)
+    make_element_ranges(
+      const State::Setup                              &setup,
+      const std::vector<Material::MaterialParameters> &materials,
+      State::State                                    &state)
     {
       std::vector<ElementRange> ranges;
       for (const auto &body : setup.bodies)
@@ -22,24 +23,24 @@ namespace shatter
           // A body of particles has no element left to compute.
           if (body.particles)
             continue;
-          const auto & m = materials[body.material];
+          const auto  &m = materials[body.material];
           ElementRange r;
-          r.begin = body.element_begin;
-          r.body  = &body - setup.bodies.data();
-          r.end   = body.element_end;
+          r.begin          = body.element_begin;
+          r.body           = &body - setup.bodies.data();
+          r.end            = body.element_end;
           r.block_offsets  = body.block_offsets;
           r.colour_offsets = body.colour_offsets;
           r.nodal_pressure = body.nodal_pressure;
-          auto &el = state.elements;
-          auto  make = [&](auto law) {
+          auto &el         = state.elements;
+          auto  make       = [&](auto law) {
             r.kernel = [law](const unsigned int b,
                              const unsigned int e,
                              const double       dt,
-                             const double *     x,
-                             const double *     v,
-                             double *           f,
-                             State::Elements &  elements,
-                             ElementResult &    res) {
+                             const double      *x,
+                             const double      *v,
+                             double            *f,
+                             State::Elements   &elements,
+                             ElementResult     &res) {
               element_kernel(b, e, dt, law, x, v, f, elements, res);
             };
           };
@@ -51,27 +52,27 @@ namespace shatter
           else
             {
               Material::HydroState hs{el.deviator.data(),
-                                            el.pressure.data(),
-                                            el.energy.data(),
-                                            el.plastic_strain.data(),
-                                            el.yield_stress.data(),
-                                            el.plastic_rate.data(),
-                                            el.temperature.data(),
-                                            el.damage.data(),
-                                            el.fracture.data(),
-                                            el.strength.data(),
-                                            el.failed.data(),
-                                            el.stress.data(),
-                                            el.volume0.data(),
-                                            el.jacobian.data(),
-                                            el.jacobian_eos.data(),
-                                            body.nodal_pressure ?
-                                              state.nodes.volume_ratio.data() :
-                                              nullptr,
-                                            body.nodal_pressure ?
-                                              state.nodes.average_changed.data() :
-                                              nullptr,
-                                            el.nodes.data()};
+                                      el.pressure.data(),
+                                      el.energy.data(),
+                                      el.plastic_strain.data(),
+                                      el.yield_stress.data(),
+                                      el.plastic_rate.data(),
+                                      el.temperature.data(),
+                                      el.damage.data(),
+                                      el.fracture.data(),
+                                      el.strength.data(),
+                                      el.failed.data(),
+                                      el.stress.data(),
+                                      el.volume0.data(),
+                                      el.jacobian.data(),
+                                      el.jacobian_eos.data(),
+                                      body.nodal_pressure ?
+                                        state.nodes.volume_ratio.data() :
+                                        nullptr,
+                                      body.nodal_pressure ?
+                                        state.nodes.average_changed.data() :
+                                        nullptr,
+                                      el.nodes.data()};
               if (m.eos && m.thermal)
                 hs.stored_energy = el.stored_energy.data();
               if (m.viscosity)
@@ -86,7 +87,8 @@ namespace shatter
                   hs.crack_normal = el.crack_normal.data();
                   hs.cracked      = el.cracked.data();
                 }
-              std::string parts = m.plasticity ? "Johnson-Cook plasticity" : "elastic deviator";
+              std::string parts =
+                m.plasticity ? "Johnson-Cook plasticity" : "elastic deviator";
               parts += m.eos ? ", Mie-Gruneisen EOS" : ", p = -K ln J";
               if (m.thermal)
                 parts += ", temperature";
@@ -98,12 +100,14 @@ namespace shatter
                 parts += ", Johnson-Cook fracture";
               if (m.cracking())
                 parts += ", smeared cracks (crack band, G_f = " +
-                         std::to_string(m.brittle_parameters.fracture_energy) + " J/m^2)";
+                         std::to_string(m.brittle_parameters.fracture_energy) +
+                         " J/m^2)";
               else if (m.brittle)
                 parts += ", spall failure";
               parts += body.nodal_pressure ? "; averaged nodal pressure" :
                                              "; constant-strain tetrahedra";
-              r.description = "body " + body.name + ": hydrodynamic (" + parts + ")";
+              r.description =
+                "body " + body.name + ": hydrodynamic (" + parts + ")";
               // The kernel variants: plasticity and EOS are compile-time.
               if (m.cracking() && m.eos)
                 make(Material::Hydrodynamic<false, true, true>(m, hs));

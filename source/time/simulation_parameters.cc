@@ -83,13 +83,14 @@ namespace shatter
                         "output",
                         Patterns::FileName(),
                         "Directory for frames, history, probes and summary.");
-      prm.declare_entry("Memory limit",
-                        "0",
-                        Patterns::Double(0),
-                        "Refuse, before meshing, a scene whose meshes are "
-                        "estimated to need more memory than this [bytes]; 0: the "
-                        "memory available on this machine (MemAvailable in "
-                        "/proc/meminfo).");
+      prm.declare_entry(
+        "Memory limit",
+        "0",
+        Patterns::Double(0),
+        "Refuse, before meshing, a scene whose meshes are "
+        "estimated to need more memory than this [bytes]; 0: the "
+        "memory available on this machine (MemAvailable in "
+        "/proc/meminfo).");
       prm.declare_entry("Maximum energy error",
                         "0.5",
                         Patterns::Double(0),
@@ -99,7 +100,7 @@ namespace shatter
     }
 
     void
-    SimulationParameters::parse_parameters(ParameterHandler &           prm,
+    SimulationParameters::parse_parameters(ParameterHandler            &prm,
                                            const Parameters::InputFile &input)
     {
       prm.enter_subsection("Simulation");
@@ -113,10 +114,11 @@ namespace shatter
           end_time = -1;
         }
       if (!(end_time > 0) || !std::isfinite(end_time))
-        Parameters::throw_entry_error(input,
-                                      "Simulation",
-                                      "End time",
-                                      "required; accepted: a finite time > 0 [s]");
+        Parameters::throw_entry_error(
+          input,
+          "Simulation",
+          "End time",
+          "required; accepted: a finite time > 0 [s]");
       time_step_factor = prm.get_double("Time step safety factor");
       if (!(time_step_factor > 0))
         Parameters::throw_entry_error(input,
@@ -127,12 +129,12 @@ namespace shatter
       global_stable_step       = prm.get("Stable time step") == "global";
       global_estimate_interval = prm.get_integer("Global estimate interval");
       global_step_guard        = prm.get_double("Global step guard");
-      maximum_time_step    = prm.get_double("Maximum time step");
-      mass_scaling_time_step = prm.get_double("Mass scaling time step");
-      erosion_time_step_ratio = prm.get_double("Erosion time step ratio");
-      erosion_volume_ratio    = prm.get_double("Erosion volume ratio");
-      maximum_steps        = prm.get_integer("Maximum number of steps");
-      output_directory     = Utilities::trim(prm.get("Output directory"));
+      maximum_time_step        = prm.get_double("Maximum time step");
+      mass_scaling_time_step   = prm.get_double("Mass scaling time step");
+      erosion_time_step_ratio  = prm.get_double("Erosion time step ratio");
+      erosion_volume_ratio     = prm.get_double("Erosion volume ratio");
+      maximum_steps            = prm.get_integer("Maximum number of steps");
+      output_directory         = Utilities::trim(prm.get("Output directory"));
       // An empty name wrote history.csv, log.txt and probes.csv into '/'.
       {
         std::string d = output_directory;
@@ -141,13 +143,14 @@ namespace shatter
         const char *home = std::getenv("HOME");
         if (d.empty() || d == "/" ||
             (home && (d == home || d == std::string(home) + "/")))
-          Parameters::throw_entry_error(input,
-                                        "Simulation",
-                                        "Output directory",
-                                        "'" + output_directory +
-                                          "' is empty, the root or the home folder; "
-                                          "accepted: a folder of its own for this run's "
-                                          "outputs, e.g. output/NAME");
+          Parameters::throw_entry_error(
+            input,
+            "Simulation",
+            "Output directory",
+            "'" + output_directory +
+              "' is empty, the root or the home folder; "
+              "accepted: a folder of its own for this run's "
+              "outputs, e.g. output/NAME");
       }
       maximum_energy_error = prm.get_double("Maximum energy error");
       memory_limit         = prm.get_double("Memory limit");

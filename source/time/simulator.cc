@@ -1,28 +1,26 @@
 
-#include <filesystem>
 #include <deal.II/base/multithread_info.h>
 #include <deal.II/base/utilities.h>
 
-#include <shatter/base/wall_clock.h>
 #include <shatter/base/archive.h>
 #include <shatter/base/checkpoint_file.h>
 #include <shatter/base/exceptions.h>
 #include <shatter/base/format.h>
+#include <shatter/base/wall_clock.h>
 #include <shatter/output/json.h>
 #include <shatter/state/diagnostics.h>
 #include <shatter/state/mass_scaling.h>
 #include <shatter/time/simulator.h>
 
-
+#include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstring>
-
-#include <chrono>
+#include <filesystem>
 #include <fstream>
-#include <cmath>
 #include <iomanip>
-#include <sstream>
 #include <map>
+#include <sstream>
 
 namespace shatter
 {
@@ -60,13 +58,17 @@ namespace shatter
     {
       TimerOutput::Scope scope(timer, "setup");
       State::build(params.scene, params.file_name, state_, setup_);
-      State::check_bodies_against_planes(params.scene, params.file_name, state_, setup_);
-      writer_ = std::make_unique<Output::Writer>(params.output,
-                                                 params.simulation.output_directory,
-                                                 options.overwrite,
-                                                 setup_,
-                                                 state_,
-                                                 options.restart);
+      State::check_bodies_against_planes(params.scene,
+                                         params.file_name,
+                                         state_,
+                                         setup_);
+      writer_ =
+        std::make_unique<Output::Writer>(params.output,
+                                         params.simulation.output_directory,
+                                         options.overwrite,
+                                         setup_,
+                                         state_,
+                                         options.restart);
       writer_->set_scene_hash(params.physics_hash());
       integrator = std::make_unique<Integrator>(
         state_,
@@ -93,11 +95,12 @@ namespace shatter
                                   m.thermal_parameters.melting_temperature :
                                   0.);
             }
-          cloud = std::make_unique<Output::CloudMeter>(state_,
-                                                       bumper,
-                                                       params.output.cloud_axis_point,
-                                                       params.output.cloud_direction,
-                                                       std::move(melting));
+          cloud =
+            std::make_unique<Output::CloudMeter>(state_,
+                                                 bumper,
+                                                 params.output.cloud_axis_point,
+                                                 params.output.cloud_direction,
+                                                 std::move(melting));
         }
       {
         // The energy error's least scale: the bodies' elastic energy at a
@@ -121,7 +124,9 @@ namespace shatter
           for (const auto &b : setup_.bodies)
             body_names.push_back(b.name);
           contact_interfaces = Contact::ContactSolver::interface_names(
-            body_names, params.scene.names.rigid_planes, params.contact.mesh_contact);
+            body_names,
+            params.scene.names.rigid_planes,
+            params.contact.mesh_contact);
         }
 
       log_scene();
@@ -133,8 +138,10 @@ namespace shatter
       auto write_render_prm = [&] {
         if (params.output.write_render_states)
           {
-            std::filesystem::create_directories(writer_->directory() + "/render");
-            Output::write_atomically(writer_->directory() + "/render/render.prm",
+            std::filesystem::create_directories(writer_->directory() +
+                                                "/render");
+            Output::write_atomically(writer_->directory() +
+                                       "/render/render.prm",
                                      params.render.to_prm());
           }
       };
@@ -158,17 +165,18 @@ namespace shatter
           std::to_string(MultithreadInfo::n_threads()) + " thread(s)");
       const auto &q = setup_.quality;
       log("mesh: " + std::to_string(q.cells) + " tetrahedra, " +
-          std::to_string(q.vertices) + " vertices, edges " + number(q.min_edge) +
-          " .. " + number(q.max_edge) + " m, min dihedral angle " +
-          number(q.min_dihedral_angle) + " deg at " +
+          std::to_string(q.vertices) + " vertices, edges " +
+          number(q.min_edge) + " .. " + number(q.max_edge) +
+          " m, min dihedral angle " + number(q.min_dihedral_angle) +
+          " deg at " +
           State::describe_element(state_, setup_, q.min_dihedral_element));
       for (const auto &b : setup_.bodies)
         if (b.volume.exact > 0)
           log("mesh volume of Body " + b.name + ": " + number(b.volume.meshed) +
               " m^3 of the body's " + number(b.volume.exact) +
               (b.volume.standard_error > 0 ?
-                 " +- " + number(b.volume.standard_error) + " m^3 (sampled in " +
-                   number(b.volume.seconds) + " s)" :
+                 " +- " + number(b.volume.standard_error) +
+                   " m^3 (sampled in " + number(b.volume.seconds) + " s)" :
                  std::string(" m^3")) +
               ", " + number(100 * b.volume.meshed / b.volume.exact) + " %");
       for (const auto &w : setup_.warnings)
@@ -196,8 +204,9 @@ namespace shatter
       if (params.scene.gravity.norm() > 0)
         log("active: gravity");
       if (!state_.constraints.empty())
-        log("active: " + std::to_string(params.scene.boundary_conditions.size()) +
-            " kinematic boundary condition(s)");
+        log(
+          "active: " + std::to_string(params.scene.boundary_conditions.size()) +
+          " kinematic boundary condition(s)");
 
       if (contact())
         {
@@ -210,8 +219,10 @@ namespace shatter
         }
       for (const auto &p : params.scene.rigid_planes)
         log("active: rigid plane " + p.name + " (" +
-            (p.enforcement == Contact::RigidPlaneParameters::Enforcement::kinematic ?
-               std::string("kinematic wall") + (p.velocity.norm() > 0 ? ", moving" : "") :
+            (p.enforcement ==
+                 Contact::RigidPlaneParameters::Enforcement::kinematic ?
+               std::string("kinematic wall") +
+                 (p.velocity.norm() > 0 ? ", moving" : "") :
                std::string("penalty")) +
             "), friction " + number(p.friction));
     }
@@ -221,7 +232,8 @@ namespace shatter
     {
       // First element pass at t = 0 (dt = 0): forces of the initial stress
       // and the first stable time step.
-      state_.elements.erosion_min_ratio = params.simulation.erosion_volume_ratio;
+      state_.elements.erosion_min_ratio =
+        params.simulation.erosion_volume_ratio;
       if (params.simulation.erosion_volume_ratio > 0)
         log("active: erosion by compression below a volume ratio of " +
             number(params.simulation.erosion_volume_ratio));
@@ -250,14 +262,18 @@ namespace shatter
           {
             const auto &m = params.scene.materials[b.material];
             if (m.cracking())
-              ratio = std::max(ratio, m.brittle_parameters.erosion_time_step_ratio);
+              ratio =
+                std::max(ratio, m.brittle_parameters.erosion_time_step_ratio);
           }
-        if (ratio > 0 && time_step.dt_critical < std::numeric_limits<double>::max())
+        if (ratio > 0 &&
+            time_step.dt_critical < std::numeric_limits<double>::max())
           {
-            const double dt_erode = ratio * time_step.dt_critical;
+            const double dt_erode               = ratio * time_step.dt_critical;
             state_.elements.crack_erosion_rate2 = 1 / (dt_erode * dt_erode);
-            log("active: erosion of fully cracked elements whose stable step falls below " +
-                number(dt_erode) + " s, or whose strain reaches the 'Erosion strain'");
+            log(
+              "active: erosion of fully cracked elements whose stable step falls below " +
+              number(dt_erode) +
+              " s, or whose strain reaches the 'Erosion strain'");
           }
       }
       const double dt_bound = time_step.dt_critical;
@@ -268,7 +284,9 @@ namespace shatter
         b.dt_stable = components.elements->stable_bound(dt_bound);
         b.element   = time_step.dt_element;
         time_step.begin();
-        time_step.add(b, TimeStepControl::limit_elements, TimeStepControl::limit_elements);
+        time_step.add(b,
+                      TimeStepControl::limit_elements,
+                      TimeStepControl::limit_elements);
       }
       // The soft penalty's reference step: the elements' step, but never
       // longer than at the start (with no element left the elements' step
@@ -279,7 +297,8 @@ namespace shatter
       {
         double c_max = 0;
         for (const auto &b : setup_.bodies)
-          c_max = std::max(c_max, params.scene.materials[b.material].p_wave_speed());
+          c_max =
+            std::max(c_max, params.scene.materials[b.material].p_wave_speed());
         // The element bound, also with the global step: the contact's
         // stiffness (and so its physics: a Hertz contact time) does not
         // depend on the step estimator.  A soft penalty from the global
@@ -299,7 +318,8 @@ namespace shatter
       component_passes(0, 1);
       log("stable time step " + number(dt_bound) + " s limited by " +
           State::describe_element(state_, setup_, time_step.dt_element));
-      const GlobalStableStep *global_step = components.elements->global_stable_step();
+      const GlobalStableStep *global_step =
+        components.elements->global_stable_step();
       if (global_step && global_step->n_estimates() > 0 &&
           global_step->last_estimate().ritz > 0)
         {
@@ -307,10 +327,11 @@ namespace shatter
           log("active: global stable time step (Lanczos on M^-1 K every " +
               std::to_string(params.simulation.global_estimate_interval) +
               " steps): " + number(time_step.dt_critical_elements) + " s, " +
-              number(time_step.dt_critical_elements / dt_bound) + " times the element bound (" +
-              std::to_string(g.iterations) + " Lanczos steps, omega " +
-              number(std::sqrt(g.omega2())) + " 1/s, residual " +
-              number(g.residual / g.ritz, 2) + " of omega^2)");
+              number(time_step.dt_critical_elements / dt_bound) +
+              " times the element bound (" + std::to_string(g.iterations) +
+              " Lanczos steps, omega " + number(std::sqrt(g.omega2())) +
+              " 1/s, residual " + number(g.residual / g.ritz, 2) +
+              " of omega^2)");
         }
     }
 
@@ -321,7 +342,8 @@ namespace shatter
       // at a speed above any measured (doc/benchmarks.md: at most about
       // 1.6e7 element-cycles/s per thread), is a warning with the figures.
       const double fastest = 5e7 * MultithreadInfo::n_threads();
-      const double dt      = time_step.dt_critical * params.simulation.time_step_factor;
+      const double dt =
+        time_step.dt_critical * params.simulation.time_step_factor;
       const double steps   = dt > 0 ? (params.simulation.end_time - t) / dt : 0;
       const double seconds = steps * state_.elements.n / fastest;
       const bool   capped  = params.simulation.maximum_steps > 0 &&
@@ -329,14 +351,16 @@ namespace shatter
       if (seconds > 86400)
         {
           setup_.warnings.push_back(
-            params.file_name + ": 'Simulation/End time' = " + number(params.simulation.end_time) +
-            " s needs about " + number(steps, 3) + " steps of " + number(dt, 3) + " s for " +
+            params.file_name + ": 'Simulation/End time' = " +
+            number(params.simulation.end_time) + " s needs about " +
+            number(steps, 3) + " steps of " + number(dt, 3) + " s for " +
             std::to_string(state_.elements.n) + " elements: at least " +
             number(seconds / 86400, 3) + " days even at " + number(fastest, 2) +
             " element-cycles/s (faster than any measured); check the end time, the "
             "element sizes and 'Simulation/Time step safety factor'" +
             (capped ? " ('Simulation/Maximum number of steps' = " +
-                        std::to_string(params.simulation.maximum_steps) + " ends it earlier)" :
+                        std::to_string(params.simulation.maximum_steps) +
+                        " ends it earlier)" :
                       std::string()));
           log("warning: " + setup_.warnings.back());
         }
@@ -345,8 +369,12 @@ namespace shatter
     void
     Simulator::apply_mass_scaling(const double target)
     {
-      const State::MassScaling ms = State::scale_masses(
-        params.scene, setup_, target, params.simulation.time_step_factor, state_);
+      const State::MassScaling ms =
+        State::scale_masses(params.scene,
+                            setup_,
+                            target,
+                            params.simulation.time_step_factor,
+                            state_);
       if (ms.rate2_max > 0)
         {
           time_step.dt_critical = 1 / std::sqrt(ms.rate2_max);
@@ -355,14 +383,15 @@ namespace shatter
       added_mass_fraction = ms.added_fraction();
       log("active: mass scaling to a step of " + number(target) + " s: " +
           std::to_string(ms.scaled) + " element(s) scaled, added mass " +
-          number(100 * added_mass_fraction) + " % of " + number(ms.initial_mass) + " kg");
+          number(100 * added_mass_fraction) + " % of " +
+          number(ms.initial_mass) + " kg");
       // More than 1 % changes the physics, not only the slivers (issue 19).
       if (added_mass_fraction > 0.01)
         {
           setup_.warnings.push_back(
-            params.file_name + ": 'Simulation/Mass scaling time step' = " + number(target) +
-            " s adds " + number(100 * added_mass_fraction) + " % to the mass (" +
-            std::to_string(ms.scaled) +
+            params.file_name + ": 'Simulation/Mass scaling time step' = " +
+            number(target) + " s adds " + number(100 * added_mass_fraction) +
+            " % to the mass (" + std::to_string(ms.scaled) +
             " elements scaled): inertia, wave speeds and impact energies are off by "
             "about that much. Accepted without warning: a step that adds at most 1 % "
             "(the slivers only), or 0 (no mass scaling).");
@@ -387,13 +416,12 @@ namespace shatter
                 " has a non-finite volume ratio (NaN/Inf)");
       else
         m << "non-finite internal energy or time step (NaN/Inf)";
-      m << ". The last good frame is " << writer_->n_frames() - 1 << " (t = "
-        << writer_->last_frame_time() << " s) in "
+      m << ". The last good frame is " << writer_->n_frames() - 1
+        << " (t = " << writer_->last_frame_time() << " s) in "
         << writer_->directory()
         << ". Look at 'Simulation/Time step safety factor' (now "
         << params.simulation.time_step_factor
-        << (params.simulation.time_step_factor > 1 ? ", above 1: unstable" :
-                                                      "")
+        << (params.simulation.time_step_factor > 1 ? ", above 1: unstable" : "")
         << ") and at the mesh quality.";
       writer_->log("error: " + m.str());
       Output::write_atomically(writer_->directory() + "/diagnostic.txt",
@@ -405,13 +433,14 @@ namespace shatter
     Simulator::record_energy(const NodeResult &n, const bool final_half_kick)
     {
       EnergySources src;
-      src.time               = t;
-      src.step               = n_step;
+      src.time = t;
+      src.step = n_step;
       for (const auto &c : components.list)
         c->add_energy(src);
-      src.n_planes           = params.scene.rigid_planes.size();
-      src.n_bodies           = setup_.bodies.size();
-      const EnergyBalance &energy = energy_account.book(n, final_half_kick, src, state_.nodes.mass);
+      src.n_planes = params.scene.rigid_planes.size();
+      src.n_bodies = setup_.bodies.size();
+      const EnergyBalance &energy =
+        energy_account.book(n, final_half_kick, src, state_.nodes.mass);
       const double err = energy.error();
       if (!std::isfinite(err) || !std::isfinite(n.kinetic))
         check_element_result(ElementResult{0, 0, std::nan(""), 0, 0});
@@ -432,16 +461,21 @@ namespace shatter
             << " s (step " << n_step << ") exceeds 'Simulation/Maximum energy "
             << "error' = " << params.simulation.maximum_energy_error
             << "; the run is unstable or badly resolved. The last good frame "
-            << "is " << writer_->n_frames() - 1 << " (t = "
-            << writer_->last_frame_time() << " s). Look at 'Simulation/Time "
+            << "is " << writer_->n_frames() - 1
+            << " (t = " << writer_->last_frame_time()
+            << " s). Look at 'Simulation/Time "
             << "step safety factor' (now " << params.simulation.time_step_factor
             << (params.simulation.time_step_factor > 1 ? ", above 1: unstable" :
-                                                          "")
-            << "); the time step was limited by " << State::describe_element(state_, setup_, time_step.dt_element)
+                                                         "")
+            << "); the time step was limited by "
+            << State::describe_element(state_, setup_, time_step.dt_element)
             << ".";
           // Where it happened: the fastest node and the element of the
           // largest internal energy density.
-          m << State::hot_spots(state_, setup_, particles() ? &particles()->is_particle() : nullptr);
+          m << State::hot_spots(state_,
+                                setup_,
+                                particles() ? &particles()->is_particle() :
+                                              nullptr);
           writer_->log("error: " + m.str());
           Output::write_atomically(writer_->directory() + "/diagnostic.txt",
                                    m.str() + "\n");
@@ -468,7 +502,10 @@ namespace shatter
       energy_account.remember_initial_velocities(state_.nodes.v);
       {
         const double start = now();
-        n = integrator->node_pass(time_step.dt_old, dt_new, t + 0.5 * dt_new, particles());
+        n                  = integrator->node_pass(time_step.dt_old,
+                                  dt_new,
+                                  t + 0.5 * dt_new,
+                                  particles());
         wall_nodes += now() - start;
       }
       record_energy(n, false);
@@ -493,7 +530,7 @@ namespace shatter
         time_step.begin();
       for (unsigned int k = first; k < components.list.size(); ++k)
         {
-          auto &           c = *components.list[k];
+          auto            &c = *components.list[k];
           const StepBounds b = c.compute(state_, dt, time_step.dt_critical);
           time_step.add(b, c.stiffness_limit(), c.motion_limit());
           // Nodes whose elements have all failed become particles; newly
@@ -511,21 +548,24 @@ namespace shatter
       writer_->write_history(energy_account.balance());
       // bodies.csv: the velocities are leapfrog's v_{n+1/2} (at the end of
       // a run the synchronous v_n), the energies those of history.csv's row.
-      writer_->write_bodies(t,
-                            n_step,
-                            Output::Writer::body_sums(state_,
-                                                      setup_,
-                                                      particles() ? &particles()->is_particle() :
-                                                                    nullptr,
-                                                      components.elements->body_internal(),
-                                                      components.elements->body_eroded()));
+      writer_->write_bodies(
+        t,
+        n_step,
+        Output::Writer::body_sums(state_,
+                                  setup_,
+                                  particles() ? &particles()->is_particle() :
+                                                nullptr,
+                                  components.elements->body_internal(),
+                                  components.elements->body_eroded()));
       if (!contact_interfaces.empty())
         {
           std::vector<double> f(3 * contact_interfaces.size(), 0.);
           if (components.contact)
             {
               const auto &last = components.contact->result();
-              for (std::size_t k = 0; k < f.size() && k < last.interface_force.size(); ++k)
+              for (std::size_t k = 0;
+                   k < f.size() && k < last.interface_force.size();
+                   ++k)
                 f[k] += last.interface_force[k];
             }
           const auto &wall = energy_account.wall_force();
@@ -552,23 +592,28 @@ namespace shatter
           const std::vector<unsigned int>  none;
           const std::vector<double>        no_radii;
           const Particles::ParticleSystem *ps = particles();
-          writer_->write_render_state(
-            state_, t, n_step, ps ? ps->nodes() : none, ps ? ps->radii() : no_radii);
+          writer_->write_render_state(state_,
+                                      t,
+                                      n_step,
+                                      ps ? ps->nodes() : none,
+                                      ps ? ps->radii() : no_radii);
         }
       if (fragments)
         {
-          last_fragments = fragments->compute(state_, particles()->is_particle());
+          last_fragments =
+            fragments->compute(state_, particles()->is_particle());
           writer_->write_fragments(t, n_step, last_fragments);
         }
       if (cloud)
         {
           const std::vector<unsigned int> none;
           const std::vector<double>       no_temperatures;
-          const auto *                    ps = particles();
-          cloud->series.push_back(cloud->measure(state_,
-                                                 t,
-                                                 ps ? ps->nodes() : none,
-                                                 ps ? ps->temperatures() : no_temperatures));
+          const auto                     *ps = particles();
+          cloud->series.push_back(
+            cloud->measure(state_,
+                           t,
+                           ps ? ps->nodes() : none,
+                           ps ? ps->temperatures() : no_temperatures));
           writer_->write_cloud(n_step, cloud->series.back());
         }
     }
@@ -595,15 +640,15 @@ namespace shatter
       // 17: the particles' specific internal energy and temperature, the
       // debris cloud's measurements and cloud.csv.
       // 18: the elements' stored plastic work (T from the energy).
-      constexpr std::uint32_t checkpoint_version  = 18;
+      constexpr std::uint32_t checkpoint_version = 18;
     } // namespace
 
     template <class Archive>
     void
     Simulator::serialize(Archive &ar)
     {
-      ar &time_step &added_mass_fraction &t &n_step &energy_account &next_frame &wall_nodes &
-        last_fragments &state_;
+      ar &time_step &added_mass_fraction &t &n_step &energy_account &next_frame
+        &wall_nodes &last_fragments &state_;
       for (auto &c : components.list)
         if constexpr (Archive::loading)
           c->load(ar);
@@ -648,9 +693,10 @@ namespace shatter
     void
     Simulator::read_checkpoint()
     {
-      const std::string name          = writer_->directory() + "/checkpoint.bin";
-      const auto [header, payload]    = Checkpoint::read(name, checkpoint_version);
-      const auto changes = Checkpoint::changed_entries(header.entries, params.physics_entries);
+      const std::string name       = writer_->directory() + "/checkpoint.bin";
+      const auto [header, payload] = Checkpoint::read(name, checkpoint_version);
+      const auto changes =
+        Checkpoint::changed_entries(header.entries, params.physics_entries);
       if (!changes.empty())
         {
           // The physics entries of the scene against the run that wrote it.
@@ -658,37 +704,44 @@ namespace shatter
           for (unsigned int i = 0; i < changes.size() && i < 12; ++i)
             list += "\n  " + changes[i];
           if (changes.size() > 12)
-            list += "\n  ... and " + std::to_string(changes.size() - 12) + " more";
-          throw ExcInput("--restart: the scene (" + params.file_name +
-                         " and its --set options) changes " + std::to_string(changes.size()) +
-                         " physics entr" + (changes.size() == 1 ? "y" : "ies") +
-                         " of the run that wrote '" + name + "':" + list +
-                         "\naccepted changes on a restart: Simulation/End time, "
-                         "Simulation/Output directory and the subsections Output and "
-                         "Render; run again without --restart for the others");
+            list +=
+              "\n  ... and " + std::to_string(changes.size() - 12) + " more";
+          throw ExcInput(
+            "--restart: the scene (" + params.file_name +
+            " and its --set options) changes " +
+            std::to_string(changes.size()) + " physics entr" +
+            (changes.size() == 1 ? "y" : "ies") + " of the run that wrote '" +
+            name + "':" + list +
+            "\naccepted changes on a restart: Simulation/End time, "
+            "Simulation/Output directory and the subsections Output and "
+            "Render; run again without --restart for the others");
         }
       const std::uint64_t checksum = header.mesh_checksum;
       const std::uint32_t threads  = header.threads;
-      AssertThrow(checksum == mesh_checksum(),
-                  ExcInput("--restart: '" + name +
-                           "' belongs to another mesh: the scene (" + params.file_name +
-                           ") or its --set options differ from the run that wrote it"));
+      AssertThrow(
+        checksum == mesh_checksum(),
+        ExcInput("--restart: '" + name +
+                 "' belongs to another mesh: the scene (" + params.file_name +
+                 ") or its --set options differ from the run that wrote it"));
       if (threads != MultithreadInfo::n_threads())
         setup_.warnings.push_back(
-          "--restart: the checkpoint was written with " + std::to_string(threads) +
-          " threads, this run has " + std::to_string(MultithreadInfo::n_threads()) +
+          "--restart: the checkpoint was written with " +
+          std::to_string(threads) + " threads, this run has " +
+          std::to_string(MultithreadInfo::n_threads()) +
           ": the continuation is correct but not bitwise identical");
       Checkpoint::IArchive ar(payload, name);
       serialize(ar);
       AssertThrow(ar.remaining() == 0,
-                  ExcInput("--restart: '" + name + "' does not match this scene"));
+                  ExcInput("--restart: '" + name +
+                           "' does not match this scene"));
       // An end time before the checkpoint ran nothing, silently.
       AssertThrow(params.simulation.end_time > t * (1 + 1e-12),
-                  ExcInput("--restart: the checkpoint in '" + name + "' is at t = " + number(t) +
-                           " s, not before 'Simulation/End time' = " +
-                           number(params.simulation.end_time) +
-                           " s; accepted: an end time after the checkpoint (--set "
-                           "\"Simulation/End time=...\")"));
+                  ExcInput(
+                    "--restart: the checkpoint in '" + name + "' is at t = " +
+                    number(t) + " s, not before 'Simulation/End time' = " +
+                    number(params.simulation.end_time) +
+                    " s; accepted: an end time after the checkpoint (--set "
+                    "\"Simulation/End time=...\")"));
       log("restart: from the checkpoint at step " + std::to_string(n_step) +
           ", t = " + number(t) + " s");
       for (const auto &w : setup_.warnings)
@@ -699,13 +752,13 @@ namespace shatter
     void
     Simulator::run()
     {
-      const auto & sim        = params.simulation;
+      const auto  &sim        = params.simulation;
       const double wall_start = now();
       // The throughput is that of this run's loop (after a restart too).
-      wall_output         = 0;
-      steps_at_run_start  = n_step;
-      double       last_print = wall_start;
-      last_checkpoint_wall    = wall_start;
+      wall_output          = 0;
+      steps_at_run_start   = n_step;
+      double last_print    = wall_start;
+      last_checkpoint_wall = wall_start;
       // SIGINT and SIGTERM end the run after the current step, with a
       // checkpoint (the handler only sets a flag).
       interrupt_signal = 0;
@@ -769,8 +822,9 @@ namespace shatter
                 write_summary(run_figures(now() - wall_start));
                 throw ExcInterrupted(
                   std::string(signal == SIGINT ? "SIGINT" : "SIGTERM") +
-                  ": stopped after step " + std::to_string(n_step) + " at t = " +
-                  number(t) + " s with a checkpoint; continue with\n  shatter " +
+                  ": stopped after step " + std::to_string(n_step) +
+                  " at t = " + number(t) +
+                  " s with a checkpoint; continue with\n  shatter " +
                   params.file_name + " --restart " + writer_->directory() +
                   " (with the same --set options and --threads " +
                   std::to_string(MultithreadInfo::n_threads()) +
@@ -809,24 +863,27 @@ namespace shatter
       const double w = now();
       if (w - last_print <= params.output.progress_interval)
         return;
-      last_print        = w;
-      const double rate = t / (w - wall_start);
+      last_print              = w;
+      const double       rate = t / (w - wall_start);
       std::ostringstream s;
       s << "step " << n_step << "  t = " << std::setprecision(4) << t
         << " s  dt = " << energy_account.balance().dt << " s ("
-        << TimeStepControl::limit_names[time_step.current_limit] << ")  energy error "
-        << std::setprecision(2) << energy_account.balance().error() << "  ETA "
-        << std::setprecision(3) << (params.simulation.end_time - t) / rate << " s";
+        << TimeStepControl::limit_names[time_step.current_limit]
+        << ")  energy error " << std::setprecision(2)
+        << energy_account.balance().error() << "  ETA " << std::setprecision(3)
+        << (params.simulation.end_time - t) / rate << " s";
       log(s.str());
     }
 
     bool
     Simulator::checkpoint_due() const
     {
-      const auto &o        = params.output;
-      const bool  by_steps = o.checkpoint_interval > 0 && n_step % o.checkpoint_interval == 0;
-      const bool  by_wall  = o.checkpoint_wall_interval > 0 &&
-                            now() - last_checkpoint_wall > o.checkpoint_wall_interval;
+      const auto &o = params.output;
+      const bool  by_steps =
+        o.checkpoint_interval > 0 && n_step % o.checkpoint_interval == 0;
+      const bool by_wall =
+        o.checkpoint_wall_interval > 0 &&
+        now() - last_checkpoint_wall > o.checkpoint_wall_interval;
       return by_steps || by_wall;
     }
 
@@ -855,9 +912,10 @@ namespace shatter
     void
     Simulator::log_table1(const RunFigures &run)
     {
-      log("done: " + std::to_string(run.steps) + " steps to t = " + number(run.end_time) +
-          " s in " + number(run.wall_seconds) + " s wall (output " + number(run.output_seconds) +
-          " s), " + number(run.element_cycles_per_second()) +
+      log("done: " + std::to_string(run.steps) + " steps to t = " +
+          number(run.end_time) + " s in " + number(run.wall_seconds) +
+          " s wall (output " + number(run.output_seconds) + " s), " +
+          number(run.element_cycles_per_second()) +
           " element-cycles/s without output, energy error " +
           number(energy_account.balance().error(), 3) + " (max " +
           number(energy_account.max_relative_error(), 3) + ")");
@@ -870,7 +928,7 @@ namespace shatter
       // The renderer next to this executable (the build directory).
       namespace fs = std::filesystem;
       std::error_code ec;
-      const fs::path  exe = fs::read_symlink("/proc/self/exe", ec);
+      const fs::path  exe      = fs::read_symlink("/proc/self/exe", ec);
       const fs::path  renderer = exe.parent_path() / "shatter-render";
       if (ec || !fs::exists(renderer))
         log("warning: 'Render/Render after run' is set but shatter-render "

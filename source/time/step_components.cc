@@ -15,9 +15,9 @@ namespace shatter
       using WallClock::now;
     } // namespace
 
-    ElementStep::ElementStep(Integrator &                                integrator,
-                             std::unique_ptr<GlobalStableStep>           global,
-                             const unsigned int                          n_bodies,
+    ElementStep::ElementStep(Integrator                       &integrator,
+                             std::unique_ptr<GlobalStableStep> global,
+                             const unsigned int                n_bodies,
                              std::function<void(const ElementResult &)> check)
       : SerializedStepComponent<ElementStep>("element pass")
       , integrator(integrator)
@@ -67,7 +67,8 @@ namespace shatter
                        const double       error,
                        const double       threshold)
     {
-      if (!global || global->has_fallen_back() || !(threshold > 0) || !std::isfinite(error))
+      if (!global || global->has_fallen_back() || !(threshold > 0) ||
+          !std::isfinite(error))
         return "";
       // The least error of the last guard_window steps (a ring): an
       // instability grows from it.
@@ -87,8 +88,9 @@ namespace shatter
       guard_to   = std::abs(error);
       std::ostringstream m;
       m << "global step guard: the energy error grew from " << least << " to "
-        << std::abs(error) << " over the last " << guard_window << " steps (t = " << time
-        << " s, step " << step << ", more than 'Simulation/Global step guard' = " << threshold
+        << std::abs(error) << " over the last " << guard_window
+        << " steps (t = " << time << " s, step " << step
+        << ", more than 'Simulation/Global step guard' = " << threshold
         << "): the element bound from now on";
       return m.str();
     }
@@ -107,7 +109,8 @@ namespace shatter
     }
 
     void
-    ElementStep::write_summary(Json::Value &root, const State::State &state) const
+    ElementStep::write_summary(Json::Value        &root,
+                               const State::State &state) const
     {
       root["element_pass_seconds"] = wall_seconds;
       root["eroded_by_time_step"]  = Json::UInt64(eroded_by_time_step);
@@ -130,7 +133,7 @@ namespace shatter
       const auto &el = state.elements;
       if (!el.crack_energy.empty())
         {
-          double       energy = 0;
+          double       energy  = 0;
           unsigned int cracked = 0, started = 0;
           for (unsigned int e = 0; e < el.n; ++e)
             {
@@ -146,9 +149,10 @@ namespace shatter
     }
 
     ContactStep::ContactStep(std::unique_ptr<Contact::ContactSolver> solver)
-      : SerializedStepComponent<ContactStep>("contact",
-                                             TimeStepControl::limit_contact_stiffness,
-                                             TimeStepControl::limit_contact_motion)
+      : SerializedStepComponent<ContactStep>(
+          "contact",
+          TimeStepControl::limit_contact_stiffness,
+          TimeStepControl::limit_contact_motion)
       , solver_(std::move(solver))
     {}
 
@@ -161,7 +165,9 @@ namespace shatter
     }
 
     StepBounds
-    ContactStep::compute(State::State &state, const double dt, const double dt_critical)
+    ContactStep::compute(State::State &state,
+                         const double  dt,
+                         const double  dt_critical)
     {
       const double start = now();
       last               = solver_->compute(state, dt, dt_critical);
@@ -205,10 +211,12 @@ namespace shatter
       c["friction_dissipation"] = friction;
     }
 
-    ParticleStep::ParticleStep(std::unique_ptr<Particles::ParticleSystem> system)
-      : SerializedStepComponent<ParticleStep>("particles",
-                                              TimeStepControl::limit_particle_stiffness,
-                                              TimeStepControl::limit_particle_motion)
+    ParticleStep::ParticleStep(
+      std::unique_ptr<Particles::ParticleSystem> system)
+      : SerializedStepComponent<ParticleStep>(
+          "particles",
+          TimeStepControl::limit_particle_stiffness,
+          TimeStepControl::limit_particle_motion)
       , system_(std::move(system))
     {}
 
@@ -241,7 +249,8 @@ namespace shatter
     }
 
     void
-    ParticleStep::write_summary(Json::Value &root, const State::State &state) const
+    ParticleStep::write_summary(Json::Value        &root,
+                                const State::State &state) const
     {
       root["particle_seconds"]     = wall_seconds;
       Json::Value &p               = root["particles"];
@@ -255,11 +264,12 @@ namespace shatter
       // What the particles carry from their failed elements: internal
       // energy, temperature, the molten mass (temperature at or above the
       // body's melting temperature).
-      const auto &  nodes = system_->nodes();
-      const auto &  u     = system_->specific_energies();
-      const auto &  T     = system_->temperatures();
-      double        m_all = 0, U = 0, mT = 0, m_molten = 0;
-      std::vector<double> body_mass(melting.size(), 0.), body_molten(melting.size(), 0.);
+      const auto         &nodes = system_->nodes();
+      const auto         &u     = system_->specific_energies();
+      const auto         &T     = system_->temperatures();
+      double              m_all = 0, U = 0, mT = 0, m_molten = 0;
+      std::vector<double> body_mass(melting.size(), 0.),
+        body_molten(melting.size(), 0.);
       for (unsigned int k = 0; k < nodes.size(); ++k)
         {
           const double       m = state.nodes.mass[nodes[k]];
@@ -267,7 +277,8 @@ namespace shatter
           m_all += m;
           U += m * u[k];
           mT += m * T[k];
-          const bool molten = b < melting.size() && melting[b] > 0 && T[k] >= melting[b];
+          const bool molten =
+            b < melting.size() && melting[b] > 0 && T[k] >= melting[b];
           if (molten)
             m_molten += m;
           if (b < melting.size())
@@ -282,15 +293,16 @@ namespace shatter
       Json::Value molten(Json::objectValue);
       for (unsigned int b = 0; b < melting.size(); ++b)
         if (melting[b] > 0 && b < body_names.size())
-          molten[body_names[b]] = body_mass[b] > 0 ? body_molten[b] / body_mass[b] : 0.;
+          molten[body_names[b]] =
+            body_mass[b] > 0 ? body_molten[b] / body_mass[b] : 0.;
       p["molten_mass_fraction_by_body"] = molten;
     }
 
     StepComponents
-    make_step_components(const AllParameters &                      params,
-                         State::State &                             state,
-                         const State::Setup &                       setup,
-                         Integrator &                               integrator,
+    make_step_components(const AllParameters                       &params,
+                         State::State                              &state,
+                         const State::Setup                        &setup,
+                         Integrator                                &integrator,
                          std::function<void(const ElementResult &)> check)
     {
       StepComponents c;
@@ -302,16 +314,20 @@ namespace shatter
             // is in the nodes' lumped mass).
             std::vector<double> m(state.elements.n);
             for (unsigned int e = 0; e < state.elements.n; ++e)
-              m[e] = params.scene.materials[setup.bodies[state.elements.body[e]].material]
+              m[e] = params.scene
+                       .materials[setup.bodies[state.elements.body[e]].material]
                        .density *
                      state.elements.volume0[e];
-            global = std::make_unique<GlobalStableStep>(state,
-                                                        integrator.element_ranges(),
-                                                        std::move(m),
-                                                        params.simulation.global_estimate_interval);
+            global = std::make_unique<GlobalStableStep>(
+              state,
+              integrator.element_ranges(),
+              std::move(m),
+              params.simulation.global_estimate_interval);
           }
-        auto e     = std::make_unique<ElementStep>(
-          integrator, std::move(global), setup.bodies.size(), std::move(check));
+        auto e     = std::make_unique<ElementStep>(integrator,
+                                               std::move(global),
+                                               setup.bodies.size(),
+                                               std::move(check));
         c.elements = e.get();
         c.list.push_back(std::move(e));
       }
@@ -322,7 +338,9 @@ namespace shatter
       std::unique_ptr<ParticleStep> particles;
       if (!state.elements.failed.empty())
         particles = std::make_unique<ParticleStep>(
-          std::make_unique<Particles::ParticleSystem>(params.particles, state, bulk));
+          std::make_unique<Particles::ParticleSystem>(params.particles,
+                                                      state,
+                                                      bulk));
       if (particles)
         {
           std::vector<std::string> names;
@@ -341,31 +359,33 @@ namespace shatter
       // Kinematic walls act in the node pass; the contact solver has the
       // penalty planes and the meshes (and is not made without them).
       KinematicWalls walls;
-      walls.n_planes      = params.scene.rigid_planes.size();
-      walls.n_bodies      = setup.bodies.size();
-      walls.particle      = particles ? &particles->system().is_particle() : nullptr;
+      walls.n_planes = params.scene.rigid_planes.size();
+      walls.n_bodies = setup.bodies.size();
+      walls.particle = particles ? &particles->system().is_particle() : nullptr;
       bool penalty_planes = false, wave_release = false, half_space = false;
       for (unsigned int p = 0; p < params.scene.rigid_planes.size(); ++p)
         {
           const auto &pl = params.scene.rigid_planes[p];
-          if (pl.enforcement != Contact::RigidPlaneParameters::Enforcement::kinematic)
+          if (pl.enforcement !=
+              Contact::RigidPlaneParameters::Enforcement::kinematic)
             {
               penalty_planes = true;
               continue;
             }
           KinematicWall w;
-          w.plane    = p;
+          w.plane        = p;
           w.friction     = pl.friction;
           w.wave_release = pl.wave_release && pl.ground_material.empty();
           wave_release   = wave_release || w.wave_release;
           if (!pl.ground_material.empty())
             {
               const auto &g =
-                params.scene.materials[params.scene.material_index(pl.ground_material)];
-              const double c  = g.p_wave_speed();
+                params.scene
+                  .materials[params.scene.material_index(pl.ground_material)];
+              const double c    = g.p_wave_speed();
               w.impedance       = g.density * c;
               w.layer_stiffness = g.density * c * c / pl.ground_thickness;
-              half_space      = true;
+              half_space        = true;
             }
           for (unsigned int d = 0; d < 3; ++d)
             {
@@ -378,13 +398,14 @@ namespace shatter
       c.n_kinematic_walls = walls.walls.size();
       if (!walls.walls.empty())
         {
-          // The walls' memory of the impacts (doc/theory.md section 8, wave release): kept
-          // by a restart, whose state arrives after this set-up.
+          // The walls' memory of the impacts (doc/theory.md section 8, wave
+          // release): kept by a restart, whose state arrives after this set-up.
           if (wave_release)
             {
               std::vector<double> c_p;
               for (const auto &b : setup.bodies)
-                c_p.push_back(params.scene.materials[b.material].p_wave_speed());
+                c_p.push_back(
+                  params.scene.materials[b.material].p_wave_speed());
               walls.wave_time = kinematic_wave_times(state, c_p);
               auto &nodes     = state.nodes;
               if (nodes.wall_contact.size() != nodes.n)
@@ -406,7 +427,8 @@ namespace shatter
       // after them: its impulses close the gaps the other forces leave.
       const bool kinematic_contact =
         params.contact.mesh_contact &&
-        params.contact.enforcement == Contact::ContactParameters::Enforcement::kinematic;
+        params.contact.enforcement ==
+          Contact::ContactParameters::Enforcement::kinematic;
       if (particles && kinematic_contact)
         {
           c.particles = particles.get();
@@ -427,15 +449,17 @@ namespace shatter
                                             m.thermal_parameters.specific_heat :
                                             0.);
                 }
-              solver->set_heat_capacity(std::move(density), std::move(specific_heat));
+              solver->set_heat_capacity(std::move(density),
+                                        std::move(specific_heat));
             }
           auto contact = std::make_unique<ContactStep>(std::move(solver));
           if (kinematic_contact)
             {
               ElementStep *elements = c.elements;
-              contact->set_heat_sink([elements](const unsigned int b, const double H) {
-                elements->add_heat(b, H);
-              });
+              contact->set_heat_sink(
+                [elements](const unsigned int b, const double H) {
+                  elements->add_heat(b, H);
+                });
             }
           c.contact = contact.get();
           c.list.push_back(std::move(contact));

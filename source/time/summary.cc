@@ -1,9 +1,9 @@
-#include <sys/resource.h>
-
 #include <shatter/base/format.h>
 #include <shatter/output/json.h>
 #include <shatter/output/writer.h>
 #include <shatter/time/summary.h>
+
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <cmath>
@@ -72,11 +72,11 @@ namespace shatter
         B["volume"]["meshed"]               = body.volume.meshed;
         B["volume"]["exact"]                = body.volume.exact;
         B["volume"]["exact_standard_error"] = body.volume.standard_error;
-        B["bounding_box"]["min"]            = array(std::vector<double>(lo, lo + 3));
-        B["bounding_box"]["max"]            = array(std::vector<double>(hi, hi + 3));
-        B["max"]["speed"]                   = vmax;
-        B["max"]["von_mises"]               = vm;
-        B["max"]["pressure"]                = pmax;
+        B["bounding_box"]["min"] = array(std::vector<double>(lo, lo + 3));
+        B["bounding_box"]["max"] = array(std::vector<double>(hi, hi + 3));
+        B["max"]["speed"]        = vmax;
+        B["max"]["von_mises"]    = vm;
+        B["max"]["pressure"]     = pmax;
         // Maxima of the hydrodynamic state (when the body has it).
         if (!el.plastic_strain.empty())
           {
@@ -108,19 +108,21 @@ namespace shatter
     {
       // Throughput without output (frames, render states, history,
       // checkpoints): what the physics costs.
-      return double(cells) * steps_this_run / std::max(wall_seconds - output_seconds, 1e-9);
+      return double(cells) * steps_this_run /
+             std::max(wall_seconds - output_seconds, 1e-9);
     }
 
     std::string
     RunFigures::table1_line() const
     {
       const unsigned int per = std::max(frames, 1u);
-      return "table 1: " + std::to_string(cells) + " tets, " + std::to_string(vertices) +
-             " nodes, " + std::to_string(particles) + " particles at the end, " +
-             std::to_string(frames) + " frames, frame interval " + number(frame_interval * 1e6) +
+      return "table 1: " + std::to_string(cells) + " tets, " +
+             std::to_string(vertices) + " nodes, " + std::to_string(particles) +
+             " particles at the end, " + std::to_string(frames) +
+             " frames, frame interval " + number(frame_interval * 1e6) +
              " us, " + number(cpu_seconds / per, 3) + " CPU s per frame (" +
-             number(wall_seconds / per, 3) + " wall s per frame, " + std::to_string(threads) +
-             " threads)";
+             number(wall_seconds / per, 3) + " wall s per frame, " +
+             std::to_string(threads) + " threads)";
     }
 
     Summary::Summary(const RunFigures &run)
@@ -138,7 +140,7 @@ namespace shatter
       j["node_pass_seconds"]         = run.node_pass_seconds;
       j["frames"]                    = run.frames;
       const unsigned int per         = std::max(run.frames, 1u);
-      Json::Value &      t1          = j["table1"];
+      Json::Value       &t1          = j["table1"];
       t1["tets"]                     = run.cells;
       t1["nodes"]                    = run.vertices;
       t1["particles"]                = run.particles;
@@ -150,9 +152,10 @@ namespace shatter
     }
 
     void
-    Summary::add_debris_cloud(const Output::CloudMeter &cloud, const std::string &bumper)
+    Summary::add_debris_cloud(const Output::CloudMeter &cloud,
+                              const std::string        &bumper)
     {
-      const auto & m           = cloud.series.back();
+      const auto  &m           = cloud.series.back();
       Json::Value &dc          = j["debris_cloud"];
       dc["bumper"]             = bumper;
       dc["impact_speed"]       = cloud.impact_speed();
@@ -172,16 +175,17 @@ namespace shatter
     void
     Summary::add_fragments(const Particles::FragmentStatistics &f)
     {
-      Json::Value &g                                  = j["fragments"];
-      g["count"]                                      = f.n_fragments;
-      g["mesh_fragments"]                             = f.n_mesh_fragments;
-      g["particles"]                                  = f.n_particles;
-      g["loose_nodes"]                                = f.n_loose_nodes;
-      g["particle_fraction_of_nodes"]                 = f.particle_fraction();
-      g["fragments_above_5_percent"]                  = f.count_above(0.05);
-      g["fragments_above_1_percent"]                  = f.count_above(0.01);
-      g["mass_fraction_in_fragments_above_1_percent"] = f.mass_fraction_above(0.01);
-      g["largest_mass_fraction"]                      = f.largest_fraction;
+      Json::Value &g                  = j["fragments"];
+      g["count"]                      = f.n_fragments;
+      g["mesh_fragments"]             = f.n_mesh_fragments;
+      g["particles"]                  = f.n_particles;
+      g["loose_nodes"]                = f.n_loose_nodes;
+      g["particle_fraction_of_nodes"] = f.particle_fraction();
+      g["fragments_above_5_percent"]  = f.count_above(0.05);
+      g["fragments_above_1_percent"]  = f.count_above(0.01);
+      g["mass_fraction_in_fragments_above_1_percent"] =
+        f.mass_fraction_above(0.01);
+      g["largest_mass_fraction"] = f.largest_fraction;
       std::vector<double> ten;
       for (unsigned int k = 0; k < 10; ++k)
         ten.push_back(f.fraction(k));
@@ -204,7 +208,8 @@ namespace shatter
     }
 
     void
-    Summary::add_time_steps(const TimeStepControl &time_step, const double added_mass_fraction)
+    Summary::add_time_steps(const TimeStepControl &time_step,
+                            const double           added_mass_fraction)
     {
       j["added_mass_fraction"] = added_mass_fraction;
       for (unsigned int c = 0; c < TimeStepControl::n_limits; ++c)
@@ -215,9 +220,10 @@ namespace shatter
     }
 
     void
-    Summary::add_energy(const EnergyAccount &account, const std::vector<double> &mass)
+    Summary::add_energy(const EnergyAccount       &account,
+                        const std::vector<double> &mass)
     {
-      const auto & E          = account.balance();
+      const auto  &E          = account.balance();
       Json::Value &e          = j["energy"];
       e["kinetic"]            = E.kinetic;
       e["internal"]           = E.internal;
@@ -269,7 +275,8 @@ namespace shatter
     void
     Summary::write(const std::string &directory) const
     {
-      Output::write_atomically(directory + "/summary.json", Output::json_text(j));
+      Output::write_atomically(directory + "/summary.json",
+                               Output::json_text(j));
     }
 
     double

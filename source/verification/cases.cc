@@ -1,6 +1,6 @@
-#include <shatter/base/wall_clock.h>
 #include <shatter/base/exceptions.h>
 #include <shatter/base/parameters.h>
+#include <shatter/base/wall_clock.h>
 #include <shatter/scene/all_parameters.h>
 #include <shatter/time/simulator.h>
 #include <shatter/verification/cases.h>
@@ -36,11 +36,13 @@ namespace shatter
       {
         std::ostringstream s;
         s.precision(17);
-        s << "subsection Scene\n  set Resolutions = study: " << settings.size_factor
-          << "\n  set Resolution = study\nend\n"
-          << "subsection Simulation\n  set Output directory = " << directory << "\n";
+        s << "subsection Scene\n  set Resolutions = study: "
+          << settings.size_factor << "\n  set Resolution = study\nend\n"
+          << "subsection Simulation\n  set Output directory = " << directory
+          << "\n";
         if (settings.time_step_factor > 0)
-          s << "  set Time step safety factor = " << settings.time_step_factor << "\n";
+          s << "  set Time step safety factor = " << settings.time_step_factor
+            << "\n";
         if (!settings.stable_time_step.empty())
           s << "  set Stable time step = " << settings.stable_time_step << "\n";
         s << "end\nsubsection Output\n  set Write frames = false\nend\n";
@@ -56,9 +58,11 @@ namespace shatter
       {
         return "subsection Boundary condition wall\n  set Body = " + body +
                "\n  set Type = fixed\n  set Boundary ids = 4\nend\n"
-               "subsection Boundary condition sides_x\n  set Body = " + body +
+               "subsection Boundary condition sides_x\n  set Body = " +
+               body +
                "\n  set Type = roller\n  set Boundary ids = 0, 1\n  set Normal = 1, 0, 0\nend\n"
-               "subsection Boundary condition sides_y\n  set Body = " + body +
+               "subsection Boundary condition sides_y\n  set Body = " +
+               body +
                "\n  set Type = roller\n  set Boundary ids = 2, 3\n  set Normal = 0, 1, 0\nend\n";
       }
 
@@ -75,7 +79,8 @@ namespace shatter
       {
         std::ostringstream s;
         s.precision(17);
-        s << "subsection Scene\n  set Bodies = bar\n  set Materials = " << material
+        s << "subsection Scene\n  set Bodies = bar\n  set Materials = "
+          << material
           << "\n  set Boundary conditions = wall, sides_x, sides_y\nend\n"
           << "subsection Body bar\n  set Material = " << material
           << "\n  set Initial velocity = 0, 0, " << -velocity
@@ -93,15 +98,15 @@ namespace shatter
        * @p observe after every step; fills the cost figures of @p r.
        */
       void
-      run_scene(const std::string &                            text,
-                const std::string &                            name,
-                const Settings &                               settings,
-                Result &                                       r,
+      run_scene(const std::string                            &text,
+                const std::string                            &name,
+                const Settings                               &settings,
+                Result                                       &r,
                 const std::function<void(Time::Simulator &)> &before,
                 const std::function<void(Time::Simulator &)> &observe,
                 const std::function<void(Time::Simulator &)> &after = nullptr)
       {
-        const double               start = now();
+        const double                start = now();
         const Parameters::InputFile input =
           Parameters::InputFile::from_string(text, name);
         const AllParameters params = AllParameters::read(input);
@@ -126,7 +131,7 @@ namespace shatter
         r.max_energy_error = sim.max_relative_energy_error();
         if (after)
           after(sim);
-        r.wall_seconds     = now() - start;
+        r.wall_seconds = now() - start;
         // The resolution of the mesh as it came out (CGAL and the refined
         // cylinder do not follow the size factor exactly): the edge of a
         // cube of six mean elements, (6 V / N)^(1/3).
@@ -184,12 +189,14 @@ namespace shatter
       // 2G)/rho); the front stops the material at z at t = z/c_p and
       // reaches the free end at L/c_p, where the end velocity reverses.
       const double E = 210e9, nu = 0.3, rho = 7850, v0 = 10, L = 0.1;
-      const double lambda = E * nu / ((1 + nu) * (1 - 2 * nu)), G = E / (2 * (1 + nu));
-      const double c     = std::sqrt((lambda + 2 * G) / rho);
-      const double sigma = rho * c * v0;
-      const std::string text = R"(
+      const double lambda     = E * nu / ((1 + nu) * (1 - 2 * nu)),
+                   G          = E / (2 * (1 + nu));
+      const double      c     = std::sqrt((lambda + 2 * G) / rho);
+      const double      sigma = rho * c * v0;
+      const std::string text  = R"(
 subsection Simulation
-  set End time = )" + str(1.4 * L / c, 17) + R"(
+  set End time = )" + str(1.4 * L / c, 17) +
+                               R"(
 end
 subsection Output
   set Probe points = 0.0005, 0.0005, 0.05
@@ -203,13 +210,14 @@ end
 )" + confined_bar("steel", L, 0.0005, v0) +
                                common_entries(settings, settings.directory);
       Result r;
-      r.case_name    = "elastic_wave";
+      r.case_name = "elastic_wave";
 
       std::vector<unsigned int> free_end, mid;
       unsigned int              probe = 0;
       double plateau = 0, plateau_time = 0, t_old = 0, t_mid = -1, t_end = -1;
       double v_mid_old = -v0, v_end_old = -v0;
-      auto   mean_vz   = [](const State::State &state, const std::vector<unsigned int> &set) {
+      auto   mean_vz = [](const State::State              &state,
+                        const std::vector<unsigned int> &set) {
         double v = 0;
         for (const auto i : set)
           v += state.nodes.v[3 * i + 2] / set.size();
@@ -231,16 +239,18 @@ end
                 mid.push_back(i);
             }
           AssertThrow(!free_end.empty() && !mid.empty(),
-                      ExcMessage("elastic_wave: no nodes at mid-length or at "
-                                 "the free end (element size must divide 5 cm)"));
+                      ExcMessage(
+                        "elastic_wave: no nodes at mid-length or at "
+                        "the free end (element size must divide 5 cm)"));
         },
         [&](Time::Simulator &sim) {
           // v is v_{n+1/2}: crossings are interpolated at half steps.
-          const auto & state = sim.state();
+          const auto  &state = sim.state();
           const double t     = sim.time();
           const double dt    = t - t_old;
           const double th    = t_old + dt / 2;
-          const double v_mid = mean_vz(state, mid), v_end = mean_vz(state, free_end);
+          const double v_mid = mean_vz(state, mid),
+                       v_end = mean_vz(state, free_end);
           if (t_mid < 0 && v_mid >= -v0 / 2)
             t_mid = th - dt + dt * (-v0 / 2 - v_mid_old) / (v_mid - v_mid_old);
           if (t_end < 0 && v_end >= 0)
@@ -254,14 +264,17 @@ end
           v_end_old = v_end;
           t_old     = t;
         });
-      r.notes.push_back("c_p = " + str(c, 5) + " m/s, rho c_p v0 = " + str(sigma) + " Pa");
-      r.quantities.push_back(relative("mean stress at mid-length over 0.7..1.3 L/c [Pa]",
-                                      plateau / plateau_time,
-                                      sigma,
-                                      0.02));
+      r.notes.push_back("c_p = " + str(c, 5) +
+                        " m/s, rho c_p v0 = " + str(sigma) + " Pa");
       r.quantities.push_back(
-        relative("mid-length plane at half velocity [s]", t_mid, L / (2 * c), 0.02));
-      r.quantities.push_back(relative("free-end velocity reversal [s]", t_end, L / c, 0.02));
+        relative("mean stress at mid-length over 0.7..1.3 L/c [Pa]",
+                 plateau / plateau_time,
+                 sigma,
+                 0.02));
+      r.quantities.push_back(relative(
+        "mid-length plane at half velocity [s]", t_mid, L / (2 * c), 0.02));
+      r.quantities.push_back(
+        relative("free-end velocity reversal [s]", t_end, L / c, 0.02));
       return r;
     }
 
@@ -298,19 +311,25 @@ end
       two_spheres_scene()
       {
         std::string upper = hertz_ball, lower = hertz_ball;
-        const auto  put   = [](std::string &t, const std::string &a, const std::string &b) {
-          const auto at = t.find(a);
-          t.replace(at, a.size(), b);
-        };
+        const auto  put =
+          [](std::string &t, const std::string &a, const std::string &b) {
+            const auto at = t.find(a);
+            t.replace(at, a.size(), b);
+          };
         put(upper, "Body ball", "Body upper");
         put(lower, "Body ball", "Body lower");
-        put(lower, "Initial velocity = 0, 0, -10", "Initial velocity = 0, 0, 10");
+        put(lower,
+            "Initial velocity = 0, 0, -10",
+            "Initial velocity = 0, 0, 10");
         put(lower, "(z - 0.010001)", "(z + 0.010001)");
-        put(lower, "Interior point = 0, 0, 0.01", "Interior point = 0, 0, -0.01");
+        put(lower,
+            "Interior point = 0, 0, 0.01",
+            "Interior point = 0, 0, -0.01");
         for (std::string *t : {&upper, &lower})
-          put(*t,
-              "    set Element size = 0.003\n",
-              "    set Element size = 0.003\n    set Facet distance ratio = 0.025\n");
+          put(
+            *t,
+            "    set Element size = 0.003\n",
+            "    set Element size = 0.003\n    set Facet distance ratio = 0.025\n");
         // Both material blocks are the same: keep one.
         lower = lower.substr(lower.find("subsection Body"));
         return R"(
@@ -344,9 +363,13 @@ end
 subsection Rigid plane ground
   set Point = 0, 0, 0
   set Normal = 0, 0, 1
-)" + std::string(wall ? "  set Enforcement = kinematic\n" : "  set Enforcement = penalty\n") +
+)" +
+               std::string(wall ? "  set Enforcement = kinematic\n" :
+                                  "  set Enforcement = penalty\n") +
                "end\n" + hertz_ball +
-               (soft ? "\nsubsection Contact\n  set Penalty stiffness = soft\nend\n" : "");
+               (soft ?
+                  "\nsubsection Contact\n  set Penalty stiffness = soft\nend\n" :
+                  "");
       }
 
       /** The ball on a deformable block of the same glass (mesh contact). */
@@ -382,7 +405,7 @@ end
       struct HertzObservation
       {
         bool   wall = false, block = false, spheres = false;
-        double v0   = 10;
+        double v0        = 10;
         double masses[2] = {0, 0};
         double t_first = -1, t_last = -1, peak_force = 0, max_force_sum = 0;
         // Two spheres: the smallest energy stored in the contact
@@ -408,13 +431,13 @@ end
         void
         observe(Time::Simulator &sim)
         {
-          const auto & c = sim.contact_result();
-          const double f = wall ? (sim.energy().plane_force.size() >= 3 ?
-                                     sim.energy().plane_force[2] :
-                                     0.) :
-                           block || spheres ? c.body_force[0][2] :
-                                              c.plane_force[0][2];
-          const auto &nodes = sim.state().nodes;
+          const auto  &c     = sim.contact_result();
+          const double f     = wall ? (sim.energy().plane_force.size() >= 3 ?
+                                         sim.energy().plane_force[2] :
+                                         0.) :
+                               block || spheres ? c.body_force[0][2] :
+                                                  c.plane_force[0][2];
+          const auto  &nodes = sim.state().nodes;
           if (wall)
             {
               const double dt = sim.energy().dt;
@@ -436,7 +459,9 @@ end
           peak_force = std::max(peak_force, f);
           if (spheres)
             {
-              min_stored = std::min(min_stored, sim.energy().contact - sim.energy().friction);
+              min_stored =
+                std::min(min_stored,
+                         sim.energy().contact - sim.energy().friction);
               double p[2] = {0, 0};
               for (unsigned int i = 0; i < nodes.n; ++i)
                 p[nodes.body[i]] += nodes.mass[i] * nodes.v[3 * i + 2];
@@ -446,7 +471,8 @@ end
           if (block)
             max_force_sum =
               std::max(max_force_sum,
-                       (c.body_force[0] + c.body_force[1]).norm() / std::max(std::abs(f), 1.));
+                       (c.body_force[0] + c.body_force[1]).norm() /
+                         std::max(std::abs(f), 1.));
         }
       };
     } // namespace
@@ -455,19 +481,21 @@ end
     hertz(const Settings &settings, const std::string &variant)
     {
       const double R = 0.01, E = 48e9, nu = 0.2, rho = 2800, v0 = 10;
-      AssertThrow(variant == "plane" || variant == "soft" || variant == "block" ||
-                    variant == "spheres" || variant == "wall",
-                  ExcMessage("hertz: unknown variant '" + variant +
-                             "' (accepted: plane, soft, block, spheres, wall)"));
+      AssertThrow(variant == "plane" || variant == "soft" ||
+                    variant == "block" || variant == "spheres" ||
+                    variant == "wall",
+                  ExcMessage(
+                    "hertz: unknown variant '" + variant +
+                    "' (accepted: plane, soft, block, spheres, wall)"));
       HertzObservation o;
-      o.wall              = variant == "wall";
-      o.block             = variant == "block";
-      o.spheres           = variant == "spheres";
-      o.v0                = v0;
-      const bool wall     = o.wall, block = o.block, spheres = o.spheres;
-      std::string text    = spheres ? two_spheres_scene() :
-                            block   ? block_scene() :
-                                      plane_scene(wall, variant == "soft");
+      o.wall           = variant == "wall";
+      o.block          = variant == "block";
+      o.spheres        = variant == "spheres";
+      o.v0             = v0;
+      const bool  wall = o.wall, block = o.block, spheres = o.spheres;
+      std::string text = spheres ? two_spheres_scene() :
+                         block   ? block_scene() :
+                                   plane_scene(wall, variant == "soft");
       text += common_entries(settings, settings.directory + "_" + variant);
 
       Result r;
@@ -482,39 +510,46 @@ end
       // Hertz: E* = E/(1 - nu^2) on the rigid plane, E/(2(1 - nu^2)) for
       // two equal bodies, with the reduced mass of the two.
       // Two spheres: the relative speed 2 v0, the effective radius R/2.
-      const double Estar = block || spheres ? E / (2 * (1 - nu * nu)) : E / (1 - nu * nu);
-      const double m     = block || spheres ? o.masses[0] * o.masses[1] / (o.masses[0] + o.masses[1]) :
-                                              rho * 4. / 3 * M_PI * R * R * R;
-      const double Rs    = spheres ? R / 2 : R;
-      const double vr    = spheres ? 2 * v0 : v0;
-      const double delta = std::pow(15 * m * vr * vr / (16 * Estar * std::sqrt(Rs)), 0.4);
-      const double F     = 4. / 3 * Estar * std::sqrt(Rs) * std::pow(delta, 1.5);
-      const double tc    = 2.9433 * delta / vr;
-      const std::string what = spheres ? "two spheres" :
-                               block   ? "deformable block" :
+      const double Estar =
+        block || spheres ? E / (2 * (1 - nu * nu)) : E / (1 - nu * nu);
+      const double m  = block || spheres ? o.masses[0] * o.masses[1] /
+                                            (o.masses[0] + o.masses[1]) :
+                                           rho * 4. / 3 * M_PI * R * R * R;
+      const double Rs = spheres ? R / 2 : R;
+      const double vr = spheres ? 2 * v0 : v0;
+      const double delta =
+        std::pow(15 * m * vr * vr / (16 * Estar * std::sqrt(Rs)), 0.4);
+      const double F  = 4. / 3 * Estar * std::sqrt(Rs) * std::pow(delta, 1.5);
+      const double tc = 2.9433 * delta / vr;
+      const std::string what = spheres           ? "two spheres" :
+                               block             ? "deformable block" :
                                variant == "soft" ? "rigid plane, soft penalty" :
                                wall              ? "kinematic rigid wall" :
                                                    "rigid plane";
       r.notes.push_back(what + ": Hertz delta_max = " + str(delta) + " m");
-      r.quantities.push_back(relative(what + ": contact time [s]", o.t_last - o.t_first, tc, 0.05));
+      r.quantities.push_back(
+        relative(what + ": contact time [s]", o.t_last - o.t_first, tc, 0.05));
       // Two faceted curved surfaces on linear tetrahedra: the peak force is
       // the more mesh-sensitive figure there (+5.7 % at this mesh).
+      r.quantities.push_back(relative(
+        what + ": peak force [N]", o.peak_force, F, spheres ? 0.10 : 0.05));
       r.quantities.push_back(
-        relative(what + ": peak force [N]", o.peak_force, F, spheres ? 0.10 : 0.05));
-      r.quantities.push_back(bound(what + ": max relative energy error", r.max_energy_error, 0.01));
+        bound(what + ": max relative energy error", r.max_energy_error, 0.01));
       if (spheres)
         {
           // Restitution (v_upper - v_lower after / (2 v0) before) at most 1,
           // and the contact never gives back more than it was given.
           const double e = (o.v_final[0] - o.v_final[1]) / (2 * v0);
-          r.notes.push_back(what + ": restitution " + str(e, 4) +
-                            ", the least energy stored in the contact / impact energy " +
-                            str(o.min_stored / o.kinetic0, 2));
+          r.notes.push_back(
+            what + ": restitution " + str(e, 4) +
+            ", the least energy stored in the contact / impact energy " +
+            str(o.min_stored / o.kinetic0, 2));
           r.quantities.push_back(
             bound(what + ": restitution above 1", std::max(e - 1, 0.), 1e-4));
-          r.quantities.push_back(bound(what + ": energy the contact created / impact energy",
-                                       std::max(-o.min_stored, 0.) / o.kinetic0,
-                                       1e-3));
+          r.quantities.push_back(
+            bound(what + ": energy the contact created / impact energy",
+                  std::max(-o.min_stored, 0.) / o.kinetic0,
+                  1e-3));
         }
       if (wall)
         {
@@ -523,15 +558,17 @@ end
           const double dp = o.momentum_end + o.mass_total * v0;
           r.notes.push_back(what + ": rebound speed / impact speed " +
                             str(o.momentum_end / (o.mass_total * v0), 3));
-          r.quantities.push_back(relative(what + ": impulse of the reported force / momentum change",
-                                          o.impulse,
-                                          dp,
-                                          1e-9));
+          r.quantities.push_back(
+            relative(what + ": impulse of the reported force / momentum change",
+                     o.impulse,
+                     dp,
+                     1e-9));
         }
       if (block)
-        r.quantities.push_back(bound("block: |sum of the contact forces on the bodies| / force",
-                                     o.max_force_sum,
-                                     1e-10));
+        r.quantities.push_back(
+          bound("block: |sum of the contact forces on the bodies| / force",
+                o.max_force_sum,
+                1e-10));
       return r;
     }
 
@@ -541,8 +578,8 @@ end
       // By symmetry, a strength-free copper bar in uniaxial strain moving at
       // v/2 = 500 m/s onto a fixed wall: u_p = 500 m/s, U_s = c0 + s u_p
       // (in the reference coordinate), P = rho0 U_s u_p.
-      const double rho0 = 8930, c0 = 3940, s = 1.489, up = 500;
-      const double Us = c0 + s * up, P = rho0 * Us * up;
+      const double      rho0 = 8930, c0 = 3940, s = 1.489, up = 500;
+      const double      Us = c0 + s * up, P = rho0 * Us * up;
       const std::string text = R"(
 subsection Simulation
   set End time = 3.2e-6
@@ -565,8 +602,9 @@ end
 )" + confined_bar("copper", 0.02, 0.00025, up) +
                                common_entries(settings, settings.directory);
       Result r;
-      r.case_name    = "flyer_plate";
-      double       Z[2] = {0, 0}, t_arrival[2] = {-1, -1}, p_old[2] = {0, 0}, t_old = 0;
+      r.case_name = "flyer_plate";
+      double Z[2] = {0, 0}, t_arrival[2] = {-1, -1}, p_old[2] = {0, 0},
+             t_old          = 0;
       unsigned int probe[2] = {0, 0};
       double       plateau = 0, plateau_time = 0;
       run_scene(
@@ -590,7 +628,8 @@ end
             {
               const double p = sim.state().elements.pressure[probe[k]];
               if (t_arrival[k] < 0 && p >= 0.5 * P)
-                t_arrival[k] = t_old + (t - t_old) * (0.5 * P - p_old[k]) / (p - p_old[k]);
+                t_arrival[k] =
+                  t_old + (t - t_old) * (0.5 * P - p_old[k]) / (p - p_old[k]);
               p_old[k] = p;
             }
           // Behind the shock at the first station, before any release.
@@ -603,14 +642,19 @@ end
         });
       AssertThrow(t_arrival[0] > 0 && t_arrival[1] > 0,
                   ExcMessage("flyer_plate: no shock arrival at the stations"));
-      r.notes.push_back("Hugoniot: U_s = " + str(Us, 5) + " m/s, P = " + str(P, 4) + " Pa");
-      r.quantities.push_back(
-        relative("plateau pressure behind the shock [Pa]", plateau / plateau_time, P, 0.02));
-      r.quantities.push_back(relative("shock speed between the stations [m/s]",
-                                      (Z[1] - Z[0]) / (t_arrival[1] - t_arrival[0]),
-                                      Us,
+      r.notes.push_back("Hugoniot: U_s = " + str(Us, 5) +
+                        " m/s, P = " + str(P, 4) + " Pa");
+      r.quantities.push_back(relative("plateau pressure behind the shock [Pa]",
+                                      plateau / plateau_time,
+                                      P,
                                       0.02));
-      r.quantities.push_back(bound("relative energy error", r.max_energy_error, 0.01));
+      r.quantities.push_back(
+        relative("shock speed between the stations [m/s]",
+                 (Z[1] - Z[0]) / (t_arrival[1] - t_arrival[0]),
+                 Us,
+                 0.02));
+      r.quantities.push_back(
+        bound("relative energy error", r.max_energy_error, 0.01));
       return r;
     }
 
@@ -624,37 +668,46 @@ end
       text << in.rdbuf();
       // The test suite's mesh: about 10 000 tetrahedra.
       const double h = 0.0012;
-      text << "subsection Body bar\n  subsection Mesh\n    set Element size = " << h
-           << "\n  end\nend\n"
+      text << "subsection Body bar\n  subsection Mesh\n    set Element size = "
+           << h << "\n  end\nend\n"
            << common_entries(settings, settings.directory);
       Result r;
-      r.case_name    = "taylor_bar";
+      r.case_name   = "taylor_bar";
       double length = 0, radius = 0, eps = 0, T = 0, final_error = 0;
-      run_scene(text.str(), "taylor_bar.prm", settings, r, nullptr, nullptr, [&](Time::Simulator &sim) {
-        const auto &nodes = sim.state().nodes;
-        const auto &el    = sim.state().elements;
-        for (unsigned int i = 0; i < nodes.n; ++i)
-          {
-            length = std::max(length, nodes.x[3 * i + 2]);
-            if (nodes.x0[3 * i + 2] < 1e-9)
-              radius = std::max(radius, std::hypot(nodes.x[3 * i], nodes.x[3 * i + 1]));
-          }
-        for (unsigned int e = 0; e < el.n; ++e)
-          {
-            eps = std::max(eps, el.plastic_strain[e]);
-            T   = std::max(T, el.temperature[e]);
-          }
-        final_error = sim.energy().error();
-      });
+      run_scene(text.str(),
+                "taylor_bar.prm",
+                settings,
+                r,
+                nullptr,
+                nullptr,
+                [&](Time::Simulator &sim) {
+                  const auto &nodes = sim.state().nodes;
+                  const auto &el    = sim.state().elements;
+                  for (unsigned int i = 0; i < nodes.n; ++i)
+                    {
+                      length = std::max(length, nodes.x[3 * i + 2]);
+                      if (nodes.x0[3 * i + 2] < 1e-9)
+                        radius = std::max(radius,
+                                          std::hypot(nodes.x[3 * i],
+                                                     nodes.x[3 * i + 1]));
+                    }
+                  for (unsigned int e = 0; e < el.n; ++e)
+                    {
+                      eps = std::max(eps, el.plastic_strain[e]);
+                      T   = std::max(T, el.temperature[e]);
+                    }
+                  final_error = sim.energy().error();
+                });
       r.notes.push_back("elements: " + std::to_string(r.elements));
       // References: DynELA / Abaqus 3D (validation-cases.md, case 4).
-      r.quantities.push_back(
-        relative("final length [m]", length, 0.5 * (26.52e-3 + 26.55e-3), 0.015));
+      r.quantities.push_back(relative(
+        "final length [m]", length, 0.5 * (26.52e-3 + 26.55e-3), 0.015));
       r.quantities.push_back(relative("impact-face diameter [m]",
                                       2 * radius,
                                       0.5 * (11.18e-3 + 11.22e-3),
                                       0.03));
-      r.quantities.push_back(relative("maximum plastic strain", eps, 1.84, 0.10));
+      r.quantities.push_back(
+        relative("maximum plastic strain", eps, 1.84, 0.10));
       r.quantities.push_back(
         relative("maximum temperature rise [K]", T - 293.15, 597 - 20, 0.05));
       r.quantities.push_back(bound("relative energy error", final_error, 0.01));
@@ -669,7 +722,7 @@ end
       // 10 000 steps at the default resolution): no energy enters or leaves,
       // so the relative energy error measures the integrator alone
       // (leapfrog: O(dt^2)); linear momentum is conserved to round-off.
-      const double L = 0.06;
+      const double      L    = 0.06;
       const std::string text = R"(
 subsection Simulation
   set End time = 3e-3
@@ -696,8 +749,8 @@ subsection Body block
   end
 end
 )" + common_entries(settings, settings.directory);
-      Result r;
-      r.case_name    = "free_vibration";
+      Result            r;
+      r.case_name = "free_vibration";
       double p0 = 0, max_dp = 0;
       bool   strained = false;
       run_scene(
@@ -720,8 +773,9 @@ end
       r.notes.push_back("free vibration: " + std::to_string(r.elements) +
                         " elements, internal energy reached " +
                         (strained ? "yes" : "no"));
-      r.quantities.push_back(
-        bound("max relative energy error over the run", r.max_energy_error, 1e-3));
+      r.quantities.push_back(bound("max relative energy error over the run",
+                                   r.max_energy_error,
+                                   1e-3));
       r.quantities.push_back(
         bound("max relative change of momentum", max_dp / std::abs(p0), 1e-12));
       return r;

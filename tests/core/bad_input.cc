@@ -79,12 +79,12 @@ end
   }
 
   void
-  expect(const std::string &what,
-         const std::string &file,
-         const std::string &text,
+  expect(const std::string              &what,
+         const std::string              &file,
+         const std::string              &text,
          const std::vector<std::string> &pieces)
   {
-    const std::string m = error_of(file, text);
+    const std::string m  = error_of(file, text);
     bool              ok = !m.empty();
     for (const auto &p : pieces)
       ok = ok && m.find(p) != std::string::npos;
@@ -96,11 +96,13 @@ end
   }
 
   void
-  expect_exit(const std::string &what, const std::string &arguments, const int code,
+  expect_exit(const std::string &what,
+              const std::string &arguments,
+              const int          code,
               const std::string &piece)
   {
-    const std::string cmd = std::string(SHATTER_EXECUTABLE) + " " + arguments +
-                            " > exit.log 2>&1";
+    const std::string cmd =
+      std::string(SHATTER_EXECUTABLE) + " " + arguments + " > exit.log 2>&1";
     const int         status = std::system(cmd.c_str());
     const int         rc     = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     std::ifstream     in("exit.log");
@@ -137,21 +139,25 @@ main()
          {"rho.prm:11", "Density", "> 0"});
   expect("zero time step factor",
          "factor.prm",
-         with_line(2, "  set End time = 1e-5\n  set Time step safety factor = 0"),
+         with_line(2,
+                   "  set End time = 1e-5\n  set Time step safety factor = 0"),
          {"factor.prm:3", "Time step safety factor", "> 0"});
-  expect("tensile strength without a fracture energy",
-         "brittle.prm",
-         with_line(13,
-                   "  set Poisson's ratio = 0.3\n  set Damage = brittle\n"
-                   "  subsection Brittle\n    set Tensile strength = 40e6\n  end"),
-         {"brittle.prm", "Brittle", "Fracture energy", "K_IC"});
-  expect("spall pressure with a tensile strength",
-         "spall.prm",
-         with_line(13,
-                   "  set Poisson's ratio = 0.3\n  set Damage = brittle\n"
-                   "  subsection Brittle\n    set Tensile strength = 40e6\n"
-                   "    set Fracture energy = 50\n    set Spall pressure = 40e6\n  end"),
-         {"spall.prm", "Spall pressure", "accepted: 0"});
+  expect(
+    "tensile strength without a fracture energy",
+    "brittle.prm",
+    with_line(13,
+              "  set Poisson's ratio = 0.3\n  set Damage = brittle\n"
+              "  subsection Brittle\n    set Tensile strength = 40e6\n  end"),
+    {"brittle.prm", "Brittle", "Fracture energy", "K_IC"});
+  expect(
+    "spall pressure with a tensile strength",
+    "spall.prm",
+    with_line(
+      13,
+      "  set Poisson's ratio = 0.3\n  set Damage = brittle\n"
+      "  subsection Brittle\n    set Tensile strength = 40e6\n"
+      "    set Fracture energy = 50\n    set Spall pressure = 40e6\n  end"),
+    {"spall.prm", "Spall pressure", "accepted: 0"});
   expect("empty output directory (wrote into /)",
          "outdir.prm",
          with_line(3, "  set Output directory ="),
@@ -174,14 +180,19 @@ main()
          "no_eos.prm",
          fluid,
          {"no_eos.prm", "Equation of state", "mie-gruneisen"});
-  expect("a strength-free material with elastic constants",
-         "fluid_E.prm",
-         with_line(13, "  set Strength = none"),
-         {"fluid_E.prm", "Young's modulus", "Strength = none", "remove the entry"});
+  expect(
+    "a strength-free material with elastic constants",
+    "fluid_E.prm",
+    with_line(13, "  set Strength = none"),
+    {"fluid_E.prm", "Young's modulus", "Strength = none", "remove the entry"});
   expect("an entry set twice in one subsection (the last won silently)",
          "twice.prm",
          with_line(11, "  set Density = 7850\n  set Density = 785"),
-         {"twice.prm:12", "Density", "line 11", "Material steel", "once per subsection"});
+         {"twice.prm:12",
+          "Density",
+          "line 11",
+          "Material steel",
+          "once per subsection"});
   expect("a subsection written twice with the same entry",
          "twice_block.prm",
          good + "subsection Material steel\n  set Density = 7800\nend\n",
@@ -189,12 +200,13 @@ main()
   {
     // Continued lines and a subsection opened twice with different entries
     // are fine.
-    const std::string m =
-      error_of("continued.prm",
-               with_line(11, "  set Density = \\\n     7850") +
-                 "subsection Simulation\n  set Time step safety factor = 0.8\nend\n");
-    deallog << "continued lines and a subsection opened twice with other entries are read: "
-            << (m.empty() ? "yes" : "NO") << std::endl;
+    const std::string m = error_of(
+      "continued.prm",
+      with_line(11, "  set Density = \\\n     7850") +
+        "subsection Simulation\n  set Time step safety factor = 0.8\nend\n");
+    deallog
+      << "continued lines and a subsection opened twice with other entries are read: "
+      << (m.empty() ? "yes" : "NO") << std::endl;
     AssertThrow(m.empty(), ExcMessage(m));
   }
   std::ofstream("self.prm") << "include self.prm\n";
@@ -212,12 +224,14 @@ main()
     ::unlink("fifo.msh");
   }
   deallog << "a UTF-8 byte-order mark is read: "
-          << (error_of("bom.prm", "\xEF\xBB\xBF" + good).empty() ? "yes" : "NO") << std::endl;
+          << (error_of("bom.prm", "\xEF\xBB\xBF" + good).empty() ? "yes" : "NO")
+          << std::endl;
   AssertThrow(error_of("bom.prm", "\xEF\xBB\xBF" + good).empty(),
               ExcMessage("a byte-order mark is a parse error"));
   {
     auto bc = [](const std::string &velocity) {
-      return with_line(7, "  set Materials = steel\n  set Boundary conditions = pull") +
+      return with_line(
+               7, "  set Materials = steel\n  set Boundary conditions = pull") +
              "subsection Boundary condition pull\n  set Body = bar\n"
              "  set Type = velocity\n  set Selector = boundary id\n"
              "  set Boundary ids = 5\n  set Velocity = " +
@@ -226,7 +240,10 @@ main()
     expect("a velocity expression with a syntax error (was an internal error)",
            "bc_syntax.prm",
            bc("0; 0; 2*"),
-           {"bc_syntax.prm", "Boundary condition pull/Velocity", "2*", "vx; vy; vz"});
+           {"bc_syntax.prm",
+            "Boundary condition pull/Velocity",
+            "2*",
+            "vx; vy; vz"});
     expect("a velocity of 1/0 (was a blown-up time step)",
            "bc_inf.prm",
            bc("0; 0; 1/0"),
@@ -271,16 +288,20 @@ main()
               "good.prm --overwrite --set \"Output/Checkpoint interval=5\"",
               0,
               "done:");
-  expect_exit("shatter --restart with an end time before the checkpoint (ran nothing)",
-              "good.prm --restart out_bad --set \"Simulation/End time=1e-9\"",
-              1,
-              "not before 'Simulation/End time'");
+  expect_exit(
+    "shatter --restart with an end time before the checkpoint (ran nothing)",
+    "good.prm --restart out_bad --set \"Simulation/End time=1e-9\"",
+    1,
+    "not before 'Simulation/End time'");
   expect_exit("shatter --threads x", "--threads x good.prm", 2, "--threads");
   expect_exit("shatter --threads 99999999999999999999 (was silently 2)",
               "--threads 99999999999999999999 good.prm",
               2,
               "from 1 to 4096");
-  expect_exit("shatter --set \"=5\"", "--set \"=5\" good.prm", 1, "no entry before '='");
+  expect_exit("shatter --set \"=5\"",
+              "--set \"=5\" good.prm",
+              1,
+              "no entry before '='");
   expect_exit("shatter --set with an unknown entry",
               "--set \"Simulation/Nope=1\" good.prm",
               1,

@@ -49,11 +49,12 @@ namespace
   Outcome
   run(const std::string &name)
   {
-    const std::string cmd =
-      "ASAN_OPTIONS=detect_leaks=0:abort_on_error=0 "
-      "UBSAN_OPTIONS=print_stacktrace=1 " +
-      executable + " '" + corpus + name + "' --quiet --overwrite --threads 2 --set " +
-      "'Simulation/Output directory=out_" + name + "' > " + name + ".log 2>&1";
+    const std::string cmd = "ASAN_OPTIONS=detect_leaks=0:abort_on_error=0 "
+                            "UBSAN_OPTIONS=print_stacktrace=1 " +
+                            executable + " '" + corpus + name +
+                            "' --quiet --overwrite --threads 2 --set " +
+                            "'Simulation/Output directory=out_" + name +
+                            "' > " + name + ".log 2>&1";
     const int status = std::system(cmd.c_str());
     Outcome   o;
     o.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -85,40 +86,45 @@ namespace
     if (file[0] != '/')
       path = std::ifstream(corpus + file) ? corpus + file : file;
     const std::string log = "case_" + std::to_string(number) + ".log";
-    const std::string cmd = "ASAN_OPTIONS=detect_leaks=0:abort_on_error=0 "
-                            "UBSAN_OPTIONS=print_stacktrace=1 " +
-                            executable + " '" + path + "' --quiet --threads 2 --set " +
-                            "'Simulation/Output directory=out_case_" +
-                            std::to_string(number) + "' " + extra + " > " + log + " 2>&1";
-    const int   s  = std::system(cmd.c_str());
-    const int   rc = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
+    const std::string cmd =
+      "ASAN_OPTIONS=detect_leaks=0:abort_on_error=0 "
+      "UBSAN_OPTIONS=print_stacktrace=1 " +
+      executable + " '" + path + "' --quiet --threads 2 --set " +
+      "'Simulation/Output directory=out_case_" + std::to_string(number) + "' " +
+      extra + " > " + log + " 2>&1";
+    const int          s  = std::system(cmd.c_str());
+    const int          rc = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
     std::ifstream      in(log);
     std::ostringstream text;
     text << in.rdbuf();
-    bool ok = rc == status && !sanitizer_report(text.str());
+    bool                     ok = rc == status && !sanitizer_report(text.str());
     std::vector<std::string> pieces;
     std::istringstream       w(words);
     std::string              piece;
     while (std::getline(w, piece, ';'))
       {
-        const auto a = piece.find_first_not_of(' '), b = piece.find_last_not_of(' ');
+        const auto a = piece.find_first_not_of(' '),
+                   b = piece.find_last_not_of(' ');
         if (a != std::string::npos)
           pieces.push_back(piece.substr(a, b - a + 1));
       }
     for (const auto &p : pieces)
       ok = ok && text.str().find(p) != std::string::npos;
-    deallog << "case " << number << " (" << file << (extra.empty() ? "" : " " + extra.substr(0, 60))
+    deallog << "case " << number << " (" << file
+            << (extra.empty() ? "" : " " + extra.substr(0, 60))
             << "): exit status " << status << ", message names";
     for (const auto &p : pieces)
       deallog << " [" << p.substr(0, 40) << "]";
     deallog << ": " << (ok ? "yes" : "NO") << std::endl;
     AssertThrow(ok,
-                dealii::ExcMessage("case " + std::to_string(number) + ": exit status " +
-                                   std::to_string(rc) + ", output:\n" + text.str()));
+                dealii::ExcMessage("case " + std::to_string(number) +
+                                   ": exit status " + std::to_string(rc) +
+                                   ", output:\n" + text.str()));
   }
 
   void
-  expect_refused(const std::string &name, const std::vector<std::string> &pieces)
+  expect_refused(const std::string              &name,
+                 const std::vector<std::string> &pieces)
   {
     const Outcome o  = run(name);
     bool          ok = o.status == 1 && !sanitizer_report(o.log);
@@ -129,8 +135,9 @@ namespace
       deallog << " [" << p << "]";
     deallog << ": " << (ok ? "yes" : "NO") << std::endl;
     AssertThrow(ok,
-                dealii::ExcMessage(name + ": exit status " + std::to_string(o.status) +
-                                   ", output:\n" + o.log));
+                dealii::ExcMessage(name + ": exit status " +
+                                   std::to_string(o.status) + ", output:\n" +
+                                   o.log));
   }
 } // namespace
 
@@ -142,23 +149,31 @@ main()
   expect_refused("garbage.prm", {"garbage.prm"});
   expect_refused("empty_file.prm", {"empty_file.prm", "End time"});
   expect_refused("empty_scene.prm", {"empty_scene.prm", "Bodies"});
-  expect_refused("unknown_entry.prm", {"unknown_entry.prm", "Line <3>", "End tme"});
+  expect_refused("unknown_entry.prm",
+                 {"unknown_entry.prm", "Line <3>", "End tme"});
   expect_refused("wrong_unit.prm", {"wrong_unit.prm", "Element size", "2 mm"});
-  expect_refused("negative_density.prm", {"negative_density.prm", "Density", "> 0"});
+  expect_refused("negative_density.prm",
+                 {"negative_density.prm", "Density", "> 0"});
   expect_refused("nu_half.prm", {"nu_half.prm", "Poisson's ratio", "0.5"});
-  expect_refused("zero_factor.prm", {"zero_factor.prm", "Time step safety factor"});
-  expect_refused("outside_domain.prm", {"outside_domain.prm", "cube", "ground", "behind"});
-  expect_refused("no_such_msh.prm", {"no_such_msh.prm", "File name", "no_such_file.msh"});
+  expect_refused("zero_factor.prm",
+                 {"zero_factor.prm", "Time step safety factor"});
+  expect_refused("outside_domain.prm",
+                 {"outside_domain.prm", "cube", "ground", "behind"});
+  expect_refused("no_such_msh.prm",
+                 {"no_such_msh.prm", "File name", "no_such_file.msh"});
   expect_refused("truncated_msh.prm", {"truncated_msh.prm", "truncated.msh"});
   expect_refused("zero_volume_msh.prm", {"zero_volume_msh.prm", "degenerate"});
-  expect_refused("missing_node_msh.prm", {"missing_node_msh.prm", "missing_node.msh"});
+  expect_refused("missing_node_msh.prm",
+                 {"missing_node_msh.prm", "missing_node.msh"});
   expect_refused("hexahedron_msh.prm", {"hexahedron_msh.prm", "tetrahedra"});
   {
-    const Outcome o  = run("bowtie_msh.prm");
-    const bool    ok = (o.status == 0 || o.status == 1) && !sanitizer_report(o.log);
-    deallog << "bowtie_msh.prm (non-manifold): ran or refused cleanly, no sanitizer "
-               "report: "
-            << (ok ? "yes" : "NO") << std::endl;
+    const Outcome o = run("bowtie_msh.prm");
+    const bool    ok =
+      (o.status == 0 || o.status == 1) && !sanitizer_report(o.log);
+    deallog
+      << "bowtie_msh.prm (non-manifold): ran or refused cleanly, no sanitizer "
+         "report: "
+      << (ok ? "yes" : "NO") << std::endl;
     AssertThrow(ok, dealii::ExcMessage("bowtie_msh.prm: " + o.log));
   }
   {
@@ -181,11 +196,13 @@ main()
     std::filesystem::remove_all("no_checkpoint_dir");
     // deal.II opens an include relative to the working folder: the
     // self-including file must be there to include itself.
-    std::filesystem::copy_file(corpus + "include_self.prm",
-                               "include_self.prm",
-                               std::filesystem::copy_options::overwrite_existing);
-    std::ofstream("long_value.prm") << "subsection Simulation\n  set End time = 1"
-                                    << std::string(100000, '0') << "\nend\n";
+    std::filesystem::copy_file(
+      corpus + "include_self.prm",
+      "include_self.prm",
+      std::filesystem::copy_options::overwrite_existing);
+    std::ofstream("long_value.prm")
+      << "subsection Simulation\n  set End time = 1" << std::string(100000, '0')
+      << "\nend\n";
     for (unsigned int k = 0; k < 100; ++k)
       std::filesystem::remove_all("out_case_" + std::to_string(k));
     std::ifstream cases(corpus + "cases.txt");
@@ -200,12 +217,16 @@ main()
         std::string              field;
         while (std::getline(l, field, '|'))
           {
-            const auto a = field.find_first_not_of(' '), b = field.find_last_not_of(' ');
-            f.push_back(a == std::string::npos ? "" : field.substr(a, b - a + 1));
+            const auto a = field.find_first_not_of(' '),
+                       b = field.find_last_not_of(' ');
+            f.push_back(a == std::string::npos ? "" :
+                                                 field.substr(a, b - a + 1));
           }
         if (f.size() == 3 && line.back() == '|')
           f.emplace_back(); // no words: the exit status alone
-        AssertThrow(f.size() == 4, dealii::ExcMessage("cases.txt: malformed line '" + line + "'"));
+        AssertThrow(f.size() == 4,
+                    dealii::ExcMessage("cases.txt: malformed line '" + line +
+                                       "'"));
         expect_case(++number, f[0], f[1], std::stoi(f[2]), f[3]);
       }
     deallog << number << " corpus cases" << std::endl;

@@ -23,7 +23,7 @@ namespace
   Result
   drop(const double v)
   {
-    const std::string prm = R"(
+    const std::string   prm    = R"(
 subsection Simulation
   set End time = 1.2e-3
   set Output directory = out
@@ -54,8 +54,9 @@ end
         r.started += el.crack_strain[e] > 0;
         r.cracked += el.broken(e);
       }
-    deallog << "v = " << v << " m/s: cracks started in " << fmt(double(r.started) / r.n)
-            << " of the elements, broken " << fmt(double(r.cracked) / r.n) << std::endl;
+    deallog << "v = " << v << " m/s: cracks started in "
+            << fmt(double(r.started) / r.n) << " of the elements, broken "
+            << fmt(double(r.cracked) / r.n) << std::endl;
     check_below("max |energy error| at " + fmt(v) + " m/s",
                 sim.max_relative_energy_error(),
                 0.02);
@@ -68,7 +69,8 @@ main()
 {
   initlog();
   const Result slow = drop(1);
-  deallog << "no crack at 1 m/s: " << (slow.started == 0 ? "yes" : "NO") << std::endl;
+  deallog << "no crack at 1 m/s: " << (slow.started == 0 ? "yes" : "NO")
+          << std::endl;
   AssertThrow(slow.started == 0, ExcMessage("cracks at 1 m/s"));
   double last = 0;
   for (const double v : {5., 10., 25.})
@@ -77,7 +79,8 @@ main()
       const double fraction = double(r.cracked) / r.n;
       deallog << "broken fraction grows from the slower drop: "
               << (fraction > last ? "yes" : "NO") << std::endl;
-      AssertThrow(fraction > last, ExcMessage("the broken fraction does not grow"));
+      AssertThrow(fraction > last,
+                  ExcMessage("the broken fraction does not grow"));
       last = fraction;
     }
   deallog << "OK" << std::endl;

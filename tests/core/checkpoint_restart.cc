@@ -11,8 +11,11 @@
 // count: history.csv, fragments.csv and every render state file (positions,
 // velocities, failed elements, particles, damage) byte for byte, and the
 // physics lines of summary.json (steps, energies, mass, fragments, bodies).
+#include <shatter/output/json.h>
+
 #include <sys/types.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <csignal>
@@ -20,9 +23,6 @@
 #include <random>
 #include <regex>
 #include <thread>
-#include <unistd.h>
-
-#include <shatter/output/json.h>
 
 #include "../tests.h"
 
@@ -72,8 +72,17 @@ namespace
   {
     const Json::Value j = shatter::Output::read_json(file.string());
     Json::Value       kept(Json::objectValue);
-    for (const char *key : {"steps", "end_time", "energy", "mass", "fragments", "particles",
-                            "time_step", "bodies", "cracks", "contact", "steps_limited_by"})
+    for (const char *key : {"steps",
+                            "end_time",
+                            "energy",
+                            "mass",
+                            "fragments",
+                            "particles",
+                            "time_step",
+                            "bodies",
+                            "cracks",
+                            "contact",
+                            "steps_limited_by"})
       if (j.isMember(key))
         kept[key] = without_timings(j[key]);
     return shatter::Output::json_text(kept);
@@ -82,8 +91,14 @@ namespace
   std::vector<std::string>
   arguments(const std::string &dir)
   {
-    return {SHATTER_EXECUTABLE, "scene.prm", "--quiet", "--overwrite",
-            "--threads",        "2",         "--set",   "Simulation/Output directory=" + dir};
+    return {SHATTER_EXECUTABLE,
+            "scene.prm",
+            "--quiet",
+            "--overwrite",
+            "--threads",
+            "2",
+            "--set",
+            "Simulation/Output directory=" + dir};
   }
 
   pid_t
@@ -97,9 +112,10 @@ namespace
           argv.push_back(const_cast<char *>(a.c_str()));
         argv.push_back(nullptr);
         std::freopen("/dev/null", "w", stdout);
-        std::freopen((args.back().substr(args.back().find('=') + 1) + ".stderr").c_str(),
-                     "w",
-                     stderr);
+        std::freopen(
+          (args.back().substr(args.back().find('=') + 1) + ".stderr").c_str(),
+          "w",
+          stderr);
         execv(argv[0], argv.data());
         std::_Exit(127);
       }
@@ -124,7 +140,9 @@ namespace
           return;
         int status = 0;
         if (waitpid(pid, &status, WNOHANG) == pid)
-          AssertThrow(false, dealii::ExcMessage("the run ended before its first checkpoint"));
+          AssertThrow(false,
+                      dealii::ExcMessage(
+                        "the run ended before its first checkpoint"));
         std::this_thread::sleep_for(std::chrono::milliseconds(10));
       }
     AssertThrow(false, dealii::ExcMessage("no checkpoint after 60 s"));
@@ -134,8 +152,8 @@ namespace
   restart(const std::string &dir)
   {
     const std::string cmd = std::string(SHATTER_EXECUTABLE) +
-                            " scene.prm --quiet --threads 2 --restart " + dir + " 2> " +
-                            dir + ".restart.stderr";
+                            " scene.prm --quiet --threads 2 --restart " + dir +
+                            " 2> " + dir + ".restart.stderr";
     const int status = std::system(cmd.c_str());
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   }
@@ -145,12 +163,13 @@ namespace
   compare(const std::string &what, const std::string &dir)
   {
     unsigned int files = 0, different = 0;
-    auto         same  = [&](const fs::path &a, const fs::path &b) {
+    auto         same = [&](const fs::path &a, const fs::path &b) {
       ++files;
       if (!fs::exists(b) || read(a) != read(b))
         {
           ++different;
-          dealii::deallog << what << ": " << b.string() << " differs" << std::endl;
+          dealii::deallog << what << ": " << b.string() << " differs"
+                          << std::endl;
         }
     };
     same("A/history.csv", dir + "/history.csv");
@@ -159,7 +178,8 @@ namespace
       if (f.path().extension() == ".bin")
         same(f.path(), dir + "/render/" + f.path().filename().string());
     ++files;
-    if (physics_of_summary("A/summary.json") != physics_of_summary(dir + "/summary.json"))
+    if (physics_of_summary("A/summary.json") !=
+        physics_of_summary(dir + "/summary.json"))
       {
         ++different;
         dealii::deallog << what << ": summary.json differs" << std::endl;
@@ -168,8 +188,9 @@ namespace
                     << " files compared, all bitwise identical: "
                     << (different == 0 ? "yes" : "NO") << std::endl;
     AssertThrow(files > 10 && different == 0,
-                dealii::ExcMessage(what + ": " + std::to_string(different) + " of " +
-                                   std::to_string(files) + " outputs differ"));
+                dealii::ExcMessage(what + ": " + std::to_string(different) +
+                                   " of " + std::to_string(files) +
+                                   " outputs differ"));
   }
 } // namespace
 
@@ -187,8 +208,10 @@ main()
               dealii::ExcMessage("the uninterrupted run failed (A.stderr)"));
   const Json::Value summary = shatter::Output::read_json("A/summary.json");
   AssertThrow(summary["particles"]["count"].asUInt() > 0,
-              dealii::ExcMessage("the scene made no particles: it tests too little"));
-  deallog << "uninterrupted run: particles and fragments made: yes" << std::endl;
+              dealii::ExcMessage(
+                "the scene made no particles: it tests too little"));
+  deallog << "uninterrupted run: particles and fragments made: yes"
+          << std::endl;
 
   // (B) SIGKILL at a random moment after the first checkpoint.
   {
@@ -198,7 +221,8 @@ main()
     std::this_thread::sleep_for(std::chrono::milliseconds(random() % 400));
     kill(pid, SIGKILL);
     wait_for(pid);
-    AssertThrow(restart("B") == 0, dealii::ExcMessage("the restart of B failed"));
+    AssertThrow(restart("B") == 0,
+                dealii::ExcMessage("the restart of B failed"));
     compare("killed with SIGKILL, restarted", "B");
   }
 
@@ -222,9 +246,12 @@ main()
                      "killed by signal " + std::to_string(WTERMSIG(status))) +
                   ", expected exit status 5"));
     AssertThrow(read("C.stderr").find("--restart C") != std::string::npos,
-                dealii::ExcMessage("SIGINT: the message does not say how to resume"));
-    AssertThrow(restart("C") == 0, dealii::ExcMessage("the restart of C failed"));
-    deallog << "SIGINT: exit status 5 and the --restart command: yes" << std::endl;
+                dealii::ExcMessage(
+                  "SIGINT: the message does not say how to resume"));
+    AssertThrow(restart("C") == 0,
+                dealii::ExcMessage("the restart of C failed"));
+    deallog << "SIGINT: exit status 5 and the --restart command: yes"
+            << std::endl;
     compare("stopped with SIGINT, restarted", "C");
   }
 
@@ -233,19 +260,24 @@ main()
     // The plate's element size changed (the last of the two equal lines).
     std::string other = scene;
     const auto  at    = other.rfind("set Element size = 0.0015");
-    other.replace(at, std::string("set Element size = 0.0015").size(),
+    other.replace(at,
+                  std::string("set Element size = 0.0015").size(),
                   "set Element size = 0.002");
     std::ofstream("other.prm") << other;
-    const int status = std::system((std::string(SHATTER_EXECUTABLE) +
-                                    " other.prm --quiet --restart B 2> other.stderr")
-                                     .c_str());
+    const int status =
+      std::system((std::string(SHATTER_EXECUTABLE) +
+                   " other.prm --quiet --restart B 2> other.stderr")
+                    .c_str());
     AssertThrow(WIFEXITED(status) && WEXITSTATUS(status) == 1 &&
-                  read("other.stderr").find("Body plate/Mesh/Element size: '0.0015' -> "
-                                            "'0.002'") != std::string::npos,
-                dealii::ExcMessage("a checkpoint of another mesh was not refused: " +
-                                   read("other.stderr")));
-    deallog << "checkpoint of another scene refused (status 1), the changed entry named: yes"
-            << std::endl;
+                  read("other.stderr")
+                      .find("Body plate/Mesh/Element size: '0.0015' -> "
+                            "'0.002'") != std::string::npos,
+                dealii::ExcMessage(
+                  "a checkpoint of another mesh was not refused: " +
+                  read("other.stderr")));
+    deallog
+      << "checkpoint of another scene refused (status 1), the changed entry named: yes"
+      << std::endl;
   }
   // A changed density (same mesh) is refused too; End time may change.
   {
@@ -254,13 +286,15 @@ main()
     other.insert(at + std::string("subsection Material porcelain\n").size(),
                  "  set Density = 2500\n");
     std::ofstream("density.prm") << other;
-    const int status = std::system((std::string(SHATTER_EXECUTABLE) +
-                                    " density.prm --quiet --restart B 2> density.stderr")
-                                     .c_str());
-    const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 1 &&
-                    read("density.stderr").find("Material porcelain/Density") !=
-                      std::string::npos &&
-                    read("density.stderr").find("accepted changes") != std::string::npos;
+    const int status =
+      std::system((std::string(SHATTER_EXECUTABLE) +
+                   " density.prm --quiet --restart B 2> density.stderr")
+                    .c_str());
+    const bool ok =
+      WIFEXITED(status) && WEXITSTATUS(status) == 1 &&
+      read("density.stderr").find("Material porcelain/Density") !=
+        std::string::npos &&
+      read("density.stderr").find("accepted changes") != std::string::npos;
     deallog << "restart with a changed density refused, the entry named: "
             << (ok ? "yes" : "NO") << std::endl;
     AssertThrow(ok, dealii::ExcMessage(read("density.stderr")));
@@ -272,15 +306,18 @@ main()
     fs::copy("B", "D", fs::copy_options::recursive);
     std::string data = read("D/checkpoint.bin");
     data[data.size() / 2] ^= 0x01;
-    std::ofstream("D/checkpoint.bin", std::ios::binary).write(data.data(), data.size());
-    const int status = std::system(
-      (std::string(SHATTER_EXECUTABLE) + " scene.prm --quiet --restart D 2> corrupt.stderr")
-        .c_str());
-    const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 1 &&
-                    read("corrupt.stderr").find("corrupt") != std::string::npos &&
-                    read("corrupt.stderr").find("CRC-32") != std::string::npos;
-    deallog << "a checkpoint with a flipped byte refused (CRC-32): " << (ok ? "yes" : "NO")
-            << std::endl;
+    std::ofstream("D/checkpoint.bin", std::ios::binary)
+      .write(data.data(), data.size());
+    const int status =
+      std::system((std::string(SHATTER_EXECUTABLE) +
+                   " scene.prm --quiet --restart D 2> corrupt.stderr")
+                    .c_str());
+    const bool ok =
+      WIFEXITED(status) && WEXITSTATUS(status) == 1 &&
+      read("corrupt.stderr").find("corrupt") != std::string::npos &&
+      read("corrupt.stderr").find("CRC-32") != std::string::npos;
+    deallog << "a checkpoint with a flipped byte refused (CRC-32): "
+            << (ok ? "yes" : "NO") << std::endl;
     AssertThrow(ok, dealii::ExcMessage(read("corrupt.stderr")));
   }
   deallog << "OK" << std::endl;

@@ -4,8 +4,8 @@
 // contact for 2L/c.  Checks: contact duration within 3 %, final velocities
 // of the centres of mass within 3 % of (0, v), total momentum conserved to
 // 1e-10 relative (penalty scale 1 as in the Hertz test; the contact lasts
-// while the force exceeds a tenth of the plateau rho c v A; forces go to the slave and, with the
-// shape functions, to the segment's nodes).
+// while the force exceeds a tenth of the plateau rho c v A; forces go to the
+// slave and, with the shape functions, to the segment's nodes).
 #include <shatter/time/simulator.h>
 
 #include "../tests.h"
@@ -17,12 +17,12 @@ int
 main()
 {
   initlog();
-  const double E = 200e9, rho = 7850, L = 0.1, v = 1;
-  const double c = std::sqrt(E / rho);
+  const double        E = 200e9, rho = 7850, L = 0.1, v = 1;
+  const double        c      = std::sqrt(E / rho);
   const AllParameters params = test_scene("contact_bars.prm");
   Time::Simulator     sim(params, quiet_run());
   sim.setup();
-  const auto &nodes = sim.state().nodes;
+  const auto &nodes    = sim.state().nodes;
   auto        momentum = [&](const int body, double &m) {
     double p = 0;
     m        = 0;
@@ -35,7 +35,7 @@ main()
     return p;
   };
   double       m;
-  const double p0 = momentum(-1, m);
+  const double p0      = momentum(-1, m);
   double       t_first = -1, t_last = -1, max_dp = 0;
   while (sim.time() < params.simulation.end_time * (1 - 1e-12))
     {
@@ -50,7 +50,7 @@ main()
         }
       max_dp = std::max(max_dp, std::abs(sim.energy().momentum[2] - p0) / p0);
     }
-  double mA, mB;
+  double       mA, mB;
   const double vA = momentum(0, mA) / mA, vB = momentum(1, mB) / mB;
   check_relative("contact duration [s]", t_last - t_first, 2 * L / c, 0.03);
   check_below("final velocity of bar A / v", vA / v, 0.03);

@@ -53,14 +53,15 @@ subsection Scene
   set Bodies = block
   set Materials = steel
   set Rigid planes = slope
-  set Gravity = )" + std::to_string(g * std::sin(theta)) + ", 0, " +
-                            std::to_string(-g * std::cos(theta)) + R"(
+  set Gravity = )" + std::to_string(g * std::sin(theta)) +
+                            ", 0, " + std::to_string(-g * std::cos(theta)) + R"(
 end
 subsection Rigid plane slope
   set Point = 0, 0, 0
   set Normal = 0, 0, 1
   set Enforcement = penalty
-  set Friction coefficient = )" + std::to_string(mu) + R"(
+  set Friction coefficient = )" +
+                            std::to_string(mu) + R"(
 end
 subsection Contact
   set Normal damping = 0.2
@@ -114,6 +115,8 @@ main()
                  g * (std::sin(theta) - 0.3 * std::cos(theta)),
                  0.02);
   run(0.7, drift, a);
-  check_below("mu = 0.7: drift of the centre of mass over 0.1 s [m]", drift, 1e-6);
+  check_below("mu = 0.7: drift of the centre of mass over 0.1 s [m]",
+              drift,
+              1e-6);
   deallog << "OK" << std::endl;
 }

@@ -22,11 +22,11 @@
 // Both: the total energy error (contact energy included) below 1 %, and in
 // (b) the contact forces on the two bodies cancel (momentum exact).  The
 // cases are Verification::hertz (doc/validation.md has their study).
-#include "../tests.h"
-
 #include <algorithm>
 #include <fstream>
 #include <sstream>
+
+#include "../tests.h"
 
 using namespace shatter;
 using namespace shatter_tests;
@@ -48,15 +48,18 @@ main()
     // wall's rows of contact_forces.csv, trapezoidal over the history rows,
     // is the ball's momentum change between the first and the last row of
     // bodies.csv, within 2 % (the sampling of the force every 10 steps).
-    std::ifstream       forces("out_wall/contact_forces.csv"), bodies("out_wall/bodies.csv");
-    std::string         line;
-    double              impulse = 0, t_old = -1, f_old = 0;
-    unsigned int        rows    = 0;
+    std::ifstream forces("out_wall/contact_forces.csv"),
+      bodies("out_wall/bodies.csv");
+    std::string  line;
+    double       impulse = 0, t_old = -1, f_old = 0;
+    unsigned int rows = 0;
     std::getline(forces, line);
     while (std::getline(forces, line))
       {
         AssertThrow(line.find("\"plane ground / ball\"") != std::string::npos,
-                    ExcMessage("contact_forces.csv: an interface other than the wall: " + line));
+                    ExcMessage(
+                      "contact_forces.csv: an interface other than the wall: " +
+                      line));
         std::replace(line.begin(), line.end(), ',', ' ');
         std::istringstream in(line);
         double             t, step, fx, fy, fz;
@@ -79,13 +82,16 @@ main()
         in >> t >> step >> name >> m >> px >> py >> p;
         pz.push_back(p);
       }
-    AssertThrow(rows > 10 && pz.size() > 2, ExcMessage("contact_forces.csv or bodies.csv is empty"));
-    deallog << "contact_forces.csv: " << (rows > 100 ? "more than 100" : "fewer than 100")
+    AssertThrow(rows > 10 && pz.size() > 2,
+                ExcMessage("contact_forces.csv or bodies.csv is empty"));
+    deallog << "contact_forces.csv: "
+            << (rows > 100 ? "more than 100" : "fewer than 100")
             << " rows of the wall" << std::endl;
-    check_relative("wall impulse from contact_forces.csv / momentum change from bodies.csv",
-                   impulse,
-                   pz.back() - pz.front(),
-                   0.02);
+    check_relative(
+      "wall impulse from contact_forces.csv / momentum change from bodies.csv",
+      impulse,
+      pz.back() - pz.front(),
+      0.02);
   }
   deallog << "OK" << std::endl;
 }

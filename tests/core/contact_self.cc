@@ -51,7 +51,8 @@ subsection Boundary condition bottom
   set Box upper corner = 1, 1, -0.0269
 end
 subsection Material al
-  set Library = )") + SHATTER_SOURCE_DIR + R"(/prm/materials/al6061_t6.prm
+  set Library = )") + SHATTER_SOURCE_DIR +
+                          R"(/prm/materials/al6061_t6.prm
 end
 subsection Body box
   set Material = al
@@ -81,7 +82,8 @@ end
   for (unsigned int e = 0; e < el.n; ++e)
     for (const auto &f : fv)
       {
-        std::array<unsigned int, 3> k = {el.nodes[e][f[0]], el.nodes[e][f[1]],
+        std::array<unsigned int, 3> k = {el.nodes[e][f[0]],
+                                         el.nodes[e][f[1]],
                                          el.nodes[e][f[2]]};
         std::sort(k.begin(), k.end());
         ++faces[k];
@@ -95,9 +97,11 @@ end
   double       worst    = 0;
   for (unsigned int e = 0; e < el.n; ++e)
     {
-      const auto &n = el.nodes[e];
+      const auto  &n = el.nodes[e];
       Tensor<2, 3> A;
-      Point<3>     x0(nodes.x[3 * n[0]], nodes.x[3 * n[0] + 1], nodes.x[3 * n[0] + 2]);
+      Point<3>     x0(nodes.x[3 * n[0]],
+                  nodes.x[3 * n[0] + 1],
+                  nodes.x[3 * n[0] + 2]);
       for (unsigned int a = 0; a < 3; ++a)
         for (unsigned int d = 0; d < 3; ++d)
           A[d][a] = nodes.x[3 * n[a + 1] + d] - x0[d];
@@ -111,7 +115,7 @@ end
             r[d] = nodes.x[3 * i + d] - x0[d];
           const Tensor<1, 3> l = Ai * r;
           const double m = std::min({1 - l[0] - l[1] - l[2], l[0], l[1], l[2]});
-          worst = std::max(worst, m);
+          worst          = std::max(worst, m);
           if (m > 0.05)
             ++n_inside;
         }
@@ -119,9 +123,11 @@ end
   check_below("surface nodes inside another element (barycentric > 0.05)",
               n_inside,
               0.5);
-  check_below("deepest surface node in another element (barycentric)", worst, 0.05);
-  deallog << "self-contact pairs were active: " << (max_pairs > 0 ? "yes" : "NO")
-          << std::endl;
+  check_below("deepest surface node in another element (barycentric)",
+              worst,
+              0.05);
+  deallog << "self-contact pairs were active: "
+          << (max_pairs > 0 ? "yes" : "NO") << std::endl;
   AssertThrow(max_pairs > 0, ExcMessage("no self-contact pair was active"));
-    deallog << "OK" << std::endl;
+  deallog << "OK" << std::endl;
 }

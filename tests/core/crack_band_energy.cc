@@ -20,7 +20,7 @@ namespace
   double
   run(const double h, const double G_f)
   {
-    const double v = 0.1; // m/s at each end
+    const double      v   = 0.1; // m/s at each end
     const std::string prm = R"(
 subsection Simulation
   set End time = 1.6e-4
@@ -42,7 +42,8 @@ subsection Material glass
   set Damage = brittle
   subsection Brittle
     set Tensile strength = 40e6
-    set Fracture energy = )" + std::to_string(G_f) + R"(
+    set Fracture energy = )" +
+                            std::to_string(G_f) + R"(
     set Crack speed ratio = 0.4
   end
 end
@@ -52,7 +53,8 @@ subsection Body bar
     set Shape = box
     set Lower corner = 0, 0, 0
     set Upper corner = 0.004, 0.004, 0.04
-    set Element size = )" + std::to_string(h) + R"(
+    set Element size = )" + std::to_string(h) +
+                            R"(
   end
 end
 subsection Boundary condition low
@@ -120,13 +122,14 @@ end
       }
     const double area = 0.004 * 0.004;
     deallog << "element size " << h * 1e3 << " mm: " << el.n << " tetrahedra, "
-            << (cracked > 0 ? "fully cracked elements" : "NO crack") << std::endl;
+            << (cracked > 0 ? "fully cracked elements" : "NO crack")
+            << std::endl;
     AssertThrow(cracked > 0, ExcMessage("the bar did not break"));
     // The energy the bar took and did not keep: the work of the grips
     // minus the kinetic and the elastic energy left (sigma : C^-1 : sigma
     // / 2 of every element; the cracked ones carry about nothing).
-    const auto & E   = sim.energy();
-    const double Ey  = 72e9, nu = 0.22;
+    const auto  &E  = sim.energy();
+    const double Ey = 72e9, nu = 0.22;
     double       elastic = 0;
     for (unsigned int e = 0; e < el.n; ++e)
       {
@@ -137,12 +140,15 @@ end
         elastic += 0.5 * ((1 + nu) * ss - nu * tr * tr) / Ey * el.volume0[e] *
                    el.jacobian[e];
       }
-    const double taken = E.external_work + E.initial_total - E.kinetic - elastic;
-    check_relative("energy taken by the bar / (G_f A) at h = " + fmt(h * 1e3) + " mm",
+    const double taken =
+      E.external_work + E.initial_total - E.kinetic - elastic;
+    check_relative("energy taken by the bar / (G_f A) at h = " + fmt(h * 1e3) +
+                     " mm",
                    taken / (G_f * area),
                    1.,
                    0.10);
-    check_relative("crack energy of the model / (G_f A) at h = " + fmt(h * 1e3) + " mm",
+    check_relative("crack energy of the model / (G_f A) at h = " +
+                     fmt(h * 1e3) + " mm",
                    dissipated / (G_f * area),
                    1.,
                    0.10);

@@ -23,7 +23,8 @@ using namespace shatter_tests;
 
 namespace
 {
-  /** Drop the tube of @p library; returns the crushed fraction of its length. */
+  /** Drop the tube of @p library; returns the crushed fraction of its length.
+   */
   double
   drop(const std::string &library, const bool assert_goal)
   {
@@ -42,7 +43,8 @@ subsection Scene
   set Rigid planes = ground
 end
 subsection Material porcelain
-  set Library = )" + library + R"(
+  set Library = )" + library +
+                            R"(
 end
 subsection Body tube
   set Material = porcelain
@@ -64,9 +66,9 @@ end
     for (unsigned int i = 0; i < nodes.n; ++i)
       M += nodes.mass[i];
     sim.run();
-    const auto &       el = sim.state().elements;
-    const double       L = 0.15, h = 0.006;
-    const unsigned int n_slices = static_cast<unsigned int>(std::ceil(L / h));
+    const auto         &el = sim.state().elements;
+    const double        L = 0.15, h = 0.006;
+    const unsigned int  n_slices = static_cast<unsigned int>(std::ceil(L / h));
     std::vector<double> volume(n_slices, 0.), eroded(n_slices, 0.);
     unsigned int        broken = 0;
     for (unsigned int e = 0; e < el.n; ++e)
@@ -84,12 +86,14 @@ end
         for (unsigned int k = 0; k < 3; ++k)
           for (unsigned int d = 0; d < 3; ++d)
             a[k][d] = x[k + 1][d] - x[0][d];
-        const double V = std::abs(a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) -
-                                  a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
-                                  a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0])) /
-                         6;
+        const double V =
+          std::abs(a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) -
+                   a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
+                   a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0])) /
+          6;
         const unsigned int s =
-          std::min(n_slices - 1, static_cast<unsigned int>(std::max(0., zc - 0.0001) / h));
+          std::min(n_slices - 1,
+                   static_cast<unsigned int>(std::max(0., zc - 0.0001) / h));
         volume[s] += V;
         if (el.failed[e])
           eroded[s] += V;
@@ -98,15 +102,21 @@ end
     for (unsigned int s = 0; s < n_slices; ++s)
       crushed_slices += (eroded[s] > 0.5 * volume[s]);
     const double crushed = double(crushed_slices) / n_slices;
-    deallog << library << ": the tube cracks: " << (broken > 0 ? "yes" : "NO") << std::endl;
+    deallog << library << ": the tube cracks: " << (broken > 0 ? "yes" : "NO")
+            << std::endl;
     AssertThrow(broken > 0, ExcMessage("no crack"));
     const double pz = sim.energy().momentum[2];
-    deallog << library << ": final momentum / (M v0): " << fmt(pz / (M * 25), 2) << std::endl;
-    deallog << library << ": momentum reversed or stopped (final >= -0.05 M v0): "
+    deallog << library << ": final momentum / (M v0): " << fmt(pz / (M * 25), 2)
+            << std::endl;
+    deallog << library
+            << ": momentum reversed or stopped (final >= -0.05 M v0): "
             << (pz > -0.05 * M * 25 ? "yes" : "NO") << std::endl;
     AssertThrow(pz > -0.05 * M * 25, ExcMessage("the tube is still falling"));
-    check_below(library + ": max |energy error|", sim.max_relative_energy_error(), 0.02);
-    deallog << library << ": crushed length / tube length: " << fmt(crushed, 2) << std::endl;
+    check_below(library + ": max |energy error|",
+                sim.max_relative_energy_error(),
+                0.02);
+    deallog << library << ": crushed length / tube length: " << fmt(crushed, 2)
+            << std::endl;
     if (assert_goal)
       check_below(library + ": crushed length / tube length", crushed, 0.2);
     return crushed;

@@ -11,10 +11,10 @@
 
 #include <shatter/time/simulator.h>
 
-#include "../tests.h"
-
 #include <fstream>
 #include <sstream>
+
+#include "../tests.h"
 
 using namespace shatter;
 using namespace shatter_tests;
@@ -23,8 +23,8 @@ int
 main()
 {
   initlog();
-  const double      R = 0.003, V = 1000, h = 0.0008;
-  const std::string prm = R"(
+  const double        R = 0.003, V = 1000, h = 0.0008;
+  const std::string   prm    = R"(
 subsection Simulation
   set End time = 1e-5
   set Output directory = out
@@ -88,8 +88,8 @@ end
     sim.run();
   }
   // The rows of cloud.csv.
-  std::ifstream            in("out/cloud.csv");
-  std::string              line;
+  std::ifstream                    in("out/cloud.csv");
+  std::string                      line;
   std::vector<std::vector<double>> rows;
   std::getline(in, line);
   while (std::getline(in, line))
@@ -103,13 +103,19 @@ end
     }
   AssertThrow(rows.size() >= 10, ExcMessage("cloud.csv has too few rows"));
   const auto &first = rows[1], &last = rows.back();
-  // Columns: time, step, hole, edge, axial, radial, mass, kinetic, particles, molten.
+  // Columns: time, step, hole, edge, axial, radial, mass, kinetic, particles,
+  // molten.
   check_relative("hole diameter [m]", last[2], 0.008, 0.01);
   check_relative("cloud mass = the ball's [kg]", last[6], mass, 1e-10);
-  check_relative("cloud kinetic energy m V^2 / 2 [J]", last[7], 0.5 * mass * V * V, 1e-6);
+  check_relative("cloud kinetic energy m V^2 / 2 [J]",
+                 last[7],
+                 0.5 * mass * V * V,
+                 1e-6);
   check_relative("axial velocity quantile [m/s]", last[4], V, 1e-6);
   check_below("radial velocity quantile / V", last[5] / V, 1e-6);
-  check_below("mass faster than 1.1 V (none: all at V or at rest)", last[10], 1e-12);
+  check_below("mass faster than 1.1 V (none: all at V or at rest)",
+              last[10],
+              1e-12);
   check_relative("leading-edge speed between the frames [m/s]",
                  (last[3] - first[3]) / (last[0] - first[0]),
                  V,

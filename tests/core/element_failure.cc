@@ -24,7 +24,7 @@ main()
   options.verbose   = false;
   Time::Simulator sim(params, options);
   sim.setup();
-  auto &       nodes = sim.state().nodes;
+  auto        &nodes = sim.state().nodes;
   const double v0    = 20;
   double       M = 0, P0 = 0;
   for (unsigned int i = 0; i < nodes.n; ++i)
@@ -41,19 +41,22 @@ main()
   for (const double m : nodes.mass)
     M_end += m;
   const auto &e = sim.energy();
-  deallog << "broken elements: " << (failed > 10 ? "more than 10" : "few") << std::endl;
+  deallog << "broken elements: " << (failed > 10 ? "more than 10" : "few")
+          << std::endl;
   AssertThrow(failed > 10, ExcMessage("the bar did not fracture"));
   const auto &f = sim.fragment_statistics();
-  deallog << "the bar separates: " << (f.n_mesh_fragments > 1 ? "yes" : "NO") << std::endl;
+  deallog << "the bar separates: " << (f.n_mesh_fragments > 1 ? "yes" : "NO")
+          << std::endl;
   AssertThrow(f.n_mesh_fragments > 1, ExcMessage("the bar did not separate"));
   check_relative("total mass [kg]", M_end, M, 1e-14);
   check_below("|momentum - momentum_0| / (M v0)",
-              std::sqrt(e.momentum[0] * e.momentum[0] + e.momentum[1] * e.momentum[1] +
+              std::sqrt(e.momentum[0] * e.momentum[0] +
+                        e.momentum[1] * e.momentum[1] +
                         (e.momentum[2] - P0) * (e.momentum[2] - P0)) /
                 (M * v0),
               1e-12);
-  deallog << "eroded internal energy recorded: " << (e.eroded > 0 ? "yes" : "no")
-          << std::endl;
+  deallog << "eroded internal energy recorded: "
+          << (e.eroded > 0 ? "yes" : "no") << std::endl;
   check_below("relative energy error with erosion", e.error(), 0.01);
   deallog << "OK" << std::endl;
 }

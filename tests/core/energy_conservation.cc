@@ -3,9 +3,9 @@
 // (Verification::free_vibration, which doc/validation.md also runs at other
 // resolutions): over 3 ms (about 10 000 steps) the relative energy error
 // (history.csv's energy_error, doc/user-guide.md) stays below 0.1 % and
-// linear momentum is conserved to round-off.  (2) A block dropped under gravity gains exactly the potential
-// energy it loses (leapfrog is exact for constant acceleration) and stays
-// stress-free.
+// linear momentum is conserved to round-off.  (2) A block dropped under gravity
+// gains exactly the potential energy it loses (leapfrog is exact for constant
+// acceleration) and stays stress-free.
 #include <shatter/time/simulator.h>
 
 #include "../tests.h"
@@ -21,7 +21,8 @@ namespace
     return R"(
 subsection Simulation
   set End time = 1
-  set Maximum number of steps = )" + std::to_string(steps) + R"(
+  set Maximum number of steps = )" +
+           std::to_string(steps) + R"(
   set Output directory = out
 end
 subsection Output
@@ -31,7 +32,8 @@ end
 subsection Scene
   set Bodies = block
   set Materials = steel
-  set Gravity = )" + gravity + R"(
+  set Gravity = )" +
+           gravity + R"(
 end
 subsection Material steel
   set Model = hypoelastic

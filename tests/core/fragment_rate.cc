@@ -31,7 +31,7 @@ namespace
   /** Number of fragments and the length of the interior ones. */
   struct Count
   {
-    unsigned int n = 0;
+    unsigned int n               = 0;
     double       interior_length = 0;
   };
 
@@ -42,10 +42,12 @@ namespace
     const double t_fail = sigma_c / (E * rate);
     // Fragmentation ends within several t_0 = s_0 / c after the strength
     // is reached.
-    const double end = 4 * t_fail + 10 * 0.9e-3 / c;
-    const std::string prm = R"(
+    const double      end = 4 * t_fail + 10 * 0.9e-3 / c;
+    const std::string prm =
+      R"(
 subsection Simulation
-  set End time = )" + fmt(end, 17) + R"(
+  set End time = )" +
+      fmt(end, 17) + R"(
   set Output directory = out
 end
 subsection Output
@@ -69,12 +71,15 @@ subsection Material ceramic
 end
 subsection Body bar
   set Material = ceramic
-  set Initial velocity = 0; 0; )" + fmt(rate, 17) + " * (z - " + fmt(0.5 * L, 17) + R"()
+  set Initial velocity = 0; 0; )" +
+      fmt(rate, 17) + " * (z - " + fmt(0.5 * L, 17) + R"()
   subsection Mesh
     set Shape = box
     set Lower corner = 0, 0, 0
-    set Upper corner = )" + fmt(h, 17) + ", " + fmt(h, 17) + ", " + fmt(L, 17) + R"(
-    set Subdivisions = 1, 1, )" + std::to_string(static_cast<unsigned int>(L / h + 0.5)) + R"(
+    set Upper corner = )" +
+      fmt(h, 17) + ", " + fmt(h, 17) + ", " + fmt(L, 17) + R"(
+    set Subdivisions = 1, 1, )" +
+      std::to_string(static_cast<unsigned int>(L / h + 0.5)) + R"(
   end
 end
 )";
@@ -86,11 +91,14 @@ end
     const auto &nodes = sim.state().nodes;
     double      worst = 0;
     for (unsigned int i = 0; i < nodes.n; ++i)
-      worst = std::max(worst,
-                       std::abs(nodes.v[3 * i + 2] - rate * (nodes.x0[3 * i + 2] - 0.5 * L)) +
-                         std::abs(nodes.v[3 * i]) + std::abs(nodes.v[3 * i + 1]));
+      worst =
+        std::max(worst,
+                 std::abs(nodes.v[3 * i + 2] -
+                          rate * (nodes.x0[3 * i + 2] - 0.5 * L)) +
+                   std::abs(nodes.v[3 * i]) + std::abs(nodes.v[3 * i + 1]));
     AssertThrow(worst <= 1e-12 * rate * L,
-                ExcMessage("the Initial velocity field is not v = rate (z - L/2)"));
+                ExcMessage(
+                  "the Initial velocity field is not v = rate (z - L/2)"));
     sim.run();
     check_below("max |energy error| at " + fmt(rate) + " /s",
                 sim.max_relative_energy_error(),
@@ -99,8 +107,8 @@ end
     // The two end fragments are shortened by the free ends (no crack
     // within about s_0 of an end); the mean is taken over the others, as
     // in an infinite bar.
-    const auto &       el = sim.state().elements;
-    const auto         nb = State::face_neighbours(el);
+    const auto               &el = sim.state().elements;
+    const auto                nb = State::face_neighbours(el);
     std::vector<unsigned int> parent(el.n);
     std::iota(parent.begin(), parent.end(), 0u);
     auto find = [&](unsigned int a) {
@@ -118,8 +126,8 @@ end
         for (const auto i : el.nodes[e])
           {
             const unsigned int r = find(e);
-            lo[r] = std::min(lo[r], nodes.x0[3 * i + 2]);
-            hi[r] = std::max(hi[r], nodes.x0[3 * i + 2]);
+            lo[r]                = std::min(lo[r], nodes.x0[3 * i + 2]);
+            hi[r]                = std::max(hi[r], nodes.x0[3 * i + 2]);
           }
     Count result;
     for (unsigned int e = 0; e < el.n; ++e)
@@ -144,32 +152,37 @@ main()
   unsigned int middle = 0;
   for (const double x : {0.3, 1., 3., 10., 30.})
     {
-      const double rate = x * rate0;
-      const double zmr  = s0 * 4.5 / (1 + 4.5 * std::pow(x, 2. / 3));
+      const double rate  = x * rate0;
+      const double zmr   = s0 * 4.5 / (1 + 4.5 * std::pow(x, 2. / 3));
       const double grady = std::cbrt(24 * G_c / (rho * rate * rate));
       // About 25 mean fragments in the bar.
-      const double       L = std::max(25 * zmr, 200 * h);
+      const double L = std::max(25 * zmr, 200 * h);
       const Count  f = fragments(rate, L, h);
       const double s = f.interior_length / std::max(f.n - 2., 1.);
       deallog << "eps_dot/eps_dot_0 = " << x << ": " << f.n << " fragments in "
-              << fmt(L * 1e3) << " mm, mean interior length " << fmt(s * 1e3) << " mm, ZMR "
-              << fmt(zmr * 1e3) << " mm" << std::endl;
-      check_relative("mean fragment length / ZMR fit at eps_dot/eps_dot_0 = " + fmt(x),
+              << fmt(L * 1e3) << " mm, mean interior length " << fmt(s * 1e3)
+              << " mm, ZMR " << fmt(zmr * 1e3) << " mm" << std::endl;
+      check_relative("mean fragment length / ZMR fit at eps_dot/eps_dot_0 = " +
+                       fmt(x),
                      s / zmr,
                      1.,
                      0.35);
-      check_below("mean fragment length / Grady's bound at eps_dot/eps_dot_0 = " + fmt(x),
-                  s / grady,
-                  1.);
+      check_below(
+        "mean fragment length / Grady's bound at eps_dot/eps_dot_0 = " + fmt(x),
+        s / grady,
+        1.);
       if (x == 3.)
         middle = f.n;
     }
   {
     const double       x = 3., rate = x * rate0;
-    const double       zmr = s0 * 4.5 / (1 + 4.5 * std::pow(x, 2. / 3));
-    const double       L = std::max(25 * zmr, 200 * h);
+    const double       zmr  = s0 * 4.5 / (1 + 4.5 * std::pow(x, 2. / 3));
+    const double       L    = std::max(25 * zmr, 200 * h);
     const unsigned int fine = fragments(rate, L, h / 1.4).n;
-    check_relative("fragment count with 14 um / with 20 um elements", double(fine) / middle, 1., 0.25);
+    check_relative("fragment count with 14 um / with 20 um elements",
+                   double(fine) / middle,
+                   1.,
+                   0.25);
   }
   deallog << "OK" << std::endl;
 }

@@ -50,17 +50,17 @@ main()
     sim.setup();
     const auto *g = sim.global_stable_step();
     AssertThrow(g != nullptr, ExcInternalError());
-    const auto &       nodes = sim.state().nodes;
+    const auto        &nodes = sim.state().nodes;
     const unsigned int n     = 3 * nodes.n;
-    deallog << "mesh: " << sim.state().elements.n << " tetrahedra, " << nodes.n << " nodes"
-            << std::endl;
+    deallog << "mesh: " << sim.state().elements.n << " tetrahedra, " << nodes.n
+            << " nodes" << std::endl;
     auto K = [&](const std::vector<double> &u) {
       std::vector<double> y(n);
       g->stiffness_product(u.data(), y.data());
       return y;
     };
     std::vector<double> u(n), v(n), t(n), r(n);
-    std::uint64_t       seed = 12345;
+    std::uint64_t       seed   = 12345;
     auto                random = [&] {
       seed = seed * 6364136223846793005ull + 1442695040888963407ull;
       return double(seed >> 11) / double(1ull << 53) - 0.5;
@@ -85,13 +85,16 @@ main()
     const double norm_K =
       std::sqrt(dot(Ku, Ku) / dot(u, u)); // |K u| / |u|: a scale of |K|
     check_below("symmetry |u.Kv - v.Ku| / (|K| |u| |v|)",
-                (dot(u, Kv) - dot(v, Ku)) / (norm_K * std::sqrt(dot(u, u) * dot(v, v))),
+                (dot(u, Kv) - dot(v, Ku)) /
+                  (norm_K * std::sqrt(dot(u, u) * dot(v, v))),
                 1e-12);
     const auto Kt = K(t), Kr = K(r);
     check_below("translation |K t| / (|K| |t|)",
                 std::sqrt(dot(Kt, Kt) / dot(t, t)) / norm_K,
                 1e-9);
-    check_below("rotation |K r| / (|K| |r|)", std::sqrt(dot(Kr, Kr) / dot(r, r)) / norm_K, 1e-9);
+    check_below("rotation |K r| / (|K| |r|)",
+                std::sqrt(dot(Kr, Kr) / dot(r, r)) / norm_K,
+                1e-9);
 
     // The dense M^-1/2 K M^-1/2 and its largest eigenvalue.
     LAPACKFullMatrix<double> A(n, n);
@@ -99,8 +102,8 @@ main()
     for (unsigned int j = 0; j < n; ++j)
       {
         std::fill(e.begin(), e.end(), 0.);
-        e[j]                = 1 / std::sqrt(nodes.mass[j / 3]);
-        const auto column   = K(e);
+        e[j]              = 1 / std::sqrt(nodes.mass[j / 3]);
+        const auto column = K(e);
         for (unsigned int i = 0; i < n; ++i)
           A(i, j) = column[i] / std::sqrt(nodes.mass[i / 3]);
       }
@@ -114,8 +117,9 @@ main()
     for (unsigned int i = 0; i < values.size(); ++i)
       lambda_max = std::max(lambda_max, values[i]);
     const auto &est = g->last_estimate();
-    deallog << "Lanczos: " << est.iterations << " steps, Ritz value " << fmt(est.ritz)
-            << ", residual " << fmt(est.residual) << " 1/s^2" << std::endl;
+    deallog << "Lanczos: " << est.iterations << " steps, Ritz value "
+            << fmt(est.ritz) << ", residual " << fmt(est.residual) << " 1/s^2"
+            << std::endl;
     check_relative("omega_g^2 (Lanczos) against the dense eigenvalue [1/s^2]",
                    est.omega2(),
                    lambda_max,
@@ -125,8 +129,9 @@ main()
     const double dt_exact = 2 / std::sqrt(lambda_max);
     deallog << "global step 2/omega_g over the element bound: "
             << fmt(dt_exact / g->last_element_step()) << std::endl;
-    AssertThrow(dt_exact >= g->last_element_step(),
-                ExcMessage("Irons' bound violated: the element bound exceeds 2/omega_g"));
+    AssertThrow(
+      dt_exact >= g->last_element_step(),
+      ExcMessage("Irons' bound violated: the element bound exceeds 2/omega_g"));
     check_relative("the run's global step against 2/omega_g [s]",
                    g->last_global_step(),
                    dt_exact,
@@ -150,9 +155,10 @@ main()
       {
         blew_up = true;
       }
-    deallog << "safety 1.3 on the global step blows up: " << (blew_up ? "yes" : "NO")
-            << std::endl;
-    AssertThrow(blew_up, ExcMessage("safety 1.3 on the global step ran stably"));
+    deallog << "safety 1.3 on the global step blows up: "
+            << (blew_up ? "yes" : "NO") << std::endl;
+    AssertThrow(blew_up,
+                ExcMessage("safety 1.3 on the global step ran stably"));
   }
   {
     // The Taylor bar on both steps: the same deformation in fewer cycles.
@@ -166,14 +172,16 @@ main()
     check(global);
     for (unsigned int k = 0; k < global.quantities.size(); ++k)
       if (global.quantities[k].relative)
-        check_relative(global.quantities[k].name + " (global) against the element bound's",
+        check_relative(global.quantities[k].name +
+                         " (global) against the element bound's",
                        global.quantities[k].value,
                        element.quantities[k].value,
                        0.01);
-    deallog << "cycles: " << global.steps << " on the global step, " << element.steps
-            << " on the element bound" << std::endl;
+    deallog << "cycles: " << global.steps << " on the global step, "
+            << element.steps << " on the element bound" << std::endl;
     AssertThrow(global.steps < 0.8 * element.steps,
-                ExcMessage("the global step saves less than 20 % of the cycles"));
+                ExcMessage(
+                  "the global step saves less than 20 % of the cycles"));
   }
   deallog << "OK" << std::endl;
 }

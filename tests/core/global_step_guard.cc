@@ -63,9 +63,10 @@ main()
     const Time::GlobalStableStep *g = sim.global_stable_step();
     AssertThrow(g != nullptr, ExcMessage("no global step"));
     const double ratio = g->last_global_step() / g->last_element_step();
-    deallog << "global step / element bound at the start: " << fmt(ratio, 2) << std::endl;
+    deallog << "global step / element bound at the start: " << fmt(ratio, 2)
+            << std::endl;
     double       dt_before = 0, dt_after = 0;
-    unsigned int fired_at  = 0;
+    unsigned int fired_at = 0;
     try
       {
         while (sim.time() < params.simulation.end_time && fired_at == 0)
@@ -79,18 +80,19 @@ main()
         dt_after = sim.energy().dt;
       }
     catch (const ExcBlowUp &)
-      {
-      }
-    deallog << "the guard fired within 100 steps: " << (fired_at > 0 && fired_at <= 100 ? "yes" : "NO")
-            << std::endl;
-    AssertThrow(fired_at > 0 && fired_at <= 100, ExcMessage("the guard did not fire in time"));
-    check_relative("step after / before the guard, against element bound / global step",
-                   dt_after / dt_before,
-                   1 / ratio,
-                   0.05);
+      {}
+    deallog << "the guard fired within 100 steps: "
+            << (fired_at > 0 && fired_at <= 100 ? "yes" : "NO") << std::endl;
+    AssertThrow(fired_at > 0 && fired_at <= 100,
+                ExcMessage("the guard did not fire in time"));
+    check_relative(
+      "step after / before the guard, against element bound / global step",
+      dt_after / dt_before,
+      1 / ratio,
+      0.05);
   }
   {
-    AllParameters params = parameters(scene);
+    AllParameters params                = parameters(scene);
     params.simulation.global_step_guard = 0;
     Time::Simulator sim(params, quiet_run());
     sim.setup();
@@ -103,8 +105,9 @@ main()
       {
         stopped = true;
       }
-    deallog << "without the guard the energy check stops the run: " << (stopped ? "yes" : "NO")
-            << std::endl;
-    AssertThrow(stopped, ExcMessage("the run without the guard was not stopped"));
+    deallog << "without the guard the energy check stops the run: "
+            << (stopped ? "yes" : "NO") << std::endl;
+    AssertThrow(stopped,
+                ExcMessage("the run without the guard was not stopped"));
   }
 }

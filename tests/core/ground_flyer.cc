@@ -25,16 +25,17 @@ using namespace shatter_tests;
 
 namespace
 {
-  constexpr double rho = 2640, E = 50e9, nu = 0.25, c0 = 3680, v0 = 20, L = 0.02, w = 0.01,
-                   h = 0.00125;
+  constexpr double rho = 2640, E = 50e9, nu = 0.25, c0 = 3680, v0 = 20,
+                   L = 0.02, w = 0.01, h = 0.00125;
 
-  /** Mean sigma_zz at mid-height over the wave's plateau, and the energy error. */
+  /** Mean sigma_zz at mid-height over the wave's plateau, and the energy error.
+   */
   std::pair<double, double>
   flyer_on(const std::string &prm, double &z_ground)
   {
     const AllParameters params = parameters(prm);
-    const auto &        g      = params.scene.materials[1];
-    z_ground                   = g.density * std::sqrt(g.youngs_modulus * (1 - g.poissons_ratio) /
+    const auto         &g      = params.scene.materials[1];
+    z_ground = g.density * std::sqrt(g.youngs_modulus * (1 - g.poissons_ratio) /
                                      (g.density * (1 + g.poissons_ratio) *
                                       (1 - 2 * g.poissons_ratio)));
     Time::Simulator sim(params, quiet_run());
@@ -73,52 +74,57 @@ namespace
   std::pair<double, double>
   flyer(const std::string &ground, double &z_ground)
   {
-    return flyer_on(granite_column(w,
-                                   h,
-                                   1.25e-5,
-                                   "0, 0, -20",
-                                   "granite, ground",
-                                   "floor",
-                                   "subsection Material ground\n  set Library = " + ground +
-                                     "\nend\nsubsection Rigid plane floor\n  set Ground "
-                                     "material = ground\nend\n"),
-                    z_ground);
+    return flyer_on(
+      granite_column(w,
+                     h,
+                     1.25e-5,
+                     "0, 0, -20",
+                     "granite, ground",
+                     "floor",
+                     "subsection Material ground\n  set Library = " + ground +
+                       "\nend\nsubsection Rigid plane floor\n  set Ground "
+                       "material = ground\nend\n"),
+      z_ground);
   }
 
   /** The scene of the column over a concrete tile body (mesh contact). */
   std::string
   tile_scene()
   {
-    std::string text = granite_column(w,
-                                      h,
-                                      1.25e-5,
-                                      "0, 0, -20",
-                                      "granite, concrete",
-                                      "floor",
-                                      "subsection Material concrete\n  set Library = concrete\nend\n"
-                                      "subsection Rigid plane floor\n  set Point = 0, 0, -0.03\n"
-                                      "  set Enforcement = kinematic\nend\n"
-                                      "subsection Body tile\n  set Material = concrete\n"
-                                      "  subsection Mesh\n    set Shape = box\n"
-                                      "    set Lower corner = 0, 0, -0.03\n    set Upper corner = " +
-                                        fmt(w, 17) + ", " + fmt(w, 17) +
-                                        ", 0\n    set Element size = " + fmt(h, 17) +
-                                        "\n  end\nend\n"
-                                        "subsection Contact\n  set Mesh contact = true\nend\n");
+    std::string text = granite_column(
+      w,
+      h,
+      1.25e-5,
+      "0, 0, -20",
+      "granite, concrete",
+      "floor",
+      "subsection Material concrete\n  set Library = concrete\nend\n"
+      "subsection Rigid plane floor\n  set Point = 0, 0, -0.03\n"
+      "  set Enforcement = kinematic\nend\n"
+      "subsection Body tile\n  set Material = concrete\n"
+      "  subsection Mesh\n    set Shape = box\n"
+      "    set Lower corner = 0, 0, -0.03\n    set Upper corner = " +
+        fmt(w, 17) + ", " + fmt(w, 17) +
+        ", 0\n    set Element size = " + fmt(h, 17) +
+        "\n  end\nend\n"
+        "subsection Contact\n  set Mesh contact = true\nend\n");
     const std::string a = fmt(w, 17);
     text += roller_condition("txlo", "tile", "0, 0, 0", "1, 0, 0") +
             roller_condition("txhi", "tile", a + ", 0, 0", "1, 0, 0") +
             roller_condition("tylo", "tile", "0, 0, 0", "0, 1, 0") +
             roller_condition("tyhi", "tile", "0, " + a + ", 0", "0, 1, 0");
     // The column's scene lists one body and its four rollers: add the tile's.
-    const auto replace = [&text](const std::string &from, const std::string &to) {
+    const auto replace = [&text](const std::string &from,
+                                 const std::string &to) {
       const auto at = text.find(from);
-      AssertThrow(at != std::string::npos, ExcMessage("granite_column changed: " + from));
+      AssertThrow(at != std::string::npos,
+                  ExcMessage("granite_column changed: " + from));
       text.replace(at, from.size(), to);
     };
     replace("set Bodies = slab", "set Bodies = slab, tile");
-    replace("set Boundary conditions = xlo, xhi, ylo, yhi",
-            "set Boundary conditions = xlo, xhi, ylo, yhi, txlo, txhi, tylo, tyhi");
+    replace(
+      "set Boundary conditions = xlo, xhi, ylo, yhi",
+      "set Boundary conditions = xlo, xhi, ylo, yhi, txlo, txhi, tylo, tyhi");
     return text;
   }
 } // namespace
@@ -142,10 +148,11 @@ main()
   {
     double     Z2 = 0;
     const auto r  = flyer_on(tile_scene(), Z2);
-    check_relative("concrete tile body (mesh contact): interface stress v Z1 Z2 / (Z1 + Z2) [Pa]",
-                   r.first,
-                   v0 * Z1 * Z2 / (Z1 + Z2),
-                   0.03);
+    check_relative(
+      "concrete tile body (mesh contact): interface stress v Z1 Z2 / (Z1 + Z2) [Pa]",
+      r.first,
+      v0 * Z1 * Z2 / (Z1 + Z2),
+      0.03);
     check_below("concrete tile body: max |energy error|", r.second, 0.01);
   }
 }

@@ -11,15 +11,15 @@
 // of P, u_p, U_s and e within 1 % on constant-strain tetrahedra (the
 // energy balance within 0.2 %), within 3 % with the averaged nodal pressure
 // (1 %: its EOS sees the nodal mean volume ratio, its energy equation
-// the change of that mean, not the element's own work; 0.6 % measured); the contact keeps
-// none of the energy (its dissipation is heat in the elements).  At 2 km/s
-// (18 GPa) the same on constant-strain tetrahedra.
+// the change of that mean, not the element's own work; 0.6 % measured); the
+// contact keeps none of the energy (its dissipation is heat in the elements).
+// At 2 km/s (18 GPa) the same on constant-strain tetrahedra.
 
 #include <shatter/time/simulator.h>
 
-#include "../tests.h"
-
 #include <cmath>
+
+#include "../tests.h"
 
 using namespace shatter;
 using namespace shatter_tests;
@@ -32,7 +32,7 @@ namespace
   double
   slope(const std::vector<double> &t, const std::vector<double> &y)
   {
-    double st = 0, sy = 0, stt = 0, sty = 0;
+    double       st = 0, sy = 0, stt = 0, sty = 0;
     const double n = t.size();
     for (unsigned int i = 0; i < t.size(); ++i)
       {
@@ -45,14 +45,19 @@ namespace
   }
 
   void
-  shot(const double V, const std::string &formulation, const double tolerance, const double energy)
+  shot(const double       V,
+       const std::string &formulation,
+       const double       tolerance,
+       const double       energy)
   {
-    const double up = V / 2, Us = c0 + s * up, P = rho0 * Us * up, eH = up * up / 2;
-    const AllParameters params = parameters(aluminium_flyer(V, formulation, 5.5e-7));
-    Time::Simulator     sim(params, quiet_run());
+    const double up = V / 2, Us = c0 + s * up, P = rho0 * Us * up,
+                 eH = up * up / 2;
+    const AllParameters params =
+      parameters(aluminium_flyer(V, formulation, 5.5e-7));
+    Time::Simulator sim(params, quiet_run());
     sim.setup();
-    const auto &       st     = sim.state();
-    const unsigned int target = 1;
+    const auto         &st     = sim.state();
+    const unsigned int  target = 1;
     std::vector<double> t, pz, ke, ie;
     double              max_error = 0;
     while (sim.time() < params.simulation.end_time * (1 - 1e-12))
@@ -67,7 +72,8 @@ namespace
             {
               const double *v = &st.nodes.v[3 * i];
               p += st.nodes.mass[i] * v[2];
-              k += 0.5 * st.nodes.mass[i] * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+              k += 0.5 * st.nodes.mass[i] *
+                   (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
             }
         for (unsigned int e = 0; e < st.elements.n; ++e)
           if (st.elements.body[e] == target)
@@ -77,14 +83,28 @@ namespace
         ke.push_back(k);
         ie.push_back(u);
       }
-    const double force = -slope(t, pz);            // P A
-    const double up_m  = 2 * slope(t, ke) / force; // (mdot up^2 / 2) / (mdot up) * 2
-    const double mdot  = force / up_m;
-    const std::string v = "V = " + std::to_string(int(V)) + " m/s, " + formulation + ": ";
-    check_relative(v + "pressure P = rho_0 U_s u_p [Pa]", force / A, P, tolerance);
-    check_relative(v + "particle velocity u_p = V / 2 [m/s]", up_m, up, tolerance);
-    check_relative(v + "shock speed U_s = c_0 + s u_p [m/s]", mdot / (rho0 * A), Us, tolerance);
-    check_relative(v + "energy jump e_H = u_p^2 / 2 [J/kg]", slope(t, ie) / mdot, eH, tolerance);
+    const double force = -slope(t, pz); // P A
+    const double up_m =
+      2 * slope(t, ke) / force; // (mdot up^2 / 2) / (mdot up) * 2
+    const double      mdot = force / up_m;
+    const std::string v =
+      "V = " + std::to_string(int(V)) + " m/s, " + formulation + ": ";
+    check_relative(v + "pressure P = rho_0 U_s u_p [Pa]",
+                   force / A,
+                   P,
+                   tolerance);
+    check_relative(v + "particle velocity u_p = V / 2 [m/s]",
+                   up_m,
+                   up,
+                   tolerance);
+    check_relative(v + "shock speed U_s = c_0 + s u_p [m/s]",
+                   mdot / (rho0 * A),
+                   Us,
+                   tolerance);
+    check_relative(v + "energy jump e_H = u_p^2 / 2 [J/kg]",
+                   slope(t, ie) / mdot,
+                   eH,
+                   tolerance);
     check_below(v + "max |energy error|", max_error, energy);
     check_below(v + "energy the contact keeps / impact energy",
                 std::abs(sim.energy().contact) / sim.energy().initial_total,

@@ -68,14 +68,16 @@ end
         m += mi;
       bool warned = false;
       for (const auto &w : sim.setup_data().warnings)
-        warned = warned || (w.find("Mass scaling time step") != std::string::npos &&
-                            w.find("% to the mass") != std::string::npos);
+        warned =
+          warned || (w.find("Mass scaling time step") != std::string::npos &&
+                     w.find("% to the mass") != std::string::npos);
       const double added = (m - m0) / m0;
       deallog << "step " << ratio << " x the elements': added mass "
-              << (added > 0.01 ? "above 1 %" : "none") << ", warning: " << (warned ? "yes" : "no")
-              << std::endl;
+              << (added > 0.01 ? "above 1 %" : "none")
+              << ", warning: " << (warned ? "yes" : "no") << std::endl;
       AssertThrow((added > 0.01) == warned,
-                  ExcMessage("added mass " + std::to_string(added) + " and the warning disagree"));
+                  ExcMessage("added mass " + std::to_string(added) +
+                             " and the warning disagree"));
       AssertThrow(ratio < 1 ? added < 1e-12 : added > 1,
                   ExcMessage("unexpected added mass " + std::to_string(added)));
     }

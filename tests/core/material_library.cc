@@ -27,7 +27,8 @@ subsection Scene
   set Materials = m
 end
 subsection Material m
-  set Library = )" + library + "\n" + extra + R"(
+  set Library = )" +
+           library + "\n" + extra + R"(
 end
 subsection Body b
   set Material = m
@@ -64,32 +65,38 @@ main()
   for (const auto &[name, c_measured, tolerance] : measured)
     {
       const AllParameters p  = parameters(scene(name));
-      const auto &        m  = p.scene.materials[0];
+      const auto         &m  = p.scene.materials[0];
       const double        nu = m.poissons_ratio;
-      check_relative(name + ": longitudinal wave speed against ultrasonic measurement [m/s]",
-                     std::sqrt(m.youngs_modulus * (1 - nu) / ((1 + nu) * (1 - 2 * nu) * m.density)),
-                     c_measured,
-                     tolerance);
+      check_relative(
+        name + ": longitudinal wave speed against ultrasonic measurement [m/s]",
+        std::sqrt(m.youngs_modulus * (1 - nu) /
+                  ((1 + nu) * (1 - 2 * nu) * m.density)),
+        c_measured,
+        tolerance);
     }
   // The library's Mie-Grueneisen bulk sound speed c_0 (from shock data)
   // against sqrt(K / rho) of its elastic constants (from static or
   // ultrasonic tests): two independent sources describing one material,
   // within 8 %.
-  for (const std::string name : {"ofhc_copper", "4340_steel", "al6061_t6", "al2017_t4", "granite"})
+  for (const std::string name :
+       {"ofhc_copper", "4340_steel", "al6061_t6", "al2017_t4", "granite"})
     {
       const AllParameters p = parameters(scene(name));
-      const auto &        m = p.scene.materials[0];
+      const auto         &m = p.scene.materials[0];
       AssertThrow(m.eos, ExcMessage(name + " has no Mie-Grueneisen EOS"));
       const double K = m.youngs_modulus / (3 * (1 - 2 * m.poissons_ratio));
-      check_relative(name + ": Mie-Grueneisen c_0 against sqrt(K / rho) of E and nu [m/s]",
-                     m.mie_gruneisen.c0,
-                     std::sqrt(K / m.density),
-                     0.08);
+      check_relative(
+        name + ": Mie-Grueneisen c_0 against sqrt(K / rho) of E and nu [m/s]",
+        m.mie_gruneisen.c0,
+        std::sqrt(K / m.density),
+        0.08);
     }
   {
-    const AllParameters p = parameters(scene("ofhc_copper", "  set Density = 8960"));
-    const auto &        m = p.scene.materials[0];
-    const bool ok = m.density == 8960 && m.johnson_cook.A == 90e6 && m.plasticity;
+    const AllParameters p =
+      parameters(scene("ofhc_copper", "  set Density = 8960"));
+    const auto &m = p.scene.materials[0];
+    const bool  ok =
+      m.density == 8960 && m.johnson_cook.A == 90e6 && m.plasticity;
     deallog << "scene entries override the library, the rest is kept: "
             << (ok ? "yes" : "NO") << std::endl;
     AssertThrow(ok, ExcInternalError());

@@ -4,9 +4,10 @@
 // the CGAL-meshed torus within 3 %), and the lumped masses against rho V to
 // round-off.  The volumes are the tetrahedra's, computed by the test from
 // the positions and the connectivity (not the set-up's own volumes, from
-// which it made the masses).  Cylinder and sphere (deal.II hexahedra split into tetrahedra)
-// are facetted: their volume error must converge at second order (error at
-// element size h/2 at least three times smaller than at h, and below 1.5 %).
+// which it made the masses).  Cylinder and sphere (deal.II hexahedra split into
+// tetrahedra) are facetted: their volume error must converge at second order
+// (error at element size h/2 at least three times smaller than at h, and
+// below 1.5 %).
 #include <shatter/state/setup.h>
 
 #include "../tests.h"
@@ -102,10 +103,14 @@ end
       for (unsigned int i = body.node_begin; i < body.node_end; ++i)
         mass += state.nodes.mass[i];
       deallog << body.name << ": "
-              << (body.element_end - body.element_begin > 100 ? "more than 100" :
-                                                                "few")
+              << (body.element_end - body.element_begin > 100 ?
+                    "more than 100" :
+                    "few")
               << " tetrahedra" << std::endl;
-      check_relative(body.name + " volume [m^3]", volume, reference[b], tolerance[b]);
+      check_relative(body.name + " volume [m^3]",
+                     volume,
+                     reference[b],
+                     tolerance[b]);
       error_coarse[b] = std::abs(volume - reference[b]) / reference[b];
       check_relative(body.name + " lumped mass against rho V [kg]",
                      mass,
@@ -117,7 +122,8 @@ end
     std::string fine = prm;
     for (const std::string body : {"cylinder", "sphere"})
       {
-        const auto at = fine.find("Element size = 0.002", fine.find("Body " + body));
+        const auto at =
+          fine.find("Element size = 0.002", fine.find("Body " + body));
         fine.replace(at, 20, "Element size = 0.001");
       }
     const AllParameters params_fine = parameters(fine);

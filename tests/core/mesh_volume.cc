@@ -84,11 +84,12 @@ main()
       State::State      state;
       State::Setup      setup;
       State::build(parameters(scene(ratio)).scene, "test.prm", state, setup);
-      const auto &ball = setup.bodies[0].volume;
-      const auto &tube = setup.bodies[1].volume;
-      const auto &box  = setup.bodies[2].volume;
+      const auto       &ball = setup.bodies[0].volume;
+      const auto       &tube = setup.bodies[1].volume;
+      const auto       &box  = setup.bodies[2].volume;
       const std::string what = "Facet distance ratio " + ratio + ": ";
-      check_relative(what + "ball, sampled body volume against 4/3 pi R^3 [m^3]",
+      check_relative(what +
+                       "ball, sampled body volume against 4/3 pi R^3 [m^3]",
                      ball.exact,
                      V_ball,
                      3e-3);
@@ -98,33 +99,47 @@ main()
       deficit[run] = (V_ball - ball.meshed) / V_ball;
       deallog << what << "ball, meshed volume below the body's: "
               << (ball.meshed < ball.exact ? "yes" : "NO") << std::endl;
-      AssertThrow(ball.meshed < ball.exact, ExcMessage("the mesh is not light"));
+      AssertThrow(ball.meshed < ball.exact,
+                  ExcMessage("the mesh is not light"));
       bool warned = false, warned_box = false;
       for (const auto &w : setup.warnings)
         {
-          warned = warned || (w.find("Body ball/Mesh") != std::string::npos &&
-                              w.find("Facet distance ratio") != std::string::npos);
-          warned_box = warned_box || w.find("Body box/Mesh") != std::string::npos;
+          warned =
+            warned || (w.find("Body ball/Mesh") != std::string::npos &&
+                       w.find("Facet distance ratio") != std::string::npos);
+          warned_box =
+            warned_box || w.find("Body box/Mesh") != std::string::npos;
         }
       if (run == 0)
         {
-          deallog << what << "ball deficit above 1 %: " << (deficit[0] > 0.01 ? "yes" : "NO")
-                  << ", warning names 'Facet distance ratio': " << (warned ? "yes" : "NO")
-                  << std::endl;
+          deallog << what << "ball deficit above 1 %: "
+                  << (deficit[0] > 0.01 ? "yes" : "NO")
+                  << ", warning names 'Facet distance ratio': "
+                  << (warned ? "yes" : "NO") << std::endl;
           AssertThrow(deficit[0] > 0.01 && warned,
-                      ExcMessage("no warning for a deficit of " + std::to_string(deficit[0])));
+                      ExcMessage("no warning for a deficit of " +
+                                 std::to_string(deficit[0])));
         }
       check_relative(what + "tube, sampled body volume against Pappus [m^3]",
                      tube.exact,
                      V_tube,
                      3e-3);
-      check_relative(what + "box, exact volume [m^3]", box.exact, 0.01 * 0.02 * 0.03, 1e-12);
-      check_relative(what + "box, meshed volume [m^3]", box.meshed, box.exact, 1e-12);
-      deallog << what << "no warning for the box: " << (warned_box ? "NO" : "yes") << std::endl;
+      check_relative(what + "box, exact volume [m^3]",
+                     box.exact,
+                     0.01 * 0.02 * 0.03,
+                     1e-12);
+      check_relative(what + "box, meshed volume [m^3]",
+                     box.meshed,
+                     box.exact,
+                     1e-12);
+      deallog << what
+              << "no warning for the box: " << (warned_box ? "NO" : "yes")
+              << std::endl;
       AssertThrow(!warned_box, ExcMessage("a warning for the box"));
     }
-  deallog << "ball volume deficit: " << fmt(100 * deficit[0], 2) << " % at 0.1, "
-          << fmt(100 * deficit[1], 2) << " % at 0.025" << std::endl;
+  deallog << "ball volume deficit: " << fmt(100 * deficit[0], 2)
+          << " % at 0.1, " << fmt(100 * deficit[1], 2) << " % at 0.025"
+          << std::endl;
   deallog << "ball deficit with the finer boundary below half the coarse one: "
           << (deficit[1] < 0.5 * deficit[0] ? "yes" : "NO") << std::endl;
   AssertThrow(deficit[1] < 0.5 * deficit[0],

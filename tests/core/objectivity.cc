@@ -5,6 +5,7 @@
 // full turn in 1000 steps stays stress-free up to round-off
 // (max |sigma| / E < 1e-12).
 #include <deal.II/base/tensor.h>
+
 #include <deal.II/physics/transformations.h>
 
 #include <shatter/time/simulator.h>
@@ -20,15 +21,18 @@ namespace
 
   /** Rotate all nodes rigidly by angle/steps per step; return R. */
   Tensor<2, 3>
-  rotate(Time::Simulator &sim, const Tensor<1, 3> &axis, const double angle,
-         const unsigned int steps)
+  rotate(Time::Simulator    &sim,
+         const Tensor<1, 3> &axis,
+         const double        angle,
+         const unsigned int  steps)
   {
     const double       dt = 1e-6;
     const Tensor<2, 3> dR =
-      Physics::Transformations::Rotations::rotation_matrix_3d(axis / axis.norm(),
+      Physics::Transformations::Rotations::rotation_matrix_3d(axis /
+                                                                axis.norm(),
                                                               angle / steps);
-    Tensor<2, 3> R = unit_symmetric_tensor<3>();
-    auto &       nodes = sim.state().nodes;
+    Tensor<2, 3> R     = unit_symmetric_tensor<3>();
+    auto        &nodes = sim.state().nodes;
     for (unsigned int k = 0; k < steps; ++k)
       {
         for (unsigned int i = 0; i < nodes.n; ++i)
@@ -69,7 +73,8 @@ main()
     for (unsigned int e = 0; e < el.n; ++e)
       for (unsigned int k = 0; k < 6; ++k)
         el.stress[6 * e + k] = s0[k];
-    const Tensor<2, 3> R = rotate(sim, Tensor<1, 3>({1., 2., 3.}), M_PI / 2, 100);
+    const Tensor<2, 3> R =
+      rotate(sim, Tensor<1, 3>({1., 2., 3.}), M_PI / 2, 100);
     SymmetricTensor<2, 3> sigma0;
     for (unsigned int k = 0; k < 6; ++k)
       sigma0.access_raw_entry(k) = s0[k];
@@ -84,10 +89,11 @@ main()
         err = std::max(err, (s - expected).norm() / expected.norm());
       }
     deallog << "elements: " << el.n << std::endl;
-    check_below("prestressed block rotated by 90 degrees: max |sigma - R sigma0 "
-                "R^T| / |sigma0|",
-                err,
-                1e-6);
+    check_below(
+      "prestressed block rotated by 90 degrees: max |sigma - R sigma0 "
+      "R^T| / |sigma0|",
+      err,
+      1e-6);
   }
   {
     Time::Simulator sim(params, options);

@@ -56,7 +56,9 @@ namespace
   check(const std::string &what, const bool ok, const std::string &detail = "")
   {
     deallog << what << ": " << (ok ? "yes" : "NO") << std::endl;
-    AssertThrow(ok, dealii::ExcMessage(what + (detail.empty() ? "" : ": " + detail)));
+    AssertThrow(ok,
+                dealii::ExcMessage(what +
+                                   (detail.empty() ? "" : ": " + detail)));
   }
 } // namespace
 
@@ -72,11 +74,15 @@ main()
   {
     const auto [rc, log] = run("scene.prm --quiet");
     check("first run ends", rc == 0, log);
-    const std::string m = slurp("out/.shatter-manifest");
+    const std::string m      = slurp("out/.shatter-manifest");
     bool              listed = true;
-    for (const std::string f : {"history.csv\n", "log.txt\n", "summary.json\n", "frames/"})
+    for (const std::string f :
+         {"history.csv\n", "log.txt\n", "summary.json\n", "frames/"})
       listed = listed && m.find(f) != std::string::npos;
-    check("the manifest lists history.csv, log.txt, summary.json and the frames", listed, m);
+    check(
+      "the manifest lists history.csv, log.txt, summary.json and the frames",
+      listed,
+      m);
     check("the lock is given up at the end", !fs::exists("out/.shatter-lock"));
   }
 
@@ -85,7 +91,8 @@ main()
     std::ofstream("out/notes.txt") << "the user's notes\n";
     fs::create_directories("out/render");
     std::ofstream("out/render/sketch.txt") << "the user's sketch\n";
-    std::ofstream("out/history.csv", std::ios::app) << "a line the new run must not keep\n";
+    std::ofstream("out/history.csv", std::ios::app)
+      << "a line the new run must not keep\n";
     const auto [rc, log] = run("scene.prm --quiet --overwrite");
     check("second run with --overwrite ends", rc == 0, log);
     check("the user's file and folder survive --overwrite",
@@ -97,22 +104,24 @@ main()
 
   // Bad input with --overwrite: nothing of the earlier run is touched.
   {
-    const std::string history = slurp("out/history.csv"), summary = slurp("out/summary.json");
-    const auto [rc, log] =
-      run("scene.prm --quiet --overwrite --set \"Output/Probe points=1, 1, 1\"");
+    const std::string history = slurp("out/history.csv"),
+                      summary = slurp("out/summary.json");
+    const auto [rc, log]      = run(
+      "scene.prm --quiet --overwrite --set \"Output/Probe points=1, 1, 1\"");
     check("--overwrite with a probe outside the body fails",
           rc == 1 && log.find("not inside any body") != std::string::npos,
           log);
     check("the earlier results are untouched",
-          slurp("out/history.csv") == history && slurp("out/summary.json") == summary);
+          slurp("out/history.csv") == history &&
+            slurp("out/summary.json") == summary);
   }
 
   // A folder shatter did not write.
   {
     fs::create_directories("foreign");
     std::ofstream("foreign/thesis.tex") << "\\documentclass{article}\n";
-    const auto [rc, log] =
-      run("scene.prm --quiet --overwrite --set \"Simulation/Output directory=foreign\"");
+    const auto [rc, log] = run(
+      "scene.prm --quiet --overwrite --set \"Simulation/Output directory=foreign\"");
     check("--overwrite on a folder without a manifest is refused",
           rc == 1 && log.find(".shatter-manifest") != std::string::npos &&
             log.find("thesis.tex") != std::string::npos,
@@ -123,12 +132,15 @@ main()
   // The lock.
   {
     fs::remove_all("long");
-    const std::string cmd = std::string(SHATTER_EXECUTABLE) +
-                            " scene.prm --quiet --set \"Simulation/End time=1\" --set "
-                            "\"Simulation/Output directory=long\" > long.log 2>&1 &";
+    const std::string cmd =
+      std::string(SHATTER_EXECUTABLE) +
+      " scene.prm --quiet --set \"Simulation/End time=1\" --set "
+      "\"Simulation/Output directory=long\" > long.log 2>&1 &";
     AssertThrow(std::system(cmd.c_str()) == 0, dealii::ExcInternalError());
     std::string pid;
-    for (unsigned int k = 0; k < 600 && (pid.empty() || !fs::exists("long/log.txt")); ++k)
+    for (unsigned int k = 0;
+         k < 600 && (pid.empty() || !fs::exists("long/log.txt"));
+         ++k)
       {
         std::this_thread::sleep_for(std::chrono::milliseconds(100));
         pid = slurp("long/.shatter-lock");
@@ -136,17 +148,20 @@ main()
           pid.pop_back();
       }
     check("the running run holds the lock", !pid.empty());
-    const auto [rc, log] =
-      run("scene.prm --quiet --overwrite --set \"Simulation/Output directory=long\"");
+    const auto [rc, log] = run(
+      "scene.prm --quiet --overwrite --set \"Simulation/Output directory=long\"");
     check("a second run into the held folder is refused, naming the process",
-          rc == 1 && log.find("another shatter run (process " + pid + ")") != std::string::npos,
+          rc == 1 && log.find("another shatter run (process " + pid + ")") !=
+                       std::string::npos,
           log);
     ::kill(std::stoi(pid), SIGKILL);
     for (unsigned int k = 0; k < 100 && ::kill(std::stoi(pid), 0) == 0; ++k)
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    const auto [rc2, log2] =
-      run("scene.prm --quiet --overwrite --set \"Simulation/Output directory=long\"");
-    check("after the holder is killed a new run takes the folder", rc2 == 0, log2);
+    const auto [rc2, log2] = run(
+      "scene.prm --quiet --overwrite --set \"Simulation/Output directory=long\"");
+    check("after the holder is killed a new run takes the folder",
+          rc2 == 0,
+          log2);
   }
 
   // --restart with --overwrite.

@@ -25,9 +25,9 @@ main()
   const AllParameters params = test_scene("particle_conversion.prm");
   Time::Simulator     sim(params, quiet_run());
   sim.setup();
-  auto &      state = sim.state();
-  auto &      el    = state.elements;
-  const auto &nodes = state.nodes;
+  auto              &state   = sim.state();
+  auto              &el      = state.elements;
+  const auto        &nodes   = state.nodes;
   const unsigned int n_nodes = nodes.n;
   for (unsigned int e = 0; e < el.n; ++e)
     {
@@ -57,7 +57,10 @@ main()
       for (unsigned int d = 0; d < 3; ++d)
         p0[d] += nodes.mass[i] * nodes.v[3 * i + d];
     }
-  check_relative("lumped mass of the cube against rho L^3 [kg]", m_sum, m0, 1e-12);
+  check_relative("lumped mass of the cube against rho L^3 [kg]",
+                 m_sum,
+                 m0,
+                 1e-12);
   sim.run();
   const auto *ps = sim.particle_system();
   AssertThrow(ps != nullptr, ExcMessage("no particle system"));
@@ -68,10 +71,14 @@ main()
           << " nodes, expected " << n_expected << std::endl;
   AssertThrow(n_expected > 10 && ps->n_particles() == n_expected,
               ExcMessage("wrong number of particles"));
-  check_below("nodes whose particle state differs from the rule", mismatches, 0.5);
+  check_below("nodes whose particle state differs from the rule",
+              mismatches,
+              0.5);
   check_below("new vertices", double(nodes.n) - n_nodes, 0.5);
   const auto &E = sim.energy();
-  check_below("relative mass change against rho L^3", (E.mass - m0) / m0, 1e-12);
+  check_below("relative mass change against rho L^3",
+              (E.mass - m0) / m0,
+              1e-12);
   double m_particles = 0, m_particles_ref = 0;
   for (unsigned int i = 0; i < nodes.n; ++i)
     if (ps->is_particle()[i])
@@ -79,15 +86,18 @@ main()
         m_particles += nodes.mass[i];
         m_particles_ref += m_ref[i];
       }
-  check_relative("particles' mass against their failed elements' rho V / 4 [kg]",
-                 m_particles,
-                 m_particles_ref,
-                 1e-12);
+  check_relative(
+    "particles' mass against their failed elements' rho V / 4 [kg]",
+    m_particles,
+    m_particles_ref,
+    1e-12);
   const double pn = std::sqrt(p0[0] * p0[0] + p0[1] * p0[1] + p0[2] * p0[2]);
   double       dp = 0;
   for (unsigned int d = 0; d < 3; ++d)
     dp += (E.momentum[d] - p0[d]) * (E.momentum[d] - p0[d]);
-  check_below("relative momentum change after 200 steps", std::sqrt(dp) / pn, 1e-12);
+  check_below("relative momentum change after 200 steps",
+              std::sqrt(dp) / pn,
+              1e-12);
   // Brute-force surface of the remaining mesh.
   std::map<std::array<unsigned int, 3>, unsigned int> faces;
   const unsigned int fv[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
@@ -95,7 +105,8 @@ main()
     if (!el.failed[e])
       for (const auto &f : fv)
         {
-          std::array<unsigned int, 3> k = {el.nodes[e][f[0]], el.nodes[e][f[1]],
+          std::array<unsigned int, 3> k = {el.nodes[e][f[0]],
+                                           el.nodes[e][f[1]],
                                            el.nodes[e][f[2]]};
           std::sort(k.begin(), k.end());
           ++faces[k];
@@ -122,7 +133,7 @@ main()
               0.5);
   // Fragments: the two end layers and the particles; the end layers hold
   // the nodes with x <= 0.2 L and x >= 0.8 L.
-  const auto &fs = sim.fragment_statistics();
+  const auto &fs     = sim.fragment_statistics();
   double      m_left = 0, m_right = 0;
   for (unsigned int i = 0; i < nodes.n; ++i)
     {
@@ -132,7 +143,8 @@ main()
         m_right += m_ref[i];
     }
   deallog << "fragments: " << fs.n_fragments << " (" << fs.n_mesh_fragments
-          << " mesh pieces and " << fs.n_particles << " particles)" << std::endl;
+          << " mesh pieces and " << fs.n_particles << " particles)"
+          << std::endl;
   AssertThrow(fs.n_mesh_fragments == 2 && fs.n_particles == n_expected &&
                 fs.n_fragments == 2 + n_expected,
               ExcMessage("wrong fragments"));
@@ -153,8 +165,9 @@ main()
   // volumes), not of mass / rho.
   {
     const AllParameters params_scaled =
-      test_scene("particle_conversion.prm", {"Simulation/Mass scaling time step=1e-6"});
-    Time::Simulator     scaled(params_scaled, quiet_run());
+      test_scene("particle_conversion.prm",
+                 {"Simulation/Mass scaling time step=1e-6"});
+    Time::Simulator scaled(params_scaled, quiet_run());
     scaled.setup();
     auto &s_el = scaled.state().elements;
     for (unsigned int e = 0; e < s_el.n; ++e)
@@ -180,10 +193,11 @@ main()
     deallog << "mass scaling made the particles' mass more than 2 rho V: "
             << (scaled_up ? "yes" : "NO") << std::endl;
     AssertThrow(scaled_up, ExcMessage("the mass scaling did not act"));
-    check_relative("particles' volume with mass scaling against their nodes' V/4 [m^3]",
-                   V_particles,
-                   V_expected,
-                   1e-12);
+    check_relative(
+      "particles' volume with mass scaling against their nodes' V/4 [m^3]",
+      V_particles,
+      V_expected,
+      1e-12);
   }
   deallog << "OK" << std::endl;
 }

@@ -30,7 +30,8 @@ main()
       sim.step();
       for (const auto i : ps->nodes())
         lowest = std::min(lowest, nodes.x[3 * i + 2]);
-      max_dp = std::max(max_dp, std::abs(sim.energy().momentum[2] - p0) / std::abs(p0));
+      max_dp = std::max(max_dp,
+                        std::abs(sim.energy().momentum[2] - p0) / std::abs(p0));
     }
   double v_shot = 0, m_shot = 0;
   for (const auto i : ps->nodes())
@@ -38,12 +39,13 @@ main()
       v_shot += nodes.mass[i] * nodes.v[3 * i + 2];
       m_shot += nodes.mass[i];
     }
-  deallog << "the shot was stopped or reflected: " << (v_shot / m_shot > -500 ? "yes" : "NO")
-          << std::endl;
+  deallog << "the shot was stopped or reflected: "
+          << (v_shot / m_shot > -500 ? "yes" : "NO") << std::endl;
   AssertThrow(v_shot / m_shot > -500, ExcMessage("the shot went on"));
   deallog << "lowest particle above the back face z = -2 mm: "
           << (lowest > -0.002 ? "yes" : "NO") << std::endl;
-  AssertThrow(lowest > -0.002, ExcMessage("a particle tunnelled through the plate"));
+  AssertThrow(lowest > -0.002,
+              ExcMessage("a particle tunnelled through the plate"));
   check_below("max relative change of the total momentum", max_dp, 1e-10);
   deallog << "OK" << std::endl;
 }

@@ -17,13 +17,15 @@ main()
   initlog();
   std::string planes;
   const char *names[5] = {"floor", "x0", "x1", "y0", "y1"};
-  const char *point[5] = {"0, 0, 0", "-0.001, 0, 0", "0.051, 0, 0", "0, -0.001, 0", "0, 0.051, 0"};
-  const char *normal[5] = {"0, 0, 1", "1, 0, 0", "-1, 0, 0", "0, 1, 0", "0, -1, 0"};
+  const char *point[5] = {
+    "0, 0, 0", "-0.001, 0, 0", "0.051, 0, 0", "0, -0.001, 0", "0, 0.051, 0"};
+  const char *normal[5] = {
+    "0, 0, 1", "1, 0, 0", "-1, 0, 0", "0, 1, 0", "0, -1, 0"};
   for (unsigned int k = 0; k < 5; ++k)
-    planes += std::string("subsection Rigid plane ") + names[k] + "\n  set Point = " +
-              point[k] + "\n  set Normal = " + normal[k] +
+    planes += std::string("subsection Rigid plane ") + names[k] +
+              "\n  set Point = " + point[k] + "\n  set Normal = " + normal[k] +
               "\n  set Friction coefficient = 0.5\nend\n";
-  const std::string prm = R"(
+  const std::string   prm    = R"(
 subsection Simulation
   set End time = 0.2
   set Output directory = out
@@ -65,7 +67,7 @@ end
   const AllParameters params = parameters(prm);
   Time::Simulator     sim(params, quiet_run());
   sim.setup();
-  const auto &nodes = sim.state().nodes;
+  const auto &nodes   = sim.state().nodes;
   auto        kinetic = [&]() {
     double k = 0;
     for (unsigned int i = 0; i < nodes.n; ++i)
@@ -73,7 +75,7 @@ end
         k += 0.5 * nodes.mass[i] * nodes.v[3 * i + d] * nodes.v[3 * i + d];
     return k;
   };
-  const double K0 = kinetic();
+  const double K0     = kinetic();
   double       K_half = 0;
   while (sim.time() < params.simulation.end_time * (1 - 1e-12))
     {
@@ -87,18 +89,18 @@ end
   double worst = 0;
   for (unsigned int k = 0; k < ps->n_particles(); ++k)
     {
-      const unsigned int i = ps->nodes()[k];
-      const double       r = ps->radii()[k];
-      const double *     x = &nodes.x[3 * i];
-      const double out = std::max({-x[2], -0.001 - x[0], x[0] - 0.051, -0.001 - x[1],
-                                   x[1] - 0.051});
+      const unsigned int i   = ps->nodes()[k];
+      const double       r   = ps->radii()[k];
+      const double      *x   = &nodes.x[3 * i];
+      const double       out = std::max(
+        {-x[2], -0.001 - x[0], x[0] - 0.051, -0.001 - x[1], x[1] - 0.051});
       worst = std::max(worst, out / r);
     }
   check_below("deepest particle outside the box / its radius", worst, 0.1);
   const double K1 = sim.energy().kinetic;
   check_below("final kinetic energy / initial", K1 / K0, 1e-3);
-  deallog << "kinetic energy decays after half time: " << (K1 < K_half ? "yes" : "NO")
-          << std::endl;
+  deallog << "kinetic energy decays after half time: "
+          << (K1 < K_half ? "yes" : "NO") << std::endl;
   AssertThrow(K1 < K_half, ExcMessage("kinetic energy does not decay"));
   check_below("relative energy error", sim.energy().error(), 0.02);
   deallog << "OK" << std::endl;

@@ -44,13 +44,17 @@ main()
   sim.step(); // the first pair pass
   const double potential0 = sim.energy().particle_potential;
   sim.run();
-  const auto p1 = total_momentum(nodes);
+  const auto  p1 = total_momentum(nodes);
   const auto *ps = sim.particle_system();
   AssertThrow(ps && ps->n_particles() == 1331, ExcMessage("1331 particles"));
   deallog << "particles: " << ps->n_particles() << ", list builds: "
-          << (ps->n_neighbour_builds() >= 3 ? "at least 3" : "fewer than 3") << std::endl;
-  AssertThrow(ps->n_neighbour_builds() >= 3, ExcMessage("the lists were not rebuilt"));
-  check_below("total momentum change / initial", relative_change(p0, p1), 1e-13);
+          << (ps->n_neighbour_builds() >= 3 ? "at least 3" : "fewer than 3")
+          << std::endl;
+  AssertThrow(ps->n_neighbour_builds() >= 3,
+              ExcMessage("the lists were not rebuilt"));
+  check_below("total momentum change / initial",
+              relative_change(p0, p1),
+              1e-13);
   check_below("relative energy error", sim.energy().error(), 1e-4);
   const double potential = sim.energy().particle_potential;
   deallog << "pair potential released: more than 0.1 %: "
@@ -64,7 +68,7 @@ main()
     return fresh_pair_forces(sim, params);
   };
   const std::vector<double> f1 = forces(1), f2 = forces(2);
-  double sum[3] = {0, 0, 0}, magnitude = 0;
+  double                    sum[3] = {0, 0, 0}, magnitude = 0;
   for (unsigned int i = 0; i < nodes.n; ++i)
     for (unsigned int d = 0; d < 3; ++d)
       {
@@ -73,11 +77,12 @@ main()
       }
   AssertThrow(magnitude > 0, ExcMessage("no pair forces"));
   const bool same = f1 == f2;
-  deallog << "pair forces with 1 and 2 threads bitwise identical: " << (same ? "yes" : "NO")
-          << std::endl;
+  deallog << "pair forces with 1 and 2 threads bitwise identical: "
+          << (same ? "yes" : "NO") << std::endl;
   AssertThrow(same, ExcMessage("the pair forces depend on the thread count"));
   check_below("|sum of the pair forces| / sum of their magnitudes",
-              std::sqrt(sum[0] * sum[0] + sum[1] * sum[1] + sum[2] * sum[2]) / magnitude,
+              std::sqrt(sum[0] * sum[0] + sum[1] * sum[1] + sum[2] * sum[2]) /
+                magnitude,
               1e-14);
 
   // (5) the whole run again, with 1 thread.
@@ -85,9 +90,10 @@ main()
   Time::Simulator again(params, quiet_run());
   again.setup();
   again.run();
-  const bool same_run = again.state().nodes.x == nodes.x && again.state().nodes.v == nodes.v;
-  deallog << "whole run with 1 and 2 threads bitwise identical: " << (same_run ? "yes" : "NO")
-          << std::endl;
+  const bool same_run =
+    again.state().nodes.x == nodes.x && again.state().nodes.v == nodes.v;
+  deallog << "whole run with 1 and 2 threads bitwise identical: "
+          << (same_run ? "yes" : "NO") << std::endl;
   AssertThrow(same_run, ExcMessage("the run depends on the thread count"));
   deallog << "OK" << std::endl;
 }

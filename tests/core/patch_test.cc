@@ -18,17 +18,19 @@ main()
 {
   initlog();
   const double E = 200e9, nu = 0.3, rho = 7800;
-  const double lambda = E * nu / ((1 + nu) * (1 - 2 * nu)), G = E / (2 * (1 + nu));
+  const double lambda = E * nu / ((1 + nu) * (1 - 2 * nu)),
+               G      = E / (2 * (1 + nu));
   // A velocity gradient with stretch, shear and spin [1/s].
-  const double A[3][3] = {{20, 35, -10}, {-5, -15, 25}, {12, 8, 30}};
-  const double T       = 2e-3; // s: strains of several per cent
+  const double       A[3][3] = {{20, 35, -10}, {-5, -15, 25}, {12, 8, 30}};
+  const double       T       = 2e-3; // s: strains of several per cent
   std::ostringstream v;
   for (unsigned int i = 0; i < 3; ++i)
     v << (i ? "; " : "") << A[i][0] << "*x + " << A[i][1] << "*y + " << A[i][2]
       << "*z";
   const std::string prm = R"(
 subsection Simulation
-  set End time = )" + std::to_string(T) + R"(
+  set End time = )" + std::to_string(T) +
+                          R"(
   set Output directory = out
 end
 subsection Output
@@ -58,7 +60,8 @@ subsection Boundary condition motion
   set Body = ball
   set Type = velocity
   set Selector = all
-  set Velocity = )" + v.str() + R"(
+  set Velocity = )" + v.str() +
+                          R"(
 end
 )";
   const AllParameters params = parameters(prm);
@@ -87,12 +90,13 @@ end
   for (unsigned int i = 0; i < 3; ++i)
     for (unsigned int j = 0; j < 3; ++j)
       Am[i][j] = A[i][j];
-  const Tensor<2, 3> I = dealii::unit_symmetric_tensor<3>();
-  auto rhs = [&](const double t, const Tensor<2, 3> &s) {
+  const Tensor<2, 3> I   = dealii::unit_symmetric_tensor<3>();
+  auto               rhs = [&](const double t, const Tensor<2, 3> &s) {
     const Tensor<2, 3> l = Am * dealii::invert(I + t * Am);
     const Tensor<2, 3> d = 0.5 * (l + dealii::transpose(l));
-    return Tensor<2, 3>(l * s + s * dealii::transpose(l) - dealii::trace(l) * s +
-                        lambda * dealii::trace(d) * I + 2 * G * d);
+    return Tensor<2, 3>(l * s + s * dealii::transpose(l) -
+                        dealii::trace(l) * s + lambda * dealii::trace(d) * I +
+                        2 * G * d);
   };
   Tensor<2, 3>       s;
   const unsigned int n  = 20000;
@@ -110,9 +114,11 @@ end
   double             err = 0;
   for (unsigned int k = 0; k < 6; ++k)
     err = std::max(err, std::abs(el.stress[k] - s[ii[k]][jj[k]]));
-  deallog << "reference sigma_xx = " << fmt(s[0][0]) << " Pa, sigma_xy = "
-          << fmt(s[0][1]) << " Pa" << std::endl;
-  check_below("max |sigma - sigma_ref| / max |sigma_ref|", err / s.norm(), 1e-4);
+  deallog << "reference sigma_xx = " << fmt(s[0][0])
+          << " Pa, sigma_xy = " << fmt(s[0][1]) << " Pa" << std::endl;
+  check_below("max |sigma - sigma_ref| / max |sigma_ref|",
+              err / s.norm(),
+              1e-4);
   (void)rho;
   deallog << "OK" << std::endl;
 }

@@ -11,10 +11,10 @@
 //    lies within one element size of it.
 #include <shatter/time/simulator.h>
 
-#include "../tests.h"
-
 #include <fstream>
 #include <sstream>
+
+#include "../tests.h"
 
 using namespace shatter;
 using namespace shatter_tests;
@@ -27,12 +27,13 @@ main()
   Time::Simulator     sim(params, quiet_run());
   sim.setup();
   sim.run();
-  const auto &probe = sim.writer().probes().at(0);
+  const auto  &probe = sim.writer().probes().at(0);
   const double v0[3] = {3, -2, 5};
 
   double d = 0;
   for (unsigned int k = 0; k < 3; ++k)
-    d += (probe.centroid[k] - probe.point[k]) * (probe.centroid[k] - probe.point[k]);
+    d += (probe.centroid[k] - probe.point[k]) *
+         (probe.centroid[k] - probe.point[k]);
   check_below("distance of the followed centroid from the requested point [m] "
               "(one element size)",
               std::sqrt(d),
@@ -41,7 +42,7 @@ main()
   std::ifstream in("out/probes.csv");
   std::string   line;
   std::getline(in, line);
-  unsigned int rows = 0;
+  unsigned int rows  = 0;
   double       max_x = 0, max_v = 0, first_t = -1, first_stress = 0;
   unsigned int first_step = 1;
   while (std::getline(in, line))
@@ -63,7 +64,9 @@ main()
                   ExcMessage("a row names another element"));
       for (unsigned int k = 0; k < 3; ++k)
         {
-          max_x = std::max(max_x, std::abs(f[4 + k] - (probe.centroid[k] + v0[k] * f[0])));
+          max_x =
+            std::max(max_x,
+                     std::abs(f[4 + k] - (probe.centroid[k] + v0[k] * f[0])));
           max_v = std::max(max_v, std::abs(f[7 + k] - v0[k]));
         }
       ++rows;

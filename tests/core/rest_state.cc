@@ -32,10 +32,11 @@ main()
       deallog << "stopped: " << message_of(e).substr(0, 60) << std::endl;
     }
   deallog << "run to its end time: " << (completed ? "yes" : "NO") << std::endl;
-  AssertThrow(completed, ExcMessage("a scene at rest was stopped as a blow-up"));
+  AssertThrow(completed,
+              ExcMessage("a scene at rest was stopped as a blow-up"));
 
-  const auto & nodes = sim.state().nodes;
-  double       v_max = 0;
+  const auto &nodes = sim.state().nodes;
+  double      v_max = 0;
   for (unsigned int i = 0; i < nodes.n; ++i)
     v_max = std::max(v_max,
                      std::sqrt(nodes.v[3 * i] * nodes.v[3 * i] +
@@ -47,6 +48,8 @@ main()
     failed += sim.state().elements.broken(e);
   deallog << "failed or cracked elements: " << failed << std::endl;
   AssertThrow(failed == 0, ExcMessage("an element at rest failed"));
-  check_below("largest relative energy error", sim.max_relative_energy_error(), 1e-6);
+  check_below("largest relative energy error",
+              sim.max_relative_energy_error(),
+              1e-6);
   return 0;
 }

@@ -19,38 +19,45 @@
 
 #include <shatter/time/simulator.h>
 
-#include "../tests.h"
-
 #include <cmath>
 #include <iomanip>
+
+#include "../tests.h"
 
 using namespace shatter;
 using namespace shatter_tests;
 
 namespace
 {
-  constexpr double rho0 = 2700, c0 = 5350, s = 1.34, Gamma = 2.0, c = 896, T0 = 293.15,
-                   V = 6700;
+  constexpr double rho0 = 2700, c0 = 5350, s = 1.34, Gamma = 2.0, c = 896,
+                   T0 = 293.15, V = 6700;
 
   double
   pressure(const double rho, const double e)
   {
     const double mu = rho / rho0 - 1, k = rho0 * c0 * c0;
-    const double pH = mu > 0 ? k * mu * (1 + mu) / std::pow(1 - (s - 1) * mu, 2) : k * mu;
+    const double pH =
+      mu > 0 ? k * mu * (1 + mu) / std::pow(1 - (s - 1) * mu, 2) : k * mu;
     return (1 - 0.5 * Gamma * mu) * pH + Gamma * rho * e;
   }
 
   /** e on the isentrope from (rho_a, e_a) to rho_b (RK4, de/drho = p/rho^2). */
   double
-  isentrope(const double rho_a, const double e_a, const double rho_b, const unsigned int n = 20000)
+  isentrope(const double       rho_a,
+            const double       e_a,
+            const double       rho_b,
+            const unsigned int n = 20000)
   {
     double       e = e_a, rho = rho_a;
     const double h = (rho_b - rho_a) / n;
-    auto         f = [](const double r, const double x) { return pressure(r, x) / (r * r); };
+    auto         f = [](const double r, const double x) {
+      return pressure(r, x) / (r * r);
+    };
     for (unsigned int i = 0; i < n; ++i, rho += h)
       {
         const double k1 = f(rho, e), k2 = f(rho + h / 2, e + h / 2 * k1),
-                     k3 = f(rho + h / 2, e + h / 2 * k2), k4 = f(rho + h, e + h * k3);
+                     k3 = f(rho + h / 2, e + h / 2 * k2),
+                     k4 = f(rho + h, e + h * k3);
         e += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
       }
     return e;
@@ -63,7 +70,8 @@ main()
   initlog();
   const double up = V / 2, Us = c0 + s * up, P = rho0 * Us * up;
   const double rho_H = rho0 * Us / (Us - up), e_H = up * up / 2;
-  const double T_H   = T0 * std::pow(rho_H / rho0, Gamma) + (e_H - isentrope(rho0, 0, rho_H)) / c;
+  const double T_H =
+    T0 * std::pow(rho_H / rho0, Gamma) + (e_H - isentrope(rho0, 0, rho_H)) / c;
   // Release: down the isentrope from the Hugoniot state until p = 0.
   double rho_r = rho_H, e_r = e_H;
   {
@@ -76,14 +84,15 @@ main()
   }
   const double T_r = T_H * std::pow(rho_r / rho_H, Gamma);
   deallog << "reference: T_H = " << T_H << " K at rho_H = " << rho_H
-          << " kg/m^3; released to rho_r = " << rho_r << " kg/m^3, T_r = " << T_r << " K"
-          << std::endl;
+          << " kg/m^3; released to rho_r = " << rho_r
+          << " kg/m^3, T_r = " << T_r << " K" << std::endl;
 
-  const AllParameters params = parameters(aluminium_flyer(V, "constant-strain", 1.4e-6));
-  Time::Simulator     sim(params, quiet_run());
+  const AllParameters params =
+    parameters(aluminium_flyer(V, "constant-strain", 1.4e-6));
+  Time::Simulator sim(params, quiet_run());
   sim.setup();
-  const auto &st = sim.state();
-  const auto &el = st.elements;
+  const auto &st      = sim.state();
+  const auto &el      = st.elements;
   double      shocked = 0, released = 0, released_reference = 0;
   unsigned    n_shocked = 0, n_released = 0;
   while (sim.time() < params.simulation.end_time * (1 - 1e-12))
@@ -95,30 +104,39 @@ main()
           double z0 = 0;
           for (const unsigned int i : el.nodes[e])
             z0 += 0.25 * st.nodes.x0[3 * i + 2];
-          if (el.body[e] == 1 && t > 2e-7 && t < 5e-7 && std::abs(el.pressure[e] / P - 1) < 0.03)
+          if (el.body[e] == 1 && t > 2e-7 && t < 5e-7 &&
+              std::abs(el.pressure[e] / P - 1) < 0.03)
             {
               shocked += el.temperature[e];
               ++n_shocked;
             }
-          if (el.body[e] == 0 && t > 1.2e-6 && z0 > 0.00101 && std::abs(el.pressure[e]) < 2e9)
+          if (el.body[e] == 0 && t > 1.2e-6 && z0 > 0.00101 &&
+              std::abs(el.pressure[e]) < 2e9)
             {
               released += el.temperature[e];
               // The release isentrope's temperature at the element's own
               // density (the released states spread about p = 0).
-              released_reference += T_H * std::pow(rho0 / el.jacobian_eos[e] / rho_H, Gamma);
+              released_reference +=
+                T_H * std::pow(rho0 / el.jacobian_eos[e] / rho_H, Gamma);
               ++n_released;
             }
         }
     }
-  AssertThrow(n_shocked > 0 && n_released > 0, ExcMessage("no shocked or released elements"));
-  check_relative("temperature behind the shock T_H [K]", shocked / n_shocked, T_H, 0.10);
-  deallog << "released elements: the release isentrope gives " << std::setprecision(4)
-          << released_reference / n_released << " K at their densities" << std::endl;
-  check_relative("temperature after the release against the isentrope at the elements' "
-                 "densities [K]",
-                 released / n_released,
-                 released_reference / n_released,
-                 0.12);
+  AssertThrow(n_shocked > 0 && n_released > 0,
+              ExcMessage("no shocked or released elements"));
+  check_relative("temperature behind the shock T_H [K]",
+                 shocked / n_shocked,
+                 T_H,
+                 0.10);
+  deallog << "released elements: the release isentrope gives "
+          << std::setprecision(4) << released_reference / n_released
+          << " K at their densities" << std::endl;
+  check_relative(
+    "temperature after the release against the isentrope at the elements' "
+    "densities [K]",
+    released / n_released,
+    released_reference / n_released,
+    0.12);
   check_relative("temperature after the release against T_r at p = 0 [K]",
                  released / n_released,
                  T_r,

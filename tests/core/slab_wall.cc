@@ -39,21 +39,25 @@ using namespace shatter_tests;
 namespace
 {
   constexpr double rho = 2640, E = 50e9, nu = 0.25, v0 = 20, H = 0.02;
-  const double     c_p = std::sqrt(E * (1 - nu) / (rho * (1 + nu) * (1 - 2 * nu)));
+  const double c_p = std::sqrt(E * (1 - nu) / (rho * (1 + nu) * (1 - 2 * nu)));
 
   std::string
-  scene(const double h, const bool wave_release, const std::string &velocity, const bool wall)
+  scene(const double       h,
+        const bool         wave_release,
+        const std::string &velocity,
+        const bool         wall)
   {
-    return granite_column(h,
-                          h,
-                          1.3e-4,
-                          velocity,
-                          "granite",
-                          wall ? "ground" : "",
-                          wall ? std::string("subsection Rigid plane ground\n  set Enforcement = "
-                                             "kinematic\n  set Wave release = ") +
-                                   (wave_release ? "true" : "false") + "\nend\n" :
-                                 std::string());
+    return granite_column(
+      h,
+      h,
+      1.3e-4,
+      velocity,
+      "granite",
+      wall ? "ground" : "",
+      wall ? std::string("subsection Rigid plane ground\n  set Enforcement = "
+                         "kinematic\n  set Wave release = ") +
+               (wave_release ? "true" : "false") + "\nend\n" :
+             std::string());
   }
 
   /** Largest principal stress of all elements [Pa]. */
@@ -63,7 +67,7 @@ namespace
     double s_max = -1e300;
     for (unsigned int e = 0; e < el.n; ++e)
       {
-        const double *s = &el.stress[6 * e];
+        const double         *s = &el.stress[6 * e];
         SymmetricTensor<2, 3> t;
         t[0][0] = s[0];
         t[1][1] = s[1];
@@ -84,11 +88,12 @@ namespace
   Figures
   drop(const double h, const bool wave_release)
   {
-    const AllParameters params = parameters(scene(h, wave_release, "0, 0, -20", true));
-    Time::Simulator     sim(params, quiet_run());
+    const AllParameters params =
+      parameters(scene(h, wave_release, "0, 0, -20", true));
+    Time::Simulator sim(params, quiet_run());
     sim.setup();
-    const auto & nodes = sim.state().nodes;
-    double       M = 0, m_layer = 0;
+    const auto &nodes = sim.state().nodes;
+    double      M = 0, m_layer = 0;
     for (unsigned int i = 0; i < nodes.n; ++i)
       {
         M += nodes.mass[i];
@@ -96,12 +101,13 @@ namespace
           m_layer += nodes.mass[i];
       }
     const double A = h * h, KE0 = 0.5 * M * v0 * v0, Z = rho * c_p * v0;
-    double       t_first = -1, t_last = -1, p_sum = 0, stress = 0, e_first = 0, e_last = 0;
+    double       t_first = -1, t_last = -1, p_sum = 0, stress = 0, e_first = 0,
+           e_last        = 0;
     unsigned int n_after = 0;
     while (sim.time() < params.simulation.end_time * (1 - 1e-12))
       {
         sim.step();
-        const auto & b  = sim.energy();
+        const auto  &b  = sim.energy();
         const double Fz = b.plane_force.empty() ? 0 : b.plane_force[2];
         if (Fz > 0.1 * Z * A)
           {
@@ -111,7 +117,8 @@ namespace
           }
         // After separation (one transit later, so that the node layer's
         // last kick is past): the mean velocity, the energy, the stress.
-        if (t_last > 0 && sim.time() > t_last + H / c_p && sim.time() > t_first + 4 * H / c_p)
+        if (t_last > 0 && sim.time() > t_last + H / c_p &&
+            sim.time() > t_first + 4 * H / c_p)
           {
             p_sum += b.momentum[2] / M;
             ++n_after;
@@ -137,7 +144,8 @@ namespace
   double
   vibration_drift(const double h)
   {
-    const std::string   v = "0; 0; 20 * sin(3.14159265358979 * (z - 1e-4 - 0.01) / 0.02)";
+    const std::string v =
+      "0; 0; 20 * sin(3.14159265358979 * (z - 1e-4 - 0.01) / 0.02)";
     const AllParameters params = parameters(scene(h, true, v, false));
     Time::Simulator     sim(params, quiet_run());
     sim.setup();
@@ -145,7 +153,7 @@ namespace
     while (sim.time() < 1e-4 * (1 - 1e-12))
       {
         sim.step();
-        const auto & b = sim.energy();
+        const auto  &b = sim.energy();
         const double e = b.kinetic + b.internal;
         if (e0 < 0)
           e0 = e;
@@ -162,8 +170,8 @@ namespace
   Figures
   rod()
   {
-    const double      E_s = 200e9, rho_s = 7850, v = 10, L = 0.1, a = 0.005;
-    const std::string prm = R"(
+    const double        E_s = 200e9, rho_s = 7850, v = 10, L = 0.1, a = 0.005;
+    const std::string   prm    = R"(
 subsection Simulation
   set End time = 8e-5
   set Output directory = out
@@ -203,7 +211,7 @@ end
     Time::Simulator     sim(params, quiet_run());
     sim.setup();
     const double c0 = std::sqrt(E_s / rho_s), Z = rho_s * c0 * v;
-    double       M  = 0;
+    double       M = 0;
     for (const double m : sim.state().nodes.mass)
       M += m;
     double       t_first = -1, t_last = -1, p_sum = 0, stress = 0;
@@ -211,7 +219,7 @@ end
     while (sim.time() < params.simulation.end_time * (1 - 1e-12))
       {
         sim.step();
-        const auto & b  = sim.energy();
+        const auto  &b  = sim.energy();
         const double Fz = b.plane_force.empty() ? 0 : b.plane_force[2];
         if (Fz > 0.1 * Z * a * a)
           {
@@ -219,7 +227,8 @@ end
               t_first = sim.time();
             t_last = sim.time();
           }
-        if (t_last > 0 && sim.time() > t_last + 0.25 * L / c0 && sim.time() > t_first + 2.5 * L / c0)
+        if (t_last > 0 && sim.time() > t_last + 0.25 * L / c0 &&
+            sim.time() > t_first + 2.5 * L / c0)
           {
             p_sum += b.momentum[2] / M;
             ++n_after;
@@ -240,23 +249,27 @@ int
 main()
 {
   initlog();
-  deallog << "c_p = " << fmt(c_p, 4) << " m/s, 2h/c_p = " << fmt(2 * H / c_p * 1e6) << " us"
-          << std::endl;
+  deallog << "c_p = " << fmt(c_p, 4)
+          << " m/s, 2h/c_p = " << fmt(2 * H / c_p * 1e6) << " us" << std::endl;
   for (const unsigned int n : {3u, 6u})
     {
-      const double  h = H / n;
-      const Figures f = drop(h, true);
+      const double      h  = H / n;
+      const Figures     f  = drop(h, true);
       const std::string at = std::to_string(n) + " elements: ";
       check_relative(at + "contact duration / (2h/c_p)", f.duration, 1, 0.15);
       check_below(at + "wall's work / kinetic energy", f.wall_work, 0.02);
       // The push is capped by the energy taken, and reaches the cap: the
       // wall gives back exactly what it took (round-off).
-      check_below(at + "wall's work / kinetic energy (measured: round-off)", f.wall_work, 1e-9);
+      check_below(at + "wall's work / kinetic energy (measured: round-off)",
+                  f.wall_work,
+                  1e-9);
       check_relative(at + "mean rebound velocity / v", f.rebound, 1, 0.08);
-      check_below(at + "energy change after separation / kinetic energy (measured 8e-5)",
-                  f.drift,
-                  1e-3);
-      deallog << at << "largest principal stress after separation / (rho c_p v): "
+      check_below(
+        at + "energy change after separation / kinetic energy (measured 8e-5)",
+        f.drift,
+        1e-3);
+      deallog << at
+              << "largest principal stress after separation / (rho c_p v): "
               << fmt(f.stress, 2) << std::endl;
 
       const Figures p = drop(h, false);
@@ -264,19 +277,25 @@ main()
                      p.wall_work,
                      p.layer_share,
                      0.25);
-      deallog << at << "plain constraint: mean rebound velocity / v " << fmt(p.rebound, 2)
+      deallog << at << "plain constraint: mean rebound velocity / v "
+              << fmt(p.rebound, 2)
               << ", largest principal stress after separation / (rho c_p v) "
               << fmt(p.stress, 2) << std::endl;
     }
   {
     const Figures r = rod();
-    check_relative("rod end-on: contact duration / (2L/c_0)", r.duration, 1, 0.05);
+    check_relative("rod end-on: contact duration / (2L/c_0)",
+                   r.duration,
+                   1,
+                   0.05);
     check_relative("rod end-on: mean rebound velocity / v", r.rebound, 1, 0.03);
     check_below("rod end-on: wall's work / kinetic energy", r.wall_work, 0.02);
-    deallog << "rod end-on: largest principal stress after separation / (rho c_0 v): "
-            << fmt(r.stress, 2) << std::endl;
+    deallog
+      << "rod end-on: largest principal stress after separation / (rho c_0 v): "
+      << fmt(r.stress, 2) << std::endl;
   }
-  check_below("vibrating slab, 6 elements: |energy change| / energy over 100 us",
-              vibration_drift(H / 6),
-              1e-3);
+  check_below(
+    "vibrating slab, 6 elements: |energy change| / energy over 100 us",
+    vibration_drift(H / 6),
+    1e-3);
 }

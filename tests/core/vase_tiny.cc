@@ -22,7 +22,7 @@ int
 main()
 {
   initlog();
-  const std::string prm = R"(
+  const std::string   prm    = R"(
 subsection Simulation
   set End time = 1.5e-3
   set Output directory = out
@@ -71,20 +71,23 @@ end
   deallog << "a test-sized mesh (100 to 2000 tetrahedra): "
           << (n_cells >= 100 && n_cells <= 2000 ? "yes" : "NO") << std::endl;
   AssertThrow(n_cells >= 100 && n_cells <= 2000,
-              ExcMessage("the tiny vase has " + std::to_string(n_cells) + " cells"));
+              ExcMessage("the tiny vase has " + std::to_string(n_cells) +
+                         " cells"));
   sim.run(); // writes the last frame: the fragments at the end
-  const double max_error = sim.max_relative_energy_error();
-  const auto & f         = sim.fragment_statistics();
-  double      m_particles = 0, m_particles_ref = 0;
+  const double max_error   = sim.max_relative_energy_error();
+  const auto  &f           = sim.fragment_statistics();
+  double       m_particles = 0, m_particles_ref = 0;
   for (unsigned int i = 0; i < nodes.n; ++i)
     if (sim.particle_system()->is_particle()[i])
       {
         m_particles += nodes.mass[i];
         m_particles_ref += m_ref[i];
       }
-  deallog << "particles were created: " << (f.n_particles > 0 ? "yes" : "NO") << std::endl;
+  deallog << "particles were created: " << (f.n_particles > 0 ? "yes" : "NO")
+          << std::endl;
   AssertThrow(f.n_particles > 0, ExcMessage("no particle"));
-  deallog << "more than one fragment: " << (f.n_fragments > 1 ? "yes" : "NO") << std::endl;
+  deallog << "more than one fragment: " << (f.n_fragments > 1 ? "yes" : "NO")
+          << std::endl;
   AssertThrow(f.n_fragments > 1, ExcMessage("one fragment"));
   check_below("|fragment masses - initial mass| / initial mass",
               std::abs(f.total_mass - m0) / m0,

@@ -7,11 +7,12 @@
 // reconstructed one (every pixel within 1 level: the renderer is
 // deterministic); the two halves differ (spheres against shards).
 
-#include "../tests.h"
-#include "fractured_box.h"
-
 #include <cstdio>
 #include <filesystem>
+
+#include "../tests.h"
+
+#include "fractured_box.h"
 
 using namespace shatter;
 using namespace shatter_tests;
@@ -21,7 +22,7 @@ int
 main()
 {
   initlog();
-  namespace fs = std::filesystem;
+  namespace fs       = std::filesystem;
   const fs::path run = "run";
   const auto     box = fractured_box(run);
   // Five frames 0.5 ms apart, the particles flying further each time.
@@ -39,7 +40,9 @@ main()
     {
       fs::remove_all(other);
       fs::create_directories(fs::path(other));
-      fs::copy(run / "render", fs::path(other) / "render", fs::copy_options::recursive);
+      fs::copy(run / "render",
+               fs::path(other) / "render",
+               fs::copy_options::recursive);
     }
   Render::RenderParameters params;
   params.width         = 96;
@@ -61,25 +64,31 @@ main()
       const auto both   = read_png((run / name).string());
       const auto mesh   = read_png((fs::path("run_mesh") / name).string());
       const auto shapes = read_png((fs::path("run_shapes") / name).string());
-      sizes = sizes && both.width == 96 && both.height == 108;
+      sizes             = sizes && both.width == 96 && both.height == 108;
       if (!sizes)
         break;
       const std::size_t half = 3 * std::size_t(96) * 54;
       // Rows bottom-up: the bottom half first.
       for (std::size_t k = 0; k < half; ++k)
         {
-          worst = std::max(worst, std::abs(int(both.rgb[k]) - int(shapes.rgb[k])));
-          worst = std::max(worst, std::abs(int(both.rgb[half + k]) - int(mesh.rgb[k])));
+          worst =
+            std::max(worst, std::abs(int(both.rgb[k]) - int(shapes.rgb[k])));
+          worst =
+            std::max(worst,
+                     std::abs(int(both.rgb[half + k]) - int(mesh.rgb[k])));
         }
       halves_differ = halves_differ && mesh.rgb != shapes.rgb;
     }
-  deallog << "comparison frames 96 x 108: " << (sizes ? "yes" : "NO") << std::endl;
+  deallog << "comparison frames 96 x 108: " << (sizes ? "yes" : "NO")
+          << std::endl;
   AssertThrow(sizes, ExcMessage("wrong frame size"));
-  deallog << "top half = Shapes = mesh frame, bottom half = reconstructed frame, max level "
-             "difference "
-          << worst << " <= 1: " << (worst <= 1 ? "yes" : "NO") << std::endl;
+  deallog
+    << "top half = Shapes = mesh frame, bottom half = reconstructed frame, max level "
+       "difference "
+    << worst << " <= 1: " << (worst <= 1 ? "yes" : "NO") << std::endl;
   AssertThrow(worst <= 1, ExcMessage("the halves are not the two renders"));
-  deallog << "spheres and shards differ: " << (halves_differ ? "yes" : "NO") << std::endl;
+  deallog << "spheres and shards differ: " << (halves_differ ? "yes" : "NO")
+          << std::endl;
   AssertThrow(halves_differ, ExcMessage("identical halves"));
   deallog << "OK" << std::endl;
 }

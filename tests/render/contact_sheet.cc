@@ -11,11 +11,12 @@
 // render states were written by two runs (their scene hashes differ) is
 // refused with the foreign state's name.
 
-#include "../tests.h"
-#include "fractured_box.h"
-
 #include <cstdio>
 #include <filesystem>
+
+#include "../tests.h"
+
+#include "fractured_box.h"
 
 using namespace shatter;
 using namespace shatter_tests;
@@ -25,7 +26,7 @@ int
 main()
 {
   initlog();
-  namespace fs = std::filesystem;
+  namespace fs       = std::filesystem;
   const fs::path run = "run";
   const auto     box = fractured_box(run);
   // Five frames 0.5 ms apart, the particles flying further each time.
@@ -47,19 +48,21 @@ main()
   Render::render_run(run.string(), params);
 
   const auto sheet = read_png((run / "images" / "contact_sheet.png").string());
-  deallog << "contact sheet " << sheet.width << " x " << sheet.height << " (expected 128 x 72)"
-          << std::endl;
-  AssertThrow(sheet.width == 128 && sheet.height == 72, ExcMessage("wrong size"));
-  const unsigned int expected[3] = {1, 2, 4};
+  deallog << "contact sheet " << sheet.width << " x " << sheet.height
+          << " (expected 128 x 72)" << std::endl;
+  AssertThrow(sheet.width == 128 && sheet.height == 72,
+              ExcMessage("wrong size"));
+  const unsigned int                      expected[3] = {1, 2, 4};
   std::vector<std::vector<unsigned char>> tiles;
   for (unsigned int k = 0; k < 3; ++k)
     {
       char name[32];
       std::snprintf(name, sizeof(name), "frame_%04u.png", expected[k]);
-      const auto tile = Render::downscale(read_png((run / "images" / name).string()), 2);
+      const auto tile =
+        Render::downscale(read_png((run / "images" / name).string()), 2);
       // Tile k: column k % 2, row k / 2 from the top (rows are bottom-up).
-      const unsigned int c = k % 2, r = 1 - k / 2;
-      int                worst = 0;
+      const unsigned int         c = k % 2, r = 1 - k / 2;
+      int                        worst = 0;
       std::vector<unsigned char> cut;
       for (unsigned int j = 0; j < 36; ++j)
         for (unsigned int i = 0; i < 64 * 3; ++i)
@@ -70,18 +73,22 @@ main()
             cut.push_back(a);
           }
       tiles.push_back(cut);
-      deallog << "tile " << k << " is " << name << " reduced 2 x 2, max level difference "
-              << worst << " <= 1: " << (worst <= 1 ? "yes" : "NO") << std::endl;
-      AssertThrow(worst <= 1, ExcMessage("tile " + std::to_string(k) + " differs"));
+      deallog << "tile " << k << " is " << name
+              << " reduced 2 x 2, max level difference " << worst
+              << " <= 1: " << (worst <= 1 ? "yes" : "NO") << std::endl;
+      AssertThrow(worst <= 1,
+                  ExcMessage("tile " + std::to_string(k) + " differs"));
     }
   const bool distinct = tiles[0] != tiles[1] && tiles[1] != tiles[2];
-  deallog << "the tiles differ from each other: " << (distinct ? "yes" : "NO") << std::endl;
+  deallog << "the tiles differ from each other: " << (distinct ? "yes" : "NO")
+          << std::endl;
   AssertThrow(distinct, ExcMessage("identical tiles"));
   int blank = 255;
   for (unsigned int j = 0; j < 36; ++j)
     for (unsigned int i = 0; i < 64 * 3; ++i)
       blank = std::min<int>(blank, sheet.rgb[3 * (j * 128 + 64) + i]);
-  deallog << "the fourth tile is white: " << (blank == 255 ? "yes" : "NO") << std::endl;
+  deallog << "the fourth tile is white: " << (blank == 255 ? "yes" : "NO")
+          << std::endl;
   AssertThrow(blank == 255, ExcMessage("the empty tile is not white"));
 
   // A folder whose states come from two runs (a state of another scene
@@ -89,8 +96,10 @@ main()
   {
     const fs::path mixed = "mixed";
     const auto     b     = fractured_box(mixed, 0x1234u);
-    write_state(b, b.x0, 0., (mixed / "render" / "state_0000.bin").string(), 0x1234u);
-    write_state(b, b.x, 5e-4, (mixed / "render" / "state_0001.bin").string(), 0x5678u);
+    write_state(
+      b, b.x0, 0., (mixed / "render" / "state_0000.bin").string(), 0x1234u);
+    write_state(
+      b, b.x, 5e-4, (mixed / "render" / "state_0001.bin").string(), 0x5678u);
     std::string message;
     try
       {
@@ -102,9 +111,11 @@ main()
       }
     const bool refused = message.find("state_0001.bin") != std::string::npos &&
                          message.find("another run") != std::string::npos;
-    deallog << "states of two runs in one folder refused, naming the foreign one: "
-            << (refused ? "yes" : "NO") << std::endl;
-    AssertThrow(refused, ExcMessage("mixed states accepted: '" + message + "'"));
+    deallog
+      << "states of two runs in one folder refused, naming the foreign one: "
+      << (refused ? "yes" : "NO") << std::endl;
+    AssertThrow(refused,
+                ExcMessage("mixed states accepted: '" + message + "'"));
   }
   deallog << "OK" << std::endl;
 }

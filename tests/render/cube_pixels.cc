@@ -7,13 +7,14 @@
 
 #include <shatter/output/state_file.h>
 
-#include "../tests.h"
-#include "cube_soup.h"
-#include "renderer.h"
-
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+
+#include "../tests.h"
+
+#include "cube_soup.h"
+#include "renderer.h"
 
 using namespace shatter;
 using namespace shatter_tests;
@@ -24,7 +25,7 @@ main()
   initlog();
   // A unit cube [-0.5, 0.5]^3 as an outward-oriented triangle soup.
   const Render::TriangleSoup cube = cube_soup();
-  Render::RenderParameters p;
+  Render::RenderParameters   p;
   p.width           = 320;
   p.height          = 240;
   p.supersampling   = 1;
@@ -37,7 +38,8 @@ main()
   p.shadows         = false;
   p.background      = {{0, 0, 0}};
   Render::Renderer renderer(p);
-  renderer.frame_camera(std::vector<double>(cube.position.begin(), cube.position.end()));
+  renderer.frame_camera(
+    std::vector<double>(cube.position.begin(), cube.position.end()));
   const auto img = renderer.render(cube, {}, {}, {});
 
   unsigned int covered = 0;
@@ -68,14 +70,18 @@ main()
   AssertThrow(r.f64("x")[2] == 3e-9, ExcMessage("round trip"));
   {
     std::ifstream in("state.bin", std::ios::binary);
-    std::string   data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    std::ofstream("truncated.bin", std::ios::binary).write(data.data(), data.size() - 5);
-    std::ofstream("foreign.bin") << "solid cube\nendsolid\n" << std::string(40, ' ');
+    std::string   data((std::istreambuf_iterator<char>(in)),
+                     std::istreambuf_iterator<char>());
+    std::ofstream("truncated.bin", std::ios::binary)
+      .write(data.data(), data.size() - 5);
+    std::ofstream("foreign.bin") << "solid cube\nendsolid\n"
+                                 << std::string(40, ' ');
     // One byte flipped in the middle of the data (rendered spikes before
     // the CRC-32).
     std::string corrupt = data;
     corrupt[corrupt.size() / 2] ^= 0x10;
-    std::ofstream("corrupt.bin", std::ios::binary).write(corrupt.data(), corrupt.size());
+    std::ofstream("corrupt.bin", std::ios::binary)
+      .write(corrupt.data(), corrupt.size());
   }
   for (const std::string f : {"truncated.bin", "foreign.bin", "corrupt.bin"})
     {
@@ -87,9 +93,11 @@ main()
       catch (const std::exception &e)
         {
           rejected = std::string(e.what()).find(f) != std::string::npos &&
-                     (f != "corrupt.bin" || std::string(e.what()).find("CRC-32") != std::string::npos);
+                     (f != "corrupt.bin" || std::string(e.what()).find(
+                                              "CRC-32") != std::string::npos);
         }
-      deallog << f << " rejected with its name: " << (rejected ? "yes" : "NO") << std::endl;
+      deallog << f << " rejected with its name: " << (rejected ? "yes" : "NO")
+              << std::endl;
       AssertThrow(rejected, ExcMessage(f + " accepted"));
     }
   deallog << "OK" << std::endl;

@@ -11,11 +11,12 @@
 // more than 30 % between frames (smooth), and the near plane lies between
 // the eye and the framed ball.
 
-#include "../tests.h"
-#include "renderer.h"
-
 #include <algorithm>
 #include <filesystem>
+
+#include "../tests.h"
+
+#include "renderer.h"
 
 using namespace shatter;
 using namespace shatter_tests;
@@ -24,7 +25,7 @@ namespace
 {
   /** Fraction of @p mass at @p x inside the view of @p pose. */
   double
-  mass_in_view(const Render::CameraPose &pose,
+  mass_in_view(const Render::CameraPose  &pose,
                const std::vector<double> &x,
                const std::vector<double> &mass,
                const double               fov,
@@ -41,12 +42,14 @@ namespace
     for (auto &c : f)
       c /= nf;
     // right = f x z, up = r x f
-    r      = {{f[1], -f[0], 0}};
+    r         = {{f[1], -f[0], 0}};
     double nr = std::sqrt(r[0] * r[0] + r[1] * r[1]);
     for (auto &c : r)
       c /= nr;
-    u = {{r[1] * f[2] - r[2] * f[1], r[2] * f[0] - r[0] * f[2], r[0] * f[1] - r[1] * f[0]}};
-    const double t = std::tan(0.5 * fov * M_PI / 180);
+    u               = {{r[1] * f[2] - r[2] * f[1],
+                        r[2] * f[0] - r[0] * f[2],
+                        r[0] * f[1] - r[1] * f[0]}};
+    const double t  = std::tan(0.5 * fov * M_PI / 180);
     double       in = 0, all = 0;
     for (std::size_t i = 0; i < mass.size(); ++i)
       {
@@ -69,8 +72,8 @@ int
 main()
 {
   initlog();
-  namespace fs = std::filesystem;
-  const std::string prm = R"(
+  namespace fs               = std::filesystem;
+  const std::string   prm    = R"(
 subsection Simulation
   set End time = 3e-3
   set Output directory = run
@@ -153,30 +156,39 @@ end
   bool   near_ok = true;
   for (std::size_t f = 0; f < xs.size(); ++f)
     {
-      worst_follow = std::min(worst_follow, mass_in_view(follow[f], xs[f], mass, fov, aspect));
-      worst_auto   = std::min(worst_auto, mass_in_view(fixed, xs[f], mass, fov, aspect));
+      worst_follow =
+        std::min(worst_follow,
+                 mass_in_view(follow[f], xs[f], mass, fov, aspect));
+      worst_auto =
+        std::min(worst_auto, mass_in_view(fixed, xs[f], mass, fov, aspect));
       if (f > 0)
         largest_jump =
-          std::max(largest_jump, std::abs(follow[f].radius / follow[f - 1].radius - 1));
+          std::max(largest_jump,
+                   std::abs(follow[f].radius / follow[f - 1].radius - 1));
       double dist = 0;
       for (unsigned int d = 0; d < 3; ++d)
-        dist += (follow[f].eye[d] - follow[f].target[d]) * (follow[f].eye[d] - follow[f].target[d]);
+        dist += (follow[f].eye[d] - follow[f].target[d]) *
+                (follow[f].eye[d] - follow[f].target[d]);
       dist    = std::sqrt(dist);
-      near_ok = near_ok && follow[f].near > 0 && follow[f].near < dist - follow[f].radius;
-      spread  = std::max(spread, radii[f] / radii[0]);
+      near_ok = near_ok && follow[f].near > 0 &&
+                follow[f].near < dist - follow[f].radius;
+      spread = std::max(spread, radii[f] / radii[0]);
     }
-  deallog << "frames: " << xs.size() << ", the debris' robust radius grows " << fmt(spread, 2)
-          << " x" << std::endl;
+  deallog << "frames: " << xs.size() << ", the debris' robust radius grows "
+          << fmt(spread, 2) << " x" << std::endl;
   AssertThrow(spread > 1.5, ExcMessage("the debris did not spread"));
-  deallog << "Camera = auto: least mass in view over the frames: " << fmt(worst_auto, 2)
-          << std::endl;
+  deallog << "Camera = auto: least mass in view over the frames: "
+          << fmt(worst_auto, 2) << std::endl;
   deallog << "Camera = follow: least mass in view over the frames >= 0.95: "
-          << (worst_follow >= 0.95 ? "yes" : "NO") << " (" << fmt(worst_follow, 3) << ")"
-          << std::endl;
-  AssertThrow(worst_follow >= 0.95, ExcMessage("the follow camera lost mass from the view"));
-  check_below("largest change of the framed radius between frames", largest_jump, 0.3);
-  deallog << "near plane between the eye and the framed ball: " << (near_ok ? "yes" : "NO")
-          << std::endl;
+          << (worst_follow >= 0.95 ? "yes" : "NO") << " ("
+          << fmt(worst_follow, 3) << ")" << std::endl;
+  AssertThrow(worst_follow >= 0.95,
+              ExcMessage("the follow camera lost mass from the view"));
+  check_below("largest change of the framed radius between frames",
+              largest_jump,
+              0.3);
+  deallog << "near plane between the eye and the framed ball: "
+          << (near_ok ? "yes" : "NO") << std::endl;
   AssertThrow(near_ok, ExcInternalError());
   deallog << "OK" << std::endl;
 }

@@ -14,13 +14,13 @@
 
 #include <shatter/output/state_file.h>
 
-#include "renderer.h"
-
 #include <vtkImageData.h>
 #include <vtkNew.h>
 #include <vtkPNGReader.h>
 
 #include <filesystem>
+
+#include "renderer.h"
 
 namespace shatter_tests
 {
@@ -35,13 +35,16 @@ namespace shatter_tests
   /** Write RUN/render/mesh.bin (RUN emptied first) and return the box;
    *  a nonzero @p scene_hash is recorded as the writing run's. */
   inline FracturedBox
-  fractured_box(const std::filesystem::path &run, const std::uint32_t scene_hash = 0)
+  fractured_box(const std::filesystem::path &run,
+                const std::uint32_t          scene_hash = 0)
   {
     using namespace dealii;
     namespace fs = std::filesystem;
     FracturedBox     b;
     Triangulation<3> tria;
-    GridGenerator::subdivided_hyper_rectangle_with_simplices(tria, {4, 4, 4}, Point<3>(),
+    GridGenerator::subdivided_hyper_rectangle_with_simplices(tria,
+                                                             {4, 4, 4},
+                                                             Point<3>(),
                                                              Point<3>(1, 1, 1));
     b.n_nodes = tria.n_vertices();
     b.x0.resize(3 * b.n_nodes);
@@ -55,7 +58,8 @@ namespace shatter_tests
         std::array<unsigned int, 4> t;
         for (unsigned int a = 0; a < 4; ++a)
           t[a] = cell->vertex_index(a);
-        const auto e1 = cell->vertex(1) - cell->vertex(0), e2 = cell->vertex(2) - cell->vertex(0),
+        const auto e1 = cell->vertex(1) - cell->vertex(0),
+                   e2 = cell->vertex(2) - cell->vertex(0),
                    e3 = cell->vertex(3) - cell->vertex(0);
         if (e1 * cross_product_3d(e2, e3) < 0)
           std::swap(t[2], t[3]);
@@ -75,7 +79,8 @@ namespace shatter_tests
     if (scene_hash != 0)
       m.add("scene_hash", std::vector<std::uint32_t>{scene_hash});
     m.write((run / "render" / "mesh.bin").string());
-    b.mesh = shatter::Render::RenderMesh::read((run / "render" / "mesh.bin").string());
+    b.mesh =
+      shatter::Render::RenderMesh::read((run / "render" / "mesh.bin").string());
 
     b.particle.assign(b.n_nodes, 1);
     for (unsigned int e = 0; e < n_el; ++e)
@@ -101,11 +106,11 @@ namespace shatter_tests
   /** Write a render state of @p b at time @p t with positions @p x (and
    *  the writing run's @p scene_hash if nonzero). */
   inline void
-  write_state(const FracturedBox &        b,
+  write_state(const FracturedBox        &b,
               const std::vector<double> &x,
-              const double                t,
-              const std::string &         file,
-              const std::uint32_t         scene_hash = 0)
+              const double               t,
+              const std::string         &file,
+              const std::uint32_t        scene_hash = 0)
   {
     shatter::Output::StateFile s;
     if (scene_hash != 0)

@@ -23,14 +23,15 @@
 
 #include <shatter/output/state_file.h>
 
-#include "../tests.h"
 #include <CGAL/Polygon_mesh_processing/manifoldness.h>
 #include <CGAL/Polygon_mesh_processing/measure.h>
 
+#include <set>
+
+#include "../tests.h"
+
 #include "cleanup.h"
 #include "reconstruction.h"
-
-#include <set>
 
 using namespace shatter;
 using namespace shatter_tests;
@@ -40,7 +41,9 @@ main()
 {
   initlog();
   Triangulation<3> tria;
-  GridGenerator::subdivided_hyper_rectangle_with_simplices(tria, {4, 4, 4}, Point<3>(),
+  GridGenerator::subdivided_hyper_rectangle_with_simplices(tria,
+                                                           {4, 4, 4},
+                                                           Point<3>(),
                                                            Point<3>(1, 1, 1));
   std::vector<double>        x0(3 * tria.n_vertices());
   std::vector<std::uint32_t> tets;
@@ -55,12 +58,13 @@ main()
       for (unsigned int a = 0; a < 4; ++a)
         t[a] = cell->vertex_index(a);
       // deal.II's numbering is positively oriented for FE_SimplexP; check.
-      const auto   e1 = cell->vertex(1) - cell->vertex(0), e2 = cell->vertex(2) - cell->vertex(0),
+      const auto e1 = cell->vertex(1) - cell->vertex(0),
+                 e2 = cell->vertex(2) - cell->vertex(0),
                  e3 = cell->vertex(3) - cell->vertex(0);
       if (e1 * cross_product_3d(e2, e3) < 0)
         std::swap(t[2], t[3]);
       tets.insert(tets.end(), t.begin(), t.end());
-      seed = seed * 1103515245u + 12345u;
+      seed           = seed * 1103515245u + 12345u;
       const double c = cell->center()[0];
       failed.push_back((c > 0.4 && c < 0.6) || (seed >> 16) % 5 == 0);
     }
@@ -92,11 +96,12 @@ main()
       {
         sum += Render::enclosed_volume(r, o);
         const bool c = Render::is_closed(r, o);
-        closed = closed && c;
+        closed       = closed && c;
       }
     deallog << what << ": " << r.n_fragments << " fragments, "
-            << owners.size() - r.n_fragments << " particle pieces, all closed: "
-            << (closed ? "yes" : "NO") << std::endl;
+            << owners.size() - r.n_fragments
+            << " particle pieces, all closed: " << (closed ? "yes" : "NO")
+            << std::endl;
     AssertThrow(closed, ExcMessage(what + ": a surface is open"));
     check_relative(what + ": enclosed volume [m^3]", sum, 1., 1e-10);
     return r;
@@ -135,8 +140,8 @@ main()
       x2[3 * v + 1] = s * px + c * py;
     }
   auto cgal_check = [&](const std::vector<Render::OwnerSurface> &meshes,
-                        const std::string &                    what,
-                        const double                           tolerance) {
+                        const std::string                       &what,
+                        const double                             tolerance) {
     namespace PMP = CGAL::Polygon_mesh_processing;
     bool   closed = true, valid = true, manifold = true;
     double volume = 0;
@@ -151,26 +156,34 @@ main()
     deallog << what << ": " << meshes.size()
             << " surface meshes, CGAL: closed: " << (closed ? "yes" : "NO")
             << ", valid: " << (valid ? "yes" : "NO")
-            << ", no non-manifold vertex: " << (manifold ? "yes" : "NO") << std::endl;
-    AssertThrow(closed && valid && manifold, ExcMessage(what + ": CGAL check failed"));
+            << ", no non-manifold vertex: " << (manifold ? "yes" : "NO")
+            << std::endl;
+    AssertThrow(closed && valid && manifold,
+                ExcMessage(what + ": CGAL check failed"));
     if (tolerance > 0)
       check_relative(what + ": PMP::volume sum [m^3]", volume, 1., tolerance);
   };
   Render::ReconstructionHistory history;
-  const auto r1 = Render::reconstruct(mesh, x0, failed, particle, &history, &damage, ro);
-  cgal_check(Render::surface_meshes(r1), "frame 1, damage-placed points", 1e-10);
+  const auto                    r1 =
+    Render::reconstruct(mesh, x0, failed, particle, &history, &damage, ro);
+  cgal_check(Render::surface_meshes(r1),
+             "frame 1, damage-placed points",
+             1e-10);
   Render::CleanupCache cache;
   Render::surface_meshes(r1, Render::CleanupOptions(), &cache, &x0);
-  const auto r2 = Render::reconstruct(mesh, x2, failed, particle, &history, &damage, ro);
-  cgal_check(Render::surface_meshes(r2), "frame 2, turned and flown off", 1e-10);
+  const auto r2 =
+    Render::reconstruct(mesh, x2, failed, particle, &history, &damage, ro);
+  cgal_check(Render::surface_meshes(r2),
+             "frame 2, turned and flown off",
+             1e-10);
   for (const std::string smoothing : {"tangential", "shape"})
     {
       Render::CleanupOptions co;
       co.simplification       = "edge-collapse";
       co.simplification_ratio = 0.5;
       co.smoothing            = smoothing;
-      const auto   cleaned    = Render::surface_meshes(r2, co);
-      std::size_t  before = 0, after = 0;
+      const auto  cleaned     = Render::surface_meshes(r2, co);
+      std::size_t before = 0, after = 0;
       for (const auto &m : cleaned)
         {
           before += m.n_triangles_reconstructed;
@@ -179,7 +192,8 @@ main()
       deallog << "clean-up (edge-collapse 0.5, " << smoothing
               << " smoothing): triangles reduced to less than 60 %: "
               << (after < 0.6 * before ? "yes" : "NO") << std::endl;
-      AssertThrow(after < 0.6 * before, ExcMessage("the simplification did not simplify"));
+      AssertThrow(after < 0.6 * before,
+                  ExcMessage("the simplification did not simplify"));
       cgal_check(cleaned, "frame 2 cleaned up (" + smoothing + ")", 0.01);
     }
 
@@ -212,33 +226,38 @@ main()
     if (particle3[v])
       x3[3 * v + 2] -= 0.5;
   Render::ReconstructionHistory history_copy = history;
-  const auto r3 = Render::reconstruct(mesh, x3, failed3, particle3, &history, &damage, ro, &skip);
-  const auto cached = Render::surface_meshes(r3, Render::CleanupOptions(), &cache, &x3, &skip);
-  const auto r3_full =
-    Render::reconstruct(mesh, x3, failed3, particle3, &history_copy, &damage, ro);
+  const auto                    r3           = Render::reconstruct(
+    mesh, x3, failed3, particle3, &history, &damage, ro, &skip);
+  const auto cached =
+    Render::surface_meshes(r3, Render::CleanupOptions(), &cache, &x3, &skip);
+  const auto r3_full = Render::reconstruct(
+    mesh, x3, failed3, particle3, &history_copy, &damage, ro);
   const auto fresh = Render::surface_meshes(r3_full);
   deallog << "frame 3: " << n_new << " new particles, " << n_skipped
-          << " from the cache; same owners: " << (cached.size() == fresh.size() ? "yes" : "NO")
-          << std::endl;
+          << " from the cache; same owners: "
+          << (cached.size() == fresh.size() ? "yes" : "NO") << std::endl;
   AssertThrow(n_new > 0 && n_skipped > 0 && cached.size() == fresh.size(),
               ExcMessage("frame 3 does not test the cache"));
   double worst = 0;
   for (std::size_t i = 0; i < cached.size(); ++i)
     {
       AssertThrow(cached[i].owner == fresh[i].owner &&
-                    cached[i].mesh->number_of_vertices() == fresh[i].mesh->number_of_vertices(),
+                    cached[i].mesh->number_of_vertices() ==
+                      fresh[i].mesh->number_of_vertices(),
                   ExcMessage("a cached surface differs in its vertices"));
       std::vector<std::array<double, 3>> a, b;
       for (const auto v : cached[i].mesh->vertices())
         {
           const auto &p = cached[i].mesh->point(v);
-          a.push_back({{p.x() + cached[i].translation[0], p.y() + cached[i].translation[1],
+          a.push_back({{p.x() + cached[i].translation[0],
+                        p.y() + cached[i].translation[1],
                         p.z() + cached[i].translation[2]}});
         }
       for (const auto v : fresh[i].mesh->vertices())
         {
           const auto &p = fresh[i].mesh->point(v);
-          b.push_back({{p.x() + fresh[i].translation[0], p.y() + fresh[i].translation[1],
+          b.push_back({{p.x() + fresh[i].translation[0],
+                        p.y() + fresh[i].translation[1],
                         p.z() + fresh[i].translation[2]}});
         }
       // Match every cached vertex to its nearest fresh one.
@@ -246,7 +265,8 @@ main()
         {
           double best = 1e300;
           for (const auto &q : b)
-            best = std::min(best, std::hypot(p[0] - q[0], p[1] - q[1], p[2] - q[2]));
+            best =
+              std::min(best, std::hypot(p[0] - q[0], p[1] - q[1], p[2] - q[2]));
           worst = std::max(worst, best);
         }
     }
@@ -265,24 +285,30 @@ main()
     none.simplification = "none";
     Render::CleanupCache          fc;
     Render::ReconstructionHistory h;
-    const auto ra = Render::reconstruct(mesh, x0, failed, particle, &h, &damage, ro);
+    const auto                    ra =
+      Render::reconstruct(mesh, x0, failed, particle, &h, &damage, ro);
     Render::surface_meshes(ra, none, &fc, &x0);
     const double angle = 40 * M_PI / 180, n = std::sqrt(14.);
-    const double u[3] = {1 / n, 2 / n, 3 / n}, c = std::cos(angle), si = std::sin(angle);
-    auto         xb = x0;
+    const double u[3] = {1 / n, 2 / n, 3 / n}, c = std::cos(angle),
+                 si = std::sin(angle);
+    auto xb         = x0;
     for (unsigned int v = 0; v < n_nodes; ++v)
       {
-        const double *p  = &x0[3 * v];
-        const double  up = u[0] * p[0] + u[1] * p[1] + u[2] * p[2];
-        const double  cr[3] = {u[1] * p[2] - u[2] * p[1], u[2] * p[0] - u[0] * p[2],
+        const double *p     = &x0[3 * v];
+        const double  up    = u[0] * p[0] + u[1] * p[1] + u[2] * p[2];
+        const double  cr[3] = {u[1] * p[2] - u[2] * p[1],
+                               u[2] * p[0] - u[0] * p[2],
                                u[0] * p[1] - u[1] * p[0]};
         for (unsigned int d = 0; d < 3; ++d)
-          xb[3 * v + d] = c * p[d] + si * cr[d] + (1 - c) * up * u[d] + 0.3 * (d + 1);
+          xb[3 * v + d] =
+            c * p[d] + si * cr[d] + (1 - c) * up * u[d] + 0.3 * (d + 1);
       }
-    const auto rb    = Render::reconstruct(mesh, xb, failed, particle, &h, &damage, ro);
+    const auto rb =
+      Render::reconstruct(mesh, xb, failed, particle, &h, &damage, ro);
     const auto moved = Render::surface_meshes(rb, none, &fc, &xb);
-    deallog << "turned and moved: " << fc.n_fragments_reused << " of " << rb.n_fragments
-            << " fragment surfaces from the cache" << std::endl;
+    deallog << "turned and moved: " << fc.n_fragments_reused << " of "
+            << rb.n_fragments << " fragment surfaces from the cache"
+            << std::endl;
     AssertThrow(rb.n_fragments > 0 && fc.n_fragments_reused == rb.n_fragments,
                 ExcMessage("rigidly moved fragments were built again"));
     const auto fresh_b = Render::surface_meshes(rb, none);
@@ -300,14 +326,17 @@ main()
               }
             worst_b = std::max(worst_b, best);
           }
-    check_below("fragments from the cache against built afresh [m]", worst_b, 1e-12);
+    check_below("fragments from the cache against built afresh [m]",
+                worst_b,
+                1e-12);
     auto xc = xb;
     for (unsigned int v = 0; v < n_nodes; ++v)
       xc[3 * v] *= 1.01;
-    const auto rc = Render::reconstruct(mesh, xc, failed, particle, &h, &damage, ro);
+    const auto rc =
+      Render::reconstruct(mesh, xc, failed, particle, &h, &damage, ro);
     Render::surface_meshes(rc, none, &fc, &xc);
-    deallog << "stretched by 1 %: fragment surfaces from the cache: " << fc.n_fragments_reused
-            << std::endl;
+    deallog << "stretched by 1 %: fragment surfaces from the cache: "
+            << fc.n_fragments_reused << std::endl;
     AssertThrow(fc.n_fragments_reused == 0,
                 ExcMessage("a fragment stretched by 1 % came from the cache"));
   }

@@ -20,14 +20,7 @@
 
 #include <shatter/output/state_file.h>
 
-#include "../tests.h"
-#include "fractured_box.h"
 #include <CGAL/Polygon_mesh_processing/measure.h>
-
-#include "cleanup.h"
-#include "reconstruction.h"
-#include "renderer.h"
-
 #include <vtkCellArray.h>
 #include <vtkNew.h>
 #include <vtkOBJReader.h>
@@ -35,11 +28,18 @@
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <cstring>
 #include <map>
 #include <set>
+
+#include "../tests.h"
+
+#include "cleanup.h"
+#include "fractured_box.h"
+#include "reconstruction.h"
+#include "renderer.h"
 
 using namespace shatter;
 using namespace shatter_tests;
@@ -51,8 +51,8 @@ namespace
   closed_and_volume(vtkPolyData *poly)
   {
     std::map<std::pair<vtkIdType, vtkIdType>, int> edges;
-    double                                         V = 0;
-    vtkCellArray *                                 polys = poly->GetPolys();
+    double                                         V     = 0;
+    vtkCellArray                                  *polys = poly->GetPolys();
     polys->InitTraversal();
     vtkIdType        n;
     const vtkIdType *ids;
@@ -85,12 +85,12 @@ int
 main()
 {
   initlog();
-  namespace fs = std::filesystem;
-  const fs::path run = "run";
-  const auto     box = fractured_box(run);
-  const auto &mesh = box.mesh;
-  const auto &x = box.x, &damage = box.damage;
-  const auto &failed = box.failed, &particle = box.particle;
+  namespace fs        = std::filesystem;
+  const fs::path run  = "run";
+  const auto     box  = fractured_box(run);
+  const auto    &mesh = box.mesh;
+  const auto    &x = box.x, &damage = box.damage;
+  const auto    &failed = box.failed, &particle = box.particle;
   write_state(box, x, 1e-3, (run / "render" / "state_0000.bin").string());
 
   // The owners the renderer draws (fragments and particle pieces) and
@@ -100,9 +100,10 @@ main()
   Render::ReconstructionOptions ro;
   ro.damage_threshold = 0.5;
   ro.rotate           = true;
-  const auto r      = Render::reconstruct(mesh, x, failed, particle, &history, &damage, ro);
-  const auto meshes = Render::surface_meshes(r);
-  const std::size_t owners = meshes.size();
+  const auto r =
+    Render::reconstruct(mesh, x, failed, particle, &history, &damage, ro);
+  const auto        meshes        = Render::surface_meshes(r);
+  const std::size_t owners        = meshes.size();
   double            pieces_volume = 0;
   for (const auto &sm : meshes)
     pieces_volume += CGAL::Polygon_mesh_processing::volume(*sm.mesh);
@@ -121,8 +122,9 @@ main()
     {
       params.mesh_export = format;
       Render::render_run(run.string(), params);
-      const std::string file = (run / "meshes" / ("frame_0000." + format)).string();
-      vtkPolyData *     poly = nullptr;
+      const std::string file =
+        (run / "meshes" / ("frame_0000." + format)).string();
+      vtkPolyData         *poly = nullptr;
       vtkNew<vtkPLYReader> ply;
       vtkNew<vtkOBJReader> obj;
       if (format == "ply")
@@ -138,11 +140,14 @@ main()
           poly = obj->GetOutput();
         }
       const auto [closed, volume] = closed_and_volume(poly);
-      deallog << format << ": read back by VTK, closed: " << (closed ? "yes" : "NO")
+      deallog << format
+              << ": read back by VTK, closed: " << (closed ? "yes" : "NO")
               << std::endl;
       AssertThrow(closed, ExcMessage(format + ": the surface is not closed"));
-      check_relative(format + ": enclosed volume [m^3] against the pieces'", volume,
-                     pieces_volume, 1e-5);
+      check_relative(format + ": enclosed volume [m^3] against the pieces'",
+                     volume,
+                     pieces_volume,
+                     1e-5);
 
       // Pieces: PLY face records (uchar 3, 3 x int, int piece, uchar
       // particle) after the vertices (6 floats, 3 uchar); OBJ objects.
@@ -180,8 +185,8 @@ main()
       deallog << format << ": one piece per fragment and particle: "
               << (pieces.size() == owners ? "yes" : "NO") << std::endl;
       AssertThrow(pieces.size() == owners,
-                  ExcMessage(format + ": " + std::to_string(pieces.size()) + " pieces, " +
-                             std::to_string(owners) + " owners"));
+                  ExcMessage(format + ": " + std::to_string(pieces.size()) +
+                             " pieces, " + std::to_string(owners) + " owners"));
     }
   deallog << "OK" << std::endl;
 }

@@ -9,13 +9,14 @@
 #include <vtkNew.h>
 #include <vtkPNGReader.h>
 
-#include "../tests.h"
-#include "cube_soup.h"
-#include "renderer.h"
-
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+
+#include "../tests.h"
+
+#include "cube_soup.h"
+#include "renderer.h"
 
 using namespace shatter;
 using namespace shatter_tests;
@@ -24,7 +25,9 @@ namespace
 {
   /** Pixels brighter than the (black) background. */
   std::vector<std::uint8_t>
-  coverage(const unsigned char *rgb, const unsigned int n, const unsigned int stride)
+  coverage(const unsigned char *rgb,
+           const unsigned int   n,
+           const unsigned int   stride)
   {
     std::vector<std::uint8_t> c(n);
     for (unsigned int i = 0; i < n; ++i)
@@ -45,7 +48,8 @@ namespace
         const std::size_t base = h.size();
         for (const auto &q : p)
           {
-            while (h.size() >= base + 2 && cross(h[h.size() - 2], h.back(), q) <= 0)
+            while (h.size() >= base + 2 &&
+                   cross(h[h.size() - 2], h.back(), q) <= 0)
               h.pop_back();
             h.push_back(q);
           }
@@ -67,9 +71,9 @@ main()
 {
   initlog();
   // A unit cube centred at (0.6, 0, 0.1).
-  const double         c[3] = {0.6, 0, 0.1};
+  const double               c[3] = {0.6, 0, 0.1};
   const Render::TriangleSoup cube = cube_soup(c[0], c[1], c[2]);
-  Render::RenderParameters p;
+  Render::RenderParameters   p;
   p.width           = 320;
   p.height          = 240;
   p.supersampling   = 1;
@@ -82,7 +86,8 @@ main()
   p.shadows         = false;
   p.background      = {{0, 0, 0}};
   Render::Renderer renderer(p);
-  renderer.frame_camera(std::vector<double>(cube.position.begin(), cube.position.end()));
+  renderer.frame_camera(
+    std::vector<double>(cube.position.begin(), cube.position.end()));
   renderer.write_povray(cube, {}, {}, {}, "cube.pov");
 
   // Ray-traced by POV-Ray (no display, no anti-aliasing).
@@ -90,29 +95,34 @@ main()
     "povray +W320 +H240 -A -D +FN +Ocube.png -GA +Icube.pov > povray.log 2>&1";
   const int rc = std::system(cmd.c_str());
   deallog << "povray ran: " << (rc == 0 ? "yes" : "NO") << std::endl;
-  AssertThrow(rc == 0, ExcMessage("povray failed or is not installed (see povray.log)"));
+  AssertThrow(rc == 0,
+              ExcMessage("povray failed or is not installed (see povray.log)"));
   vtkNew<vtkPNGReader> reader;
   reader->SetFileName("cube.png");
   reader->Update();
   vtkImageData *image = reader->GetOutput();
   int           dims[3];
   image->GetDimensions(dims);
-  AssertThrow(dims[0] == 320 && dims[1] == 240, ExcMessage("povray image of the wrong size"));
+  AssertThrow(dims[0] == 320 && dims[1] == 240,
+              ExcMessage("povray image of the wrong size"));
   const unsigned int n_comp = image->GetNumberOfScalarComponents();
   // VTK's rows run bottom-up, as OpenGL's.
-  const auto pov = coverage(static_cast<unsigned char *>(image->GetScalarPointer()),
-                            320 * 240, n_comp);
+  const auto pov =
+    coverage(static_cast<unsigned char *>(image->GetScalarPointer()),
+             320 * 240,
+             n_comp);
   const auto gl_image = renderer.render(cube, {}, {}, {});
   const auto gl       = coverage(gl_image.rgb.data(), 320 * 240, 3);
 
   // The projection: corners in normalised device coordinates.
-  const double                       t = std::tan(0.5 * p.field_of_view * M_PI / 180);
-  const double                       aspect = double(p.width) / p.height;
+  const double t      = std::tan(0.5 * p.field_of_view * M_PI / 180);
+  const double aspect = double(p.width) / p.height;
   std::vector<std::array<double, 2>> corners;
   for (int i = 0; i < 8; ++i)
     {
-      const double x = c[0] + ((i & 1) ? 0.5 : -0.5), y = c[1] + ((i & 2) ? 0.5 : -0.5),
-                   z = c[2] + ((i & 4) ? 0.5 : -0.5);
+      const double x     = c[0] + ((i & 1) ? 0.5 : -0.5),
+                   y     = c[1] + ((i & 2) ? 0.5 : -0.5),
+                   z     = c[2] + ((i & 4) ? 0.5 : -0.5);
       const double depth = y + D;
       corners.push_back({{x / (depth * t * aspect), z / (depth * t)}});
     }
@@ -127,11 +137,13 @@ main()
             covered += 1;
             cx += i % 320;
           }
-      check_relative(name + ": covered fraction of the pixels", covered / (320 * 240), expected,
+      check_relative(name + ": covered fraction of the pixels",
+                     covered / (320 * 240),
+                     expected,
                      0.02);
       cx /= std::max(1., covered);
-      deallog << name << ": the cube is right of the centre: " << (cx > 160 ? "yes" : "NO")
-              << std::endl;
+      deallog << name << ": the cube is right of the centre: "
+              << (cx > 160 ? "yes" : "NO") << std::endl;
       AssertThrow(cx > 160, ExcMessage(name + ": the image is mirrored"));
     }
   double both = 0, either = 0;
@@ -141,6 +153,7 @@ main()
       either += pov[i] || gl[i];
     }
   check_below("1 - intersection over union of the POV-Ray and OpenGL pixels",
-              1 - both / either, 0.05);
+              1 - both / either,
+              0.05);
   deallog << "OK" << std::endl;
 }

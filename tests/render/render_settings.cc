@@ -5,10 +5,11 @@
 // renderer's), its Render values are read; a fixed camera at its target is
 // refused naming the entries (it rendered blank frames).
 
-#include "../tests.h"
-#include "renderer.h"
-
 #include <fstream>
+
+#include "../tests.h"
+
+#include "renderer.h"
 
 using namespace shatter;
 using namespace shatter_tests;
@@ -42,20 +43,23 @@ int
 main()
 {
   initlog();
-  const std::string typo = refusal("subsection Render\n  set Resolutoin = 640, 360\nend\n");
-  check_below("an unknown Render entry is refused with the file, line 2 and the entry (0: yes)",
-              typo.find("render_settings.prm") != std::string::npos &&
-                  typo.find("Line <2>") != std::string::npos &&
-                  typo.find("Resolutoin") != std::string::npos ?
-                0 :
-                1,
-              0.5);
+  const std::string typo =
+    refusal("subsection Render\n  set Resolutoin = 640, 360\nend\n");
+  check_below(
+    "an unknown Render entry is refused with the file, line 2 and the entry (0: yes)",
+    typo.find("render_settings.prm") != std::string::npos &&
+        typo.find("Line <2>") != std::string::npos &&
+        typo.find("Resolutoin") != std::string::npos ?
+      0 :
+      1,
+    0.5);
   // A scene file: other subsections with entries the renderer does not know.
   {
     std::ofstream out("render_settings.prm");
-    out << "subsection Simulation  # the scene's\n  set End time = 1\nend\n"
-           "subsection Render # the renderer's\n  set Resolution = 640, 360\nend\n"
-           "subsection Material steel\n  set Density = 7850\nend\n";
+    out
+      << "subsection Simulation  # the scene's\n  set End time = 1\nend\n"
+         "subsection Render # the renderer's\n  set Resolution = 640, 360\nend\n"
+         "subsection Material steel\n  set Density = 7850\nend\n";
   }
   dealii::ParameterHandler prm;
   Render::RenderParameters::declare_parameters(prm);
@@ -71,9 +75,10 @@ main()
     {
       read = false;
     }
-  check_below("a scene file: its Render values read, its own subsections left alone (0: yes)",
-              read ? 0 : 1,
-              0.5);
+  check_below(
+    "a scene file: its Render values read, its own subsections left alone (0: yes)",
+    read ? 0 : 1,
+    0.5);
   const std::string camera = refusal("subsection Render\n  set Camera = fixed\n"
                                      "  set Camera position = 1, 2, 3\n"
                                      "  set Camera target = 1, 2, 3\nend\n");

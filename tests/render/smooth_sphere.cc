@@ -11,15 +11,16 @@
 // same ball with a Feature angle of 1 degree (every facet its own normal)
 // exceeds it -- the bound sees the facets.
 
-#include "../tests.h"
-#include "renderer.h"
-#include "fractured_box.h"
-
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/tria.h>
 
 #include <cmath>
 #include <filesystem>
+
+#include "../tests.h"
+
+#include "fractured_box.h"
+#include "renderer.h"
 
 using namespace shatter;
 using namespace shatter_tests;
@@ -83,17 +84,20 @@ namespace
     s.add("radius", std::vector<double>(nv, 0.));
     s.add("damage", std::vector<double>(nv, 0.));
     s.write((run / "render" / "state_0000.bin").string());
-    deallog << "ball: " << n << " tetrahedra, " << nv << " vertices" << std::endl;
+    deallog << "ball: " << n << " tetrahedra, " << nv << " vertices"
+            << std::endl;
   }
 
   /** Largest luminance step inside the disc, and the disc's radius [px]. */
   std::pair<double, double>
-  largest_step(const Render::Image &img, const std::array<double, 3> &background)
+  largest_step(const Render::Image         &img,
+               const std::array<double, 3> &background)
   {
     const unsigned int w = img.width, h = img.height;
     auto               L = [&](const unsigned int i, const unsigned int j) {
       const std::size_t p = 3 * (std::size_t(j) * w + i);
-      return 0.2126 * img.rgb[p] + 0.7152 * img.rgb[p + 1] + 0.0722 * img.rgb[p + 2];
+      return 0.2126 * img.rgb[p] + 0.7152 * img.rgb[p + 1] +
+             0.0722 * img.rgb[p + 2];
     };
     std::vector<bool> ball(std::size_t(w) * h);
     unsigned int      area = 0;
@@ -116,7 +120,9 @@ namespace
             for (int a = -2; a <= 2 && inside; ++a)
               inside = ball[std::size_t(j + b) * w + i + a];
           if (inside)
-            step = std::max({step, std::abs(L(i + 1, j) - L(i, j)), std::abs(L(i, j + 1) - L(i, j))});
+            step = std::max({step,
+                             std::abs(L(i + 1, j) - L(i, j)),
+                             std::abs(L(i, j + 1) - L(i, j))});
         }
     return {step, std::sqrt(area / M_PI)};
   }
@@ -147,12 +153,12 @@ main()
     {
       p.feature_angle = angle;
       Render::render_run(run.string(), p);
-      const auto img       = read_png((run / "images" / "frame_0000.png").string());
-      const auto [s, r]    = largest_step(img, p.background);
-      const double bound   = 4 * 255 / r;
+      const auto img = read_png((run / "images" / "frame_0000.png").string());
+      const auto [s, r]  = largest_step(img, p.background);
+      const double bound = 4 * 255 / r;
       deallog << "Feature angle " << angle << ": disc radius " << fmt(r, 2)
-              << " px, largest step " << fmt(s, 1) << " levels, smooth-shading bound "
-              << fmt(bound, 2) << std::endl;
+              << " px, largest step " << fmt(s, 1)
+              << " levels, smooth-shading bound " << fmt(bound, 2) << std::endl;
       if (angle > 10)
         {
           smooth = s;

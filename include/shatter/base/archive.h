@@ -78,7 +78,8 @@ namespace shatter
             std::uint64_t n = x.size();
             raw(&n, sizeof(n));
             using E = typename T::value_type;
-            if constexpr (std::is_trivially_copyable_v<E> && !std::is_same_v<E, bool>)
+            if constexpr (std::is_trivially_copyable_v<E> &&
+                          !std::is_same_v<E, bool>)
               raw(x.data(), n * sizeof(E));
             else
               for (auto &e : x)
@@ -95,8 +96,9 @@ namespace shatter
           }
         else if constexpr (is_unordered_map<T>::value)
           {
-            std::vector<std::pair<typename T::key_type, typename T::mapped_type>> v(
-              x.begin(), x.end());
+            std::vector<
+              std::pair<typename T::key_type, typename T::mapped_type>>
+              v(x.begin(), x.end());
             std::sort(v.begin(), v.end(), [](const auto &a, const auto &b) {
               return a.first < b.first;
             });
@@ -175,7 +177,8 @@ namespace shatter
         if constexpr (is_vector<T>::value)
           {
             using E = typename T::value_type;
-            if constexpr (std::is_trivially_copyable_v<E> && !std::is_same_v<E, bool>)
+            if constexpr (std::is_trivially_copyable_v<E> &&
+                          !std::is_same_v<E, bool>)
               {
                 const std::uint64_t n = length(sizeof(E));
                 x.resize(n);

@@ -53,7 +53,8 @@ namespace shatter
      * each: "Path: new, 'v'", "Path: 'a' -> 'b'", "Path: 'v', gone".
      */
     std::vector<std::string>
-    changed_entries(const std::string &then, const std::vector<std::string> &now);
+    changed_entries(const std::string              &then,
+                    const std::vector<std::string> &now);
   } // namespace Checkpoint
 } // namespace shatter
 

@@ -60,8 +60,8 @@ namespace shatter
       key(const long i, const long j, const long k)
       {
         const std::uint64_t o = 1ULL << 20;
-        return spread(std::uint64_t(i + o)) << 2 | spread(std::uint64_t(j + o)) << 1 |
-               spread(std::uint64_t(k + o));
+        return spread(std::uint64_t(i + o)) << 2 |
+               spread(std::uint64_t(j + o)) << 1 | spread(std::uint64_t(k + o));
       }
 
       /** The key of the cell of @p x. */
@@ -184,8 +184,8 @@ namespace shatter
      */
     struct Moves
     {
-      static constexpr double big = std::numeric_limits<double>::max();
-      double max2 = 0;
+      static constexpr double big  = std::numeric_limits<double>::max();
+      double                  max2 = 0;
       double lo[3] = {big, big, big}, hi[3] = {-big, -big, -big};
       /** Add the move from @p xb to @p x. */
       void
@@ -264,8 +264,8 @@ namespace shatter
     struct NodeRecords
     {
       const unsigned int *slot;
-      double *            xv;
-      const double *      x_build;
+      double             *xv;
+      const double       *x_build;
     };
 
     /** A neighbour list over nodes whose records the node pass writes

@@ -26,9 +26,9 @@ namespace shatter
      */
     template <typename Result, typename Function>
     Result
-    chunked_reduce(const unsigned int begin,
-                   const unsigned int end,
-                   const Function &   f,
+    chunked_reduce(const unsigned int   begin,
+                   const unsigned int   end,
+                   const Function      &f,
                    std::vector<Result> &partials)
     {
       const unsigned int n_chunks =

@@ -31,7 +31,7 @@ namespace shatter
        * Read the file (throws ExcInput if it cannot be opened).  The text is
        * kept so that later errors can name the line of an entry.
        */
-      InputFile(const std::string &             filename,
+      InputFile(const std::string              &filename,
                 const std::vector<std::string> &overrides = {});
 
       /**
@@ -72,8 +72,8 @@ namespace shatter
        *  overflows); @p chain holds the canonical names of the including
        *  files. */
       static void
-      check_includes(const std::string &             file,
-                     const std::string &             content,
+      check_includes(const std::string              &file,
+                     const std::string              &content,
                      const std::vector<std::string> &chain);
 
       /** Refuse an entry set twice in one subsection of one file (deal.II
@@ -127,17 +127,17 @@ namespace shatter
      * silent default.
      */
     std::string
-    get_required_selection(ParameterHandler &  prm,
-                           const InputFile &   input,
-                           const std::string & path,
-                           const std::string & entry,
-                           const std::string & options);
+    get_required_selection(ParameterHandler  &prm,
+                           const InputFile   &input,
+                           const std::string &path,
+                           const std::string &entry,
+                           const std::string &options);
 
     /**
      * Throw ExcInput with "where: entry 'name' = value: message".
      */
     [[noreturn]] void
-    throw_entry_error(const InputFile &  input,
+    throw_entry_error(const InputFile   &input,
                       const std::string &path,
                       const std::string &entry,
                       const std::string &message);

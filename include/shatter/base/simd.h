@@ -169,7 +169,7 @@ namespace shatter
 
     /** a[idx[l]] = v[l] on the lanes of @p good. */
     SHATTER_SIMD_INLINE void
-    scatter(double *                a,
+    scatter(double *a,
             const unsigned int (&idx)[width],
             const bool (&good)[width],
             const Batch v)
@@ -218,14 +218,14 @@ namespace shatter
     SHATTER_SIMD_INLINE Batch
     log(const Batch x_in)
     {
-      const Batch x    = max(x_in, Batch{} + std::numeric_limits<double>::min());
+      const Batch x = max(x_in, Batch{} + std::numeric_limits<double>::min());
       const Mask  bits = (Mask)x;
       // x = 2^k m, m in [sqrt(1/2), sqrt(2)).
-      Mask        k    = (bits >> 52) - 1023;
-      const Mask  mb   = (bits & 0x000FFFFFFFFFFFFFLL) | 0x3FF0000000000000LL;
-      Batch       m    = (Batch)mb;
-      const Mask  big  = m > 1.41421356237309504880;
-      m                = select(big, 0.5 * m, m);
+      Mask       k   = (bits >> 52) - 1023;
+      const Mask mb  = (bits & 0x000FFFFFFFFFFFFFLL) | 0x3FF0000000000000LL;
+      Batch      m   = (Batch)mb;
+      const Mask big = m > 1.41421356237309504880;
+      m              = select(big, 0.5 * m, m);
       k -= big; // big is -1 where set
       // k as a double: its bits added to those of 1.5 2^52.
       const double magic = 6755399441055744.0;
@@ -246,7 +246,7 @@ namespace shatter
       p              = p * s2 + 1. / 3;
       // ln m = f - 2 s (f / 2) + 2 s s2 p, written so that the leading
       // term is f itself (f - s f = 2 s exactly in real arithmetic).
-      const Batch ln_m = f - s * (f - 2 * s2 * p);
+      const Batch  ln_m   = f - s * (f - 2 * s2 * p);
       const double ln2_hi = 6.93147180369123816490e-01;
       const double ln2_lo = 1.90821492927058770002e-10;
       return kd * ln2_hi + (kd * ln2_lo + ln_m);

@@ -16,7 +16,8 @@ namespace shatter
     inline double
     now()
     {
-      return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+      return std::chrono::duration<double>(
+               std::chrono::steady_clock::now().time_since_epoch())
         .count();
     }
   } // namespace WallClock

@@ -62,8 +62,8 @@ namespace shatter
       void
       serialize(Archive &ar)
       {
-        ar &work &friction &omega2 &dt_motion &n_active &n_mesh_pairs &plane_force &
-          body_force &interface_force;
+        ar &work &friction &omega2 &dt_motion &n_active &n_mesh_pairs
+          &plane_force &body_force &interface_force;
       }
     };
 
@@ -74,10 +74,10 @@ namespace shatter
        * @p bulk_modulus per body (for the penalty stiffness; the nodal
        * volume is State::Nodes::lumped_volume).
        */
-      ContactSolver(const ContactParameters &                params,
+      ContactSolver(const ContactParameters                 &params,
                     const std::vector<RigidPlaneParameters> &planes,
-                    const State::State &                     state,
-                    const std::vector<double> &              bulk_modulus);
+                    const State::State                      &state,
+                    const std::vector<double>               &bulk_modulus);
 
       /**
        * The contact interfaces, each named "FIRST / SECOND": a rigid plane
@@ -129,7 +129,8 @@ namespace shatter
        * temperature).
        */
       void
-      set_heat_capacity(std::vector<double> density, std::vector<double> specific_heat)
+      set_heat_capacity(std::vector<double> density,
+                        std::vector<double> specific_heat)
       {
         heat_density       = std::move(density);
         heat_specific_heat = std::move(specific_heat);
@@ -234,11 +235,11 @@ namespace shatter
       int
       nearest_segment(const StepContext &c,
                       const unsigned int k,
-                      double &           g,
-                      double *           n,
-                      double *           l,
-                      Partial &          r,
-                      double *           g_now = nullptr) const;
+                      double            &g,
+                      double            *n,
+                      double            *l,
+                      Partial           &r,
+                      double            *g_now = nullptr) const;
       /** Kinematic enforcement: the impulses of the pairs found (serial,
        *  in slave order), as forces for the next kick. */
       void
@@ -246,7 +247,10 @@ namespace shatter
       /** Kinematic enforcement: put @p heat [J] into the elements around
        *  the slave and the segment of pair @p k; returns what found a home. */
       double
-      deposit_heat(State::State &state, const unsigned int k, const double heat, ContactResult &result);
+      deposit_heat(State::State      &state,
+                   const unsigned int k,
+                   const double       heat,
+                   ContactResult     &result);
       /** Slave @p k's pair with its nearest segment, and the pair force;
        *  whether it touches. */
       bool
@@ -260,7 +264,7 @@ namespace shatter
       /** After erosion: the last search's candidates, remapped, plus the
        *  new segments' and new slaves' (or leave a full search due). */
       void
-      update_candidates(const State::State &             state,
+      update_candidates(const State::State              &state,
                         const std::vector<unsigned int> &old_keys,
                         const std::vector<unsigned int> &old_slaves,
                         const std::vector<unsigned int> &old_offset,
@@ -335,16 +339,16 @@ namespace shatter
       bool                      search_needed = true;
       double                    travel        = 0;
       /** The candidate lists' skin [m]. */
-      Neighbours::Skin          skin;
+      Neighbours::Skin skin;
       /** Scratch of search(): the occupied cells of the segments' boxes. */
-      Neighbours::CellTable     cells;
+      Neighbours::CellTable cells;
       /** Relative speed bound of contact nodes in the last step [m/s]. */
-      double                    last_span = std::numeric_limits<double>::max();
-      double                    h_min         = 0;
-      unsigned int              searches      = 0;
-      double                    search_time   = 0;
+      double       last_span   = std::numeric_limits<double>::max();
+      double       h_min       = 0;
+      unsigned int searches    = 0;
+      double       search_time = 0;
 
-      std::vector<Pair> previous_pairs;
+      std::vector<Pair>                        previous_pairs;
       std::vector<std::array<unsigned int, 3>> previous_segment_nodes;
       /** Plane contacts of the last step: slave, plane, force. */
       struct PlaneContact
@@ -380,12 +384,15 @@ namespace shatter
       void
       serialize(Archive &ar)
       {
-        ar &face_segment &incremental_updates &face_neighbour &node_bulk &n_bodies &segments &slaves &slave_particle &slave_stiffness &segment_geometry &
-          geometry_segments &normal_slaves &slave_segment_offset &slave_segments &
-          normal &friction_mesh &friction_plane &offset_mesh &offset_plane &last_mesh &
-          last_plane &stiffness_mesh &candidate_offset &candidates &search_needed &travel &skin &
-          last_span &h_min &searches &search_time &previous_pairs &
-          previous_segment_nodes &previous_plane_contacts &best &found &on_plane &plane_f;
+        ar &face_segment &incremental_updates &face_neighbour &node_bulk
+          &n_bodies &segments &slaves &slave_particle &slave_stiffness
+            &segment_geometry &geometry_segments &normal_slaves
+              &slave_segment_offset &slave_segments &normal &friction_mesh
+                &friction_plane &offset_mesh &offset_plane &last_mesh
+                  &last_plane &stiffness_mesh &candidate_offset &candidates
+                    &search_needed &travel &skin &last_span &h_min &searches
+                      &search_time &previous_pairs &previous_segment_nodes &
+                        previous_plane_contacts &best &found &on_plane &plane_f;
         // Derived from the plane arrays: anew after a checkpoint is
         // written or read (a restart reads into a solver that setup() has
         // already used).

@@ -61,7 +61,8 @@ namespace shatter
       static void
       declare_parameters(ParameterHandler &prm);
       void
-      parse_parameters(ParameterHandler &prm, const Parameters::InputFile &input);
+      parse_parameters(ParameterHandler            &prm,
+                       const Parameters::InputFile &input);
     };
 
     /**
@@ -70,7 +71,7 @@ namespace shatter
      */
     struct RigidPlaneParameters
     {
-      std::string  name;
+      std::string name;
       /** A point of the plane at t = 0 [m]. */
       Tensor<1, 3> point;
       /** Unit normal pointing out of the rigid half-space. */
@@ -94,8 +95,8 @@ namespace shatter
       /**
        * A kinematic wall gives a mesh node back the normal momentum it
        * took at impact as the unloading wave arrives (Time::NodeKick,
-       * doc/theory.md section 8, wave release); false: the plain constraint, an inelastic
-       * collision of every node it stops.
+       * doc/theory.md section 8, wave release); false: the plain constraint, an
+       * inelastic collision of every node it stops.
        */
       bool wave_release = true;
       /**
@@ -112,9 +113,9 @@ namespace shatter
       static void
       declare_parameters(ParameterHandler &prm);
       void
-      parse_parameters(ParameterHandler &           prm,
+      parse_parameters(ParameterHandler            &prm,
                        const Parameters::InputFile &input,
-                       const std::string &          path);
+                       const std::string           &path);
     };
   } // namespace Contact
 } // namespace shatter

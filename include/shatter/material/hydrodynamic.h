@@ -32,39 +32,39 @@ namespace shatter
     /** Pointers to the per-element state of the hydrodynamic model. */
     struct HydroState
     {
-      double *       deviator;       ///< s_bar, 6 per element [Pa]
-      double *       pressure;       ///< p (EOS part, without q) [Pa]
-      double *       energy;         ///< specific internal energy e [J/kg]
-      double *       plastic_strain; ///< eps_p [-]
-      double *       yield_stress;   ///< static flow stress [Pa]
-      double *       plastic_rate;   ///< of the last plastic step [1/s]
-      double *       temperature;    ///< T [K]
-      double *       damage;         ///< phi (Lemaitre) [-]
-      double *       fracture;       ///< Johnson-Cook damage sum [-]
-      double *       strength;       ///< brittle strength per element [Pa]
-      std::uint8_t * failed;         ///< 1 when the element has failed
-      double *       stress;         ///< Cauchy stress for output [Pa]
-      const double * volume0;        ///< V_0 [m^3]
-      const double * jacobian;       ///< J_n before this step's update [-]
-      double *       jacobian_eos;   ///< J of the EOS (nodal average or J) [-]
+      double       *deviator;       ///< s_bar, 6 per element [Pa]
+      double       *pressure;       ///< p (EOS part, without q) [Pa]
+      double       *energy;         ///< specific internal energy e [J/kg]
+      double       *plastic_strain; ///< eps_p [-]
+      double       *yield_stress;   ///< static flow stress [Pa]
+      double       *plastic_rate;   ///< of the last plastic step [1/s]
+      double       *temperature;    ///< T [K]
+      double       *damage;         ///< phi (Lemaitre) [-]
+      double       *fracture;       ///< Johnson-Cook damage sum [-]
+      double       *strength;       ///< brittle strength per element [Pa]
+      std::uint8_t *failed;         ///< 1 when the element has failed
+      double       *stress;         ///< Cauchy stress for output [Pa]
+      const double *volume0;        ///< V_0 [m^3]
+      const double *jacobian;       ///< J_n before this step's update [-]
+      double       *jacobian_eos;   ///< J of the EOS (nodal average or J) [-]
       /** Nodal volume ratios for averaged nodal pressure, or nullptr. */
-      const double *                      nodal_ratio;
+      const double *nodal_ratio;
       /** Per node: its set of unfailed elements changed (nodal pressure). */
-      const std::uint8_t *                nodal_changed;
-      const std::array<unsigned int, 4> * nodes;
+      const std::uint8_t                *nodal_changed;
+      const std::array<unsigned int, 4> *nodes;
       /** (1 - eta) W_p per mass [J/kg] (EOS with temperature), or nullptr. */
       double *stored_energy = nullptr;
       /** Smeared-crack model (State::Elements::crack_*), or nullptr. */
-      double *       crack_damage = nullptr;
-      double *       crack_kappa  = nullptr;
-      double *       crack_strain = nullptr;
-      double *       crack_rate   = nullptr;
-      double *       crack_energy = nullptr;
-      double *       crack_normal = nullptr;
-      std::uint8_t * cracked      = nullptr;
+      double       *crack_damage = nullptr;
+      double       *crack_kappa  = nullptr;
+      double       *crack_strain = nullptr;
+      double       *crack_rate   = nullptr;
+      double       *crack_energy = nullptr;
+      double       *crack_normal = nullptr;
+      std::uint8_t *cracked      = nullptr;
       /** q of the last step (State::Elements::viscous_pressure), or nullptr
        *  without a viscosity. */
-      double *       viscous_pressure = nullptr;
+      double *viscous_pressure = nullptr;
     };
 
     /** What the element kernel gets back from the law after a step. */
@@ -109,10 +109,10 @@ namespace shatter
         , jc_fracture(p.jc_fracture)
         , brittle(p.brittle)
       {
-        crack_ratio      = brit.compressive_strength > 0 ?
-                             brit.tensile_strength / brit.compressive_strength :
-                             0.;
-        crack_speed      = brit.crack_speed_ratio * p.rayleigh_speed();
+        crack_ratio = brit.compressive_strength > 0 ?
+                        brit.tensile_strength / brit.compressive_strength :
+                        0.;
+        crack_speed = brit.crack_speed_ratio * p.rayleigh_speed();
         if constexpr (mie_gruneisen)
           if (thermal)
             tabulate_isentrope();
@@ -131,12 +131,13 @@ namespace shatter
       {
         const unsigned int n = isentrope_points;
         isentrope_e.assign(n + 1, 0.);
-        const double h  = (isentrope_hi - isentrope_lo) / n;
-        const double k0 = rho0 * mg.c0 * mg.c0;
+        const double h    = (isentrope_hi - isentrope_lo) / n;
+        const double k0   = rho0 * mg.c0 * mg.c0;
         auto         rate = [&](const double mu, const double e) {
-          const double d  = std::max(1 - (mg.s - 1) * mu, 0.05);
+          const double d = std::max(1 - (mg.s - 1) * mu, 0.05);
           const double pH = mu > 0 ? k0 * mu * (1 + mu) / (d * d) : k0 * mu;
-          const double p  = (1 - 0.5 * mg.gamma0 * mu) * pH + mg.gamma0 * rho0 * (1 + mu) * e;
+          const double p =
+            (1 - 0.5 * mg.gamma0 * mu) * pH + mg.gamma0 * rho0 * (1 + mu) * e;
           return p / (rho0 * (1 + mu) * (1 + mu));
         };
         const int zero = static_cast<int>(std::lround(-isentrope_lo / h));
@@ -146,8 +147,10 @@ namespace shatter
             for (int i = zero; dir > 0 ? i < int(n) : i > 0; i += dir)
               {
                 const double mu = isentrope_lo + i * h, s = dir * h;
-                const double k1 = rate(mu, e), k2 = rate(mu + s / 2, e + s / 2 * k1),
-                             k3 = rate(mu + s / 2, e + s / 2 * k2), k4 = rate(mu + s, e + s * k3);
+                const double k1 = rate(mu, e),
+                             k2 = rate(mu + s / 2, e + s / 2 * k1),
+                             k3 = rate(mu + s / 2, e + s / 2 * k2),
+                             k4 = rate(mu + s, e + s * k3);
                 e += s / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
                 isentrope_e[i + dir] = e;
               }
@@ -165,10 +168,12 @@ namespace shatter
       DEAL_II_ALWAYS_INLINE double
       isentrope_temperature(const double mu) const
       {
-        const double x = (std::min(std::max(mu, isentrope_lo), isentrope_hi) - isentrope_lo) /
-                         (isentrope_hi - isentrope_lo) * isentrope_points;
-        const unsigned int i = std::min(static_cast<unsigned int>(x), isentrope_points - 1);
-        const double       w = x - i;
+        const double x =
+          (std::min(std::max(mu, isentrope_lo), isentrope_hi) - isentrope_lo) /
+          (isentrope_hi - isentrope_lo) * isentrope_points;
+        const unsigned int i =
+          std::min(static_cast<unsigned int>(x), isentrope_points - 1);
+        const double w = x - i;
         return (1 - w) * isentrope_e[i] + w * isentrope_e[i + 1];
       }
 
@@ -200,22 +205,23 @@ namespace shatter
       flow_stress(const Batch eps,
                   const Batch rate,
                   const Batch T,
-                  Batch &     sigma_y,
-                  Batch &     d_eps,
-                  Batch &     d_rate,
-                  Batch &     d_T,
-                  Batch &     static_stress) const
+                  Batch      &sigma_y,
+                  Batch      &d_eps,
+                  Batch      &d_rate,
+                  Batch      &d_T,
+                  Batch      &static_stress) const
       {
         // One power per term: d/deps eps^n = n eps^n / eps.
         const Mask  has_eps   = eps > 0;
         const Batch eps_n     = Simd::select(has_eps, Simd::pow(eps, jc.n), 0.);
         const Batch hardening = jc.A + jc.B * eps_n;
-        const Batch d_hard    = Simd::select(has_eps, (jc.B * jc.n) * eps_n / eps, 0.);
-        const Batch r         = rate * (1 / jc.reference_strain_rate);
+        const Batch d_hard =
+          Simd::select(has_eps, (jc.B * jc.n) * eps_n / eps, 0.);
+        const Batch r = rate * (1 / jc.reference_strain_rate);
         // Below the reference rate the rate term is 1 (no softening).
-        const Mask  fast        = r > 1;
-        const Batch rate_term   = Simd::select(fast, 1 + jc.C * Simd::log(r), 1.);
-        const Batch d_rate_term = Simd::select(fast, jc.C / rate, 0.);
+        const Mask  fast      = r > 1;
+        const Batch rate_term = Simd::select(fast, 1 + jc.C * Simd::log(r), 1.);
+        const Batch d_rate_term  = Simd::select(fast, jc.C / rate, 0.);
         Batch       thermal_term = Batch{} + 1, d_thermal = Batch{};
         if (thermal)
           {
@@ -225,7 +231,8 @@ namespace shatter
             const Mask  hot  = Ts > 0;
             const Batch Ts_m = Simd::select(hot, Simd::pow(Ts, jc.m), 0.);
             thermal_term     = 1 - Ts_m;
-            d_thermal = Simd::select(hot & (Ts < 1), (-jc.m / span) * Ts_m / Ts, 0.);
+            d_thermal =
+              Simd::select(hot & (Ts < 1), (-jc.m / span) * Ts_m / Ts, 0.);
           }
         static_stress = hardening * thermal_term;
         sigma_y       = static_stress * rate_term;
@@ -244,15 +251,15 @@ namespace shatter
        * heating are thereby consistent with the return.
        */
       Batch
-      plastic_increment(const Mask  yielding,
-                        const Batch q_trial,
-                        const Batch eps,
-                        const Batch T,
-                        const Batch rho,
+      plastic_increment(const Mask   yielding,
+                        const Batch  q_trial,
+                        const Batch  eps,
+                        const Batch  T,
+                        const Batch  rho,
                         const double dt,
-                        const Batch static_yield,
-                        const Batch last_rate,
-                        Batch &     static_yield_new) const
+                        const Batch  static_yield,
+                        const Batch  last_rate,
+                        Batch       &static_yield_new) const
       {
         const Batch k =
           thermal ? th.taylor_quinney / (rho * th.specific_heat) : Batch{};
@@ -263,12 +270,15 @@ namespace shatter
         // flow stress kept from the last plastic step with its hardening
         // slope n (sigma_y - A) / eps: no power needed.
         const Batch d_eps0 =
-          Simd::select(eps > 0, jc.n * Simd::max(static_yield - jc.A, Batch{}) / eps, 0.);
-        const Batch from_yield =
-          Simd::min(Simd::max((q_trial - static_yield) / (3 * G + d_eps0), Batch{}), hi);
+          Simd::select(eps > 0,
+                       jc.n * Simd::max(static_yield - jc.A, Batch{}) / eps,
+                       0.);
+        const Batch from_yield = Simd::min(
+          Simd::max((q_trial - static_yield) / (3 * G + d_eps0), Batch{}), hi);
         const Batch from_rate = last_rate * dt;
-        Batch       x =
-          Simd::select((last_rate > 0) & (from_rate < hi), from_rate, from_yield);
+        Batch       x         = Simd::select((last_rate > 0) & (from_rate < hi),
+                               from_rate,
+                               from_yield);
         if (!(dt > 0))
           x = from_yield;
         const double rdt  = dt > 0 ? 1 / dt : 0;
@@ -292,12 +302,18 @@ namespace shatter
               -3 * G - d_eps - d_rate * rdt - d_T * k * (q_trial - 6 * G * x);
             const Batch mid  = 0.5 * (lo + hi);
             Batch       next = Simd::select(dg < 0, x - g / dg, mid);
-            next             = Simd::select((next > lo) & (next < hi), next, mid);
-            x                = Simd::select(done, x, next);
+            next = Simd::select((next > lo) & (next < hi), next, mid);
+            x    = Simd::select(done, x, next);
           }
         Batch sy, d_eps, d_rate, d_T, sy0;
-        flow_stress(eps + x, x * rdt, T + k * (q_trial - 3 * G * x) * x, sy, d_eps,
-                    d_rate, d_T, sy0);
+        flow_stress(eps + x,
+                    x * rdt,
+                    T + k * (q_trial - 3 * G * x) * x,
+                    sy,
+                    d_eps,
+                    d_rate,
+                    d_T,
+                    sy0);
         static_yield_new = Simd::select(done, static_yield_new, sy0);
         return x;
       }
@@ -330,7 +346,7 @@ namespace shatter
             const Batch q_trial = Simd::sqrt(1.5 * contract(s, s));
             // The static flow stress changes only in plastic steps: it is
             // kept per element, so elastic elements need no power.
-            const Batch yield = Simd::gather(st.yield_stress, idx);
+            const Batch yield    = Simd::gather(st.yield_stress, idx);
             const Mask  yielding = (q_trial > yield) & Simd::mask(good);
             if (Simd::any(yielding))
               {
@@ -338,28 +354,32 @@ namespace shatter
                 const Batch eps = Simd::gather(st.plastic_strain, idx);
                 const Batch T   = thermal ? Simd::gather(st.temperature, idx) :
                                             Batch{} + th.initial_temperature;
-                Batch static_yield_new = yield;
-                const Batch d_eps = plastic_increment(yielding,
-                                                      q_trial,
-                                                      eps,
-                                                      T,
-                                                      rho,
-                                                      dt,
-                                                      yield,
-                                                      Simd::gather(st.plastic_rate, idx),
-                                                      static_yield_new);
+                Batch       static_yield_new = yield;
+                const Batch d_eps =
+                  plastic_increment(yielding,
+                                    q_trial,
+                                    eps,
+                                    T,
+                                    rho,
+                                    dt,
+                                    yield,
+                                    Simd::gather(st.plastic_rate, idx),
+                                    static_yield_new);
                 const Batch q_new = q_trial - 3 * G * d_eps;
                 const Batch scale = Simd::select(yielding, q_new / q_trial, 1.);
                 for (unsigned int k = 0; k < 6; ++k)
                   s[k] *= scale;
                 // eq. 6: rho c dT = eta s : D_D^p dt = eta sigma_y d eps_p.
-                const Batch T_new =
-                  T + th.taylor_quinney * q_new * d_eps / (rho * th.specific_heat);
+                const Batch T_new = T + th.taylor_quinney * q_new * d_eps /
+                                          (rho * th.specific_heat);
                 const Batch eps_new = eps + d_eps;
                 bool        y[W];
                 for (unsigned int l = 0; l < W; ++l)
                   y[l] = yielding[l] != 0;
-                Simd::scatter(st.plastic_rate, idx, y, d_eps * (dt > 0 ? 1 / dt : 0));
+                Simd::scatter(st.plastic_rate,
+                              idx,
+                              y,
+                              d_eps * (dt > 0 ? 1 / dt : 0));
                 Simd::scatter(st.plastic_strain, idx, y, eps_new);
                 if (thermal)
                   Simd::scatter(st.temperature, idx, y, T_new);
@@ -368,8 +388,10 @@ namespace shatter
                                 idx,
                                 y,
                                 Simd::gather(st.stored_energy, idx) +
-                                  (1 - th.taylor_quinney) * q_new * d_eps / rho);
-                damage_growth(idx, y, yielding, eps_new, T_new, q_new, d_eps, dt);
+                                  (1 - th.taylor_quinney) * q_new * d_eps /
+                                    rho);
+                damage_growth(
+                  idx, y, yielding, eps_new, T_new, q_new, d_eps, dt);
                 Simd::scatter(st.yield_stress, idx, y, static_yield_new);
               }
           }
@@ -412,27 +434,31 @@ namespace shatter
         const Batch eta = -Simd::gather(st.pressure, idx) / q;
         if (lemaitre)
           {
-            const Batch R = 2. / 3 * (1 + nu) + 3 * (1 - 2 * nu) * eta * eta;
-            const Batch Y = q * q * R * (1 / (2 * E));
-            const Batch phi  = Simd::gather(st.damage, idx);
-            const Batch grown = phi + Simd::pow(Y * (1 / lem.S), lem.exponent) * d_eps;
-            bool        l_on[W];
+            const Batch R   = 2. / 3 * (1 + nu) + 3 * (1 - 2 * nu) * eta * eta;
+            const Batch Y   = q * q * R * (1 / (2 * E));
+            const Batch phi = Simd::gather(st.damage, idx);
+            const Batch grown =
+              phi + Simd::pow(Y * (1 / lem.S), lem.exponent) * d_eps;
+            bool l_on[W];
             for (unsigned int l = 0; l < W; ++l)
               l_on[l] = g[l] && eps_p[l] > lem.threshold_plastic_strain;
             Simd::scatter(st.damage, idx, l_on, grown);
           }
         if (jc_fracture)
           {
-            const Batch rate = d_eps * (dt > 0 ? 1 / dt / jc.reference_strain_rate : 0);
-            Batch       Ts   = Batch{};
+            const Batch rate =
+              d_eps * (dt > 0 ? 1 / dt / jc.reference_strain_rate : 0);
+            Batch Ts = Batch{};
             if (thermal)
               Ts = Simd::clamp((T - th.initial_temperature) *
-                                 (1 / (th.melting_temperature - th.initial_temperature)),
+                                 (1 / (th.melting_temperature -
+                                       th.initial_temperature)),
                                0.,
                                1.);
-            const Batch eps_f = (jcf.D[0] + jcf.D[1] * Simd::exp(jcf.D[2] * eta)) *
-                                (1 + jcf.D[3] * Simd::log(Simd::max(rate, Batch{} + 1))) *
-                                (1 + jcf.D[4] * Ts);
+            const Batch eps_f =
+              (jcf.D[0] + jcf.D[1] * Simd::exp(jcf.D[2] * eta)) *
+              (1 + jcf.D[3] * Simd::log(Simd::max(rate, Batch{} + 1))) *
+              (1 + jcf.D[4] * Ts);
             Simd::scatter(st.fracture,
                           idx,
                           g,
@@ -447,14 +473,15 @@ namespace shatter
       {
         const double k = rho0 * mg.c0 * mg.c0;
         // Keep away from the pole of the fit at mu = 1 / (s - 1).
-        const Batch d  = Simd::max(1 - (mg.s - 1) * mu, Batch{} + 0.05);
-        const Batch rd = 1 / d;
+        const Batch d          = Simd::max(1 - (mg.s - 1) * mu, Batch{} + 0.05);
+        const Batch rd         = 1 / d;
         const Mask  compressed = mu > 0;
-        pH  = Simd::select(compressed, k * mu * (1 + mu) * rd * rd, k * mu);
-        dpH = Simd::select(compressed,
-                           k * ((1 + 2 * mu) * d + 2 * (mg.s - 1) * mu * (1 + mu)) *
-                             (rd * rd * rd),
-                           k);
+        pH = Simd::select(compressed, k * mu * (1 + mu) * rd * rd, k * mu);
+        dpH =
+          Simd::select(compressed,
+                       k * ((1 + 2 * mu) * d + 2 * (mg.s - 1) * mu * (1 + mu)) *
+                         (rd * rd * rd),
+                       k);
       }
 
       /** What finish() gives back per lane: see LawResult. */
@@ -475,13 +502,13 @@ namespace shatter
       finish(const unsigned int (&idx)[W],
              const bool (&good)[W],
              Batch (&t)[6],
-             const Batch J,
-             const Batch six_V,
-             const Batch trD,
+             const Batch  J,
+             const Batch  six_V,
+             const Batch  trD,
              const double dt,
              Batch (&force_stress)[6],
-             Batch &  work,
-             double & eroded,
+             Batch  &work,
+             double &eroded,
              const Batch (*Lv)[3]   = nullptr,
              const Batch (*grad)[3] = nullptr) const
       {
@@ -491,8 +518,8 @@ namespace shatter
           for (unsigned int k = 0; k < 6; ++k)
             t[k] = s[k];
         }
-        const Batch V0 = Simd::gather(st.volume0, idx);
-        const Batch M  = rho0 * V0;
+        const Batch V0        = Simd::gather(st.volume0, idx);
+        const Batch M         = rho0 * V0;
         const Batch J_eos_old = Simd::gather(st.jacobian_eos, idx);
         // Averaged nodal pressure: the volume ratio of the EOS is the mean
         // of the nodal ones (doc/theory.md section 7).
@@ -508,7 +535,7 @@ namespace shatter
           for (unsigned int l = 0; l < W; ++l)
             {
               const auto &n = st.nodes[idx[l]];
-              J_eos[l] = 0.25 * (st.nodal_ratio[n[0]] + st.nodal_ratio[n[1]] +
+              J_eos[l]   = 0.25 * (st.nodal_ratio[n[0]] + st.nodal_ratio[n[1]] +
                                  st.nodal_ratio[n[2]] + st.nodal_ratio[n[3]]);
               changed[l] = (st.nodal_changed[n[0]] | st.nodal_changed[n[1]] |
                             st.nodal_changed[n[2]] | st.nodal_changed[n[3]]) ?
@@ -540,9 +567,10 @@ namespace shatter
             // (p / rho) dp/de|_rho, with the last step's energy and pressure.
             const Batch e_n    = Simd::gather(st.energy, idx);
             const Batch p_prev = Simd::gather(st.pressure, idx);
-            const Batch dp_dmu = (1 - 0.5 * mg.gamma0 * mu) * dpH - 0.5 * mg.gamma0 * pH +
-                                 mg.gamma0 * rho0 * e_n;
-            K_now = Simd::max((1 + mu) * dp_dmu + mg.gamma0 * Simd::max(p_prev, Batch{}),
+            const Batch dp_dmu = (1 - 0.5 * mg.gamma0 * mu) * dpH -
+                                 0.5 * mg.gamma0 * pH + mg.gamma0 * rho0 * e_n;
+            K_now = Simd::max((1 + mu) * dp_dmu +
+                                mg.gamma0 * Simd::max(p_prev, Batch{}),
                               Batch{} + 0.1 * rho0 * mg.c0 * mg.c0);
           }
         else
@@ -558,39 +586,40 @@ namespace shatter
             q_old                  = Simd::gather(st.viscous_pressure, idx);
             const Mask compressing = trD < 0;
             {
-                const Batch l = Simd::cbrt(V);
-                const Batch c = Simd::sqrt(c2);
-                // The quadratic term in compression only; the linear one
-                // in expansion too with 'Linear term in expansion'
-                // (Abaqus/Explicit's b1): it damps the ringing behind the
-                // release fronts as it does behind the compressive ones.
-                const Batch Q = visc.linear * c - visc.quadratic * l * Simd::min(trD, Batch{});
-                const Batch f = (Q + Simd::sqrt(Q * Q + c2)) / c;
-                q             = -rho * l * Q * trD;
-                // LS-DYNA: dt = l / (Q + sqrt(Q^2 + c^2)) instead of l / c.
-                rate_factor = f * f;
-                // Compression only without the expansion term, and in
-                // cracked brittle material always: a crack that opens is
-                // no bulk expansion to damp, and the viscous tension
-                // b1 rho c dv across it (7 MPa for porcelain at 10 m/s)
-                // would glue the fragments.
-                Mask damped = compressing;
-                if (visc.expansion)
-                  {
-                    damped = Mask{} - 1;
-                    if constexpr (cracking)
-                      for (unsigned int l = 0; l < W; ++l)
-                        if (good[l] && st.crack_strain[idx[l]] > 0)
-                          damped[l] = compressing[l];
-                  }
-                q = Simd::select(damped, q, 0.);
-                // The step's factor in expansion too (the quadratic term
-                // there 0): a step that shrank in every compression and
-                // grew back in every expansion, in phase with a vibration,
-                // pumped energy into it (variable-step leapfrog is not
-                // conservative): 0.2-0.4 % in 100 us of a slab vibrating in
-                // its thickness mode, 2e-5 with the factor kept.
-              }
+              const Batch l = Simd::cbrt(V);
+              const Batch c = Simd::sqrt(c2);
+              // The quadratic term in compression only; the linear one
+              // in expansion too with 'Linear term in expansion'
+              // (Abaqus/Explicit's b1): it damps the ringing behind the
+              // release fronts as it does behind the compressive ones.
+              const Batch Q =
+                visc.linear * c - visc.quadratic * l * Simd::min(trD, Batch{});
+              const Batch f = (Q + Simd::sqrt(Q * Q + c2)) / c;
+              q             = -rho * l * Q * trD;
+              // LS-DYNA: dt = l / (Q + sqrt(Q^2 + c^2)) instead of l / c.
+              rate_factor = f * f;
+              // Compression only without the expansion term, and in
+              // cracked brittle material always: a crack that opens is
+              // no bulk expansion to damp, and the viscous tension
+              // b1 rho c dv across it (7 MPa for porcelain at 10 m/s)
+              // would glue the fragments.
+              Mask damped = compressing;
+              if (visc.expansion)
+                {
+                  damped = Mask{} - 1;
+                  if constexpr (cracking)
+                    for (unsigned int l = 0; l < W; ++l)
+                      if (good[l] && st.crack_strain[idx[l]] > 0)
+                        damped[l] = compressing[l];
+                }
+              q = Simd::select(damped, q, 0.);
+              // The step's factor in expansion too (the quadratic term
+              // there 0): a step that shrank in every compression and
+              // grew back in every expansion, in phase with a vibration,
+              // pumped energy into it (variable-step leapfrog is not
+              // conservative): 0.2-0.4 % in 100 us of a slab vibrating in
+              // its thickness mode, 2e-5 with the factor kept.
+            }
             Simd::scatter(st.viscous_pressure, idx, good, q);
           }
         // The viscous work of the step: q_n acts in the forces of t_n and
@@ -617,13 +646,15 @@ namespace shatter
               // what is not on the isentrope and not stored plastic work
               // is heat -- the plastic work's eta share, the shock's
               // entropy, the kinematic contact's heat.
-              const Batch stored =
-                st.stored_energy ? Simd::gather(st.stored_energy, idx) : Batch{};
-              Batch base;
+              const Batch stored = st.stored_energy ?
+                                     Simd::gather(st.stored_energy, idx) :
+                                     Batch{};
+              Batch       base;
               for (unsigned int l = 0; l < W; ++l)
                 base[l] = isentrope_temperature(mu[l]);
               const Batch T_new =
-                Simd::max(base + (e_new - stored) * (1 / th.specific_heat), Batch{} + 1);
+                Simd::max(base + (e_new - stored) * (1 / th.specific_heat),
+                          Batch{} + 1);
               Simd::scatter(st.temperature, idx, good, T_new);
             }
 
@@ -641,8 +672,8 @@ namespace shatter
             const Batch bound =
               -p + r + crack_ratio * Simd::max(p + r, Batch{});
             for (unsigned int l = 0; l < W; ++l)
-              if (good[l] &&
-                  (st.crack_strain[idx[l]] > 0 || bound[l] >= st.strength[idx[l]]))
+              if (good[l] && (st.crack_strain[idx[l]] > 0 ||
+                              bound[l] >= st.strength[idx[l]]))
                 {
                   double Ll[3][3], cl[3][3], fl[6], tl[6];
                   for (unsigned int k = 0; k < 6; ++k)
@@ -654,9 +685,11 @@ namespace shatter
                     for (unsigned int i = 0; i < 3; ++i)
                       {
                         cl[a][i] = grad ? grad[a][i][l] : 0.;
-                        Ll[a][i] = Lv ? Lv[a][i][l] : (a == i ? trD[l] / 3 : 0.);
+                        Ll[a][i] =
+                          Lv ? Lv[a][i][l] : (a == i ? trD[l] / 3 : 0.);
                       }
-                  const double W_c = crack_point(idx[l], dt, six_V[l] / 6, Ll, cl, fl, tl);
+                  const double W_c =
+                    crack_point(idx[l], dt, six_V[l] / 6, Ll, cl, fl, tl);
                   if (W_c == 0 && st.crack_strain[idx[l]] == 0)
                     continue;
                   for (unsigned int k = 0; k < 6; ++k)
@@ -706,7 +739,7 @@ namespace shatter
        */
       double
       update(const unsigned int           e,
-             SymmetricTensor<2, 3> &      t,
+             SymmetricTensor<2, 3>       &t,
              const SymmetricTensor<2, 3> &D,
              const double                 dt,
              const double                 J_mid,
@@ -722,7 +755,8 @@ namespace shatter
             tb[k] = Batch{} + t.access_raw_entry(k);
             Db[k] = Batch{} + D.access_raw_entry(k);
           }
-        const Batch work = update(idx, good, tb, Db, dt, Batch{} + J_mid, Batch{} + V_mid);
+        const Batch work =
+          update(idx, good, tb, Db, dt, Batch{} + J_mid, Batch{} + V_mid);
         for (unsigned int k = 0; k < 6; ++k)
           t.access_raw_entry(k) = tb[k][0];
         return work[0];
@@ -730,14 +764,14 @@ namespace shatter
 
       LawResult
       finish(const unsigned int e,
-             double *           t,
+             double            *t,
              const double       J,
              const double       six_V,
              const double       trD,
              const double       dt,
-             double *           force_stress,
-             double &           work,
-             double &           eroded) const
+             double            *force_stress,
+             double            &work,
+             double            &eroded) const
       {
         unsigned int idx[W];
         bool         good[W] = {true};
@@ -747,8 +781,16 @@ namespace shatter
         for (unsigned int k = 0; k < 6; ++k)
           tb[k] = Batch{} + t[k];
         Batch      w = Batch{} + work;
-        const auto r = finish(idx, good, tb, Batch{} + J, Batch{} + six_V, Batch{} + trD, dt,
-                              fs, w, eroded);
+        const auto r = finish(idx,
+                              good,
+                              tb,
+                              Batch{} + J,
+                              Batch{} + six_V,
+                              Batch{} + trD,
+                              dt,
+                              fs,
+                              w,
+                              eroded);
         for (unsigned int k = 0; k < 6; ++k)
           {
             t[k]            = tb[k][0];
@@ -790,18 +832,22 @@ namespace shatter
         return false;
       }
 
-      /** Largest eigenvalue of a symmetric 3x3 (unrolled order), closed form. */
+      /** Largest eigenvalue of a symmetric 3x3 (unrolled order), closed form.
+       */
       static double
       max_principal(const double *s)
       {
-        const double m  = (s[0] + s[1] + s[2]) / 3;
-        const double a  = s[0] - m, b = s[1] - m, c = s[2] - m;
-        const double p2 = (a * a + b * b + c * c + 2 * (s[3] * s[3] + s[4] * s[4] + s[5] * s[5])) / 6;
+        const double m = (s[0] + s[1] + s[2]) / 3;
+        const double a = s[0] - m, b = s[1] - m, c = s[2] - m;
+        const double p2 = (a * a + b * b + c * c +
+                           2 * (s[3] * s[3] + s[4] * s[4] + s[5] * s[5])) /
+                          6;
         if (p2 <= 1e-30 * (m * m + 1e-300))
           return m;
-        const double p  = std::sqrt(p2);
+        const double p = std::sqrt(p2);
         // det((s - m I) / p) / 2 = cos(3 theta)
-        const double det = a * (b * c - s[5] * s[5]) - s[3] * (s[3] * c - s[5] * s[4]) +
+        const double det = a * (b * c - s[5] * s[5]) -
+                           s[3] * (s[3] * c - s[5] * s[4]) +
                            s[4] * (s[3] * s[5] - b * s[4]);
         const double r = std::clamp(det / (2 * p * p * p), -1., 1.);
         return m + 2 * p * std::cos(std::acos(r) / 3);
@@ -818,8 +864,8 @@ namespace shatter
        * (the element's extent along the principal direction) and the
        * softening strain eps_f = 2 G_f / (h E kappa_0); the damage
        * follows linear softening of the history kappa of the equivalent
-       * strain (from the tensile elastic energy), no faster than v_c / h.  The carried stress is
-       *   sigma = sigma_bar - d sum_i <lambda_i>_+ v_i v_i
+       * strain (from the tensile elastic energy), no faster than v_c / h.  The
+       * carried stress is sigma = sigma_bar - d sum_i <lambda_i>_+ v_i v_i
        *           - d x (tau (x) n + n (x) tau),
        * tension removed along every principal direction, and the shear
        * traction tau of the compressive part on the crack plane (normal n,
@@ -836,19 +882,21 @@ namespace shatter
                   double (&sigma)[6],
                   double (&sdev)[6]) const
       {
-        const double D[6] = {L[0][0],
-                             L[1][1],
-                             L[2][2],
-                             0.5 * (L[0][1] + L[1][0]),
-                             0.5 * (L[0][2] + L[2][0]),
-                             0.5 * (L[1][2] + L[2][1])};
+        const double          D[6] = {L[0][0],
+                                      L[1][1],
+                                      L[2][2],
+                                      0.5 * (L[0][1] + L[1][0]),
+                                      0.5 * (L[0][2] + L[2][0]),
+                                      0.5 * (L[1][2] + L[2][1])};
         SymmetricTensor<2, 3> S;
         for (unsigned int k = 0; k < 6; ++k)
           S.access_raw_entry(k) = sigma[k];
-        const auto   ev  = eigenvectors(S, SymmetricTensorEigenvectorMethod::hybrid);
-        const double E_  = E;
-        const double seq = ev[0].first - crack_ratio * std::min(ev[2].first, 0.);
-        double &     eps_f = st.crack_strain[e];
+        const auto ev =
+          eigenvectors(S, SymmetricTensorEigenvectorMethod::hybrid);
+        const double E_ = E;
+        const double seq =
+          ev[0].first - crack_ratio * std::min(ev[2].first, 0.);
+        double &eps_f = st.crack_strain[e];
         // The equivalent strain of the softening law from the tensile
         // energy psi+ = sigma_bar+ : eps / 2 (eps = C^-1 : sigma_bar), so
         // that the dissipation Y dd, Y = E kappa^2 / 2, is that of the
@@ -858,7 +906,7 @@ namespace shatter
         double kappa_now = seq / E_;
         {
           const double l0 = ev[0].first, l1 = ev[1].first, l2 = ev[2].first;
-          const double tr = l0 + l1 + l2;
+          const double tr  = l0 + l1 + l2;
           double       psi = 0;
           for (const double l : {l0, l1, l2})
             if (l > 0)
@@ -886,20 +934,21 @@ namespace shatter
             double h = std::cbrt(6 * V);
             if (std::abs(det) > 0 && std::isfinite(1 / det))
               {
-                Gi[0][0] = G[1][1] * G[2][2] - G[1][2] * G[2][1];
-                Gi[0][1] = G[0][2] * G[2][1] - G[0][1] * G[2][2];
-                Gi[0][2] = G[0][1] * G[1][2] - G[0][2] * G[1][1];
-                Gi[1][0] = G[1][2] * G[2][0] - G[1][0] * G[2][2];
-                Gi[1][1] = G[0][0] * G[2][2] - G[0][2] * G[2][0];
-                Gi[1][2] = G[0][2] * G[1][0] - G[0][0] * G[1][2];
-                Gi[2][0] = G[1][0] * G[2][1] - G[1][1] * G[2][0];
-                Gi[2][1] = G[0][1] * G[2][0] - G[0][0] * G[2][1];
-                Gi[2][2] = G[0][0] * G[1][1] - G[0][1] * G[1][0];
+                Gi[0][0]  = G[1][1] * G[2][2] - G[1][2] * G[2][1];
+                Gi[0][1]  = G[0][2] * G[2][1] - G[0][1] * G[2][2];
+                Gi[0][2]  = G[0][1] * G[1][2] - G[0][2] * G[1][1];
+                Gi[1][0]  = G[1][2] * G[2][0] - G[1][0] * G[2][2];
+                Gi[1][1]  = G[0][0] * G[2][2] - G[0][2] * G[2][0];
+                Gi[1][2]  = G[0][2] * G[1][0] - G[0][0] * G[1][2];
+                Gi[2][0]  = G[1][0] * G[2][1] - G[1][1] * G[2][0];
+                Gi[2][1]  = G[0][1] * G[2][0] - G[0][0] * G[2][1];
+                Gi[2][2]  = G[0][0] * G[1][1] - G[0][1] * G[1][0];
                 double lo = 0, hi = 0;
                 for (unsigned int k = 0; k < 3; ++k)
                   {
                     const double y =
-                      (Gi[k][0] * n[0] + Gi[k][1] * n[1] + Gi[k][2] * n[2]) / det;
+                      (Gi[k][0] * n[0] + Gi[k][1] * n[1] + Gi[k][2] * n[2]) /
+                      det;
                     lo = std::min(lo, y);
                     hi = std::max(hi, y);
                   }
@@ -918,7 +967,7 @@ namespace shatter
                 f  = std::sqrt(2 * E_ * brit.fracture_energy / h);
                 ef = f / E_;
               }
-            st.strength[e] = f;
+            st.strength[e]   = f;
             eps_f            = ef;
             st.crack_rate[e] = crack_speed > 0 ? crack_speed / h : 0.;
             for (unsigned int i = 0; i < 3; ++i)
@@ -928,27 +977,28 @@ namespace shatter
           {
             // The crack plane moves with the material: a material plane's
             // normal follows n' = -L^T n + (n . L n) n.
-            double *     n  = &st.crack_normal[3 * e];
-            double       m[3];
-            double       nLn = 0;
+            double *n = &st.crack_normal[3 * e];
+            double  m[3];
+            double  nLn = 0;
             for (unsigned int i = 0; i < 3; ++i)
               for (unsigned int j = 0; j < 3; ++j)
                 nLn += n[i] * L[i][j] * n[j];
             double norm = 0;
             for (unsigned int i = 0; i < 3; ++i)
               {
-                m[i] = n[i] + dt * (nLn * n[i] - (L[0][i] * n[0] + L[1][i] * n[1] +
-                                                   L[2][i] * n[2]));
+                m[i] =
+                  n[i] + dt * (nLn * n[i] - (L[0][i] * n[0] + L[1][i] * n[1] +
+                                             L[2][i] * n[2]));
                 norm += m[i] * m[i];
               }
             norm = 1 / std::sqrt(norm);
             for (unsigned int i = 0; i < 3; ++i)
               n[i] = m[i] * norm;
           }
-        const double eps0  = st.strength[e] / E_;
-        double &     kappa = st.crack_kappa[e];
-        kappa              = std::max(kappa, kappa_now);
-        const double d_old = st.crack_damage[e];
+        const double eps0   = st.strength[e] / E_;
+        double      &kappa  = st.crack_kappa[e];
+        kappa               = std::max(kappa, kappa_now);
+        const double d_old  = st.crack_damage[e];
         double       target = 0;
         if (kappa >= eps_f)
           target = 1;
@@ -969,10 +1019,12 @@ namespace shatter
             double       D = 0.5 * f * eps0 * d;
             if (eps_f > eps0 * (1 + 1e-9))
               {
-                const double k = eps0 * eps_f / ((1 - d) * (eps_f - eps0) + eps0);
+                const double k =
+                  eps0 * eps_f / ((1 - d) * (eps_f - eps0) + eps0);
                 const double s_k = f * (eps_f - k) / (eps_f - eps0);
-                D = 0.5 * f * eps0 +
-                    f / (eps_f - eps0) * (eps_f * (k - eps0) - 0.5 * (k * k - eps0 * eps0)) -
+                D                = 0.5 * f * eps0 +
+                    f / (eps_f - eps0) *
+                      (eps_f * (k - eps0) - 0.5 * (k * k - eps0 * eps0)) -
                     0.5 * s_k * k;
               }
             st.crack_energy[e] = V * D;
@@ -982,7 +1034,7 @@ namespace shatter
           st.cracked[e] = 1;
 
         double R[6] = {0, 0, 0, 0, 0, 0}, F[6] = {0, 0, 0, 0, 0, 0};
-        auto   add  = [](double (&T)[6], const double a, const Tensor<1, 3> &v) {
+        auto   add = [](double(&T)[6], const double a, const Tensor<1, 3> &v) {
           T[0] += a * v[0] * v[0];
           T[1] += a * v[1] * v[1];
           T[2] += a * v[2] * v[2];
@@ -1007,12 +1059,14 @@ namespace shatter
             double Sm[6] = {0, 0, 0, 0, 0, 0};
             for (unsigned int i = 0; i < 3; ++i)
               add(Sm, m[i], ev[i].second);
-            const double *n = &st.crack_normal[3 * e];
-            const double  t[3] = {Sm[0] * n[0] + Sm[3] * n[1] + Sm[4] * n[2],
-                                  Sm[3] * n[0] + Sm[1] * n[1] + Sm[5] * n[2],
-                                  Sm[4] * n[0] + Sm[5] * n[1] + Sm[2] * n[2]};
-            const double  snn = t[0] * n[0] + t[1] * n[1] + t[2] * n[2];
-            const double  tau[3] = {t[0] - snn * n[0], t[1] - snn * n[1], t[2] - snn * n[2]};
+            const double *n      = &st.crack_normal[3 * e];
+            const double  t[3]   = {Sm[0] * n[0] + Sm[3] * n[1] + Sm[4] * n[2],
+                                    Sm[3] * n[0] + Sm[1] * n[1] + Sm[5] * n[2],
+                                    Sm[4] * n[0] + Sm[5] * n[1] + Sm[2] * n[2]};
+            const double  snn    = t[0] * n[0] + t[1] * n[1] + t[2] * n[2];
+            const double  tau[3] = {t[0] - snn * n[0],
+                                    t[1] - snn * n[1],
+                                    t[2] - snn * n[2]};
             const double  tau_n =
               std::sqrt(tau[0] * tau[0] + tau[1] * tau[1] + tau[2] * tau[2]);
             const double limit = brit.friction * std::max(-snn, 0.);
@@ -1034,11 +1088,12 @@ namespace shatter
         // its width, or the rubble is crushed by it).
         if (d == 1)
           {
-            const double tr = ev[0].first + ev[1].first + ev[2].first;
+            const double tr     = ev[0].first + ev[1].first + ev[2].first;
             double       strain = 0;
             for (unsigned int i = 0; i < 3; ++i)
-              strain = std::max(strain,
-                                std::abs((1 + nu) * ev[i].first - nu * tr) / E_);
+              strain =
+                std::max(strain,
+                         std::abs((1 + nu) * ev[i].first - nu * tr) / E_);
             if (strain >= brit.erosion_strain)
               st.failed[e] = 1;
           }
@@ -1087,7 +1142,6 @@ namespace shatter
       }
 
     private:
-
       /** Deviatoric part of a symmetric tensor in unrolled order. */
       static DEAL_II_ALWAYS_INLINE void
       deviator(const Batch (&a)[6], Batch (&d)[6])

@@ -56,7 +56,7 @@ namespace shatter
        */
       DEAL_II_ALWAYS_INLINE double
       update(const unsigned int,
-             SymmetricTensor<2, 3> &      sigma,
+             SymmetricTensor<2, 3>       &sigma,
              const SymmetricTensor<2, 3> &D,
              const double                 dt,
              const double,
@@ -95,7 +95,7 @@ namespace shatter
 
       DEAL_II_ALWAYS_INLINE LawResult
       finish(const unsigned int,
-             double *t,
+             double      *t,
              const double J,
              const double,
              const double,

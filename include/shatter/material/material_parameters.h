@@ -76,18 +76,22 @@ namespace shatter
      */
     struct BrittleParameters
     {
-      double       tensile_strength;  ///< sigma_t: median strength [Pa]
-      double       spall_pressure;    ///< p_min > 0: fail when p < -p_min [Pa]
-      double       weibull_modulus;   ///< m_w; 0: no scatter
+      double       tensile_strength; ///< sigma_t: median strength [Pa]
+      double       spall_pressure;   ///< p_min > 0: fail when p < -p_min [Pa]
+      double       weibull_modulus;  ///< m_w; 0: no scatter
       unsigned int seed;
-      /** V_0 of sigma_e = sigma_t (V_0 / V_e)^(1/m_w); 0: no size effect [m^3]. */
-      double weibull_volume = 0;
-      double fracture_energy = 0;      ///< G_f [J/m^2] (from K_IC if 0)
-      double compressive_strength = 0; ///< f_c of the Mohr-Coulomb part [Pa]; 0: none
-      double crack_speed_ratio = 0;    ///< v_c / c_R; 0: no limit [-]
-      double friction = 0;             ///< Coulomb friction of closed cracks [-]
-      double erosion_strain = 0.2;     ///< kinematic erosion of cracked material [-]
-      double erosion_time_step_ratio = 0.1; ///< of the initial step, cracked material [-]
+      /** V_0 of sigma_e = sigma_t (V_0 / V_e)^(1/m_w); 0: no size effect [m^3].
+       */
+      double weibull_volume  = 0;
+      double fracture_energy = 0; ///< G_f [J/m^2] (from K_IC if 0)
+      double compressive_strength =
+        0; ///< f_c of the Mohr-Coulomb part [Pa]; 0: none
+      double crack_speed_ratio = 0; ///< v_c / c_R; 0: no limit [-]
+      double friction          = 0; ///< Coulomb friction of closed cracks [-]
+      double erosion_strain =
+        0.2; ///< kinematic erosion of cracked material [-]
+      double erosion_time_step_ratio =
+        0.1; ///< of the initial step, cracked material [-]
       /** The smeared-crack model is on (a tensile strength is given). */
       bool
       cracking() const
@@ -105,13 +109,13 @@ namespace shatter
       std::string model;
 
       /** Optional parts of the paper's hydrodynamic model (section 3.4.2). */
-      bool                          plasticity = false; ///< Johnson-Cook
-      bool                          thermal    = false; ///< eq. 6
-      bool                          eos        = false; ///< Mie-Grueneisen
-      bool                          viscosity  = false;
-      bool                          lemaitre   = false;
+      bool                          plasticity  = false; ///< Johnson-Cook
+      bool                          thermal     = false; ///< eq. 6
+      bool                          eos         = false; ///< Mie-Grueneisen
+      bool                          viscosity   = false;
+      bool                          lemaitre    = false;
       bool                          jc_fracture = false;
-      bool                          brittle    = false;
+      bool                          brittle     = false;
       JohnsonCookParameters         johnson_cook;
       ThermalParameters             thermal_parameters;
       MieGruneisenParameters        mie_gruneisen;
@@ -137,7 +141,8 @@ namespace shatter
       rayleigh_speed() const
       {
         const double nu = poissons_ratio;
-        return (0.862 + 1.14 * nu) / (1 + nu) * std::sqrt(shear_modulus() / density);
+        return (0.862 + 1.14 * nu) / (1 + nu) *
+               std::sqrt(shear_modulus() / density);
       }
       /** The paper's visco-elasto-plastic model (the hydrodynamic
        *  kernel: deviator and pressure apart), not plain hypoelasticity. */
@@ -191,22 +196,22 @@ namespace shatter
       declare_parameters(ParameterHandler &prm);
       /** Parse and check the current subsection, named @p path. */
       void
-      parse_parameters(ParameterHandler &           prm,
+      parse_parameters(ParameterHandler            &prm,
                        const Parameters::InputFile &input,
-                       const std::string &          path);
+                       const std::string           &path);
 
     private:
       /** parse_parameters(): the subsection Brittle and its checks. */
       void
-      parse_brittle(ParameterHandler &           prm,
+      parse_brittle(ParameterHandler            &prm,
                     const Parameters::InputFile &input,
-                    const std::string &          path);
+                    const std::string           &path);
       /** parse_parameters(): the parts against each other and against
        *  the Model (a part the kernel would ignore is an error). */
       void
-      check_parts(ParameterHandler &           prm,
+      check_parts(ParameterHandler            &prm,
                   const Parameters::InputFile &input,
-                  const std::string &          path);
+                  const std::string           &path);
     };
   } // namespace Material
 } // namespace shatter

@@ -9,6 +9,7 @@
 
 #include <deal.II/base/function.h>
 #include <deal.II/base/point.h>
+
 #include <deal.II/grid/tria.h>
 
 #include <vector>
@@ -46,11 +47,11 @@ namespace shatter
      * The caller has checked f(centre) < 0 and f > 0 on the sphere.
      */
     void
-    mesh_implicit_function(const Function<3> &     f,
-                           const Point<3> &        centre,
+    mesh_implicit_function(const Function<3>      &f,
+                           const Point<3>         &centre,
                            const double            radius,
                            const ImplicitMeshData &data,
-                           Triangulation<3> &      tria);
+                           Triangulation<3>       &tria);
   } // namespace Mesh
 } // namespace shatter
 

@@ -9,6 +9,7 @@
 
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/point.h>
+
 #include <deal.II/grid/tria.h>
 
 #include <shatter/base/parameters.h>
@@ -43,17 +44,17 @@ namespace shatter
       /** implicit: element size field (empty: constant) and sliver removal. */
       std::string size_function;
       /** hollow box: wall thickness [m]. */
-      double      wall_thickness = 0;
+      double wall_thickness = 0;
       /** revolution: profile points (r, z) of the mid-surface [m]. */
       std::vector<std::array<double, 2>> profile;
-      bool        optimise = true;
+      bool                               optimise = true;
       /** implicit and revolution: CGAL's facet distance (how far a boundary
        *  facet may lie from the surface) over the element size [-]. */
-      double      facet_distance_ratio = 0.1;
+      double facet_distance_ratio = 0.1;
       /** Scene/Resolutions factor on element size and size field [-]. */
-      double      size_factor = 1;
-      Point<3>    interior_point;
-      double      bounding_radius;
+      double   size_factor = 1;
+      Point<3> interior_point;
+      double   bounding_radius;
 
       /** The element size the mesher uses [m]: 'Element size' times the
        *  resolution factor, for a revolution at most the wall thickness. */
@@ -63,9 +64,9 @@ namespace shatter
       static void
       declare_parameters(ParameterHandler &prm);
       void
-      parse_parameters(ParameterHandler &              prm,
-                       const Parameters::InputFile &   input,
-                       const std::string &             path);
+      parse_parameters(ParameterHandler            &prm,
+                       const Parameters::InputFile &input,
+                       const std::string           &path);
     };
 
     /**
@@ -116,11 +117,11 @@ namespace shatter
      * the finer boundary setting that recovers it.
      */
     void
-    create_mesh(const MeshParameters &    p,
-                Triangulation<3> &        tria,
-                const std::string &       where,
+    create_mesh(const MeshParameters     &p,
+                Triangulation<3>         &tria,
+                const std::string        &where,
                 std::vector<std::string> &warnings,
-                MeshVolume *              volume = nullptr);
+                MeshVolume               *volume = nullptr);
 
     /**
      * The tetrahedra (type 4) of the gmsh 2.2 ASCII file @p file_name whose

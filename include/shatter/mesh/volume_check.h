@@ -17,8 +17,8 @@ namespace shatter
   {
     struct SampledVolume
     {
-      double volume = 0;         ///< [m^3]
-      double standard_error = 0; ///< [m^3]
+      double       volume         = 0; ///< [m^3]
+      double       standard_error = 0; ///< [m^3]
       unsigned int cells_per_axis = 0;
     };
 
@@ -31,8 +31,8 @@ namespace shatter
      */
     SampledVolume
     sampled_volume(const Function<3> &f,
-                   const Point<3> &   lower,
-                   const Point<3> &   upper,
+                   const Point<3>    &lower,
+                   const Point<3>    &upper,
                    const double       relative_tolerance = 1e-3);
   } // namespace Mesh
 } // namespace shatter

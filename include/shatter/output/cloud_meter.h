@@ -25,16 +25,16 @@ namespace shatter
     /** One frame's measurements (SI units). */
     struct CloudMeasurement
     {
-      double       time = 0;
+      double time = 0;
       /** Twice the least distance from the axis of a node of the bumper's
        *  unfailed elements that stay in the plate (slower than V / 10) [m]. */
-      double       hole_diameter = 0;
+      double hole_diameter = 0;
       /** Distance of the cloud's front from the bumper's rear face: the
        *  99 % mass quantile of the cloud's axial positions [m]. */
-      double       leading_edge = 0;
+      double leading_edge = 0;
       /** 99 % mass quantiles of the cloud's axial velocity and of its
        *  velocity away from the axis [m/s]. */
-      double       axial_velocity = 0, radial_velocity = 0;
+      double axial_velocity = 0, radial_velocity = 0;
       /** Mass [kg], kinetic energy [J] and particles of the cloud: the
        *  nodes behind the bumper's rear face moving downrange faster than
        *  V / 10. */
@@ -42,10 +42,10 @@ namespace shatter
       unsigned int particles = 0;
       /** Mass fraction of the cloud's particles at or above their body's
        *  melting temperature (of all the cloud's mass) [-]. */
-      double       molten_fraction = 0;
+      double molten_fraction = 0;
       /** Mass fraction of the whole scene moving faster than 1.1 V [-]
        *  (faster than a symmetric impact allows). */
-      double       fast_fraction = 0;
+      double fast_fraction = 0;
     };
 
     class CloudMeter
@@ -58,19 +58,19 @@ namespace shatter
        * impact speed V is the mass-weighted axial speed of the other
        * bodies in @p state (at t = 0).
        */
-      CloudMeter(const State::State &  state,
-                 const unsigned int    bumper,
-                 const Tensor<1, 3> &  point,
-                 const Tensor<1, 3> &  direction,
-                 std::vector<double>   melting);
+      CloudMeter(const State::State &state,
+                 const unsigned int  bumper,
+                 const Tensor<1, 3> &point,
+                 const Tensor<1, 3> &direction,
+                 std::vector<double> melting);
 
       /** The measurements of @p state at @p t; @p particle_nodes and
        *  @p temperatures are the particle system's (empty: none). */
       CloudMeasurement
-      measure(const State::State &             state,
+      measure(const State::State              &state,
               const double                     t,
               const std::vector<unsigned int> &particle_nodes,
-              const std::vector<double> &      temperatures) const;
+              const std::vector<double>       &temperatures) const;
 
       double
       impact_speed() const
@@ -94,9 +94,16 @@ namespace shatter
         if constexpr (!Archive::loading)
           for (const auto &m : series)
             flat.insert(flat.end(),
-                        {m.time, m.hole_diameter, m.leading_edge, m.axial_velocity,
-                         m.radial_velocity, m.mass, m.kinetic, double(m.particles),
-                         m.molten_fraction, m.fast_fraction});
+                        {m.time,
+                         m.hole_diameter,
+                         m.leading_edge,
+                         m.axial_velocity,
+                         m.radial_velocity,
+                         m.mass,
+                         m.kinetic,
+                         double(m.particles),
+                         m.molten_fraction,
+                         m.fast_fraction});
         ar &flat;
         if constexpr (Archive::loading)
           {
@@ -120,9 +127,9 @@ namespace shatter
       }
 
     private:
-      unsigned int        bumper;
-      double              point[3], dir[3];
-      double              V = 0;
+      unsigned int bumper;
+      double       point[3], dir[3];
+      double       V = 0;
       /** The bumper's front and rear faces along the axis [m]. */
       double              s_front = 0, s_rear = 0;
       std::vector<double> melting;

@@ -46,7 +46,7 @@ namespace shatter
       static void
       declare_parameters(ParameterHandler &prm);
       void
-      parse_parameters(ParameterHandler &           prm,
+      parse_parameters(ParameterHandler            &prm,
                        const Parameters::InputFile &input);
     };
   } // namespace Output

@@ -31,10 +31,12 @@ namespace shatter
       /** follow, auto or fixed (the entry Camera). */
       std::string           camera      = "follow";
       bool                  auto_camera = true;
-      std::array<double, 3> camera_position{{1, -1, 1}}, camera_target{{0, 0, 0}};
-      double                field_of_view = 35; ///< vertical [degrees]
-      double                azimuth = -60, elevation = 25; ///< [degrees]
-      /** material: a colour per body; damage: nodal damage through a colour map. */
+      std::array<double, 3> camera_position{{1, -1, 1}},
+        camera_target{{0, 0, 0}};
+      double field_of_view = 35;            ///< vertical [degrees]
+      double azimuth = -60, elevation = 25; ///< [degrees]
+      /** material: a colour per body; damage: nodal damage through a colour
+       * map. */
       std::string colour_mode = "material";
       /** spheres: particles as spheres of their radius; none: not drawn. */
       std::string particles = "spheres";
@@ -56,14 +58,15 @@ namespace shatter
       /** Penumbra width as a fraction of the framed radius [-]. */
       double shadow_softness = 0.02;
       /** Ground height [m]; nan: the lowest point of the first frame. */
-      double                ground_height = std::numeric_limits<double>::quiet_NaN();
+      double ground_height = std::numeric_limits<double>::quiet_NaN();
       std::array<double, 3> background{{0.16, 0.18, 0.22}};
       bool                  write_vtp = false;
       /** Radiograph: also images/radiograph_NNNN.png (and .vti) of the
        *  areal density seen along radiograph_direction, with
        *  radiograph_up pointing up in the image. */
       bool                  radiograph = false;
-      std::array<double, 3> radiograph_direction{{0, 1, 0}}, radiograph_up{{0, 0, 1}};
+      std::array<double, 3> radiograph_direction{{0, 1, 0}},
+        radiograph_up{{0, 0, 1}};
       /** Fragment and debris surfaces for DCC tools, every frame: none,
        *  ply or obj (OUTPUT_DIR/meshes/frame_NNNN.ply|.obj). */
       std::string mesh_export = "none";

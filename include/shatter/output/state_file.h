@@ -9,11 +9,11 @@
  * a uint8 type (0: float64, 1: uint32, 2: uint8), a uint64 count, and
  * (from version 3 on) a uint64 size and the array's bytes as byte planes
  * (every value's first byte, then every value's second byte, ...) deflated
- * by zlib (up to version 2: the raw data); then the uint32 CRC-32 (zlib's) of everything before it; at the end
- * the magic "SHTREND!" and the uint64 size of the file.  A truncated file
- * (the end magic or the size do not match), a corrupt one (the CRC-32) or a
- * foreign one (the start magic) is rejected with a message naming the
- * file.
+ * by zlib (up to version 2: the raw data); then the uint32 CRC-32 (zlib's) of
+ * everything before it; at the end the magic "SHTREND!" and the uint64 size of
+ * the file.  A truncated file (the end magic or the size do not match), a
+ * corrupt one (the CRC-32) or a foreign one (the start magic) is rejected with
+ * a message naming the file.
  */
 #ifndef shatter_output_state_file_h
 #define shatter_output_state_file_h

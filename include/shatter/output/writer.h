@@ -12,9 +12,9 @@
 #include <shatter/output/cloud_meter.h>
 #include <shatter/output/output_parameters.h>
 #include <shatter/particles/fragments.h>
+#include <shatter/state/energy_balance.h>
 #include <shatter/state/setup.h>
 #include <shatter/state/state.h>
-#include <shatter/state/energy_balance.h>
 
 #include <fstream>
 #include <map>
@@ -34,7 +34,7 @@ namespace shatter
     struct Probe
     {
       /** The requested point (placed coordinates at t = 0) [m]. */
-      Point<3>              point;
+      Point<3> point;
       /** The element holding it, whose fields the probe writes. */
       unsigned int          element;
       std::array<double, 4> barycentric;
@@ -51,10 +51,10 @@ namespace shatter
        * non-empty one unless @p overwrite) and open history and probes.
        */
       Writer(const OutputParameters &params,
-             const std::string &     directory,
+             const std::string      &directory,
              const bool              overwrite,
-             State::Setup &          setup,
-             const State::State &    state,
+             State::Setup           &setup,
+             const State::State     &state,
              const bool              resume = false);
       ~Writer();
 
@@ -84,8 +84,9 @@ namespace shatter
                                   file_size(bodies_file),
                                   file_size(contact_file),
                                   file_size(cloud_file)};
-        ar &frame_times &field_frames &particle_frames &n_render_states &render_mesh_written &
-          history_header_written &contact_was_active &sizes;
+        ar &frame_times &field_frames &particle_frames &n_render_states
+          &render_mesh_written &history_header_written &contact_was_active
+            &sizes;
         if constexpr (Archive::loading)
           {
             resume_file(history, "history.csv", sizes[0]);
@@ -121,11 +122,11 @@ namespace shatter
        * The reference mesh is written with the first one.
        */
       void
-      write_render_state(const State::State &             state,
+      write_render_state(const State::State              &state,
                          const double                     t,
                          const unsigned int               step,
                          const std::vector<unsigned int> &particle_nodes,
-                         const std::vector<double> &      radii);
+                         const std::vector<double>       &radii);
 
       /** Rigid planes whose reaction forces go into history.csv (call
        *  before the first row). */
@@ -142,7 +143,8 @@ namespace shatter
 
       /** Append a row to fragments.csv (opened at the first row). */
       void
-      write_fragments(const double t, const unsigned int step,
+      write_fragments(const double                         t,
+                      const unsigned int                   step,
                       const Particles::FragmentStatistics &f);
 
       /**
@@ -162,12 +164,12 @@ namespace shatter
       /** One body's sums at a history row (bodies.csv). */
       struct BodySums
       {
-        double       mass        = 0; ///< [kg], particles and added mass included
+        double       mass = 0; ///< [kg], particles and added mass included
         double       momentum[3] = {0, 0, 0}; ///< [kg m/s]
-        double       kinetic     = 0; ///< [J]
+        double       kinetic     = 0;         ///< [J]
         double       internal    = 0; ///< stored in the body's elements [J]
-        double       eroded      = 0; ///< internal energy of its failed elements [J]
-        unsigned int particles   = 0;
+        double       eroded = 0; ///< internal energy of its failed elements [J]
+        unsigned int particles = 0;
       };
 
       /**
@@ -177,18 +179,20 @@ namespace shatter
        * energy per body the internal energy still stored.
        */
       static std::vector<BodySums>
-      body_sums(const State::State &             state,
-                const State::Setup &             setup,
+      body_sums(const State::State              &state,
+                const State::Setup              &setup,
                 const std::vector<std::uint8_t> *particle,
-                const std::vector<double> &      internal,
-                const std::vector<double> &      eroded);
+                const std::vector<double>       &internal,
+                const std::vector<double>       &eroded);
 
       /**
        * Append one row per body to bodies.csv (LS-DYNA's matsum): @p sums
        * in the order of the bodies.
        */
       void
-      write_bodies(const double t, const unsigned int step, const std::vector<BodySums> &sums);
+      write_bodies(const double                 t,
+                   const unsigned int           step,
+                   const std::vector<BodySums> &sums);
 
       /**
        * Append to contact_forces.csv (LS-DYNA's rwforc and rcforc) one row
@@ -201,7 +205,7 @@ namespace shatter
       write_contact_forces(const double                    t,
                            const unsigned int              step,
                            const std::vector<std::string> &names,
-                           const std::vector<double> &     force);
+                           const std::vector<double>      &force);
 
       /**
        * The particles of the frame just written (Output/Write frames, in
@@ -210,11 +214,11 @@ namespace shatter
        * particles.pvd, for ParaView's sphere glyphs (open_in_paraview.py).
        */
       void
-      write_particles(const State::State &              state,
+      write_particles(const State::State              &state,
                       const std::vector<unsigned int> &nodes,
-                      const std::vector<double> &       radii,
-                      const std::vector<double> &       specific_energy = {},
-                      const std::vector<double> &       temperature     = {});
+                      const std::vector<double>       &radii,
+                      const std::vector<double>       &specific_energy = {},
+                      const std::vector<double>       &temperature     = {});
 
       /** Flush history.csv, probes.csv and fragments.csv (the end of a
        *  run: complete files for whoever reads them next). */
@@ -223,7 +227,9 @@ namespace shatter
 
       /** Append the probe rows to probes.csv. */
       void
-      write_probes(const State::State &state, const double t, const unsigned int step);
+      write_probes(const State::State &state,
+                   const double        t,
+                   const unsigned int  step);
 
       /** Append to log.txt (the driver also prints it). */
       void
@@ -271,32 +277,34 @@ namespace shatter
       bool                    render_mesh_written = false;
       unsigned int            n_render_states     = 0;
       std::uint32_t           scene_hash          = 0;
-      State::Setup &          setup;
+      State::Setup           &setup;
       std::ofstream           history, probes_file, log_file;
       bool                    history_header_written = false;
       bool                    resuming               = false;
       /** --overwrite: remove the previous run's files in start(). */
-      bool                    remove_on_start        = false;
-      bool                    started                = false;
-      bool                    hydrodynamic           = false;
+      bool remove_on_start = false;
+      bool started         = false;
+      bool hydrodynamic    = false;
       /** Log lines before start(). */
-      std::string             pending_log;
+      std::string pending_log;
       /** Flush @p file and return its length (0 when not open). */
       static std::uint64_t
       file_size(std::ofstream &file);
       /** Cut @p name back to @p size and open it for appending. */
       void
-      resume_file(std::ofstream &file, const std::string &name, const std::uint64_t size);
-      std::ofstream           fragments_file, bodies_file, contact_file, cloud_file;
+                    resume_file(std::ofstream      &file,
+                                const std::string  &name,
+                                const std::uint64_t size);
+      std::ofstream fragments_file, bodies_file, contact_file, cloud_file;
       /** Per contact interface: carried a force at the last row. */
       std::vector<std::uint8_t> contact_was_active;
-      std::vector<std::string> plane_names;
-      std::vector<double>     frame_times;
+      std::vector<std::string>  plane_names;
+      std::vector<double>       frame_times;
       /** Frames with .vtu files (frames.pvd). */
       std::vector<unsigned int> field_frames;
       /** Frames with a particles_NNNNN.vtp (particles.pvd). */
       std::vector<unsigned int> particle_frames;
-      std::vector<Probe>      probe_list;
+      std::vector<Probe>        probe_list;
       struct FrameData;
       std::unique_ptr<FrameData> frame_data;
     };

@@ -26,10 +26,10 @@ namespace shatter
       unsigned int n_mesh_fragments = 0;
       unsigned int n_particles      = 0;
       /** Nodes whose elements are all broken, not (yet) particles. */
-      unsigned int n_loose_nodes    = 0;
+      unsigned int n_loose_nodes = 0;
       /** Nodes of the scene (particles included). */
-      unsigned int n_nodes          = 0;
-      double       total_mass       = 0; ///< [kg]
+      unsigned int n_nodes    = 0;
+      double       total_mass = 0; ///< [kg]
       /** Mass of the largest fragment over the total mass [-]. */
       double largest_fraction = 0;
       /**
@@ -48,7 +48,8 @@ namespace shatter
       double
       fraction(const unsigned int k) const
       {
-        return k < masses.size() && total_mass > 0 ? masses[k] / total_mass : 0.;
+        return k < masses.size() && total_mass > 0 ? masses[k] / total_mass :
+                                                     0.;
       }
       /** Fraction of the nodes that are particles [-]. */
       double
@@ -82,8 +83,8 @@ namespace shatter
       void
       serialize(Archive &ar)
       {
-        ar &n_fragments &n_mesh_fragments &n_particles &n_loose_nodes &n_nodes &total_mass &
-          largest_fraction &exponent &masses &kinds;
+        ar &n_fragments &n_mesh_fragments &n_particles &n_loose_nodes &n_nodes
+          &total_mass &largest_fraction &exponent &masses &kinds;
       }
     };
 
@@ -94,7 +95,8 @@ namespace shatter
 
       /** Statistics of the current state; @p particle flags per node. */
       FragmentStatistics
-      compute(const State::State &state, const std::vector<std::uint8_t> &particle) const;
+      compute(const State::State              &state,
+              const std::vector<std::uint8_t> &particle) const;
 
     private:
       /** Per element face (4 e + f): the element across it, or -1. */

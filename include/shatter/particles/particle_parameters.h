@@ -35,7 +35,8 @@ namespace shatter
       static void
       declare_parameters(ParameterHandler &prm);
       void
-      parse_parameters(ParameterHandler &prm, const Parameters::InputFile &input);
+      parse_parameters(ParameterHandler            &prm,
+                       const Parameters::InputFile &input);
     };
   } // namespace Particles
 } // namespace shatter

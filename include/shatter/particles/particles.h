@@ -54,9 +54,9 @@ namespace shatter
     public:
       /** @p bulk_modulus per body (a particle's volume is its node's
        *  State::Nodes::lumped_volume). */
-      ParticleSystem(const ParticleParameters &  params,
-                     const State::State &        state,
-                     const std::vector<double> & bulk_modulus);
+      ParticleSystem(const ParticleParameters  &params,
+                     const State::State        &state,
+                     const std::vector<double> &bulk_modulus);
 
       /**
        * Convert the nodes all of whose elements have failed into particles
@@ -83,7 +83,8 @@ namespace shatter
       owns_node_update() const override
       {
         const unsigned int n = node.size();
-        return !build_needed && n > 0 && order.size() == n && x_build.size() == 3 * n &&
+        return !build_needed && n > 0 && order.size() == n &&
+               x_build.size() == 3 * n &&
                xv_storage.size() == 8 * (n + Simd::width) + 8 &&
                xv_shift == aligned_shift();
       }
@@ -204,8 +205,8 @@ namespace shatter
        *  internal energy [J/kg] (the volume-weighted mean of theirs at
        *  failure, the eroded_internal of the balance) and the temperature
        *  [K] (0: no temperature in the model). */
-      std::vector<double>       heat, temperature;
-      std::vector<double>       inv_mass;
+      std::vector<double> heat, temperature;
+      std::vector<double> inv_mass;
       /**
        * Interaction radius r~_k = min(r_k, d_k / cutoff ratio), d_k the
        * distance to the nearest node of its elements at its creation: the
@@ -226,7 +227,8 @@ namespace shatter
       std::vector<unsigned int> order, slot_of, slot_node;
       /** Per slot: reach, bulk modulus, 1/mass, mass, compressive
        *  pressure, volume, fresh flag (copied at the build). */
-      std::vector<double>       s_reach, s_bulk, s_inv_mass, s_mass, s_pressure, s_volume;
+      std::vector<double> s_reach, s_bulk, s_inv_mass, s_mass, s_pressure,
+        s_volume;
       std::vector<std::uint8_t> s_fresh;
       /** Slots per chunk of the pair loop (a function of the count only:
        *  the forces are bitwise the same for any number of threads). */
@@ -240,7 +242,7 @@ namespace shatter
        * boundary.
        */
       std::vector<double> xv_storage;
-      double *            xv = nullptr;
+      double             *xv = nullptr;
       /** Gather the packed slot data (aligned), and max_move2. */
       void
       pack(const State::State &state);
@@ -252,7 +254,8 @@ namespace shatter
       std::size_t
       aligned_shift() const
       {
-        const auto misalignment = reinterpret_cast<std::uintptr_t>(xv_storage.data()) % 64;
+        const auto misalignment =
+          reinterpret_cast<std::uintptr_t>(xv_storage.data()) % 64;
         return misalignment == 0 ? 0 : (64 - misalignment) / 8;
       }
       /** aligned_shift() at the last pack() (a copy of the system may
@@ -289,13 +292,15 @@ namespace shatter
        *  range of slots), the chunks' rows. */
       std::vector<std::pair<std::uint64_t, unsigned int>> keyed;
       Neighbours::CellTable                               cells;
-      std::vector<std::vector<unsigned int>> chunk_entries;
-      std::vector<unsigned int> row_half, row_cross, row_half_skin, row_cross_skin;
+      std::vector<std::vector<unsigned int>>              chunk_entries;
+      std::vector<unsigned int> row_half, row_cross, row_half_skin,
+        row_cross_skin;
       /** Per list entry: the pair's length sigma_ij [m]. */
       std::vector<double> list_sigma;
       /** Per chunk: accumulators of its slots (pair force, damping force,
        *  sums of the pair stiffnesses and dashpot coefficients). */
-      std::vector<double> chunk_force, chunk_damping, chunk_stiffness, chunk_viscosity;
+      std::vector<double> chunk_force, chunk_damping, chunk_stiffness,
+        chunk_viscosity;
       /** Pairs born within their cutoff: their own length d_0 / r_c [m]. */
       std::unordered_map<std::uint64_t, double> pair_sigma;
       /** Whether a slot has a compressive pressure: -1 not known (since
@@ -303,13 +308,13 @@ namespace shatter
       int pressure_in_slots = -1;
       /** Whether fresh or s_fresh may hold a flag (cleared by the pair
        * loop; true after a restart). */
-      bool                      fresh_in_slots = true;
-      bool                      build_needed = true;
+      bool fresh_in_slots = true;
+      bool build_needed   = true;
       /** The lists' skin (pairs within cutoff + skin are listed) [m]. */
-      Neighbours::Skin          skin;
-      unsigned int              builds       = 0;
-      double                    build_seconds = 0;
-      double                    neighbours_in_cutoff = 0;
+      Neighbours::Skin skin;
+      unsigned int     builds               = 0;
+      double           build_seconds        = 0;
+      double           neighbours_in_cutoff = 0;
 
     public:
       /** Checkpoints (shatter/base/archive.h): everything but the settings. */
@@ -317,11 +322,12 @@ namespace shatter
       void
       serialize(Archive &ar)
       {
-        ar &node_bulk &particle &node &radius &volume &pressure &damage &heat &temperature &
-          bulk &mass &inv_mass &reach &fresh &relax_fresh &order &slot_of &slot_node &
-          s_reach &s_bulk &s_inv_mass &s_mass &s_pressure &s_volume &s_fresh &pair_chunk &
-          x_build &damping_force &list_offset &list_split &list &list_sigma &
-          pair_sigma &build_needed &skin &builds &neighbours_in_cutoff;
+        ar &node_bulk &particle &node &radius &volume &pressure &damage &heat
+          &temperature &bulk &mass &inv_mass &reach &fresh &relax_fresh &order
+            &slot_of &slot_node &s_reach &s_bulk &s_inv_mass &s_mass &s_pressure
+              &s_volume &s_fresh &pair_chunk &x_build &damping_force
+                &list_offset &list_split &list &list_sigma &pair_sigma
+                  &build_needed &skin &builds &neighbours_in_cutoff;
         // What is derived from the above, anew after a checkpoint is
         // written or read (a restart reads it into a system that setup()
         // has already run once, whose derived data would be stale): the

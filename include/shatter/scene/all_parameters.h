@@ -20,12 +20,12 @@ namespace shatter
 {
   struct AllParameters
   {
-    Time::SimulationParameters simulation;
-    Output::OutputParameters   output;
-    Contact::ContactParameters contact;
+    Time::SimulationParameters    simulation;
+    Output::OutputParameters      output;
+    Contact::ContactParameters    contact;
     Particles::ParticleParameters particles;
     Render::RenderParameters      render;
-    Scene::SceneParameters     scene;
+    Scene::SceneParameters        scene;
     /** The file they came from (for messages). */
     std::string file_name;
     /**

@@ -12,8 +12,8 @@
 #include <deal.II/base/point.h>
 #include <deal.II/base/tensor.h>
 
-#include <shatter/contact/contact_parameters.h>
 #include <shatter/base/parameters.h>
+#include <shatter/contact/contact_parameters.h>
 #include <shatter/material/material_parameters.h>
 #include <shatter/mesh/mesh_generator.h>
 
@@ -49,13 +49,13 @@ namespace shatter
       Tensor<1, 3>         translation;
       Tensor<1, 3>         rotation_axis;
       double               rotation_angle; ///< [rad] (entry in degrees)
-      Tensor<1, 3>         velocity;         ///< [m/s]
+      Tensor<1, 3>         velocity;       ///< [m/s]
       /**
        * "vx; vy; vz" in x, y, z (placed coordinates at t = 0) when the
        * initial velocity is a field; empty for the constant 'velocity'.
        */
-      std::string velocity_expression;
-      Tensor<1, 3>         angular_velocity; ///< [rad/s]
+      std::string  velocity_expression;
+      Tensor<1, 3> angular_velocity; ///< [rad/s]
       /**
        * "constant-strain", "nodal-pressure" (averaged nodal pressure against
        * volumetric locking) or "auto" (nodal-pressure for plastic materials).
@@ -67,9 +67,9 @@ namespace shatter
       static void
       declare_parameters(ParameterHandler &prm);
       void
-      parse_parameters(ParameterHandler &           prm,
+      parse_parameters(ParameterHandler            &prm,
                        const Parameters::InputFile &input,
-                       const std::string &          path);
+                       const std::string           &path);
     };
 
     /**
@@ -106,9 +106,9 @@ namespace shatter
       static void
       declare_parameters(ParameterHandler &prm);
       void
-      parse_parameters(ParameterHandler &           prm,
+      parse_parameters(ParameterHandler            &prm,
                        const Parameters::InputFile &input,
-                       const std::string &          path);
+                       const std::string           &path);
     };
 
     /**
@@ -116,11 +116,11 @@ namespace shatter
      */
     struct SceneParameters
     {
-      SceneNames                               names;
-      Tensor<1, 3>                             gravity; ///< [m/s^2]
-      std::vector<BodyParameters>              bodies;
-      std::vector<Material::MaterialParameters> materials;
-      std::vector<BoundaryConditionParameters> boundary_conditions;
+      SceneNames                                 names;
+      Tensor<1, 3>                               gravity; ///< [m/s^2]
+      std::vector<BodyParameters>                bodies;
+      std::vector<Material::MaterialParameters>  materials;
+      std::vector<BoundaryConditionParameters>   boundary_conditions;
       std::vector<Contact::RigidPlaneParameters> rigid_planes;
       /** Scene/Resolution (empty when the scene names none). */
       std::string resolution;
@@ -142,7 +142,7 @@ namespace shatter
       static void
       declare_parameters(ParameterHandler &prm, const SceneNames &names);
       void
-      parse_parameters(ParameterHandler &           prm,
+      parse_parameters(ParameterHandler            &prm,
                        const Parameters::InputFile &input);
 
       /** Index of the material called @p name. */

@@ -43,7 +43,8 @@ namespace shatter
                        const unsigned int n_bodies,
                        const bool         mesh_contact)
     {
-      return 3 * (2 * n_planes * n_bodies + (mesh_contact ? 2 * n_bodies * n_bodies : 0));
+      return 3 * (2 * n_planes * n_bodies +
+                  (mesh_contact ? 2 * n_bodies * n_bodies : 0));
     }
   } // namespace State
 } // namespace shatter

@@ -22,14 +22,16 @@ namespace shatter
     /** "element e (body B, cell c, at x, y, z m)", or what limited a step
      *  when @p e is no element. */
     std::string
-    describe_element(const State &state, const Setup &setup, const unsigned int e);
+    describe_element(const State       &state,
+                     const Setup       &setup,
+                     const unsigned int e);
 
     /** The fastest node (whether it is a particle, by @p is_particle,
      *  which may be null) and the unfailed element of the largest specific
      *  internal energy, for a blow-up's message. */
     std::string
-    hot_spots(const State &                     state,
-              const Setup &                     setup,
+    hot_spots(const State                     &state,
+              const Setup                     &setup,
               const std::vector<std::uint8_t> *is_particle);
 
     /**
@@ -41,9 +43,9 @@ namespace shatter
      */
     void
     check_bodies_against_planes(const Scene::SceneParameters &scene,
-                                const std::string &           file_name,
-                                const State &                 state,
-                                Setup &                       setup);
+                                const std::string            &file_name,
+                                const State                  &state,
+                                Setup                        &setup);
   } // namespace State
 } // namespace shatter
 

@@ -26,19 +26,19 @@ namespace shatter
      */
     struct EnergyBalance
     {
-      double time          = 0;
-      unsigned int step    = 0;
-      double dt            = 0;
-      double kinetic       = 0;
-      double internal      = 0; ///< of the elements still in the continuum
-      double eroded        = 0; ///< internal energy of failed elements
-      double gravitational = 0;
+      double       time     = 0;
+      unsigned int step     = 0;
+      double       dt       = 0;
+      double       kinetic  = 0;
+      double       internal = 0; ///< of the elements still in the continuum
+      double       eroded   = 0; ///< internal energy of failed elements
+      double       gravitational = 0;
       /**
        * Energy taken by contact: stored in the penalty springs plus
        * dissipated by friction (minus the work of the contact forces).
        */
-      double contact       = 0;
-      double friction      = 0; ///< frictional dissipation (part of contact)
+      double contact  = 0;
+      double friction = 0; ///< frictional dissipation (part of contact)
       /** Potential energy of the particle pair potentials plus what their
        *  pair damping dissipated. */
       double particle_potential = 0;
@@ -47,13 +47,13 @@ namespace shatter
        * external work: the paper's conversion puts particles where their
        * potentials are not zero).
        */
-      double particle_creation = 0;
-      unsigned int particles   = 0;
-      double external_work = 0;
-      double initial_total = 0;
-      double scale         = 0;
-      double mass          = 0;
-      double momentum[3]   = {0, 0, 0};
+      double       particle_creation = 0;
+      unsigned int particles         = 0;
+      double       external_work     = 0;
+      double       initial_total     = 0;
+      double       scale             = 0;
+      double       mass              = 0;
+      double       momentum[3]       = {0, 0, 0};
       /** Force of each rigid plane on the bodies [N], x, y, z. */
       std::vector<double> plane_force;
 
@@ -62,9 +62,9 @@ namespace shatter
       void
       serialize(Archive &ar)
       {
-        ar &time &step &dt &kinetic &internal &eroded &gravitational &contact &friction &
-          particle_potential &particle_creation &particles &external_work &
-          initial_total &scale &mass &momentum &plane_force;
+        ar &time &step &dt &kinetic &internal &eroded &gravitational &contact
+          &friction &particle_potential &particle_creation &particles
+            &external_work &initial_total &scale &mass &momentum &plane_force;
       }
 
       double
@@ -78,7 +78,8 @@ namespace shatter
       error() const
       {
         const double source = external_work + particle_creation;
-        const double s = std::max({std::abs(initial_total + source), scale, 1e-300});
+        const double s =
+          std::max({std::abs(initial_total + source), scale, 1e-300});
         return (total() - initial_total - source) / s;
       }
     };

@@ -20,7 +20,7 @@ namespace shatter
     {
       /** Mass before [kg], added mass [kg] and elements scaled. */
       double       initial_mass = 0, added_mass = 0;
-      unsigned int scaled       = 0;
+      unsigned int scaled = 0;
       /** The largest scaled rate 1/dt_e^2 [1/s^2] (0: no unfailed element)
        *  and its element. */
       double       rate2_max     = 0;
@@ -43,10 +43,10 @@ namespace shatter
      */
     MassScaling
     scale_masses(const Scene::SceneParameters &scene,
-                 const Setup &                 setup,
+                 const Setup                  &setup,
                  const double                  target,
                  const double                  f,
-                 State &                       state);
+                 State                        &state);
   } // namespace State
 } // namespace shatter
 

@@ -8,6 +8,7 @@
 #define shatter_state_setup_h
 
 #include <deal.II/base/function_parser.h>
+
 #include <deal.II/grid/tria.h>
 
 #include <shatter/mesh/mesh_generator.h>
@@ -61,7 +62,7 @@ namespace shatter
       unsigned int cells = 0, vertices = 0;
       double       min_edge = 0, max_edge = 0;
       /** Smallest dihedral angle [degrees] and its element. */
-      double       min_dihedral_angle = 0;
+      double       min_dihedral_angle   = 0;
       unsigned int min_dihedral_element = 0;
     };
 
@@ -84,9 +85,9 @@ namespace shatter
      */
     void
     build(const Scene::SceneParameters &scene,
-          const std::string &           input_name,
-          State &                       state,
-          Setup &                       setup);
+          const std::string            &input_name,
+          State                        &state,
+          Setup                        &setup);
 
     /**
      * Face neighbours of the tetrahedra: entry 4 e + f is the element

@@ -11,8 +11,8 @@
 
 #include <array>
 #include <cstdint>
-#include <string>
 #include <limits>
+#include <string>
 #include <vector>
 
 namespace shatter
@@ -72,8 +72,8 @@ namespace shatter
       std::vector<double>       wall_energy;
       /** The largest holding force of this contact and its envelope,
        *  decaying over four wave times [N]. */
-      std::vector<double>       wall_force_peak;
-      std::vector<double>       wall_force_envelope;
+      std::vector<double> wall_force_peak;
+      std::vector<double> wall_force_envelope;
       /**
        * Element slots of each node (CSR): slots[slot_offset[i] ..
        * slot_offset[i+1]) are 4 * element + local vertex.
@@ -86,8 +86,10 @@ namespace shatter
       void
       serialize(Archive &ar)
       {
-        ar &n &x0 &x &v &mass &lumped_volume &volume0 &volume_ratio &average_changed &constraint &body &force &
-          wall_contact &wall_impulse &wall_energy &wall_force_peak &wall_force_envelope &slot_offset &slots;
+        ar &n &x0 &x &v &mass &lumped_volume &volume0 &volume_ratio
+          &average_changed &constraint &body &force &wall_contact &wall_impulse
+            &wall_energy &wall_force_peak &wall_force_envelope &slot_offset
+              &slots;
       }
     };
 
@@ -136,30 +138,31 @@ namespace shatter
        * State of the hydrodynamic model (material/hydrodynamic.h), empty
        * unless some material uses it.
        */
-      std::vector<double>       deviator;       ///< s_bar, 6 per element [Pa]
-      std::vector<double>       pressure;       ///< p [Pa]
-      std::vector<double>       energy;         ///< e [J/kg]
-      std::vector<double>       plastic_strain; ///< eps_p [-]
+      std::vector<double> deviator;       ///< s_bar, 6 per element [Pa]
+      std::vector<double> pressure;       ///< p [Pa]
+      std::vector<double> energy;         ///< e [J/kg]
+      std::vector<double> plastic_strain; ///< eps_p [-]
       /** Static flow stress sigma_y(eps_p, T) at the reference rate [Pa]. */
-      std::vector<double>       yield_stress;
+      std::vector<double> yield_stress;
       /** Plastic strain rate of the last plastic step: the first guess of
        *  the next return [1/s]. */
-      std::vector<double>       plastic_rate;
+      std::vector<double> plastic_rate;
       /** The share of the plastic work per mass that is not heat, (1 -
        *  eta) W_p (EOS with temperature: T follows from the internal
        *  energy less this) [J/kg]. */
       std::vector<double>       stored_energy;
-      std::vector<double>       temperature;    ///< T [K]
-      std::vector<double>       damage;         ///< phi [-]
-      std::vector<double>       fracture;       ///< Johnson-Cook sum [-]
-      std::vector<double>       strength;       ///< brittle strength [Pa]
-      std::vector<std::uint8_t> failed;         ///< 1: removed
-      /** Volume ratio the EOS used at the last step (nodal average or J) [-]. */
-      std::vector<double>       jacobian_eos;
+      std::vector<double>       temperature; ///< T [K]
+      std::vector<double>       damage;      ///< phi [-]
+      std::vector<double>       fracture;    ///< Johnson-Cook sum [-]
+      std::vector<double>       strength;    ///< brittle strength [Pa]
+      std::vector<std::uint8_t> failed;      ///< 1: removed
+      /** Volume ratio the EOS used at the last step (nodal average or J) [-].
+       */
+      std::vector<double> jacobian_eos;
       /** Artificial viscosity q of the last step (in the forces of t_n,
        *  for the trapezoidal q dV of the energy) [Pa]; empty unless some
        *  material has a viscosity. */
-      std::vector<double>       viscous_pressure;
+      std::vector<double> viscous_pressure;
 
       /**
        * State of the smeared-crack brittle model (material/hydrodynamic.h,
@@ -168,7 +171,8 @@ namespace shatter
       std::vector<double> crack_damage; ///< d in [0, 1] [-]
       /** Largest equivalent strain sigma_eq / E reached (history) [-]. */
       std::vector<double> crack_kappa;
-      /** Strain at the end of softening, 2 G_f / (h sigma_e); 0: no crack [-]. */
+      /** Strain at the end of softening, 2 G_f / (h sigma_e); 0: no crack [-].
+       */
       std::vector<double> crack_strain;
       /** Largest damage rate v_c / h [1/s]. */
       std::vector<double> crack_rate;
@@ -186,7 +190,8 @@ namespace shatter
       bool
       broken(const unsigned int e) const
       {
-        return (!failed.empty() && failed[e]) || (!cracked.empty() && cracked[e]);
+        return (!failed.empty() && failed[e]) ||
+               (!cracked.empty() && cracked[e]);
       }
 
       /** Checkpoints (shatter/base/archive.h). */
@@ -194,11 +199,13 @@ namespace shatter
       void
       serialize(Archive &ar)
       {
-        ar &n &nodes &inertia_scale &rate2 &erosion_rate2 &erosion_min_ratio &grad0 &
-          volume0 &inverse_six_volume0 &stress &jacobian &body &deviator &pressure &
-          energy &plastic_strain &yield_stress &plastic_rate &temperature &damage &fracture &
-          strength &failed &jacobian_eos &viscous_pressure &crack_damage &crack_kappa &crack_strain &
-          crack_rate &crack_energy &crack_normal &cracked &crack_erosion_rate2 &stored_energy;
+        ar &n &nodes &inertia_scale &rate2 &erosion_rate2 &erosion_min_ratio
+          &grad0 &volume0 &inverse_six_volume0 &stress &jacobian &body &deviator
+            &pressure &energy &plastic_strain &yield_stress &plastic_rate
+              &temperature &damage &fracture &strength &failed &jacobian_eos
+                &viscous_pressure &crack_damage &crack_kappa &crack_strain
+                  &crack_rate &crack_energy &crack_normal &cracked
+                    &crack_erosion_rate2 &stored_energy;
       }
     };
 
@@ -215,7 +222,7 @@ namespace shatter
         slide     ///< the components along up to two normals removed
       } type;
       /** Slide: number of orthonormal directions with zero velocity. */
-      unsigned int n_normals = 0;
+      unsigned int                         n_normals = 0;
       std::array<std::array<double, 3>, 2> normals;
       /** Index of the velocity function (Type::velocity). */
       unsigned int function = 0;

@@ -14,8 +14,8 @@
  * The Truesdell rate is the Piola (Oldroyd) rate of the Cauchy stress, so
  * the stress is pushed forward by A_1, receives the constitutive increment
  * dt C:D in the mid-step configuration, and is pushed forward by A_2:
- *   sigma_{n+1} = P_{A_2}[ P_{A_1}[sigma_n] + dt C:D ],  P_A[s] = A s A^T / det A.
- * This is exact for rigid rotations (then L is the Cayley transform of the
+ *   sigma_{n+1} = P_{A_2}[ P_{A_1}[sigma_n] + dt C:D ],  P_A[s] = A s A^T / det
+ * A. This is exact for rigid rotations (then L is the Cayley transform of the
  * rotation, skew, and D = 0) and second-order accurate otherwise; for simple
  * shear it reproduces sigma_11 = G gamma^2 exactly (doc/theory.md).
  */
@@ -24,6 +24,7 @@
 
 #include <deal.II/base/symmetric_tensor.h>
 #include <deal.II/base/tensor.h>
+
 #include <deal.II/physics/transformations.h>
 
 #include <shatter/base/simd.h>
@@ -54,7 +55,7 @@ namespace shatter
       /** Elements eroded by the time-step criterion in this step. */
       unsigned int eroded_by_time_step = 0;
       /** First element that inverted or produced a non-finite value. */
-      unsigned int bad_element = numbers::invalid_unsigned_int;
+      unsigned int bad_element  = numbers::invalid_unsigned_int;
       double       bad_jacobian = 0;
 
       void
@@ -133,7 +134,8 @@ namespace shatter
             As[i][j] = A[i][0] * sym(s, 0, j) + A[i][1] * sym(s, 1, j) +
                        A[i][2] * sym(s, 2, j);
         auto t = [&](const unsigned int i, const unsigned int j) {
-          return r * (As[i][0] * A[j][0] + As[i][1] * A[j][1] + As[i][2] * A[j][2]);
+          return r *
+                 (As[i][0] * A[j][0] + As[i][1] * A[j][1] + As[i][2] * A[j][2]);
         };
         const T s0 = t(0, 0), s1 = t(1, 1), s2 = t(2, 2), s3 = t(0, 1),
                 s4 = t(0, 2), s5 = t(1, 2);
@@ -192,15 +194,15 @@ namespace shatter
      */
     template <class Law>
     void
-    element_kernel(const unsigned int begin,
-                   const unsigned int end,
-                   const double       dt,
-                   const Law &        law,
+    element_kernel(const unsigned int             begin,
+                   const unsigned int             end,
+                   const double                   dt,
+                   const Law                     &law,
                    const double *DEAL_II_RESTRICT x,
                    const double *DEAL_II_RESTRICT v,
                    double *DEAL_II_RESTRICT       force,
-                   State::Elements &              elements,
-                   ElementResult &                result)
+                   State::Elements               &elements,
+                   ElementResult                 &result)
     {
       using namespace Kernel;
       using B            = Batch;
@@ -242,7 +244,8 @@ namespace shatter
           const B six_V     = scaled_gradients(ex, cx);
           B       r6V0;
           for (unsigned int l = 0; l < W; ++l)
-            r6V0[l] = elements.inverse_six_volume0[e0 + std::min(l, n_lanes - 1)];
+            r6V0[l] =
+              elements.inverse_six_volume0[e0 + std::min(l, n_lanes - 1)];
           const B J     = six_V * r6V0;
           const B J_mid = six_V_mid * r6V0;
 
@@ -252,15 +255,17 @@ namespace shatter
           for (unsigned int l = 0; l < W; ++l)
             {
               const bool active = l < n_lanes && law.active(e0 + l);
-              good[l]           = active && J[l] > elements.erosion_min_ratio &&
-                        J_mid[l] > 0;
+              good[l] =
+                active && J[l] > elements.erosion_min_ratio && J_mid[l] > 0;
               // With erosion by time step or by compression, an element
               // that inverts in one step (its step went to zero) or is
               // compressed below 'Erosion volume ratio' is eroded.
               // Cracked brittle material that inverts is eroded always.
               if (active && !good[l] &&
-                  (elements.erosion_rate2 < std::numeric_limits<double>::infinity() ||
-                   elements.erosion_min_ratio > 0 || law.cracked_element(e0 + l)) &&
+                  (elements.erosion_rate2 <
+                     std::numeric_limits<double>::infinity() ||
+                   elements.erosion_min_ratio > 0 ||
+                   law.cracked_element(e0 + l)) &&
                   law.erode(e0 + l, result.eroded_internal))
                 {
                   ++result.eroded_by_time_step;
@@ -305,12 +310,12 @@ namespace shatter
             }
           push_forward(A1, det_I_minus_h, s);
 
-          const B D[6] = {L[0][0],
-                          L[1][1],
-                          L[2][2],
-                          0.5 * (L[0][1] + L[1][0]),
-                          0.5 * (L[0][2] + L[2][0]),
-                          0.5 * (L[1][2] + L[2][1])};
+          const B   D[6] = {L[0][0],
+                            L[1][1],
+                            L[2][2],
+                            0.5 * (L[0][1] + L[1][0]),
+                            0.5 * (L[0][2] + L[2][0]),
+                            0.5 * (L[1][2] + L[2][1])};
           B         fs[6];
           LawResult mod[W];
           if constexpr (Law::batched)
@@ -320,7 +325,8 @@ namespace shatter
               unsigned int idx[W];
               for (unsigned int l = 0; l < W; ++l)
                 idx[l] = e0 + std::min(l, n_lanes - 1);
-              B work = law.update(idx, good, s, D, dt, J_mid, six_V_mid * (1. / 6));
+              B work =
+                law.update(idx, good, s, D, dt, J_mid, six_V_mid * (1. / 6));
               push_forward(A2, 1.0 / det_A2, s);
               const auto r = law.finish(idx,
                                         good,
@@ -338,10 +344,10 @@ namespace shatter
                 if (good[l])
                   {
                     const unsigned int e  = e0 + l;
-                    double *           te = law.transported(e);
+                    double            *te = law.transported(e);
                     for (unsigned int k = 0; k < 6; ++k)
                       te[k] = s[k][l];
-                    mod[l]               = {r.lambda[l], r.two_mu[l], r.rate_factor[l]};
+                    mod[l] = {r.lambda[l], r.two_mu[l], r.rate_factor[l]};
                     elements.jacobian[e] = J[l];
                     result.internal_work += work[l];
                   }
@@ -362,7 +368,8 @@ namespace shatter
                         Dl.access_raw_entry(k) = D[k][l];
                         t.access_raw_entry(k)  = s[k][l];
                       }
-                    work[l] = law.update(e0 + l, t, Dl, dt, J_mid[l], six_V_mid[l] / 6);
+                    work[l] =
+                      law.update(e0 + l, t, Dl, dt, J_mid[l], six_V_mid[l] / 6);
                     for (unsigned int k = 0; k < 6; ++k)
                       s[k][l] = t.access_raw_entry(k);
                   }
@@ -378,7 +385,7 @@ namespace shatter
                     double             t[6], sf[6];
                     for (unsigned int k = 0; k < 6; ++k)
                       t[k] = s[k][l];
-                    mod[l] = law.finish(e,
+                    mod[l]     = law.finish(e,
                                         t,
                                         J[l],
                                         six_V[l],
@@ -424,8 +431,12 @@ namespace shatter
           // with gmax(G) <= tr G / 3 + sqrt(2/3) |dev G|; by Irons' theorem
           // dt <= 2 / omega_max of every element is stable for the mesh
           // (doc/theory.md).  Here in terms of Gs = (6V)^2 G.
-          B Gs[6] = {c0[0] * c0[0], c0[1] * c0[1], c0[2] * c0[2],
-                     c0[0] * c0[1], c0[0] * c0[2], c0[1] * c0[2]};
+          B Gs[6] = {c0[0] * c0[0],
+                     c0[1] * c0[1],
+                     c0[2] * c0[2],
+                     c0[0] * c0[1],
+                     c0[0] * c0[2],
+                     c0[1] * c0[2]};
           for (unsigned int k = 0; k < 3; ++k)
             {
               Gs[0] += cx[k][0] * cx[k][0];
@@ -452,7 +463,7 @@ namespace shatter
                       fa[i] += f[a][i][l];
                   }
                 const double gmax  = m[l] + std::sqrt((2.0 / 3) * dev2[l]);
-                double rate2 = mod[l].rate_factor *
+                double       rate2 = mod[l].rate_factor *
                                (mod[l].lambda * tr[l] + mod[l].two_mu * gmax) /
                                (six_V[l] * six_V[l]);
                 // Selective mass scaling: the element's inertia is scaled.
@@ -462,14 +473,17 @@ namespace shatter
                   elements.rate2[e0 + l] = rate2;
                 if (!elements.tangent.empty())
                   {
-                    elements.tangent[2 * (e0 + l)]     = mod[l].rate_factor * mod[l].lambda;
-                    elements.tangent[2 * (e0 + l) + 1] = mod[l].rate_factor * mod[l].two_mu;
+                    elements.tangent[2 * (e0 + l)] =
+                      mod[l].rate_factor * mod[l].lambda;
+                    elements.tangent[2 * (e0 + l) + 1] =
+                      mod[l].rate_factor * mod[l].two_mu;
                   }
                 // Erosion by time step (LS-DYNA ERODE/DTMIN): an element
                 // crushed until its step is a small fraction of the initial
                 // one fails (only where the material can fail).
                 if ((rate2 > elements.erosion_rate2 ||
-                     (rate2 > elements.crack_erosion_rate2 && law.fully_cracked(e0 + l))) &&
+                     (rate2 > elements.crack_erosion_rate2 &&
+                      law.fully_cracked(e0 + l))) &&
                     law.erode(e0 + l, result.eroded_internal))
                   {
                     ++result.eroded_by_time_step;

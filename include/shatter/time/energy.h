@@ -36,7 +36,7 @@ namespace shatter
       const std::vector<double> *plane_force = nullptr;
       /** Pair potential plus pair damping, and the creation energy [J]. */
       double       particle_potential = 0, particle_creation = 0;
-      unsigned int particles          = 0;
+      unsigned int particles = 0;
       /** The scene's rigid planes and bodies (for the walls' forces). */
       unsigned int n_planes = 0, n_bodies = 0;
     };
@@ -80,9 +80,9 @@ namespace shatter
        * record.
        */
       const EnergyBalance &
-      book(const NodeResult &         n,
+      book(const NodeResult          &n,
            const bool                 final_half_kick,
-           const EnergySources &      s,
+           const EnergySources       &s,
            const std::vector<double> &mass)
       {
         external += pending_constraint_work + n.constraint_work_first;
@@ -114,8 +114,8 @@ namespace shatter
               for (unsigned int b = 0; b < s.n_bodies; ++b)
                 for (const unsigned int particle : {0u, 1u})
                   for (unsigned int d = 0; d < 3; ++d)
-                    r.plane_force[3 * p + d] +=
-                      last_wall_force[State::plane_interface(p, b, particle, s.n_bodies) + d];
+                    r.plane_force[3 * p + d] += last_wall_force
+                      [State::plane_interface(p, b, particle, s.n_bodies) + d];
           }
         r.particle_potential = s.particle_potential;
         r.particle_creation  = s.particle_creation;
@@ -139,9 +139,9 @@ namespace shatter
             // 1/2 m v_0 . v_{1/2} holds half of the first step's work of
             // the initial forces (a viscosity under an initial velocity
             // field), which the internal energy books only at step 1.
-            r.kinetic = kinetic0;
-            r.scale         = std::max(kinetic0 + s.internal, scale_floor);
-            have_initial    = true;
+            r.kinetic    = kinetic0;
+            r.scale      = std::max(kinetic0 + s.internal, scale_floor);
+            have_initial = true;
             initial_velocity.clear();
           }
         r.scale = std::max(r.scale, std::abs(r.kinetic) + std::abs(r.internal));
@@ -186,8 +186,8 @@ namespace shatter
       void
       serialize(Archive &ar)
       {
-        ar &external &pending_constraint_work &have_initial &initial_velocity &record &
-          max_error &last_wall_force;
+        ar &external &pending_constraint_work &have_initial &initial_velocity
+          &record &max_error &last_wall_force;
       }
 
     private:

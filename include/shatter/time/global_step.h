@@ -55,7 +55,7 @@ namespace shatter
        * @p element_mass: rho_0 V_0 of each element (without mass scaling,
        * which is in the nodes' lumped mass) [kg].
        */
-      GlobalStableStep(State::State &                   state,
+      GlobalStableStep(State::State                    &state,
                        const std::vector<ElementRange> &ranges,
                        std::vector<double>              element_mass,
                        unsigned int                     interval);
@@ -128,12 +128,12 @@ namespace shatter
       void
       serialize(Archive &ar)
       {
-        ar &dt_global &dt_elements_at &since &estimates &products &last.ritz &
-          last.residual &last.iterations &fallen_back;
+        ar &dt_global &dt_elements_at &since &estimates &products &last
+          .ritz &last.residual &last.iterations &fallen_back;
       }
 
     private:
-      State::State &                   state;
+      State::State                    &state;
       const std::vector<ElementRange> &ranges;
       std::vector<double>              element_mass;
       unsigned int                     interval;
@@ -143,12 +143,12 @@ namespace shatter
       std::vector<std::vector<double>> basis;
       std::vector<double>              u, w;
 
-      double       dt_global      = 0;
-      double       dt_elements_at = 0;
-      unsigned int since          = 0;
-      unsigned int estimates      = 0;
-      unsigned int products       = 0;
-      bool         fallen_back    = false;
+      double        dt_global      = 0;
+      double        dt_elements_at = 0;
+      unsigned int  since          = 0;
+      unsigned int  estimates      = 0;
+      unsigned int  products       = 0;
+      bool          fallen_back    = false;
       EigenEstimate last;
     };
   } // namespace Time

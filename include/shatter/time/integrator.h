@@ -46,10 +46,15 @@ namespace shatter
       /** Element blocks and their colours (see State::Body). */
       std::vector<unsigned int> block_offsets, colour_offsets;
       /** The law reads nodal volume ratios (averaged nodal pressure). */
-      bool                      nodal_pressure = false;
-      std::string               description;
-      std::function<void(unsigned int, unsigned int, double, const double *,
-                         const double *, double *, State::Elements &,
+      bool        nodal_pressure = false;
+      std::string description;
+      std::function<void(unsigned int,
+                         unsigned int,
+                         double,
+                         const double *,
+                         const double *,
+                         double *,
+                         State::Elements &,
                          ElementResult &)>
         kernel;
     };
@@ -70,7 +75,9 @@ namespace shatter
           r.colour_offsets[c + 1],
           [&](const unsigned int begin, const unsigned int end) {
             for (unsigned int b = begin; b < end; ++b)
-              for (unsigned int e = r.block_offsets[b]; e < r.block_offsets[b + 1]; ++e)
+              for (unsigned int e = r.block_offsets[b];
+                   e < r.block_offsets[b + 1];
+                   ++e)
                 f(e);
           },
           1);
@@ -82,19 +89,21 @@ namespace shatter
      * become compile-time kernels).
      */
     std::vector<ElementRange>
-    make_element_ranges(const State::Setup &                              setup,
-                        const std::vector<Material::MaterialParameters> &materials,
-                        State::State &                                   state);
+    make_element_ranges(
+      const State::Setup                              &setup,
+      const std::vector<Material::MaterialParameters> &materials,
+      State::State                                    &state);
 
     class Integrator
     {
     public:
       /** @p velocity_functions: the prescribed velocities of the
        *  constraints (State::Setup::velocity_functions). */
-      Integrator(State::State &                                        state,
-                 const std::vector<std::unique_ptr<FunctionParser<3>>> &velocity_functions,
-                 std::vector<ElementRange>                             ranges,
-                 const Tensor<1, 3> &                                  gravity);
+      Integrator(State::State &state,
+                 const std::vector<std::unique_ptr<FunctionParser<3>>>
+                                          &velocity_functions,
+                 std::vector<ElementRange> ranges,
+                 const Tensor<1, 3>       &gravity);
 
       /**
        * Element pass at x_{n+1} with v_{n+1/2} over a step of length @p dt:
@@ -147,14 +156,14 @@ namespace shatter
       void
       nodal_volumes();
 
-      State::State &                                         state;
+      State::State                                          &state;
       const std::vector<std::unique_ptr<FunctionParser<3>>> &velocity_functions;
-      std::vector<ElementRange>        ranges;
-      Tensor<1, 3>                     gravity;
-      std::vector<ElementResult>       element_partials;
-      std::vector<ElementResult>       last_range_results;
-      KinematicWalls                   walls;
-      std::vector<NodeResult>          node_partials;
+      std::vector<ElementRange>                              ranges;
+      Tensor<1, 3>                                           gravity;
+      std::vector<ElementResult>                             element_partials;
+      std::vector<ElementResult>                             last_range_results;
+      KinematicWalls                                         walls;
+      std::vector<NodeResult>                                node_partials;
       /** Scratch of nodal_volumes(): reference volumes of this pass. */
       std::vector<double> volume0_new;
     };

@@ -137,7 +137,8 @@ namespace shatter
      * c_p), the same for a node of a cube's face.
      */
     std::vector<double>
-    kinematic_wave_times(const State::State &state, const std::vector<double> &c_p);
+    kinematic_wave_times(const State::State        &state,
+                         const std::vector<double> &c_p);
 
     /**
      * The node update of one step from t_{n-1/2} to t_{n+1/2}: the force
@@ -152,9 +153,10 @@ namespace shatter
     public:
       /** @p velocity_functions: the prescribed velocities of the
        *  constraints (State::Setup::velocity_functions). */
-      NodeKick(State::State &                                        state,
-               const std::vector<std::unique_ptr<FunctionParser<3>>> &velocity_functions,
-               const Tensor<1, 3> &                                  gravity,
+      NodeKick(State::State &state,
+               const std::vector<std::unique_ptr<FunctionParser<3>>>
+                                    &velocity_functions,
+               const Tensor<1, 3>   &gravity,
                const double          dt_old,
                const double          dt_new,
                const double          t_half,
@@ -183,11 +185,13 @@ namespace shatter
       operator()(const unsigned int i, NodeResult &r) const
       {
         const double m    = nodes.mass[i];
-        double *     fi   = nodes.force.data() + 3 * i;
-        const double f[3] = {m * g[0] - fi[0], m * g[1] - fi[1], m * g[2] - fi[2]};
+        double      *fi   = nodes.force.data() + 3 * i;
+        const double f[3] = {m * g[0] - fi[0],
+                             m * g[1] - fi[1],
+                             m * g[2] - fi[2]};
         // Consumed: the next element pass accumulates afresh.
         fi[0] = fi[1] = fi[2] = 0;
-        double *     v        = &nodes.v[3 * i];
+        double      *v        = &nodes.v[3 * i];
         const double v_old[3] = {v[0], v[1], v[2]};
         // One division per node (three were most of the pass).
         const double dt_m = dt_avg / m;
@@ -205,21 +209,25 @@ namespace shatter
             else if (k.type == State::Constraint::Type::slide)
               for (unsigned int j = 0; j < k.n_normals; ++j)
                 {
-                  const auto & nj = k.normals[j];
-                  const double vn = v_new[0] * nj[0] + v_new[1] * nj[1] + v_new[2] * nj[2];
+                  const auto  &nj = k.normals[j];
+                  const double vn =
+                    v_new[0] * nj[0] + v_new[1] * nj[1] + v_new[2] * nj[2];
                   for (unsigned int d = 0; d < 3; ++d)
                     v_new[d] -= vn * nj[d];
                 }
             else
               {
-                const Point<3> x0(nodes.x0[3 * i], nodes.x0[3 * i + 1], nodes.x0[3 * i + 2]);
-                const auto &   fn = *velocity_functions[k.function];
+                const Point<3> x0(nodes.x0[3 * i],
+                                  nodes.x0[3 * i + 1],
+                                  nodes.x0[3 * i + 2]);
+                const auto    &fn = *velocity_functions[k.function];
                 for (unsigned int d = 0; d < 3; ++d)
                   v_new[d] = fn.value(x0, d);
               }
           }
 
-        const bool walled = n_walls > 0 && kinematic_walls(i, m, v_old, v_new, r);
+        const bool walled =
+          n_walls > 0 && kinematic_walls(i, m, v_old, v_new, r);
 
         double vn[3];
         for (unsigned int d = 0; d < 3; ++d)
@@ -230,8 +238,10 @@ namespace shatter
           // at v_{n+1/2} for the second.
           for (unsigned int d = 0; d < 3; ++d)
             {
-              r.constraint_work_first += 0.5 * m * (v_new[d] - v_free[d]) * v_old[d];
-              r.constraint_work_second += 0.5 * m * (v_new[d] - v_free[d]) * v_new[d];
+              r.constraint_work_first +=
+                0.5 * m * (v_new[d] - v_free[d]) * v_old[d];
+              r.constraint_work_second +=
+                0.5 * m * (v_new[d] - v_free[d]) * v_new[d];
             }
 
         // Kinetic energy at t_n: 1/2 m v_{n-1/2} . v_{n+1/2}, the form that
@@ -241,7 +251,8 @@ namespace shatter
         double *x = &nodes.x[3 * i];
         for (unsigned int d = 0; d < 3; ++d)
           {
-            r.kinetic += 0.5 * m * (dt_new > 0 ? v_old[d] : v_new[d]) * v_new[d];
+            r.kinetic +=
+              0.5 * m * (dt_new > 0 ? v_old[d] : v_new[d]) * v_new[d];
             r.gravitational -= m * g[d] * (x[d] - nodes.x0[3 * i + d]);
             r.momentum[d] += m * vn[d];
             v[d] = v_new[d];
@@ -279,14 +290,18 @@ namespace shatter
         if (vt2 > 0 && W.friction > 0)
           {
             const double vt_norm = std::sqrt(vt2);
-            const double dvt     = std::min(vt_norm, W.friction * dvn) / vt_norm;
+            const double dvt = std::min(vt_norm, W.friction * dvn) / vt_norm;
             for (unsigned int d = 0; d < 3; ++d)
               dv[d] -= dvt * vt[d];
           }
         if (r.wall_force.empty())
-          r.wall_force.assign(State::n_interface_values(walls.n_planes, walls.n_bodies, false), 0.);
+          r.wall_force.assign(State::n_interface_values(walls.n_planes,
+                                                        walls.n_bodies,
+                                                        false),
+                              0.);
         const unsigned int b = nodes.body.empty() ? 0 : nodes.body[i];
-        double *F = &r.wall_force[State::plane_interface(W.plane, b, particle, walls.n_bodies)];
+        double            *F = &r.wall_force[State::plane_interface(
+          W.plane, b, particle, walls.n_bodies)];
         for (unsigned int d = 0; d < 3; ++d)
           {
             v_new[d] += dv[d];
@@ -325,10 +340,11 @@ namespace shatter
                       double (&v_new)[3],
                       NodeResult &r) const
       {
-        const double *x   = &nodes.x[3 * i];
-        bool          hit = false;
-        const bool    particle =
-          walls.particle != nullptr && i < walls.particle->size() && (*walls.particle)[i];
+        const double *x        = &nodes.x[3 * i];
+        bool          hit      = false;
+        const bool    particle = walls.particle != nullptr &&
+                              i < walls.particle->size() &&
+                              (*walls.particle)[i];
         const bool memory_node = !walls.wave_time.empty() && !particle;
         for (unsigned int k = 0; k < n_walls; ++k)
           {
@@ -338,8 +354,8 @@ namespace shatter
                 hit = half_space(i, m, W, v_new, particle, r) || hit;
                 continue;
               }
-            const bool           memory = memory_node && W.wave_release;
-            double               gap = 0, vn = 0, un_old = 0;
+            const bool memory = memory_node && W.wave_release;
+            double     gap = 0, vn = 0, un_old = 0;
             for (unsigned int d = 0; d < 3; ++d)
               {
                 gap += (x[d] - W.point[d] - W.velocity[d] * t_n) * W.normal[d];
@@ -369,11 +385,15 @@ namespace shatter
                 // approach at the start of the kick (an impact may take
                 // two kicks, the first landing the node on the wall); the
                 // rest of dvn holds it against the internal force.
-                const double stop   = acts ? m * std::max(target - un_old, 0.) : 0.;
-                const double F_hold = acts ? std::max(m * dvn - stop, 0.) / dt_avg : 0.;
+                const double stop =
+                  acts ? m * std::max(target - un_old, 0.) : 0.;
+                const double F_hold =
+                  acts ? std::max(m * dvn - stop, 0.) / dt_avg : 0.;
                 held += stop;
                 peak = std::max(peak, F_hold);
-                env  = std::max(F_hold, env * std::exp(-dt_avg / (4 * walls.wave_time[i])));
+                env =
+                  std::max(F_hold,
+                           env * std::exp(-dt_avg / (4 * walls.wave_time[i])));
                 if (on && stop == 0)
                   {
                     // What the wall still owes: all of it when the node
@@ -383,9 +403,11 @@ namespace shatter
                     // the momentum that force stops within tau, so that a
                     // body resting on the wall does not get its impact
                     // back when it lifts off much later.
-                    const double owed = !acts                ? 0. :
-                                        env >= 0.1 * peak    ? held :
-                                                               std::min(held, F_hold * walls.wave_time[i]);
+                    const double owed =
+                      !acts ? 0. :
+                      env >= 0.1 * peak ?
+                              held :
+                              std::min(held, F_hold * walls.wave_time[i]);
                     if (acts)
                       held = owed;
                     else
@@ -397,7 +419,9 @@ namespace shatter
                         const double bq   = 0.5 * m * (un_old + vn);
                         const double disc = bq * bq + 2 * m * E;
                         const double p_max =
-                          E > 0 && disc >= 0 ? std::max((-bq + std::sqrt(disc)) / m, 0.) : 0.;
+                          E > 0 && disc >= 0 ?
+                            std::max((-bq + std::sqrt(disc)) / m, 0.) :
+                            0.;
                         push = std::min(push, p_max);
                       }
                   }
@@ -410,7 +434,8 @@ namespace shatter
                       continue;
                   }
               }
-            apply_wall(i, m, W, dvn + push, vn + dvn + push, particle, v_new, r);
+            apply_wall(
+              i, m, W, dvn + push, vn + dvn + push, particle, v_new, r);
             hit = true;
           }
         return hit;
@@ -448,14 +473,17 @@ namespace shatter
         // node meets the ground without a traction); a particle or a node
         // no boundary triangle had at set-up: the section of a sphere of
         // its volume, pi (3 V / 4 pi)^(2/3).
-        const double *a  = &walls.area_vector[3 * i];
-        const double  an = -(a[0] * W.normal[0] + a[1] * W.normal[1] + a[2] * W.normal[2]);
-        const double  aa = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
-        const double  A  = !particle && aa > 0 ?
-                             std::max(an, 0.1 * aa) :
-                             1.2090 * std::cbrt(nodes.lumped_volume[i] * nodes.lumped_volume[i]);
+        const double *a = &walls.area_vector[3 * i];
+        const double  an =
+          -(a[0] * W.normal[0] + a[1] * W.normal[1] + a[2] * W.normal[2]);
+        const double aa = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+        const double A =
+          !particle && aa > 0 ?
+            std::max(an, 0.1 * aa) :
+            1.2090 * std::cbrt(nodes.lumped_volume[i] * nodes.lumped_volume[i]);
         const double k = W.layer_stiffness * A, c = W.impedance * A;
-        const double u = (m * vn - dt_avg * k * gap) / (m + dt_avg * (k * dt_new + c));
+        const double u =
+          (m * vn - dt_avg * k * gap) / (m + dt_avg * (k * dt_new + c));
         const double dvn = u - vn;
         if (!(dvn > 0))
           return false;
@@ -463,13 +491,13 @@ namespace shatter
         return true;
       }
 
-      State::Nodes &                        nodes;
-      const std::vector<State::Constraint> &constraints;
+      State::Nodes                                          &nodes;
+      const std::vector<State::Constraint>                  &constraints;
       const std::vector<std::unique_ptr<FunctionParser<3>>> &velocity_functions;
-      const double                          dt_avg, w, dt_new, t_n;
-      const double                          g[3];
-      const KinematicWalls &                walls;
-      const unsigned int                    n_walls;
+      const double          dt_avg, w, dt_new, t_n;
+      const double          g[3];
+      const KinematicWalls &walls;
+      const unsigned int    n_walls;
     };
   } // namespace Time
 } // namespace shatter

@@ -17,11 +17,11 @@
 #include <shatter/state/setup.h>
 #include <shatter/state/state.h>
 #include <shatter/time/energy.h>
-#include <shatter/time/time_step.h>
 #include <shatter/time/global_step.h>
 #include <shatter/time/integrator.h>
 #include <shatter/time/step_components.h>
 #include <shatter/time/summary.h>
+#include <shatter/time/time_step.h>
 
 #include <array>
 #include <cstdint>
@@ -130,7 +130,7 @@ namespace shatter
       serialize(Archive &ar);
       /** Checksum of the mesh (reference positions, connectivity). */
       std::uint64_t
-      mesh_checksum() const;
+             mesh_checksum() const;
       double last_checkpoint_wall = 0;
 
       void
@@ -185,11 +185,11 @@ namespace shatter
       void
       component_passes(const double dt, const unsigned int first);
 
-      const AllParameters &params;
-      RunOptions           options;
-      State::State         state_;
-      State::Setup         setup_;
-      std::unique_ptr<Integrator>     integrator;
+      const AllParameters        &params;
+      RunOptions                  options;
+      State::State                state_;
+      State::Setup                setup_;
+      std::unique_ptr<Integrator> integrator;
       /** The step's components (time/step_components.h): the element pass,
        *  contact and particles when the scene has them. */
       StepComponents components;
@@ -197,7 +197,7 @@ namespace shatter
       std::unique_ptr<Particles::FragmentAnalysis> fragments;
       /** Output/Debris cloud's measurements (null without a bumper). */
       std::unique_ptr<Output::CloudMeter> cloud;
-      Particles::FragmentStatistics                last_fragments;
+      Particles::FragmentStatistics       last_fragments;
       /** Rows of history.csv, bodies.csv and contact_forces.csv. */
       void
       write_history();
@@ -222,17 +222,18 @@ namespace shatter
       ConditionalOStream              pcout;
       TimerOutput                     timer;
 
-      double        t           = 0;
-      unsigned int  n_step      = 0;
+      double        t      = 0;
+      unsigned int  n_step = 0;
       EnergyAccount energy_account;
       double        next_frame = 0;
       double        wall_nodes = 0;
       /** Wall time of frames, render states, history and checkpoints [s]. */
-      double        wall_output = 0;
+      double wall_output = 0;
       /** n_step when run() started (a restart continues the count). */
-      unsigned int  steps_at_run_start = 0;
+      unsigned int steps_at_run_start = 0;
       /** Names of the contact interfaces (contact_forces.csv). */
       std::vector<std::string> contact_interfaces;
+
     public:
       /** What the last contact pass found (with contact). */
       const Contact::ContactResult &

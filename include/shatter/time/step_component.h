@@ -57,9 +57,10 @@ namespace shatter
       /** @p name: its name in the log; @p stiffness_limit and
        *  @p motion_limit: the causes (TimeStepControl::limit_*) its omega^2
        *  and its motion limit count as when they limit the step. */
-      explicit StepComponent(std::string  name,
-                             unsigned int stiffness_limit = TimeStepControl::limit_elements,
-                             unsigned int motion_limit    = TimeStepControl::limit_elements)
+      explicit StepComponent(
+        std::string  name,
+        unsigned int stiffness_limit = TimeStepControl::limit_elements,
+        unsigned int motion_limit    = TimeStepControl::limit_elements)
         : name_(std::move(name))
         , stiffness_limit_(stiffness_limit)
         , motion_limit_(motion_limit)
@@ -111,7 +112,9 @@ namespace shatter
        * bounds.  @p dt_critical is the bound of the components before it.
        */
       virtual StepBounds
-      compute(State::State &state, const double dt, const double dt_critical) = 0;
+      compute(State::State &state,
+              const double  dt,
+              const double  dt_critical) = 0;
 
       /** Its terms of the energy balance. */
       virtual void

@@ -38,13 +38,15 @@ namespace shatter
        * it (the simulator's blow-up detection); @p global may be null
        * (Simulation/Stable time step = element: it then costs nothing).
        */
-      ElementStep(Integrator &                                integrator,
-                  std::unique_ptr<GlobalStableStep>           global,
-                  const unsigned int                          n_bodies,
+      ElementStep(Integrator                                &integrator,
+                  std::unique_ptr<GlobalStableStep>          global,
+                  const unsigned int                         n_bodies,
                   std::function<void(const ElementResult &)> check);
 
       StepBounds
-      compute(State::State &state, const double dt, const double dt_critical) override;
+      compute(State::State &state,
+              const double  dt,
+              const double  dt_critical) override;
 
       void
       add_energy(EnergySources &sources) const override
@@ -63,7 +65,8 @@ namespace shatter
       }
 
       void
-      write_summary(Json::Value &root, const State::State &state) const override;
+      write_summary(Json::Value        &root,
+                    const State::State &state) const override;
 
       /** The elements' bound for the next step from the element bound
        *  @p dt_bound: the global estimate (never below it) or itself. */
@@ -100,26 +103,29 @@ namespace shatter
        * good; returns the log line then, else an empty string.
        */
       std::string
-      guard(const double time, const unsigned int step, const double error,
-            const double threshold);
+      guard(const double       time,
+            const unsigned int step,
+            const double       error,
+            const double       threshold);
 
       template <class Archive>
       void
       serialize(Archive &ar)
       {
-        ar &internal &eroded &body_internal_ &body_eroded_ &eroded_by_time_step &n_failed &
-          wall_seconds &recent_errors &guard_time &guard_step &guard_from &guard_to;
+        ar &internal &eroded &body_internal_ &body_eroded_ &eroded_by_time_step
+          &n_failed &wall_seconds &recent_errors &guard_time &guard_step
+            &guard_from &guard_to;
         if (global)
           ar &*global;
       }
 
     private:
-      Integrator &                               integrator;
+      Integrator                                &integrator;
       std::unique_ptr<GlobalStableStep>          global;
       std::function<void(const ElementResult &)> check;
       /** Internal work of all elements and energy of the failed ones [J]. */
-      double                                     internal = 0, eroded = 0;
-      std::vector<double>                        body_internal_, body_eroded_;
+      double              internal = 0, eroded = 0;
+      std::vector<double> body_internal_, body_eroded_;
       /** Elements failed by the erosion time-step criterion. */
       std::uint64_t eroded_by_time_step = 0;
       std::size_t   n_failed            = 0;
@@ -127,7 +133,7 @@ namespace shatter
        *  guard_window), and when it fired (time < 0: never). */
       std::vector<double> recent_errors;
       double              guard_time = -1, guard_from = 0, guard_to = 0;
-      unsigned int        guard_step = 0;
+      unsigned int        guard_step             = 0;
       static constexpr unsigned int guard_window = 100;
     };
 
@@ -158,7 +164,9 @@ namespace shatter
       update_topology(const State::State &state, const double t) override;
 
       StepBounds
-      compute(State::State &state, const double dt, const double dt_critical) override;
+      compute(State::State &state,
+              const double  dt,
+              const double  dt_critical) override;
 
       void
       add_energy(EnergySources &sources) const override
@@ -169,7 +177,8 @@ namespace shatter
       }
 
       void
-      write_summary(Json::Value &root, const State::State &state) const override;
+      write_summary(Json::Value        &root,
+                    const State::State &state) const override;
 
       const Contact::ContactSolver &
       solver() const
@@ -187,16 +196,16 @@ namespace shatter
       void
       serialize(Archive &ar)
       {
-        ar &*solver_ &energy &friction &max_active &max_mesh_pairs &plane_force &last &
-          wall_seconds;
+        ar &*solver_ &energy &friction &max_active &max_mesh_pairs &plane_force
+          &last &wall_seconds;
       }
 
     private:
-      std::unique_ptr<Contact::ContactSolver> solver_;
+      std::unique_ptr<Contact::ContactSolver>   solver_;
       std::function<void(unsigned int, double)> heat_sink;
       /** Stored and dissipated by contact, and the frictional part [J]. */
-      double                 energy = 0, friction = 0;
-      unsigned int           max_active = 0, max_mesh_pairs = 0;
+      double       energy = 0, friction = 0;
+      unsigned int max_active = 0, max_mesh_pairs = 0;
       /** The penalty planes' forces on the bodies [N] (x, y, z per plane). */
       std::vector<double>    plane_force;
       Contact::ContactResult last;
@@ -214,7 +223,8 @@ namespace shatter
       /** The bodies' names and melting temperatures [K] (0: no
        *  temperature), for the molten mass in the summary. */
       void
-      set_bodies(std::vector<std::string> names, std::vector<double> melting_temperature)
+      set_bodies(std::vector<std::string> names,
+                 std::vector<double>      melting_temperature)
       {
         body_names = std::move(names);
         melting    = std::move(melting_temperature);
@@ -225,7 +235,9 @@ namespace shatter
       update_topology(const State::State &state, const double t) override;
 
       StepBounds
-      compute(State::State &state, const double dt, const double dt_critical) override;
+      compute(State::State &state,
+              const double  dt,
+              const double  dt_critical) override;
 
       void
       add_energy(EnergySources &sources) const override
@@ -236,7 +248,8 @@ namespace shatter
       }
 
       void
-      write_summary(Json::Value &root, const State::State &state) const override;
+      write_summary(Json::Value        &root,
+                    const State::State &state) const override;
 
       Particles::ParticleSystem &
       system()
@@ -254,7 +267,7 @@ namespace shatter
     private:
       std::unique_ptr<Particles::ParticleSystem> system_;
       /** Pair potential now, pair damping and creation since the start [J]. */
-      double potential = 0, dissipation = 0, creation = 0;
+      double                   potential = 0, dissipation = 0, creation = 0;
       std::vector<std::string> body_names;
       std::vector<double>      melting;
     };
@@ -264,9 +277,9 @@ namespace shatter
     struct StepComponents
     {
       std::vector<std::unique_ptr<StepComponent>> list;
-      ElementStep *                               elements  = nullptr;
-      ContactStep *                               contact   = nullptr;
-      ParticleStep *                              particles = nullptr;
+      ElementStep                                *elements  = nullptr;
+      ContactStep                                *contact   = nullptr;
+      ParticleStep                               *particles = nullptr;
       /** Kinematic rigid walls given to the integrator's node pass. */
       unsigned int n_kinematic_walls = 0;
     };
@@ -280,10 +293,10 @@ namespace shatter
      * blow-up check.
      */
     StepComponents
-    make_step_components(const AllParameters &                      params,
-                         State::State &                             state,
-                         const State::Setup &                       setup,
-                         Integrator &                               integrator,
+    make_step_components(const AllParameters                       &params,
+                         State::State                              &state,
+                         const State::Setup                        &setup,
+                         Integrator                                &integrator,
                          std::function<void(const ElementResult &)> check);
   } // namespace Time
 } // namespace shatter

@@ -39,7 +39,7 @@ namespace shatter
       unsigned int steps_this_run = 0;
       double       end_time       = 0;
       /** Wall time of the step loop, and of its outputs and node pass [s]. */
-      double       wall_seconds = 0, output_seconds = 0, node_pass_seconds = 0;
+      double wall_seconds = 0, output_seconds = 0, node_pass_seconds = 0;
       /** CPU time of the process (user and system) [s]. */
       double       cpu_seconds = 0;
       unsigned int cells = 0, vertices = 0, particles = 0, frames = 0;
@@ -70,12 +70,14 @@ namespace shatter
       /** Section debris_cloud: the last frame's measurements of @p cloud
        *  (Output/Debris cloud, bumper @p bumper). */
       void
-      add_debris_cloud(const Output::CloudMeter &cloud, const std::string &bumper);
+      add_debris_cloud(const Output::CloudMeter &cloud,
+                       const std::string        &bumper);
       void
       add_probes(const std::vector<Output::Probe> &probes);
       /** What limited the steps, the extreme steps, the mass scaling. */
       void
-      add_time_steps(const TimeStepControl &time_step, const double added_mass_fraction);
+      add_time_steps(const TimeStepControl &time_step,
+                     const double           added_mass_fraction);
       /** The energy balance and the mass (initial: the sum of @p mass). */
       void
       add_energy(const EnergyAccount &account, const std::vector<double> &mass);

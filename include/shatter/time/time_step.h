@@ -40,11 +40,12 @@ namespace shatter
         limit_particle_motion,
         n_limits
       };
-      static constexpr const char *limit_names[n_limits] = {"elements",
-                                                           "contact_stiffness",
-                                                           "particle_stiffness",
-                                                           "contact_motion",
-                                                           "particle_motion"};
+      static constexpr const char *limit_names[n_limits] = {
+        "elements",
+        "contact_stiffness",
+        "particle_stiffness",
+        "contact_motion",
+        "particle_motion"};
 
       /** Weyl bound of elements, contact and particle pairs [s]. */
       double dt_critical = 0;
@@ -62,7 +63,7 @@ namespace shatter
        *  a step: not in the checkpoint). */
       unsigned int n_pair_bounds = 0;
       /** The last step [s] (0 before the first). */
-      double dt_old = 0;
+      double dt_old      = 0;
       double dt_min_seen = std::numeric_limits<double>::max(), dt_max_seen = 0;
       std::array<std::uint64_t, n_limits> limit_counts{};
       unsigned int                        current_limit = limit_elements;
@@ -85,7 +86,8 @@ namespace shatter
         const double f_elements = sim.time_step_factor;
         const double f_pairs    = std::max(1., sim.time_step_factor);
         const double dt_pairs   = f_pairs * dt_critical;
-        double dt_new = std::min({f_elements * dt_critical_elements, dt_pairs, dt_motion});
+        double       dt_new =
+          std::min({f_elements * dt_critical_elements, dt_pairs, dt_motion});
         {
           unsigned int cause = limit_elements;
           if (dt_motion < std::min(f_elements * dt_critical_elements, dt_pairs))
@@ -118,7 +120,8 @@ namespace shatter
         // others).
         const double remaining = sim.end_time - t;
         if (remaining < 20 * dt_new)
-          dt_new = remaining / std::max(1., std::ceil(remaining / dt_new - 1e-9));
+          dt_new =
+            remaining / std::max(1., std::ceil(remaining / dt_new - 1e-9));
         return dt_new;
       }
 
@@ -144,7 +147,9 @@ namespace shatter
        */
       template <class Bounds>
       void
-      add(const Bounds &b, const unsigned int stiffness, const unsigned int motion)
+      add(const Bounds      &b,
+          const unsigned int stiffness,
+          const unsigned int motion)
       {
         if (b.dt_stable < dt_critical_elements)
           {
@@ -155,8 +160,10 @@ namespace shatter
         if (b.omega2 >= 0)
           {
             const double before = dt_critical;
-            dt_critical = 1 / std::sqrt(1 / (dt_critical * dt_critical) + b.omega2);
-            if (n_pair_bounds == 0 || before - dt_critical > dt_critical_elements - before)
+            dt_critical =
+              1 / std::sqrt(1 / (dt_critical * dt_critical) + b.omega2);
+            if (n_pair_bounds == 0 ||
+                before - dt_critical > dt_critical_elements - before)
               stiffness_cause = stiffness;
             ++n_pair_bounds;
           }
@@ -179,8 +186,9 @@ namespace shatter
       void
       serialize(Archive &ar)
       {
-        ar &limit_counts &current_limit &dt_critical_elements &stiffness_cause &motion_cause &
-          dt_old &dt_critical &dt_element &dt_min_seen &dt_max_seen &dt_motion;
+        ar &limit_counts &current_limit &dt_critical_elements &stiffness_cause
+          &motion_cause &dt_old &dt_critical &dt_element &dt_min_seen
+            &dt_max_seen &dt_motion;
       }
     };
   } // namespace Time

@@ -66,7 +66,7 @@ namespace shatter
        *  six mean elements [m]. */
       double element_size = 0;
       /** Time-step safety factor used. */
-      double time_step_factor = 0;
+      double       time_step_factor = 0;
       unsigned int elements = 0, nodes = 0, steps = 0;
       /** Wall time of setup (meshing) and time steps [s]. */
       double wall_seconds = 0;
