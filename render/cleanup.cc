@@ -20,6 +20,8 @@
 #include <stdexcept>
 #include <unordered_map>
 
+using namespace dealii;
+
 namespace shatter
 {
   namespace Render

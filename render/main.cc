@@ -12,6 +12,8 @@
 
 #include "renderer.h"
 
+using namespace dealii;
+
 int
 main(int argc, char **argv)
 {

@@ -44,6 +44,8 @@
 
 #include "mesh_export.h"
 
+using namespace dealii;
+
 namespace shatter
 {
   namespace Render

@@ -24,7 +24,6 @@ namespace shatter
 {
   namespace Render
   {
-    using namespace dealii;
 
     /** Triangles of one frame, with per-vertex normals and colours. */
     struct TriangleSoup

@@ -9,6 +9,8 @@
 #include <cstring>
 #include <iostream>
 
+using namespace dealii;
+
 namespace
 {
   const char *usage = R"(usage: shatter [options] SCENE.prm

@@ -18,6 +18,8 @@
 #include <map>
 #include <sstream>
 
+using namespace dealii;
+
 namespace
 {
   using namespace shatter;

@@ -9,6 +9,8 @@
 #include <map>
 #include <sstream>
 
+using namespace dealii;
+
 namespace shatter
 {
   namespace Checkpoint

@@ -11,6 +11,8 @@
 #include <map>
 #include <sstream>
 
+using namespace dealii;
+
 namespace shatter
 {
   std::string

@@ -10,6 +10,8 @@
 #include <cmath>
 #include <cstdint>
 
+using namespace dealii;
+
 namespace shatter
 {
   namespace Contact

@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+using namespace dealii;
+
 namespace shatter
 {
   namespace Contact

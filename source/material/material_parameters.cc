@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+using namespace dealii;
+
 namespace shatter
 {
   namespace Material

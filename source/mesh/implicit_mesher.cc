@@ -15,6 +15,8 @@
 #include <algorithm>
 #include <functional>
 
+using namespace dealii;
+
 namespace shatter
 {
   namespace Mesh

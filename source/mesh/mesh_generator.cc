@@ -22,6 +22,8 @@
 #include <sstream>
 #include <unordered_map>
 
+using namespace dealii;
+
 namespace shatter
 {
   namespace Mesh

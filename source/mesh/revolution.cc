@@ -7,6 +7,8 @@
 #include <cmath>
 #include <limits>
 
+using namespace dealii;
+
 namespace shatter
 {
   namespace Mesh

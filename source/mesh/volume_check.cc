@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdint>
 
+using namespace dealii;
+
 namespace shatter
 {
   namespace Mesh

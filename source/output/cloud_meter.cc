@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numeric>
 
+using namespace dealii;
+
 namespace shatter
 {
   namespace Output

@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+using namespace dealii;
+
 namespace shatter
 {
   namespace Output

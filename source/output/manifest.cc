@@ -13,6 +13,8 @@
 #include <set>
 #include <stdexcept>
 
+using namespace dealii;
+
 namespace shatter
 {
   namespace Output

@@ -1,5 +1,7 @@
 #include <shatter/output/output_parameters.h>
 
+using namespace dealii;
+
 namespace shatter
 {
   namespace Output

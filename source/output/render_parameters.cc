@@ -8,6 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
+using namespace dealii;
+
 namespace shatter
 {
   namespace Render

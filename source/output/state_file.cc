@@ -9,6 +9,8 @@
 #include <sstream>
 #include <stdexcept>
 
+using namespace dealii;
+
 namespace shatter
 {
   namespace Output

@@ -21,6 +21,8 @@
 #include <iomanip>
 #include <sstream>
 
+using namespace dealii;
+
 namespace shatter
 {
   namespace Output

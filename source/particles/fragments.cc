@@ -6,6 +6,8 @@
 #include <cmath>
 #include <numeric>
 
+using namespace dealii;
+
 namespace shatter
 {
   namespace Particles

@@ -1,5 +1,7 @@
 #include <shatter/particles/particle_parameters.h>
 
+using namespace dealii;
+
 namespace shatter
 {
   namespace Particles

@@ -12,6 +12,8 @@
 #include <cstring>
 #include <type_traits>
 
+using namespace dealii;
+
 namespace shatter
 {
   namespace Particles

@@ -12,6 +12,8 @@
 #include <set>
 #include <sstream>
 
+using namespace dealii;
+
 namespace shatter
 {
   namespace Scene

@@ -7,6 +7,8 @@
 #include <limits>
 #include <sstream>
 
+using namespace dealii;
+
 namespace shatter
 {
   namespace State

@@ -1,5 +1,7 @@
 #include <shatter/state/mass_scaling.h>
 
+using namespace dealii;
+
 namespace shatter
 {
   namespace State

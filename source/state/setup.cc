@@ -19,6 +19,8 @@
 #include <set>
 #include <sstream>
 
+using namespace dealii;
+
 namespace shatter
 {
   namespace State

@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cmath>
 
+using namespace dealii;
+
 namespace shatter
 {
   namespace Time

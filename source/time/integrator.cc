@@ -1,6 +1,8 @@
 #include <shatter/base/parallel.h>
 #include <shatter/time/integrator.h>
 
+using namespace dealii;
+
 namespace shatter
 {
   namespace Time

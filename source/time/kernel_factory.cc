@@ -7,6 +7,8 @@
 #include <shatter/state/setup.h>
 #include <shatter/time/integrator.h>
 
+using namespace dealii;
+
 namespace shatter
 {
   namespace Time

@@ -22,6 +22,8 @@
 #include <map>
 #include <sstream>
 
+using namespace dealii;
+
 namespace shatter
 {
   namespace Time

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <sstream>
 
+using namespace dealii;
+
 namespace shatter
 {
   namespace Time

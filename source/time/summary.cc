@@ -12,6 +12,8 @@
 #include <limits>
 #include <sstream>
 
+using namespace dealii;
+
 namespace shatter
 {
   namespace Time

@@ -11,6 +11,8 @@
 #include <functional>
 #include <sstream>
 
+using namespace dealii;
+
 namespace shatter
 {
   namespace Verification

@@ -26,6 +26,8 @@
 
 #include "../tests.h"
 
+using namespace dealii;
+
 using namespace shatter_tests;
 using dealii::deallog;
 namespace fs = std::filesystem;

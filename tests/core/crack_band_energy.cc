@@ -12,6 +12,8 @@
 
 #include "../tests.h"
 
+using namespace dealii;
+
 using namespace shatter;
 using namespace shatter_tests;
 

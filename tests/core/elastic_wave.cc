@@ -13,6 +13,8 @@
 // shatter-validate also runs at other resolutions (doc/validation.md).
 #include "../tests.h"
 
+using namespace dealii;
+
 using namespace shatter;
 using namespace shatter_tests;
 

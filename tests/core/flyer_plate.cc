@@ -9,6 +9,8 @@
 // The case is Verification::flyer_plate (doc/validation.md has its study).
 #include "../tests.h"
 
+using namespace dealii;
+
 using namespace shatter;
 using namespace shatter_tests;
 

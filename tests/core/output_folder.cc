@@ -25,6 +25,8 @@
 
 #include "../tests.h"
 
+using namespace dealii;
+
 using namespace shatter_tests;
 using dealii::deallog;
 namespace fs = std::filesystem;

@@ -9,6 +9,8 @@
 
 #include "../tests.h"
 
+using namespace dealii;
+
 using namespace shatter;
 using namespace shatter_tests;
 using dealii::Tensor;

@@ -11,6 +11,8 @@
 // other resolutions).
 #include "../tests.h"
 
+using namespace dealii;
+
 using namespace shatter;
 using namespace shatter_tests;
 

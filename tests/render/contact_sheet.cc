@@ -18,6 +18,8 @@
 
 #include "fractured_box.h"
 
+using namespace dealii;
+
 using namespace shatter;
 using namespace shatter_tests;
 

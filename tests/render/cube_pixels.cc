@@ -16,6 +16,8 @@
 #include "cube_soup.h"
 #include "renderer.h"
 
+using namespace dealii;
+
 using namespace shatter;
 using namespace shatter_tests;
 

@@ -41,6 +41,8 @@
 #include "reconstruction.h"
 #include "renderer.h"
 
+using namespace dealii;
+
 using namespace shatter;
 using namespace shatter_tests;
 

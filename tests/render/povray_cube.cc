@@ -18,6 +18,8 @@
 #include "cube_soup.h"
 #include "renderer.h"
 
+using namespace dealii;
+
 using namespace shatter;
 using namespace shatter_tests;
 

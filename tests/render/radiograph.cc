@@ -13,6 +13,8 @@
 
 #include "renderer.h"
 
+using namespace dealii;
+
 using namespace shatter;
 using namespace shatter_tests;
 

@@ -22,6 +22,8 @@
 #include "fractured_box.h"
 #include "renderer.h"
 
+using namespace dealii;
+
 using namespace shatter;
 using namespace shatter_tests;
 
@@ -31,7 +33,6 @@ namespace
   void
   write_ball(const std::filesystem::path &run)
   {
-    using namespace dealii;
     Triangulation<3> hex, tria;
     GridGenerator::hyper_ball(hex, Point<3>(), 0.5);
     hex.refine_global(2);

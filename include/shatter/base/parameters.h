@@ -16,7 +16,6 @@
 
 namespace shatter
 {
-  using namespace dealii;
 
   namespace Parameters
   {
@@ -47,7 +46,7 @@ namespace shatter
        * ExcInput naming the file and line.
        */
       void
-      parse(ParameterHandler &prm, const bool skip_undefined) const;
+      parse(dealii::ParameterHandler &prm, const bool skip_undefined) const;
 
       /**
        * "file:line" of `set entry` in the subsection @p path (subsections
@@ -99,11 +98,11 @@ namespace shatter
     /**
      * Parse "a, b, c" into a point; throws ExcInput naming @p what.
      */
-    Point<3>
+    dealii::Point<3>
     parse_point(const std::string &s, const std::string &what);
 
     /** Parse a list of points "x,y,z; x,y,z". */
-    std::vector<Point<3>>
+    std::vector<dealii::Point<3>>
     parse_point_list(const std::string &s, const std::string &what);
 
     /** Parse a comma separated list of names. */
@@ -111,7 +110,7 @@ namespace shatter
     parse_names(const std::string &s);
 
     /** Pattern of a 3-vector "x, y, z". */
-    Patterns::List
+    dealii::Patterns::List
     vector_pattern();
 
     /**
@@ -127,7 +126,7 @@ namespace shatter
      * silent default.
      */
     std::string
-    get_required_selection(ParameterHandler  &prm,
+    get_required_selection(dealii::ParameterHandler  &prm,
                            const InputFile   &input,
                            const std::string &path,
                            const std::string &entry,

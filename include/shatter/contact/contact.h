@@ -41,9 +41,9 @@ namespace shatter
       /** Slave nodes in contact with a mesh segment. */
       unsigned int n_mesh_pairs = 0;
       /** Force of each rigid plane on the bodies [N]. */
-      std::vector<Tensor<1, 3>> plane_force;
+      std::vector<dealii::Tensor<1, 3>> plane_force;
       /** Contact force on each body (planes and meshes) [N]. */
-      std::vector<Tensor<1, 3>> body_force;
+      std::vector<dealii::Tensor<1, 3>> body_force;
       /**
        * Force of each contact interface on its first side [N], three
        * components per interface in the order of

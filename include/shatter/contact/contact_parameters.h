@@ -59,9 +59,9 @@ namespace shatter
       double motion_limit;
 
       static void
-      declare_parameters(ParameterHandler &prm);
+      declare_parameters(dealii::ParameterHandler &prm);
       void
-      parse_parameters(ParameterHandler            &prm,
+      parse_parameters(dealii::ParameterHandler            &prm,
                        const Parameters::InputFile &input);
     };
 
@@ -73,9 +73,9 @@ namespace shatter
     {
       std::string name;
       /** A point of the plane at t = 0 [m]. */
-      Tensor<1, 3> point;
+      dealii::Tensor<1, 3> point;
       /** Unit normal pointing out of the rigid half-space. */
-      Tensor<1, 3> normal;
+      dealii::Tensor<1, 3> normal;
       double       friction;
       /**
        * kinematic: a node that would cross the plane in a step is put on it
@@ -91,7 +91,7 @@ namespace shatter
         kinematic
       } enforcement = Enforcement::kinematic;
       /** Velocity of a kinematic wall [m/s]. */
-      Tensor<1, 3> velocity;
+      dealii::Tensor<1, 3> velocity;
       /**
        * A kinematic wall gives a mesh node back the normal momentum it
        * took at impact as the unloading wave arrives (Time::NodeKick,
@@ -111,9 +111,9 @@ namespace shatter
       double ground_thickness = 1;
 
       static void
-      declare_parameters(ParameterHandler &prm);
+      declare_parameters(dealii::ParameterHandler &prm);
       void
-      parse_parameters(ParameterHandler            &prm,
+      parse_parameters(dealii::ParameterHandler            &prm,
                        const Parameters::InputFile &input,
                        const std::string           &path);
     };

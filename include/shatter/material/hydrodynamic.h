@@ -27,7 +27,6 @@ namespace shatter
 {
   namespace Material
   {
-    using namespace dealii;
 
     /** Pointers to the per-element state of the hydrodynamic model. */
     struct HydroState
@@ -739,8 +738,8 @@ namespace shatter
        */
       double
       update(const unsigned int           e,
-             SymmetricTensor<2, 3>       &t,
-             const SymmetricTensor<2, 3> &D,
+             dealii::SymmetricTensor<2, 3>       &t,
+             const dealii::SymmetricTensor<2, 3> &D,
              const double                 dt,
              const double                 J_mid,
              const double                 V_mid) const
@@ -888,11 +887,11 @@ namespace shatter
                                       0.5 * (L[0][1] + L[1][0]),
                                       0.5 * (L[0][2] + L[2][0]),
                                       0.5 * (L[1][2] + L[2][1])};
-        SymmetricTensor<2, 3> S;
+        dealii::SymmetricTensor<2, 3> S;
         for (unsigned int k = 0; k < 6; ++k)
           S.access_raw_entry(k) = sigma[k];
         const auto ev =
-          eigenvectors(S, SymmetricTensorEigenvectorMethod::hybrid);
+          eigenvectors(S, dealii::SymmetricTensorEigenvectorMethod::hybrid);
         const double E_ = E;
         const double seq =
           ev[0].first - crack_ratio * std::min(ev[2].first, 0.);
@@ -922,7 +921,7 @@ namespace shatter
             // element's extent along n.  The scaled gradients c_k = 6 V
             // grad N_k are the rows of 6 V E^-1, E the edge matrix, so the
             // edges' components y_k = n . e_k solve (c^T / 6V) y = n.
-            const Tensor<1, 3> &n = ev[0].second;
+            const dealii::Tensor<1, 3> &n = ev[0].second;
             double              G[3][3], Gi[3][3];
             for (unsigned int i = 0; i < 3; ++i)
               for (unsigned int k = 0; k < 3; ++k)
@@ -1034,7 +1033,7 @@ namespace shatter
           st.cracked[e] = 1;
 
         double R[6] = {0, 0, 0, 0, 0, 0}, F[6] = {0, 0, 0, 0, 0, 0};
-        auto   add = [](double(&T)[6], const double a, const Tensor<1, 3> &v) {
+        auto   add = [](double(&T)[6], const double a, const dealii::Tensor<1, 3> &v) {
           T[0] += a * v[0] * v[0];
           T[1] += a * v[1] * v[1];
           T[2] += a * v[2] * v[2];

@@ -15,7 +15,6 @@ namespace shatter
 {
   namespace Material
   {
-    using namespace dealii;
 
     /**
      * The law as the element kernel calls it: the stress increment in the
@@ -56,14 +55,14 @@ namespace shatter
        */
       DEAL_II_ALWAYS_INLINE double
       update(const unsigned int,
-             SymmetricTensor<2, 3>       &sigma,
-             const SymmetricTensor<2, 3> &D,
+             dealii::SymmetricTensor<2, 3>       &sigma,
+             const dealii::SymmetricTensor<2, 3> &D,
              const double                 dt,
              const double,
              const double V_mid) const
       {
-        const SymmetricTensor<2, 3> before = sigma;
-        const double                trD    = trace(D);
+        const dealii::SymmetricTensor<2, 3> before = sigma;
+        const double                trD    = dealii::trace(D);
         sigma += (dt * two_mu) * D;
         for (unsigned int i = 0; i < 3; ++i)
           sigma[i][i] += dt * lambda * trD;

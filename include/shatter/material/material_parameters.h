@@ -193,23 +193,23 @@ namespace shatter
 
       /** Declare the entries of the current subsection. */
       static void
-      declare_parameters(ParameterHandler &prm);
+      declare_parameters(dealii::ParameterHandler &prm);
       /** Parse and check the current subsection, named @p path. */
       void
-      parse_parameters(ParameterHandler            &prm,
+      parse_parameters(dealii::ParameterHandler            &prm,
                        const Parameters::InputFile &input,
                        const std::string           &path);
 
     private:
       /** parse_parameters(): the subsection Brittle and its checks. */
       void
-      parse_brittle(ParameterHandler            &prm,
+      parse_brittle(dealii::ParameterHandler            &prm,
                     const Parameters::InputFile &input,
                     const std::string           &path);
       /** parse_parameters(): the parts against each other and against
        *  the Model (a part the kernel would ignore is an error). */
       void
-      check_parts(ParameterHandler            &prm,
+      check_parts(dealii::ParameterHandler            &prm,
                   const Parameters::InputFile &input,
                   const std::string           &path);
     };

@@ -16,7 +16,6 @@
 
 namespace shatter
 {
-  using namespace dealii;
 
   namespace Mesh
   {
@@ -25,7 +24,7 @@ namespace shatter
       /** Element size where no size field is given [m]. */
       double element_size = 0;
       /** Optional element size field h(x) [m] (may be null). */
-      const Function<3> *size_field = nullptr;
+      const dealii::Function<3> *size_field = nullptr;
       /** Factor on the size field (the scene resolution) [-]. */
       double size_scale = 1;
       /** Facet distance (surface approximation) as a fraction of h [-]. */
@@ -39,7 +38,7 @@ namespace shatter
        * size (the rim of a revolution's lip, which otherwise zig-zags
        * between the inner and the outer wall).
        */
-      std::vector<std::vector<Point<3>>> features;
+      std::vector<std::vector<dealii::Point<3>>> features;
     };
 
     /**
@@ -47,11 +46,11 @@ namespace shatter
      * The caller has checked f(centre) < 0 and f > 0 on the sphere.
      */
     void
-    mesh_implicit_function(const Function<3>      &f,
-                           const Point<3>         &centre,
+    mesh_implicit_function(const dealii::Function<3>      &f,
+                           const dealii::Point<3>         &centre,
                            const double            radius,
                            const ImplicitMeshData &data,
-                           Triangulation<3>       &tria);
+                           dealii::Triangulation<3>       &tria);
   } // namespace Mesh
 } // namespace shatter
 

@@ -31,7 +31,7 @@ namespace shatter
       /** Target edge length of the tetrahedra [m]. */
       double element_size;
       /** Box and plate corners [m]. */
-      Point<3> lower_corner, upper_corner;
+      dealii::Point<3> lower_corner, upper_corner;
       /** Optional explicit subdivisions of a box (overrides element size). */
       std::vector<unsigned int> subdivisions;
       /** Cylinder and sphere radius [m]; cylinder length along z [m]. */
@@ -53,7 +53,7 @@ namespace shatter
       double facet_distance_ratio = 0.1;
       /** Scene/Resolutions factor on element size and size field [-]. */
       double   size_factor = 1;
-      Point<3> interior_point;
+      dealii::Point<3> interior_point;
       double   bounding_radius;
 
       /** The element size the mesher uses [m]: 'Element size' times the
@@ -62,9 +62,9 @@ namespace shatter
       element_size_used() const;
 
       static void
-      declare_parameters(ParameterHandler &prm);
+      declare_parameters(dealii::ParameterHandler &prm);
       void
-      parse_parameters(ParameterHandler            &prm,
+      parse_parameters(dealii::ParameterHandler            &prm,
                        const Parameters::InputFile &input,
                        const std::string           &path);
     };
@@ -118,7 +118,7 @@ namespace shatter
      */
     void
     create_mesh(const MeshParameters     &p,
-                Triangulation<3>         &tria,
+                dealii::Triangulation<3>         &tria,
                 const std::string        &where,
                 std::vector<std::string> &warnings,
                 MeshVolume               *volume = nullptr);

@@ -15,7 +15,6 @@
 
 namespace shatter
 {
-  using namespace dealii;
 
   namespace Mesh
   {
@@ -30,7 +29,7 @@ namespace shatter
      * curve, tabulated on a grid of spacing t/10 and interpolated bilinearly
      * (error below 1e-3 t where the curve's radius of curvature exceeds t).
      */
-    class RevolutionShell : public Function<3>
+    class RevolutionShell : public dealii::Function<3>
     {
     public:
       /** @p profile: (r, z) pairs [m], r >= 0, at least two. */
@@ -38,10 +37,10 @@ namespace shatter
                       const double                              thickness);
 
       double
-      value(const Point<3> &p, const unsigned int component = 0) const override;
+      value(const dealii::Point<3> &p, const unsigned int component = 0) const override;
 
       /** A point inside the wall (on the mid-surface, at y = 0). */
-      Point<3>
+      dealii::Point<3>
       interior_point() const;
 
       /** Radius of a ball around interior_point() containing the solid. */
@@ -62,7 +61,7 @@ namespace shatter
        * of points spaced at most @p spacing [m] (at least 12).  A profile
        * end on the axis closes the wall and has no rim.
        */
-      std::vector<std::vector<Point<3>>>
+      std::vector<std::vector<dealii::Point<3>>>
       rims(const double spacing) const;
 
       /** Exact distance of (r, z) to the sampled curve [m]. */

@@ -12,7 +12,6 @@
 
 namespace shatter
 {
-  using namespace dealii;
   namespace Mesh
   {
     struct SampledVolume
@@ -30,9 +29,9 @@ namespace shatter
      * 256).
      */
     SampledVolume
-    sampled_volume(const Function<3> &f,
-                   const Point<3>    &lower,
-                   const Point<3>    &upper,
+    sampled_volume(const dealii::Function<3> &f,
+                   const dealii::Point<3>    &lower,
+                   const dealii::Point<3>    &upper,
                    const double       relative_tolerance = 1e-3);
   } // namespace Mesh
 } // namespace shatter

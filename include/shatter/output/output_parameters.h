@@ -30,7 +30,7 @@ namespace shatter
       /** Steps between rows of history.csv and probes.csv. */
       unsigned int history_interval;
       /** Probe points in placed coordinates at t = 0 [m]. */
-      std::vector<Point<3>> probe_points;
+      std::vector<dealii::Point<3>> probe_points;
       /** Wall seconds between progress lines. */
       double progress_interval;
       /** Checkpoint every this many steps (0: by wall time only). */
@@ -40,13 +40,13 @@ namespace shatter
       /** Output/Debris cloud: the bumper body (empty: no measurements), a
        *  point of the impact axis and the impact direction. */
       std::string  cloud_bumper;
-      Point<3>     cloud_axis_point;
-      Tensor<1, 3> cloud_direction;
+      dealii::Point<3>     cloud_axis_point;
+      dealii::Tensor<1, 3> cloud_direction;
 
       static void
-      declare_parameters(ParameterHandler &prm);
+      declare_parameters(dealii::ParameterHandler &prm);
       void
-      parse_parameters(ParameterHandler            &prm,
+      parse_parameters(dealii::ParameterHandler            &prm,
                        const Parameters::InputFile &input);
     };
   } // namespace Output

@@ -19,7 +19,6 @@ namespace shatter
 {
   namespace Render
   {
-    using namespace dealii;
 
     /** Subsection "Render" of a scene (or of OUTPUT_DIR/render/render.prm). */
     struct RenderParameters
@@ -109,9 +108,9 @@ namespace shatter
       bool render_after_run = false;
 
       static void
-      declare_parameters(ParameterHandler &prm);
+      declare_parameters(dealii::ParameterHandler &prm);
       void
-      parse_parameters(ParameterHandler &prm);
+      parse_parameters(dealii::ParameterHandler &prm);
       /** The values as a parameter file (subsection Render), for the
        *  renderer: OUTPUT_DIR/render/render.prm. */
       std::string

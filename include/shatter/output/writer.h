@@ -34,13 +34,13 @@ namespace shatter
     struct Probe
     {
       /** The requested point (placed coordinates at t = 0) [m]. */
-      Point<3> point;
+      dealii::Point<3> point;
       /** The element holding it, whose fields the probe writes. */
       unsigned int          element;
       std::array<double, 4> barycentric;
       /** The element's centroid at t = 0: the point the probe follows
        *  (the fields of a linear tetrahedron are constant over it) [m]. */
-      Point<3> centroid;
+      dealii::Point<3> centroid;
     };
 
     class Writer

@@ -12,7 +12,6 @@
 
 namespace shatter
 {
-  using namespace dealii;
 
   namespace Particles
   {
@@ -33,9 +32,9 @@ namespace shatter
       double damping;
 
       static void
-      declare_parameters(ParameterHandler &prm);
+      declare_parameters(dealii::ParameterHandler &prm);
       void
-      parse_parameters(ParameterHandler            &prm,
+      parse_parameters(dealii::ParameterHandler            &prm,
                        const Parameters::InputFile &input);
     };
   } // namespace Particles

@@ -26,7 +26,6 @@
 
 namespace shatter
 {
-  using namespace dealii;
 
   namespace Particles
   {

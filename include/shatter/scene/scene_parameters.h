@@ -46,16 +46,16 @@ namespace shatter
       std::string          name;
       std::string          material;
       Mesh::MeshParameters mesh;
-      Tensor<1, 3>         translation;
-      Tensor<1, 3>         rotation_axis;
+      dealii::Tensor<1, 3>         translation;
+      dealii::Tensor<1, 3>         rotation_axis;
       double               rotation_angle; ///< [rad] (entry in degrees)
-      Tensor<1, 3>         velocity;       ///< [m/s]
+      dealii::Tensor<1, 3>         velocity;       ///< [m/s]
       /**
        * "vx; vy; vz" in x, y, z (placed coordinates at t = 0) when the
        * initial velocity is a field; empty for the constant 'velocity'.
        */
       std::string  velocity_expression;
-      Tensor<1, 3> angular_velocity; ///< [rad/s]
+      dealii::Tensor<1, 3> angular_velocity; ///< [rad/s]
       /**
        * "constant-strain", "nodal-pressure" (averaged nodal pressure against
        * volumetric locking) or "auto" (nodal-pressure for plastic materials).
@@ -65,9 +65,9 @@ namespace shatter
       bool start_as_particles = false;
 
       static void
-      declare_parameters(ParameterHandler &prm);
+      declare_parameters(dealii::ParameterHandler &prm);
       void
-      parse_parameters(ParameterHandler            &prm,
+      parse_parameters(dealii::ParameterHandler            &prm,
                        const Parameters::InputFile &input,
                        const std::string           &path);
     };
@@ -96,17 +96,17 @@ namespace shatter
       Type                      type;
       Selector                  selector;
       std::vector<unsigned int> boundary_ids;
-      Point<3>                  box_lower, box_upper;
-      Point<3>                  plane_point;
-      Tensor<1, 3>              normal;
+      dealii::Point<3>                  box_lower, box_upper;
+      dealii::Point<3>                  plane_point;
+      dealii::Tensor<1, 3>              normal;
       double                    tolerance;
       /** Three muparser expressions of x, y, z (reference position) and t. */
       std::string velocity;
 
       static void
-      declare_parameters(ParameterHandler &prm);
+      declare_parameters(dealii::ParameterHandler &prm);
       void
-      parse_parameters(ParameterHandler            &prm,
+      parse_parameters(dealii::ParameterHandler            &prm,
                        const Parameters::InputFile &input,
                        const std::string           &path);
     };
@@ -117,7 +117,7 @@ namespace shatter
     struct SceneParameters
     {
       SceneNames                                 names;
-      Tensor<1, 3>                               gravity; ///< [m/s^2]
+      dealii::Tensor<1, 3>                               gravity; ///< [m/s^2]
       std::vector<BodyParameters>                bodies;
       std::vector<Material::MaterialParameters>  materials;
       std::vector<BoundaryConditionParameters>   boundary_conditions;
@@ -129,20 +129,20 @@ namespace shatter
 
       /** Declare 'Material NAME/Library' of every material. */
       static void
-      declare_libraries(ParameterHandler &prm, const SceneNames &names);
+      declare_libraries(dealii::ParameterHandler &prm, const SceneNames &names);
 
       /** Declare only the lists (first pass). */
       static void
-      declare_lists(ParameterHandler &prm);
+      declare_lists(dealii::ParameterHandler &prm);
       /** Read the lists (first pass). */
       static SceneNames
-      parse_lists(ParameterHandler &prm);
+      parse_lists(dealii::ParameterHandler &prm);
 
       /** Declare "Scene" and every named subsection in @p names. */
       static void
-      declare_parameters(ParameterHandler &prm, const SceneNames &names);
+      declare_parameters(dealii::ParameterHandler &prm, const SceneNames &names);
       void
-      parse_parameters(ParameterHandler            &prm,
+      parse_parameters(dealii::ParameterHandler            &prm,
                        const Parameters::InputFile &input);
 
       /** Index of the material called @p name. */

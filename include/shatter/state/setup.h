@@ -32,7 +32,7 @@ namespace shatter
     {
       std::string                       name;
       unsigned int                      material;
-      std::unique_ptr<Triangulation<3>> tria;
+      std::unique_ptr<dealii::Triangulation<3>> tria;
       /** Node index of each vertex of tria (invalid for unused vertices). */
       std::vector<unsigned int> vertex_to_node;
       /** Element index of each cell, by active_cell_index(). */
@@ -73,7 +73,7 @@ namespace shatter
     {
       std::vector<Body> bodies;
       /** Velocity functions of the constraints (Type::velocity). */
-      std::vector<std::unique_ptr<FunctionParser<3>>> velocity_functions;
+      std::vector<std::unique_ptr<dealii::FunctionParser<3>>> velocity_functions;
       MeshQuality                                     quality;
       /** What the input needed repaired (logged, and in summary.json). */
       std::vector<std::string> warnings;

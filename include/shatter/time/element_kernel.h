@@ -38,7 +38,6 @@ namespace shatter
 {
   namespace Time
   {
-    using namespace dealii;
 
     using Material::LawResult;
 
@@ -47,7 +46,7 @@ namespace shatter
     {
       /** Smallest stable time step of an element [s] and that element. */
       double       dt_min     = std::numeric_limits<double>::max();
-      unsigned int dt_element = numbers::invalid_unsigned_int;
+      unsigned int dt_element = dealii::numbers::invalid_unsigned_int;
       /** Increment of the internal (strain) energy over the step [J]. */
       double internal_work = 0;
       /** Internal energy of the elements that failed in this step [J]. */
@@ -55,7 +54,7 @@ namespace shatter
       /** Elements eroded by the time-step criterion in this step. */
       unsigned int eroded_by_time_step = 0;
       /** First element that inverted or produced a non-finite value. */
-      unsigned int bad_element  = numbers::invalid_unsigned_int;
+      unsigned int bad_element  = dealii::numbers::invalid_unsigned_int;
       double       bad_jacobian = 0;
 
       void
@@ -69,7 +68,7 @@ namespace shatter
         internal_work += o.internal_work;
         eroded_internal += o.eroded_internal;
         eroded_by_time_step += o.eroded_by_time_step;
-        if (bad_element == numbers::invalid_unsigned_int)
+        if (bad_element == dealii::numbers::invalid_unsigned_int)
           {
             bad_element  = o.bad_element;
             bad_jacobian = o.bad_jacobian;
@@ -204,13 +203,20 @@ namespace shatter
                    State::Elements               &elements,
                    ElementResult                 &result)
     {
-      using namespace Kernel;
+      using Kernel::Batch;
+      using Kernel::cross;
+      using Kernel::determinant;
+      using Kernel::invert;
+      using Kernel::push_forward;
+      using Kernel::scaled_gradients;
+      using Kernel::sym;
+      using Kernel::width;
       using B            = Batch;
       constexpr auto W   = width;
       const double   hdt = 0.5 * dt;
       // Largest (omega_e / 2)^2 = 1 / dt_e^2: no square root per element.
       double       rate2_max     = 0;
-      unsigned int rate2_element = numbers::invalid_unsigned_int;
+      unsigned int rate2_element = dealii::numbers::invalid_unsigned_int;
 
       for (unsigned int e0 = begin; e0 < end; e0 += W)
         {
@@ -272,7 +278,7 @@ namespace shatter
                   continue;
                 }
               if (active && !good[l] &&
-                  result.bad_element == numbers::invalid_unsigned_int)
+                  result.bad_element == dealii::numbers::invalid_unsigned_int)
                 {
                   result.bad_element  = e0 + l;
                   result.bad_jacobian = J[l];
@@ -362,7 +368,7 @@ namespace shatter
               for (unsigned int l = 0; l < n_lanes; ++l)
                 if (good[l])
                   {
-                    SymmetricTensor<2, 3> Dl, t;
+                    dealii::SymmetricTensor<2, 3> Dl, t;
                     for (unsigned int k = 0; k < 6; ++k)
                       {
                         Dl.access_raw_entry(k) = D[k][l];

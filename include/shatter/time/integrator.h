@@ -100,10 +100,10 @@ namespace shatter
       /** @p velocity_functions: the prescribed velocities of the
        *  constraints (State::Setup::velocity_functions). */
       Integrator(State::State &state,
-                 const std::vector<std::unique_ptr<FunctionParser<3>>>
+                 const std::vector<std::unique_ptr<dealii::FunctionParser<3>>>
                                           &velocity_functions,
                  std::vector<ElementRange> ranges,
-                 const Tensor<1, 3>       &gravity);
+                 const dealii::Tensor<1, 3>       &gravity);
 
       /**
        * Element pass at x_{n+1} with v_{n+1/2} over a step of length @p dt:
@@ -157,9 +157,9 @@ namespace shatter
       nodal_volumes();
 
       State::State                                          &state;
-      const std::vector<std::unique_ptr<FunctionParser<3>>> &velocity_functions;
+      const std::vector<std::unique_ptr<dealii::FunctionParser<3>>> &velocity_functions;
       std::vector<ElementRange>                              ranges;
-      Tensor<1, 3>                                           gravity;
+      dealii::Tensor<1, 3>                                           gravity;
       std::vector<ElementResult>                             element_partials;
       std::vector<ElementResult>                             last_range_results;
       KinematicWalls                                         walls;

@@ -154,9 +154,9 @@ namespace shatter
       /** @p velocity_functions: the prescribed velocities of the
        *  constraints (State::Setup::velocity_functions). */
       NodeKick(State::State &state,
-               const std::vector<std::unique_ptr<FunctionParser<3>>>
+               const std::vector<std::unique_ptr<dealii::FunctionParser<3>>>
                                     &velocity_functions,
-               const Tensor<1, 3>   &gravity,
+               const dealii::Tensor<1, 3>   &gravity,
                const double          dt_old,
                const double          dt_new,
                const double          t_half,
@@ -217,7 +217,7 @@ namespace shatter
                 }
             else
               {
-                const Point<3> x0(nodes.x0[3 * i],
+                const dealii::Point<3> x0(nodes.x0[3 * i],
                                   nodes.x0[3 * i + 1],
                                   nodes.x0[3 * i + 2]);
                 const auto    &fn = *velocity_functions[k.function];
@@ -493,7 +493,7 @@ namespace shatter
 
       State::Nodes                                          &nodes;
       const std::vector<State::Constraint>                  &constraints;
-      const std::vector<std::unique_ptr<FunctionParser<3>>> &velocity_functions;
+      const std::vector<std::unique_ptr<dealii::FunctionParser<3>>> &velocity_functions;
       const double          dt_avg, w, dt_new, t_n;
       const double          g[3];
       const KinematicWalls &walls;

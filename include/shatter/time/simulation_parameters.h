@@ -44,9 +44,9 @@ namespace shatter
       double memory_limit = 0;
 
       static void
-      declare_parameters(ParameterHandler &prm);
+      declare_parameters(dealii::ParameterHandler &prm);
       void
-      parse_parameters(ParameterHandler            &prm,
+      parse_parameters(dealii::ParameterHandler            &prm,
                        const Parameters::InputFile &input);
     };
   } // namespace Time
