@@ -126,11 +126,11 @@ namespace shatter
      * silent default.
      */
     std::string
-    get_required_selection(dealii::ParameterHandler  &prm,
-                           const InputFile   &input,
-                           const std::string &path,
-                           const std::string &entry,
-                           const std::string &options);
+    get_required_selection(dealii::ParameterHandler &prm,
+                           const InputFile          &input,
+                           const std::string        &path,
+                           const std::string        &entry,
+                           const std::string        &options);
 
     /**
      * Throw ExcInput with "where: entry 'name' = value: message".

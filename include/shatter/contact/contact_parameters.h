@@ -61,7 +61,7 @@ namespace shatter
       static void
       declare_parameters(dealii::ParameterHandler &prm);
       void
-      parse_parameters(dealii::ParameterHandler            &prm,
+      parse_parameters(dealii::ParameterHandler    &prm,
                        const Parameters::InputFile &input);
     };
 
@@ -76,7 +76,7 @@ namespace shatter
       dealii::Tensor<1, 3> point;
       /** Unit normal pointing out of the rigid half-space. */
       dealii::Tensor<1, 3> normal;
-      double       friction;
+      double               friction;
       /**
        * kinematic: a node that would cross the plane in a step is put on it
        * with its normal velocity (relative to the wall) removed and its
@@ -113,7 +113,7 @@ namespace shatter
       static void
       declare_parameters(dealii::ParameterHandler &prm);
       void
-      parse_parameters(dealii::ParameterHandler            &prm,
+      parse_parameters(dealii::ParameterHandler    &prm,
                        const Parameters::InputFile &input,
                        const std::string           &path);
     };

@@ -737,12 +737,12 @@ namespace shatter
        * batched functions on lane 0.
        */
       double
-      update(const unsigned int           e,
+      update(const unsigned int                   e,
              dealii::SymmetricTensor<2, 3>       &t,
              const dealii::SymmetricTensor<2, 3> &D,
-             const double                 dt,
-             const double                 J_mid,
-             const double                 V_mid) const
+             const double                         dt,
+             const double                         J_mid,
+             const double                         V_mid) const
       {
         unsigned int idx[W];
         bool         good[W] = {true};
@@ -881,12 +881,12 @@ namespace shatter
                   double (&sigma)[6],
                   double (&sdev)[6]) const
       {
-        const double          D[6] = {L[0][0],
-                                      L[1][1],
-                                      L[2][2],
-                                      0.5 * (L[0][1] + L[1][0]),
-                                      0.5 * (L[0][2] + L[2][0]),
-                                      0.5 * (L[1][2] + L[2][1])};
+        const double                  D[6] = {L[0][0],
+                                              L[1][1],
+                                              L[2][2],
+                                              0.5 * (L[0][1] + L[1][0]),
+                                              0.5 * (L[0][2] + L[2][0]),
+                                              0.5 * (L[1][2] + L[2][1])};
         dealii::SymmetricTensor<2, 3> S;
         for (unsigned int k = 0; k < 6; ++k)
           S.access_raw_entry(k) = sigma[k];
@@ -922,7 +922,7 @@ namespace shatter
             // grad N_k are the rows of 6 V E^-1, E the edge matrix, so the
             // edges' components y_k = n . e_k solve (c^T / 6V) y = n.
             const dealii::Tensor<1, 3> &n = ev[0].second;
-            double              G[3][3], Gi[3][3];
+            double                      G[3][3], Gi[3][3];
             for (unsigned int i = 0; i < 3; ++i)
               for (unsigned int k = 0; k < 3; ++k)
                 G[i][k] = c[k][i] / (6 * V);
@@ -1033,14 +1033,15 @@ namespace shatter
           st.cracked[e] = 1;
 
         double R[6] = {0, 0, 0, 0, 0, 0}, F[6] = {0, 0, 0, 0, 0, 0};
-        auto   add = [](double(&T)[6], const double a, const dealii::Tensor<1, 3> &v) {
-          T[0] += a * v[0] * v[0];
-          T[1] += a * v[1] * v[1];
-          T[2] += a * v[2] * v[2];
-          T[3] += a * v[0] * v[1];
-          T[4] += a * v[0] * v[2];
-          T[5] += a * v[1] * v[2];
-        };
+        auto   add =
+          [](double(&T)[6], const double a, const dealii::Tensor<1, 3> &v) {
+            T[0] += a * v[0] * v[0];
+            T[1] += a * v[1] * v[1];
+            T[2] += a * v[2] * v[2];
+            T[3] += a * v[0] * v[1];
+            T[4] += a * v[0] * v[2];
+            T[5] += a * v[1] * v[2];
+          };
         double m[3];
         for (unsigned int i = 0; i < 3; ++i)
           {

@@ -57,12 +57,12 @@ namespace shatter
       update(const unsigned int,
              dealii::SymmetricTensor<2, 3>       &sigma,
              const dealii::SymmetricTensor<2, 3> &D,
-             const double                 dt,
+             const double                         dt,
              const double,
              const double V_mid) const
       {
         const dealii::SymmetricTensor<2, 3> before = sigma;
-        const double                trD    = dealii::trace(D);
+        const double                        trD    = dealii::trace(D);
         sigma += (dt * two_mu) * D;
         for (unsigned int i = 0; i < 3; ++i)
           sigma[i][i] += dt * lambda * trD;

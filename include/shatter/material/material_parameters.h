@@ -196,20 +196,20 @@ namespace shatter
       declare_parameters(dealii::ParameterHandler &prm);
       /** Parse and check the current subsection, named @p path. */
       void
-      parse_parameters(dealii::ParameterHandler            &prm,
+      parse_parameters(dealii::ParameterHandler    &prm,
                        const Parameters::InputFile &input,
                        const std::string           &path);
 
     private:
       /** parse_parameters(): the subsection Brittle and its checks. */
       void
-      parse_brittle(dealii::ParameterHandler            &prm,
+      parse_brittle(dealii::ParameterHandler    &prm,
                     const Parameters::InputFile &input,
                     const std::string           &path);
       /** parse_parameters(): the parts against each other and against
        *  the Model (a part the kernel would ignore is an error). */
       void
-      check_parts(dealii::ParameterHandler            &prm,
+      check_parts(dealii::ParameterHandler    &prm,
                   const Parameters::InputFile &input,
                   const std::string           &path);
     };

@@ -46,11 +46,11 @@ namespace shatter
      * The caller has checked f(centre) < 0 and f > 0 on the sphere.
      */
     void
-    mesh_implicit_function(const dealii::Function<3>      &f,
-                           const dealii::Point<3>         &centre,
-                           const double            radius,
-                           const ImplicitMeshData &data,
-                           dealii::Triangulation<3>       &tria);
+    mesh_implicit_function(const dealii::Function<3> &f,
+                           const dealii::Point<3>    &centre,
+                           const double               radius,
+                           const ImplicitMeshData    &data,
+                           dealii::Triangulation<3>  &tria);
   } // namespace Mesh
 } // namespace shatter
 

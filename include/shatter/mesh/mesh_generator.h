@@ -52,9 +52,9 @@ namespace shatter
        *  facet may lie from the surface) over the element size [-]. */
       double facet_distance_ratio = 0.1;
       /** Scene/Resolutions factor on element size and size field [-]. */
-      double   size_factor = 1;
+      double           size_factor = 1;
       dealii::Point<3> interior_point;
-      double   bounding_radius;
+      double           bounding_radius;
 
       /** The element size the mesher uses [m]: 'Element size' times the
        *  resolution factor, for a revolution at most the wall thickness. */
@@ -64,7 +64,7 @@ namespace shatter
       static void
       declare_parameters(dealii::ParameterHandler &prm);
       void
-      parse_parameters(dealii::ParameterHandler            &prm,
+      parse_parameters(dealii::ParameterHandler    &prm,
                        const Parameters::InputFile &input,
                        const std::string           &path);
     };
@@ -118,7 +118,7 @@ namespace shatter
      */
     void
     create_mesh(const MeshParameters     &p,
-                dealii::Triangulation<3>         &tria,
+                dealii::Triangulation<3> &tria,
                 const std::string        &where,
                 std::vector<std::string> &warnings,
                 MeshVolume               *volume = nullptr);

@@ -37,7 +37,8 @@ namespace shatter
                       const double                              thickness);
 
       double
-      value(const dealii::Point<3> &p, const unsigned int component = 0) const override;
+      value(const dealii::Point<3> &p,
+            const unsigned int      component = 0) const override;
 
       /** A point inside the wall (on the mid-surface, at y = 0). */
       dealii::Point<3>

@@ -32,7 +32,7 @@ namespace shatter
     sampled_volume(const dealii::Function<3> &f,
                    const dealii::Point<3>    &lower,
                    const dealii::Point<3>    &upper,
-                   const double       relative_tolerance = 1e-3);
+                   const double               relative_tolerance = 1e-3);
   } // namespace Mesh
 } // namespace shatter
 

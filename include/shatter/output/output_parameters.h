@@ -39,14 +39,14 @@ namespace shatter
       double checkpoint_wall_interval = 0;
       /** Output/Debris cloud: the bumper body (empty: no measurements), a
        *  point of the impact axis and the impact direction. */
-      std::string  cloud_bumper;
+      std::string          cloud_bumper;
       dealii::Point<3>     cloud_axis_point;
       dealii::Tensor<1, 3> cloud_direction;
 
       static void
       declare_parameters(dealii::ParameterHandler &prm);
       void
-      parse_parameters(dealii::ParameterHandler            &prm,
+      parse_parameters(dealii::ParameterHandler    &prm,
                        const Parameters::InputFile &input);
     };
   } // namespace Output

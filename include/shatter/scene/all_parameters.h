@@ -47,7 +47,8 @@ namespace shatter
 
     /** Declare every entry for a scene with the given named lists. */
     static void
-    declare_parameters(dealii::ParameterHandler &prm, const Scene::SceneNames &names);
+    declare_parameters(dealii::ParameterHandler &prm,
+                       const Scene::SceneNames  &names);
 
     /**
      * Read @p input: first the named lists, then everything, strictly

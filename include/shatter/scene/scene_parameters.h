@@ -46,15 +46,15 @@ namespace shatter
       std::string          name;
       std::string          material;
       Mesh::MeshParameters mesh;
-      dealii::Tensor<1, 3>         translation;
-      dealii::Tensor<1, 3>         rotation_axis;
+      dealii::Tensor<1, 3> translation;
+      dealii::Tensor<1, 3> rotation_axis;
       double               rotation_angle; ///< [rad] (entry in degrees)
-      dealii::Tensor<1, 3>         velocity;       ///< [m/s]
+      dealii::Tensor<1, 3> velocity;       ///< [m/s]
       /**
        * "vx; vy; vz" in x, y, z (placed coordinates at t = 0) when the
        * initial velocity is a field; empty for the constant 'velocity'.
        */
-      std::string  velocity_expression;
+      std::string          velocity_expression;
       dealii::Tensor<1, 3> angular_velocity; ///< [rad/s]
       /**
        * "constant-strain", "nodal-pressure" (averaged nodal pressure against
@@ -67,7 +67,7 @@ namespace shatter
       static void
       declare_parameters(dealii::ParameterHandler &prm);
       void
-      parse_parameters(dealii::ParameterHandler            &prm,
+      parse_parameters(dealii::ParameterHandler    &prm,
                        const Parameters::InputFile &input,
                        const std::string           &path);
     };
@@ -96,9 +96,9 @@ namespace shatter
       Type                      type;
       Selector                  selector;
       std::vector<unsigned int> boundary_ids;
-      dealii::Point<3>                  box_lower, box_upper;
-      dealii::Point<3>                  plane_point;
-      dealii::Tensor<1, 3>              normal;
+      dealii::Point<3>          box_lower, box_upper;
+      dealii::Point<3>          plane_point;
+      dealii::Tensor<1, 3>      normal;
       double                    tolerance;
       /** Three muparser expressions of x, y, z (reference position) and t. */
       std::string velocity;
@@ -106,7 +106,7 @@ namespace shatter
       static void
       declare_parameters(dealii::ParameterHandler &prm);
       void
-      parse_parameters(dealii::ParameterHandler            &prm,
+      parse_parameters(dealii::ParameterHandler    &prm,
                        const Parameters::InputFile &input,
                        const std::string           &path);
     };
@@ -117,7 +117,7 @@ namespace shatter
     struct SceneParameters
     {
       SceneNames                                 names;
-      dealii::Tensor<1, 3>                               gravity; ///< [m/s^2]
+      dealii::Tensor<1, 3>                       gravity; ///< [m/s^2]
       std::vector<BodyParameters>                bodies;
       std::vector<Material::MaterialParameters>  materials;
       std::vector<BoundaryConditionParameters>   boundary_conditions;
@@ -140,9 +140,10 @@ namespace shatter
 
       /** Declare "Scene" and every named subsection in @p names. */
       static void
-      declare_parameters(dealii::ParameterHandler &prm, const SceneNames &names);
+      declare_parameters(dealii::ParameterHandler &prm,
+                         const SceneNames         &names);
       void
-      parse_parameters(dealii::ParameterHandler            &prm,
+      parse_parameters(dealii::ParameterHandler    &prm,
                        const Parameters::InputFile &input);
 
       /** Index of the material called @p name. */

@@ -30,8 +30,8 @@ namespace shatter
      */
     struct Body
     {
-      std::string                       name;
-      unsigned int                      material;
+      std::string                               name;
+      unsigned int                              material;
       std::unique_ptr<dealii::Triangulation<3>> tria;
       /** Node index of each vertex of tria (invalid for unused vertices). */
       std::vector<unsigned int> vertex_to_node;
@@ -73,8 +73,9 @@ namespace shatter
     {
       std::vector<Body> bodies;
       /** Velocity functions of the constraints (Type::velocity). */
-      std::vector<std::unique_ptr<dealii::FunctionParser<3>>> velocity_functions;
-      MeshQuality                                     quality;
+      std::vector<std::unique_ptr<dealii::FunctionParser<3>>>
+                  velocity_functions;
+      MeshQuality quality;
       /** What the input needed repaired (logged, and in summary.json). */
       std::vector<std::string> warnings;
     };

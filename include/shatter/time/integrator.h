@@ -101,9 +101,9 @@ namespace shatter
        *  constraints (State::Setup::velocity_functions). */
       Integrator(State::State &state,
                  const std::vector<std::unique_ptr<dealii::FunctionParser<3>>>
-                                          &velocity_functions,
-                 std::vector<ElementRange> ranges,
-                 const dealii::Tensor<1, 3>       &gravity);
+                                            &velocity_functions,
+                 std::vector<ElementRange>   ranges,
+                 const dealii::Tensor<1, 3> &gravity);
 
       /**
        * Element pass at x_{n+1} with v_{n+1/2} over a step of length @p dt:
@@ -156,14 +156,15 @@ namespace shatter
       void
       nodal_volumes();
 
-      State::State                                          &state;
-      const std::vector<std::unique_ptr<dealii::FunctionParser<3>>> &velocity_functions;
-      std::vector<ElementRange>                              ranges;
-      dealii::Tensor<1, 3>                                           gravity;
-      std::vector<ElementResult>                             element_partials;
-      std::vector<ElementResult>                             last_range_results;
-      KinematicWalls                                         walls;
-      std::vector<NodeResult>                                node_partials;
+      State::State &state;
+      const std::vector<std::unique_ptr<dealii::FunctionParser<3>>>
+                                &velocity_functions;
+      std::vector<ElementRange>  ranges;
+      dealii::Tensor<1, 3>       gravity;
+      std::vector<ElementResult> element_partials;
+      std::vector<ElementResult> last_range_results;
+      KinematicWalls             walls;
+      std::vector<NodeResult>    node_partials;
       /** Scratch of nodal_volumes(): reference volumes of this pass. */
       std::vector<double> volume0_new;
     };

@@ -155,12 +155,12 @@ namespace shatter
        *  constraints (State::Setup::velocity_functions). */
       NodeKick(State::State &state,
                const std::vector<std::unique_ptr<dealii::FunctionParser<3>>>
-                                    &velocity_functions,
-               const dealii::Tensor<1, 3>   &gravity,
-               const double          dt_old,
-               const double          dt_new,
-               const double          t_half,
-               const KinematicWalls &walls)
+                                          &velocity_functions,
+               const dealii::Tensor<1, 3> &gravity,
+               const double                dt_old,
+               const double                dt_new,
+               const double                t_half,
+               const KinematicWalls       &walls)
         : nodes(state.nodes)
         , constraints(state.constraints)
         , velocity_functions(velocity_functions)
@@ -218,9 +218,9 @@ namespace shatter
             else
               {
                 const dealii::Point<3> x0(nodes.x0[3 * i],
-                                  nodes.x0[3 * i + 1],
-                                  nodes.x0[3 * i + 2]);
-                const auto    &fn = *velocity_functions[k.function];
+                                          nodes.x0[3 * i + 1],
+                                          nodes.x0[3 * i + 2]);
+                const auto            &fn = *velocity_functions[k.function];
                 for (unsigned int d = 0; d < 3; ++d)
                   v_new[d] = fn.value(x0, d);
               }
@@ -491,9 +491,10 @@ namespace shatter
         return true;
       }
 
-      State::Nodes                                          &nodes;
-      const std::vector<State::Constraint>                  &constraints;
-      const std::vector<std::unique_ptr<dealii::FunctionParser<3>>> &velocity_functions;
+      State::Nodes                         &nodes;
+      const std::vector<State::Constraint> &constraints;
+      const std::vector<std::unique_ptr<dealii::FunctionParser<3>>>
+                           &velocity_functions;
       const double          dt_avg, w, dt_new, t_n;
       const double          g[3];
       const KinematicWalls &walls;

@@ -219,8 +219,8 @@ namespace shatter
         return components.contact ? &components.contact->solver() : nullptr;
       }
       std::unique_ptr<Output::Writer> writer_;
-      dealii::ConditionalOStream              pcout;
-      dealii::TimerOutput                     timer;
+      dealii::ConditionalOStream      pcout;
+      dealii::TimerOutput             timer;
 
       double        t      = 0;
       unsigned int  n_step = 0;
