@@ -30,6 +30,16 @@ namespace shatter
   {
     namespace
     {
+      /** The schedule's timing outside run(): the work, untimed. */
+      void
+      plain_timing(const std::string &, const std::function<void()> &work)
+      {
+        work();
+      }
+    } // namespace
+
+    namespace
+    {
       using Format::number;
 
       using WallClock::now;
@@ -147,6 +157,7 @@ namespace shatter
                                      params.render.to_prm());
           }
       };
+      build_schedule();
       if (options.restart)
         {
           // Everything above rebuilt what the checkpoint does not hold
@@ -157,7 +168,53 @@ namespace shatter
         }
       write_render_prm();
       write_frame();
-      next_frame = params.output.frame_interval;
+    }
+
+    void
+    Simulator::build_schedule()
+    {
+      // The outputs in the order they run within a phase; their intervals
+      // come from the Output subsection (Output::Schedule::interval_of).
+      using Output::Phase;
+      schedule = Output::Schedule();
+      timing   = plain_timing;
+      // Probes before the step: positions and stresses at t (the state the
+      // last element pass saw; at step 0 the initial state), velocities at
+      // t - dt/2 (leapfrog's; the initial ones at step 0).
+      schedule.add("probes",
+                   params.output,
+                   Phase::before_step,
+                   [this](const Output::Moment &m) {
+                     writer_->write_probes(state_, m.time, m.step);
+                   });
+      schedule.add("history",
+                   params.output,
+                   Phase::after_kick,
+                   [this](const Output::Moment &) { write_history(); });
+      schedule.add(
+        "frames",
+        params.output,
+        Phase::after_step,
+        [this](const Output::Moment &) { write_frame(); },
+        "output");
+      schedule.add(
+        "checkpoint",
+        params.output,
+        Phase::after_step,
+        [this](const Output::Moment &) { write_checkpoint(); },
+        "checkpoint");
+      schedule.add("progress",
+                   params.output,
+                   Phase::after_step,
+                   [this](const Output::Moment &m) { print_progress(m); });
+    }
+
+    double
+    Simulator::run_schedule(const Output::Phase phase)
+    {
+      return schedule.run(phase, Output::Moment{t, n_step, now()}, timing, [] {
+        return now();
+      });
     }
 
     void
@@ -491,15 +548,7 @@ namespace shatter
       const double dt_new = time_step.next(params.simulation, t);
       energy_account.set_dt(dt_new);
 
-      // Probes before the step: positions and stresses at t (the state the
-      // last element pass saw; at step 0 the initial state), velocities at
-      // t - dt/2 (leapfrog's; the initial ones at step 0).
-      if (n_step % params.output.history_interval == 0)
-        {
-          const double start = now();
-          writer_->write_probes(state_, t, n_step);
-          wall_output += now() - start;
-        }
+      wall_output += run_schedule(Output::Phase::before_step);
       NodeResult n;
       energy_account.remember_initial_velocities(state_.nodes.v);
       {
@@ -511,12 +560,7 @@ namespace shatter
         wall_nodes += now() - start;
       }
       record_energy(n, false);
-      if (n_step % params.output.history_interval == 0)
-        {
-          const double start = now();
-          write_history();
-          wall_output += now() - start;
-        }
+      wall_output += run_schedule(Output::Phase::after_kick);
 
       t += dt_new;
       ++n_step;
@@ -649,7 +693,7 @@ namespace shatter
     void
     Simulator::serialize(Archive &ar)
     {
-      ar &time_step &added_mass_fraction &t &n_step &energy_account &next_frame
+      ar &time_step &added_mass_fraction &t &n_step &energy_account &schedule
         &wall_nodes &last_fragments &state_;
       for (auto &c : components.list)
         if constexpr (Archive::loading)
@@ -689,7 +733,8 @@ namespace shatter
       h.entries       = params.physics_text();
       Output::write_atomically(writer_->directory() + "/checkpoint.bin",
                                Checkpoint::encode(h, ar.bytes()));
-      last_checkpoint_wall = now();
+      if (auto *c = schedule.find("checkpoint"))
+        c->ran_at(now());
     }
 
     void
@@ -757,10 +802,10 @@ namespace shatter
       const auto  &sim        = params.simulation;
       const double wall_start = now();
       // The throughput is that of this run's loop (after a restart too).
-      wall_output          = 0;
-      steps_at_run_start   = n_step;
-      double last_print    = wall_start;
-      last_checkpoint_wall = wall_start;
+      wall_output        = 0;
+      steps_at_run_start = n_step;
+      wall_run_start     = wall_start;
+      schedule.start(wall_start);
       // SIGINT and SIGTERM end the run after the current step, with a
       // checkpoint (the handler only sets a flag).
       interrupt_signal = 0;
@@ -793,29 +838,32 @@ namespace shatter
               timer.leave_subsection("time steps");
           }
         } physics(timer);
-        // Another section while the step's is paused.
-        auto pause = [&](const std::string &name, const auto &work) {
+        // The schedule's outputs with a section of their own (frames,
+        // checkpoints) pause the step's.
+        timing = [&](const std::string           &name,
+                     const std::function<void()> &work) {
           timer.leave_subsection("time steps");
           physics.active = false;
           {
             TimerOutput::Scope out(timer, name);
-            const double       start = now();
             work();
-            wall_output += now() - start;
           }
           timer.enter_subsection("time steps");
           physics.active = true;
         };
+        struct PlainTiming
+        {
+          Output::Schedule::Timing &timing;
+          ~PlainTiming()
+          {
+            timing = plain_timing;
+          }
+        } restore_timing{timing};
         while (t < sim.end_time * (1 - 1e-12) &&
                (sim.maximum_steps == 0 || n_step < sim.maximum_steps))
           {
             step();
-            if (params.output.frame_interval > 0 && t >= next_frame)
-              {
-                pause("output", [&]() { write_frame(); });
-                while (next_frame <= t)
-                  next_frame += params.output.frame_interval;
-              }
+            wall_output += run_schedule(Output::Phase::after_step);
             if (interrupt_signal != 0)
               {
                 const int signal = interrupt_signal;
@@ -832,9 +880,6 @@ namespace shatter
                   std::to_string(MultithreadInfo::n_threads()) +
                   " for a bitwise identical result)");
               }
-            if (checkpoint_due())
-              pause("checkpoint", [&]() { write_checkpoint(); });
-            print_progress(wall_start, last_print);
           }
       }
       const double wall_loop = now() - wall_start;
@@ -860,13 +905,9 @@ namespace shatter
     }
 
     void
-    Simulator::print_progress(const double wall_start, double &last_print)
+    Simulator::print_progress(const Output::Moment &m)
     {
-      const double w = now();
-      if (w - last_print <= params.output.progress_interval)
-        return;
-      last_print              = w;
-      const double       rate = t / (w - wall_start);
+      const double       rate = t / (m.wall - wall_run_start);
       std::ostringstream s;
       s << "step " << n_step << "  t = " << std::setprecision(4) << t
         << " s  dt = " << energy_account.balance().dt << " s ("
@@ -875,18 +916,6 @@ namespace shatter
         << energy_account.balance().error() << "  ETA " << std::setprecision(3)
         << (params.simulation.end_time - t) / rate << " s";
       log(s.str());
-    }
-
-    bool
-    Simulator::checkpoint_due() const
-    {
-      const auto &o = params.output;
-      const bool  by_steps =
-        o.checkpoint_interval > 0 && n_step % o.checkpoint_interval == 0;
-      const bool by_wall =
-        o.checkpoint_wall_interval > 0 &&
-        now() - last_checkpoint_wall > o.checkpoint_wall_interval;
-      return by_steps || by_wall;
     }
 
     RunFigures

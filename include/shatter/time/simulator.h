@@ -10,6 +10,7 @@
 #include <deal.II/base/timer.h>
 
 #include <shatter/contact/contact.h>
+#include <shatter/output/schedule.h>
 #include <shatter/output/writer.h>
 #include <shatter/particles/fragments.h>
 #include <shatter/particles/particles.h>
@@ -130,8 +131,7 @@ namespace shatter
       serialize(Archive &ar);
       /** Checksum of the mesh (reference positions, connectivity). */
       std::uint64_t
-             mesh_checksum() const;
-      double last_checkpoint_wall = 0;
+      mesh_checksum() const;
 
       void
       log(const std::string &line);
@@ -163,12 +163,10 @@ namespace shatter
       /** summary.json (time/summary.h). */
       void
       write_summary(const RunFigures &run);
-      /** run(): a progress line every Output/Progress interval. */
+      /** The progress line (the schedule's "progress", every
+       *  Output/Progress interval). */
       void
-      print_progress(const double wall_start, double &last_print);
-      /** run(): whether a checkpoint is due (by steps or wall time). */
-      bool
-      checkpoint_due() const;
+      print_progress(const Output::Moment &m);
       /** The end of a run: the throughput and the paper's Table 1 line. */
       void
       log_table1(const RunFigures &run);
@@ -225,8 +223,19 @@ namespace shatter
       double        t      = 0;
       unsigned int  n_step = 0;
       EnergyAccount energy_account;
-      double        next_frame = 0;
-      double        wall_nodes = 0;
+      /** The schedule of the Output subsection's outputs (setup). */
+      void
+      build_schedule();
+      /** Run the observers of @p phase due now; their wall seconds. */
+      double
+      run_schedule(const Output::Phase phase);
+      /** The outputs' schedule (frames, history, probes, checkpoints,
+       *  progress: Output::Schedule) and how it times its work. */
+      Output::Schedule         schedule;
+      Output::Schedule::Timing timing;
+      /** The wall clock at the start of run()'s loop [s]. */
+      double wall_run_start = 0;
+      double wall_nodes     = 0;
       /** Wall time of frames, render states, history and checkpoints [s]. */
       double wall_output = 0;
       /** n_step when run() started (a restart continues the count). */
