@@ -420,6 +420,9 @@ namespace shatter
         << "  set Render after run = " << (render_after_run ? "true" : "false")
         << "\n"
         << "  set Write surfaces  = " << (write_vtp ? "true" : "false") << "\n"
+        << "  set Radiograph      = " << (radiograph ? "true" : "false") << "\n"
+        << "  set Radiograph direction = " << v3(radiograph_direction) << "\n"
+        << "  set Radiograph up   = " << v3(radiograph_up) << "\n"
         << "  set Mesh export     = " << mesh_export << "\n"
         << "  set Contact sheet times = ";
       for (std::size_t k = 0; k < contact_sheet_times.size(); ++k)

@@ -6,11 +6,11 @@ namespace shatter
 {
   namespace Output
   {
-    Observer::Observer(std::string name,
-                       const Phase phase,
+    Observer::Observer(std::string    name,
+                       const Phase    phase,
                        const Interval every,
-                       Work        work,
-                       std::string timer_section)
+                       Work           work,
+                       std::string    timer_section)
       : name_(std::move(name))
       , phase_(phase)
       , every(every)

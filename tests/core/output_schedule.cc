@@ -73,19 +73,20 @@ main()
   AssertThrow(schedule.find("progress") == nullptr,
               ExcMessage("an observer with no clock was added"));
 
-  const auto timing = [](const std::string &,
-                         const std::function<void()> &w) { w(); };
-  double     wall   = 0;
-  const auto clock  = [&wall]() { return wall; };
+  const auto timing = [](const std::string &, const std::function<void()> &w) {
+    w();
+  };
+  double     wall  = 0;
+  const auto clock = [&wall]() { return wall; };
   schedule.start(0);
 
   // The independent count.
   unsigned int ref_frames = 0, ref_rows = 0, ref_checkpoints = 0;
   double       next_grid = 5e-5, last_checkpoint = 0;
-  double       t         = 0;
-  unsigned int n         = 0;
-  bool         ordered   = true;
-  unsigned int both_due  = 0;
+  double       t        = 0;
+  unsigned int n        = 0;
+  bool         ordered  = true;
+  unsigned int both_due = 0;
   while (t < 1e-3)
     {
       const double dt = 1e-6 * (1 + 0.9 * std::sin(n));
@@ -132,7 +133,9 @@ main()
   deallog << "steps with both frame outputs: " << both_due
           << ", in the order of adding: yes" << std::endl;
   // A frame for every grid point up to t, less the ones a step jumped.
-  check_below("frames / (t_end / interval)", std::abs(frames / (t / 5e-5) - 1), 0.05);
+  check_below("frames / (t_end / interval)",
+              std::abs(frames / (t / 5e-5) - 1),
+              0.05);
 
   // The frames' clock survives a checkpoint.
   Checkpoint::OArchive out;

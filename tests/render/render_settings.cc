@@ -4,8 +4,14 @@
 // file works as a render file (its other subsections are not the
 // renderer's), its Render values are read; a fixed camera at its target is
 // refused naming the entries (it rendered blank frames).
+// The render.prm a run writes for shatter-render (RenderParameters::to_prm)
+// holds every entry the subsection Render declares (the radiograph's were
+// missing, so 'Render after run' drew no radiographs), and reading it back
+// gives the same file (a fixed point), radiograph settings included.
 
 #include <fstream>
+#include <regex>
+#include <sstream>
 
 #include "../tests.h"
 
@@ -90,4 +96,43 @@ main()
                 0 :
                 1,
               0.5);
+
+  // Every declared entry in to_prm, and to_prm a fixed point of reading.
+  {
+    dealii::ParameterHandler declared;
+    Render::RenderParameters::declare_parameters(declared);
+    std::ostringstream all;
+    declared.print_parameters(all, dealii::ParameterHandler::PRM);
+    Render::RenderParameters p;
+    p.radiograph              = true;
+    p.radiograph_direction    = {{1, 0, 0}};
+    p.radiograph_up           = {{0, 1, 0}};
+    const std::string written = p.to_prm();
+    const std::regex  entry("set ([^=]*[^= ]) *=");
+    unsigned int      n = 0, missing = 0;
+    const std::string text = all.str();
+    for (auto it = std::sregex_iterator(text.begin(), text.end(), entry);
+         it != std::sregex_iterator();
+         ++it, ++n)
+      if (!std::regex_search(written,
+                             std::regex("set " + (*it)[1].str() + " *=")))
+        {
+          deallog << "missing in render.prm: " << (*it)[1].str() << std::endl;
+          ++missing;
+        }
+    deallog << "entries declared in subsection Render: " << n << std::endl;
+    check_below("entries missing in the render.prm a run writes", missing, 0.5);
+    {
+      std::ofstream out("render_settings.prm");
+      out << written;
+    }
+    dealii::ParameterHandler prm;
+    Render::RenderParameters::declare_parameters(prm);
+    Render::parse_render_file("render_settings.prm", prm);
+    Render::RenderParameters back;
+    back.parse_parameters(prm);
+    check_below("render.prm read back and written again differs (0: no)",
+                back.to_prm() == written ? 0 : 1,
+                0.5);
+  }
 }
