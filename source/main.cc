@@ -6,13 +6,44 @@
 #include <shatter/time/simulator.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <iostream>
 
 using namespace dealii;
 
 namespace
 {
+  /**
+   * 'Render/Render after run': shatter-render, the renderer next to this
+   * executable (the build directory), on the run's output folder.  It is
+   * exec'd from a shell whose parent is this process, which still holds the
+   * folder's lock (Output::Manifest::lock) through @p simulator.
+   */
+  void
+  render_after_run(shatter::Time::Simulator &simulator)
+  {
+    namespace fs              = std::filesystem;
+    const std::string &folder = simulator.writer().directory();
+    std::error_code    ec;
+    const fs::path     exe      = fs::read_symlink("/proc/self/exe", ec);
+    const fs::path     renderer = exe.parent_path() / "shatter-render";
+    if (ec || !fs::exists(renderer))
+      simulator.log("warning: 'Render/Render after run' is set but "
+                    "shatter-render is not next to this executable (built "
+                    "with SHATTER_WITH_RENDER=OFF?); run it by hand on " +
+                    folder);
+    else
+      {
+        simulator.log("render: " + renderer.string() + " " + folder);
+        const std::string cmd =
+          "exec '" + renderer.string() + "' '" + folder + "'";
+        if (std::system(cmd.c_str()) != 0)
+          simulator.log("warning: shatter-render failed on " + folder);
+      }
+  }
+
   const char *usage = R"(usage: shatter [options] SCENE.prm
 
 Runs the scene described by the parameter file SCENE.prm and writes its
@@ -53,7 +84,7 @@ exit status: 0 done, 1 bad input (the message names file, line and entry),
 
 See doc/user-guide.md for how to write a scene and what each output means.
 )";
-}
+} // namespace
 
 int
 main(int argc, char **argv)
@@ -160,6 +191,8 @@ main(int argc, char **argv)
       Time::Simulator             simulator(params, options);
       simulator.setup();
       simulator.run();
+      if (params.render.render_after_run && params.output.write_render_states)
+        render_after_run(simulator);
     }
   catch (const ExcInput &e)
     {

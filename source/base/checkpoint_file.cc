@@ -4,6 +4,7 @@
 #include <zlib.h>
 
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <map>
@@ -29,6 +30,25 @@ namespace shatter
       }
     } // namespace
 
+    void
+    check_regular_file(const std::string &name)
+    {
+      namespace fs = std::filesystem;
+      std::error_code ec;
+      const auto      status = fs::status(name, ec);
+      if (!fs::exists(status) || fs::is_regular_file(status))
+        return;
+      const std::string kind =
+        fs::is_directory(status) ? "a directory" :
+        fs::is_character_file(status) || fs::is_block_file(status) ?
+                                   "a device" :
+        fs::is_fifo(status) ? "a named pipe" :
+                              "not a regular file";
+      throw ExcInput("--restart: '" + name + "' is " + kind +
+                     ", not a checkpoint; a run writes checkpoint.bin as a "
+                     "file in its output folder");
+    }
+
     std::string
     encode(const FileHeader &header, const std::string &payload)
     {
@@ -39,6 +59,8 @@ namespace shatter
       put(header.version);
       put(header.mesh_checksum);
       put(header.threads);
+      put(header.time);
+      put(header.step);
       put(static_cast<std::uint64_t>(header.entries.size()));
       file += header.entries;
       put(static_cast<std::uint64_t>(payload.size()));
@@ -78,6 +100,8 @@ namespace shatter
       std::uint64_t n_entries = 0, size = 0;
       take(&h.mesh_checksum, 8);
       take(&h.threads, 4);
+      take(&h.time, 8);
+      take(&h.step, 8);
       take(&n_entries, 8);
       AssertThrow(n_entries <= file.size() - pos, truncated);
       h.entries = file.substr(pos, n_entries);

@@ -10,6 +10,7 @@
 
 #include <deal.II/numerics/data_out.h>
 
+#include <shatter/base/checkpoint_file.h>
 #include <shatter/base/exceptions.h>
 #include <shatter/output/manifest.h>
 #include <shatter/output/state_file.h>
@@ -178,6 +179,8 @@ if "--screenshot" in sys.argv:
                       ExcInput("--restart: no checkpoint in '" + dir +
                                "' (checkpoint.bin; see 'Output/Checkpoint "
                                "interval')"));
+          Checkpoint::check_regular_file(
+            (fs::path(dir) / "checkpoint.bin").string());
         }
       else if (!held.empty() && !overwrite)
         throw ExcInput("output directory '" + dir +

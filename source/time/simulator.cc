@@ -10,6 +10,7 @@
 #include <shatter/output/json.h>
 #include <shatter/state/diagnostics.h>
 #include <shatter/state/mass_scaling.h>
+#include <shatter/time/checkpointer.h>
 #include <shatter/time/simulator.h>
 
 #include <chrono>
@@ -674,19 +675,6 @@ namespace shatter
         interrupt_signal = signal;
       }
 
-      // The checkpoint's version (the file: base/checkpoint_file.h).
-      // 2: the elements' plastic strain rate (the return's first guess);
-      // 3: the particle system's slots, chunks and lists; 4: the lists'
-      // rows in parts within the cutoff and in the skin.
-      // 8: the scene's physics entries and a CRC-32.
-      // 10: the global stable-step estimator's state.
-      // 14: the step's components (time/step_components.h) each with
-      // their own part.  15: the time-step control without its count of
-      // a step's pair bounds (reset every step).
-      // 17: the particles' specific internal energy and temperature, the
-      // debris cloud's measurements and cloud.csv.
-      // 18: the elements' stored plastic work (T from the energy).
-      constexpr std::uint32_t checkpoint_version = 18;
     } // namespace
 
     template <class Archive>
@@ -705,34 +693,13 @@ namespace shatter
       ar &*writer_;
     }
 
-    std::uint64_t
-    Simulator::mesh_checksum() const
-    {
-      // FNV-1a over the reference positions and the connectivity.
-      std::uint64_t h     = 1469598103934665603ull;
-      auto          bytes = [&](const void *p, const std::size_t n) {
-        const auto *c = static_cast<const unsigned char *>(p);
-        for (std::size_t i = 0; i < n; ++i)
-          h = (h ^ c[i]) * 1099511628211ull;
-      };
-      bytes(state_.nodes.x0.data(), state_.nodes.x0.size() * sizeof(double));
-      bytes(state_.elements.nodes.data(),
-            state_.elements.nodes.size() * sizeof(state_.elements.nodes[0]));
-      return h;
-    }
-
     void
     Simulator::write_checkpoint()
     {
       Checkpoint::OArchive ar;
       serialize(ar);
-      Checkpoint::FileHeader h;
-      h.version       = checkpoint_version;
-      h.mesh_checksum = mesh_checksum();
-      h.threads       = MultithreadInfo::n_threads();
-      h.entries       = params.physics_text();
-      Output::write_atomically(writer_->directory() + "/checkpoint.bin",
-                               Checkpoint::encode(h, ar.bytes()));
+      Checkpointer(params, writer_->directory())
+        .write(ar.bytes(), {t, n_step}, state_);
       if (auto *c = schedule.find("checkpoint"))
         c->ran_at(now());
     }
@@ -740,55 +707,15 @@ namespace shatter
     void
     Simulator::read_checkpoint()
     {
-      const std::string name       = writer_->directory() + "/checkpoint.bin";
-      const auto [header, payload] = Checkpoint::read(name, checkpoint_version);
-      const auto changes =
-        Checkpoint::changed_entries(header.entries, params.physics_entries);
-      if (!changes.empty())
-        {
-          // The physics entries of the scene against the run that wrote it.
-          std::string list;
-          for (unsigned int i = 0; i < changes.size() && i < 12; ++i)
-            list += "\n  " + changes[i];
-          if (changes.size() > 12)
-            list +=
-              "\n  ... and " + std::to_string(changes.size() - 12) + " more";
-          throw ExcInput(
-            "--restart: the scene (" + params.file_name +
-            " and its --set options) changes " +
-            std::to_string(changes.size()) + " physics entr" +
-            (changes.size() == 1 ? "y" : "ies") + " of the run that wrote '" +
-            name + "':" + list +
-            "\naccepted changes on a restart: Simulation/End time, "
-            "Simulation/Output directory and the subsections Output and "
-            "Render; run again without --restart for the others");
-        }
-      const std::uint64_t checksum = header.mesh_checksum;
-      const std::uint32_t threads  = header.threads;
-      AssertThrow(
-        checksum == mesh_checksum(),
-        ExcInput("--restart: '" + name +
-                 "' belongs to another mesh: the scene (" + params.file_name +
-                 ") or its --set options differ from the run that wrote it"));
-      if (threads != MultithreadInfo::n_threads())
-        setup_.warnings.push_back(
-          "--restart: the checkpoint was written with " +
-          std::to_string(threads) + " threads, this run has " +
-          std::to_string(MultithreadInfo::n_threads()) +
-          ": the continuation is correct but not bitwise identical");
-      Checkpoint::IArchive ar(payload, name);
+      // Every check against this scene comes before the payload is read:
+      // reading it cuts the run's csv files back to the checkpoint.
+      const Checkpointer   checkpoint(params, writer_->directory());
+      const std::string    payload = checkpoint.read(state_, setup_.warnings);
+      Checkpoint::IArchive ar(payload, checkpoint.file());
       serialize(ar);
       AssertThrow(ar.remaining() == 0,
-                  ExcInput("--restart: '" + name +
+                  ExcInput("--restart: '" + checkpoint.file() +
                            "' does not match this scene"));
-      // An end time before the checkpoint ran nothing, silently.
-      AssertThrow(params.simulation.end_time > t * (1 + 1e-12),
-                  ExcInput(
-                    "--restart: the checkpoint in '" + name + "' is at t = " +
-                    number(t) + " s, not before 'Simulation/End time' = " +
-                    number(params.simulation.end_time) +
-                    " s; accepted: an end time after the checkpoint (--set "
-                    "\"Simulation/End time=...\")"));
       log("restart: from the checkpoint at step " + std::to_string(n_step) +
           ", t = " + number(t) + " s");
       for (const auto &w : setup_.warnings)
@@ -898,8 +825,6 @@ namespace shatter
       if (fragments)
         writer_->write_fragment_masses(last_fragments);
       write_summary(run);
-      if (params.render.render_after_run && params.output.write_render_states)
-        launch_renderer();
       if (options.verbose)
         timer.print_summary();
     }
@@ -951,31 +876,6 @@ namespace shatter
           number(energy_account.balance().error(), 3) + " (max " +
           number(energy_account.max_relative_error(), 3) + ")");
       log(run.table1_line());
-    }
-
-    void
-    Simulator::launch_renderer()
-    {
-      // The renderer next to this executable (the build directory).
-      namespace fs = std::filesystem;
-      std::error_code ec;
-      const fs::path  exe      = fs::read_symlink("/proc/self/exe", ec);
-      const fs::path  renderer = exe.parent_path() / "shatter-render";
-      if (ec || !fs::exists(renderer))
-        log("warning: 'Render/Render after run' is set but shatter-render "
-            "is not next to this executable (built with "
-            "SHATTER_WITH_RENDER=OFF?); run it by hand on " +
-            writer_->directory());
-      else
-        {
-          log("render: " + renderer.string() + " " + writer_->directory());
-          // exec: the renderer's parent is this process, which holds
-          // the folder's lock (Output::Manifest::lock).
-          const std::string cmd =
-            "exec '" + renderer.string() + "' '" + writer_->directory() + "'";
-          if (std::system(cmd.c_str()) != 0)
-            log("warning: shatter-render failed on " + writer_->directory());
-        }
     }
 
     void

@@ -194,6 +194,14 @@ main()
         }
     }
     std::filesystem::remove_all("no_checkpoint_dir");
+    // A directory and a device where the checkpoint should be (issue 38
+    // item 5: an internal error, and bad_alloc after reading /dev/urandom).
+    std::filesystem::remove_all("dir_checkpoint");
+    std::filesystem::create_directories("dir_checkpoint/checkpoint.bin");
+    std::filesystem::remove_all("dev_checkpoint");
+    std::filesystem::create_directories("dev_checkpoint");
+    std::filesystem::create_symlink("/dev/urandom",
+                                    "dev_checkpoint/checkpoint.bin");
     // deal.II opens an include relative to the working folder: the
     // self-including file must be there to include itself.
     std::filesystem::copy_file(

@@ -20,6 +20,7 @@
 #include <chrono>
 #include <csignal>
 #include <filesystem>
+#include <map>
 #include <random>
 #include <regex>
 #include <thread>
@@ -321,6 +322,35 @@ main()
     deallog << "a checkpoint with a flipped byte refused (CRC-32): "
             << (ok ? "yes" : "NO") << std::endl;
     AssertThrow(ok, dealii::ExcMessage(read("corrupt.stderr")));
+  }
+  // A restart refused for its end time (before the checkpoint) changes
+  // no file of the run (issue 38 item 4: the csv files were cut back to
+  // the checkpoint first).
+  {
+    fs::remove_all("E");
+    fs::copy("B", "E", fs::copy_options::recursive);
+    std::map<std::string, std::string> before;
+    for (const auto &f : fs::recursive_directory_iterator("E"))
+      if (f.is_regular_file())
+        before[f.path().string()] = read(f.path().string());
+    const int status =
+      std::system((std::string(SHATTER_EXECUTABLE) +
+                   " scene.prm --quiet --restart E --set \"Simulation/End "
+                   "time=1e-9\" 2> early.stderr")
+                    .c_str());
+    std::map<std::string, std::string> after;
+    for (const auto &f : fs::recursive_directory_iterator("E"))
+      if (f.is_regular_file())
+        after[f.path().string()] = read(f.path().string());
+    const bool ok =
+      WIFEXITED(status) && WEXITSTATUS(status) == 1 &&
+      read("early.stderr").find("not before 'Simulation/End time'") !=
+        std::string::npos &&
+      before == after;
+    deallog << "a restart with an end time before the checkpoint refused, "
+            << before.size() << " files of the run unchanged: "
+            << (ok ? "yes" : "NO") << std::endl;
+    AssertThrow(ok, dealii::ExcMessage(read("early.stderr")));
   }
   deallog << "OK" << std::endl;
 }

@@ -30,9 +30,18 @@ namespace shatter
       /** Threads of the run that wrote it (a restart with others is
        *  correct but not bitwise identical). */
       std::uint32_t threads = 0;
+      /** The simulated time [s] and the steps of the checkpoint (a
+       *  restart checks them before it reads the payload). */
+      double        time = 0;
+      std::uint64_t step = 0;
       /** The scene's physics entries, one "Path/Entry = value" a line. */
       std::string entries;
     };
+
+    /** Throws ExcInput if @p name exists and is not a regular file (a
+     *  directory, a device, a pipe), naming its kind. */
+    void
+    check_regular_file(const std::string &name);
 
     /** The file's bytes for @p header and @p payload. */
     std::string

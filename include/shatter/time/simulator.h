@@ -71,6 +71,10 @@ namespace shatter
       void
       write_checkpoint();
 
+      /** A line in the run's log.txt and, when verbose, on the screen. */
+      void
+      log(const std::string &line);
+
       State::State &
       state()
       {
@@ -129,12 +133,7 @@ namespace shatter
       template <class Archive>
       void
       serialize(Archive &ar);
-      /** Checksum of the mesh (reference positions, connectivity). */
-      std::uint64_t
-      mesh_checksum() const;
 
-      void
-      log(const std::string &line);
       /** setup(): what the run has and does, in the log. */
       void
       log_scene();
@@ -170,9 +169,6 @@ namespace shatter
       /** The end of a run: the throughput and the paper's Table 1 line. */
       void
       log_table1(const RunFigures &run);
-      /** Render/Render after run: shatter-render on the output folder. */
-      void
-      launch_renderer();
       /**
        * The components from @p first on (0: the element pass first) for a
        * step of length @p dt, their bounds collected in time_step (from
