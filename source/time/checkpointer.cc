@@ -94,8 +94,8 @@ namespace shatter
       // An end time before the checkpoint would run nothing, silently.
       AssertThrow(params.simulation.end_time > header.time * (1 + 1e-12),
                   ExcInput(
-                    "--restart: the checkpoint in '" + name + "' is at t = " +
-                    number(header.time) +
+                    "--restart: the checkpoint in '" + name +
+                    "' is at t = " + number(header.time) +
                     " s, not before 'Simulation/End time' = " +
                     number(params.simulation.end_time) +
                     " s; accepted: an end time after the checkpoint (--set "

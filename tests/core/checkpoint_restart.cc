@@ -348,8 +348,9 @@ main()
         std::string::npos &&
       before == after;
     deallog << "a restart with an end time before the checkpoint refused, "
-            << before.size() << " files of the run unchanged: "
-            << (ok ? "yes" : "NO") << std::endl;
+            << before.size()
+            << " files of the run unchanged: " << (ok ? "yes" : "NO")
+            << std::endl;
     AssertThrow(ok, dealii::ExcMessage(read("early.stderr")));
   }
   deallog << "OK" << std::endl;

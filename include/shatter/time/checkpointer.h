@@ -71,8 +71,7 @@ namespace shatter
        * count appends a warning to @p warnings.  Returns the payload.
        */
       std::string
-      read(const State::State       &state,
-           std::vector<std::string> &warnings) const;
+      read(const State::State &state, std::vector<std::string> &warnings) const;
 
       /** FNV-1a over the reference positions and the connectivity. */
       static std::uint64_t
