@@ -21,7 +21,8 @@ namespace shatter
       std::vector<double>                      x0;
       std::vector<std::array<unsigned int, 4>> tets;
       std::vector<unsigned int>                element_body, node_body;
-      /** The nodes' lumped masses [kg] (empty in files before session 19). */
+      /** The nodes' lumped masses [kg] (empty in mesh.bin files written
+       *  without them: the radiograph then takes the volumes). */
       std::vector<double> node_mass;
       /** CRC-32 of the writing run's physics entries (0: not recorded). */
       std::uint32_t scene_hash = 0;

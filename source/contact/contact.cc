@@ -1049,7 +1049,8 @@ namespace shatter
       // graded mesh, or heavier nodes under the soft penalty) would raise
       // 1/2 k g^2 while penetrated.  Two mirror-image sphere meshes head
       // on, node facing node, gained 18 % of the impact energy so; with
-      // the latch the contact only ever loses energy (issue 23).
+      // the latch the contact only ever loses energy
+      // (tests/core/contact_hertz).
       const double kp_now  = c.soft ? c.soft_factor / (1 / mass[i] + inv_mm) :
                                       std::min(s.stiffness, slave_stiffness[k]);
       double      &latched = stiffness_mesh[i];

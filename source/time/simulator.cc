@@ -445,7 +445,8 @@ namespace shatter
           std::to_string(ms.scaled) + " element(s) scaled, added mass " +
           number(100 * added_mass_fraction) + " % of " +
           number(ms.initial_mass) + " kg");
-      // More than 1 % changes the physics, not only the slivers (issue 19).
+      // More than 1 % changes the physics, not only the slivers: say so
+      // (tests/core/mass_scaling_warning).
       if (added_mass_fraction > 0.01)
         {
           setup_.warnings.push_back(

@@ -1,6 +1,6 @@
 /**
  * @file
- * The neighbour subsystem (issue 22 item 2), one for the particles' Verlet
+ * The neighbour subsystem, one for the particles' Verlet
  * lists and the contact's broad phase:
  *  - Grid: a uniform grid of cubic cells, a point's cell and the cells'
  *    Morton keys;

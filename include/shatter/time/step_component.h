@@ -1,6 +1,6 @@
 /**
  * @file
- * The parts of a time step behind one interface (issue 22 item 1): the
+ * The parts of a time step behind one interface: the
  * element pass, contact (rigid penalty planes and node-to-surface between
  * meshes) and the particles each compute their forces for a step, report
  * the bounds they put on the next step, renew what depends on the mesh's
