@@ -1,10 +1,10 @@
 #include <shatter/base/checkpoint_file.h>
 #include <shatter/base/exceptions.h>
+#include <shatter/base/file_kind.h>
 
 #include <zlib.h>
 
 #include <cstring>
-#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <map>
@@ -33,20 +33,11 @@ namespace shatter
     void
     check_regular_file(const std::string &name)
     {
-      namespace fs = std::filesystem;
-      std::error_code ec;
-      const auto      status = fs::status(name, ec);
-      if (!fs::exists(status) || fs::is_regular_file(status))
-        return;
-      const std::string kind =
-        fs::is_directory(status) ? "a directory" :
-        fs::is_character_file(status) || fs::is_block_file(status) ?
-                                   "a device" :
-        fs::is_fifo(status) ? "a named pipe" :
-                              "not a regular file";
-      throw ExcInput("--restart: '" + name + "' is " + kind +
-                     ", not a checkpoint; a run writes checkpoint.bin as a "
-                     "file in its output folder");
+      const std::string kind = Files::irregular_kind(name);
+      if (!kind.empty())
+        throw ExcInput("--restart: '" + name + "' is " + kind +
+                       ", not a checkpoint; a run writes checkpoint.bin as "
+                       "a file in its output folder");
     }
 
     std::string

@@ -1,3 +1,4 @@
+#include <shatter/base/file_kind.h>
 #include <shatter/output/manifest.h>
 #include <shatter/output/state_file.h>
 
@@ -157,6 +158,10 @@ namespace shatter
     StateFile
     StateFile::read(const std::string &file)
     {
+      const std::string kind = Files::irregular_kind(file);
+      if (!kind.empty())
+        throw std::runtime_error("'" + file + "' is " + kind +
+                                 ", not a shatter state file");
       std::ifstream f(file, std::ios::binary);
       if (!f)
         throw std::runtime_error("cannot open the state file '" + file + "'");

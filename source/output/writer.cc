@@ -324,6 +324,10 @@ if "--screenshot" in sys.argv:
                   ExcInput("--restart: '" + path.string() +
                            "' is shorter than at the checkpoint; the output "
                            "directory was changed after it"));
+      // In a run that goes back to a copy of its state (the global step
+      // guard's rollback) the file is open.
+      if (file.is_open())
+        file.close();
       fs::resize_file(path, size);
       file.open(path, std::ios::app);
       AssertThrow(file, ExcInput("cannot write in '" + dir + "'"));

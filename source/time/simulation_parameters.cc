@@ -48,6 +48,18 @@ namespace shatter
                         "summary.json (an instability the estimate did not "
                         "see stops growing instead of stopping the run) [-]. "
                         "0: never.");
+      prm.declare_entry("Global step guard rollback",
+                        "true",
+                        Patterns::Bool(),
+                        "When the global step's guard fires, the run goes "
+                        "back to a copy of its state taken in memory before "
+                        "the energy error began to grow (at least 100 steps "
+                        "earlier) and continues from there on the element "
+                        "bound, so that the mode the estimate missed is not "
+                        "carried on (csv files, frames and the log are cut "
+                        "back with it).  The copies cost the memory of two "
+                        "states and at most 1 % of the run time; false: fall "
+                        "back from where the guard fired.");
       prm.declare_entry("Maximum time step",
                         "0",
                         Patterns::Double(0),
@@ -128,15 +140,16 @@ namespace shatter
                                       "Time step safety factor",
                                       "must be > 0 (accepted: 0 < factor <= "
                                       "1; above 1 the run is unstable)");
-      global_stable_step       = prm.get("Stable time step") == "global";
-      global_estimate_interval = prm.get_integer("Global estimate interval");
-      global_step_guard        = prm.get_double("Global step guard");
-      maximum_time_step        = prm.get_double("Maximum time step");
-      mass_scaling_time_step   = prm.get_double("Mass scaling time step");
-      erosion_time_step_ratio  = prm.get_double("Erosion time step ratio");
-      erosion_volume_ratio     = prm.get_double("Erosion volume ratio");
-      maximum_steps            = prm.get_integer("Maximum number of steps");
-      output_directory         = Utilities::trim(prm.get("Output directory"));
+      global_stable_step         = prm.get("Stable time step") == "global";
+      global_estimate_interval   = prm.get_integer("Global estimate interval");
+      global_step_guard          = prm.get_double("Global step guard");
+      global_step_guard_rollback = prm.get_bool("Global step guard rollback");
+      maximum_time_step          = prm.get_double("Maximum time step");
+      mass_scaling_time_step     = prm.get_double("Mass scaling time step");
+      erosion_time_step_ratio    = prm.get_double("Erosion time step ratio");
+      erosion_volume_ratio       = prm.get_double("Erosion volume ratio");
+      maximum_steps              = prm.get_integer("Maximum number of steps");
+      output_directory           = Utilities::trim(prm.get("Output directory"));
       // An empty name wrote history.csv, log.txt and probes.csv into '/'.
       {
         std::string d = output_directory;

@@ -509,7 +509,13 @@ namespace shatter
         {
           const std::string fired = components.elements->guard(
             t, n_step, err, params.simulation.global_step_guard);
-          if (!fired.empty())
+          if (!fired.empty() && running && usable_snapshot() != nullptr)
+            {
+              // Go back at the end of this step (Simulator::roll_back).
+              rollback_pending = true;
+              guard_message    = fired;
+            }
+          else if (!fired.empty())
             {
               setup_.warnings.push_back(fired);
               log("warning: " + fired);
@@ -569,6 +575,86 @@ namespace shatter
       time_step.accept(dt_new);
 
       component_passes(dt_new, 0);
+    }
+
+    const Simulator::Snapshot *
+    Simulator::usable_snapshot() const
+    {
+      // A copy at least a guard window before this step: the growth the
+      // guard saw began after it.
+      const unsigned int window_start = n_step > 100 ? n_step - 100 : 0;
+      for (const auto &s : snapshots)
+        if (!s.bytes.empty() && s.step <= window_start)
+          return &s;
+      return nullptr;
+    }
+
+    void
+    Simulator::take_snapshot()
+    {
+      const auto &sim = params.simulation;
+      if (!sim.global_step_guard_rollback ||
+          !components.elements->guard_armed(sim.global_step_guard))
+        {
+          // Not needed (any more): free the copies.
+          for (auto &s : snapshots)
+            std::string().swap(s.bytes);
+          return;
+        }
+      if (n_step < next_snapshot)
+        return;
+      const double         start = now();
+      Checkpoint::OArchive ar;
+      serialize(ar);
+      snapshots[1]       = std::move(snapshots[0]);
+      snapshots[0].bytes = ar.bytes();
+      snapshots[0].step  = n_step;
+      snapshots[0].time  = t;
+      // At most 1 % of the run's time: the interval grows with the copy's
+      // cost against a step's (at least 500 steps).
+      const double       copy  = now() - start;
+      const unsigned int since = n_step - last_snapshot_step;
+      unsigned int       every = 500;
+      if (since > 0)
+        {
+          const double step = (start - last_snapshot_wall) / since;
+          if (step > 0)
+            every = std::max(every,
+                             static_cast<unsigned int>(
+                               std::min(1e9, std::ceil(100 * copy / step))));
+        }
+      next_snapshot      = n_step + every;
+      last_snapshot_step = n_step;
+      last_snapshot_wall = now();
+    }
+
+    void
+    Simulator::roll_back()
+    {
+      const Snapshot *s = usable_snapshot();
+      Assert(s != nullptr, ExcInternalError());
+      const auto record = components.elements->guard_record();
+      {
+        const std::string    bytes = s->bytes;
+        Checkpoint::IArchive ar(bytes, "the guard's copy of the state");
+        serialize(ar);
+      }
+      components.elements->restore_guard(record);
+      // The copy's bounds for the next step hold the global step: the
+      // element bound from this step on.
+      time_step.cap(components.elements->element_bound());
+      rollback_pending = false;
+      rolled_back      = true;
+      rolled_back_to   = n_step;
+      for (auto &c : snapshots)
+        std::string().swap(c.bytes);
+      const std::string m =
+        guard_message + "; rolled back to step " + std::to_string(n_step) +
+        " (t = " + number(t) +
+        " s), a copy of the state from before the growth, and continued "
+        "from there";
+      setup_.warnings.push_back(m);
+      log("warning: " + m);
     }
 
     void
@@ -787,10 +873,30 @@ namespace shatter
             timing = plain_timing;
           }
         } restore_timing{timing};
+        // The global step guard's copies of the state (take_snapshot) and
+        // its rollback belong to the run's loop: a caller stepping by
+        // itself sees time move forward only.
+        struct Running
+        {
+          bool &flag;
+          ~Running()
+          {
+            flag = false;
+          }
+        } running_now{running};
+        running            = true;
+        next_snapshot      = n_step;
+        last_snapshot_step = n_step;
+        last_snapshot_wall = now();
+        take_snapshot();
         while (t < sim.end_time * (1 - 1e-12) &&
                (sim.maximum_steps == 0 || n_step < sim.maximum_steps))
           {
             step();
+            if (rollback_pending)
+              roll_back();
+            else
+              take_snapshot();
             wall_output += run_schedule(Output::Phase::after_step);
             if (interrupt_signal != 0)
               {
@@ -889,6 +995,9 @@ namespace shatter
         summary.add_fragments(last_fragments);
       if (cloud && !cloud->series.empty())
         summary.add_debris_cloud(*cloud, params.output.cloud_bumper);
+      if (rolled_back)
+        summary.root()["global_time_step"]["guard_rolled_back_to_step"] =
+          rolled_back_to;
       summary.add_setup(setup_);
       summary.add_probes(writer_->probes());
       summary.add_time_steps(time_step, added_mass_fraction);

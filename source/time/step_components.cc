@@ -46,6 +46,7 @@ namespace shatter
           body_eroded_[ranges[k].body] += rr[k].eroded_internal;
         }
       eroded_by_time_step += r.eroded_by_time_step;
+      element_bound_ = r.dt_min;
       StepBounds b;
       b.dt_stable = stable_bound(r.dt_min);
       b.element   = r.dt_element;

@@ -6,12 +6,19 @@
 // ('Simulation/Global step guard' = 0.005) sees the energy error grow and
 // fires within 100 steps; from then on the step is the element bound, the
 // global step divided by the ratio the estimate reported (within 5 %); the
-// same run without the guard is stopped by the energy check.  Recorded, not
-// asserted: the run with the guard is stopped too a few hundred steps later,
-// because leapfrog's energy hides a mode near its stability limit until its
-// amplitude dwarfs the motion (doc/theory.md 5, the guard).
+// same run without the guard is stopped by the energy check.  Without the
+// rollback ('Global step guard rollback = false') the run with the guard
+// is stopped too a few hundred steps later, because leapfrog's energy hides
+// a mode near its stability limit until its amplitude dwarfs the motion
+// (doc/theory.md 5, the guard).  With the rollback (the default) the run
+// goes back to its copy of the state from before the growth (here the
+// start), runs to its end on the element bound, and its largest energy
+// error is within 2x of the same scene run on the element bound from the
+// start (issue 33: never a blow-up the element bound would not have had).
 
 #include <shatter/time/simulator.h>
+
+#include <algorithm>
 
 #include "../tests.h"
 
@@ -59,8 +66,9 @@ main()
 {
   initlog();
   {
-    const AllParameters params = parameters(scene);
-    Time::Simulator     sim(params, quiet_run());
+    AllParameters params                         = parameters(scene);
+    params.simulation.global_step_guard_rollback = false;
+    Time::Simulator sim(params, quiet_run());
     sim.setup();
     const Time::GlobalStableStep *g = sim.global_stable_step();
     AssertThrow(g != nullptr, ExcMessage("no global step"));
@@ -111,5 +119,44 @@ main()
             << (stopped ? "yes" : "NO") << std::endl;
     AssertThrow(stopped,
                 ExcMessage("the run without the guard was not stopped"));
+  }
+  // The element bound from the start: the reference error.
+  double reference = 0;
+  {
+    AllParameters params                 = parameters(scene);
+    params.simulation.global_stable_step = false;
+    Time::Simulator sim(params, quiet_run());
+    sim.setup();
+    sim.run();
+    reference = sim.max_relative_energy_error();
+  }
+  {
+    const AllParameters params = parameters(scene);
+    Time::Simulator     sim(params, quiet_run());
+    sim.setup();
+    bool stopped = false;
+    try
+      {
+        sim.run();
+      }
+    catch (const ExcBlowUp &)
+      {
+        stopped = true;
+      }
+    const auto &w      = sim.setup_data().warnings;
+    const bool  rolled = std::any_of(w.begin(), w.end(), [](const auto &m) {
+      return m.find("rolled back to step") != std::string::npos;
+    });
+    deallog << "with the rollback the guard fired, the run went back and "
+               "reached its end: "
+            << (!stopped && rolled ? "yes" : "NO") << std::endl;
+    AssertThrow(!stopped && rolled,
+                ExcMessage("the run with the rollback did not recover"));
+    deallog << "largest energy error with the rollback "
+            << fmt(sim.max_relative_energy_error(), 2)
+            << ", on the element bound " << fmt(reference, 2) << std::endl;
+    check_below("largest energy error / (2 x the element bound's)",
+                sim.max_relative_energy_error() / (2 * reference + 1e-12),
+                1);
   }
 }

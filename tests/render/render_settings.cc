@@ -8,7 +8,12 @@
 // holds every entry the subsection Render declares (the radiograph's were
 // missing, so 'Render after run' drew no radiographs), and reading it back
 // gives the same file (a fixed point), radiograph settings included.
+// A state file that is a directory or a device is refused by its kind at
+// once (a device such as /dev/urandom was read until memory ran out).
 
+#include <shatter/output/state_file.h>
+
+#include <filesystem>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -134,5 +139,31 @@ main()
     check_below("render.prm read back and written again differs (0: no)",
                 back.to_prm() == written ? 0 : 1,
                 0.5);
+  }
+  // State files that are not files.
+  {
+    namespace fs = std::filesystem;
+    fs::remove_all("state_dir.bin");
+    fs::create_directories("state_dir.bin");
+    fs::remove_all("state_dev.bin");
+    fs::create_symlink("/dev/urandom", "state_dev.bin");
+    for (const auto &[file, kind] :
+         {std::pair<std::string, std::string>{"state_dir.bin", "a directory"},
+          {"state_dev.bin", "a device"}})
+      {
+        std::string message;
+        try
+          {
+            Output::StateFile::read(file);
+          }
+        catch (const std::exception &e)
+          {
+            message = e.what();
+          }
+        deallog << file << ": " << message << std::endl;
+        check_below(file + " refused as " + kind + " (0: yes)",
+                    message.find(kind) != std::string::npos ? 0 : 1,
+                    0.5);
+      }
   }
 }

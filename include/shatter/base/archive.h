@@ -155,7 +155,10 @@ namespace shatter
                     ExcInput("checkpoint '" + name +
                              "' is truncated or not a checkpoint of this scene "
                              "(it ends inside its data)"));
-        std::memcpy(p, data.data() + position, n);
+        // An empty vector's data() may be null: memcpy's arguments must
+        // not be, even for no bytes.
+        if (n > 0)
+          std::memcpy(p, data.data() + position, n);
         position += n;
       }
 

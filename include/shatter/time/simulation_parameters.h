@@ -28,6 +28,9 @@ namespace shatter
       /** Growth of the energy error over 100 steps that makes a run on the
        *  global step fall back to the element bound; 0: never. */
       double global_step_guard = 0.005;
+      /** Go back to a copy of the state from before the growth when the
+       *  guard fires (in memory). */
+      bool global_step_guard_rollback = true;
       /** Selective mass scaling target step [s]; 0: none. */
       double mass_scaling_time_step = 0;
       /** Erosion by time step: fraction of the initial step; 0: off. */

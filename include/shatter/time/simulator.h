@@ -219,6 +219,36 @@ namespace shatter
       double        t      = 0;
       unsigned int  n_step = 0;
       EnergyAccount energy_account;
+      /** A copy of the whole state in memory for the global step guard's
+       *  rollback (the checkpoint's payload). */
+      struct Snapshot
+      {
+        std::string  bytes;
+        unsigned int step = 0;
+        double       time = 0;
+      };
+      /** The latest copy and the one before. */
+      std::array<Snapshot, 2> snapshots;
+      unsigned int            next_snapshot = 0, last_snapshot_step = 0;
+      double                  last_snapshot_wall = 0;
+      bool                    rollback_pending   = false;
+      /** Inside run()'s loop (the rollback is only there). */
+      bool        running = false;
+      std::string guard_message;
+      /** Whether the run went back to a copy, and to which step. */
+      bool         rolled_back    = false;
+      unsigned int rolled_back_to = 0;
+      /** A copy at least a guard window old, or nullptr. */
+      const Snapshot *
+      usable_snapshot() const;
+      /** Take a copy when one is due and the guard can still fire
+       *  (Simulation/Global step guard rollback). */
+      void
+      take_snapshot();
+      /** The guard fired: back to usable_snapshot(), on the element bound
+       *  from there. */
+      void
+      roll_back();
       /** The schedule of the Output subsection's outputs (setup). */
       void
       build_schedule();

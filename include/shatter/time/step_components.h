@@ -108,13 +108,56 @@ namespace shatter
             const double       error,
             const double       threshold);
 
+      /** The element bound of the last element pass [s]. */
+      double
+      element_bound() const
+      {
+        // Before the first step's pass: the bound of the first estimate.
+        if (global && !(element_bound_ < std::numeric_limits<double>::max()))
+          return global->last_element_step();
+        return element_bound_;
+      }
+
+      /** Whether the guard can still fire (a global step, not fallen back,
+       *  a threshold): the rollback's copies are needed only then. */
+      bool
+      guard_armed(const double threshold) const
+      {
+        return global && !global->has_fallen_back() && threshold > 0;
+      }
+
+      /** The guard's record of when it fired, kept across a rollback. */
+      struct GuardRecord
+      {
+        double       time = -1, from = 0, to = 0;
+        unsigned int step = 0;
+      };
+      GuardRecord
+      guard_record() const
+      {
+        return {guard_time, guard_from, guard_to, guard_step};
+      }
+      /** After a rollback: the guard fired (@p r) and the step is the
+       *  element bound from now on. */
+      void
+      restore_guard(const GuardRecord &r)
+      {
+        guard_time = r.time;
+        guard_from = r.from;
+        guard_to   = r.to;
+        guard_step = r.step;
+        recent_errors.clear();
+        if (global)
+          global->fall_back();
+      }
+
       template <class Archive>
       void
       serialize(Archive &ar)
       {
         ar &internal &eroded &body_internal_ &body_eroded_ &eroded_by_time_step
           &n_failed &wall_seconds &recent_errors &guard_time &guard_step
-            &guard_from &guard_to;
+            &guard_from &guard_to &element_bound_;
         if (global)
           ar &*global;
       }
@@ -123,6 +166,7 @@ namespace shatter
       Integrator                                &integrator;
       std::unique_ptr<GlobalStableStep>          global;
       std::function<void(const ElementResult &)> check;
+      double element_bound_ = std::numeric_limits<double>::max();
       /** Internal work of all elements and energy of the failed ones [J]. */
       double              internal = 0, eroded = 0;
       std::vector<double> body_internal_, body_eroded_;

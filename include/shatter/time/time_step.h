@@ -125,6 +125,15 @@ namespace shatter
         return dt_new;
       }
 
+      /** Cap the stable bounds collected for the next step at @p dt (a
+       *  run gone back to a copy of its state on the element bound). */
+      void
+      cap(const double dt)
+      {
+        dt_critical_elements = std::min(dt_critical_elements, dt);
+        dt_critical          = std::min(dt_critical, dt);
+      }
+
       /** Start collecting the bounds of a step's components (add()). */
       void
       begin()
