@@ -58,7 +58,7 @@ namespace shatter
                         "bound, so that the mode the estimate missed is not "
                         "carried on (csv files, frames and the log are cut "
                         "back with it).  The copies cost the memory of two "
-                        "states and at most 1 % of the run time; false: fall "
+                        "states and at most 0.5 % of the run time; false: fall "
                         "back from where the guard fired.");
       prm.declare_entry("Maximum time step",
                         "0",

@@ -610,7 +610,7 @@ namespace shatter
       snapshots[0].bytes = ar.bytes();
       snapshots[0].step  = n_step;
       snapshots[0].time  = t;
-      // At most 1 % of the run's time: the interval grows with the copy's
+      // At most 0.5 % of the run's time: the interval grows with the copy's
       // cost against a step's (at least 500 steps).
       const double       copy  = now() - start;
       const unsigned int since = n_step - last_snapshot_step;
@@ -621,7 +621,7 @@ namespace shatter
           if (step > 0)
             every = std::max(every,
                              static_cast<unsigned int>(
-                               std::min(1e9, std::ceil(100 * copy / step))));
+                               std::min(1e9, std::ceil(200 * copy / step))));
         }
       next_snapshot      = n_step + every;
       last_snapshot_step = n_step;
