@@ -301,6 +301,93 @@ namespace shatter
       p["molten_mass_fraction_by_body"] = molten;
     }
 
+    namespace
+    {
+      /**
+       * The kinematic walls of the node pass from the scene's rigid planes
+       * (with their wave release and ground materials), given to
+       * @p integrator; @p penalty_planes tells whether a plane is left for
+       * the contact solver.  Returns the number of kinematic walls.
+       */
+      unsigned int
+      configure_kinematic_walls(const AllParameters             &params,
+                                State::State                    &state,
+                                const State::Setup              &setup,
+                                Integrator                      &integrator,
+                                const std::vector<std::uint8_t> *particle,
+                                bool                            &penalty_planes)
+      {
+        // Kinematic walls act in the node pass; the contact solver has the
+        // penalty planes and the meshes (and is not made without them).
+        KinematicWalls walls;
+        walls.n_planes    = params.scene.rigid_planes.size();
+        walls.n_bodies    = setup.bodies.size();
+        walls.particle    = particle;
+        bool wave_release = false, half_space = false;
+        penalty_planes = false;
+        for (unsigned int p = 0; p < params.scene.rigid_planes.size(); ++p)
+          {
+            const auto &pl = params.scene.rigid_planes[p];
+            if (pl.enforcement !=
+                Contact::RigidPlaneParameters::Enforcement::kinematic)
+              {
+                penalty_planes = true;
+                continue;
+              }
+            KinematicWall w;
+            w.plane        = p;
+            w.friction     = pl.friction;
+            w.wave_release = pl.wave_release && pl.ground_material.empty();
+            wave_release   = wave_release || w.wave_release;
+            if (!pl.ground_material.empty())
+              {
+                const auto &g =
+                  params.scene
+                    .materials[params.scene.material_index(pl.ground_material)];
+                const double c    = g.p_wave_speed();
+                w.impedance       = g.density * c;
+                w.layer_stiffness = g.density * c * c / pl.ground_thickness;
+                half_space        = true;
+              }
+            for (unsigned int d = 0; d < 3; ++d)
+              {
+                w.point[d]    = pl.point[d];
+                w.normal[d]   = pl.normal[d];
+                w.velocity[d] = pl.velocity[d];
+              }
+            walls.walls.push_back(w);
+          }
+        if (!walls.walls.empty())
+          {
+            // The walls' memory of the impacts (doc/theory.md section 8, wave
+            // release): kept by a restart, whose state arrives after this
+            // set-up.
+            if (wave_release)
+              {
+                std::vector<double> c_p;
+                for (const auto &b : setup.bodies)
+                  c_p.push_back(
+                    params.scene.materials[b.material].p_wave_speed());
+                walls.wave_time = kinematic_wave_times(state, c_p);
+                auto &nodes     = state.nodes;
+                if (nodes.wall_contact.size() != nodes.n)
+                  {
+                    nodes.wall_contact.assign(nodes.n, 0);
+                    nodes.wall_impulse.assign(nodes.n, 0.);
+                    nodes.wall_energy.assign(nodes.n, 0.);
+                    nodes.wall_force_peak.assign(nodes.n, 0.);
+                    nodes.wall_force_envelope.assign(nodes.n, 0.);
+                  }
+              }
+            if (half_space)
+              walls.ground_triangles = kinematic_boundary_triangles(state);
+            integrator.set_kinematic_walls(walls);
+          }
+
+        return walls.walls.size();
+      }
+    } // namespace
+
     StepComponents
     make_step_components(const AllParameters                       &params,
                          State::State                              &state,
@@ -359,71 +446,16 @@ namespace shatter
           particles->set_bodies(std::move(names), std::move(melting));
         }
 
-      // Kinematic walls act in the node pass; the contact solver has the
-      // penalty planes and the meshes (and is not made without them).
-      KinematicWalls walls;
-      walls.n_planes = params.scene.rigid_planes.size();
-      walls.n_bodies = setup.bodies.size();
-      walls.particle = particles ? &particles->system().is_particle() : nullptr;
-      bool penalty_planes = false, wave_release = false, half_space = false;
-      for (unsigned int p = 0; p < params.scene.rigid_planes.size(); ++p)
-        {
-          const auto &pl = params.scene.rigid_planes[p];
-          if (pl.enforcement !=
-              Contact::RigidPlaneParameters::Enforcement::kinematic)
-            {
-              penalty_planes = true;
-              continue;
-            }
-          KinematicWall w;
-          w.plane        = p;
-          w.friction     = pl.friction;
-          w.wave_release = pl.wave_release && pl.ground_material.empty();
-          wave_release   = wave_release || w.wave_release;
-          if (!pl.ground_material.empty())
-            {
-              const auto &g =
-                params.scene
-                  .materials[params.scene.material_index(pl.ground_material)];
-              const double c    = g.p_wave_speed();
-              w.impedance       = g.density * c;
-              w.layer_stiffness = g.density * c * c / pl.ground_thickness;
-              half_space        = true;
-            }
-          for (unsigned int d = 0; d < 3; ++d)
-            {
-              w.point[d]    = pl.point[d];
-              w.normal[d]   = pl.normal[d];
-              w.velocity[d] = pl.velocity[d];
-            }
-          walls.walls.push_back(w);
-        }
-      c.n_kinematic_walls = walls.walls.size();
-      if (!walls.walls.empty())
-        {
-          // The walls' memory of the impacts (doc/theory.md section 8, wave
-          // release): kept by a restart, whose state arrives after this set-up.
-          if (wave_release)
-            {
-              std::vector<double> c_p;
-              for (const auto &b : setup.bodies)
-                c_p.push_back(
-                  params.scene.materials[b.material].p_wave_speed());
-              walls.wave_time = kinematic_wave_times(state, c_p);
-              auto &nodes     = state.nodes;
-              if (nodes.wall_contact.size() != nodes.n)
-                {
-                  nodes.wall_contact.assign(nodes.n, 0);
-                  nodes.wall_impulse.assign(nodes.n, 0.);
-                  nodes.wall_energy.assign(nodes.n, 0.);
-                  nodes.wall_force_peak.assign(nodes.n, 0.);
-                  nodes.wall_force_envelope.assign(nodes.n, 0.);
-                }
-            }
-          if (half_space)
-            walls.ground_triangles = kinematic_boundary_triangles(state);
-          integrator.set_kinematic_walls(walls);
-        }
+      bool penalty_planes = false;
+      c.n_kinematic_walls =
+        configure_kinematic_walls(params,
+                                  state,
+                                  setup,
+                                  integrator,
+                                  particles ?
+                                    &particles->system().is_particle() :
+                                    nullptr,
+                                  penalty_planes);
 
       // Penalty contact before the particles: the order in which their
       // forces add up and their bounds combine.  The kinematic contact
